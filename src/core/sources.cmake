@@ -1,0 +1,4 @@
+# Sources of src/core (simulation core), listed explicitly.
+set(DS_CORE_SOURCES
+  src/core/error.c
+)

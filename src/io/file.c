@@ -1,0 +1,129 @@
+/* ds_file: temporary-then-rename output files, mkdir -p. */
+#define _POSIX_C_SOURCE 200809L
+#include "drillscope/ds_file.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char TMP_MARK[] = ".tmp-drillscope-";
+
+static char *dup_str(const char *s) {
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+static void free_names(ds_afile *f) {
+    free(f->path);
+    free(f->tmp_path);
+    f->path = f->tmp_path = NULL;
+}
+
+int ds_afile_open(ds_afile *f, const char *path, ds_error *err) {
+    f->fp = NULL;
+    f->path = dup_str(path);
+    size_t n = strlen(path) + sizeof TMP_MARK + 24;
+    f->tmp_path = malloc(n);
+    if (!f->path || !f->tmp_path) {
+        free_names(f);
+        return ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
+    }
+    /* pid in the name: concurrent shards writing one directory never collide */
+    snprintf(f->tmp_path, n, "%s%s%ld", path, TMP_MARK, (long)getpid());
+    f->fp = fopen(f->tmp_path, "wb");
+    if (!f->fp) {
+        int e = errno;
+        free_names(f);
+        return ds_error_set(err, DS_ERR_IO, "%s: cannot write: %s", path, strerror(e));
+    }
+    return DS_OK;
+}
+
+int ds_afile_commit(ds_afile *f, ds_error *err) {
+    if (!f->fp) {
+        free_names(f);
+        return ds_error_set(err, DS_ERR_IO, "file already closed");
+    }
+    int failed = ferror(f->fp);
+    int e = errno;
+    if (fflush(f->fp) != 0) { failed = 1; e = errno; }
+    if (fclose(f->fp) != 0) { failed = 1; e = errno; }
+    f->fp = NULL;
+    int rc = DS_OK;
+    if (failed) {
+        rc = ds_error_set(err, DS_ERR_IO, "%s: write failed: %s", f->path,
+                          strerror(e ? e : EIO));
+        remove(f->tmp_path);
+    } else if (rename(f->tmp_path, f->path) != 0) {
+        e = errno;
+        rc = ds_error_set(err, DS_ERR_IO, "%s: cannot rename into place: %s", f->path,
+                          strerror(e));
+        remove(f->tmp_path);
+    }
+    free_names(f);
+    return rc;
+}
+
+void ds_afile_abort(ds_afile *f) {
+    if (f->fp) {
+        fclose(f->fp);
+        f->fp = NULL;
+    }
+    if (f->tmp_path) remove(f->tmp_path);
+    free_names(f);
+}
+
+int ds_mkdir_p(const char *dir, ds_error *err) {
+    char *buf = dup_str(dir);
+    if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", dir);
+    size_t n = strlen(buf);
+    while (n > 1 && buf[n - 1] == '/') buf[--n] = '\0';
+    for (char *p = buf + 1;; p++) {
+        int end = (*p == '\0');
+        if (*p == '/' || end) {
+            char saved = *p;
+            *p = '\0';
+            struct stat st;
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+                int e = errno;
+                int rc = ds_error_set(err, DS_ERR_IO, "%s: cannot create directory: %s", buf,
+                                      strerror(e));
+                free(buf);
+                return rc;
+            }
+            if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
+                int rc = ds_error_set(err, DS_ERR_IO, "%s: exists and is not a directory", buf);
+                free(buf);
+                return rc;
+            }
+            *p = saved;
+        }
+        if (end) break;
+    }
+    free(buf);
+    return DS_OK;
+}
+
+int ds_remove_temporaries(const char *dir) {
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int count = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (strstr(e->d_name, TMP_MARK)) {
+            size_t n = strlen(dir) + strlen(e->d_name) + 2;
+            char *p = malloc(n);
+            if (!p) break;
+            snprintf(p, n, "%s/%s", dir, e->d_name);
+            if (remove(p) == 0) count++;
+            free(p);
+        }
+    }
+    closedir(d);
+    return count;
+}
