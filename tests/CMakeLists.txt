@@ -5,10 +5,11 @@ function(ds_add_test name)
   target_compile_options(${name} PRIVATE ${DS_WARNINGS})
   target_link_libraries(${name} PRIVATE drillscope)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "DS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "DS_SOURCE_DIR=${PROJECT_SOURCE_DIR};DS_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 
-include(${CMAKE_CURRENT_LIST_DIR}/core_tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_LIST_DIR}/io_tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_LIST_DIR}/render_tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_LIST_DIR}/cli_tests.cmake OPTIONAL)
+# Each area keeps its own list so parallel work does not collide.
+foreach(area core config font render plot cli)
+  include(${CMAKE_CURRENT_LIST_DIR}/${area}_tests.cmake OPTIONAL)
+endforeach()
