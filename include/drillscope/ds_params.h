@@ -100,14 +100,14 @@ typedef struct ds_groups {
     double L_star;    /* 2C/(eps a^2) [m] */
     double psi, beta, lambda_n, lambda, eta, gamma;
     double eta_b, gamma_b, m_star, i, kappa, nu;
-    double v0, omega0;        /* V_0 t*/L*, Omega_0 t* */
+    double v0, omega0;        /* V_0 t_star / L_star, Omega_0 t_star */
     double tau_n0, delta0;    /* nominal delay 2 pi/(n omega_0), DOC v0 tau_n0 */
     int n;                    /* blades */
     /* physical values that recur downstream */
     double wf_max;            /* n a l_n sigma [N] */
     double wob_nominal;       /* B [N] */
     double tob_nominal;       /* A [N m] */
-    double force_scale;       /* W per unit of the axial equations: M L*/t*^2 [N] */
+    double force_scale;       /* force per unit of Eqs. 21-22: M L_star / t_star^2 [N] */
     double alpha;             /* p/(2 pi) [m] */
     double nominal_contraction; /* U_0 - U_b0 = A/(alpha K_b) + B/K_b [m] */
 } ds_groups;
