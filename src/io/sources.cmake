@@ -1,4 +1,5 @@
 # Sources of src/io (config, files, PNG/CSV/JSON/HTML writers), listed explicitly.
 set(DS_IO_SOURCES
   src/io/file.c
+  src/io/png.c
 )

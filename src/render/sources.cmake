@@ -1,3 +1,5 @@
 # Sources of src/render (GL backend, shaders, canvas, font, plots, scenes), listed explicitly.
 set(DS_RENDER_SOURCES
+  src/render/gl_backend.c
+  src/render/shader.c
 )

@@ -1,0 +1,62 @@
+/* ds_gl: an offscreen OpenGL 3.3 core context with a multisampled framebuffer.
+ *
+ * The only module that knows about OSMesa (src/render/gl_backend.c), so an
+ * EGL-surfaceless backend can replace it without touching scene or plot code.
+ * Rendering goes into a framebuffer object with `samples` multisamples; the
+ * readback resolves it into a single-sample buffer and returns rows TOP-DOWN
+ * (first row = top of the image), RGB8, ready for PNG.
+ *
+ * Threads: a GL context is current per thread.  A ds_gl may be used by one
+ * thread at a time; ds_gl_bind makes it current on the calling thread.
+ * Several ds_gl may live in different threads (there is no global state here;
+ * llvmpipe itself is thread safe per context). */
+#ifndef DS_GL_H
+#define DS_GL_H
+
+#include "drillscope/ds_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ds_gl ds_gl;
+
+/* Creates a context and framebuffers of width x height pixels with `samples`
+ * multisamples (4 is the usual choice; 0 disables multisampling; more than
+ * the driver supports is clamped).  If multisampling is unavailable, renders
+ * with 0 samples and prints a warning on stderr.  The context is left current
+ * on the calling thread with the render framebuffer bound.  On success *out
+ * is owned by the caller (ds_gl_free).  Errors: DS_ERR_RANGE (bad size),
+ * DS_ERR_NOMEM, DS_ERR_GL naming what failed; *out is then NULL. */
+int ds_gl_create(int width, int height, int samples, ds_gl **out, ds_error *err);
+
+/* Reallocates the framebuffers for a new size (contents are undefined
+ * afterwards) and binds the render framebuffer.  Same errors as create; on
+ * error the old size is kept. */
+int ds_gl_resize(ds_gl *gl, int width, int height, ds_error *err);
+
+/* Makes the context current on this thread, binds the render framebuffer and
+ * sets the viewport to the whole image.  Call before drawing. */
+void ds_gl_bind(ds_gl *gl);
+
+/* Resolves the multisampled image, waits for rendering (glFinish) and copies
+ * it into rgb_top_down: width*height*3 bytes, rows top-down, no padding.
+ * Leaves the render framebuffer bound.  DS_ERR_GL if GL reported an error
+ * since the last call (the message names the GL error). */
+int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb_top_down, ds_error *err);
+
+int ds_gl_width(const ds_gl *gl);
+int ds_gl_height(const ds_gl *gl);
+int ds_gl_samples(const ds_gl *gl); /* samples actually in use (0 = none) */
+
+/* Destroys the framebuffers and the context; NULL is allowed.  The context
+ * must not be current on another thread. */
+void ds_gl_free(ds_gl *gl);
+
+/* Names a GL error code ("GL_INVALID_OPERATION", ...); never NULL. */
+const char *ds_gl_error_name(unsigned int gl_error);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,45 @@
+/* ds_shader: GLSL sources from shaders/ and program building.
+ *
+ * Sources are embedded at build time (cmake/embed_shaders.cmake generates
+ * ds_embedded_shaders[]).  When the environment variable
+ * DRILLSCOPE_SHADER_DIR is set, files are read from that directory instead,
+ * so shaders can be edited without rebuilding.  Errors name the shader file
+ * and carry the driver's info log. */
+#ifndef DS_SHADER_H
+#define DS_SHADER_H
+
+#include "drillscope/ds_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One embedded shader file; the generated table ends with {NULL, NULL}. */
+typedef struct ds_embedded_shader {
+    const char *name;   /* file name in shaders/, e.g. "canvas.vert" */
+    const char *source; /* NUL-terminated GLSL */
+} ds_embedded_shader;
+
+extern const ds_embedded_shader ds_embedded_shaders[];
+
+/* Returns the source of shader file `name` in *source (owned by the caller,
+ * free()) and where it came from in *origin (a static string or the path
+ * read, owned by the caller too; may be NULL if not wanted).
+ * DS_ERR_IO if the file cannot be read / is not embedded. */
+int ds_shader_source(const char *name, char **source, char **origin, ds_error *err);
+
+/* Compiles and links vert_name + frag_name (files in shaders/) into a new
+ * program; the GL context must be current.  *program is owned by the caller
+ * (glDeleteProgram, or ds_shader_delete).  DS_ERR_GL with "file: compile
+ * error: <info log>" or "vert+frag: link error: <info log>"; *program is 0
+ * on error. */
+int ds_shader_program(const char *vert_name, const char *frag_name, unsigned int *program,
+                      ds_error *err);
+
+/* Deletes a program made by ds_shader_program; 0 is allowed. */
+void ds_shader_delete(unsigned int program);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,264 @@
+/* ds_gl backend: OSMesa (Mesa 22.3, llvmpipe) -> GL 3.3 core context,
+ * multisampled FBO, resolve by glBlitFramebuffer, top-down RGB readback. */
+#include "drillscope/ds_gl.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render/gl_impl.h"
+/* glcorearb.h already declared everything; keep osmesa.h from pulling in the
+ * legacy <GL/gl.h> on top of it. */
+#define __gl_h_
+#define GLAPIENTRY APIENTRY
+#include <GL/osmesa.h>
+
+struct ds_gl {
+    OSMesaContext ctx;
+    /* OSMesa insists on a colour buffer to make a context current; all real
+     * rendering goes into FBOs, so one pixel is enough. */
+    unsigned char dummy[4];
+    int width, height, samples;
+    GLuint fbo_ms, rb_ms_color, rb_ms_depth; /* multisampled render target (samples > 0) */
+    GLuint fbo, rb_color, rb_depth;          /* single-sample resolve (and render if samples == 0) */
+    unsigned char *rgba;                     /* readback scratch, width*height*4 (owned) */
+};
+
+const char *ds_gl_error_name(unsigned int e) {
+    switch (e) {
+    case GL_NO_ERROR: return "GL_NO_ERROR";
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    default: return "unknown GL error";
+    }
+}
+
+static const char *fbo_status_name(GLenum s) {
+    switch (s) {
+    case GL_FRAMEBUFFER_COMPLETE: return "complete";
+    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT: return "incomplete attachment";
+    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT: return "missing attachment";
+    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE: return "incomplete multisample";
+    case GL_FRAMEBUFFER_UNSUPPORTED: return "unsupported";
+    default: return "incomplete";
+    }
+}
+
+/* Reads and clears every pending GL error; returns the first. */
+static GLenum take_gl_error(void) {
+    GLenum first = glGetError(), e = first;
+    while (e != GL_NO_ERROR) e = glGetError();
+    return first;
+}
+
+static void make_current(ds_gl *gl) {
+    if (OSMesaGetCurrentContext() != gl->ctx)
+        OSMesaMakeCurrent(gl->ctx, gl->dummy, GL_UNSIGNED_BYTE, 1, 1);
+}
+
+static void delete_targets(ds_gl *gl) {
+    GLuint fbos[2] = {gl->fbo_ms, gl->fbo};
+    GLuint rbs[4] = {gl->rb_ms_color, gl->rb_ms_depth, gl->rb_color, gl->rb_depth};
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(2, fbos);
+    glDeleteRenderbuffers(4, rbs);
+    gl->fbo_ms = gl->rb_ms_color = gl->rb_ms_depth = 0;
+    gl->fbo = gl->rb_color = gl->rb_depth = 0;
+}
+
+/* One FBO with a colour and (optionally) a depth+stencil renderbuffer.
+ * Returns the framebuffer status. */
+static GLenum make_target(int w, int h, int samples, int with_depth, GLuint *fbo, GLuint *color,
+                          GLuint *depth) {
+    glGenFramebuffers(1, fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
+    glGenRenderbuffers(1, color);
+    glBindRenderbuffer(GL_RENDERBUFFER, *color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *color);
+    if (with_depth) {
+        glGenRenderbuffers(1, depth);
+        glBindRenderbuffer(GL_RENDERBUFFER, *depth);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, w, h);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                  *depth);
+    }
+    return glCheckFramebufferStatus(GL_FRAMEBUFFER);
+}
+
+/* Builds the framebuffers for gl->width x gl->height with up to `samples`;
+ * falls back to no multisampling (with a warning) when that fails. */
+static int build_targets(ds_gl *gl, int samples, ds_error *err) {
+    GLint max_samples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    if (samples > max_samples) {
+        if (max_samples < 2)
+            fprintf(stderr,
+                    "gl: multisampling unavailable (GL_MAX_SAMPLES = %d), rendering without "
+                    "anti-aliasing\n",
+                    (int)max_samples);
+        samples = max_samples < 2 ? 0 : (int)max_samples;
+    }
+    if (samples > 0) {
+        GLenum st = make_target(gl->width, gl->height, samples, 1, &gl->fbo_ms, &gl->rb_ms_color,
+                                &gl->rb_ms_depth);
+        GLenum e = take_gl_error();
+        if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
+            fprintf(stderr,
+                    "gl: multisampling unavailable (%d-sample framebuffer %s, %s), rendering "
+                    "without anti-aliasing\n",
+                    samples, fbo_status_name(st), ds_gl_error_name(e));
+            delete_targets(gl);
+            samples = 0;
+        }
+    }
+    GLenum st = make_target(gl->width, gl->height, 0, samples == 0, &gl->fbo, &gl->rb_color,
+                            &gl->rb_depth);
+    GLenum e = take_gl_error();
+    if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
+        delete_targets(gl);
+        return ds_error_set(err, DS_ERR_GL, "gl: cannot create a %dx%d framebuffer (%s, %s)",
+                            gl->width, gl->height, fbo_status_name(st), ds_gl_error_name(e));
+    }
+    gl->samples = samples;
+    size_t n = (size_t)gl->width * (size_t)gl->height * 4;
+    unsigned char *p = realloc(gl->rgba, n);
+    if (!p) {
+        delete_targets(gl);
+        return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory for a %dx%d readback buffer",
+                            gl->width, gl->height);
+    }
+    gl->rgba = p;
+    ds_gl_bind(gl);
+    return DS_OK;
+}
+
+static int check_size(int width, int height, ds_error *err) {
+    GLint max_rb = 0, vp[2] = {0, 0};
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, vp);
+    if (width < 1 || height < 1 || width > max_rb || height > max_rb || width > vp[0] ||
+        height > vp[1])
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "gl: image size %dx%d outside 1..%d x 1..%d", width, height,
+                            (int)(max_rb < vp[0] ? max_rb : vp[0]),
+                            (int)(max_rb < vp[1] ? max_rb : vp[1]));
+    return DS_OK;
+}
+
+int ds_gl_create(int width, int height, int samples, ds_gl **out, ds_error *err) {
+    *out = NULL;
+    if (width < 1 || height < 1 || samples < 0)
+        return ds_error_set(err, DS_ERR_RANGE, "gl: bad image size %dx%d or sample count %d",
+                            width, height, samples);
+    ds_gl *gl = calloc(1, sizeof *gl);
+    if (!gl) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
+    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
+                           OSMESA_STENCIL_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3,
+                           0};
+    gl->ctx = OSMesaCreateContextAttribs(attribs, NULL);
+    if (!gl->ctx) {
+        free(gl);
+        return ds_error_set(err, DS_ERR_GL,
+                            "gl: OSMesaCreateContextAttribs could not create an OpenGL 3.3 "
+                            "core profile context (is libOSMesa built with llvmpipe?)");
+    }
+    if (!OSMesaMakeCurrent(gl->ctx, gl->dummy, GL_UNSIGNED_BYTE, 1, 1)) {
+        OSMesaDestroyContext(gl->ctx);
+        free(gl);
+        return ds_error_set(err, DS_ERR_GL, "gl: OSMesaMakeCurrent failed for a new context");
+    }
+    int rc = check_size(width, height, err);
+    if (rc == DS_OK) {
+        gl->width = width;
+        gl->height = height;
+        rc = build_targets(gl, samples, err);
+    }
+    if (rc != DS_OK) {
+        ds_gl_free(gl);
+        return rc;
+    }
+    *out = gl;
+    return DS_OK;
+}
+
+int ds_gl_resize(ds_gl *gl, int width, int height, ds_error *err) {
+    make_current(gl);
+    if (width == gl->width && height == gl->height) {
+        ds_gl_bind(gl);
+        return DS_OK;
+    }
+    int rc = check_size(width, height, err);
+    if (rc != DS_OK) return rc;
+    /* keep the sample count that worked; no second warning */
+    int old_w = gl->width, old_h = gl->height, samples = gl->samples;
+    delete_targets(gl);
+    gl->width = width;
+    gl->height = height;
+    rc = build_targets(gl, samples, err);
+    if (rc != DS_OK) {
+        gl->width = old_w;
+        gl->height = old_h;
+        if (build_targets(gl, samples, NULL) != DS_OK) gl->width = gl->height = 0;
+    }
+    return rc;
+}
+
+void ds_gl_bind(ds_gl *gl) {
+    make_current(gl);
+    glBindFramebuffer(GL_FRAMEBUFFER, gl->samples > 0 ? gl->fbo_ms : gl->fbo);
+    glViewport(0, 0, gl->width, gl->height);
+}
+
+int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
+    make_current(gl);
+    if (gl->width < 1)
+        return ds_error_set(err, DS_ERR_GL, "gl: no framebuffer (an earlier resize failed)");
+    int w = gl->width, h = gl->height;
+    if (gl->samples > 0) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, gl->fbo_ms);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl->fbo);
+        glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl->fbo);
+    glFinish();
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, gl->rgba);
+    GLenum e = take_gl_error();
+    ds_gl_bind(gl);
+    if (e != GL_NO_ERROR)
+        return ds_error_set(err, DS_ERR_GL, "gl: rendering or readback failed: %s",
+                            ds_gl_error_name(e));
+    /* GL rows are bottom-up; PNG wants top-down, and RGB without alpha */
+    for (int y = 0; y < h; y++) {
+        const unsigned char *s = gl->rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
+        unsigned char *d = rgb + (size_t)y * (size_t)w * 3;
+        for (int x = 0; x < w; x++, s += 4, d += 3) {
+            d[0] = s[0];
+            d[1] = s[1];
+            d[2] = s[2];
+        }
+    }
+    return DS_OK;
+}
+
+int ds_gl_width(const ds_gl *gl) { return gl->width; }
+int ds_gl_height(const ds_gl *gl) { return gl->height; }
+int ds_gl_samples(const ds_gl *gl) { return gl->samples; }
+
+void ds_gl_free(ds_gl *gl) {
+    if (!gl) return;
+    if (gl->ctx) {
+        make_current(gl);
+        delete_targets(gl);
+        /* leave no dangling current context on this thread */
+        OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+        OSMesaDestroyContext(gl->ctx);
+    }
+    free(gl->rgba);
+    free(gl);
+}

@@ -1,0 +1,162 @@
+/* ds_shader: shader sources (embedded or DRILLSCOPE_SHADER_DIR) and programs. */
+#include "drillscope/ds_shader.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render/gl_impl.h"
+
+static char *dup_str(const char *s) {
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+/* Reads a whole file into a NUL-terminated malloc'd string. */
+static int read_text(const char *path, char **out, ds_error *err) {
+    *out = NULL;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return ds_error_set(err, DS_ERR_IO, "%s: cannot read shader: %s", path, strerror(errno));
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        n += fread(buf + n, 1, cap - 1 - n, fp);
+        if (n < cap - 1) break;
+        char *p = realloc(buf, cap * 2);
+        if (!p) {
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = p;
+        cap *= 2;
+    }
+    int failed = ferror(fp);
+    fclose(fp);
+    if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
+    if (failed) {
+        free(buf);
+        return ds_error_set(err, DS_ERR_IO, "%s: read error", path);
+    }
+    buf[n] = '\0';
+    *out = buf;
+    return DS_OK;
+}
+
+int ds_shader_source(const char *name, char **source, char **origin, ds_error *err) {
+    *source = NULL;
+    if (origin) *origin = NULL;
+    const char *dir = getenv("DRILLSCOPE_SHADER_DIR");
+    if (dir && *dir) {
+        size_t n = strlen(dir) + strlen(name) + 2;
+        char *path = malloc(n);
+        if (!path) return ds_error_set(err, DS_ERR_NOMEM, "shader: out of memory");
+        snprintf(path, n, "%s/%s", dir, name);
+        int rc = read_text(path, source, err);
+        if (rc == DS_OK && origin)
+            *origin = path;
+        else
+            free(path);
+        return rc;
+    }
+    for (const ds_embedded_shader *s = ds_embedded_shaders; s->name; s++) {
+        if (strcmp(s->name, name) == 0) {
+            *source = dup_str(s->source);
+            if (origin) *origin = dup_str(name);
+            if (!*source || (origin && !*origin)) {
+                free(*source);
+                *source = NULL;
+                if (origin) {
+                    free(*origin);
+                    *origin = NULL;
+                }
+                return ds_error_set(err, DS_ERR_NOMEM, "shader: out of memory");
+            }
+            return DS_OK;
+        }
+    }
+    return ds_error_set(err, DS_ERR_IO, "%s: no such shader in shaders/ (not embedded)", name);
+}
+
+/* Copies the info log of a shader or program into err after `what`. */
+static int log_error(GLuint obj, int is_program, const char *what, ds_error *err) {
+    char log[DS_ERROR_MESSAGE_MAX];
+    GLsizei len = 0;
+    if (is_program)
+        glGetProgramInfoLog(obj, (GLsizei)sizeof log, &len, log);
+    else
+        glGetShaderInfoLog(obj, (GLsizei)sizeof log, &len, log);
+    log[len > 0 ? len : 0] = '\0';
+    /* one line: the driver's log is multi-line */
+    for (char *p = log; *p; p++)
+        if (*p == '\n' || *p == '\r') *p = ' ';
+    while (len > 0 && log[len - 1] == ' ') log[--len] = '\0';
+    return ds_error_set(err, DS_ERR_GL, "%s: %s", what, len > 0 ? log : "(no info log)");
+}
+
+static int compile(GLenum type, const char *name, GLuint *shader, ds_error *err) {
+    char *src = NULL, *origin = NULL;
+    *shader = 0;
+    int rc = ds_shader_source(name, &src, &origin, err);
+    if (rc != DS_OK) return rc;
+    GLuint s = glCreateShader(type);
+    if (s == 0) {
+        free(src);
+        free(origin);
+        return ds_error_set(err, DS_ERR_GL, "%s: glCreateShader failed (no current context?)",
+                            name);
+    }
+    const GLchar *text = src;
+    glShaderSource(s, 1, &text, NULL);
+    glCompileShader(s);
+    free(src);
+    GLint ok = GL_FALSE;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char what[512];
+        snprintf(what, sizeof what, "%s: compile error", origin);
+        rc = log_error(s, 0, what, err);
+        glDeleteShader(s);
+    } else {
+        *shader = s;
+    }
+    free(origin);
+    return rc;
+}
+
+int ds_shader_program(const char *vert_name, const char *frag_name, unsigned int *program,
+                      ds_error *err) {
+    GLuint vs = 0, fs = 0;
+    *program = 0;
+    int rc = compile(GL_VERTEX_SHADER, vert_name, &vs, err);
+    if (rc == DS_OK) rc = compile(GL_FRAGMENT_SHADER, frag_name, &fs, err);
+    if (rc != DS_OK) {
+        glDeleteShader(vs);
+        return rc;
+    }
+    GLuint p = glCreateProgram();
+    glAttachShader(p, vs);
+    glAttachShader(p, fs);
+    glLinkProgram(p);
+    /* the program keeps what it needs; flag the shaders for deletion now */
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = GL_FALSE;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char what[512];
+        snprintf(what, sizeof what, "%s + %s: link error", vert_name, frag_name);
+        rc = log_error(p, 1, what, err);
+        glDeleteProgram(p);
+        return rc;
+    }
+    *program = p;
+    return DS_OK;
+}
+
+void ds_shader_delete(unsigned int program) {
+    if (program) glDeleteProgram(program);
+}

@@ -1,0 +1,226 @@
+/* ds_gl + ds_shader through a real OSMesa context: an asymmetric pattern
+ * through PNG and back (orientation, channel order), multisampled edges,
+ * resize, two contexts, shader override directory and compile errors. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "drillscope/ds_gl.h"
+#include "drillscope/ds_png.h"
+#include "drillscope/ds_shader.h"
+#include "ds_test.h"
+#include "render/gl_impl.h"
+
+/* Fills a rectangle given in TOP-DOWN pixel coordinates with a scissored
+ * clear (GL's scissor origin is bottom-left by specification). */
+static void block(int img_h, int x, int y, int w, int h, float r, float g, float b) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x, img_h - y - h, w, h);
+    glClearColor(r, g, b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+}
+
+typedef struct rect { int x, y, w, h; unsigned char rgb[3]; } rect;
+
+/* red top-left, green top-right, blue bottom-left, white bottom-right,
+ * all of different sizes, on black */
+static const rect pattern[4] = {{0, 0, 20, 10, {255, 0, 0}},
+                                {44, 0, 20, 16, {0, 255, 0}},
+                                {0, 30, 12, 18, {0, 0, 255}},
+                                {50, 40, 14, 8, {255, 255, 255}}};
+
+static void draw_pattern(int w, int h) {
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    for (int i = 0; i < 4; i++)
+        block(h, pattern[i].x, pattern[i].y, pattern[i].w, pattern[i].h,
+              pattern[i].rgb[0] / 255.0f, pattern[i].rgb[1] / 255.0f, pattern[i].rgb[2] / 255.0f);
+    (void)w;
+}
+
+static int check_pattern(const unsigned char *rgb, int w, int h) {
+    int bad = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            unsigned char want[3] = {0, 0, 0};
+            for (int i = 0; i < 4; i++) {
+                const rect *r = &pattern[i];
+                if (x >= r->x && x < r->x + r->w && y >= r->y && y < r->y + r->h)
+                    memcpy(want, r->rgb, 3);
+            }
+            const unsigned char *p = rgb + ((size_t)y * (size_t)w + (size_t)x) * 3;
+            if (memcmp(p, want, 3) != 0) {
+                if (bad < 5)
+                    fprintf(stderr, "pixel (%d,%d) = %d %d %d, want %d %d %d\n", x, y, p[0], p[1],
+                            p[2], want[0], want[1], want[2]);
+                bad++;
+            }
+        }
+    return bad == 0;
+}
+
+static void test_pattern_through_png(ds_gl *gl, const char *png_path) {
+    const int w = ds_gl_width(gl), h = ds_gl_height(gl);
+    ds_error err;
+    ds_gl_bind(gl);
+    draw_pattern(w, h);
+    unsigned char *rgb = malloc((size_t)w * (size_t)h * 3);
+    CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
+    CHECK(check_pattern(rgb, w, h));
+    CHECK(ds_png_write_rgb(png_path, rgb, w, h, 0, NULL, &err) == DS_OK);
+    free(rgb);
+    unsigned char *back = NULL;
+    int bw = 0, bh = 0;
+    CHECK(ds_png_read(png_path, &back, &bw, &bh, &err) == DS_OK);
+    CHECK(bw == w && bh == h);
+    if (back && bw == w && bh == h) CHECK(check_pattern(back, w, h));
+    free(back);
+}
+
+static void write_file(const char *path, const char *text) {
+    FILE *fp = fopen(path, "wb");
+    if (fp) {
+        fputs(text, fp);
+        fclose(fp);
+    }
+}
+
+/* A half-plane triangle through a shader from DRILLSCOPE_SHADER_DIR: its
+ * diagonal edge must show intermediate values when multisampled. */
+static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
+    ds_error err;
+    char path[512];
+    snprintf(path, sizeof path, "%s/t.vert", dir);
+    write_file(path, "#version 330 core\nlayout(location = 0) in vec2 p;\n"
+                     "void main() { gl_Position = vec4(p, 0.0, 1.0); }\n");
+    snprintf(path, sizeof path, "%s/t.frag", dir);
+    write_file(path, "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n");
+    snprintf(path, sizeof path, "%s/bad.frag", dir);
+    write_file(path, "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0) + ; }\n");
+    setenv("DRILLSCOPE_SHADER_DIR", dir, 1);
+
+    unsigned int prog = 0;
+    CHECK(ds_shader_program("t.vert", "bad.frag", &prog, &err) == DS_ERR_GL);
+    CHECK(prog == 0 && strstr(err.message, "bad.frag") != NULL &&
+          strstr(err.message, "compile error") != NULL);
+    printf("expected shader error: %s\n", err.message);
+    CHECK(ds_shader_program("t.vert", "nonexistent.frag", &prog, &err) == DS_ERR_IO);
+    CHECK(strstr(err.message, "nonexistent.frag") != NULL);
+    CHECK(ds_shader_program("t.vert", "t.frag", &prog, &err) == DS_OK);
+    CHECK(prog != 0);
+
+    const int w = ds_gl_width(gl), h = ds_gl_height(gl);
+    ds_gl_bind(gl);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    /* the lower-left half below a shallow diagonal */
+    const float tri[6] = {-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 0.7f};
+    GLuint vao = 0, vbo = 0;
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glGenBuffers(1, &vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof tri, tri, GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, NULL);
+    glUseProgram(prog);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    unsigned char *rgb = malloc((size_t)w * (size_t)h * 3);
+    CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
+    int partial = 0, full = 0, empty = 0;
+    for (size_t i = 0; i < (size_t)w * (size_t)h; i++) {
+        unsigned char v = rgb[3 * i];
+        if (v == 255) full++;
+        else if (v == 0) empty++;
+        else partial++;
+    }
+    printf("samples %d: %d full, %d empty, %d partial pixels\n", ds_gl_samples(gl), full, empty,
+           partial);
+    CHECK(full > w * h / 4 && empty > w * h / 4);
+    if (ds_gl_samples(gl) > 0)
+        CHECK(partial >= w / 2); /* every column crosses the edge once */
+    else
+        CHECK(partial == 0);
+    /* bottom-left is inside the triangle, top-right outside: orientation */
+    CHECK(rgb[((size_t)(h - 1) * (size_t)w) * 3] == 255);
+    CHECK(rgb[((size_t)w - 1) * 3] == 0);
+    free(rgb);
+    glDeleteBuffers(1, &vbo);
+    glDeleteVertexArrays(1, &vao);
+    ds_shader_delete(prog);
+
+    /* without the override, the embedded table serves shaders/ */
+    unsetenv("DRILLSCOPE_SHADER_DIR");
+    char *src = NULL, *origin = NULL;
+    CHECK(ds_shader_source("canvas.frag", &src, &origin, &err) == DS_OK);
+    CHECK(src && strstr(src, "#version 330") != NULL);
+    free(src);
+    free(origin);
+    CHECK(ds_shader_source("t.vert", &src, NULL, &err) == DS_ERR_IO);
+    CHECK(src == NULL);
+}
+
+int main(void) {
+    const char *bin = getenv("DS_BINARY_DIR");
+    char dir[512], png[600];
+    snprintf(dir, sizeof dir, "%s/test_gl_files", bin ? bin : ".");
+    mkdir(dir, 0755);
+    ds_error err;
+
+    ds_gl *gl = NULL;
+    CHECK(ds_gl_create(0, 10, 4, &gl, &err) == DS_ERR_RANGE && gl == NULL);
+    CHECK(ds_gl_create(100000, 10, 4, &gl, &err) == DS_ERR_RANGE && gl == NULL);
+    printf("expected size error: %s\n", err.message);
+
+    int rc = ds_gl_create(64, 48, 4, &gl, &err);
+    CHECK(rc == DS_OK);
+    if (rc != DS_OK) { /* CI has OSMesa: no context is a failure, not a skip */
+        fprintf(stderr, "cannot create a GL context: %s\n", err.message);
+        return ds_test_finish();
+    }
+    printf("GL %s on %s\n", (const char *)glGetString(GL_VERSION),
+           (const char *)glGetString(GL_RENDERER));
+    CHECK(ds_gl_width(gl) == 64 && ds_gl_height(gl) == 48);
+    CHECK(ds_gl_samples(gl) > 0); /* llvmpipe offers 4x */
+    snprintf(png, sizeof png, "%s/pattern_msaa.png", dir);
+    test_pattern_through_png(gl, png);
+    test_shaders_and_msaa(gl, dir);
+
+    /* resize keeps working and the pattern still lands the right way up */
+    CHECK(ds_gl_resize(gl, 70, 52, &err) == DS_OK);
+    CHECK(ds_gl_width(gl) == 70 && ds_gl_height(gl) == 52);
+    CHECK(ds_gl_resize(gl, 0, 52, &err) == DS_ERR_RANGE && ds_gl_width(gl) == 70);
+    /* pattern coordinates assume 64x48: restore that size */
+    CHECK(ds_gl_resize(gl, 64, 48, &err) == DS_OK);
+    test_pattern_through_png(gl, png);
+
+    /* a second, single-sample context alive at the same time */
+    ds_gl *gl0 = NULL;
+    CHECK(ds_gl_create(64, 48, 0, &gl0, &err) == DS_OK);
+    if (gl0) {
+        CHECK(ds_gl_samples(gl0) == 0);
+        snprintf(png, sizeof png, "%s/pattern_nomsaa.png", dir);
+        test_pattern_through_png(gl0, png);
+        test_shaders_and_msaa(gl0, dir);
+        /* contexts do not share framebuffers: clear one, the other keeps its image */
+        ds_gl_bind(gl);
+        draw_pattern(64, 48);
+        ds_gl_bind(gl0);
+        glClearColor(0, 1, 1, 1);
+        glClear(GL_COLOR_BUFFER_BIT);
+        unsigned char *rgb = malloc(64 * 48 * 3);
+        CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
+        CHECK(check_pattern(rgb, 64, 48));
+        CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
+        CHECK(rgb[0] == 0 && rgb[1] == 255 && rgb[2] == 255);
+        free(rgb);
+        ds_gl_free(gl0);
+    }
+    ds_gl_free(gl);
+    ds_gl_free(NULL);
+    return ds_test_finish();
+}
