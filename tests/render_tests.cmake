@@ -1,4 +1,4 @@
 # Render base: PNG writer/reader, OSMesa context + shaders, 2-D canvas.
 ds_add_test(test_png test_png.c)
 ds_add_test(test_gl test_gl.c)
-# test_canvas: added with tests/test_canvas.c
+ds_add_test(test_canvas test_canvas.c)

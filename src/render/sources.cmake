@@ -2,4 +2,5 @@
 set(DS_RENDER_SOURCES
   src/render/gl_backend.c
   src/render/shader.c
+  src/render/canvas.c
 )
