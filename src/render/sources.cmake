@@ -1,5 +1,6 @@
 # Sources of src/render (GL backend, shaders, canvas, font, plots, scenes), listed explicitly.
 set(DS_RENDER_SOURCES
+  src/render/font.c
   src/render/gl_backend.c
   src/render/shader.c
   src/render/canvas.c
