@@ -2,4 +2,8 @@
 set(DS_CORE_SOURCES
   src/core/error.c
   src/core/params.c
+  src/core/linalg.c
+  src/core/model.c
+  src/core/history.c
+  src/core/sim.c
 )

@@ -1,0 +1,754 @@
+/* ds_sim: the integrator.
+ *
+ * Method.  Between regime switches each model is a linear system with
+ * constant coefficients driven by one scalar input, zhat(tau) = z(tau_d), the
+ * helical coordinate of the bit one blade back (see core/model.h).  We
+ * therefore use an exponential integrator: the linear part is propagated
+ * exactly by precomputed matrices exp(A h) (one per regime), and only the
+ * input is approximated, by the quadratic through zhat(tau_k), its slope and
+ * zhat(tau_k + h) (predictor: the linear part; then zhat at the predicted
+ * angle; corrector: the quadratic term).  Why this and not Runge-Kutta:
+ *  - the stiff parts (bit/rock spring n psi, tool spring, helix coupling nu)
+ *    cost no accuracy and impose no step limit, so the step is set by how
+ *    smooth the delayed input is, i.e. by the delay, not by the stiffest mode;
+ *  - a step is one 6x6 matrix-vector product and one history lookup (about
+ *    20 ns), against four right-hand sides and four lookups for RK4;
+ *  - it is third order (local error O(h^4) from the quadratic input), which
+ *    the convergence test measures.
+ * Switches (stick, slip, lift-off, landing, torsional stick and slip, bit
+ * bounce, backward rotation) are roots of switching functions located inside
+ * the step on the cubic Hermite dense output (Illinois method); the step then
+ * restarts from the switch in the new regime, so trajectories converge as the
+ * step shrinks.  The history keeps what the delay can reach (core/history.h).
+ */
+#include "drillscope/ds_sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/history.h"
+#include "core/model.h"
+
+static const double TWO_PI = 6.28318530717958647692;
+
+const char *ds_regime_name(ds_regime r) {
+    switch (r) {
+    case DS_REGIME_DRILLING: return "drilling";
+    case DS_REGIME_AXIAL_STICK: return "axial stick";
+    case DS_REGIME_LIFT_OFF: return "lift-off";
+    case DS_REGIME_TORSIONAL_STICK: return "torsional stick";
+    }
+    return "unknown";
+}
+
+/* Switching functions: an event fires when one crosses from > 0 to <= 0. */
+typedef enum event_kind {
+    EV_BIT_STOPS,      /* y' (drilling -> stick or lift-off) */
+    EV_BIT_LANDS,      /* -y' (lift-off -> contact) */
+    EV_ROTATION_STOPS, /* theta' (-> torsional stick) */
+    EV_DOC,            /* depth of cut (-> bit bounce, outside the model) */
+    EV_G_LOW,          /* g (axial stick -> drilling) */
+    EV_G_HIGH,         /* 1 - g (-> lift-off) */
+    EV_SLIP,           /* torque capacity - reaction (torsional stick -> slip) */
+    EV_BACKWARD,       /* capacity + reaction (-> backward rotation, outside) */
+    EV_NONE = -1
+} event_kind;
+
+enum { MAX_EVENTS = 4, MAX_SWITCHES_AT_ONE_TIME = 8 };
+static const event_kind REGIME_EVENTS[DS_REGIME_COUNT][MAX_EVENTS] = {
+    [DS_REGIME_DRILLING] = {EV_BIT_STOPS, EV_ROTATION_STOPS, EV_DOC, EV_NONE},
+    [DS_REGIME_AXIAL_STICK] = {EV_G_LOW, EV_G_HIGH, EV_ROTATION_STOPS, EV_DOC},
+    [DS_REGIME_LIFT_OFF] = {EV_BIT_LANDS, EV_ROTATION_STOPS, EV_DOC, EV_NONE},
+    [DS_REGIME_TORSIONAL_STICK] = {EV_SLIP, EV_BACKWARD, EV_G_HIGH, EV_NONE},
+};
+/* switching functions are O(1)-O(10) in the dimensionless variables */
+static const double EVENT_TOL = 1e-10;
+static const double DOC_TOL = 1e-9;
+
+/* Integrands of the averages, dimensionless. */
+typedef struct observation {
+    double delta;   /* DOC delta */
+    double g;       /* wearflat variable (may leave [0,1] only in torsional stick) */
+    double torque;  /* T / C */
+} observation;
+
+struct ds_sim {
+    ds_physical_params phys;
+    ds_run_settings run;
+    ds_sim_options opt;
+    ds_model model;
+    ds_propagator prop[DS_REGIME_COUNT]; /* at the regular step */
+    ds_history hist;
+
+    double h;           /* regular step */
+    double tau_end;     /* duration */
+    double tau_avg;     /* start of the averaging window */
+    double sample_dt;   /* output sampling interval */
+    long long next_sample;
+
+    /* state at tau */
+    double tau;
+    double X[DS_MAX_X];
+    double zhat;        /* z(tau_d) */
+    double zslope;      /* dz/dtheta at tau_d: zhat' = zslope theta'(tau) */
+    double tau_d;
+    ds_regime regime;
+    int armed[MAX_EVENTS];
+    int held_samples;   /* history samples pushed during this torsional stick */
+    int done;           /* the run ended (duration reached or stopped) */
+
+    /* integrals over the averaging window */
+    double acc_time, acc_delta, acc_wf, acc_torque;
+    double acc_regime[DS_REGIME_COUNT];
+    double vmin, vmax, wmin, wmax, cmin, cmax;
+    observation obs; /* at tau, in the current regime */
+    ds_sim_stats stats;
+};
+
+static int bit_axial(const ds_model *m) { return m->nq + m->ia; }
+static int bit_rot(const ds_model *m) { return m->nq + m->it; }
+
+static double helical(const ds_model *m, const double *X) {
+    double z = 0.0;
+    for (int i = 0; i < m->nq; i++) z += m->cz[i] * X[i];
+    return z;
+}
+
+static observation observe(const ds_model *m, const double *X, double zhat, ds_regime r) {
+    const ds_groups *g = &m->g;
+    const double n = (double)g->n;
+    observation o;
+    o.delta = g->delta0 + helical(m, X) - zhat;
+    o.g = ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
+    if (r == DS_REGIME_TORSIONAL_STICK)
+        o.torque = ds_affine_eval(&m->regime[r].torque, X, zhat, m->nx);
+    else
+        o.torque = n * o.delta + n * g->beta * g->lambda_n * (1.0 - o.g);
+    if (!m->bit_rock) {
+        o.g = 1.0; /* no contact at all */
+        o.torque = 0.0;
+    }
+    return o;
+}
+
+static double event_value(const ds_model *m, ds_regime r, event_kind ev, const double *X,
+                          double zhat) {
+    const ds_groups *g = &m->g;
+    switch (ev) {
+    case EV_BIT_STOPS: return g->v0 + X[bit_axial(m)];
+    case EV_BIT_LANDS: return -(g->v0 + X[bit_axial(m)]);
+    case EV_ROTATION_STOPS: return g->omega0 + X[bit_rot(m)];
+    case EV_DOC:
+        /* d_n = 0 is allowed (a bit resting on its own cut for a whole blade
+         * passage); only a negative DOC, beyond rounding, is a bounce */
+        return g->delta0 + helical(m, X) - zhat + DOC_TOL;
+    case EV_G_LOW: return ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
+    case EV_G_HIGH: return 1.0 - ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
+    case EV_SLIP:
+    case EV_BACKWARD: {
+        /* the held bit resists up to the frozen cutting torque plus the
+         * wearflat friction torque, in either direction */
+        const double n = (double)g->n;
+        double gv = ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
+        double gc = gv < 0.0 ? 0.0 : (gv > 1.0 ? 1.0 : gv);
+        double delta = g->delta0 + helical(m, X) - zhat;
+        double capacity = n * delta + n * g->beta * g->lambda_n * (1.0 - gc);
+        double reaction = ds_affine_eval(&m->regime[r].torque, X, zhat, m->nx);
+        return ev == EV_SLIP ? capacity - reaction : capacity + reaction;
+    }
+    case EV_NONE: break;
+    }
+    return 1.0;
+}
+
+static void derivative(const ds_model *m, ds_regime r, const double *X, double zhat,
+                       double *dX) {
+    const ds_regime_system *sys = &m->regime[r];
+    const int nx = m->nx;
+    for (int i = 0; i < nx; i++) {
+        double v = sys->b[i] * zhat + sys->c[i];
+        for (int j = 0; j < nx; j++) v += sys->A[i * nx + j] * X[j];
+        dX[i] = v;
+    }
+}
+
+/* ---- physical output ---------------------------------------------------- */
+
+static void make_sample(const ds_sim *s, double tau, const double *X, double zhat,
+                        double tau_d, ds_regime r, ds_sample *o) {
+    const ds_model *m = &s->model;
+    const ds_groups *g = &m->g;
+    const ds_bit_params *b = &s->phys.bit;
+    const double n = (double)b->blades, Ls = g->L_star, ts = g->t_star;
+    observation ob = observe(m, X, zhat, r);
+    o->t = tau * ts;
+    o->doc = Ls * ob.delta;
+    o->wc = n * b->radius * b->zeta * b->specific_energy * o->doc;
+    o->wf = g->wf_max * (1.0 - ob.g);
+    o->wob = o->wc + o->wf;
+    o->tc = 0.5 * n * b->radius * b->radius * b->specific_energy * o->doc;
+    o->tob = s->phys.string.torsional_stiffness * ob.torque;
+    o->tf = o->tob - o->tc;
+    o->delay = (tau - tau_d) * ts;
+    o->bit_velocity = (g->v0 + X[bit_axial(m)]) * Ls / ts;
+    o->bit_speed = (g->omega0 + X[bit_rot(m)]) / ts;
+    o->bit_depth = X[m->ia] * Ls;
+    o->bha_depth = X[0] * Ls;
+    o->bit_angle = g->omega0 * tau + X[m->it];
+    if (m->kind == DS_MODEL_TOOL) {
+        o->tool_contraction = (X[0] - X[1]) * Ls;
+        o->bha_angle = o->bit_angle + o->tool_contraction / g->alpha;
+    } else {
+        o->tool_contraction = 0.0;
+        o->bha_angle = o->bit_angle;
+    }
+    o->regime = r;
+}
+
+static void describe_state(const ds_sim *s, double tau, const double *X, double zhat,
+                           ds_regime r, char *buf, size_t len) {
+    ds_sample o;
+    make_sample(s, tau, X, zhat, s->tau_d, r, &o);
+    snprintf(buf, len,
+             "t = %.6f s (%s): bit velocity %.4g m/s, rotary speed %.4g rev/min, "
+             "depth of cut %.4g mm, WOB %.4g kN, TOB %.4g kN m",
+             o.t, ds_regime_name(r), o.bit_velocity, o.bit_speed * 60.0 / TWO_PI, o.doc * 1e3,
+             o.wob * 1e-3, o.tob * 1e-3);
+}
+
+/* ---- statistics ---------------------------------------------------------- */
+
+static void accumulate(ds_sim *s, double tau0, const observation *a, double tau1,
+                       const observation *b, ds_regime r, const double *X1) {
+    if (tau1 <= s->tau_avg) return;
+    double lo = tau0, wa = 0.0;
+    if (tau0 < s->tau_avg) { /* window starts inside this step */
+        wa = (s->tau_avg - tau0) / (tau1 - tau0);
+        lo = s->tau_avg;
+    }
+    const double dt = tau1 - lo;
+    /* trapezoid with the start value interpolated to the window start */
+#define TRAP(field) (0.5 * dt * ((1.0 - wa) * a->field + wa * b->field + b->field))
+    s->acc_time += dt;
+    s->acc_delta += TRAP(delta);
+    s->acc_wf += 0.5 * dt * ((1.0 - wa) * (1.0 - a->g) + wa * (1.0 - b->g) + (1.0 - b->g));
+    s->acc_torque += TRAP(torque);
+#undef TRAP
+    s->acc_regime[r] += dt;
+    const ds_model *m = &s->model;
+    double v = m->g.v0 + X1[bit_axial(m)], w = m->g.omega0 + X1[bit_rot(m)];
+    double c = (m->kind == DS_MODEL_TOOL) ? X1[0] - X1[1] : 0.0;
+    if (v < s->vmin) s->vmin = v;
+    if (v > s->vmax) s->vmax = v;
+    if (w < s->wmin) s->wmin = w;
+    if (w > s->wmax) s->wmax = w;
+    if (c < s->cmin) s->cmin = c;
+    if (c > s->cmax) s->cmax = c;
+}
+
+/* ---- history interface ---------------------------------------------------- */
+
+static void hist_sample(const ds_sim *s, double tau, const double *X, ds_hist_sample *o) {
+    const ds_model *m = &s->model;
+    o->t = tau;
+    o->ub = X[m->ia];
+    o->dub = X[bit_axial(m)];
+    o->phi = X[m->it];
+    o->dphi = X[bit_rot(m)];
+}
+
+static int push_history(ds_sim *s, double tau, const double *X) {
+    ds_hist_sample hs;
+    hist_sample(s, tau, X, &hs);
+    /* while the bit is held its motion is linear in time, so the samples
+     * between the first and the newest of one stick add nothing */
+    int replace = (s->regime == DS_REGIME_TORSIONAL_STICK && s->held_samples >= 2);
+    if (s->regime == DS_REGIME_TORSIONAL_STICK) s->held_samples++;
+    return ds_history_push(&s->hist, &hs, replace);
+}
+
+/* Delayed input at the bit angle theta: zhat, dz/dtheta there, tau_d. */
+static int delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
+    ds_delayed d;
+    if (ds_history_delay(&s->hist, theta - TWO_PI / (double)s->model.g.n, &d) != 0) return -1;
+    *zhat = d.z;
+    *zslope = d.dz_dtheta;
+    *tau_d = d.t;
+    return 0;
+}
+
+static double bit_theta(const ds_sim *s, double tau, const double *X) {
+    return s->model.g.omega0 * tau + X[s->model.it];
+}
+static double bit_dtheta(const ds_sim *s, const double *X) {
+    return s->model.g.omega0 + X[bit_rot(&s->model)];
+}
+
+/* ---- dense output over one step ----------------------------------------- */
+
+typedef struct dense {
+    double h;
+    const double *X0, *X1;
+    double dX0[DS_MAX_X], dX1[DS_MAX_X];
+    double z0, z1, z2; /* zhat(s) = z0 + z1 s + z2 s^2 */
+    int nx;
+} dense;
+
+static void dense_init(dense *d, const ds_sim *s, double h, const double *X0, const double *X1,
+                       double z0, double dz0, double z2, double zend) {
+    d->h = h;
+    d->X0 = X0;
+    d->X1 = X1;
+    d->nx = s->model.nx;
+    d->z0 = z0;
+    d->z1 = dz0;
+    d->z2 = z2;
+    derivative(&s->model, s->regime, X0, z0, d->dX0);
+    derivative(&s->model, s->regime, X1, zend, d->dX1);
+}
+
+static void dense_eval(const dense *d, double sigma, double *X, double *z) {
+    double u = sigma / d->h, u2 = u * u, u3 = u2 * u;
+    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+    for (int i = 0; i < d->nx; i++)
+        X[i] = h00 * d->X0[i] + h10 * d->h * d->dX0[i] + h01 * d->X1[i] + h11 * d->h * d->dX1[i];
+    *z = d->z0 + sigma * (d->z1 + sigma * d->z2);
+}
+
+/* Root of a switching function on (0, h], Illinois method on the dense
+ * output; returns the first point where the function is <= -offset. */
+static double locate(const ds_sim *s, const dense *d, event_kind ev, double offset) {
+    double X[DS_MAX_X], z;
+    double lo = 0.0, hi = d->h;
+    dense_eval(d, lo, X, &z);
+    double flo = event_value(&s->model, s->regime, ev, X, z) + offset;
+    dense_eval(d, hi, X, &z);
+    double fhi = event_value(&s->model, s->regime, ev, X, z) + offset;
+    if (!(flo > 0.0)) return 0.0;
+    int side = 0;
+    for (int iter = 0; iter < 100 && hi - lo > 1e-14 * d->h; iter++) {
+        double c = hi - fhi * (hi - lo) / (fhi - flo);
+        if (!(c > lo && c < hi)) c = 0.5 * (lo + hi);
+        dense_eval(d, c, X, &z);
+        double fc = event_value(&s->model, s->regime, ev, X, z) + offset;
+        if (fc <= 0.0) {
+            hi = c;
+            fhi = fc;
+            if (side == -1) flo *= 0.5; /* Illinois: halve the stale end */
+            side = -1;
+        } else {
+            lo = c;
+            flo = fc;
+            if (side == 1) fhi *= 0.5;
+            side = 1;
+        }
+    }
+    return hi;
+}
+
+/* Emits the samples due in (tau0, upto] from the step's dense output. */
+static void emit_samples(ds_sim *s, const dense *d, double tau0, double upto, double tau_d0,
+                         double tau_d1) {
+    if (!s->opt.on_sample) return;
+    for (;;) {
+        double ts = (double)s->next_sample * s->sample_dt;
+        if (ts > upto * (1.0 + 1e-14) || ts > s->tau_end * (1.0 + 1e-14)) break;
+        double sigma = fmin(fmax(ts - tau0, 0.0), d->h);
+        double X[DS_MAX_X], z;
+        dense_eval(d, sigma, X, &z);
+        double w = sigma / d->h;
+        ds_sample out;
+        make_sample(s, ts, X, z, (1.0 - w) * tau_d0 + w * tau_d1, s->regime, &out);
+        s->opt.on_sample(&out, s->opt.sample_user);
+        s->next_sample++;
+    }
+}
+
+/* ---- regime switches ------------------------------------------------------ */
+
+static int stop_run(ds_sim *s, int status, const char *what) {
+    char state[384];
+    describe_state(s, s->tau, s->X, s->zhat, s->regime, state, sizeof state);
+    s->stats.status = status;
+    snprintf(s->stats.message, sizeof s->stats.message, "%s at %s", what, state);
+    s->done = 1;
+    return status;
+}
+
+static double g_if_stuck(const ds_sim *s) {
+    return ds_affine_eval(&s->model.regime[DS_REGIME_AXIAL_STICK].g, s->X, s->zhat, s->model.nx);
+}
+
+/* Picks the regime that follows event ev at the current state; adjusts the
+ * constrained velocities.  Returns DS_OK or a DS_STOP_* code. */
+static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
+    ds_model *m = &s->model;
+    for (int guard = 0; guard < MAX_SWITCHES_AT_ONE_TIME; guard++) {
+        const ds_regime from = s->regime;
+        ds_regime to = from;
+        double jump = 0.0;
+        double before[DS_MAX_X];
+        memcpy(before, s->X, sizeof before);
+        switch (ev) {
+        case EV_DOC: return stop_run(s, DS_STOP_BIT_BOUNCE, "bit bounce (depth of cut below zero)");
+        case EV_BACKWARD:
+            return stop_run(s, DS_STOP_BACKWARD_ROTATION,
+                            "backward rotation (the held bit's reaction torque exceeds its capacity)");
+        case EV_BIT_STOPS:
+        case EV_BIT_LANDS: {
+            s->X[bit_axial(m)] = -m->g.v0;
+            double g = g_if_stuck(s);
+            to = g > 1.0 ? DS_REGIME_LIFT_OFF : (g >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
+            break;
+        }
+        case EV_ROTATION_STOPS:
+            jump = ds_model_hold_bit(m, s->X);
+            to = DS_REGIME_TORSIONAL_STICK;
+            break;
+        case EV_G_LOW: to = DS_REGIME_DRILLING; break;
+        case EV_G_HIGH: to = DS_REGIME_LIFT_OFF; break;
+        case EV_SLIP: {
+            double g = g_if_stuck(s);
+            to = g < 0.0 ? DS_REGIME_DRILLING : (g > 1.0 ? DS_REGIME_LIFT_OFF : DS_REGIME_AXIAL_STICK);
+            break;
+        }
+        case EV_NONE: return ds_error_set(err, DS_ERR_INTERNAL, "sim: event without kind");
+        }
+        if (from == DS_REGIME_TORSIONAL_STICK && to == DS_REGIME_LIFT_OFF) {
+            double dX[DS_MAX_X];
+            derivative(m, to, s->X, s->zhat, dX);
+            if (dX[bit_rot(m)] < 0.0)
+                return stop_run(s, DS_STOP_BACKWARD_ROTATION,
+                                "backward rotation (the bit lifted off while held and would turn back)");
+        }
+        s->regime = to;
+        s->held_samples = 0;
+        if (memcmp(before, s->X, sizeof before) != 0 && push_history(s, s->tau, s->X) != 0)
+            return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
+        s->obs = observe(m, s->X, s->zhat, to);
+        s->stats.events++;
+        if (jump != 0.0 && fabs(jump) > 1e-12) s->stats.impulsive_entries++;
+        if (s->opt.on_event) {
+            ds_event e = {.t = s->tau * m->g.t_star, .from = from, .to = to,
+                          .impulsive = fabs(jump) > 1e-12,
+                          .velocity_jump = jump * m->g.L_star / m->g.t_star};
+            s->opt.on_event(&e, s->opt.event_user);
+        }
+        /* arm the new regime's switches; one already violated fires now */
+        ev = EV_NONE;
+        for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[to][k] != EV_NONE; k++) {
+            double v = event_value(m, to, REGIME_EVENTS[to][k], s->X, s->zhat);
+            s->armed[k] = v > EVENT_TOL;
+            if (v < -EVENT_TOL && ev == EV_NONE) ev = REGIME_EVENTS[to][k];
+        }
+        if (ev == EV_NONE) return DS_OK;
+    }
+    return ds_error_set(err, DS_ERR_NUMERIC,
+                        "sim: regimes chatter at t = %.9g s (more than %d switches at one instant)",
+                        s->tau * m->g.t_star, MAX_SWITCHES_AT_ONE_TIME);
+}
+
+/* ---- one step ------------------------------------------------------------- */
+
+static int delay_failure(ds_sim *s, ds_error *err) {
+    return ds_error_set(err, DS_ERR_NUMERIC,
+                        "sim: the delay equation has no solution in the history at t = %.9g s "
+                        "(step %.3g s too long for the delay %.3g s?)",
+                        s->tau * s->model.g.t_star, s->h * s->model.g.t_star,
+                        (s->tau - s->tau_d) * s->model.g.t_star);
+}
+
+static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
+    const ds_model *m = &s->model;
+    const int nx = m->nx;
+    const double h = P->h, tau0 = s->tau, z0 = s->zhat;
+    const double dz0 = s->zslope * bit_dtheta(s, s->X);
+    double X1[DS_MAX_X];
+    /* predictor: exact response to the linear part of the input */
+    for (int i = 0; i < nx; i++) {
+        double v = P->gc[i] + P->g0[i] * z0 + P->g1[i] * dz0;
+        for (int j = 0; j < nx; j++) v += P->Phi[i * nx + j] * s->X[j];
+        X1[i] = v;
+    }
+    double z1, slope1, tau_d1;
+    if (delayed_input(s, bit_theta(s, tau0 + h, X1), &z1, &slope1, &tau_d1) != 0)
+        return delay_failure(s, err);
+    /* corrector: the quadratic term through the delayed value at the end */
+    const double z2 = (z1 - z0 - dz0 * h) / (h * h);
+    for (int i = 0; i < nx; i++) X1[i] += P->g2[i] * z2;
+    if (delayed_input(s, bit_theta(s, tau0 + h, X1), &z1, &slope1, &tau_d1) != 0)
+        return delay_failure(s, err);
+    double sum = 0.0;
+    for (int i = 0; i < nx; i++) sum += X1[i];
+    if (!isfinite(sum) || !isfinite(z1))
+        return stop_run(s, DS_STOP_NONFINITE, "non-finite state");
+    s->stats.steps++;
+
+    /* switches inside the step */
+    event_kind first = EV_NONE;
+    double first_sigma = h;
+    dense d;
+    int have_dense = 0;
+    if (m->bit_rock) {
+        for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++) {
+            event_kind ev = REGIME_EVENTS[s->regime][k];
+            double v1 = event_value(m, s->regime, ev, X1, z1);
+            int fires = s->armed[k] ? v1 <= 0.0 : v1 < -EVENT_TOL;
+            if (!fires) {
+                if (v1 > EVENT_TOL) s->armed[k] = 1;
+                continue;
+            }
+            if (!have_dense) {
+                dense_init(&d, s, h, s->X, X1, z0, dz0, z2, z1);
+                have_dense = 1;
+            }
+            double sigma = locate(s, &d, ev, s->armed[k] ? 0.0 : EVENT_TOL);
+            if (first == EV_NONE || sigma < first_sigma) {
+                first = ev;
+                first_sigma = sigma;
+            }
+        }
+    }
+
+    if (first == EV_NONE) {
+        if (s->opt.on_sample && (double)s->next_sample * s->sample_dt <= tau0 + h) {
+            dense_init(&d, s, h, s->X, X1, z0, dz0, z2, z1);
+            emit_samples(s, &d, tau0, tau0 + h, s->tau_d, tau_d1);
+        }
+        observation o1 = observe(m, X1, z1, s->regime);
+        accumulate(s, tau0, &s->obs, tau0 + h, &o1, s->regime, X1);
+        s->obs = o1;
+        s->tau = tau0 + h;
+        memcpy(s->X, X1, sizeof(double) * (size_t)nx);
+        s->zhat = z1;
+        s->zslope = slope1;
+        s->tau_d = tau_d1;
+        if (push_history(s, s->tau, s->X) != 0)
+            return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
+        return DS_OK;
+    }
+
+    /* advance to the switch on the dense output, then change regime */
+    double Xe[DS_MAX_X], ze;
+    dense_eval(&d, first_sigma, Xe, &ze);
+    const double tau_e = tau0 + first_sigma;
+    double slope_e, tau_de;
+    if (delayed_input(s, bit_theta(s, tau_e, Xe), &ze, &slope_e, &tau_de) != 0)
+        return delay_failure(s, err);
+    if (first_sigma > 0.0) {
+        emit_samples(s, &d, tau0, tau_e, s->tau_d, tau_d1);
+        observation oe = observe(m, Xe, ze, s->regime);
+        accumulate(s, tau0, &s->obs, tau_e, &oe, s->regime, Xe);
+    }
+    s->tau = tau_e;
+    memcpy(s->X, Xe, sizeof(double) * (size_t)nx);
+    s->zhat = ze;
+    s->zslope = slope_e;
+    s->tau_d = tau_de;
+    if (first_sigma > 0.0 && push_history(s, s->tau, s->X) != 0)
+        return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
+    return switch_regime(s, first, err);
+}
+
+/* ---- life cycle ----------------------------------------------------------- */
+
+static void initial_state(const ds_model *m, const ds_initial_state *in, double *X) {
+    const double Ls = m->g.L_star, ts = m->g.t_star;
+    const int nq = m->nq;
+    memset(X, 0, sizeof(double) * DS_MAX_X);
+    X[m->ia] = in->bit_depth / Ls;
+    X[nq + m->ia] = in->bit_velocity * ts / Ls;
+    X[m->it] = in->bit_angle;
+    X[nq + m->it] = in->bit_speed * ts;
+    if (m->kind == DS_MODEL_TOOL) {
+        X[0] = X[1] + in->tool_contraction / Ls;
+        X[nq] = X[nq + 1] + in->tool_contraction_rate * ts / Ls;
+    }
+}
+
+static ds_regime initial_regime(const ds_sim *s) {
+    const ds_model *m = &s->model;
+    if (!m->bit_rock) return DS_REGIME_DRILLING;
+    double y = m->g.v0 + s->X[bit_axial(m)];
+    if (y > 0.0) return DS_REGIME_DRILLING;
+    if (y < 0.0) return DS_REGIME_LIFT_OFF;
+    double g = g_if_stuck(s);
+    return g < 0.0 ? DS_REGIME_DRILLING : (g > 1.0 ? DS_REGIME_LIFT_OFF : DS_REGIME_AXIAL_STICK);
+}
+
+int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
+                  const ds_sim_options *opt, ds_sim **out, ds_error *err) {
+    *out = NULL;
+    int rc = ds_params_check(p, r, err);
+    if (rc != DS_OK) return rc;
+    ds_sim *s = calloc(1, sizeof *s);
+    if (!s) return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory");
+    s->phys = *p;
+    s->run = *r;
+    if (opt) s->opt = *opt;
+    ds_groups g;
+    ds_groups_compute(p, &g);
+    rc = ds_model_build(&s->model, &g, r->model, r->bit_rock, err);
+    if (rc != DS_OK) {
+        free(s);
+        return rc;
+    }
+    s->h = r->step / g.t_star;
+    if (s->h > g.tau_n0 / 8.0) {
+        double limit = g.tau_n0 / 8.0 * g.t_star;
+        free(s);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "run.step = %.4g ms is too long for the blade-to-blade delay "
+                            "(%.4g ms at this rotary speed); use at most %.4g ms",
+                            r->step * 1e3, g.tau_n0 * g.t_star * 1e3, limit * 1e3);
+    }
+    s->tau_end = r->duration / g.t_star;
+    s->tau_avg = r->average_from / g.t_star;
+    s->sample_dt = 1.0 / (r->sample_rate * g.t_star);
+    for (int k = 0; k < DS_REGIME_COUNT; k++)
+        ds_propagator_compute(&s->model, (ds_regime)k, s->h, &s->prop[k]);
+
+    initial_state(&s->model, &r->initial, s->X);
+    if (!(bit_dtheta(s, s->X) > 0.0)) {
+        free(s);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "initial.bit_speed makes the bit start at rest or backwards; "
+                            "the model needs a forward-turning bit at t = 0");
+    }
+    ds_hist_sample start;
+    hist_sample(s, 0.0, s->X, &start);
+    const double blade = TWO_PI / (double)g.n;
+    double keep = fmax(s->opt.history_angle, blade) + 0.25 * blade;
+    if (ds_history_init(&s->hist, g.omega0, g.v0, keep, &start) != 0) {
+        ds_history_free(&s->hist);
+        free(s);
+        return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
+    }
+    if (delayed_input(s, bit_theta(s, 0.0, s->X), &s->zhat, &s->zslope, &s->tau_d) != 0) {
+        ds_sim_free(s);
+        return ds_error_set(err, DS_ERR_INTERNAL, "sim: no delayed state at t = 0");
+    }
+    s->vmin = s->wmin = s->cmin = INFINITY;
+    s->vmax = s->wmax = s->cmax = -INFINITY;
+    s->regime = initial_regime(s);
+    s->obs = observe(&s->model, s->X, s->zhat, s->regime);
+    for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++)
+        s->armed[k] = event_value(&s->model, s->regime, REGIME_EVENTS[s->regime][k], s->X,
+                                  s->zhat) > EVENT_TOL;
+    *out = s;
+    return DS_OK;
+}
+
+void ds_sim_free(ds_sim *s) {
+    if (!s) return;
+    ds_history_free(&s->hist);
+    free(s);
+}
+
+static void finish(ds_sim *s) {
+    s->done = 1;
+}
+
+int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
+    if (s->done) return s->stats.status;
+    const double target = fmin(t_end / s->model.g.t_star, s->tau_end);
+    if (s->next_sample == 0 && s->opt.on_sample) {
+        ds_sample o;
+        make_sample(s, 0.0, s->X, s->zhat, s->tau_d, s->regime, &o);
+        s->opt.on_sample(&o, s->opt.sample_user);
+        s->next_sample = 1;
+    }
+    const double eps = 1e-12 * (1.0 + s->tau_end);
+    unsigned polls = 0;
+    while (s->tau < target - eps) {
+        const double remaining = s->tau_end - s->tau;
+        const ds_propagator *P = &s->prop[s->regime];
+        ds_propagator last;
+        if (remaining < s->h * (1.0 + 1e-9)) {
+            /* the run's final step is cut to end on the duration */
+            ds_propagator_compute(&s->model, s->regime, remaining, &last);
+            P = &last;
+        }
+        int rc = take_step(s, P, err);
+        if (rc != DS_OK) {
+            if (rc < 0) s->done = 1;
+            return rc;
+        }
+        if ((++polls & 1023u) == 0 && s->opt.cancel && *s->opt.cancel) {
+            s->stats.status = DS_STOP_INTERRUPTED;
+            snprintf(s->stats.message, sizeof s->stats.message, "interrupted at t = %.6f s",
+                     s->tau * s->model.g.t_star);
+            s->done = 1;
+            return DS_STOP_INTERRUPTED;
+        }
+    }
+    if (s->tau >= s->tau_end - eps) finish(s);
+    return DS_OK;
+}
+
+int ds_sim_run(ds_sim *s, ds_error *err) {
+    return ds_sim_advance(s, s->run.duration, err);
+}
+
+double ds_sim_time(const ds_sim *s) { return s->tau * s->model.g.t_star; }
+
+const ds_groups *ds_sim_groups(const ds_sim *s) { return &s->model.g; }
+
+void ds_sim_current(const ds_sim *s, ds_sample *out) {
+    make_sample(s, s->tau, s->X, s->zhat, s->tau_d, s->regime, out);
+}
+
+void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
+    *o = s->stats;
+    const ds_groups *g = &s->model.g;
+    const ds_bit_params *b = &s->phys.bit;
+    const double n = (double)b->blades, a = b->radius, eps = b->specific_energy;
+    const double T = s->acc_time;
+    const double Ls = g->L_star, vs = g->L_star / g->t_star;
+    o->t_end = s->tau * g->t_star;
+    o->window = T * g->t_star;
+    const double nan = NAN;
+    o->doc_mean = T > 0 ? Ls * s->acc_delta / T : nan;
+    o->wc_mean = n * a * b->zeta * eps * o->doc_mean;
+    o->wf_mean = T > 0 ? g->wf_max * s->acc_wf / T : nan;
+    if (!s->model.bit_rock) o->wc_mean = o->wf_mean = 0.0;
+    o->wob_mean = o->wc_mean + o->wf_mean;
+    o->tob_mean = T > 0 ? s->phys.string.torsional_stiffness * s->acc_torque / T : nan;
+    o->tc_mean = s->model.bit_rock ? 0.5 * n * a * a * eps * o->doc_mean : 0.0;
+    o->tf_mean = o->tob_mean - o->tc_mean;
+    o->bit_velocity_min = s->vmin * vs;
+    o->bit_velocity_max = s->vmax * vs;
+    o->bit_speed_min = s->wmin / g->t_star;
+    o->bit_speed_max = s->wmax / g->t_star;
+    o->contraction_min = s->cmin * Ls;
+    o->contraction_max = s->cmax * Ls;
+    for (int r = 0; r < DS_REGIME_COUNT; r++)
+        o->regime_fraction[r] = T > 0 ? s->acc_regime[r] / T : nan;
+    o->axial_stick_fraction =
+        o->regime_fraction[DS_REGIME_AXIAL_STICK] + o->regime_fraction[DS_REGIME_TORSIONAL_STICK];
+    o->torsional_stick_fraction = o->regime_fraction[DS_REGIME_TORSIONAL_STICK];
+    const double d_rev = TWO_PI * s->phys.drive.rop / s->phys.drive.rotary_speed;
+    o->mse = 2.0 * o->tob_mean / (a * a * d_rev);
+    o->drilling_strength = o->wob_mean / (a * d_rev);
+    o->efficiency = eps / o->mse;
+}
+
+int ds_sim_profile(const ds_sim *s, double span, int n_points, double *depth) {
+    const ds_model *m = &s->model;
+    const double theta_now = bit_theta(s, s->tau, s->X);
+    const double y_now = m->g.v0 * s->tau + s->X[m->ia];
+    int valid = 0;
+    for (int k = 0; k < n_points; k++) {
+        double theta = theta_now - span + (n_points > 1 ? span * k / (n_points - 1) : span);
+        double t, ub;
+        if (ds_history_at_angle(&s->hist, theta, &t, &ub) == 0) {
+            depth[k] = (m->g.v0 * t + ub - y_now) * m->g.L_star;
+            valid++;
+        } else {
+            depth[k] = NAN;
+        }
+    }
+    return valid;
+}
