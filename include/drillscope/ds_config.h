@@ -1,0 +1,111 @@
+/* ds_config: the configuration file, its scenarios and command-line
+ * overrides, applied to ds_physical_params/ds_run_settings.
+ *
+ * Every key lives in one table (name, type, unit, range, target, help; the
+ * default comes from ds_params_defaults/ds_run_defaults), from which both the
+ * parser and the key documentation are generated.  A file's plain sections
+ * ([bit], [string], [tool], [drive], [run], [initial]) set base values; a
+ * `[scenario NAME]` section holds overrides written `section.key = value`
+ * plus an optional `description = "..."`; "section.key=value" overrides from
+ * the command line ("--set") come last.  Dimensional values need a unit
+ * ("0.16 m", "50 rpm"); they are SI inside.  Every error is one line
+ * "FILE:LINE: what is wrong" with DS_ERR_CONFIG (DS_ERR_RANGE for a value
+ * outside its range or a request beyond the limits below). */
+#ifndef DS_CONFIG_H
+#define DS_CONFIG_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "drillscope/ds_error.h"
+#include "drillscope/ds_params.h"
+#include "drillscope/ds_units.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Requests refused before anything is allocated downstream. */
+#define DS_CONFIG_MAX_STEPS 1e10   /* run.duration / run.step */
+#define DS_CONFIG_MAX_SAMPLES 1e9  /* run.sample_rate * run.duration */
+
+typedef struct ds_config ds_config;
+
+/* One resolved scenario: everything a run needs.  New settings (animation,
+ * report) become fields here plus rows in the key table. */
+typedef struct ds_scenario {
+    char name[64];         /* "" for the base configuration */
+    char description[256];
+    ds_physical_params phys;
+    ds_run_settings run;
+} ds_scenario;
+
+typedef enum ds_key_type {
+    DS_KEY_NUMBER,  /* double with a dimension (or dimensionless) */
+    DS_KEY_INTEGER, /* int */
+    DS_KEY_BOOLEAN, /* int 0/1: on/off, true/false, yes/no, 1/0 */
+    DS_KEY_ENUM,    /* int (or an int-sized enum): index into choices */
+    DS_KEY_STRING   /* char[size] */
+} ds_key_type;
+
+typedef enum ds_bound { DS_BOUND_NONE, DS_BOUND_OPEN, DS_BOUND_CLOSED } ds_bound;
+
+typedef struct ds_range {
+    ds_bound lo_kind;
+    double lo; /* SI */
+    ds_bound hi_kind;
+    double hi;
+} ds_range;
+
+typedef struct ds_config_key {
+    const char *name;            /* "section.key" */
+    ds_key_type type;
+    ds_dim dim;                  /* numbers */
+    const char *unit;            /* numbers: display unit, "" when dimensionless */
+    ds_range range;              /* numbers and integers */
+    const char *const *choices;  /* enums: names in value order, NULL-terminated */
+    size_t offset;               /* target: offsetof(ds_scenario, ...) */
+    size_t size;                 /* strings: capacity including the terminator */
+    const char *help;            /* one line */
+} ds_config_key;
+
+/* The key table (static, never NULL for 0 <= i < count). */
+int ds_config_key_count(void);
+const ds_config_key *ds_config_key_at(int i);
+/* Looks up "section.key"; NULL if unknown. */
+const ds_config_key *ds_config_find_key(const char *name);
+
+/* Reads and checks a file: syntax, known sections and keys, every value's
+ * type, unit and range.  *out is owned by the caller (ds_config_free); NULL
+ * on failure.  DS_ERR_IO if the file cannot be read. */
+int ds_config_load(const char *path, ds_config **out, ds_error *err);
+/* The same from memory; name is used in messages. */
+int ds_config_load_memory(const char *text, size_t len, const char *name, ds_config **out,
+                          ds_error *err);
+void ds_config_free(ds_config *cfg);
+
+/* Scenarios in file order; the name is owned by cfg. */
+int ds_config_scenario_count(const ds_config *cfg);
+const char *ds_config_scenario_name(const ds_config *cfg, int i);
+
+/* Defaults -> base sections -> scenario (NULL: none) -> overrides
+ * ("section.key=value", reported as "--set"), without deriving anything:
+ * derived properties not set by the user stay NaN. */
+int ds_config_apply(const ds_config *cfg, const char *scenario, const char *const *overrides,
+                    int n_overrides, ds_scenario *out, ds_error *err);
+
+/* ds_config_apply, then ds_params_resolve, then the cross-key checks
+ * (radii, averaging window, step and sample limits) and ds_params_check,
+ * each reported against the line that set the offending key where known,
+ * otherwise the scenario header. */
+int ds_config_resolve(const ds_config *cfg, const char *scenario, const char *const *overrides,
+                      int n_overrides, ds_scenario *out, ds_error *err);
+
+/* The key documentation, generated from the table: name, type and unit,
+ * default, range, description. */
+void ds_config_print_keys(FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
