@@ -143,10 +143,16 @@ int ds_model_build(ds_model *m, const ds_groups *g, ds_model_kind kind, int bit_
         return ds_error_set(err, DS_ERR_NUMERIC, "model: singular mass matrix");
     memcpy(m->inv_mass, I, sizeof I);
 
-    for (int r = 0; r < DS_REGIME_COUNT; r++)
+    for (int r = 0; r < DS_REGIME_COUNT; r++) {
+        /* without bit/rock contact nothing can stick: only drilling is used */
+        if (!bit_rock && r != DS_REGIME_DRILLING) {
+            m->regime[r] = m->regime[DS_REGIME_DRILLING];
+            continue;
+        }
         if (build_regime(m, (ds_regime)r, damp, stiff, s, sg) != 0)
             return ds_error_set(err, DS_ERR_NUMERIC, "model: singular equations in regime %s",
                                 ds_regime_name((ds_regime)r));
+    }
     return DS_OK;
 }
 

@@ -1,0 +1,65 @@
+/* Shared set-up for the simulation tests: Appendix B parameters, one run
+ * with its events recorded. */
+#ifndef DS_SIM_FIXTURE_H
+#define DS_SIM_FIXTURE_H
+#include <string.h>
+
+#include "drillscope/ds_sim.h"
+
+#define RPM_TO_RAD_S (2.0 * 3.14159265358979323846 / 60.0)
+#define FT_PER_HR (0.3048 / 3600.0)
+
+enum { FIXTURE_MAX_EVENTS = 4096 };
+
+typedef struct fixture {
+    ds_physical_params phys;
+    ds_run_settings run;
+    ds_event events[FIXTURE_MAX_EVENTS];
+    int n_events;
+    ds_sim_stats stats;
+    ds_sample last;
+    int rc;
+} fixture;
+
+static inline void fixture_init(fixture *f, ds_model_kind model, double rpm) {
+    memset(f, 0, sizeof *f);
+    ds_params_defaults(&f->phys);
+    ds_run_defaults(&f->run);
+    f->run.model = model;
+    f->phys.drive.rotary_speed = rpm * RPM_TO_RAD_S;
+}
+
+static inline void fixture_on_event(const ds_event *e, void *user) {
+    fixture *f = user;
+    if (f->n_events < FIXTURE_MAX_EVENTS) f->events[f->n_events++] = *e;
+}
+
+/* Runs to the duration; returns ds_sim_run's code (or the create error). */
+static inline int fixture_run(fixture *f) {
+    ds_params_resolve(&f->phys);
+    ds_sim_options opt = {0};
+    opt.on_event = fixture_on_event;
+    opt.event_user = f;
+    ds_sim *sim = NULL;
+    ds_error err;
+    f->n_events = 0;
+    f->rc = ds_sim_create(&f->phys, &f->run, &opt, &sim, &err);
+    if (f->rc != DS_OK) {
+        fprintf(stderr, "create: %s\n", err.message);
+        return f->rc;
+    }
+    f->rc = ds_sim_run(sim, &err);
+    if (f->rc < 0) fprintf(stderr, "run: %s\n", err.message);
+    ds_sim_get_stats(sim, &f->stats);
+    ds_sim_current(sim, &f->last);
+    ds_sim_free(sim);
+    return f->rc;
+}
+
+/* Time of the k-th (0-based) switch from `from` to `to`, or -1. */
+static inline double fixture_event_time(const fixture *f, ds_regime from, ds_regime to, int k) {
+    for (int i = 0; i < f->n_events; i++)
+        if (f->events[i].from == from && f->events[i].to == to && k-- == 0) return f->events[i].t;
+    return -1.0;
+}
+#endif
