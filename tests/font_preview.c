@@ -126,14 +126,15 @@ static void free_image(image *im) {
     free(im->mark);
 }
 
-/* Every glyph at 40 px in rows, with baseline and cap-height guides. */
-static int glyph_table(const char *dir, ds_strokes *s) {
+/* Every glyph at 40 px in rows, with guides at the baseline (blue), the
+ * x-height and the cap height (red). */
+static int glyph_table(const char *dir, ds_strokes *s, int cols, int zoom, const char *name) {
     static const unsigned int extra[] = {
         0x3B1, 0x3B2, 0x3B3, 0x3B4, 0x3B5, 0x3B6, 0x3B7, 0x3B8, 0x3BA, 0x3BB, 0x3BC,
         0x3BD, 0x3BE, 0x3C0, 0x3C1, 0x3C3, 0x3C4, 0x3C6, 0x3C8, 0x3C9, 0x3A9, 0x3A6,
         0x39B, 0x394, 0x3A3, 0x393, 0x3A8, 0x398, 0x3A0, 0x27E8, 0x27E9, 0xB0, 0xD7,
         0xB7, 0xB1, 0x2212, 0x221E, 0x2248, 0x2264, 0x2265};
-    const int cols = 24, cell = 44, size = 40;
+    const int cell = 44, size = 40;
     int n = 95 + (int)(sizeof extra / sizeof extra[0]);
     int rows = (n + cols - 1) / cols;
     image im = make_image(cols * cell + 20, rows * 64 + 20);
@@ -163,8 +164,8 @@ static int glyph_table(const char *dir, ds_strokes *s) {
         text(&im, s, buf, x, y, (float)size, DS_ALIGN_CENTER, DS_VALIGN_BASELINE, 0.0f);
     }
     char path[512];
-    snprintf(path, sizeof path, "%s/glyphs_40px.png", dir);
-    int rc = write_png(&im, path, 1);
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    int rc = write_png(&im, path, zoom);
     free_image(&im);
     return rc;
 }
@@ -237,7 +238,8 @@ int main(int argc, char **argv) {
     }
     ds_strokes s;
     ds_strokes_init(&s);
-    int rc = glyph_table(dir, &s);
+    int rc = glyph_table(dir, &s, 24, 1, "glyphs_40px.png");
+    rc |= glyph_table(dir, &s, 12, 2, "glyphs_40px_zoom2.png");
     rc |= labels(dir, &s, 12.0f, "labels_12px");
     rc |= labels(dir, &s, 14.0f, "labels_14px");
     rc |= labels(dir, &s, 16.0f, "labels_16px");

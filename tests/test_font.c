@@ -358,6 +358,8 @@ static void test_markup(ds_strokes *s, ds_strokes *t) {
     CHECK_NEAR(ds_font_measure("a - b", size).width, ds_font_measure("a \\minus b", size).width,
                1e-4);
     CHECK(ds_font_measure("stick-slip", size).width < ds_font_measure("stick\\minus slip", size).width);
+    CHECK_NEAR(ds_font_measure("y^{n-1}", size).width, ds_font_measure("y^{n\\minus{}1}", size).width,
+               1e-4); /* scripts are maths */
 
     /* UTF-8: Greek works; invalid bytes draw a replacement box, never nothing */
     CHECK_NEAR(ds_font_measure("\xCE\xB7", size).width, ds_font_measure("\\eta", size).width, 0.0);

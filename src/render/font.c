@@ -194,8 +194,8 @@ static const glyph GLYPHS[] = {
     /* symbols */
     {0x2126, 28, OMEGA_PATH},                                   /* ohm sign */
     {0x2212, 24, "M0 16 L24 16"},                               /* minus */
-    {0x221E, 28, "A7 16 7 6 0 360 A21 16 7 6 -180 180"},        /* infinity */
-    {0x2248, 24, "A6 21 6 3.5 180 0 A18 21 6 3.5 180 360 A6 11 6 3.5 180 0 A18 11 6 3.5 180 360"},
+    {0x221E, 32, "A8 16 8 7 0 360 A24 16 8 7 -180 180"},        /* infinity */
+    {0x2248, 24, "A6 22 6 3 180 0 A18 22 6 3 180 360 A6 10 6 3 180 0 A18 10 6 3 180 360"},
     {0x2264, 22, "M22 34 L0 23 L22 12 M0 3 L22 3"},             /* less or equal */
     {0x2265, 22, "M0 34 L22 23 L0 12 M0 3 L22 3"},              /* greater or equal */
     {0x2329, 10, LANGLE_PATH},                                  /* deprecated brackets */
@@ -469,17 +469,19 @@ static int is_letter(char ch) {
 }
 
 /* A hyphen that is really a minus: a sign before a number ("-3", "10^{-3}",
- * "(-0.5") or a binary operator between spaces ("a - b"), as TeX math and
- * matplotlib's tick labels draw them.  prev is the previous code point of
- * the current group (0 at its start). */
-static int is_minus(const char *p, unsigned int prev) {
+ * "(-0.5"), a binary operator between spaces ("a - b") or anywhere in a
+ * script ("y^{n-1}", which is maths), as TeX math and matplotlib's tick
+ * labels draw them.  prev is the previous code point of the current group
+ * (0 at its start). */
+static int is_minus(const char *p, unsigned int prev, int script) {
+    if (script) return 1;
     int word = prev < 128 && (is_letter((char)prev) || is_digit((char)prev) || prev == ')' ||
                               prev == ']' || prev == '.');
     if (!word && (is_digit(p[1]) || (p[1] == '.' && is_digit(p[2])))) return 1;
     return prev == ' ' && p[1] == ' ';
 }
 
-static const char *next_token(const char *p, unsigned int prev, token *t) {
+static const char *next_token(const char *p, unsigned int prev, int script, token *t) {
     t->cp = 0;
     switch (*p) {
     case '\0': t->kind = T_END; return p;
@@ -496,7 +498,7 @@ static const char *next_token(const char *p, unsigned int prev, token *t) {
     }
     case '-':
         t->kind = T_GLYPH;
-        t->cp = is_minus(p, prev) ? 0x2212 : '-';
+        t->cp = is_minus(p, prev, script) ? 0x2212 : '-';
         return p + 1;
     case '\\': break;
     default: t->kind = T_GLYPH; return utf8(p, &t->cp);
@@ -586,9 +588,9 @@ static float run(const char *m, float size, sink *k) {
     const char *p = m;
     token t;
     while (!k->failed) {
-        const char *q = next_token(p, prev, &t);
-        if (t.kind == T_END) break;
         frame *f = &e.st[e.depth];
+        const char *q = next_token(p, prev, f->em < size, &t);
+        if (t.kind == T_END) break;
         if (t.kind != T_SUB && t.kind != T_SUP) e.last_kind = 0;
         switch (t.kind) {
         case T_GLYPH:
@@ -600,7 +602,7 @@ static float run(const char *m, float size, sink *k) {
             /* TeX math ignores spaces, so "\langle W \rangle" must not pad
              * its brackets; elsewhere spaces are kept as typed */
             token u;
-            next_token(q, 0, &u);
+            next_token(q, 0, 0, &u);
             int hug = prev == 0x27E8 || prev == 0x2329 ||
                       (u.kind == T_GLYPH && (u.cp == 0x27E9 || u.cp == 0x232A));
             for (unsigned int i = 0; i < t.cp && !hug; i++)
@@ -632,7 +634,7 @@ static float run(const char *m, float size, sink *k) {
             break;
         default: { /* T_SUB, T_SUP */
             token u;
-            const char *r = next_token(q, 0, &u);
+            const char *r = next_token(q, 0, 1, &u);
             if ((u.kind != T_GLYPH && u.kind != T_OPEN) || e.depth + 1 >= DEPTH) {
                 /* nothing to attach to: draw the marker itself */
                 unsigned int cp = t.kind == T_SUB ? '_' : '^';
