@@ -101,7 +101,8 @@ static void test_corpus(const char *source_dir) {
         } else {
             CHECK(cfg == NULL);
         }
-        int ok = rc == code && err.code == code && strstr(err.message, want) && one_line(err.message);
+        int ok =
+            rc == code && err.code == code && strstr(err.message, want) && one_line(err.message);
         if (!ok)
             fprintf(stderr, "%s: status %s, message '%s'\n  wanted %s '%s'\n", name,
                     ds_status_name(rc), err.message, status, want);
@@ -285,7 +286,8 @@ static void test_overrides(void) {
     const char *const ctl[] = {"scenario.description=a\tb"};
     check_resolve_fails(cfg, NULL, ctl, 1, DS_ERR_CONFIG, "--set: control character");
     const char *const neg[] = {"run.duration=-1 s"};
-    check_resolve_fails(cfg, "a", neg, 1, DS_ERR_RANGE, "--set: run.duration must be > 0 s (is -1 s)");
+    check_resolve_fails(cfg, "a", neg, 1, DS_ERR_RANGE,
+                        "--set: run.duration must be > 0 s (is -1 s)");
     const char *const unitless[] = {"run.duration=600"};
     check_resolve_fails(cfg, NULL, unitless, 1, DS_ERR_CONFIG,
                         "--set: run.duration needs a unit of time, e.g. 400 s");
@@ -334,13 +336,15 @@ static void test_blame(void) {
 }
 
 static void test_suggestions(void) {
-    check_load_fails("[drive]\nrotary_sped = 50 rpm\n", DS_ERR_CONFIG,
-                     "mem.ini:2: unknown key 'drive.rotary_sped'; did you mean 'drive.rotary_speed'?");
+    check_load_fails(
+        "[drive]\nrotary_sped = 50 rpm\n", DS_ERR_CONFIG,
+        "mem.ini:2: unknown key 'drive.rotary_sped'; did you mean 'drive.rotary_speed'?");
     check_load_fails("[run]\nrun.duration = 5 s\n", DS_ERR_CONFIG,
                      "unknown key 'run.run.duration'; did you mean 'run.duration'?");
     check_load_fails("[scenario a]\nbit.blads = 3\n", DS_ERR_CONFIG,
                      "mem.ini:2: unknown key 'bit.blads'; did you mean 'bit.blades'?");
-    check_load_fails("[tol]\n", DS_ERR_CONFIG, "mem.ini:1: unknown section [tol]; did you mean [tool]?");
+    check_load_fails("[tol]\n", DS_ERR_CONFIG,
+                     "mem.ini:1: unknown section [tol]; did you mean [tool]?");
     check_load_fails("[run]\nmodel = benchmrk\n", DS_ERR_CONFIG, "did you mean 'benchmark'?");
     /* nothing close: no suggestion */
     ds_config *cfg = NULL;
@@ -384,11 +388,14 @@ static void test_values(void) {
         ds_config_free(cfg);
     }
     check_load_fails("[bit]\nblades = 1234567890\n", DS_ERR_CONFIG, "expects a whole number");
-    check_load_fails("[bit]\nblades = 65\n", DS_ERR_RANGE, "bit.blades must be between 1 and 64 (is 65)");
+    check_load_fails("[bit]\nblades = 65\n", DS_ERR_RANGE,
+                     "bit.blades must be between 1 and 64 (is 65)");
     check_load_fails("[bit]\nwearflat_length = -1 mm\n", DS_ERR_RANGE,
                      "bit.wearflat_length must be >= 0 mm (is -1 mm)");
-    check_load_fails("[bit]\nradius =\n", DS_ERR_CONFIG, "mem.ini:2: bit.radius: expected a number");
-    check_load_fails("[scenario a]\nrun.model = \"tool\"\n", DS_ERR_CONFIG, "takes a value without quotes");
+    check_load_fails("[bit]\nradius =\n", DS_ERR_CONFIG,
+                     "mem.ini:2: bit.radius: expected a number");
+    check_load_fails("[scenario a]\nrun.model = \"tool\"\n", DS_ERR_CONFIG,
+                     "takes a value without quotes");
 }
 
 static void test_limits(const char *binary_dir) {
@@ -423,7 +430,8 @@ static void test_limits(const char *binary_dir) {
     free(big);
 
     CHECK(ds_config_load("/nonexistent/drillscope.ini", &cfg, &err) == DS_ERR_IO);
-    CHECK(contains(err.message, "/nonexistent/drillscope.ini: cannot open: No such file or directory"));
+    CHECK(contains(err.message,
+                   "/nonexistent/drillscope.ini: cannot open: No such file or directory"));
     CHECK(cfg == NULL);
     CHECK(ds_config_load(binary_dir, &cfg, &err) == DS_ERR_IO);
     CHECK(contains(err.message, "cannot read: Is a directory"));
@@ -432,7 +440,8 @@ static void test_limits(const char *binary_dir) {
     /* names are ASCII: 'é' is not a name character */
     check_load_fails("\xEF\xBB\xBF[scenario caf\xC3\xA9]\n", DS_ERR_CONFIG,
                      "mem.ini:1: invalid character '?' in section header");
-    cfg = load_text("\xEF\xBB\xBF[scenario cafe]\ndescription = \"\xE2\x80\x94 \xF0\x9F\x9B\xA2\"\n");
+    cfg =
+        load_text("\xEF\xBB\xBF[scenario cafe]\ndescription = \"\xE2\x80\x94 \xF0\x9F\x9B\xA2\"\n");
     ds_config_free(cfg);
     check_load_fails("[scenario a]\ndescription = \"\xED\xA0\x80\"\n", DS_ERR_CONFIG,
                      "mem.ini:2: invalid UTF-8 (byte 0xED)");

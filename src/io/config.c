@@ -639,8 +639,9 @@ static int unknown_scenario(const ds_config *cfg, const char *name, ds_error *er
         }
         used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", s);
     }
-    return ds_error_set(err, DS_ERR_CONFIG, "%.300s: unknown scenario '%.64s'; the file defines: %s",
-                        cfg->ini->name, name, list);
+    return ds_error_set(err, DS_ERR_CONFIG,
+                        "%.300s: unknown scenario '%.64s'; the file defines: %s", cfg->ini->name,
+                        name, list);
 }
 
 static const char SET[] = "--set";
@@ -882,7 +883,7 @@ void ds_config_print_keys(FILE *out) {
         type_text(k, type, sizeof type);
         default_text(k, &d, def, sizeof def);
         range_text(k, range, sizeof range);
-        fprintf(out, "  %-32s %-28s default %s%s%s\n      %s\n", k->name, type, def,
+        fprintf(out, "  %-32s %-30s default %s%s%s\n      %s\n", k->name, type, def,
                 range[0] ? ", " : "", range, k->help);
     }
 }

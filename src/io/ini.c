@@ -340,7 +340,7 @@ int ds_ini_parse(const char *text, size_t len, const char *name, size_t max_byte
     /* one block: the text, its terminator, then the file name */
     ps.text = malloc(len + 1 + name_len + 1);
     if (!ps.text) return no_memory(&ps, err);
-    memcpy(ps.text, text, len);
+    if (len) memcpy(ps.text, text, len);
     ps.text[len] = '\0';
     memcpy(ps.text + len + 1, name, name_len + 1);
     ps.file = ps.text + len + 1;
@@ -371,7 +371,8 @@ int ds_ini_parse(const char *text, size_t len, const char *name, size_t max_byte
         return rc;
     }
     for (int s = 0, e = 0; s < ps.n_sections; s++) {
-        ps.sections[s].entries = ps.entries + e;
+        /* a file without any key has no entries array at all */
+        ps.sections[s].entries = ps.entries ? ps.entries + e : NULL;
         e += ps.sections[s].n_entries;
     }
     *ini = (ds_ini){.name = ps.file, .n_sections = ps.n_sections, .sections = ps.sections,

@@ -95,7 +95,9 @@ int ds_unit_parse(const char *unit, double *factor, ds_dim *dim, ds_error *err) 
             continue;
         }
         if (*p == '/') {
-            if (denominator) return ds_error_set(err, DS_ERR_CONFIG, "only one '/' is allowed in unit '%s'", unit);
+            if (denominator)
+                return ds_error_set(err, DS_ERR_CONFIG, "only one '/' is allowed in unit '%s'",
+                                    unit);
             denominator = 1;
             need_atom = 1;
             p++;
@@ -149,7 +151,8 @@ int ds_unit_parse(const char *unit, double *factor, ds_dim *dim, ds_error *err) 
             int sign = 1;
             if (*p == '-' || *p == '+') sign = (*p++ == '-') ? -1 : 1;
             if (!is_digit(*p))
-                return ds_error_set(err, DS_ERR_CONFIG, "'^' needs an integer power in unit '%s', e.g. m^2", unit);
+                return ds_error_set(err, DS_ERR_CONFIG,
+                                    "'^' needs an integer power in unit '%s', e.g. m^2", unit);
             power = 0;
             while (is_digit(*p)) {
                 power = power * 10 + (*p++ - '0');
@@ -166,8 +169,10 @@ int ds_unit_parse(const char *unit, double *factor, ds_dim *dim, ds_error *err) 
         atoms++;
         need_atom = 0;
     }
-    if (need_atom) return ds_error_set(err, DS_ERR_CONFIG, "unit '%s' ends with '/', '*' or '.'", unit);
-    if (!(f > 0.0) || !isfinite(f)) return ds_error_set(err, DS_ERR_CONFIG, "unit '%s' is out of range", unit);
+    if (need_atom)
+        return ds_error_set(err, DS_ERR_CONFIG, "unit '%s' ends with '/', '*' or '.'", unit);
+    if (!(f > 0.0) || !isfinite(f))
+        return ds_error_set(err, DS_ERR_CONFIG, "unit '%s' is out of range", unit);
     *factor = f;
     *dim = d;
     return DS_OK;
