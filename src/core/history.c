@@ -5,8 +5,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* cap is a power of two, so the ring index is a mask, not a division */
 static const ds_hist_sample *at(const ds_history *h, size_t i) {
-    return &h->buf[(h->head + i) % h->cap];
+    return &h->buf[(h->head + i) & (h->cap - 1)];
 }
 
 double ds_history_theta(const ds_history *h, const ds_hist_sample *s) {
@@ -52,37 +53,38 @@ static int grow(ds_history *h) {
 
 int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
     if (replace_last && h->count >= 2) {
-        h->buf[(h->head + h->count - 1) % h->cap] = *s;
+        h->buf[(h->head + h->count - 1) & (h->cap - 1)] = *s;
         return 0;
     }
     /* drop samples no lookup can reach any more: keep the interval holding
      * the cursor and everything within keep_angle of the newest sample */
     const double oldest_needed = ds_history_theta(h, s) - h->keep_angle;
     while (h->count > 2 && h->cursor > 0 && ds_history_theta(h, at(h, 1)) < oldest_needed) {
-        h->head = (h->head + 1) % h->cap;
+        h->head = (h->head + 1) & (h->cap - 1);
         h->count--;
         h->nominal_kept = 0;
         h->cursor--;
     }
     if (h->count == h->cap && grow(h) != 0) return -1;
-    h->buf[(h->head + h->count) % h->cap] = *s;
+    h->buf[(h->head + h->count) & (h->cap - 1)] = *s;
     h->count++;
     return 0;
 }
 
-/* Cubic Hermite interpolation on [a, b] at fraction u, and its derivative
- * with respect to time. */
-static void hermite(double u, double dt, double p0, double d0, double p1, double d1, double *p,
-                    double *d) {
-    double u2 = u * u, u3 = u2 * u;
-    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u;
-    double h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-    *p = h00 * p0 + h10 * dt * d0 + h01 * p1 + h11 * dt * d1;
-    if (d) {
-        double g00 = (6 * u2 - 6 * u) / dt, g10 = 3 * u2 - 4 * u + 1;
-        double g01 = (-6 * u2 + 6 * u) / dt, g11 = 3 * u2 - 2 * u;
-        *d = g00 * p0 + g10 * d0 + g01 * p1 + g11 * d1;
-    }
+/* A cubic on one interval in monomial form, c0 + c1 u + c2 u^2 + c3 u^3
+ * over u in [0, 1], from Hermite end values and time derivatives. */
+typedef struct cubic { double c0, c1, c2, c3; } cubic;
+
+static cubic hermite_cubic(double dt, double p0, double d0, double p1, double d1) {
+    const double m0 = d0 * dt, m1 = d1 * dt, dp = p1 - p0;
+    return (cubic){p0, m0, 3.0 * dp - 2.0 * m0 - m1, -2.0 * dp + m0 + m1};
+}
+static double cubic_value(const cubic *c, double u) {
+    return c->c0 + u * (c->c1 + u * (c->c2 + u * c->c3));
+}
+/* derivative with respect to u */
+static double cubic_slope(const cubic *c, double u) {
+    return c->c1 + u * (2.0 * c->c2 + u * 3.0 * c->c3);
 }
 
 /* Finds u in [0,1] with theta(u) = target on interval [a, b] (theta(a) <=
@@ -90,35 +92,39 @@ static void hermite(double u, double dt, double p0, double d0, double p1, double
 static double solve_interval(const ds_history *h, const ds_hist_sample *a,
                              const ds_hist_sample *b, double target) {
     const double dt = b->t - a->t;
-    /* theta = omega0 t + phi; work with phi relative to the target */
     const double f0 = ds_history_theta(h, a) - target, f1 = ds_history_theta(h, b) - target;
     if (f0 >= 0.0) return 0.0;
     if (f1 <= 0.0) return 1.0;
+    /* theta(u) - target as a cubic in u */
+    cubic f = hermite_cubic(dt, f0, h->omega0 + a->dphi, f1, h->omega0 + b->dphi);
     /* |f| below the rounding of theta itself cannot be improved */
     const double ftol = 8.0 * 2.2e-16 * (fabs(target) + 1.0);
     double lo = 0.0, hi = 1.0, u = f0 / (f0 - f1);
     for (int iter = 0; iter < 60; iter++) {
-        double phi, dphi;
-        hermite(u, dt, a->phi, a->dphi, b->phi, b->dphi, &phi, &dphi);
-        double f = h->omega0 * (a->t + u * dt) + phi - target;
-        if (fabs(f) <= ftol) return u;
-        if (f < 0.0) lo = u; else hi = u;
-        double df = (h->omega0 + dphi) * dt;
-        double next = (df > 0.0) ? u - f / df : 0.5 * (lo + hi);
+        double fu = cubic_value(&f, u);
+        if (fabs(fu) <= ftol) return u;
+        if (fu < 0.0) lo = u; else hi = u;
+        double df = cubic_slope(&f, u);
+        double next = (df > 0.0) ? u - fu / df : 0.5 * (lo + hi);
         if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
-        if (fabs(next - u) < 1e-13) return next;
+        /* Newton converges quadratically: once a step is below 1e-9 of
+         * the interval, the next would change u by ~1e-18 */
+        if (fabs(next - u) < 1e-9) return next;
         u = next;
     }
     return u;
 }
 
-static void evaluate(const ds_history *h, const ds_hist_sample *a, const ds_hist_sample *b,
-                     double u, double *t, double *ub, double *dub, double *phi, double *dphi) {
+static void evaluate(const ds_hist_sample *a, const ds_hist_sample *b, double u, double *t,
+                     double *ub, double *dub, double *phi, double *dphi) {
     const double dt = b->t - a->t;
+    cubic cu = hermite_cubic(dt, a->ub, a->dub, b->ub, b->dub);
+    cubic cp = hermite_cubic(dt, a->phi, a->dphi, b->phi, b->dphi);
     *t = a->t + u * dt;
-    hermite(u, dt, a->ub, a->dub, b->ub, b->dub, ub, dub);
-    hermite(u, dt, a->phi, a->dphi, b->phi, b->dphi, phi, dphi);
-    (void)h;
+    *ub = cubic_value(&cu, u);
+    *dub = cubic_slope(&cu, u) / dt;
+    *phi = cubic_value(&cp, u);
+    *dphi = cubic_slope(&cp, u) / dt;
 }
 
 static void fill_delayed(const ds_history *h, double t, double ub, double dub, double phi,
@@ -156,7 +162,7 @@ int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
         t = b->t; ub = b->ub; dub = b->dub; phi = b->phi; dphi = b->dphi;
     } else {
         double u = solve_interval(h, a, b, theta_target);
-        evaluate(h, a, b, u, &t, &ub, &dub, &phi, &dphi);
+        evaluate(a, b, u, &t, &ub, &dub, &phi, &dphi);
     }
     fill_delayed(h, t, ub, dub, phi, dphi, out);
     return 0;
@@ -187,6 +193,6 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
         return 0;
     }
     double u = solve_interval(h, a, b, theta), dub, phi, dphi;
-    evaluate(h, a, b, u, t, ub, &dub, &phi, &dphi);
+    evaluate(a, b, u, t, ub, &dub, &phi, &dphi);
     return 0;
 }

@@ -33,10 +33,10 @@ void ds_params_defaults(ds_physical_params *p) {
         .drillpipe_inner_radius = 0.075,
         .heavy_outer_radius = 0.084,
         .heavy_inner_radius = 0.057,
-        .mass = NAN,
-        .inertia = NAN,
-        .torsional_stiffness = NAN,
-        .axial_stiffness = NAN,
+        .mass = (double)NAN,
+        .inertia = (double)NAN,
+        .torsional_stiffness = (double)NAN,
+        .axial_stiffness = (double)NAN,
         .axial_damping = 67.7e3,
     };
     p->tool = (ds_tool_params){
@@ -47,9 +47,9 @@ void ds_params_defaults(ds_physical_params *p) {
         .lead_angle = PI / 4.0,
         .spring_stiffness = 9.5e5,
         .damping = 14.3e3,
-        .lower_mass = NAN,
-        .lower_inertia = NAN,
-        .lead = NAN,
+        .lower_mass = (double)NAN,
+        .lower_inertia = (double)NAN,
+        .lead = (double)NAN,
     };
     p->drive = (ds_drive_params){.rotary_speed = 50.0 * RPM, .rop = 20.0 * FT_PER_HR};
 }

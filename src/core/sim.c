@@ -100,10 +100,13 @@ struct ds_sim {
     int done;           /* the run ended (duration reached or stopped) */
 
     /* integrals over the averaging window */
-    double acc_time, acc_delta, acc_wf, acc_torque;
-    double acc_regime[DS_REGIME_COUNT];
+    /* trapezoid integrals of the state and of zhat per regime: every
+     * averaged quantity is affine in (X, zhat) within a regime, so its mean
+     * follows from these at the end (no per-step force evaluation) */
+    double acc_time[DS_REGIME_COUNT];
+    double acc_X[DS_REGIME_COUNT][DS_MAX_X];
+    double acc_z[DS_REGIME_COUNT];
     double vmin, vmax, wmin, wmax, cmin, cmax;
-    observation obs; /* at tau, in the current regime */
     ds_sim_stats stats;
 };
 
@@ -220,24 +223,23 @@ static void describe_state(const ds_sim *s, double tau, const double *X, double 
 
 /* ---- statistics ---------------------------------------------------------- */
 
-static void accumulate(ds_sim *s, double tau0, const observation *a, double tau1,
-                       const observation *b, ds_regime r, const double *X1) {
+static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, double tau1,
+                       const double *X1, double z1) {
     if (tau1 <= s->tau_avg) return;
-    double lo = tau0, wa = 0.0;
-    if (tau0 < s->tau_avg) { /* window starts inside this step */
-        wa = (s->tau_avg - tau0) / (tau1 - tau0);
-        lo = s->tau_avg;
-    }
-    const double dt = tau1 - lo;
-    /* trapezoid with the start value interpolated to the window start */
-#define TRAP(field) (0.5 * dt * ((1.0 - wa) * a->field + wa * b->field + b->field))
-    s->acc_time += dt;
-    s->acc_delta += TRAP(delta);
-    s->acc_wf += 0.5 * dt * ((1.0 - wa) * (1.0 - a->g) + wa * (1.0 - b->g) + (1.0 - b->g));
-    s->acc_torque += TRAP(torque);
-#undef TRAP
-    s->acc_regime[r] += dt;
     const ds_model *m = &s->model;
+    const int nx = m->nx;
+    const ds_regime r = s->regime;
+    /* trapezoid; a window starting inside the step starts from the value
+     * interpolated there */
+    double w0 = 0.0, dt = tau1 - tau0;
+    if (tau0 < s->tau_avg) {
+        w0 = (s->tau_avg - tau0) / (tau1 - tau0);
+        dt = tau1 - s->tau_avg;
+    }
+    const double ha = 0.5 * dt * (1.0 - w0), hb = 0.5 * dt * (1.0 + w0);
+    s->acc_time[r] += dt;
+    for (int i = 0; i < nx; i++) s->acc_X[r][i] += ha * X0[i] + hb * X1[i];
+    s->acc_z[r] += ha * z0 + hb * z1;
     double v = m->g.v0 + X1[bit_axial(m)], w = m->g.omega0 + X1[bit_rot(m)];
     double c = (m->kind == DS_MODEL_TOOL) ? X1[0] - X1[1] : 0.0;
     if (v < s->vmin) s->vmin = v;
@@ -246,6 +248,46 @@ static void accumulate(ds_sim *s, double tau0, const observation *a, double tau1
     if (w > s->wmax) s->wmax = w;
     if (c < s->cmin) s->cmin = c;
     if (c > s->cmax) s->cmax = c;
+}
+
+/* Time means of delta, g and T/C from the per-regime integrals. */
+static observation mean_observation(const ds_sim *s, double *total_time) {
+    const ds_model *m = &s->model;
+    const ds_groups *g = &m->g;
+    const double n = (double)g->n;
+    observation sum = {0.0, 0.0, 0.0};
+    double T = 0.0;
+    for (int r = 0; r < DS_REGIME_COUNT; r++) {
+        const double t = s->acc_time[r];
+        if (t <= 0.0) continue;
+        const ds_regime_system *sys = &m->regime[r];
+        double q = 0.0, gi = sys->g.c * t + sys->g.z * s->acc_z[r];
+        for (int i = 0; i < m->nq; i++) q += m->cz[i] * s->acc_X[r][i];
+        for (int i = 0; i < m->nx; i++) gi += sys->g.x[i] * s->acc_X[r][i];
+        const double delta = g->delta0 * t + q - s->acc_z[r];
+        double torque;
+        if (r == DS_REGIME_TORSIONAL_STICK) {
+            torque = sys->torque.c * t + sys->torque.z * s->acc_z[r];
+            for (int i = 0; i < m->nx; i++) torque += sys->torque.x[i] * s->acc_X[r][i];
+        } else {
+            torque = n * delta + n * g->beta * g->lambda_n * (t - gi);
+        }
+        if (!m->bit_rock) {
+            gi = t;
+            torque = 0.0;
+        }
+        sum.delta += delta;
+        sum.g += gi;
+        sum.torque += torque;
+        T += t;
+    }
+    *total_time = T;
+    if (T > 0.0) {
+        sum.delta /= T;
+        sum.g /= T;
+        sum.torque /= T;
+    }
+    return sum;
 }
 
 /* ---- history interface ---------------------------------------------------- */
@@ -427,7 +469,6 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
         s->held_samples = 0;
         if (memcmp(before, s->X, sizeof before) != 0 && push_history(s, s->tau, s->X) != 0)
             return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
-        s->obs = observe(m, s->X, s->zhat, to);
         s->stats.events++;
         if (jump != 0.0 && fabs(jump) > 1e-12) s->stats.impulsive_entries++;
         if (s->opt.on_event) {
@@ -478,8 +519,10 @@ static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
     /* corrector: the quadratic term through the delayed value at the end */
     const double z2 = (z1 - z0 - dz0 * h) / (h * h);
     for (int i = 0; i < nx; i++) X1[i] += P->g2[i] * z2;
-    if (delayed_input(s, bit_theta(s, tau0 + h, X1), &z1, &slope1, &tau_d1) != 0)
-        return delay_failure(s, err);
+    /* the correction moves the angle by O(h^3): follow it to first order
+     * (the second-order remainder is far below the step's error) */
+    const double dtheta_corr = P->g2[m->it] * z2;
+    z1 += slope1 * dtheta_corr;
     double sum = 0.0;
     for (int i = 0; i < nx; i++) sum += X1[i];
     if (!isfinite(sum) || !isfinite(z1))
@@ -517,9 +560,7 @@ static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
             dense_init(&d, s, h, s->X, X1, z0, dz0, z2, z1);
             emit_samples(s, &d, tau0, tau0 + h, s->tau_d, tau_d1);
         }
-        observation o1 = observe(m, X1, z1, s->regime);
-        accumulate(s, tau0, &s->obs, tau0 + h, &o1, s->regime, X1);
-        s->obs = o1;
+        accumulate(s, tau0, s->X, z0, tau0 + h, X1, z1);
         s->tau = tau0 + h;
         memcpy(s->X, X1, sizeof(double) * (size_t)nx);
         s->zhat = z1;
@@ -539,8 +580,7 @@ static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
         return delay_failure(s, err);
     if (first_sigma > 0.0) {
         emit_samples(s, &d, tau0, tau_e, s->tau_d, tau_d1);
-        observation oe = observe(m, Xe, ze, s->regime);
-        accumulate(s, tau0, &s->obs, tau_e, &oe, s->regime, Xe);
+        accumulate(s, tau0, s->X, z0, tau_e, Xe, ze);
     }
     s->tau = tau_e;
     memcpy(s->X, Xe, sizeof(double) * (size_t)nx);
@@ -633,7 +673,6 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
     s->vmin = s->wmin = s->cmin = INFINITY;
     s->vmax = s->wmax = s->cmax = -INFINITY;
     s->regime = initial_regime(s);
-    s->obs = observe(&s->model, s->X, s->zhat, s->regime);
     for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++)
         s->armed[k] = event_value(&s->model, s->regime, REGIME_EVENTS[s->regime][k], s->X,
                                   s->zhat) > EVENT_TOL;
@@ -705,17 +744,18 @@ void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     const ds_groups *g = &s->model.g;
     const ds_bit_params *b = &s->phys.bit;
     const double n = (double)b->blades, a = b->radius, eps = b->specific_energy;
-    const double T = s->acc_time;
+    double T;
+    const observation mean = mean_observation(s, &T);
     const double Ls = g->L_star, vs = g->L_star / g->t_star;
     o->t_end = s->tau * g->t_star;
     o->window = T * g->t_star;
-    const double nan = NAN;
-    o->doc_mean = T > 0 ? Ls * s->acc_delta / T : nan;
+    const double nan = (double)NAN;
+    o->doc_mean = T > 0 ? Ls * mean.delta : nan;
     o->wc_mean = n * a * b->zeta * eps * o->doc_mean;
-    o->wf_mean = T > 0 ? g->wf_max * s->acc_wf / T : nan;
+    o->wf_mean = T > 0 ? g->wf_max * (1.0 - mean.g) : nan;
     if (!s->model.bit_rock) o->wc_mean = o->wf_mean = 0.0;
     o->wob_mean = o->wc_mean + o->wf_mean;
-    o->tob_mean = T > 0 ? s->phys.string.torsional_stiffness * s->acc_torque / T : nan;
+    o->tob_mean = T > 0 ? s->phys.string.torsional_stiffness * mean.torque : nan;
     o->tc_mean = s->model.bit_rock ? 0.5 * n * a * a * eps * o->doc_mean : 0.0;
     o->tf_mean = o->tob_mean - o->tc_mean;
     o->bit_velocity_min = s->vmin * vs;
@@ -725,7 +765,7 @@ void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     o->contraction_min = s->cmin * Ls;
     o->contraction_max = s->cmax * Ls;
     for (int r = 0; r < DS_REGIME_COUNT; r++)
-        o->regime_fraction[r] = T > 0 ? s->acc_regime[r] / T : nan;
+        o->regime_fraction[r] = T > 0 ? s->acc_time[r] / T : nan;
     o->axial_stick_fraction =
         o->regime_fraction[DS_REGIME_AXIAL_STICK] + o->regime_fraction[DS_REGIME_TORSIONAL_STICK];
     o->torsional_stick_fraction = o->regime_fraction[DS_REGIME_TORSIONAL_STICK];
@@ -747,7 +787,7 @@ int ds_sim_profile(const ds_sim *s, double span, int n_points, double *depth) {
             depth[k] = (m->g.v0 * t + ub - y_now) * m->g.L_star;
             valid++;
         } else {
-            depth[k] = NAN;
+            depth[k] = (double)NAN;
         }
     }
     return valid;

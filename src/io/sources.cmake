@@ -1,6 +1,8 @@
 # Sources of src/io (config, files, PNG/CSV/JSON/HTML writers), listed explicitly.
 set(DS_IO_SOURCES
   src/io/file.c
+  src/io/csv.c
+  src/io/json.c
   src/io/units.c
   src/io/ini.c
   src/io/config.c

@@ -1,0 +1,37 @@
+/* ds_json: a small streaming JSON writer (objects, arrays, numbers that
+ * round-trip with %.17g, escaped strings; non-finite numbers become null). */
+#ifndef DS_JSON_H
+#define DS_JSON_H
+
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { DS_JSON_MAX_DEPTH = 32 };
+
+typedef struct ds_json {
+    FILE *fp;
+    int depth;
+    int count[DS_JSON_MAX_DEPTH]; /* members written at each level */
+} ds_json;
+
+void ds_json_init(ds_json *j, FILE *fp);
+/* key is the member name inside an object, NULL inside an array or at top */
+void ds_json_begin_object(ds_json *j, const char *key);
+void ds_json_end_object(ds_json *j);
+void ds_json_begin_array(ds_json *j, const char *key);
+void ds_json_end_array(ds_json *j);
+void ds_json_number(ds_json *j, const char *key, double v);
+void ds_json_integer(ds_json *j, const char *key, long long v);
+void ds_json_string(ds_json *j, const char *key, const char *s);
+void ds_json_bool(ds_json *j, const char *key, int v);
+void ds_json_null(ds_json *j, const char *key);
+/* Writes s as a JSON string literal (quotes included) to fp. */
+void ds_json_write_string(FILE *fp, const char *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
