@@ -1,7 +1,6 @@
 #version 330 core
-// ds_canvas: coverage from the distance to the segment (a capsule, so joins
-// are round and never gap), times the dash coverage along the polyline.
-// Fills use half width 1e6: coverage 1 everywhere, edges from multisampling.
+// ds_canvas, dashed lines: the capsule coverage of canvas.frag times the
+// dash coverage along the polyline.
 in vec2 v_local;
 flat in vec3 v_seg;
 flat in vec4 v_dash;

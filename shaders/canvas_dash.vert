@@ -1,5 +1,5 @@
 #version 330 core
-// ds_canvas: every 2-D primitive is a quad or triangle in pixel coordinates
+// ds_canvas, dashed lines: every 2-D primitive is a quad or triangle in pixel coordinates
 // (origin top-left, y down) carrying the frame of the segment it belongs to.
 layout(location = 0) in vec2 a_pos;    // pixels
 layout(location = 1) in vec2 a_local;  // position along / across the segment [px]

@@ -77,7 +77,7 @@ ds_transform ds_transform_data_to_rect(double x0, double x1, double y0, double y
 
 typedef struct ds_canvas ds_canvas;
 
-/* Compiles the canvas shaders (canvas.vert/.frag) in the current context.
+/* Compiles the canvas shaders (canvas.*, canvas_dash.*) in the current context.
  * *out is owned by the caller (ds_canvas_free).  DS_ERR_GL / DS_ERR_NOMEM. */
 int ds_canvas_create(ds_canvas **out, ds_error *err);
 /* Frees GL objects (the creating context must be current) and memory; NULL ok. */

@@ -1,5 +1,7 @@
-/* ds_canvas: CPU-batched anti-aliased 2-D drawing, one shader for lines,
- * circles and fills (see shaders/canvas.frag for the coverage model). */
+/* ds_canvas: CPU-batched anti-aliased 2-D drawing.  One vertex format and
+ * two programs: canvas.* for solid lines, circles and fills, canvas_dash.*
+ * for dashed lines (see the shaders for the coverage model); the solid one
+ * has fewer inputs, which is what llvmpipe's per-triangle cost depends on. */
 #include "drillscope/ds_canvas.h"
 
 #include <math.h>
@@ -24,6 +26,7 @@ typedef struct vertex {
 
 typedef struct batch {
     int first;        /* first index */
+    int dashed;       /* program: 0 solid, 1 dashed */
     int clipped;      /* scissor on? */
     int clip[4];      /* x, y (top-left origin), w, h in pixels */
 } batch;
@@ -35,8 +38,8 @@ typedef struct paint {
 } paint;
 
 struct ds_canvas {
-    GLuint program, vao, vbo, ibo;
-    GLint u_target;
+    GLuint program[2], vao, vbo, ibo; /* program[dashed] */
+    GLint u_target[2];
     size_t vbo_bytes, ibo_bytes; /* GPU buffer capacities */
     vertex *v;
     unsigned int *idx;
@@ -95,9 +98,9 @@ static void fail(ds_canvas *c, int code, const char *what) {
     if (c->error.code == DS_OK) ds_error_set(&c->error, code, "canvas: %s", what);
 }
 
-/* Opens a batch for the current clip if the clip changed since the last. */
-static int sync_batch(ds_canvas *c) {
-    if (c->nb > 0 && !c->clip_changed) return 1;
+/* Opens a batch if the clip or the program changed since the last one. */
+static int sync_batch(ds_canvas *c, int dashed) {
+    if (c->nb > 0 && !c->clip_changed && c->b[c->nb - 1].dashed == dashed) return 1;
     if (c->nb == 0 || c->b[c->nb - 1].first != c->ni) {
         if (c->nb + 1 > c->cap_b) {
             batch *q = grow(c->b, &c->cap_b, c->nb + 1, sizeof *q);
@@ -108,6 +111,7 @@ static int sync_batch(ds_canvas *c) {
     }
     batch *b = &c->b[c->nb - 1];
     b->first = c->ni;
+    b->dashed = dashed;
     b->clipped = c->clip_depth > 0;
     if (b->clipped) {
         const float *r = c->clip[c->clip_depth - 1];
@@ -122,11 +126,11 @@ static int sync_batch(ds_canvas *c) {
     return 1;
 }
 
-/* Room for nv vertices and ni indices; returns the first new vertex, or NULL
- * (sticky error set). */
-static vertex *reserve(ds_canvas *c, int nv, int ni) {
+/* Room for nv vertices and ni indices drawn with program[dashed]; returns
+ * the first new vertex, or NULL (sticky error set). */
+static vertex *reserve(ds_canvas *c, int nv, int ni, int dashed) {
     if (c->error.code != DS_OK) return NULL;
-    if (!sync_batch(c)) goto oom;
+    if (!sync_batch(c, dashed)) goto oom;
     if (c->nv + nv > c->cap_v) {
         vertex *q = grow(c->v, &c->cap_v, c->nv + nv, sizeof *q);
         if (!q) goto oom;
@@ -188,7 +192,7 @@ static void quad_indices(ds_canvas *c) {
  * zero-length segment is a disc. */
 static void capsule(ds_canvas *c, float x0, float y0, float x1, float y1, float hw, float s0,
                     const paint *p) {
-    vertex *v = reserve(c, 4, 6);
+    vertex *v = reserve(c, 4, 6, p->dash[0] > 0.0f);
     if (!v) return;
     float dx = x1 - x0, dy = y1 - y0;
     float len = sqrtf(dx * dx + dy * dy);
@@ -214,7 +218,7 @@ static void map(const ds_canvas *c, double x, double y, float *px, float *py) {
 /* Filled triangle fan over n points, in pixels or transformed. */
 static void fan(ds_canvas *c, const float *xy, int n, int transform, const paint *p) {
     if (n < 3) return;
-    vertex *v = reserve(c, n, 3 * (n - 2));
+    vertex *v = reserve(c, n, 3 * (n - 2), 0);
     if (!v) return;
     for (int i = 0; i < n; i++) {
         float px = xy[2 * i], py = xy[2 * i + 1];
@@ -512,8 +516,11 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err) {
         drop_pending(c);
         return DS_OK;
     }
-    glUseProgram(c->program);
-    glUniform2f(c->u_target, (float)c->width, (float)c->height);
+    for (int k = 0; k < 2; k++) {
+        glUseProgram(c->program[k]);
+        glUniform2f(c->u_target[k], (float)c->width, (float)c->height);
+    }
+    int current = 1;
     glBindVertexArray(c->vao);
     glBindBuffer(GL_ARRAY_BUFFER, c->vbo);
     upload(GL_ARRAY_BUFFER, &c->vbo_bytes, c->v, (size_t)c->nv * sizeof *c->v);
@@ -526,6 +533,10 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err) {
         const batch *b = &c->b[i];
         int end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
         if (end <= b->first) continue;
+        if (b->dashed != current) {
+            current = b->dashed;
+            glUseProgram(c->program[current]);
+        }
         if (b->clipped) {
             glEnable(GL_SCISSOR_TEST);
             glScissor(b->clip[0], c->height - b->clip[1] - b->clip[3], b->clip[2], b->clip[3]);
@@ -552,12 +563,14 @@ int ds_canvas_create(ds_canvas **out, ds_error *err) {
     if (!c) return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory");
     ds_strokes_init(&c->strokes);
     c->t = ds_transform_identity();
-    int rc = ds_shader_program("canvas.vert", "canvas.frag", &c->program, err);
+    int rc = ds_shader_program("canvas.vert", "canvas.frag", &c->program[0], err);
+    if (rc == DS_OK)
+        rc = ds_shader_program("canvas_dash.vert", "canvas_dash.frag", &c->program[1], err);
     if (rc != DS_OK) {
         ds_canvas_free(c);
         return rc;
     }
-    c->u_target = glGetUniformLocation(c->program, "u_target");
+    for (int k = 0; k < 2; k++) c->u_target[k] = glGetUniformLocation(c->program[k], "u_target");
     glGenVertexArrays(1, &c->vao);
     glGenBuffers(1, &c->vbo);
     glGenBuffers(1, &c->ibo);
@@ -578,7 +591,7 @@ int ds_canvas_create(ds_canvas **out, ds_error *err) {
                           (const void *)offsetof(vertex, rgba));
     glBindVertexArray(0);
     GLenum e = glGetError();
-    if (e != GL_NO_ERROR || c->u_target < 0) {
+    if (e != GL_NO_ERROR || c->u_target[0] < 0 || c->u_target[1] < 0) {
         ds_canvas_free(c);
         return ds_error_set(err, DS_ERR_GL, "canvas: cannot set up vertex arrays: %s",
                             e != GL_NO_ERROR ? ds_gl_error_name(e) : "u_target not found");
@@ -592,7 +605,8 @@ void ds_canvas_free(ds_canvas *c) {
     if (c->vao) glDeleteVertexArrays(1, &c->vao);
     if (c->vbo) glDeleteBuffers(1, &c->vbo);
     if (c->ibo) glDeleteBuffers(1, &c->ibo);
-    ds_shader_delete(c->program);
+    ds_shader_delete(c->program[0]);
+    ds_shader_delete(c->program[1]);
     ds_strokes_free(&c->strokes);
     free(c->v);
     free(c->idx);

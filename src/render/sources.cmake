@@ -4,4 +4,5 @@ set(DS_RENDER_SOURCES
   src/render/gl_backend.c
   src/render/shader.c
   src/render/canvas.c
+  src/render/render_bench.c
 )
