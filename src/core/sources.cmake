@@ -6,4 +6,5 @@ set(DS_CORE_SOURCES
   src/core/model.c
   src/core/history.c
   src/core/sim.c
+  src/core/record.c
 )
