@@ -1,9 +1,11 @@
 /* ds_png: libpng writer and reader.
  *
- * Defaults, measured on a 1280x720 plot figure (ds_bench_render_base): zlib
- * level 1 with the SUB filter and the Z_RLE strategy encodes in a fraction
- * of the time of libpng's defaults (level 6, adaptive filters), for files
- * within a few tens of percent of their size: plots are mostly flat colour.
+ * Defaults, measured on a 1280x720 plot figure (ds_bench_render_base, Mesa
+ * 22.3 / zlib 1.2.13, 2 cores): zlib level 1 with filter NONE takes ~8 ms
+ * and 176 KiB, against ~33 ms and 170 KiB for libpng's defaults (level 6,
+ * adaptive filters).  On flat plot backgrounds NONE beat SUB in both time
+ * and size, and Z_RLE was no faster than the default strategy within the
+ * noise while making files ~15% larger.
  *
  * libpng reports errors by longjmp: every object a longjmp can skip is either
  * created before setjmp and unchanged after it, or volatile. */
@@ -20,7 +22,7 @@
 #include "drillscope/ds_file.h"
 
 ds_png_options ds_png_options_default(void) {
-    ds_png_options o = {1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_RLE, NULL, NULL, NULL};
+    ds_png_options o = {1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT, NULL, NULL, NULL};
     return o;
 }
 

@@ -232,10 +232,10 @@ int ds_bench_render_base(FILE *out, ds_error *err) {
     if (rc == DS_OK) rc = bench_figure(out, panels, 4, rgb, path, err);
 
     static const struct { const char *name; int level; ds_png_filter f; ds_png_strategy s; } enc[] = {
-        {"level 1, SUB, Z_RLE (default)", 1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_RLE},
+        {"level 1, NONE, default strategy (default)", 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT},
         {"level 1, NONE, Z_RLE", 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_RLE},
+        {"level 1, SUB, Z_RLE", 1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_RLE},
         {"level 1, SUB, default strategy", 1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_DEFAULT},
-        {"level 1, NONE, default strategy", 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT},
         {"level 6, adaptive filters (libpng default)", 6, DS_PNG_FILTER_ALL, DS_PNG_STRATEGY_DEFAULT},
     };
     for (size_t i = 0; i < sizeof enc / sizeof enc[0] && rc == DS_OK; i++) {
