@@ -100,7 +100,10 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
                   const ds_sim_options *opt, ds_sim **out, ds_error *err);
 void ds_sim_free(ds_sim *sim);
 
-/* Integrates until the time reaches t_end (clamped to the run's duration).
+/* Integrates until the time is exactly t_end (clamped to the run's
+ * duration); the last step is shortened to land on it.  Advancing in pieces
+ * changes the step grid, so results differ from one ds_sim_run by the
+ * integration error only.
  * Returns DS_OK, a DS_STOP_* code (the run is over; stats say why) or an
  * error < 0. */
 int ds_sim_advance(ds_sim *sim, double t_end, ds_error *err);

@@ -702,11 +702,12 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
     const double eps = 1e-12 * (1.0 + s->tau_end);
     unsigned polls = 0;
     while (s->tau < target - eps) {
-        const double remaining = s->tau_end - s->tau;
+        const double remaining = target - s->tau;
         const ds_propagator *P = &s->prop[s->regime];
         ds_propagator last;
         if (remaining < s->h * (1.0 + 1e-9)) {
-            /* the run's final step is cut to end on the duration */
+            /* the last step is cut to end exactly on the target, so a caller
+             * advancing frame by frame sees the state at the frame's time */
             ds_propagator_compute(&s->model, s->regime, remaining, &last);
             P = &last;
         }
