@@ -55,8 +55,8 @@ target_compile_definitions(drillscope PRIVATE DS_VERSION="${PROJECT_VERSION}"
 target_link_libraries(drillscope PUBLIC PkgConfig::OSMESA PkgConfig::PNG Threads::Threads m)
 set_target_properties(drillscope PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-add_executable(drillscope_cli src/cli/main.c ${DS_CLI_EXTRA_SOURCES})
-include(src/cli/sources.cmake OPTIONAL)
+include(src/cli/sources.cmake)
+add_executable(drillscope_cli ${DS_CLI_SOURCES})
 set_target_properties(drillscope_cli PROPERTIES OUTPUT_NAME drillscope)
 target_include_directories(drillscope_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(drillscope_cli PRIVATE ${DS_WARNINGS})

@@ -516,7 +516,7 @@ static void test_keys(void) {
     CHECK(contains(doc, "default 0.16 m, > 0 m"));
     CHECK(contains(doc, "default 50 rpm"));
     CHECK(contains(doc, "default 20 ft/hr"));
-    CHECK(contains(doc, "default 2 ms"));
+    CHECK(contains(doc, "default 5 ms"));
     CHECK(contains(doc, "default 45 deg, > 0 deg and < 90 deg"));
     CHECK(contains(doc, "default derived from the geometry"));
     CHECK(contains(doc, "benchmark|tool"));

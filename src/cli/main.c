@@ -1,12 +1,59 @@
-/* drillscope command-line program: subcommands over the library. */
+/* drillscope: command-line program; one subcommand per job. */
 #include <stdio.h>
 #include <string.h>
 
+#include "cli/cli.h"
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command COMMANDS[] = {
+    {"params", ds_cmd_params, "print physical parameters, scales and Table 1 groups"},
+    {"simulate", ds_cmd_simulate, "run one scenario; write its samples (CSV) and averages (JSON)"},
+    {"keys", ds_cmd_keys, "list every configuration key with unit, default and range"},
+    {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
+};
+static const int N_COMMANDS = (int)(sizeof COMMANDS / sizeof COMMANDS[0]);
+
+static void usage(FILE *out) {
+    fprintf(out,
+            "usage: drillscope COMMAND [OPTIONS]\n"
+            "\n"
+            "Drillstring dynamics with and without an antistall tool (Vromen et al.):\n"
+            "simulation, figures, animations and a report, rendered offscreen.\n"
+            "\n"
+            "commands:\n");
+    for (int i = 0; i < N_COMMANDS; i++)
+        fprintf(out, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
+    fprintf(out,
+            "\n"
+            "'drillscope COMMAND --help' describes a command.  --version prints the version.\n"
+            "\n"
+            "exit status: 0 success; 1 a simulation left the model's domain or a scenario\n"
+            "failed; 2 bad command line or configuration; 3 an output could not be written;\n"
+            "4 no OpenGL/OSMesa context; 130 interrupted.\n");
+}
+
 int main(int argc, char **argv) {
-    if (argc > 1 && strcmp(argv[1], "--version") == 0) {
-        printf("drillscope %s\n", DS_VERSION);
-        return 0;
+    if (argc < 2) {
+        usage(stderr);
+        return DS_EXIT_USAGE;
     }
-    fprintf(stderr, "usage: drillscope COMMAND ...\n");
-    return 2;
+    if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
+        printf("drillscope %s\n", DS_VERSION);
+        return DS_EXIT_OK;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return DS_EXIT_OK;
+    }
+    for (int i = 0; i < N_COMMANDS; i++)
+        if (strcmp(argv[1], COMMANDS[i].name) == 0) return COMMANDS[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "drillscope: unknown command '%s'\n\n", argv[1]);
+    usage(stderr);
+    return DS_EXIT_USAGE;
 }

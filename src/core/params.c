@@ -59,7 +59,7 @@ void ds_run_defaults(ds_run_settings *r) {
         .model = DS_MODEL_TOOL,
         .duration = 400.0,
         .average_from = 200.0,
-        .step = 2e-3,
+        .step = 5e-3,
         .sample_rate = 100.0,
         .bit_rock = 1,
         .initial = {0},

@@ -3,6 +3,7 @@ set(DS_IO_SOURCES
   src/io/file.c
   src/io/csv.c
   src/io/json.c
+  src/io/results.c
   src/io/units.c
   src/io/ini.c
   src/io/config.c

@@ -1,0 +1,57 @@
+/* cli: what the subcommands share: exit codes, option parsing, loading a
+ * scenario with --set overrides, progress/quiet. */
+#ifndef DS_CLI_H
+#define DS_CLI_H
+
+#include "drillscope/ds_config.h"
+#include "drillscope/ds_error.h"
+
+/* Exit codes (documented in README.md and --help). */
+enum {
+    DS_EXIT_OK = 0,
+    DS_EXIT_FAILED = 1,      /* a run left the model's domain, or a scenario failed */
+    DS_EXIT_USAGE = 2,       /* bad command line or configuration */
+    DS_EXIT_IO = 3,          /* an output could not be written */
+    DS_EXIT_GL = 4,          /* no OpenGL/OSMesa context */
+    DS_EXIT_INTERRUPTED = 130 /* SIGINT/SIGTERM */
+};
+
+/* Maps a ds_status to an exit code. */
+int ds_cli_exit_code(int status);
+
+/* Options every scenario command takes. */
+enum { DS_CLI_MAX_SETS = 256 };
+typedef struct ds_cli_common {
+    const char *config;      /* positional CONFIG */
+    const char *scenario;    /* --scenario NAME */
+    const char *sets[DS_CLI_MAX_SETS]; /* --set section.key=value */
+    int n_sets;
+    int quiet;               /* --quiet */
+} ds_cli_common;
+
+/* Consumes argv[*i] (and its value) if it is a common option or the
+ * positional config; returns 1 if consumed, 0 if not, -1 on a usage error
+ * (message printed). */
+int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const char *command);
+
+/* Loads the config and resolves the scenario; prints the error and returns
+ * the exit code on failure (0 on success). */
+int ds_cli_load_scenario(const ds_cli_common *c, ds_scenario *out);
+
+/* Prints "drillscope COMMAND: message" to stderr. */
+void ds_cli_error(const char *command, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* The value after an option, or NULL (message printed) if missing. */
+const char *ds_cli_value(int argc, char **argv, int *i, const char *command);
+
+/* Subcommands: each takes argv from its own name on. */
+int ds_cmd_params(int argc, char **argv);
+int ds_cmd_simulate(int argc, char **argv);
+int ds_cmd_keys(int argc, char **argv);
+int ds_cmd_bench(int argc, char **argv);
+
+#endif

@@ -1,0 +1,83 @@
+/* cli/common: option parsing and scenario loading shared by subcommands. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+int ds_cli_exit_code(int status) {
+    switch (status) {
+    case DS_OK: return DS_EXIT_OK;
+    case DS_STOP_BIT_BOUNCE:
+    case DS_STOP_BACKWARD_ROTATION:
+    case DS_STOP_NONFINITE: return DS_EXIT_FAILED;
+    case DS_STOP_INTERRUPTED: return DS_EXIT_INTERRUPTED;
+    case DS_ERR_USAGE:
+    case DS_ERR_CONFIG:
+    case DS_ERR_RANGE: return DS_EXIT_USAGE;
+    case DS_ERR_IO: return DS_EXIT_IO;
+    case DS_ERR_GL: return DS_EXIT_GL;
+    default: return DS_EXIT_FAILED;
+    }
+}
+
+void ds_cli_error(const char *command, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "drillscope %s: ", command);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+const char *ds_cli_value(int argc, char **argv, int *i, const char *command) {
+    if (*i + 1 >= argc) {
+        ds_cli_error(command, "%s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const char *command) {
+    const char *a = argv[*i];
+    if (strcmp(a, "--scenario") == 0) {
+        if (!(c->scenario = ds_cli_value(argc, argv, i, command))) return -1;
+        return 1;
+    }
+    if (strcmp(a, "--set") == 0) {
+        const char *v = ds_cli_value(argc, argv, i, command);
+        if (!v) return -1;
+        if (c->n_sets >= DS_CLI_MAX_SETS) {
+            ds_cli_error(command, "more than %d --set options", DS_CLI_MAX_SETS);
+            return -1;
+        }
+        c->sets[c->n_sets++] = v;
+        return 1;
+    }
+    if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+        c->quiet = 1;
+        return 1;
+    }
+    if (a[0] != '-' || strcmp(a, "-") == 0) {
+        if (c->config) {
+            ds_cli_error(command, "unexpected argument '%s' (the config is '%s')", a, c->config);
+            return -1;
+        }
+        c->config = a;
+        return 1;
+    }
+    return 0;
+}
+
+int ds_cli_load_scenario(const ds_cli_common *c, ds_scenario *out) {
+    ds_config *cfg = NULL;
+    ds_error err;
+    int rc = ds_config_load(c->config, &cfg, &err);
+    if (rc == DS_OK) rc = ds_config_resolve(cfg, c->scenario, c->sets, c->n_sets, out, &err);
+    ds_config_free(cfg);
+    if (rc != DS_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return ds_cli_exit_code(rc);
+    }
+    return 0;
+}

@@ -1,0 +1,9 @@
+# Sources of the drillscope program (src/cli), listed explicitly.
+set(DS_CLI_SOURCES
+  src/cli/main.c
+  src/cli/common.c
+  src/cli/cmd_params.c
+  src/cli/cmd_simulate.c
+  src/cli/cmd_keys.c
+  src/cli/cmd_bench.c
+)
