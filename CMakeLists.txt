@@ -69,6 +69,8 @@ install(TARGETS drillscope drillscope_cli
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/drillscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES configs/paper.ini DESTINATION ${CMAKE_INSTALL_DATADIR}/drillscope OPTIONAL)
+# relocatable: the .pc finds the prefix from its own place (cmake --install --prefix ...)
+file(RELATIVE_PATH DS_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
 configure_file(cmake/drillscope.pc.in ${PROJECT_BINARY_DIR}/drillscope.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/drillscope.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
