@@ -394,7 +394,7 @@ static int store_value(const ds_config_key *k, const char *v, int quoted, const 
                             k->name);
     switch (k->type) {
     case DS_KEY_NUMBER: {
-        double x;
+        double x = 0.0;
         int rc = parse_number(k, v, loc, &x, err);
         if (rc == DS_OK) memcpy(field, &x, sizeof x);
         return rc;
