@@ -7,4 +7,5 @@ set(DS_CORE_SOURCES
   src/core/history.c
   src/core/sim.c
   src/core/record.c
+  src/core/batch.c
 )

@@ -1,0 +1,47 @@
+/* ds_batch: many independent simulations on a pool of threads.
+ *
+ * Each job is one (parameters, settings) pair; job i's result lands in
+ * results[i] whatever thread ran it, and a simulation never depends on
+ * another, so the results are identical for any thread count. */
+#ifndef DS_BATCH_H
+#define DS_BATCH_H
+
+#include "drillscope/ds_sim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ds_batch_job {
+    ds_physical_params phys; /* resolved */
+    ds_run_settings run;
+} ds_batch_job;
+
+typedef struct ds_batch_result {
+    int rc;              /* ds_sim_run's code: DS_OK, DS_STOP_* (> 0) or an error (< 0) */
+    ds_sim_stats stats;
+    char error[DS_ERROR_MESSAGE_MAX]; /* the message when rc < 0 */
+} ds_batch_result;
+
+/* Called from worker threads (serialised by the batch) after each job. */
+typedef void (*ds_batch_progress_fn)(int done, int total, void *user);
+
+/* Runs n jobs on `threads` threads (0: one per online core).  Returns DS_OK
+ * when every job ran (their own outcomes are in results), DS_STOP_INTERRUPTED
+ * if cancel became nonzero, or DS_ERR_NOMEM/DS_ERR_INTERNAL. */
+int ds_batch_run(const ds_batch_job *jobs, int n, int threads, ds_batch_result *results,
+                 const volatile int *cancel, ds_batch_progress_fn progress, void *user,
+                 ds_error *err);
+
+/* Number of online cores (at least 1). */
+int ds_batch_default_threads(void);
+
+/* The prescribed ROP at which a sweep's averaged WOB crosses wob (linear
+ * interpolation between the bracketing points; rop and wob_mean in any
+ * consistent units, rop increasing).  NaN if the curve does not reach it. */
+double ds_batch_rop_at_wob(const double *rop, const double *wob_mean, int n, double wob);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
