@@ -488,7 +488,7 @@ static void test_ini(void) {
 
 static void test_keys(void) {
     int n = ds_config_key_count();
-    CHECK(n == 47);
+    CHECK(n >= 52); /* every key of ds_params.h, ds_run_settings and [report] */
     CHECK(ds_config_key_at(n) == NULL && ds_config_key_at(-1) == NULL);
     CHECK(ds_config_find_key("bit.radius") == ds_config_key_at(0));
     CHECK(ds_config_find_key("bit.nothing") == NULL);

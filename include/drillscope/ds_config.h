@@ -33,11 +33,23 @@ typedef struct ds_config ds_config;
 
 /* One resolved scenario: everything a run needs.  New settings (animation,
  * report) become fields here plus rows in the key table. */
+/* What `drillscope report` sweeps and reads off ([report] keys). */
+typedef struct ds_report_settings {
+    double sweep_from, sweep_to; /* prescribed ROP range of the V_0 sweeps [m/s] */
+    int sweep_points;            /* points per sweep, evenly spaced */
+    double target_wob;           /* <W> at which the ROP is read off (Fig. 7) [N] */
+    int threads;                 /* simulation threads; 0: one per core */
+} ds_report_settings;
+
+/* Fills the [report] defaults: 4..40 ft/hr in 19 points, 75 kN, all cores. */
+void ds_report_settings_defaults(ds_report_settings *r);
+
 typedef struct ds_scenario {
     char name[64];         /* "" for the base configuration */
     char description[256];
     ds_physical_params phys;
     ds_run_settings run;
+    ds_report_settings report;
 } ds_scenario;
 
 typedef enum ds_key_type {

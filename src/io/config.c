@@ -129,6 +129,17 @@ static const ds_config_key KEYS[] = {
     NUM("initial.tool_contraction_rate", run.initial.tool_contraction_rate, DS_DIM_VELOCITY,
         "m/s", ANY, "initial tool contraction rate (tool model)"),
 
+    NUM("report.sweep_from", report.sweep_from, DS_DIM_VELOCITY, "ft/hr", GT0,
+        "lowest prescribed ROP of the V_0 sweeps (Figs. 7, 8)"),
+    NUM("report.sweep_to", report.sweep_to, DS_DIM_VELOCITY, "ft/hr", GT0,
+        "highest prescribed ROP of the V_0 sweeps"),
+    INT("report.sweep_points", report.sweep_points, CLOSED(2.0, 10000.0),
+        "simulations per sweep, evenly spaced in ROP"),
+    NUM("report.target_wob", report.target_wob, DS_DIM_FORCE, "kN", GT0,
+        "averaged WOB at which the ROP of each model is read off (Fig. 7)"),
+    INT("report.threads", report.threads, CLOSED(0.0, 1024.0),
+        "simulation threads; 0: one per core (results do not depend on it)"),
+
     STR("scenario.description", description,
         "one line describing the scenario (write `description = \"...\"`)"),
 };
@@ -148,10 +159,17 @@ const ds_config_key *ds_config_find_key(const char *name) {
     return NULL;
 }
 
+void ds_report_settings_defaults(ds_report_settings *r) {
+    const double ft_per_hr = 0.3048 / 3600.0;
+    *r = (ds_report_settings){.sweep_from = 4.0 * ft_per_hr, .sweep_to = 40.0 * ft_per_hr,
+                              .sweep_points = 19, .target_wob = 75e3, .threads = 0};
+}
+
 static void scenario_defaults(ds_scenario *s) {
     memset(s, 0, sizeof *s);
     ds_params_defaults(&s->phys);
     ds_run_defaults(&s->run);
+    ds_report_settings_defaults(&s->report);
 }
 
 /* ---- names, suggestions, formatting ---------------------------------- */
