@@ -15,6 +15,7 @@ static const command COMMANDS[] = {
     {"simulate", ds_cmd_simulate, "run one scenario; write its samples (CSV) and averages (JSON)"},
     {"keys", ds_cmd_keys, "list every configuration key with unit, default and range"},
     {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
+    {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
 };
 static const int N_COMMANDS = (int)(sizeof COMMANDS / sizeof COMMANDS[0]);
 

@@ -5,4 +5,8 @@ set(DS_RENDER_SOURCES
   src/render/shader.c
   src/render/canvas.c
   src/render/render_bench.c
+  src/render/plot.c
+  src/render/plot_bench.c
+  src/render/esdiagram.c
+  src/render/figures.c
 )

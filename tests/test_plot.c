@@ -1,0 +1,229 @@
+/* ds_plot: nice ticks (edge cases), min/max decimation keeps a one-sample
+ * spike, and a rendered figure read back from PNG has its frame, a known
+ * data point and its legend box where the layout says.  Pixel checks are
+ * tolerant (anti-aliasing may change with Mesa). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drillscope/ds_plot.h"
+#include "ds_test.h"
+
+static int is_nice(double step) {
+    double e = floor(log10(step));
+    double m = step / pow(10.0, e);
+    return fabs(m - 1) < 1e-9 || fabs(m - 2) < 1e-9 || fabs(m - 5) < 1e-9 || fabs(m - 10) < 1e-9;
+}
+
+/* The invariants every tick set must satisfy. */
+static void check_ticks(double lo, double hi, int target) {
+    ds_ticks t;
+    CHECK(ds_plot_ticks(lo, hi, target, &t) == DS_OK);
+    CHECK(is_nice(t.step));
+    CHECK(t.count >= 2 && t.count <= DS_TICKS_MAX);
+    double a = fmin(lo, hi), b = fmax(lo, hi), tol = 1e-9 * t.step;
+    CHECK(ds_plot_tick_value(&t, 0) >= a - tol);
+    CHECK(ds_plot_tick_value(&t, t.count - 1) <= b + tol);
+    CHECK(ds_plot_tick_value(&t, 0) - t.step < a + tol);        /* none missing at the start */
+    CHECK(ds_plot_tick_value(&t, t.count - 1) + t.step > b - tol); /* nor at the end */
+    CHECK(abs(t.count - (target + 1)) <= target); /* near the request */
+    char buf[64];
+    for (int i = 0; i < t.count; i++) {
+        ds_plot_tick_label(&t, i, buf, sizeof buf);
+        CHECK(buf[0] != 0);
+        CHECK(ds_plot_tick_value(&t, i) < 0 || buf[0] != '-'); /* no "-0" */
+    }
+}
+
+static void test_ticks(void) {
+    ds_ticks t;
+    CHECK(ds_plot_ticks(0, 400, 8, &t) == DS_OK);
+    CHECK_NEAR(t.step, 50, 1e-12);
+    CHECK(t.count == 9);
+    char buf[64];
+    ds_plot_tick_label(&t, 8, buf, sizeof buf);
+    CHECK(strcmp(buf, "400") == 0);
+    CHECK(ds_plot_ticks(0, 1, 5, &t) == DS_OK);
+    CHECK_NEAR(t.step, 0.2, 1e-12);
+    ds_plot_tick_label(&t, 3, buf, sizeof buf);
+    CHECK(strcmp(buf, "0.6") == 0);
+    /* negative, crossing zero: zero is labelled "0", not "-0.0" */
+    CHECK(ds_plot_ticks(-0.3, 0.25, 5, &t) == DS_OK);
+    int zero = 0;
+    for (int i = 0; i < t.count; i++) {
+        ds_plot_tick_label(&t, i, buf, sizeof buf);
+        if (ds_plot_tick_value(&t, i) == 0.0) zero = strcmp(buf, "0") == 0;
+    }
+    CHECK(zero);
+    check_ticks(-7.3, -2.1, 5);
+    check_ticks(1e-9, 3e-9, 5);   /* tiny */
+    check_ticks(0, 3e12, 6);      /* huge */
+    check_ticks(1e6, 1e6 + 3, 4); /* small span at a large offset */
+    check_ticks(5, -5, 4);        /* reversed */
+    check_ticks(0, 1e-300, 4);
+    check_ticks(-1e300, 1e300, 4);
+    for (int k = 0; k < 200; k++) { /* many random ranges */
+        double a = sin(k * 1.7) * pow(10.0, k % 13 - 6), b = a + fabs(cos(k * 0.3)) * pow(10.0, k % 7 - 3) + 1e-12;
+        check_ticks(a, b, 2 + k % 9);
+    }
+    CHECK(ds_plot_ticks(0, 3e12, 6, &t) == DS_OK && t.sci);
+    ds_plot_tick_label(&t, 1, buf, sizeof buf);
+    CHECK(strstr(buf, "10^{") != NULL);
+    CHECK(ds_plot_ticks(1e-9, 3e-9, 5, &t) == DS_OK && t.sci);
+    /* degenerate and non-finite ranges are refused */
+    CHECK(ds_plot_ticks(3, 3, 5, &t) == DS_ERR_RANGE && t.count == 0);
+    CHECK(ds_plot_ticks(0, NAN, 5, &t) == DS_ERR_RANGE);
+    CHECK(ds_plot_ticks(-INFINITY, 1, 5, &t) == DS_ERR_RANGE);
+    CHECK(ds_plot_ticks(1, 1 + 1e-15, 5, &t) == DS_ERR_RANGE);
+}
+
+static void test_decimation(void) {
+    enum { N = 1000000, COLS = 500 };
+    double *x = malloc(sizeof(double) * N), *y = malloc(sizeof(double) * N);
+    float lo[COLS], hi[COLS];
+    for (int i = 0; i < N; i++) {
+        x[i] = i;
+        y[i] = 0;
+    }
+    y[654321] = 7.5; /* one sample */
+    ds_plot_column_ranges(x, y, N, 0, 0, N, COLS, lo, hi);
+    int col = (int)(654321.0 * COLS / N), spikes = 0;
+    for (int c = 0; c < COLS; c++) spikes += hi[c] > 7.0f;
+    CHECK(hi[col] == 7.5f);
+    CHECK(spikes == 1);
+    CHECK(lo[col] == 0.0f && lo[0] == 0.0f && hi[0] == 0.0f);
+    /* a line crossing many columns between two samples fills every one */
+    double x2[2] = {0, 10}, y2[2] = {0, 10};
+    float l2[10], h2[10];
+    ds_plot_column_ranges(x2, y2, 2, 0, 0, 10, 10, l2, h2);
+    for (int c = 0; c < 10; c++) {
+        CHECK_NEAR(l2[c], c, 1e-6);
+        CHECK_NEAR(h2[c], c + 1, 1e-6);
+    }
+    /* NaN breaks the line: the columns between stay empty */
+    double x3[4] = {0, 1, 8, 9}, y3[4] = {1, 1, NAN, 1};
+    ds_plot_column_ranges(x3, y3, 4, 0, 0, 10, 10, l2, h2);
+    CHECK(l2[0] <= h2[0] && l2[1] <= h2[1]);
+    CHECK(l2[5] > h2[5]);
+    CHECK(l2[9] <= h2[9]); /* the isolated last point marks its column */
+    free(x);
+    free(y);
+}
+
+enum { W = 480, H = 320 };
+static const unsigned char *img;
+static int iw;
+static const unsigned char *px(int x, int y) { return img + ((size_t)y * (size_t)iw + (size_t)x) * 3; }
+static int lum(int x, int y) { return (px(x, y)[0] + px(x, y)[1] + px(x, y)[2]) / 3; }
+
+static void test_render(void) {
+    ds_error err;
+    ds_figure *f = NULL;
+    CHECK(ds_figure_create(W, H, 1, 1, &f, &err) == DS_OK);
+    if (!f) return;
+    ds_figure_scale(f, 1); /* legend offsets below are at scale 1 */
+    ds_panel *p = ds_figure_panel(f, 0);
+    ds_panel_title(p, "layout test");
+    ds_panel_xlabel(p, "t [s]");
+    ds_panel_ylabel(p, "W [kN]");
+    ds_panel_xrange(p, 0, 10);
+    ds_panel_yrange(p, 0, 10);
+    static double lx[2000], ly[2000];
+    for (int i = 0; i < 2000; i++) {
+        lx[i] = 10.0 * i / 1999;
+        ly[i] = 8; /* a dense horizontal line at y = 8 */
+    }
+    ds_panel_series(p, "dense", ds_xy_arrays(lx, ly, 2000), NULL);
+    static double mx[1] = {7}, my[1] = {3};
+    ds_series_style ms = ds_series_style_default(0);
+    ms.color = ds_rgb_hex(0xff00ff, 1);
+    ms.line = DS_PLOT_NO_LINE;
+    ms.marker = DS_MARKER_SQUARE;
+    ms.marker_size = 12;
+    ds_panel_series(p, "marker", ds_xy_arrays(mx, my, 1), &ms);
+    ds_panel_legend(p, DS_LEGEND_UPPER_LEFT);
+    ds_plot_renderer *r = NULL;
+    CHECK(ds_plot_renderer_create(W, H, 0, &r, &err) == DS_OK);
+    const char *bin = getenv("DS_BINARY_DIR");
+    char path[512];
+    snprintf(path, sizeof path, "%s/test_plot_layout.png", bin ? bin : ".");
+    int rc = r ? ds_plot_renderer_write_png(r, f, path, NULL, &err) : DS_ERR_GL;
+    if (rc != DS_OK) fprintf(stderr, "%s\n", err.message);
+    CHECK(rc == DS_OK);
+    ds_panel_layout L;
+    CHECK(ds_figure_panel_layout(f, 0, &L) == 0);
+    unsigned char *rgb = NULL;
+    int w = 0, h = 0;
+    CHECK(ds_png_read(path, &rgb, &w, &h, &err) == DS_OK);
+    CHECK(w == W && h == H);
+    if (rgb && w == W && h == H) {
+        img = rgb;
+        iw = w;
+        int x0 = (int)L.plot.x, y0 = (int)L.plot.y, x1 = (int)(L.plot.x + L.plot.w) - 1,
+            y1 = (int)(L.plot.y + L.plot.h) - 1;
+        CHECK(x0 > 20 && y0 > 10 && x1 < W - 2 && y1 < H - 20); /* room for labels */
+        /* the frame: dark on its border pixels, light just inside and outside */
+        int ym = (y0 + y1) / 2 + 7, xm = (x0 + x1) / 2;
+        CHECK(lum(x0, ym) < 100 && lum(x1, ym) < 100);
+        CHECK(lum(xm, y0) < 100 && lum(xm, y1) < 100);
+        CHECK(lum(x0 + 2, ym) > 200 && lum(x0 - 2, ym) > 200);
+        CHECK(lum(xm + 3, y1 + 2) > 200);
+        /* the marker at data (7, 3): magenta where the transform puts it */
+        double mxp = 7 * L.to_px.sx + L.to_px.tx, myp = 3 * L.to_px.sy + L.to_px.ty;
+        const unsigned char *m = px((int)mxp, (int)myp);
+        CHECK(m[0] > 220 && m[1] < 40 && m[2] > 220);
+        CHECK(lum((int)mxp + 12, (int)myp) > 200); /* and only there */
+        /* the dense line at y = 8, drawn by the column shader */
+        int ly8 = (int)(8 * L.to_px.sy + L.to_px.ty);
+        const unsigned char *d = px(xm + 40, ly8);
+        ds_rgba c0 = ds_plot_color(0);
+        CHECK(abs(d[0] - (int)(c0.r * 255)) < 40 && abs(d[2] - (int)(c0.b * 255)) < 40);
+        CHECK(lum(xm + 40, ly8 + 4) > 200 && lum(xm + 40, ly8 - 4) > 200);
+        /* the legend box: upper left inside the frame, light grey border, white inside */
+        CHECK(L.legend.w > 20 && L.legend.h > 10);
+        CHECK(L.legend.x > L.plot.x && L.legend.y > L.plot.y);
+        CHECK(L.legend.x + L.legend.w < L.plot.x + 0.5f * L.plot.w);
+        int lx0 = (int)L.legend.x, ly0 = (int)L.legend.y;
+        int lxm = lx0 + (int)(L.legend.w * 0.5f);
+        CHECK(lum(lxm, ly0) > 150 && lum(lxm, ly0) < 235); /* border */
+        CHECK(lum(lx0, ly0 + (int)(L.legend.h * 0.5f)) < 235);
+        CHECK(lum(lx0 - 3, ly0 + (int)(L.legend.h * 0.5f)) > 235); /* outside it: background */
+        /* its first entry's sample line is the dense series' colour */
+        const unsigned char *e = px(lx0 + 6 + 13, ly0 + 6 + 6);
+        CHECK(e[2] > e[0] + 60);
+    }
+    free(rgb);
+    ds_plot_renderer_free(r);
+    ds_figure_free(f);
+}
+
+static void test_errors(void) {
+    ds_error err;
+    ds_figure *f = NULL;
+    CHECK(ds_figure_create(10, 10, 1, 1, &f, &err) == DS_ERR_RANGE && !f);
+    CHECK(ds_figure_create(640, 480, 0, 1, &f, &err) == DS_ERR_RANGE);
+    /* too many panels for the size: a clear error, not overlapping labels */
+    CHECK(ds_figure_create(200, 100, 8, 1, &f, &err) == DS_OK);
+    if (f) {
+        CHECK(ds_figure_layout(f, &err) == DS_ERR_RANGE);
+        ds_figure_free(f);
+    }
+    /* an empty panel still lays out: ranges fall back to [0, 1] */
+    CHECK(ds_figure_create(300, 200, 1, 1, &f, &err) == DS_OK);
+    if (f) {
+        ds_panel_layout L;
+        CHECK(ds_figure_layout(f, &err) == DS_OK);
+        CHECK(ds_figure_panel_layout(f, 0, &L) == 0 && L.x1 > L.x0 && L.y1 > L.y0);
+        CHECK(ds_figure_panel_layout(f, 1, &L) == -1);
+        ds_figure_free(f);
+    }
+}
+
+int main(void) {
+    test_ticks();
+    test_decimation();
+    test_errors();
+    test_render();
+    return ds_test_finish();
+}
