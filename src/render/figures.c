@@ -107,7 +107,7 @@ int ds_figures_timeseries_csv(const ds_record *rec, const ds_scenario *sc, const
                               ds_error *err) {
     int tool = sc->run.model == DS_MODEL_TOOL;
     const char *h[13] = {"t [s]", "dU_b/dt [mm/s]", "W [kN]", "W_c [kN]", "W_f [kN]",
-                         "W_f,max [kN]", "T [kN m]", "Omega_b [rev/min]", "Omega_0 [rev/min]"};
+                         "W_f_max [kN]", "T [kN m]", "Omega_b [rev/min]", "Omega_0 [rev/min]"};
     int nc = 9;
     if (tool) h[nc++] = "U - U_b [mm]";
     h[nc++] = "axial stick";
