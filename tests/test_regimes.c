@@ -28,10 +28,13 @@ static void check_sample(const ds_sample *s, void *user) {
         ok = s->bit_velocity <= 1e-9 && fabs(s->wf) < 1e-6;
         break;
     case DS_REGIME_TORSIONAL_STICK:
-        ok = fabs(s->bit_velocity) < tiny && fabs(s->bit_speed) < tiny;
+        ok = fabs(s->bit_velocity) < tiny && fabs(s->bit_speed) < tiny && s->w_hold >= 0.0;
         break;
     }
-    ok = ok && s->doc >= -1e-9 && s->bit_speed >= -1e-9;
+    /* the wearflat never carries more than W_f,max; W adds up */
+    ok = ok && s->doc >= -1e-9 && s->bit_speed >= -1e-9 && s->wf <= iv->wf_max + 1e-6 &&
+         fabs(s->wob - (s->wc + s->wf + s->w_hold)) < 1e-6 * s->wob;
+    if (s->regime != DS_REGIME_TORSIONAL_STICK) ok = ok && s->w_hold == 0.0;
     iv->seen[s->regime] = 1;
     iv->samples++;
     if (!ok) {

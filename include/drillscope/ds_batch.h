@@ -23,8 +23,9 @@ typedef struct ds_batch_result {
     char error[DS_ERROR_MESSAGE_MAX]; /* the message when rc < 0 */
 } ds_batch_result;
 
-/* Called from worker threads (serialised by the batch) after each job. */
-typedef void (*ds_batch_progress_fn)(int done, int total, void *user);
+/* Called from worker threads, one call at a time, after job `index`
+ * finished (its result is in place); done of total jobs have finished. */
+typedef void (*ds_batch_progress_fn)(int index, int done, int total, void *user);
 
 /* Runs n jobs on `threads` threads (0: one per online core).  Returns DS_OK
  * when every job ran (their own outcomes are in results), DS_STOP_INTERRUPTED

@@ -28,6 +28,14 @@ int ds_afile_commit(ds_afile *f, ds_error *err);
 /* Closes and removes the temporary; safe to call on a failed/closed file. */
 void ds_afile_abort(ds_afile *f);
 
+/* snprintf for paths: DS_ERR_RANGE ("path too long") instead of a silently
+ * truncated name. */
+int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
 /* mkdir -p; DS_ERR_IO naming the component that could not be created. */
 int ds_mkdir_p(const char *dir, ds_error *err);
 

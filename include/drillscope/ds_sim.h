@@ -34,7 +34,9 @@ typedef struct ds_sample {
     double t;                /* time [s] */
     double bit_velocity;     /* dU_b/dt [m/s] */
     double bit_speed;        /* dPhi_b/dt [rad/s] */
-    double wob, wc, wf;      /* W = W_c + W_f [N] */
+    double wob, wc, wf;      /* W = W_c + W_f + W_hold [N] */
+    double w_hold;           /* torsional stick only: the axial reaction of the held bit
+                                beyond W_c + W_f,max (W_f never exceeds W_f,max) [N] */
     double tob, tc, tf;      /* T = T_c + T_f [N m] */
     double doc;              /* depth of cut per blade d_n [m] */
     double delay;            /* t_n [s] */
@@ -76,7 +78,8 @@ typedef struct ds_sim_stats {
     long long steps;          /* integrator steps taken */
     long long events;         /* regime switches */
     long long impulsive_entries; /* torsional stick entries with an axial velocity jump */
-    double wob_mean, wc_mean, wf_mean;  /* [N] */
+    double wob_mean, wc_mean, wf_mean;  /* [N]; wob_mean includes w_hold_mean */
+    double w_hold_mean;                 /* [N] */
     double tob_mean, tc_mean, tf_mean;  /* [N m] */
     double doc_mean;                    /* [m] */
     double bit_velocity_min, bit_velocity_max; /* over the window [m/s] */

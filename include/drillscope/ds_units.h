@@ -70,7 +70,7 @@ const char *ds_dim_describe(ds_dim d, char *buf, size_t size);
 
 /* Writes an SI value in the display unit, "%g unit" ("20 ft/hr"; a bare
  * number when unit is ""); DS_ERR_CONFIG if unit does not parse. */
-int ds_unit_format(double si_value, const char *unit, char *buf, size_t size, ds_error *err);
+int ds_unit_format(double value_si, const char *unit, char *buf, size_t size, ds_error *err);
 
 #ifdef __cplusplus
 }

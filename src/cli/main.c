@@ -14,6 +14,8 @@ static const command COMMANDS[] = {
     {"params", ds_cmd_params, "print physical parameters, scales and Table 1 groups"},
     {"simulate", ds_cmd_simulate, "run one scenario; write its samples (CSV) and averages (JSON)"},
     {"keys", ds_cmd_keys, "list every configuration key with unit, default and range"},
+    {"report", ds_cmd_report, "reproduce the paper: figures, table, animations, index.html"},
+    {"merge", ds_cmd_merge, "assemble a report from the parts of sharded runs"},
     {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
     {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
 };

@@ -42,7 +42,7 @@ static void *worker(void *arg) {
         run_one(&p->jobs[i], p->cancel, &p->results[i]);
         pthread_mutex_lock(&p->lock);
         p->done++;
-        if (p->progress) p->progress(p->done, p->n, p->user);
+        if (p->progress) p->progress(i, p->done, p->n, p->user);
         pthread_mutex_unlock(&p->lock);
     }
 }

@@ -69,9 +69,10 @@ static const double DOC_TOL = 1e-9;
 
 /* Integrands of the averages, dimensionless. */
 typedef struct observation {
-    double delta;   /* DOC delta */
-    double g;       /* wearflat variable (may leave [0,1] only in torsional stick) */
-    double torque;  /* T / C */
+    double delta;     /* DOC delta */
+    double g;         /* wearflat variable (leaves [0,1] only in torsional stick) */
+    double g_contact; /* g clamped to [0, 1]: what the wearflat carries */
+    double torque;    /* T / C */
 } observation;
 
 struct ds_sim {
@@ -106,6 +107,9 @@ struct ds_sim {
     double acc_time[DS_REGIME_COUNT];
     double acc_X[DS_REGIME_COUNT][DS_MAX_X];
     double acc_z[DS_REGIME_COUNT];
+    /* torsional stick: the wearflat takes g clamped to [0, 1], the held bit
+     * the rest, and the clamp is not affine: integrated on its own */
+    double acc_g_clamped;
     double vmin, vmax, wmin, wmax, cmin, cmax;
     ds_sim_stats stats;
 };
@@ -133,6 +137,7 @@ static observation observe(const ds_model *m, const double *X, double zhat, ds_r
         o.g = 1.0; /* no contact at all */
         o.torque = 0.0;
     }
+    o.g_contact = o.g < 0.0 ? 0.0 : (o.g > 1.0 ? 1.0 : o.g);
     return o;
 }
 
@@ -189,8 +194,9 @@ static void make_sample(const ds_sim *s, double tau, const double *X, double zha
     o->t = tau * ts;
     o->doc = Ls * ob.delta;
     o->wc = n * b->radius * b->zeta * b->specific_energy * o->doc;
-    o->wf = g->wf_max * (1.0 - ob.g);
-    o->wob = o->wc + o->wf;
+    o->wf = g->wf_max * (1.0 - ob.g_contact);
+    o->w_hold = g->wf_max * (ob.g_contact - ob.g);
+    o->wob = o->wc + o->wf + o->w_hold;
     o->tc = 0.5 * n * b->radius * b->radius * b->specific_energy * o->doc;
     o->tob = s->phys.string.torsional_stiffness * ob.torque;
     o->tf = o->tob - o->tc;
@@ -223,6 +229,8 @@ static void describe_state(const ds_sim *s, double tau, const double *X, double 
 
 /* ---- statistics ---------------------------------------------------------- */
 
+static double clamp01(double g) { return g < 0.0 ? 0.0 : (g > 1.0 ? 1.0 : g); }
+
 static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, double tau1,
                        const double *X1, double z1) {
     if (tau1 <= s->tau_avg) return;
@@ -240,6 +248,11 @@ static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, doub
     s->acc_time[r] += dt;
     for (int i = 0; i < nx; i++) s->acc_X[r][i] += ha * X0[i] + hb * X1[i];
     s->acc_z[r] += ha * z0 + hb * z1;
+    if (r == DS_REGIME_TORSIONAL_STICK) {
+        const ds_affine *ga = &m->regime[r].g;
+        s->acc_g_clamped += ha * clamp01(ds_affine_eval(ga, X0, z0, nx)) +
+                            hb * clamp01(ds_affine_eval(ga, X1, z1, nx));
+    }
     double v = m->g.v0 + X1[bit_axial(m)], w = m->g.omega0 + X1[bit_rot(m)];
     double c = (m->kind == DS_MODEL_TOOL) ? X1[0] - X1[1] : 0.0;
     if (v < s->vmin) s->vmin = v;
@@ -250,12 +263,22 @@ static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, doub
     if (c > s->cmax) s->cmax = c;
 }
 
+/* Integral of the raw g over the torsional-stick time. */
+static double mean_raw_g_held(const ds_sim *s) {
+    const ds_model *m = &s->model;
+    const int r = DS_REGIME_TORSIONAL_STICK;
+    const ds_affine *ga = &m->regime[r].g;
+    double gi = ga->c * s->acc_time[r] + ga->z * s->acc_z[r];
+    for (int i = 0; i < m->nx; i++) gi += ga->x[i] * s->acc_X[r][i];
+    return m->bit_rock ? gi : s->acc_time[r];
+}
+
 /* Time means of delta, g and T/C from the per-regime integrals. */
 static observation mean_observation(const ds_sim *s, double *total_time) {
     const ds_model *m = &s->model;
     const ds_groups *g = &m->g;
     const double n = (double)g->n;
-    observation sum = {0.0, 0.0, 0.0};
+    observation sum = {0.0, 0.0, 0.0, 0.0};
     double T = 0.0;
     for (int r = 0; r < DS_REGIME_COUNT; r++) {
         const double t = s->acc_time[r];
@@ -753,9 +776,12 @@ void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     const double nan = (double)NAN;
     o->doc_mean = T > 0 ? Ls * mean.delta : nan;
     o->wc_mean = n * a * b->zeta * eps * o->doc_mean;
-    o->wf_mean = T > 0 ? g->wf_max * (1.0 - mean.g) : nan;
-    if (!s->model.bit_rock) o->wc_mean = o->wf_mean = 0.0;
-    o->wob_mean = o->wc_mean + o->wf_mean;
+    /* mean.g integrates the raw g; the wearflat carries it clamped */
+    const double held = T > 0 ? (s->acc_g_clamped - mean_raw_g_held(s)) / T : 0.0;
+    o->wf_mean = T > 0 ? g->wf_max * (1.0 - mean.g - held) : nan;
+    o->w_hold_mean = g->wf_max * held;
+    if (!s->model.bit_rock) o->wc_mean = o->wf_mean = o->w_hold_mean = 0.0;
+    o->wob_mean = o->wc_mean + o->wf_mean + o->w_hold_mean;
     o->tob_mean = T > 0 ? s->phys.string.torsional_stiffness * mean.torque : nan;
     o->tc_mean = s->model.bit_rock ? 0.5 * n * a * a * eps * o->doc_mean : 0.0;
     o->tf_mean = o->tob_mean - o->tc_mean;

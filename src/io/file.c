@@ -3,6 +3,7 @@
 #include "drillscope/ds_file.h"
 
 #include <dirent.h>
+#include <stdarg.h>
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -126,4 +127,15 @@ int ds_remove_temporaries(const char *dir) {
     }
     closedir(d);
     return count;
+}
+
+int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(out, size, fmt, ap);
+    va_end(ap);
+    if (n < 0 || (size_t)n >= size)
+        return ds_error_set(err, DS_ERR_RANGE, "path too long (over %zu bytes): %.80s...",
+                            size - 1, out);
+    return DS_OK;
 }

@@ -38,6 +38,7 @@ void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stat
     AVG("wob_mean_kN", st->wob_mean / 1e3);
     AVG("wc_mean_kN", st->wc_mean / 1e3);
     AVG("wf_mean_kN", st->wf_mean / 1e3);
+    AVG("w_hold_mean_kN", st->w_hold_mean / 1e3);
     AVG("tob_mean_Nm", st->tob_mean);
     AVG("tc_mean_Nm", st->tc_mean);
     AVG("tf_mean_Nm", st->tf_mean);
@@ -62,7 +63,7 @@ void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stat
 
 static const char *const HEADER[] = {
     "t [s]",         "bit_velocity [mm/s]", "bit_speed [rev/min]", "wob [kN]",
-    "wc [kN]",       "wf [kN]",             "tob [kN m]",          "tc [kN m]",
+    "wc [kN]",       "wf [kN]",             "w_hold [kN]",         "tob [kN m]",          "tc [kN m]",
     "tf [kN m]",     "doc [mm]",            "delay [s]",           "tool_contraction [mm]",
     "regime"};
 enum { COLUMNS = (int)(sizeof HEADER / sizeof HEADER[0]) };
@@ -79,6 +80,7 @@ void ds_results_csv_row(ds_csv *csv, const ds_sample *s, ds_model_kind model) {
                                    s->wob / 1e3,
                                    s->wc / 1e3,
                                    s->wf / 1e3,
+                                   s->w_hold / 1e3,
                                    s->tob / 1e3,
                                    s->tc / 1e3,
                                    s->tf / 1e3,

@@ -4,6 +4,10 @@ set(DS_IO_SOURCES
   src/io/csv.c
   src/io/json.c
   src/io/results.c
+  src/io/report.c
+  src/io/report_summary.c
+  src/io/report_html.c
+  src/io/report_figures.c
   src/io/units.c
   src/io/ini.c
   src/io/config.c

@@ -310,15 +310,15 @@ const char *ds_dim_describe(ds_dim d, char *buf, size_t size) {
     return buf;
 }
 
-int ds_unit_format(double si_value, const char *unit, char *buf, size_t size, ds_error *err) {
+int ds_unit_format(double value_si, const char *unit, char *buf, size_t size, ds_error *err) {
     if (unit[0] == '\0') {
-        snprintf(buf, size, "%g", si_value);
+        snprintf(buf, size, "%g", value_si);
         return DS_OK;
     }
     double factor;
     ds_dim dim;
     int rc = ds_unit_parse(unit, &factor, &dim, err);
     if (rc != DS_OK) return rc;
-    snprintf(buf, size, "%g %s", si_value / factor, unit);
+    snprintf(buf, size, "%g %s", value_si / factor, unit);
     return DS_OK;
 }

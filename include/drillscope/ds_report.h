@@ -1,0 +1,61 @@
+/* ds_report: the paper reproduced by one command.
+ *
+ * `drillscope report CONFIG -o DIR` runs the four paper scenarios (bm_50,
+ * ast_50, bm_120, ast_120, which CONFIG must define), the V_0 sweeps of each
+ * (the [report] keys), the animations, then writes the figures (each PNG with
+ * a CSV of its plotted data), table2, summary.json and index.html.
+ *
+ * Work is a fixed, ordered list of tasks (scenario runs, sweep points, frame
+ * chunks).  Each finished task leaves a part file in DIR/parts (written
+ * atomically, tagged with a hash of the configuration), so
+ *  - a shard (--shard K/N) runs tasks K, K+N, K+2N, ... and stops there;
+ *    ds_report_merge assembles the report from the parts of every shard;
+ *  - an interrupted report keeps its finished parts and a rerun only does
+ *    what is missing;
+ * and, since every task is deterministic, the result is byte for byte the
+ * same however the work was split (timings aside). */
+#ifndef DS_REPORT_H
+#define DS_REPORT_H
+
+#include "drillscope/ds_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Progress of a stage: done of total units ("sweep", 12, 76). */
+typedef void (*ds_report_progress_fn)(const char *stage, int done, int total, void *user);
+
+typedef struct ds_report_options {
+    const char *config_path;
+    const char *const *sets;  /* "section.key=value" overrides */
+    int n_sets;
+    const char *out_dir;
+    int shard_index, shard_count; /* 0 and 1: everything, then merge */
+    int threads;                  /* < 0: from the config ([report] threads) */
+    int animations;               /* 0: skip the frame sequences */
+    ds_report_progress_fn progress;
+    void *progress_user;
+    const volatile int *cancel;   /* nonzero: stop soon (DS_STOP_INTERRUPTED) */
+} ds_report_options;
+
+/* Runs this shard's tasks (all of them unsharded) and, unsharded, merges.
+ * Returns DS_OK, DS_STOP_INTERRUPTED, or an error (config, I/O, GL).  A
+ * scenario that leaves the model's domain does not fail the report: it is
+ * marked failed in summary.json and index.html and *failed_scenarios counts
+ * it (may be NULL). */
+int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error *err);
+
+/* Assembles the report in out_dir from the parts in dirs (out_dir may be one
+ * of them).  DS_ERR_CONFIG if the parts come from different configurations
+ * or some are missing (the message says which). */
+int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
+                    const ds_report_options *opt, int *failed_scenarios, ds_error *err);
+
+/* Parses "K/N" (0 <= K < N <= 100000); DS_ERR_USAGE otherwise. */
+int ds_report_parse_shard(const char *text, int *index, int *count, ds_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

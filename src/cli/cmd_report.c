@@ -1,0 +1,193 @@
+/* drillscope report / merge: the paper reproduced, sharded or not. */
+#define _POSIX_C_SOURCE 200809L
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "cli/progress.h"
+#include "drillscope/ds_file.h"
+#include "drillscope/ds_report.h"
+
+/* Set by SIGINT/SIGTERM; the report polls it (simulations every 1024
+ * steps, frames every frame), so it stops within a second. */
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig) {
+    (void)sig;
+    interrupted = 1;
+}
+
+static void install_handlers(void) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+/* Leaves no temporaries behind in the report's directories. */
+static void clean(const char *dir) {
+    char sub[4096];
+    ds_remove_temporaries(dir);
+    if (ds_path_printf(sub, sizeof sub, NULL, "%s/parts", dir) == DS_OK) ds_remove_temporaries(sub);
+    if (ds_path_printf(sub, sizeof sub, NULL, "%s/thumbs", dir) == DS_OK) ds_remove_temporaries(sub);
+    static const char *const scen[] = {"bm_50", "ast_50", "bm_120", "ast_120"};
+    for (int s = 0; s < 4; s++)
+        if (ds_path_printf(sub, sizeof sub, NULL, "%s/frames/%s", dir, scen[s]) == DS_OK)
+            ds_remove_temporaries(sub);
+}
+
+static int finish(int rc, const ds_error *err, int failed, const char *dir, const char *what) {
+    if (rc == DS_STOP_INTERRUPTED || interrupted) {
+        clean(dir);
+        fprintf(stderr, "drillscope %s: interrupted; finished results are kept in %s/parts; run "
+                        "the same command again to finish the job\n",
+                what, dir);
+        return DS_EXIT_INTERRUPTED;
+    }
+    if (rc != DS_OK) {
+        clean(dir);
+        fprintf(stderr, "%s\n", err->message);
+        return ds_cli_exit_code(rc);
+    }
+    if (failed) {
+        fprintf(stderr, "drillscope %s: %d scenario(s) left the model's domain; see %s/index.html\n",
+                what, failed, dir);
+        return DS_EXIT_FAILED;
+    }
+    return DS_EXIT_OK;
+}
+
+static void report_help(void) {
+    printf("usage: drillscope report CONFIG -o DIR [--shard K/N] [--threads T]\n"
+           "                         [--no-animations] [--set section.key=value]... [--quiet]\n\n"
+           "Reproduces the paper: the scenarios bm_50, ast_50, bm_120, ast_120 of CONFIG, the\n"
+           "V_0 sweeps ([report] keys), Figs. 5-11 and Table 2 (PNG + CSV each), the\n"
+           "animations, summary.json and index.html, into DIR (created if missing).\n\n"
+           "--shard K/N runs only tasks K, K+N, ... and writes partial results to DIR/parts;\n"
+           "'drillscope merge DIR... -o OUT' then assembles the report.  Without --shard the\n"
+           "variables SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT choose the shard when set.\n"
+           "An interrupted report (SIGINT, SIGTERM) keeps what it finished; running it again\n"
+           "does the rest.  Results do not depend on --threads or on the sharding.\n");
+}
+
+int ds_cmd_report(int argc, char **argv) {
+    ds_cli_common c = {0};
+    ds_report_options opt = {.shard_index = 0, .shard_count = 1, .threads = -1, .animations = 1};
+    int sharded = 0;
+    ds_error err;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0) {
+            report_help();
+            return DS_EXIT_OK;
+        } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
+            if (!(opt.out_dir = ds_cli_value(argc, argv, &i, "report"))) return DS_EXIT_USAGE;
+        } else if (strcmp(argv[i], "--shard") == 0) {
+            const char *v = ds_cli_value(argc, argv, &i, "report");
+            if (!v) return DS_EXIT_USAGE;
+            if (ds_report_parse_shard(v, &opt.shard_index, &opt.shard_count, &err) != DS_OK) {
+                ds_cli_error("report", "%s", err.message);
+                return DS_EXIT_USAGE;
+            }
+            sharded = 1;
+        } else if (strcmp(argv[i], "--threads") == 0) {
+            const char *v = ds_cli_value(argc, argv, &i, "report");
+            char *end;
+            long t = v ? strtol(v, &end, 10) : -1;
+            if (!v || *end || t < 0 || t > 1024) {
+                ds_cli_error("report", "--threads needs a number from 0 (all cores) to 1024");
+                return DS_EXIT_USAGE;
+            }
+            opt.threads = (int)t;
+        } else if (strcmp(argv[i], "--no-animations") == 0) {
+            opt.animations = 0;
+        } else {
+            int r = ds_cli_common_arg(&c, argc, argv, &i, "report");
+            if (r < 0) return DS_EXIT_USAGE;
+            if (r == 0) {
+                ds_cli_error("report", "unknown option '%s' (see --help)", argv[i]);
+                return DS_EXIT_USAGE;
+            }
+        }
+    }
+    if (!c.config || !opt.out_dir) {
+        ds_cli_error("report", "needs CONFIG and -o DIR (see --help)");
+        return DS_EXIT_USAGE;
+    }
+    if (c.scenario) {
+        ds_cli_error("report", "--scenario does not apply: the report runs all four");
+        return DS_EXIT_USAGE;
+    }
+    const char *sid = getenv("SLURM_ARRAY_TASK_ID"), *scount = getenv("SLURM_ARRAY_TASK_COUNT");
+    if (!sharded && sid && scount) {
+        char spec[64];
+        snprintf(spec, sizeof spec, "%s/%s", sid, scount);
+        if (ds_report_parse_shard(spec, &opt.shard_index, &opt.shard_count, &err) != DS_OK) {
+            ds_cli_error("report", "SLURM_ARRAY_TASK_ID/COUNT: %s", err.message);
+            return DS_EXIT_USAGE;
+        }
+    }
+    opt.config_path = c.config;
+    opt.sets = c.sets;
+    opt.n_sets = c.n_sets;
+    ds_progress prog;
+    ds_progress_init(&prog, c.quiet);
+    opt.progress = ds_progress_update;
+    opt.progress_user = &prog;
+    opt.cancel = (const volatile int *)&interrupted;
+    install_handlers();
+    int failed = 0;
+    int rc = ds_report_run(&opt, &failed, &err);
+    ds_progress_finish(&prog);
+    if (rc == DS_OK && !c.quiet) {
+        if (opt.shard_count > 1)
+            fprintf(stderr, "shard %d/%d done: partial results in %s/parts\n", opt.shard_index,
+                    opt.shard_count, opt.out_dir);
+        else
+            fprintf(stderr, "report written: %s/index.html\n", opt.out_dir);
+    }
+    return finish(rc, &err, failed, opt.out_dir, "report");
+}
+
+int ds_cmd_merge(int argc, char **argv) {
+    const char *dirs[1024];
+    int n = 0, quiet = 0;
+    const char *out = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0) {
+            printf("usage: drillscope merge DIR... -o OUT [--quiet]\n\n"
+                   "Assembles the report from the partial results of 'drillscope report --shard'\n"
+                   "in each DIR (OUT may be one of them).  Fails, naming what is missing, unless\n"
+                   "every task of the same configuration is there.\n");
+            return DS_EXIT_OK;
+        } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
+            if (!(out = ds_cli_value(argc, argv, &i, "merge"))) return DS_EXIT_USAGE;
+        } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
+            quiet = 1;
+        } else if (argv[i][0] == '-') {
+            ds_cli_error("merge", "unknown option '%s' (see --help)", argv[i]);
+            return DS_EXIT_USAGE;
+        } else if (n < 1024) {
+            dirs[n++] = argv[i];
+        }
+    }
+    if (n == 0 || !out) {
+        ds_cli_error("merge", "needs at least one DIR and -o OUT (see --help)");
+        return DS_EXIT_USAGE;
+    }
+    ds_progress prog;
+    ds_progress_init(&prog, quiet);
+    ds_report_options opt = {.shard_count = 1, .threads = -1, .animations = 1,
+                             .progress = ds_progress_update, .progress_user = &prog,
+                             .cancel = (const volatile int *)&interrupted};
+    install_handlers();
+    ds_error err;
+    int failed = 0;
+    int rc = ds_report_merge(dirs, n, out, &opt, &failed, &err);
+    ds_progress_finish(&prog);
+    if (rc == DS_OK && !quiet) fprintf(stderr, "report written: %s/index.html\n", out);
+    return finish(rc, &err, failed, out, "merge");
+}

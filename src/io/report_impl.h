@@ -1,0 +1,75 @@
+/* report_impl: what the report's parts (runner, summary, figures, HTML)
+ * share: the assembled results of every task. */
+#ifndef DS_REPORT_IMPL_H
+#define DS_REPORT_IMPL_H
+
+#include "drillscope/ds_batch.h"
+#include "drillscope/ds_config.h"
+#include "drillscope/ds_record.h"
+#include "drillscope/ds_report.h"
+
+enum { DS_REPORT_SCENARIOS = 4 };
+
+/* Indices of the paper scenarios. */
+enum { DS_BM_50 = 0, DS_AST_50 = 1, DS_BM_120 = 2, DS_AST_120 = 3 };
+extern const char *const ds_report_scenario_names[DS_REPORT_SCENARIOS];
+
+/* Wall-clock seconds spent per kind of work. */
+typedef struct ds_report_timings {
+    double simulate, sweep, render, encode, total;
+} ds_report_timings;
+
+/* A figure written by the report: file stem and caption for the gallery. */
+typedef struct ds_report_figure {
+    char stem[32];          /* "fig05" -> fig05.png, fig05.csv */
+    char title[128];
+    char caption[1024];
+} ds_report_figure;
+
+enum { DS_REPORT_MAX_FIGURES = 16 };
+
+typedef struct ds_report_data {
+    char config_name[256];  /* the CONFIG argument as given */
+    char config_hash[17];
+    ds_scenario scen[DS_REPORT_SCENARIOS];
+    ds_batch_result run[DS_REPORT_SCENARIOS];
+    int points;               /* sweep points */
+    double *sweep_rop;        /* [points] prescribed ROP [m/s] */
+    ds_batch_result *sweep[DS_REPORT_SCENARIOS]; /* [points] each */
+    double rop_at_target[DS_REPORT_SCENARIOS];   /* [m/s], NaN if not reached */
+    ds_record rec[DS_REPORT_SCENARIOS];          /* time series for the figures */
+    double transient_bm_50;   /* seconds before the bm_50 limit cycle, NaN if unknown */
+    ds_report_figure figures[DS_REPORT_MAX_FIGURES];
+    int n_figures;
+    int frames[DS_REPORT_SCENARIOS]; /* frames rendered per scenario (0: none) */
+    ds_report_timings timings;
+} ds_report_data;
+
+/* Figures fig05..fig11 and table2 (PNG + CSV each) and their thumbnails;
+ * fills d->figures.  Adds render/encode time to d->timings. */
+int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err);
+
+/* summary.json. */
+int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *err);
+
+/* index.html: gallery, comparison, parameters, timings, ffmpeg commands. */
+int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err);
+
+/* The comparison with the paper (MODEL.md section 6). */
+typedef struct ds_comparison {
+    const char *item;        /* what is compared */
+    const char *paper_text;  /* as printed: "0.321", "up to 20 %" */
+    double paper;            /* the printed number (NaN for text only) */
+    double ours;             /* drillscope's value, same units */
+    char ours_text[64];
+    char deviation[64];      /* "+6.2 %", "-3.1 points" */
+    char reason[640];        /* most likely reason for a deviation ("" when it agrees) */
+    int agrees;              /* within 5 % or the qualitative claim holds */
+} ds_comparison;
+
+enum { DS_REPORT_MAX_COMPARISONS = 24 };
+
+/* Fills up to DS_REPORT_MAX_COMPARISONS rows; returns the count. */
+int ds_report_compare(const ds_report_data *d, ds_comparison *rows);
+
+#endif
