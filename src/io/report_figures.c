@@ -266,7 +266,7 @@ static int fig_force_window(out *o, int which_wf, const char *stem, const char *
     const char *header[] = {"t_bm [s]", which_wf ? "W_f_bm [kN]" : "W_c_bm [kN]",
                             "bit_at_rest_bm", "t_ast [s]",
                             which_wf ? "W_f_ast [kN]" : "W_c_ast [kN]", "bit_at_rest_ast",
-                            "W_f,max [kN]"};
+                            "W_f_max [kN]"};
     rc = ds_csv_open(&csv, path, header, 7, err);
     if (rc != DS_OK) return rc;
     size_t n0 = rb->n_samples - from[0], n1 = ra->n_samples - from[1];
