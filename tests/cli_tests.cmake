@@ -2,3 +2,11 @@
 add_test(NAME install_check
          COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_LIST_DIR}/install_check.cmake)
+# The report end to end, sharded and not (a reduced config, ~20 s).
+add_executable(test_report ${CMAKE_CURRENT_LIST_DIR}/test_report.c)
+target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(test_report PRIVATE ${DS_WARNINGS})
+target_link_libraries(test_report PRIVATE drillscope)
+add_test(NAME test_report
+         COMMAND test_report $<TARGET_FILE:drillscope_cli> ${CMAKE_CURRENT_LIST_DIR}/configs/report_small.ini
+                 ${PROJECT_BINARY_DIR}/test_report_work)

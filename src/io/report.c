@@ -399,6 +399,9 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
             path_join(path, sizeof path, parts, "sets.txt");
             if (sets) rc = write_text(path, sets, at, err);
             free(sets);
+            /* the name the user gave, for the report's pages */
+            path_join(path, sizeof path, parts, "config_name.txt");
+            if (rc == DS_OK) rc = write_text(path, opt->config_path, strlen(opt->config_path), err);
         }
     }
     task *tasks = NULL;
@@ -570,8 +573,15 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     ds_report_options o = *opt;
     o.sets = (const char *const *)sets;
     o.n_sets = n_sets;
+    char config_name[256] = "config.ini", name_path[4096];
+    char *stored = NULL;
+    size_t stored_len = 0;
+    ds_path_printf(name_path, sizeof name_path, NULL, "%s/parts/config_name.txt", dirs[0]);
+    if (read_file(name_path, &stored, &stored_len, err) == DS_OK)
+        snprintf(config_name, sizeof config_name, "%s", stored);
+    free(stored);
     ds_report_data d;
-    rc = load_common(&o, opt->config_path ? opt->config_path : "config.ini", text, len, &d, err);
+    rc = load_common(&o, config_name, text, len, &d, err);
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     int missing = 0;

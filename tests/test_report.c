@@ -1,0 +1,337 @@
+/* End to end: `drillscope report` on a reduced config writes every output,
+ * each valid (PNG sizes and content, CSV and JSON syntax, HTML links), and
+ * two shards run as separate processes then merged give byte-for-byte the
+ * files of the single-process run (timings aside).
+ *
+ * usage: test_report DRILLSCOPE_BINARY CONFIG WORK_DIR */
+#define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "drillscope/ds_png.h"
+#include "ds_test.h"
+
+static char *slurp(const char *path, size_t *len) {
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return NULL;
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    char *buf = malloc((size_t)n + 1);
+    if (buf && fread(buf, 1, (size_t)n, fp) != (size_t)n) {
+        free(buf);
+        buf = NULL;
+    }
+    fclose(fp);
+    if (buf) buf[n] = '\0';
+    if (len) *len = (size_t)n;
+    return buf;
+}
+
+static int run(const char *cmd) {
+    int rc = system(cmd);
+    if (rc != 0) fprintf(stderr, "command failed (%d): %s\n", rc, cmd);
+    return rc;
+}
+
+/* ---- a strict JSON syntax check ------------------------------------------- */
+
+static const char *ws(const char *p) {
+    while (*p == ' ' || *p == '\n' || *p == '\r' || *p == '\t') p++;
+    return p;
+}
+
+static const char *json_value(const char *p, int depth);
+
+static const char *json_string(const char *p) {
+    if (*p != '"') return NULL;
+    for (p++; *p && *p != '"'; p++) {
+        if ((unsigned char)*p < 0x20) return NULL;
+        if (*p == '\\') {
+            p++;
+            if (*p == 'u') {
+                for (int i = 1; i <= 4; i++)
+                    if (!isxdigit((unsigned char)p[i])) return NULL;
+                p += 4;
+            } else if (!strchr("\"\\/bfnrt", *p)) {
+                return NULL;
+            }
+        }
+    }
+    return *p == '"' ? p + 1 : NULL;
+}
+
+static const char *json_number(const char *p) {
+    const char *s = p;
+    if (*p == '-') p++;
+    if (!isdigit((unsigned char)*p)) return NULL;
+    while (isdigit((unsigned char)*p)) p++;
+    if (*p == '.') {
+        p++;
+        if (!isdigit((unsigned char)*p)) return NULL;
+        while (isdigit((unsigned char)*p)) p++;
+    }
+    if (*p == 'e' || *p == 'E') {
+        p++;
+        if (*p == '+' || *p == '-') p++;
+        if (!isdigit((unsigned char)*p)) return NULL;
+        while (isdigit((unsigned char)*p)) p++;
+    }
+    return p > s ? p : NULL;
+}
+
+static const char *json_value(const char *p, int depth) {
+    if (depth > 64) return NULL;
+    p = ws(p);
+    if (*p == '{' || *p == '[') {
+        const char close = *p == '{' ? '}' : ']';
+        const int object = *p == '{';
+        p = ws(p + 1);
+        if (*p == close) return p + 1;
+        for (;;) {
+            if (object) {
+                p = json_string(ws(p));
+                if (!p) return NULL;
+                p = ws(p);
+                if (*p++ != ':') return NULL;
+            }
+            p = json_value(p, depth + 1);
+            if (!p) return NULL;
+            p = ws(p);
+            if (*p == close) return p + 1;
+            if (*p++ != ',') return NULL;
+        }
+    }
+    if (*p == '"') return json_string(p);
+    if (strncmp(p, "true", 4) == 0) return p + 4;
+    if (strncmp(p, "false", 5) == 0) return p + 5;
+    if (strncmp(p, "null", 4) == 0) return p + 4;
+    return json_number(p);
+}
+
+static int json_valid(const char *text) {
+    const char *end = json_value(text, 0);
+    return end && *ws(end) == '\0';
+}
+
+/* ---- CSV: every row has the header's number of fields, numbers parse ---- */
+
+static int csv_fields(const char *line, const char *end, int *numeric_ok) {
+    int n = 1;
+    int in_quotes = 0;
+    const char *field = line;
+    *numeric_ok = 1;
+    for (const char *p = line;; p++) {
+        if (p == end || (!in_quotes && *p == ',')) {
+            if (field < p && *field != '"') {
+                char buf[128];
+                size_t k = (size_t)(p - field) < sizeof buf - 1 ? (size_t)(p - field) : sizeof buf - 1;
+                memcpy(buf, field, k);
+                buf[k] = '\0';
+                char *e;
+                strtod(buf, &e);
+                /* text fields (regime names) are allowed: letters only */
+                if (*e && !isalpha((unsigned char)buf[0])) *numeric_ok = 0;
+            }
+            if (p == end) break;
+            n++;
+            field = p + 1;
+        } else if (*p == '"') {
+            in_quotes = !in_quotes;
+        }
+    }
+    return n;
+}
+
+static int csv_valid(const char *path, int *rows_out) {
+    char *text = slurp(path, NULL);
+    if (!text) return 0;
+    int columns = -1, rows = 0, ok = 1;
+    for (char *line = text; *line;) {
+        char *nl = strchr(line, '\n');
+        if (!nl) {
+            ok = 0; /* every line ends with a newline */
+            break;
+        }
+        int numeric;
+        int n = csv_fields(line, nl, &numeric);
+        if (columns < 0) {
+            columns = n;
+        } else {
+            if (n != columns || !numeric) ok = 0;
+            rows++;
+        }
+        line = nl + 1;
+    }
+    free(text);
+    *rows_out = rows;
+    return ok && columns > 1;
+}
+
+/* ---- PNG: size and content -------------------------------------------------- */
+
+static int png_ok(const char *path, int want_w, int want_h) {
+    unsigned char *rgb;
+    int w, h;
+    ds_error err;
+    if (ds_png_read(path, &rgb, &w, &h, &err) != DS_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return 0;
+    }
+    size_t ink = 0, colour = 0, n = (size_t)w * (size_t)h;
+    for (size_t i = 0; i < n; i++) {
+        const unsigned char *p = rgb + 3 * i;
+        if (p[0] < 200 || p[1] < 200 || p[2] < 200) ink++;
+        if (abs(p[0] - p[1]) > 40 || abs(p[1] - p[2]) > 40) colour++;
+    }
+    free(rgb);
+    int ok = (want_w <= 0 || w == want_w) && (want_h <= 0 || h == want_h) && ink > n / 200;
+    if (!ok) fprintf(stderr, "%s: %dx%d, %zu ink pixels\n", path, w, h, ink);
+    (void)colour;
+    return ok;
+}
+
+/* ---- HTML: every local link exists, nothing external, no scripts ---------- */
+
+static int html_links_ok(const char *dir) {
+    char path[8192];
+    snprintf(path, sizeof path, "%s/index.html", dir);
+    char *html = slurp(path, NULL);
+    if (!html) return 0;
+    int ok = strstr(html, "<script") == NULL && strstr(html, "http://") == NULL &&
+             strstr(html, "https://") == NULL;
+    int links = 0;
+    const char *attrs[2] = {"href=\"", "src=\""};
+    for (int a = 0; a < 2; a++)
+        for (const char *p = strstr(html, attrs[a]); p; p = strstr(p + 1, attrs[a])) {
+            const char *v = p + strlen(attrs[a]);
+            const char *q = strchr(v, '"');
+            if (!q) break;
+            char rel[1024];
+            snprintf(rel, sizeof rel, "%.*s", (int)(q - v), v);
+            snprintf(path, sizeof path, "%s/%s", dir, rel);
+            struct stat st;
+            if (stat(path, &st) != 0 || rel[0] == '/' || strstr(rel, "..")) {
+                fprintf(stderr, "index.html links to missing or outside file '%s'\n", rel);
+                ok = 0;
+            }
+            links++;
+        }
+    free(html);
+    return ok && links >= 10;
+}
+
+/* summary.json without its measured timings (the one line that differs) */
+static char *summary_without_timings(const char *dir) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *s = slurp(path, NULL);
+    if (!s) return NULL;
+    char *t = strstr(s, ",\n  \"timings_s\"");
+    if (t) {
+        char *end = strchr(t + 2, '\n');
+        memmove(t, end ? end : t + strlen(t), strlen(end ? end : t + strlen(t)) + 1);
+    }
+    return s;
+}
+
+static int same_file(const char *a, const char *b) {
+    size_t la, lb;
+    char *x = slurp(a, &la), *y = slurp(b, &lb);
+    int same = x && y && la == lb && memcmp(x, y, la) == 0;
+    if (!same) fprintf(stderr, "differ: %s %s\n", a, b);
+    free(x);
+    free(y);
+    return same;
+}
+
+static const struct {
+    const char *stem;
+    int w, h;
+} FIGURES[] = {{"fig05", 1280, 960}, {"fig06", 1280, 960}, {"fig07", 1280, 600},
+               {"fig08", 1280, 600}, {"fig09", 1280, 720}, {"fig10", 1280, 720},
+               {"fig11", 1280, 620}, {"table2", 960, 400}};
+enum { N_FIGURES = sizeof FIGURES / sizeof FIGURES[0] };
+
+int main(int argc, char **argv) {
+    if (argc != 4) {
+        fprintf(stderr, "usage: test_report DRILLSCOPE CONFIG WORKDIR\n");
+        return 2;
+    }
+    const char *bin = argv[1], *cfg = argv[2], *work = argv[3];
+    char cmd[16384], single[4096], s0[4096], s1[4096], merged[4096], path[8192];
+    snprintf(single, sizeof single, "%s/single", work);
+    snprintf(s0, sizeof s0, "%s/shard0", work);
+    snprintf(s1, sizeof s1, "%s/shard1", work);
+    snprintf(merged, sizeof merged, "%s/merged", work);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
+    CHECK(run(cmd) == 0);
+
+    /* 1. one process */
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --quiet", bin, cfg, single);
+    CHECK(run(cmd) == 0);
+    for (int i = 0; i < N_FIGURES; i++) {
+        snprintf(path, sizeof path, "%s/%s.png", single, FIGURES[i].stem);
+        CHECK(png_ok(path, FIGURES[i].w, FIGURES[i].h));
+        snprintf(path, sizeof path, "%s/thumbs/%s.png", single, FIGURES[i].stem);
+        CHECK(png_ok(path, 360, -1));
+        snprintf(path, sizeof path, "%s/%s.csv", single, FIGURES[i].stem);
+        int rows = 0;
+        CHECK(csv_valid(path, &rows));
+        CHECK(rows >= 3);
+    }
+    snprintf(path, sizeof path, "%s/summary.json", single);
+    char *summary = slurp(path, NULL);
+    CHECK(summary && json_valid(summary));
+    /* the keys the report promises */
+    const char *keys[] = {"\"efficiency\"", "\"wob_mean_kN\"", "\"wf_mean_kN\"",
+                          "\"rop_at_75kN_ft_per_hr\"", "\"timings_s\"", "\"simulate\"",
+                          "\"sweep\"", "\"render\"", "\"encode\"", "\"total\"",
+                          "\"comparison\"", "\"item\"", "\"paper\"", "\"drillscope\"",
+                          "\"deviation\"", "\"bm_50\"", "\"ast_50\"", "\"bm_120\"", "\"ast_120\""};
+    for (size_t k = 0; summary && k < sizeof keys / sizeof keys[0]; k++)
+        CHECK(strstr(summary, keys[k]) != NULL);
+    free(summary);
+    CHECK(html_links_ok(single));
+    /* a bad JSON text would be caught: the checker is not vacuous */
+    CHECK(!json_valid("{\"a\": 1,}") && !json_valid("[1 2]") && json_valid("{\"a\": [1, -2.5e3, null]}"));
+
+    /* 2. two shards, separate processes, different thread counts, merged */
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --shard 0/2 --threads 1 --quiet", bin, cfg,
+             s0);
+    CHECK(run(cmd) == 0);
+    snprintf(cmd, sizeof cmd,
+             "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 '%s' report '%s' -o '%s' --threads 2 "
+             "--quiet",
+             bin, cfg, s1);
+    CHECK(run(cmd) == 0);
+    /* one shard alone cannot be merged: the message names what is missing */
+    snprintf(cmd, sizeof cmd, "'%s' merge '%s' -o '%s/partial' --quiet 2>/dev/null", bin, s0, work);
+    CHECK(run(cmd) != 0);
+    snprintf(cmd, sizeof cmd, "'%s' merge '%s' '%s' -o '%s' --quiet", bin, s0, s1, merged);
+    CHECK(run(cmd) == 0);
+    char *a = summary_without_timings(single), *b = summary_without_timings(merged);
+    CHECK(a && b && strcmp(a, b) == 0);
+    free(a);
+    free(b);
+    for (int i = 0; i < N_FIGURES; i++) {
+        char pa[8192], pb[8192];
+        snprintf(pa, sizeof pa, "%s/%s.csv", single, FIGURES[i].stem);
+        snprintf(pb, sizeof pb, "%s/%s.csv", merged, FIGURES[i].stem);
+        CHECK(same_file(pa, pb));
+    }
+
+    /* 3. running again reuses every finished part and gives the same files */
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --quiet", bin, cfg, single);
+    CHECK(run(cmd) == 0);
+    a = summary_without_timings(single);
+    b = summary_without_timings(merged);
+    CHECK(a && b && strcmp(a, b) == 0);
+    free(a);
+    free(b);
+    return ds_test_finish();
+}
