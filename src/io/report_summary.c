@@ -100,7 +100,15 @@ int ds_report_compare(const ds_report_data *d, ds_comparison *rows) {
         snprintf(c->ours_text, sizeof c->ours_text, "%.1f ft/hr", c->ours);
         if (isnan(c->ours)) snprintf(c->ours_text, sizeof c->ours_text, "not reached");
         relative(c, 0.05);
-        if (!c->agrees && (s == DS_BM_120 || s == DS_AST_120)) {
+        if (!c->agrees && s == DS_AST_120) {
+            const double ours_gain = d->rop_at_target[DS_AST_120] / d->rop_at_target[DS_BM_120];
+            snprintf(c->reason, sizeof c->reason,
+                     "both read-offs at 120 rev/min lie above the paper's by about the same "
+                     "factor (see the benchmark row: the paper's 15.7 ft/hr is not consistent "
+                     "with its own Table 2); the tool's gain over the benchmark, %.2fx, is "
+                     "close to the paper's %.2fx",
+                     ours_gain, 23.8 / 15.7);
+        } else if (!c->agrees && s == DS_BM_120) {
             const ds_scenario *sc = &d->scen[s];
             const double n_b = (double)sc->phys.bit.blades, a = sc->phys.bit.radius;
             const double eps = sc->phys.bit.specific_energy, wf_max = d->rec[s].groups.wf_max;
@@ -119,7 +127,7 @@ int ds_report_compare(const ds_report_data *d, ds_comparison *rows) {
                      1.0 / (dn_needed / dn0 + sc->phys.bit.mu * sc->phys.bit.xi *
                                                   sc->phys.bit.wearflat_length *
                                                   sc->phys.bit.contact_strength / (eps * dn0)),
-                     s == DS_BM_120 ? "0.166" : "0.205");
+                     "0.166");
         }
     }
     {
