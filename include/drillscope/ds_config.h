@@ -44,12 +44,30 @@ typedef struct ds_report_settings {
 /* Fills the [report] defaults: 4..40 ft/hr in 19 points, 75 kN, all cores. */
 void ds_report_settings_defaults(ds_report_settings *r);
 
+/* What `drillscope animate` renders ([animation] keys; the command line
+ * overrides them). */
+typedef struct ds_animation_settings {
+    double from, to;            /* simulated interval [s]; to < 0: the end of the run */
+    double fps;                 /* video frames per second */
+    double speed;               /* simulated seconds per video second */
+    int width, height;          /* frame size [px] */
+    double exaggeration;        /* bit axial motion and rock relief drawn this many times */
+    double tool_exaggeration;   /* tool contraction drawn this many times */
+    double window;              /* strip charts' trailing window [s] */
+    double trail;               /* E-S diagram trail [s] */
+} ds_animation_settings;
+
+/* Fills the [animation] defaults: the whole run at 30 fps, speed 1,
+ * 1280x720, exaggerations 50 and 5, a 10 s window and a 3 s trail. */
+void ds_animation_settings_defaults(ds_animation_settings *a);
+
 typedef struct ds_scenario {
     char name[64];         /* "" for the base configuration */
     char description[256];
     ds_physical_params phys;
     ds_run_settings run;
     ds_report_settings report;
+    ds_animation_settings animation;
 } ds_scenario;
 
 typedef enum ds_key_type {

@@ -53,6 +53,7 @@ int ds_cmd_params(int argc, char **argv);
 int ds_cmd_simulate(int argc, char **argv);
 int ds_cmd_keys(int argc, char **argv);
 int ds_cmd_bench(int argc, char **argv);
+int ds_cmd_animate(int argc, char **argv);
 int ds_cmd_report(int argc, char **argv);
 int ds_cmd_merge(int argc, char **argv);
 int ds_cmd_plot(int argc, char **argv);

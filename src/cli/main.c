@@ -16,6 +16,7 @@ static const command COMMANDS[] = {
     {"keys", ds_cmd_keys, "list every configuration key with unit, default and range"},
     {"report", ds_cmd_report, "reproduce the paper: figures, table, animations, index.html"},
     {"merge", ds_cmd_merge, "assemble a report from the parts of sharded runs"},
+    {"animate", ds_cmd_animate, "render composite frames of the BHA, profile and plots as PNGs"},
     {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
     {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
 };

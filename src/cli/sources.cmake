@@ -6,6 +6,7 @@ set(DS_CLI_SOURCES
   src/cli/cmd_simulate.c
   src/cli/cmd_keys.c
   src/cli/cmd_bench.c
+  src/cli/cmd_animate.c
   src/cli/cmd_report.c
   src/cli/progress.c
   src/cli/cmd_plot.c

@@ -140,6 +140,25 @@ static const ds_config_key KEYS[] = {
     INT("report.threads", report.threads, CLOSED(0.0, 1024.0),
         "simulation threads; 0: one per core (results do not depend on it)"),
 
+    NUM("animation.from", animation.from, DS_DIM_TIME, "s", GE0,
+        "simulated time of the first frame"),
+    NUM("animation.to", animation.to, DS_DIM_TIME, "s", ANY,
+        "simulated time the frames end at; negative: the end of the run"),
+    NUM("animation.fps", animation.fps, DS_DIM_NONE, "", CLOSED(0.01, 1000.0),
+        "video frames per second"),
+    NUM("animation.speed", animation.speed, DS_DIM_NONE, "", CLOSED(1e-4, 1e6),
+        "simulated seconds per video second (< 1 slow motion, > 1 time lapse)"),
+    INT("animation.width", animation.width, CLOSED(480.0, 8192.0), "frame width [px]"),
+    INT("animation.height", animation.height, CLOSED(270.0, 8192.0), "frame height [px]"),
+    NUM("animation.exaggeration", animation.exaggeration, DS_DIM_NONE, "", CLOSED(1.0, 1e5),
+        "bit axial motion and rock relief drawn this many times (stated on screen)"),
+    NUM("animation.tool_exaggeration", animation.tool_exaggeration, DS_DIM_NONE, "",
+        CLOSED(0.1, 1e4), "tool contraction drawn this many times (stated on screen)"),
+    NUM("animation.window", animation.window, DS_DIM_TIME, "s", OPEN(0.0, 3600.0),
+        "trailing window of the strip charts"),
+    NUM("animation.trail", animation.trail, DS_DIM_TIME, "s", OPEN(0.0, 3600.0),
+        "trail of the state in the E-S diagram"),
+
     STR("scenario.description", description,
         "one line describing the scenario (write `description = \"...\"`)"),
 };
@@ -165,11 +184,18 @@ void ds_report_settings_defaults(ds_report_settings *r) {
                               .sweep_points = 19, .target_wob = 75e3, .threads = 0};
 }
 
+void ds_animation_settings_defaults(ds_animation_settings *a) {
+    *a = (ds_animation_settings){.from = 0.0, .to = -1.0, .fps = 30.0, .speed = 1.0,
+                                 .width = 1280, .height = 720, .exaggeration = 50.0,
+                                 .tool_exaggeration = 5.0, .window = 10.0, .trail = 3.0};
+}
+
 static void scenario_defaults(ds_scenario *s) {
     memset(s, 0, sizeof *s);
     ds_params_defaults(&s->phys);
     ds_run_defaults(&s->run);
     ds_report_settings_defaults(&s->report);
+    ds_animation_settings_defaults(&s->animation);
 }
 
 /* ---- names, suggestions, formatting ---------------------------------- */

@@ -5,6 +5,10 @@ set(DS_RENDER_SOURCES
   src/render/shader.c
   src/render/canvas.c
   src/render/render_bench.c
+  src/render/scene.c
+  src/render/profile_view.c
+  src/render/frame.c
+  src/render/animate.c
   src/render/plot.c
   src/render/plot_bench.c
   src/render/esdiagram.c

@@ -1,0 +1,158 @@
+/* drillscope animate: composite frames of one scenario as numbered PNGs. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "drillscope/ds_animate.h"
+
+static void help(void) {
+    printf("usage: drillscope animate CONFIG --scenario NAME -o DIR [--from T0] [--to T1]\n"
+           "                          [--fps F] [--speed S] [--size WxH] [--exaggeration X]\n"
+           "                          [--tool-exaggeration Y] [--encoders N]\n"
+           "                          [--set section.key=value]... [--quiet]\n\n"
+           "Writes DIR/frame_00001.png, ... and DIR/frames.csv (each frame's time and state).\n"
+           "Frame k shows simulated time T0 + (k - 1) S / F: F is the video frame rate, S the\n"
+           "simulated seconds per video second (below 1 slow motion, above 1 time lapse).\n"
+           "T1 defaults to the end of the run.  --size takes WxH or 720p / 1080p.\n"
+           "X scales the bit's axial motion and the rock relief, Y the tool contraction (both\n"
+           "stated on every frame).  Defaults come from the [animation] keys (see\n"
+           "'drillscope keys'); options given here override them.  Encode the frames with\n"
+           "  ffmpeg -framerate F -i DIR/frame_%%05d.png -pix_fmt yuv420p out.mp4\n");
+}
+
+/* A number option's value; 0 on a usage error (printed). */
+static int number(int argc, char **argv, int *i, double *out) {
+    const char *v = ds_cli_value(argc, argv, i, "animate");
+    if (!v) return 0;
+    char *end;
+    double x = strtod(v, &end);
+    if (end == v || *end) {
+        ds_cli_error("animate", "%s expects a number, got '%s'", argv[*i - 1], v);
+        return 0;
+    }
+    *out = x;
+    return 1;
+}
+
+static int parse_size(const char *v, int *w, int *h) {
+    if (strcmp(v, "720p") == 0) return *w = 1280, *h = 720, 1;
+    if (strcmp(v, "1080p") == 0) return *w = 1920, *h = 1080, 1;
+    char *end;
+    long a = strtol(v, &end, 10);
+    if (end == v || (*end != 'x' && *end != 'X')) return 0;
+    const char *q = end + 1;
+    long b = strtol(q, &end, 10);
+    if (end == q || *end || a < 480 || b < 270 || a > 8192 || b > 8192) return 0;
+    *w = (int)a;
+    *h = (int)b;
+    return 1;
+}
+
+typedef struct progress {
+    int quiet, tty, last_pct;
+} progress;
+
+static void on_progress(int frame, int total, double t, void *user) {
+    progress *p = user;
+    if (p->quiet) return;
+    int pct = total > 0 ? (int)(100.0 * frame / total) : 100;
+    if (p->tty) {
+        if (pct != p->last_pct || frame == total)
+            fprintf(stderr, "\ranimate: frame %d/%d (t = %.2f s) %3d %%", frame, total, t, pct);
+        if (frame == total) fputc('\n', stderr);
+    } else if (pct / 10 != p->last_pct / 10 || frame == total) {
+        fprintf(stderr, "animate: frame %d/%d (t = %.2f s) %d %%\n", frame, total, t, pct);
+    }
+    p->last_pct = pct;
+}
+
+int ds_cmd_animate(int argc, char **argv) {
+    ds_cli_common c = {0};
+    const char *dir = NULL, *size = NULL;
+    double from = -1, to = -1, fps = -1, speed = -1, xa = -1, xt = -1, enc = 1;
+    int has_from = 0, has_to = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int ok = 1;
+        if (strcmp(a, "--help") == 0) {
+            help();
+            return DS_EXIT_OK;
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            ok = (dir = ds_cli_value(argc, argv, &i, "animate")) != NULL;
+        } else if (strcmp(a, "--size") == 0) {
+            ok = (size = ds_cli_value(argc, argv, &i, "animate")) != NULL;
+        } else if (strcmp(a, "--from") == 0) {
+            ok = number(argc, argv, &i, &from);
+            has_from = 1;
+        } else if (strcmp(a, "--to") == 0) {
+            ok = number(argc, argv, &i, &to);
+            has_to = 1;
+        } else if (strcmp(a, "--fps") == 0) {
+            ok = number(argc, argv, &i, &fps);
+        } else if (strcmp(a, "--speed") == 0) {
+            ok = number(argc, argv, &i, &speed);
+        } else if (strcmp(a, "--exaggeration") == 0) {
+            ok = number(argc, argv, &i, &xa);
+        } else if (strcmp(a, "--tool-exaggeration") == 0) {
+            ok = number(argc, argv, &i, &xt);
+        } else if (strcmp(a, "--encoders") == 0) {
+            ok = number(argc, argv, &i, &enc);
+        } else {
+            int r = ds_cli_common_arg(&c, argc, argv, &i, "animate");
+            if (r < 0) return DS_EXIT_USAGE;
+            if (r == 0) {
+                ds_cli_error("animate", "unknown option '%s' (see --help)", a);
+                return DS_EXIT_USAGE;
+            }
+        }
+        if (!ok) return DS_EXIT_USAGE;
+    }
+    if (!c.config || !c.scenario || !dir) {
+        ds_cli_error("animate", "needs CONFIG, --scenario NAME and -o DIR (see --help)");
+        return DS_EXIT_USAGE;
+    }
+    ds_scenario s;
+    int rc = ds_cli_load_scenario(&c, &s);
+    if (rc) return rc;
+    ds_animate_options o;
+    ds_animate_options_from(&s.animation, &o);
+    o.out_dir = dir;
+    if (has_from) o.from = from;
+    if (has_to) o.to = to;
+    if (fps != -1) o.fps = fps;
+    if (speed != -1) o.speed = speed;
+    if (xa != -1) o.axial_exaggeration = xa;
+    if (xt != -1) o.tool_exaggeration = xt;
+    if (size && !parse_size(size, &o.width, &o.height)) {
+        ds_cli_error("animate", "--size expects WxH (480x270 to 8192x8192), 720p or 1080p, got "
+                                "'%s'",
+                     size);
+        return DS_EXIT_USAGE;
+    }
+    if (!(enc >= 1 && enc <= 8 && enc == (int)enc)) {
+        ds_cli_error("animate", "--encoders expects 1 to 8");
+        return DS_EXIT_USAGE;
+    }
+    o.encoders = (int)enc;
+    progress p = {c.quiet, isatty(2), -1};
+    o.progress = on_progress;
+    o.progress_user = &p;
+    ds_animate_result res;
+    ds_error err;
+    rc = ds_animate_run(&s, &o, &res, &err);
+    if (rc != DS_OK) {
+        fprintf(stderr, "%s: scenario %s: %s\n", c.config, s.name, err.message);
+        return ds_cli_exit_code(rc);
+    }
+    if (res.status != DS_OK) {
+        fprintf(stderr, "%s: scenario %s stopped outside the model after %d of %d frames: %s\n",
+                c.config, s.name, res.frames, res.total, res.message);
+        return ds_cli_exit_code(res.status);
+    }
+    if (!c.quiet)
+        fprintf(stderr, "%s: %d frames %dx%d in %s (%.1f s, %.1f frames/s)\n", s.name, res.frames,
+                o.width, o.height, dir, res.seconds, res.frames / res.seconds);
+    return DS_EXIT_OK;
+}

@@ -1,0 +1,449 @@
+/* ds_animate: simulation -> composite frames -> PNG, with rendering on the
+ * calling thread and PNG encoding on worker threads (a bounded queue of
+ * image slots between them: the renderer waits for a free slot, so memory
+ * never grows with the frame count). */
+#define _POSIX_C_SOURCE 200809L
+#include "drillscope/ds_animate.h"
+
+#include <dirent.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "drillscope/ds_csv.h"
+#include "drillscope/ds_file.h"
+#include "drillscope/ds_frame.h"
+#include "drillscope/ds_gl.h"
+#include "drillscope/ds_png.h"
+#include "drillscope/ds_sim.h"
+
+#define TWO_PI 6.28318530717958647692
+enum { MAX_ENCODERS = 8, SECTOR_POINTS = 65, REVOLUTION_POINTS = 721 };
+
+void ds_animate_options_from(const ds_animation_settings *a, ds_animate_options *o) {
+    memset(o, 0, sizeof *o);
+    o->from = a->from;
+    o->to = a->to;
+    o->fps = a->fps;
+    o->speed = a->speed;
+    o->width = a->width;
+    o->height = a->height;
+    o->axial_exaggeration = a->exaggeration;
+    o->tool_exaggeration = a->tool_exaggeration;
+    o->window = a->window;
+    o->trail = a->trail;
+    o->encoders = 1;
+}
+
+int ds_animate_frame_count(double from, double to, double fps, double speed) {
+    if (!(to >= from) || !(fps > 0) || !(speed > 0)) return 0;
+    /* a relative tolerance so that a frame landing exactly on `to` counts */
+    double n = floor((to - from) * fps / speed * (1 + 1e-12) + 1e-9) + 1;
+    return n > 1e9 ? 1000000000 : (int)n;
+}
+
+double ds_animate_frame_time(double from, double fps, double speed, int k) {
+    return from + (double)(k - 1) * speed / fps;
+}
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- the trailing window of samples ----------------------------------- */
+
+typedef struct history {
+    ds_sample *s;
+    size_t n, cap;
+    double window;
+    int failed;
+} history;
+
+/* Appends; when full, drops what is older than the window (one memmove
+ * per cap/2 samples: amortised O(1), memory fixed). */
+static void on_sample(const ds_sample *smp, void *user) {
+    history *h = user;
+    if (h->n == h->cap) {
+        size_t keep = 0;
+        while (keep < h->n && h->s[keep].t < smp->t - h->window) keep++;
+        if (keep == 0) {
+            h->failed = 1; /* cannot happen: cap holds two windows */
+            return;
+        }
+        memmove(h->s, h->s + keep, (h->n - keep) * sizeof *h->s);
+        h->n -= keep;
+    }
+    h->s[h->n++] = *smp;
+}
+
+/* First sample inside [t - window, ...]. */
+static size_t window_start(const history *h, double t) {
+    size_t i = 0;
+    while (i < h->n && h->s[i].t < t - h->window) i++;
+    return i;
+}
+
+/* ---- the encoder queue ------------------------------------------------ */
+
+typedef struct slot {
+    unsigned char *rgb;
+    int frame; /* 1-based; 0: free */
+} slot;
+
+typedef struct queue {
+    pthread_mutex_t mu;
+    pthread_cond_t changed;
+    slot *slots;
+    int n_slots;
+    int *order; /* ring of full slot indices, FIFO */
+    int head, count;
+    int closing;
+    int written;
+    int failed;
+    ds_error error;
+    const char *dir;
+    int width, height;
+    ds_png_options png;
+} queue;
+
+static void *encoder_main(void *arg) {
+    queue *q = arg;
+    char path[4096];
+    for (;;) {
+        pthread_mutex_lock(&q->mu);
+        while (q->count == 0 && !q->closing) pthread_cond_wait(&q->changed, &q->mu);
+        if (q->count == 0) {
+            pthread_mutex_unlock(&q->mu);
+            return NULL;
+        }
+        int i = q->order[q->head];
+        q->head = (q->head + 1) % q->n_slots;
+        q->count--;
+        int frame = q->slots[i].frame, failed = q->failed;
+        pthread_mutex_unlock(&q->mu);
+        ds_error e;
+        int rc = DS_OK;
+        if (!failed) {
+            snprintf(path, sizeof path, "%s/frame_%05d.png", q->dir, frame);
+            rc = ds_png_write_rgb(path, q->slots[i].rgb, q->width, q->height, 0, &q->png, &e);
+        }
+        pthread_mutex_lock(&q->mu);
+        if (rc != DS_OK && !q->failed) {
+            q->failed = 1;
+            q->error = e;
+        }
+        if (rc == DS_OK && !failed) q->written++;
+        q->slots[i].frame = 0;
+        pthread_cond_broadcast(&q->changed);
+        pthread_mutex_unlock(&q->mu);
+    }
+}
+
+/* Waits for a free slot; -1 if an encoder failed. */
+static int queue_acquire(queue *q) {
+    pthread_mutex_lock(&q->mu);
+    for (;;) {
+        if (q->failed) {
+            pthread_mutex_unlock(&q->mu);
+            return -1;
+        }
+        for (int i = 0; i < q->n_slots; i++)
+            if (q->slots[i].frame == 0) {
+                q->slots[i].frame = -1; /* being filled */
+                pthread_mutex_unlock(&q->mu);
+                return i;
+            }
+        pthread_cond_wait(&q->changed, &q->mu);
+    }
+}
+
+static void queue_push(queue *q, int i, int frame) {
+    pthread_mutex_lock(&q->mu);
+    q->slots[i].frame = frame;
+    q->order[(q->head + q->count) % q->n_slots] = i;
+    q->count++;
+    pthread_cond_broadcast(&q->changed);
+    pthread_mutex_unlock(&q->mu);
+}
+
+static void queue_release(queue *q, int i) {
+    pthread_mutex_lock(&q->mu);
+    q->slots[i].frame = 0;
+    pthread_cond_broadcast(&q->changed);
+    pthread_mutex_unlock(&q->mu);
+}
+
+/* ---- frames.csv ------------------------------------------------------- */
+
+static const char *const CSV_HEADER[] = {
+    "frame",          "t [s]",           "bit_velocity [mm/s]", "bit_speed [rev/min]",
+    "wob [kN]",       "wc [kN]",         "wf [kN]",             "tob [kN m]",
+    "doc [mm]",       "tool_contraction [mm]", "bit_depth [mm]", "bit_angle [rad]",
+    "bha_angle [rad]", "regime"};
+enum { CSV_COLUMNS = sizeof CSV_HEADER / sizeof CSV_HEADER[0] };
+
+static void csv_frame(ds_csv *csv, int k, const ds_sample *s) {
+    double v[CSV_COLUMNS - 1] = {k,
+                                 s->t,
+                                 s->bit_velocity * 1e3,
+                                 s->bit_speed * 60.0 / TWO_PI,
+                                 s->wob * 1e-3,
+                                 s->wc * 1e-3,
+                                 s->wf * 1e-3,
+                                 s->tob * 1e-3,
+                                 s->doc * 1e3,
+                                 s->tool_contraction * 1e3,
+                                 s->bit_depth * 1e3,
+                                 s->bit_angle,
+                                 s->bha_angle};
+    ds_csv_row(csv, v, ds_regime_name(s->regime));
+}
+
+/* ---- the loop --------------------------------------------------------- */
+
+static int check_options(const ds_animate_options *o, double to, ds_error *err) {
+    if (!o->out_dir || !*o->out_dir)
+        return ds_error_set(err, DS_ERR_RANGE, "animate: no output directory");
+    if (!(o->fps > 0 && o->fps <= 1000) || !(o->speed > 0 && o->speed <= 1e6))
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "animate: fps must be in (0, 1000] and speed in (0, 1e6] (got %g, %g)",
+                            o->fps, o->speed);
+    if (!(o->from >= 0) || !(to >= o->from))
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "animate: need 0 <= from <= to (got from %g s, to %g s)", o->from, to);
+    if (!(o->axial_exaggeration > 0 && o->axial_exaggeration <= 1e5) ||
+        !(o->tool_exaggeration > 0 && o->tool_exaggeration <= 1e4))
+        return ds_error_set(err, DS_ERR_RANGE, "animate: exaggerations must be positive");
+    if (!(o->window > 0 && o->window <= 3600) || !(o->trail > 0))
+        return ds_error_set(err, DS_ERR_RANGE, "animate: window and trail must be positive");
+    if (o->encoders < 1 || o->encoders > MAX_ENCODERS)
+        return ds_error_set(err, DS_ERR_RANGE, "animate: 1 to %d encoder threads", MAX_ENCODERS);
+    return DS_OK;
+}
+
+int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animate_result *res,
+                   ds_error *err) {
+    memset(res, 0, sizeof *res);
+    double t_start = now_s();
+    double to = o->to < 0 ? sc->run.duration : o->to;
+    int rc = check_options(o, to, err);
+    if (rc != DS_OK) return rc;
+    int total = ds_animate_frame_count(o->from, to, o->fps, o->speed);
+    res->total = total;
+    if ((rc = ds_mkdir_p(o->out_dir, err)) != DS_OK) return rc;
+
+    ds_scenario s = *sc;
+    if (s.run.duration < to) s.run.duration = to;
+    if (s.run.average_from >= s.run.duration) s.run.average_from = 0;
+    double trail = o->trail < o->window ? o->trail : o->window;
+
+    history h = {0};
+    h.window = o->window;
+    h.cap = (size_t)(2.0 * o->window * s.run.sample_rate) + 64;
+    h.s = malloc(h.cap * sizeof *h.s);
+    queue q = {0};
+    q.n_slots = 2 * o->encoders + 1;
+    q.slots = calloc((size_t)q.n_slots, sizeof *q.slots);
+    q.order = calloc((size_t)q.n_slots, sizeof *q.order);
+    double *sector = malloc(SECTOR_POINTS * sizeof *sector);
+    double *rev = malloc(REVOLUTION_POINTS * sizeof *rev);
+    size_t img = (size_t)o->width * (size_t)o->height * 3;
+    int ok = h.s && q.slots && q.order && sector && rev;
+    for (int i = 0; ok && i < q.n_slots; i++) ok = (q.slots[i].rgb = malloc(img)) != NULL;
+    ds_sim *sim = NULL;
+    ds_gl *gl = NULL;
+    ds_frame *frame = NULL;
+    ds_csv csv;
+    int csv_open = 0, threads = 0;
+    pthread_t tid[MAX_ENCODERS];
+    if (!ok) rc = ds_error_set(err, DS_ERR_NOMEM, "animate: out of memory");
+
+    if (rc == DS_OK) {
+        ds_sim_options so = {0};
+        so.on_sample = on_sample;
+        so.sample_user = &h;
+        so.history_angle = TWO_PI;
+        so.cancel = o->cancel;
+        rc = ds_sim_create(&s.phys, &s.run, &so, &sim, err);
+    }
+    if (rc == DS_OK) rc = ds_gl_create(o->width, o->height, 4, &gl, err);
+    if (rc == DS_OK) {
+        ds_frame_setup fs = {o->width, o->height, &s, ds_sim_groups(sim),
+                             o->axial_exaggeration, o->tool_exaggeration, o->window, trail};
+        rc = ds_frame_create(&fs, &frame, err);
+    }
+    char csv_path[4096];
+    snprintf(csv_path, sizeof csv_path, "%s/frames.csv", o->out_dir);
+    if (rc == DS_OK && (rc = ds_csv_open(&csv, csv_path, CSV_HEADER, CSV_COLUMNS, err)) == DS_OK)
+        csv_open = 1;
+    if (rc == DS_OK) {
+        pthread_mutex_init(&q.mu, NULL);
+        pthread_cond_init(&q.changed, NULL);
+        q.dir = o->out_dir;
+        q.width = o->width;
+        q.height = o->height;
+        q.png = ds_png_options_default();
+        q.png.title = s.name;
+        for (; threads < o->encoders; threads++)
+            if (pthread_create(&tid[threads], NULL, encoder_main, &q) != 0) break;
+        if (threads == 0) rc = ds_error_set(err, DS_ERR_NOMEM, "animate: no encoder thread");
+    }
+
+    for (int k = 1; rc == DS_OK && k <= total; k++) {
+        if (o->cancel && *o->cancel) {
+            rc = ds_error_set(err, DS_STOP_INTERRUPTED, "animate: interrupted at frame %d", k);
+            break;
+        }
+        double t = ds_animate_frame_time(o->from, o->fps, o->speed, k);
+        int st = ds_sim_advance(sim, t, err);
+        if (st < 0) {
+            rc = st;
+            break;
+        }
+        if (st == DS_STOP_INTERRUPTED) {
+            rc = ds_error_set(err, DS_STOP_INTERRUPTED, "animate: interrupted at frame %d", k);
+            break;
+        }
+        if (st != DS_OK) {
+            ds_sim_stats stats;
+            ds_sim_get_stats(sim, &stats);
+            res->status = st;
+            snprintf(res->message, sizeof res->message, "%s", stats.message);
+            break;
+        }
+        if (h.failed) {
+            rc = ds_error_set(err, DS_ERR_INTERNAL, "animate: sample window overflow");
+            break;
+        }
+        ds_sample now;
+        ds_sim_current(sim, &now);
+        size_t first = window_start(&h, t);
+        ds_frame_input in = {&now, h.s + first, h.n - first, sector, 0, rev, 0};
+        in.n_sector = ds_sim_profile(sim, TWO_PI / s.phys.bit.blades, SECTOR_POINTS, sector);
+        in.n_revolution = ds_sim_profile(sim, TWO_PI, REVOLUTION_POINTS, rev);
+        ds_gl_bind(gl);
+        rc = ds_frame_draw(frame, &in, err);
+        if (rc != DS_OK) break;
+        int i = queue_acquire(&q);
+        if (i < 0) break; /* the encoder's error is reported below */
+        rc = ds_gl_read_rgb(gl, q.slots[i].rgb, err);
+        if (rc != DS_OK) {
+            queue_release(&q, i);
+            break;
+        }
+        queue_push(&q, i, k);
+        csv_frame(&csv, k, &now);
+        if (o->progress) o->progress(k, total, t, o->progress_user);
+    }
+
+    if (threads > 0) {
+        pthread_mutex_lock(&q.mu);
+        q.closing = 1;
+        pthread_cond_broadcast(&q.changed);
+        pthread_mutex_unlock(&q.mu);
+        for (int i = 0; i < threads; i++) pthread_join(tid[i], NULL);
+        if (q.failed && rc == DS_OK) {
+            rc = q.error.code;
+            if (err) *err = q.error;
+        }
+        res->frames = q.written;
+        pthread_cond_destroy(&q.changed);
+        pthread_mutex_destroy(&q.mu);
+    }
+    if (csv_open) {
+        if (rc == DS_OK || rc == DS_STOP_INTERRUPTED) {
+            ds_error ce;
+            int crc = ds_csv_close(&csv, &ce);
+            if (crc != DS_OK && rc == DS_OK) {
+                rc = crc;
+                if (err) *err = ce;
+            }
+        } else {
+            ds_csv_abort(&csv);
+        }
+    }
+    ds_frame_free(frame);
+    ds_gl_free(gl);
+    ds_sim_free(sim);
+    for (int i = 0; q.slots && i < q.n_slots; i++) free(q.slots[i].rgb);
+    free(q.slots);
+    free(q.order);
+    free(h.s);
+    free(sector);
+    free(rev);
+    res->seconds = now_s() - t_start;
+    return rc;
+}
+
+/* ---- benchmark -------------------------------------------------------- */
+
+static long peak_rss_kib(void) {
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
+}
+
+static void remove_frames(const char *dir) {
+    DIR *d = opendir(dir);
+    if (!d) return;
+    struct dirent *e;
+    char path[4096];
+    while ((e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.') continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        unlink(path);
+    }
+    closedir(d);
+    rmdir(dir);
+}
+
+int ds_bench_animation(FILE *out, ds_error *err) {
+    ds_scenario s;
+    memset(&s, 0, sizeof s);
+    snprintf(s.name, sizeof s.name, "bench");
+    ds_params_defaults(&s.phys);
+    ds_run_defaults(&s.run);
+    ds_animation_settings_defaults(&s.animation);
+    ds_params_resolve(&s.phys);
+    s.run.model = DS_MODEL_TOOL;
+    s.run.initial.bit_velocity = 1e-3;
+    const char *tmp = getenv("TMPDIR");
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s/drillscope-bench-anim-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+    if (!mkdtemp(dir)) return ds_error_set(err, DS_ERR_IO, "bench: cannot create %s", dir);
+    static const int counts[2] = {100, 300};
+    long rss[3];
+    rss[0] = peak_rss_kib();
+    int rc = DS_OK;
+    for (int encoders = 1; encoders <= 2 && rc == DS_OK; encoders++) {
+        for (int r = 0; r < 2 && rc == DS_OK; r++) {
+            ds_animate_options o;
+            ds_animate_options_from(&s.animation, &o);
+            o.out_dir = dir;
+            o.encoders = encoders;
+            o.from = 150.0; /* in the limit cycle: stick-slip, a rich profile */
+            o.to = o.from + (counts[r] - 1) / o.fps;
+            ds_animate_result res;
+            rc = ds_animate_run(&s, &o, &res, err);
+            if (rc != DS_OK) break;
+            rss[r + 1] = peak_rss_kib();
+            /* the pre-roll to `from` is simulation only: time it apart */
+            fprintf(out,
+                    "animate: %d composite frames 1280x720 (4x MSAA, PNG, %d encoder thread%s): "
+                    "%.2f s, %.1f frames/s including the %.0f s pre-roll\n",
+                    res.frames, encoders, encoders > 1 ? "s" : "", res.seconds,
+                    res.frames / res.seconds, o.from);
+        }
+        if (rc == DS_OK && encoders == 1)
+            fprintf(out, "animate: peak RSS %ld KiB after 100 frames, %ld KiB after 300 (growth "
+                         "%+ld KiB)\n",
+                    rss[1], rss[2], rss[2] - rss[1]);
+    }
+    remove_frames(dir);
+    return rc;
+}

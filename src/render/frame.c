@@ -1,0 +1,318 @@
+/* ds_frame: layout and drawing of the composite animation frame. */
+#include "drillscope/ds_frame.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drillscope/ds_canvas.h"
+#include "drillscope/ds_esdiagram.h"
+#include "drillscope/ds_plot.h"
+#include "drillscope/ds_profile_view.h"
+#include "drillscope/ds_scene.h"
+
+#define TWO_PI 6.28318530717958647692
+#define MAX_SHADES 256
+
+typedef struct rect {
+    float x, y, w, h;
+} rect;
+
+struct ds_frame {
+    ds_frame_setup setup;
+    ds_scenario scenario;
+    ds_groups groups;
+    ds_scene *scene;
+    ds_canvas *canvas;
+    ds_plot_gpu *gpu;
+    float u;  /* size unit: 1 at 720 px high */
+    rect title, view, profile, strips, es;
+};
+
+static rect mk(float x, float y, float w, float h) {
+    rect r = {x, y, w, h};
+    return r;
+}
+
+int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) {
+    *out = NULL;
+    if (!setup || !setup->scenario || !setup->groups || setup->width < 480 ||
+        setup->height < 270 || setup->width > 8192 || setup->height > 8192 ||
+        !(setup->window > 0) || !(setup->trail > 0))
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "frame: size must be 480x270 to 8192x8192 px, window and trail > 0");
+    ds_frame *f = calloc(1, sizeof *f);
+    if (!f) return ds_error_set(err, DS_ERR_NOMEM, "frame: out of memory");
+    f->setup = *setup;
+    f->scenario = *setup->scenario;
+    f->groups = *setup->groups;
+    f->setup.scenario = &f->scenario;
+    f->setup.groups = &f->groups;
+    float W = (float)setup->width, H = (float)setup->height;
+    f->u = H / 720.0f;
+    float u = f->u, gap = 8 * u;
+    float th = 40 * u;
+    f->title = mk(0, 0, W, th);
+    float vw = floorf(fminf(0.36f * W, 0.66f * H));
+    f->view = mk(0, th, vw, H - th);
+    float rx = vw + gap, rw = W - rx - gap;
+    float ph = floorf(0.27f * (H - th));
+    f->profile = mk(rx, th + 2 * u, rw, ph);
+    float below = th + ph + gap;
+    float esw = floorf(fminf(0.42f * rw, H - below - gap));
+    f->strips = mk(rx, below, rw - esw - gap, H - below - gap);
+    f->es = mk(rx + rw - esw, below, esw, H - below - gap);
+
+    ds_scene_setup ss = {0};
+    ss.model = f->scenario.run.model;
+    ss.blades = f->scenario.phys.bit.blades;
+    ss.bit_radius = f->scenario.phys.bit.radius;
+    ss.nominal_contraction = f->groups.nominal_contraction;
+    ss.helix_lead = TWO_PI * f->groups.alpha;
+    ss.axial_exaggeration = setup->axial_exaggeration;
+    ss.tool_exaggeration = setup->tool_exaggeration;
+    ss.width = (int)f->view.w;
+    ss.height = (int)f->view.h;
+    int rc = ds_scene_create(&ss, &f->scene, err);
+    if (rc == DS_OK) rc = ds_canvas_create(&f->canvas, err);
+    if (rc == DS_OK) rc = ds_plot_gpu_create(&f->gpu, err);
+    if (rc != DS_OK) {
+        ds_frame_free(f);
+        return rc;
+    }
+    *out = f;
+    return DS_OK;
+}
+
+void ds_frame_free(ds_frame *f) {
+    if (!f) return;
+    ds_scene_free(f->scene);
+    ds_canvas_free(f->canvas);
+    ds_plot_gpu_free(f->gpu);
+    free(f);
+}
+
+const struct ds_scene *ds_frame_scene(const ds_frame *f) {
+    return f->scene;
+}
+
+/* [lo, hi] widened to whole ticks, so the axis jumps in steps instead of
+ * breathing with every sample. */
+static void nice_range(double lo, double hi, double min_span, double *a, double *b) {
+    if (!(hi - lo >= min_span)) {
+        double m = 0.5 * (lo + hi);
+        lo = m - 0.5 * min_span;
+        hi = m + 0.5 * min_span;
+    }
+    ds_ticks t;
+    if (ds_plot_ticks(lo, hi, 4, &t) != DS_OK || !(t.step > 0)) {
+        *a = lo;
+        *b = hi;
+        return;
+    }
+    *a = floor(lo / t.step - 1e-9) * t.step;
+    *b = ceil(hi / t.step + 1e-9) * t.step;
+}
+
+/* Range of field `off` (a double in ds_sample) times scale over h. */
+static void field_range(const ds_sample *h, size_t n, size_t off, double scale, double *lo,
+                        double *hi) {
+    for (size_t i = 0; i < n; i++) {
+        double v;
+        memcpy(&v, (const char *)&h[i] + off, sizeof v);
+        v *= scale;
+        if (!isfinite(v)) continue;
+        if (v < *lo) *lo = v;
+        if (v > *hi) *hi = v;
+    }
+}
+
+typedef struct strip {
+    const char *ylabel;
+    size_t off[3];
+    const char *names[3];
+    int n_series;
+    double scale;
+    double min_span;
+} strip;
+
+static void shade_regimes(ds_panel *p, const ds_sample *h, size_t n, int label) {
+    int shades = 0;
+    size_t i = 0;
+    while (i < n && shades < MAX_SHADES) {
+        ds_regime r = h[i].regime;
+        size_t j = i;
+        while (j + 1 < n && h[j + 1].regime == r) j++;
+        if (r != DS_REGIME_DRILLING) {
+            ds_rgba c = ds_regime_color(r);
+            c.a = 0.22f;
+            double t1 = j + 1 < n ? h[j + 1].t : h[j].t;
+            ds_panel_shade(p, h[i].t, t1, c, label ? ds_regime_name(r) : NULL);
+            shades++;
+        }
+        i = j + 1;
+    }
+}
+
+static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
+    const ds_sample *h = in->history;
+    size_t n = in->n_history;
+    int tool = f->scenario.run.model == DS_MODEL_TOOL;
+    const strip strips[4] = {
+        {"bit axial velocity [mm/s]", {offsetof(ds_sample, bit_velocity)}, {NULL}, 1, 1e3, 2.0},
+        {"WOB [kN]",
+         {offsetof(ds_sample, wob), offsetof(ds_sample, wc), offsetof(ds_sample, wf)},
+         {"W", "W_c", "W_f"},
+         3,
+         1e-3,
+         10.0},
+        {"TOB [kN m]", {offsetof(ds_sample, tob)}, {NULL}, 1, 1e-3, 0.5},
+        tool ? (strip){"tool contraction [mm]", {offsetof(ds_sample, tool_contraction)}, {NULL}, 1,
+                       1e3, 2.0}
+             : (strip){"bit speed [rev/min]", {offsetof(ds_sample, bit_speed)}, {NULL}, 1,
+                       60.0 / TWO_PI, 10.0},
+    };
+    ds_figure *fig = NULL;
+    int rc = ds_figure_create((int)f->strips.w, (int)f->strips.h, 4, 1, &fig, err);
+    if (rc != DS_OK) return rc;
+    ds_figure_scale(fig, 0.8f * f->u);
+    double t = in->now->t, x0 = t - f->setup.window * 0.92, x1 = t + f->setup.window * 0.08;
+    for (int k = 0; k < 4; k++) {
+        ds_panel *p = ds_figure_panel(fig, k);
+        const strip *s = &strips[k];
+        ds_panel_letter(p, NULL);
+        ds_panel_ylabel(p, s->ylabel);
+        ds_panel_xrange(p, x0, x1);
+        ds_panel_xtick_labels(p, k == 3);
+        if (k == 3) ds_panel_xlabel(p, "t [s]");
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < s->n_series; i++) field_range(h, n, s->off[i], s->scale, &lo, &hi);
+        if (k == 1) {
+            lo = fmin(lo, 0.0);
+            hi = fmax(hi, f->groups.wf_max * 1e-3);
+        }
+        if (!(lo <= hi)) lo = hi = 0;
+        double a, b;
+        nice_range(lo, hi, s->min_span, &a, &b);
+        ds_panel_yrange(p, a, b);
+        shade_regimes(p, h, n, k == 0);
+        for (int i = 0; i < s->n_series; i++) {
+            ds_series_style st = ds_series_style_default(i);
+            st.width = 1.6f;
+            const double *y = (const double *)((const char *)&h[0] + s->off[i]);
+            ds_panel_series(p, s->names[i],
+                            ds_xy_strided(&h[0].t, y, n, sizeof(ds_sample), 1.0, s->scale), &st);
+        }
+        if (k == 1) {
+            ds_series_style hs = ds_series_style_default(6);
+            hs.width = 1.0f;
+            hs.line = DS_PLOT_DASHED;
+            ds_panel_hline(p, f->groups.wf_max * 1e-3, "W_{f,max}", &hs);
+        }
+        ds_panel_legend(p, k == 0 || k == 1 ? DS_LEGEND_ABOVE : DS_LEGEND_NONE);
+        ds_panel_cursor(p, t, NULL);
+    }
+    rc = ds_figure_draw(fig, f->canvas, f->gpu, f->strips.x, f->strips.y, err);
+    ds_figure_free(fig);
+    return rc;
+}
+
+static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
+    const ds_physical_params *ph = &f->scenario.phys;
+    double d = TWO_PI * ph->drive.rop / ph->drive.rotary_speed;
+    double a = ph->bit.radius;
+    const ds_sample *now = in->now;
+    double S = now->wob / (a * d), E = 2.0 * now->tob / (a * a * d);
+    ds_es_diagram *es = NULL;
+    ds_figure *fig = NULL;
+    int rc = ds_es_create(&ph->bit, &es, err);
+    if (rc == DS_OK)
+        rc = ds_es_add_run(es, "now", S, E, in->history, in->n_history, now->t - f->setup.trail,
+                           now->t, d, err);
+    if (rc == DS_OK) rc = ds_figure_create((int)f->es.w, (int)f->es.h, 1, 1, &fig, err);
+    if (rc == DS_OK) {
+        ds_figure_scale(fig, 0.8f * f->u);
+        rc = ds_es_plot(es, fig, 0, err);
+    }
+    if (rc == DS_OK) {
+        ds_panel *p = ds_figure_panel(fig, 0);
+        ds_panel_letter(p, NULL);
+        ds_panel_title(p, "E-S diagram: state now, trail");
+        /* axes in whole ticks from the trail, so they do not breathe */
+        double smax = ph->bit.zeta * ph->bit.specific_energy, emax = ph->bit.specific_energy;
+        for (size_t i = 0; i < in->n_history; i++) {
+            if (in->history[i].t < now->t - f->setup.trail) continue;
+            smax = fmax(smax, in->history[i].wob / (a * d));
+            emax = fmax(emax, 2.0 * in->history[i].tob / (a * a * d));
+        }
+        double lo, hi;
+        nice_range(0, smax * 1.1e-6, 10, &lo, &hi);
+        ds_panel_xrange(p, 0, hi);
+        nice_range(0, emax * 1.1e-6, 10, &lo, &hi);
+        ds_panel_yrange(p, 0, hi);
+        rc = ds_figure_draw(fig, f->canvas, f->gpu, f->es.x, f->es.y, err);
+    }
+    ds_figure_free(fig);
+    ds_es_free(es);
+    return rc;
+}
+
+int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
+    const ds_scenario *sc = &f->scenario;
+    const ds_sample *now = in->now;
+    int W = f->setup.width, H = f->setup.height;
+    float u = f->u;
+    ds_canvas *c = f->canvas;
+    ds_canvas_begin(c, W, H);
+    ds_canvas_clear(c, ds_rgb_hex(0xffffff, 1));
+
+    ds_scene_state st = {0};
+    st.bit_angle = now->bit_angle;
+    st.bha_angle = now->bha_angle;
+    /* the bit's depth drifts off nominal by centimetres over a run (a
+     * constant offset, exaggerated off the screen): show it about its mean
+     * over the window */
+    double mean = 0;
+    for (size_t i = 0; i < in->n_history; i++) mean += in->history[i].bit_depth;
+    st.bit_depth = now->bit_depth - (in->n_history ? mean / (double)in->n_history : now->bit_depth);
+    st.tool_contraction = now->tool_contraction;
+    st.doc = now->doc;
+    st.regime = now->regime;
+    st.profile = in->sector;
+    st.n_profile = in->n_sector;
+    int rc = ds_scene_draw(f->scene, &st, (int)f->view.x, (int)f->view.y, (int)f->view.w,
+                           (int)f->view.h, W, H, err);
+    if (rc != DS_OK) return rc;
+    ds_scene_annotate(f->scene, &st, c);
+
+    /* title */
+    char title[512], name[160];
+    size_t k = 0;
+    for (const char *p = sc->name; *p && k + 2 < sizeof name; p++) {
+        if (strchr("_^{}\\$%#&", *p)) name[k++] = '\\';
+        name[k++] = *p;
+    }
+    name[k] = '\0';
+    const char *model = sc->run.model == DS_MODEL_TOOL ? "antistall tool model"
+                                                         : "benchmark model (no tool)";
+    snprintf(title, sizeof title, "%s: %s,  %.0f rev/min,  ROP V_0 = %.3g ft/hr", name, model,
+             sc->phys.drive.rotary_speed * 60.0 / TWO_PI, sc->phys.drive.rop * 3600.0 / 0.3048);
+    ds_canvas_fill_rect(c, 0, 0, (float)W, f->title.h, ds_rgb_hex(0x1d2733, 1));
+    ds_text_style ts = {20 * u, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_canvas_text(c, title, 14 * u, 0.5f * f->title.h, &ts, ds_rgb_hex(0xffffff, 1));
+    char tt[96];
+    snprintf(tt, sizeof tt, "t = %.2f s   bit speed %5.1f rev/min", now->t,
+             now->bit_speed * 60.0 / TWO_PI);
+    ts.halign = DS_ALIGN_RIGHT;
+    ds_canvas_text(c, tt, (float)W - 14 * u, 0.5f * f->title.h, &ts, ds_rgb_hex(0xffffff, 1));
+
+    ds_profile_view_data pd = {in->revolution, in->n_revolution, now->bit_angle,
+                               sc->phys.bit.blades, now->doc, now->regime};
+    ds_profile_view_draw(c, f->profile.x, f->profile.y, f->profile.w, f->profile.h, &pd,
+                         1.5 * f->groups.delta0 * f->groups.L_star, 13 * u);
+    rc = ds_canvas_flush(c, err);
+    if (rc == DS_OK) rc = draw_strips(f, in, err);
+    if (rc == DS_OK) rc = draw_es(f, in, err);
+    return rc;
+}

@@ -1,0 +1,1114 @@
+/* ds_scene: meshes, camera, lighting and annotations of the 3-D BHA.
+ *
+ * Body angle beta places a point at (r cos beta, y, r sin beta); a part
+ * rotated by Phi shows body angle beta at world angle beta + Phi (clockwise
+ * seen from above, as a drill bit turns).  Every mesh is one interleaved
+ * position+normal array; parts share one static buffer and differ by
+ * transform and material, so a frame is a dozen uniform updates and draws
+ * plus the rock, rebuilt into its own small buffer. */
+#include "drillscope/ds_scene.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drillscope/ds_gl.h"
+#include "drillscope/ds_shader.h"
+#include "render/gl_impl.h"
+
+#define PI 3.14159265358979323846
+#define TWO_PI 6.28318530717958647692
+
+/* Vertical layout [m], nominal state, y up from the bit face.  Lengths along
+ * the string are shortened to fit one view; radii are true. */
+#define BLADE_TOP 0.10
+#define BLADE_WIDTH 0.026
+#define BLADE_R0 0.02
+#define CROWN_Y0 0.035
+#define CROWN_Y1 0.12
+#define SHANK_Y0 0.16
+#define SHANK_R 0.095
+#define SUB_Y0 0.24
+#define SUB_Y1 0.38 /* lower BHA top = the lower tool body's shoulder */
+#define BHA_R 0.106 /* r_bo */
+#define MANDREL_R 0.072
+#define MANDREL_TOP 0.74
+#define HOUSING_BOT 0.54
+#define HOUSING_TOP 1.05
+#define HOUSING_IN 0.086
+#define WINDOW_Y0 0.60
+#define WINDOW_Y1 1.00 /* also the spring seat inside the housing */
+#define COLLAR_Y0 1.10
+#define COLLAR_Y1 1.26
+#define COLLAR_R 0.084
+#define SPRING_R 0.060
+#define SPRING_WIRE 0.008
+#define SPRING_TURNS 6
+#define ROCK_R 0.32
+#define ROCK_TOP 0.045
+#define ROCK_BOT (-0.16)
+/* drawn travel of the tool: the spline stays visible, the spring positive */
+#define TRAVEL_CLOSE 0.14
+#define TRAVEL_OPEN 0.12
+/* helical spline drawn with the true lead p = 2 pi alpha */
+#define SPLINE_STARTS 4.0f
+
+typedef struct material {
+    float color[3];
+    float specular, shininess;
+    int mode;          /* scene.frag u_mode */
+    float pattern[4];  /* scene.frag u_pattern (phase entries set per frame) */
+} material;
+
+typedef enum xform {
+    XF_WORLD = 0,
+    XF_BIT,     /* bit angle, bit offset */
+    XF_UPPER,   /* BHA angle, upper offset */
+    XF_HOUSING, /* upper offset only: the cut-away stays facing the camera */
+    XF_SPRING,  /* upper-body angle, from the lower body's top, scaled to its length */
+    XF_COUNT
+} xform;
+
+typedef enum part_kind {
+    P_PLAIN = 0,
+    P_HOUSING, /* stripes follow the BHA angle */
+    P_REGIME   /* colour of the current regime */
+} part_kind;
+
+typedef struct part {
+    int first, count; /* vertices */
+    xform xf;
+    part_kind kind;
+    material mat;
+} part;
+
+typedef struct mesh {
+    float *v; /* x y z nx ny nz */
+    int n, cap;
+    int failed;
+} mesh;
+
+enum { MAX_PARTS = 32, ROCK_PARTS = 3 };
+
+typedef struct annot {
+    const char *text;
+    float ax, ay, az; /* anchor [m] in the part's frame (y before offsets) */
+    int upper;        /* 1: moves with the upper body, 0: with the bit, -1: fixed */
+    int right;        /* label on the right margin */
+} annot;
+
+struct ds_scene {
+    ds_scene_setup setup;
+    int segs, rim_per_sector;
+    GLuint prog, bg_prog, vao, vbo, rock_vao, rock_vbo, bg_vao, bg_vbo;
+    GLint u_model, u_normal, u_view_proj, u_color, u_spec, u_shine, u_mode, u_pattern, u_eye;
+    GLint u_bg_top, u_bg_bottom;
+    part parts[MAX_PARTS];
+    int n_parts, static_vertices;
+    mesh rock;
+    int rock_first[ROCK_PARTS], rock_count[ROCK_PARTS];
+    size_t rock_bytes;
+    double *rim_psi, *rim_y; /* rock rim samples, reused */
+    int *rim_in_wedge;
+    int cap_rim;
+    float view_proj[16];
+    float eye[3];
+    int vp[4]; /* last rectangle, top-left origin */
+    double wedge0, wedge1; /* cut-away [rad], world angles */
+};
+
+/* ---- small linear algebra (column-major 4x4) -------------------------- */
+
+static void mat_mul(float *out, const float *a, const float *b) {
+    float r[16];
+    for (int c = 0; c < 4; c++)
+        for (int row = 0; row < 4; row++) {
+            float s = 0.0f;
+            for (int k = 0; k < 4; k++) s += a[k * 4 + row] * b[c * 4 + k];
+            r[c * 4 + row] = s;
+        }
+    memcpy(out, r, sizeof r);
+}
+
+static void perspective(float *m, double fovy, double aspect, double znear, double zfar) {
+    double f = 1.0 / tan(0.5 * fovy);
+    memset(m, 0, 16 * sizeof *m);
+    m[0] = (float)(f / aspect);
+    m[5] = (float)f;
+    m[10] = (float)((zfar + znear) / (znear - zfar));
+    m[11] = -1.0f;
+    m[14] = (float)(2.0 * zfar * znear / (znear - zfar));
+}
+
+static void look_at(float *m, const double *eye, const double *at) {
+    double f[3] = {at[0] - eye[0], at[1] - eye[1], at[2] - eye[2]};
+    double fl = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (int i = 0; i < 3; i++) f[i] /= fl;
+    /* side = f x up(0,1,0) */
+    double s[3] = {-f[2], 0.0, f[0]};
+    double sl = sqrt(s[0] * s[0] + s[2] * s[2]);
+    s[0] /= sl;
+    s[2] /= sl;
+    double u[3] = {s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2], s[0] * f[1] - s[1] * f[0]};
+    memset(m, 0, 16 * sizeof *m);
+    for (int i = 0; i < 3; i++) {
+        m[i * 4 + 0] = (float)s[i];
+        m[i * 4 + 1] = (float)u[i];
+        m[i * 4 + 2] = (float)-f[i];
+    }
+    m[12] = (float)-(s[0] * eye[0] + s[1] * eye[1] + s[2] * eye[2]);
+    m[13] = (float)-(u[0] * eye[0] + u[1] * eye[1] + u[2] * eye[2]);
+    m[14] = (float)(f[0] * eye[0] + f[1] * eye[1] + f[2] * eye[2]);
+    m[15] = 1.0f;
+}
+
+/* Model = translate(0, ty, 0) * rotate_y(phi) * scale(1, sy, 1), and its
+ * normal matrix (inverse transpose of the 3x3). */
+static void model_matrix(double phi, double ty, double sy, float *m, float *nm) {
+    float c = (float)cos(phi), s = (float)sin(phi);
+    memset(m, 0, 16 * sizeof *m);
+    m[0] = c;
+    m[2] = s;
+    m[5] = (float)sy;
+    m[8] = -s;
+    m[10] = c;
+    m[13] = (float)ty;
+    m[15] = 1.0f;
+    memset(nm, 0, 9 * sizeof *nm);
+    nm[0] = c;
+    nm[2] = s;
+    nm[4] = (float)(1.0 / sy);
+    nm[6] = -s;
+    nm[8] = c;
+}
+
+/* ---- mesh building ---------------------------------------------------- */
+
+static void mesh_vertex(mesh *m, const double *p, const double *n) {
+    if (m->failed) return;
+    if (m->n == m->cap) {
+        int cap = m->cap ? 2 * m->cap : 1024;
+        float *v = realloc(m->v, (size_t)cap * 6 * sizeof *v);
+        if (!v) {
+            m->failed = 1;
+            return;
+        }
+        m->v = v;
+        m->cap = cap;
+    }
+    float *d = m->v + (size_t)m->n * 6;
+    for (int i = 0; i < 3; i++) {
+        d[i] = (float)p[i];
+        d[3 + i] = (float)n[i];
+    }
+    m->n++;
+}
+
+/* A triangle wound counter-clockwise as seen from the side its normals
+ * point to (the shader darkens back faces, i.e. insides). */
+static void mesh_tri(mesh *m, const double *a, const double *b, const double *c, const double *na,
+                     const double *nb, const double *nc) {
+    double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double g[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                   e1[0] * e2[1] - e1[1] * e2[0]};
+    double s[3] = {na[0] + nb[0] + nc[0], na[1] + nb[1] + nc[1], na[2] + nb[2] + nc[2]};
+    mesh_vertex(m, a, na);
+    if (g[0] * s[0] + g[1] * s[1] + g[2] * s[2] >= 0.0) {
+        mesh_vertex(m, b, nb);
+        mesh_vertex(m, c, nc);
+    } else {
+        mesh_vertex(m, c, nc);
+        mesh_vertex(m, b, nb);
+    }
+}
+
+static void mesh_quad(mesh *m, const double *a, const double *b, const double *c, const double *d,
+                      const double *na, const double *nb, const double *nc, const double *nd) {
+    mesh_tri(m, a, b, c, na, nb, nc);
+    mesh_tri(m, a, c, d, na, nc, nd);
+}
+
+/* Flat quad: one normal for all corners, from the geometry, flipped to
+ * point towards `toward` (a direction). */
+static void mesh_flat_quad(mesh *m, const double *a, const double *b, const double *c,
+                           const double *d, const double *toward) {
+    double e1[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double e2[3] = {d[0] - b[0], d[1] - b[1], d[2] - b[2]};
+    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                   e1[0] * e2[1] - e1[1] * e2[0]};
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(l > 1e-15)) return; /* degenerate: nothing to see */
+    double sgn = n[0] * toward[0] + n[1] * toward[1] + n[2] * toward[2] < 0.0 ? -1.0 : 1.0;
+    for (int i = 0; i < 3; i++) n[i] *= sgn / l;
+    mesh_quad(m, a, b, c, d, n, n, n, n);
+}
+
+static void polar(double r, double beta, double y, double *p) {
+    p[0] = r * cos(beta);
+    p[1] = y;
+    p[2] = r * sin(beta);
+}
+
+/* Cylinder side r over [y0, y1] and body angles [a0, a1]; normals out
+ * (dir = 1) or in (dir = -1). */
+static void add_cylinder(mesh *m, double r, double y0, double y1, double a0, double a1, int segs,
+                         double dir) {
+    for (int i = 0; i < segs; i++) {
+        double b0 = a0 + (a1 - a0) * i / segs, b1 = a0 + (a1 - a0) * (i + 1) / segs;
+        double p[4][3], n0[3] = {dir * cos(b0), 0, dir * sin(b0)},
+                        n1[3] = {dir * cos(b1), 0, dir * sin(b1)};
+        polar(r, b0, y0, p[0]);
+        polar(r, b1, y0, p[1]);
+        polar(r, b1, y1, p[2]);
+        polar(r, b0, y1, p[3]);
+        mesh_quad(m, p[0], p[1], p[2], p[3], n0, n1, n1, n0);
+    }
+}
+
+/* Cone frustum from (r0, y0) to (r1, y1), normals outwards. */
+static void add_frustum(mesh *m, double r0, double y0, double r1, double y1, int segs) {
+    double dr = r1 - r0, dy = y1 - y0, l = sqrt(dr * dr + dy * dy);
+    double nr = dy / l, ny = -dr / l;
+    for (int i = 0; i < segs; i++) {
+        double b0 = TWO_PI * i / segs, b1 = TWO_PI * (i + 1) / segs;
+        double p[4][3], n0[3] = {nr * cos(b0), ny, nr * sin(b0)},
+                        n1[3] = {nr * cos(b1), ny, nr * sin(b1)};
+        polar(r0, b0, y0, p[0]);
+        polar(r0, b1, y0, p[1]);
+        polar(r1, b1, y1, p[2]);
+        polar(r1, b0, y1, p[3]);
+        mesh_quad(m, p[0], p[1], p[2], p[3], n0, n1, n1, n0);
+    }
+}
+
+/* Horizontal annulus r0..r1 at y over [a0, a1], normal +y (up = 1) or -y. */
+static void add_annulus(mesh *m, double r0, double r1, double y, double a0, double a1, int segs,
+                        double up) {
+    double n[3] = {0, up, 0};
+    for (int i = 0; i < segs; i++) {
+        double b0 = a0 + (a1 - a0) * i / segs, b1 = a0 + (a1 - a0) * (i + 1) / segs;
+        double p[4][3];
+        polar(r0, b0, y, p[0]);
+        polar(r1, b0, y, p[1]);
+        polar(r1, b1, y, p[2]);
+        polar(r0, b1, y, p[3]);
+        mesh_quad(m, p[0], p[1], p[2], p[3], n, n, n, n);
+    }
+}
+
+/* Box spanned by origin o and edge vectors e0, e1, e2 (all six faces). */
+static void add_box(mesh *m, const double *o, const double *e0, const double *e1,
+                    const double *e2) {
+    const double *e[3] = {e0, e1, e2};
+    double centre[3];
+    for (int i = 0; i < 3; i++) centre[i] = o[i] + 0.5 * (e0[i] + e1[i] + e2[i]);
+    for (int axis = 0; axis < 3; axis++)
+        for (int side = 0; side < 2; side++) {
+            const double *u = e[(axis + 1) % 3], *v = e[(axis + 2) % 3];
+            double p[4][3], out[3];
+            for (int i = 0; i < 3; i++) {
+                double base = o[i] + side * e[axis][i];
+                p[0][i] = base;
+                p[1][i] = base + u[i];
+                p[2][i] = base + u[i] + v[i];
+                p[3][i] = base + v[i];
+                out[i] = base + 0.5 * (u[i] + v[i]) - centre[i];
+            }
+            mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
+        }
+}
+
+/* Cylinder of radius r from centre c along unit axis w for length len, with
+ * end discs; side and caps can go to different meshes (caps = the PDC
+ * diamond table at the far end). */
+static void add_cutter(mesh *side, mesh *face, const double *c, const double *w, double r,
+                       double len, int segs) {
+    /* u, v: an orthonormal pair perpendicular to w */
+    double u[3] = {0, 1, 0};
+    double v[3] = {w[1] * u[2] - w[2] * u[1], w[2] * u[0] - w[0] * u[2], w[0] * u[1] - w[1] * u[0]};
+    double vl = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int i = 0; i < 3; i++) v[i] /= vl;
+    double fc[3] = {c[0] + len * w[0], c[1] + len * w[1], c[2] + len * w[2]};
+    for (int k = 0; k < segs; k++) {
+        double t0 = TWO_PI * k / segs, t1 = TWO_PI * (k + 1) / segs;
+        double n0[3], n1[3], p[4][3];
+        for (int i = 0; i < 3; i++) {
+            n0[i] = cos(t0) * u[i] + sin(t0) * v[i];
+            n1[i] = cos(t1) * u[i] + sin(t1) * v[i];
+            p[0][i] = c[i] + r * n0[i];
+            p[1][i] = c[i] + r * n1[i];
+            p[2][i] = fc[i] + r * n1[i];
+            p[3][i] = fc[i] + r * n0[i];
+        }
+        mesh_quad(side, p[0], p[1], p[2], p[3], n0, n1, n1, n0);
+        mesh_tri(face, fc, p[3], p[2], w, w, w);
+    }
+}
+
+/* Coil spring of `turns` turns, coil radius R, wire radius rw, from y = 0 to
+ * y = length (the draw call scales it to the current length). */
+static void add_spring(mesh *m, double R, double rw, double length, int turns, int per_turn,
+                       int sides) {
+    int n = turns * per_turn;
+    double pitch = length / turns;
+    for (int i = 0; i < n; i++) {
+        double s0 = (double)i / per_turn, s1 = (double)(i + 1) / per_turn;
+        double cs[2][3], tg[2][3], nr[2][3], bn[2][3];
+        double ss[2] = {s0, s1};
+        for (int j = 0; j < 2; j++) {
+            double b = TWO_PI * ss[j];
+            /* centre line, clipped at the ends so the wire sits on its seats */
+            double y = rw + (length - 2 * rw) * ss[j] / turns;
+            cs[j][0] = R * cos(b);
+            cs[j][1] = y;
+            cs[j][2] = R * sin(b);
+            double t[3] = {-R * sin(b) * TWO_PI, pitch, R * cos(b) * TWO_PI};
+            double tl = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+            for (int k = 0; k < 3; k++) tg[j][k] = t[k] / tl;
+            nr[j][0] = cos(b);
+            nr[j][1] = 0;
+            nr[j][2] = sin(b);
+            bn[j][0] = tg[j][1] * nr[j][2] - tg[j][2] * nr[j][1];
+            bn[j][1] = tg[j][2] * nr[j][0] - tg[j][0] * nr[j][2];
+            bn[j][2] = tg[j][0] * nr[j][1] - tg[j][1] * nr[j][0];
+        }
+        for (int k = 0; k < sides; k++) {
+            double t0 = TWO_PI * k / sides, t1 = TWO_PI * (k + 1) / sides;
+            double p[4][3], q[4][3];
+            double tt[4] = {t0, t0, t1, t1};
+            int jj[4] = {0, 1, 1, 0};
+            for (int c = 0; c < 4; c++) {
+                int j = jj[c];
+                for (int a = 0; a < 3; a++) {
+                    q[c][a] = cos(tt[c]) * nr[j][a] + sin(tt[c]) * bn[j][a];
+                    p[c][a] = cs[j][a] + rw * q[c][a];
+                }
+            }
+            mesh_quad(m, p[0], p[1], p[2], p[3], q[0], q[1], q[2], q[3]);
+        }
+    }
+}
+
+/* ---- building the static scene --------------------------------------- */
+
+static material mat(unsigned int rgb, float spec, float shine, int mode) {
+    material m = {{(float)((rgb >> 16) & 0xffu) / 255.0f, (float)((rgb >> 8) & 0xffu) / 255.0f,
+                   (float)(rgb & 0xffu) / 255.0f},
+                  spec,
+                  shine,
+                  mode,
+                  {0, 0, 0, 0}};
+    return m;
+}
+
+/* Closes the vertices added since *mark into a part. */
+static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind kind,
+                     material mt) {
+    if (m->n > *mark && s->n_parts < MAX_PARTS) {
+        part *p = &s->parts[s->n_parts++];
+        p->first = *mark;
+        p->count = m->n - *mark;
+        p->xf = xf;
+        p->kind = kind;
+        p->mat = mt;
+    }
+    *mark = m->n;
+}
+
+static const unsigned int DARK_STEEL = 0x5d6b78, BIT_BODY = 0x5f7389, BLADE = 0x8297ad;
+static const unsigned int HOUSING = 0xd9822b, SPRING = 0x2a9d5c, MANDREL = 0xc3ccd4;
+
+static void build_bit(ds_scene *s, mesh *m, int *mark) {
+    int segs = s->segs, n = s->setup.blades;
+    double a = s->setup.bit_radius;
+    double crown = 0.88 * a;
+    add_cylinder(m, crown, CROWN_Y0, CROWN_Y1, 0, TWO_PI, segs, 1);
+    add_annulus(m, 0, crown, CROWN_Y0, 0, TWO_PI, segs, -1);
+    add_frustum(m, crown, CROWN_Y1, SHANK_R, SHANK_Y0, segs);
+    add_cylinder(m, SHANK_R, SHANK_Y0, SUB_Y0, 0, TWO_PI, segs, 1);
+    end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BIT_BODY, 0.35f, 24.0f, 0));
+    for (int j = 0; j < n; j++) {
+        double b = TWO_PI * j / n;
+        double er[3] = {cos(b), 0, sin(b)}, et[3] = {-sin(b), 0, cos(b)};
+        double len = a - BLADE_R0;
+        double o[3], e0[3], e1[3], e2[3] = {0, BLADE_TOP, 0};
+        for (int i = 0; i < 3; i++) {
+            o[i] = BLADE_R0 * er[i] - 0.5 * BLADE_WIDTH * et[i];
+            e0[i] = len * er[i];
+            e1[i] = BLADE_WIDTH * et[i];
+        }
+        add_box(m, o, e0, e1, e2);
+    }
+    end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BLADE, 0.35f, 24.0f, 0));
+    /* a band on the crown in the colour of the regime */
+    add_cylinder(m, crown + 0.002, CROWN_Y1 - 0.03, CROWN_Y1 - 0.012, 0, TWO_PI, segs, 1);
+    end_part(s, m, mark, XF_BIT, P_REGIME, mat(0x2ca02c, 0.2f, 16.0f, 0));
+}
+
+/* PDC cutters on each blade's leading face; the diamond tables face the
+ * direction of rotation.  Two meshes appended in sequence: sides, tables. */
+static void build_cutters(ds_scene *s, mesh *m, int *mark) {
+    int n = s->setup.blades;
+    double a = s->setup.bit_radius;
+    const double rc = 0.0105, len = 0.014;
+    int per_blade = (int)floor((a - BLADE_R0 - 0.012) / (2.4 * rc));
+    if (per_blade < 2) per_blade = 2;
+    int csegs = s->segs >= 40 ? 8 : 6;
+    mesh faces = {0};
+    for (int j = 0; j < n; j++) {
+        double b = TWO_PI * j / n;
+        double er[3] = {cos(b), 0, sin(b)}, et[3] = {-sin(b), 0, cos(b)};
+        for (int k = 0; k < per_blade; k++) {
+            double r = a - rc - 0.002 - k * (a - BLADE_R0 - 2 * rc) / (per_blade - 1) * 0.95;
+            double c[3];
+            for (int i = 0; i < 3; i++) c[i] = r * er[i] + (0.5 * BLADE_WIDTH - 0.004) * et[i];
+            c[1] = rc + 0.001;
+            add_cutter(m, &faces, c, et, rc, len, csegs);
+        }
+    }
+    end_part(s, m, mark, XF_BIT, P_PLAIN, mat(0x30353d, 0.3f, 20.0f, 0));
+    for (int i = 0; i < faces.n && !faces.failed; i++) {
+        double p[3], nn[3];
+        for (int k = 0; k < 3; k++) {
+            p[k] = faces.v[6 * i + k];
+            nn[k] = faces.v[6 * i + 3 + k];
+        }
+        mesh_vertex(m, p, nn);
+    }
+    if (faces.failed) m->failed = 1;
+    free(faces.v);
+    end_part(s, m, mark, XF_BIT, P_PLAIN, mat(0xe4e9f0, 0.9f, 64.0f, 0));
+}
+
+static void build_string(ds_scene *s, mesh *m, int *mark) {
+    int segs = s->segs;
+    material collar = mat(DARK_STEEL, 0.45f, 28.0f, 3);
+    collar.pattern[0] = 3.0f; /* stripes: the angle shows */
+    if (s->setup.model == DS_MODEL_BENCHMARK) {
+        /* no tool: one BHA from the bit up to the collar, turning with the bit */
+        add_cylinder(m, BHA_R, SUB_Y0, HOUSING_TOP, 0, TWO_PI, segs, 1);
+        add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, TWO_PI, segs, -1);
+        add_frustum(m, BHA_R, HOUSING_TOP, COLLAR_R, COLLAR_Y0, segs);
+        add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, TWO_PI, segs, 1);
+        end_part(s, m, mark, XF_BIT, P_PLAIN, collar);
+        return;
+    }
+    /* lower BHA (below the tool) */
+    add_cylinder(m, BHA_R, SUB_Y0, SUB_Y1, 0, TWO_PI, segs, 1);
+    add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, TWO_PI, segs, -1);
+    add_annulus(m, MANDREL_R, BHA_R, SUB_Y1, 0, TWO_PI, segs, 1);
+    end_part(s, m, mark, XF_BIT, P_PLAIN, collar);
+    /* lower tool body: the mandrel with the helical spline */
+    add_cylinder(m, MANDREL_R, SUB_Y1, MANDREL_TOP, 0, TWO_PI, segs, 1);
+    add_annulus(m, 0, MANDREL_R, MANDREL_TOP, 0, TWO_PI, segs, 1);
+    material spline = mat(MANDREL, 0.8f, 48.0f, 1);
+    spline.pattern[0] = (float)s->setup.helix_lead;
+    spline.pattern[1] = SPLINE_STARTS;
+    end_part(s, m, mark, XF_BIT, P_PLAIN, spline);
+    /* upper tool body: the housing, cut away in front over the window */
+    double w0 = s->wedge0 + 0.08, w1 = s->wedge1 - 0.08; /* narrower than the rock's */
+    double rest0 = w1, rest1 = w0 + TWO_PI;
+    int part_segs = (int)ceil(segs * (rest1 - rest0) / TWO_PI);
+    add_cylinder(m, BHA_R, HOUSING_BOT, WINDOW_Y0, 0, TWO_PI, segs, 1);
+    add_cylinder(m, BHA_R, WINDOW_Y1, HOUSING_TOP, 0, TWO_PI, segs, 1);
+    add_cylinder(m, BHA_R, WINDOW_Y0, WINDOW_Y1, rest0, rest1, part_segs, 1);
+    add_cylinder(m, HOUSING_IN, HOUSING_BOT, WINDOW_Y0, 0, TWO_PI, segs, -1);
+    add_cylinder(m, HOUSING_IN, WINDOW_Y0, WINDOW_Y1, rest0, rest1, part_segs, -1);
+    add_annulus(m, HOUSING_IN, BHA_R, HOUSING_BOT, 0, TWO_PI, segs, -1);
+    /* rims of the window */
+    add_annulus(m, HOUSING_IN, BHA_R, WINDOW_Y0, w0, w1, 6, 1);
+    add_annulus(m, 0, BHA_R, WINDOW_Y1, w0, w1, 6, -1);
+    add_annulus(m, 0, HOUSING_IN, WINDOW_Y1, rest0, rest1, part_segs, -1);
+    double edges[2] = {w0, w1};
+    for (int e = 0; e < 2; e++) {
+        double p[4][3], out[3] = {-sin(edges[e]) * (e ? -1 : 1), 0, cos(edges[e]) * (e ? -1 : 1)};
+        polar(HOUSING_IN, edges[e], WINDOW_Y0, p[0]);
+        polar(BHA_R, edges[e], WINDOW_Y0, p[1]);
+        polar(BHA_R, edges[e], WINDOW_Y1, p[2]);
+        polar(HOUSING_IN, edges[e], WINDOW_Y1, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
+    }
+    material housing = mat(HOUSING, 0.5f, 32.0f, 3);
+    housing.pattern[0] = 3.0f;
+    end_part(s, m, mark, XF_HOUSING, P_HOUSING, housing);
+    /* collar above the tool */
+    add_frustum(m, BHA_R, HOUSING_TOP, COLLAR_R, COLLAR_Y0, segs);
+    add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, TWO_PI, segs, 1);
+    end_part(s, m, mark, XF_UPPER, P_PLAIN, collar);
+    /* the spring between the lower body's top and the seat in the housing */
+    add_spring(m, SPRING_R, SPRING_WIRE, WINDOW_Y1 - MANDREL_TOP, SPRING_TURNS,
+               s->segs >= 40 ? 12 : 10, 5);
+    end_part(s, m, mark, XF_SPRING, P_PLAIN, mat(SPRING, 0.6f, 40.0f, 0));
+}
+
+/* ---- rock ------------------------------------------------------------- */
+
+/* Profile value (rock depth relative to the bit, m) a rotation lam after the
+ * last blade passed, lam in [0, 2 pi/n]. */
+static double profile_at(const ds_scene_state *st, double lam, double sector) {
+    if (!st->profile || st->n_profile < 2) return 0.0;
+    double f = (1.0 - lam / sector) * (st->n_profile - 1);
+    if (f <= 0) return st->profile[0];
+    if (f >= st->n_profile - 1) return st->profile[st->n_profile - 1];
+    int i = (int)f;
+    double w = f - i;
+    return st->profile[i] * (1 - w) + st->profile[i + 1] * w;
+}
+
+static int rim_push(ds_scene *s, int *n, double psi, double y) {
+    if (*n == s->cap_rim) {
+        int cap = s->cap_rim ? 2 * s->cap_rim : 256;
+        double *a = realloc(s->rim_psi, (size_t)cap * sizeof *a);
+        if (!a) return 0;
+        s->rim_psi = a;
+        double *b = realloc(s->rim_y, (size_t)cap * sizeof *b);
+        if (!b) return 0;
+        s->rim_y = b;
+        int *c = realloc(s->rim_in_wedge, (size_t)cap * sizeof *c);
+        if (!c) return 0;
+        s->rim_in_wedge = c;
+        s->cap_rim = cap;
+    }
+    s->rim_psi[*n] = psi;
+    s->rim_y[*n] = y;
+    s->rim_in_wedge[*n] = 0;
+    (*n)++;
+    return 1;
+}
+
+static int cmp_angle(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Surface height (scene y) at world angle psi; at a blade, side -1 is just
+ * behind it (freshly cut, low) and +1 just ahead (the step d_n higher). */
+static double surface_y(const ds_scene *s, const ds_scene_state *st, double base, double psi,
+                        int side) {
+    double sector = TWO_PI / s->setup.blades;
+    double lam = fmod(st->bit_angle - psi, sector);
+    if (lam < 0) lam += sector;
+    if (side > 0 && lam < 1e-9) lam = sector;
+    if (side < 0 && lam > sector - 1e-9) lam = 0;
+    return base - s->setup.axial_exaggeration * profile_at(st, lam, sector);
+}
+
+/* Rebuilds the rock mesh: the bottomhole surface with its steps, the
+ * borehole wall, the cut-away faces and the block around. */
+static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
+    mesh *m = &s->rock;
+    m->n = 0;
+    m->failed = 0;
+    int n = s->setup.blades;
+    double a = s->setup.bit_radius;
+    double w0 = s->wedge0, w1 = s->wedge1;
+    /* breakpoints in [w0, w0 + 2 pi): the wedge end and every blade */
+    double bp[66];
+    int nb = 0;
+    bp[nb++] = w0;
+    bp[nb++] = w1;
+    for (int j = 0; j < n; j++) {
+        double psi = fmod(st->bit_angle + TWO_PI * j / n - w0, TWO_PI);
+        if (psi < 0) psi += TWO_PI;
+        if (psi > 1e-9 && fabs(psi - (w1 - w0)) > 1e-9) bp[nb++] = w0 + psi;
+    }
+    qsort(bp, (size_t)nb, sizeof bp[0], cmp_angle);
+    double step = TWO_PI / (n * s->rim_per_sector);
+    int nr = 0;
+    for (int k = 0; k < nb; k++) {
+        double p0 = bp[k], p1 = k + 1 < nb ? bp[k + 1] : w0 + TWO_PI;
+        if (!rim_push(s, &nr, p0, surface_y(s, st, base, p0, -1))) return 0;
+        if (!rim_push(s, &nr, p0, surface_y(s, st, base, p0, +1))) return 0;
+        int pieces = (int)ceil((p1 - p0) / step - 1e-9);
+        for (int i = 1; i < pieces; i++) {
+            double p = p0 + (p1 - p0) * i / pieces;
+            if (!rim_push(s, &nr, p, surface_y(s, st, base, p, 0))) return 0;
+        }
+    }
+    if (!rim_push(s, &nr, w0 + TWO_PI, surface_y(s, st, base, w0, -1))) return 0;
+    for (int i = 0; i + 1 < nr; i++) {
+        double mid = 0.5 * (s->rim_psi[i] + s->rim_psi[i + 1]);
+        s->rim_in_wedge[i] = mid < w1;
+    }
+    const double up[3] = {0, 1, 0};
+    /* surface (and the steps, where two samples share an angle) */
+    s->rock_first[0] = m->n;
+    for (int i = 0; i + 1 < nr; i++) {
+        double c0[3] = {0, s->rim_y[i], 0}, c1[3] = {0, s->rim_y[i + 1], 0}, p0[3], p1[3];
+        polar(a, s->rim_psi[i], s->rim_y[i], p0);
+        polar(a, s->rim_psi[i + 1], s->rim_y[i + 1], p1);
+        if (fabs(s->rim_psi[i + 1] - s->rim_psi[i]) < 1e-12) {
+            /* a step faces the blade behind it (towards smaller angles) */
+            double b = s->rim_psi[i], t[3] = {sin(b), 0, -cos(b)};
+            mesh_flat_quad(m, c0, p0, p1, c1, t);
+        } else {
+            mesh_flat_quad(m, c0, p0, p1, c1, up);
+        }
+    }
+    s->rock_count[0] = m->n - s->rock_first[0];
+    /* borehole wall outside the wedge; the core's side inside it */
+    s->rock_first[1] = m->n;
+    for (int i = 0; i + 1 < nr; i++) {
+        double b0 = s->rim_psi[i], b1 = s->rim_psi[i + 1];
+        if (b1 - b0 < 1e-12) continue;
+        double p[4][3], bm = 0.5 * (b0 + b1);
+        int in = s->rim_in_wedge[i];
+        double out[3] = {(in ? 1 : -1) * cos(bm), 0, (in ? 1 : -1) * sin(bm)};
+        double ylo0 = in ? ROCK_BOT : s->rim_y[i], ylo1 = in ? ROCK_BOT : s->rim_y[i + 1];
+        double yhi0 = in ? s->rim_y[i] : ROCK_TOP, yhi1 = in ? s->rim_y[i + 1] : ROCK_TOP;
+        polar(a, b0, ylo0, p[0]);
+        polar(a, b1, ylo1, p[1]);
+        polar(a, b1, yhi1, p[2]);
+        polar(a, b0, yhi0, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
+    }
+    /* outer block, its top, the floor of the notch */
+    int segs = s->segs;
+    int outer = (int)ceil(segs * (TWO_PI - (w1 - w0)) / TWO_PI);
+    for (int i = 0; i < outer; i++) {
+        double b0 = w1 + (w0 + TWO_PI - w1) * i / outer,
+               b1 = w1 + (w0 + TWO_PI - w1) * (i + 1) / outer, p[4][3];
+        double bm = 0.5 * (b0 + b1), out[3] = {cos(bm), 0, sin(bm)};
+        polar(ROCK_R, b0, ROCK_BOT, p[0]);
+        polar(ROCK_R, b1, ROCK_BOT, p[1]);
+        polar(ROCK_R, b1, ROCK_TOP, p[2]);
+        polar(ROCK_R, b0, ROCK_TOP, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
+        polar(a, b0, ROCK_TOP, p[0]);
+        polar(a, b1, ROCK_TOP, p[1]);
+        mesh_flat_quad(m, p[0], p[3], p[2], p[1], up);
+    }
+    int notch = (int)ceil(segs * (w1 - w0) / TWO_PI);
+    for (int i = 0; i < notch; i++) {
+        double b0 = w0 + (w1 - w0) * i / notch, b1 = w0 + (w1 - w0) * (i + 1) / notch, p[4][3];
+        polar(a, b0, ROCK_BOT, p[0]);
+        polar(ROCK_R, b0, ROCK_BOT, p[1]);
+        polar(ROCK_R, b1, ROCK_BOT, p[2]);
+        polar(a, b1, ROCK_BOT, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], up);
+    }
+    s->rock_count[1] = m->n - s->rock_first[1];
+    /* the two cut faces of the wedge, facing into it */
+    s->rock_first[2] = m->n;
+    double edges[2] = {w0, w1};
+    for (int e = 0; e < 2; e++) {
+        double b = edges[e], ys = surface_y(s, st, base, b, e ? -1 : 1);
+        double into[3] = {-sin(b) * (e ? -1 : 1), 0, cos(b) * (e ? -1 : 1)};
+        double p[4][3];
+        polar(0, b, ROCK_BOT, p[0]);
+        polar(a, b, ROCK_BOT, p[1]);
+        polar(a, b, ys, p[2]);
+        polar(0, b, ys, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], into);
+        polar(a, b, ROCK_BOT, p[0]);
+        polar(ROCK_R, b, ROCK_BOT, p[1]);
+        polar(ROCK_R, b, ROCK_TOP, p[2]);
+        polar(a, b, ROCK_TOP, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], into);
+    }
+    s->rock_count[2] = m->n - s->rock_first[2];
+    return !m->failed;
+}
+
+/* ---- public ----------------------------------------------------------- */
+
+ds_rgba ds_regime_color(ds_regime r) {
+    switch (r) {
+    case DS_REGIME_DRILLING: return ds_rgb_hex(0x2ca02c, 1);
+    case DS_REGIME_AXIAL_STICK: return ds_rgb_hex(0xe6a000, 1);
+    case DS_REGIME_LIFT_OFF: return ds_rgb_hex(0x1f77b4, 1);
+    case DS_REGIME_TORSIONAL_STICK: return ds_rgb_hex(0xd62728, 1);
+    }
+    return ds_rgb_hex(0x777777, 1);
+}
+
+static double clampd(double v, double lo, double hi) {
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_layout *out) {
+    memset(out, 0, sizeof *out);
+    out->bit_offset = -s->setup.axial_exaggeration * st->bit_depth;
+    if (s->setup.model == DS_MODEL_BENCHMARK) {
+        out->upper_offset = out->bit_offset;
+        out->housing_bottom = out->mandrel_shoulder = SUB_Y1 + out->bit_offset;
+        return;
+    }
+    double c = s->setup.tool_exaggeration * st->tool_contraction;
+    double cc = clampd(c, -TRAVEL_OPEN, TRAVEL_CLOSE);
+    out->clamped = cc != c;
+    /* contraction: the upper body slides down over the lower one */
+    out->upper_offset = out->bit_offset - cc;
+    out->housing_bottom = HOUSING_BOT + out->upper_offset;
+    out->mandrel_shoulder = SUB_Y1 + out->bit_offset;
+    out->exposed_spline = out->housing_bottom - out->mandrel_shoulder;
+    out->spring_length = (WINDOW_Y1 + out->upper_offset) - (MANDREL_TOP + out->bit_offset);
+}
+
+int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) {
+    *out = NULL;
+    if (!setup || setup->blades < 1 || setup->blades > 64 || !(setup->bit_radius > 0.05) ||
+        !(setup->bit_radius < ROCK_R - 0.05) || !(setup->axial_exaggeration > 0) ||
+        !(setup->tool_exaggeration > 0) ||
+        (setup->model == DS_MODEL_TOOL && !(setup->helix_lead > 0)) || setup->width < 16 || setup->height < 16)
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "scene: bad setup (blades 1..64, bit radius 0.05..0.33 m, positive "
+                            "exaggerations, viewport at least 16x16 px)");
+    ds_scene *s = calloc(1, sizeof *s);
+    if (!s) return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory");
+    s->setup = *setup;
+    int lod = setup->height < setup->width ? setup->height : setup->width;
+    s->segs = (int)clampd(lod / 12, 20, 56);
+    s->rim_per_sector = (int)clampd(2 * s->segs / setup->blades, 4, 32);
+    /* camera on the +z side, a little to the left; the cut-away faces it */
+    double cam_psi = 0.5 * PI + 0.45;
+    s->wedge0 = cam_psi - 1.2;
+    s->wedge1 = cam_psi + 1.2;
+
+    int rc = ds_shader_program("scene.vert", "scene.frag", &s->prog, err);
+    if (rc == DS_OK) rc = ds_shader_program("scene_bg.vert", "scene_bg.frag", &s->bg_prog, err);
+    if (rc != DS_OK) {
+        ds_scene_free(s);
+        return rc;
+    }
+    s->u_model = glGetUniformLocation(s->prog, "u_model");
+    s->u_normal = glGetUniformLocation(s->prog, "u_normal_matrix");
+    s->u_view_proj = glGetUniformLocation(s->prog, "u_view_proj");
+    s->u_color = glGetUniformLocation(s->prog, "u_color");
+    s->u_spec = glGetUniformLocation(s->prog, "u_specular");
+    s->u_shine = glGetUniformLocation(s->prog, "u_shininess");
+    s->u_mode = glGetUniformLocation(s->prog, "u_mode");
+    s->u_pattern = glGetUniformLocation(s->prog, "u_pattern");
+    s->u_eye = glGetUniformLocation(s->prog, "u_eye");
+    s->u_bg_top = glGetUniformLocation(s->bg_prog, "u_top");
+    s->u_bg_bottom = glGetUniformLocation(s->bg_prog, "u_bottom");
+
+    mesh m = {0};
+    int mark = 0;
+    build_bit(s, &m, &mark);
+    build_cutters(s, &m, &mark);
+    build_string(s, &m, &mark);
+    if (m.failed) {
+        free(m.v);
+        ds_scene_free(s);
+        return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory building meshes");
+    }
+    s->static_vertices = m.n;
+
+    glGenVertexArrays(1, &s->vao);
+    glGenBuffers(1, &s->vbo);
+    glBindVertexArray(s->vao);
+    glBindBuffer(GL_ARRAY_BUFFER, s->vbo);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)m.n * 6 * sizeof(float)), m.v,
+                 GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)0);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          (void *)(3 * sizeof(float)));
+    free(m.v);
+
+    glGenVertexArrays(1, &s->rock_vao);
+    glGenBuffers(1, &s->rock_vbo);
+    glBindVertexArray(s->rock_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, s->rock_vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)0);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          (void *)(3 * sizeof(float)));
+
+    static const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
+    glGenVertexArrays(1, &s->bg_vao);
+    glGenBuffers(1, &s->bg_vbo);
+    glBindVertexArray(s->bg_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, s->bg_vbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), (void *)0);
+    glBindVertexArray(0);
+    if (glGetError() != GL_NO_ERROR) {
+        ds_scene_free(s);
+        return ds_error_set(err, DS_ERR_GL, "scene: creating the vertex buffers failed");
+    }
+    *out = s;
+    return DS_OK;
+}
+
+void ds_scene_free(ds_scene *s) {
+    if (!s) return;
+    if (s->vbo) glDeleteBuffers(1, &s->vbo);
+    if (s->rock_vbo) glDeleteBuffers(1, &s->rock_vbo);
+    if (s->bg_vbo) glDeleteBuffers(1, &s->bg_vbo);
+    if (s->vao) glDeleteVertexArrays(1, &s->vao);
+    if (s->rock_vao) glDeleteVertexArrays(1, &s->rock_vao);
+    if (s->bg_vao) glDeleteVertexArrays(1, &s->bg_vao);
+    ds_shader_delete(s->prog);
+    ds_shader_delete(s->bg_prog);
+    free(s->rock.v);
+    free(s->rim_psi);
+    free(s->rim_y);
+    free(s->rim_in_wedge);
+    free(s);
+}
+
+/* Camera framing the string from the rock block to the collar. */
+static void set_camera(ds_scene *s, int w, int h) {
+    double aspect = (double)w / h;
+    double fovy = 24.0 * PI / 180.0;
+    double y_lo = ROCK_BOT - 0.02, y_hi = COLLAR_Y1 + 0.02;
+    double half_h = 0.5 * (y_hi - y_lo), half_w = ROCK_R + 0.03;
+    /* the labels take the margins: fit the width in the middle 62 % */
+    double need = fmax(half_h / tan(0.5 * fovy), half_w / (0.62 * tan(0.5 * fovy) * aspect));
+    double dist = need * 1.06 + ROCK_R;
+    double el = 24.0 * PI / 180.0, az = 0.5 * PI + 0.45;
+    double at[3] = {0, 0.5 * (y_lo + y_hi) - 0.02, 0};
+    double eye[3] = {dist * cos(el) * cos(az), at[1] + dist * sin(el), dist * cos(el) * sin(az)};
+    float v[16], p[16];
+    look_at(v, eye, at);
+    perspective(p, fovy, aspect, 0.2 * dist, 3.0 * dist);
+    mat_mul(s->view_proj, p, v);
+    for (int i = 0; i < 3; i++) s->eye[i] = (float)eye[i];
+}
+
+static void set_material(const ds_scene *s, const material *m, const float *pattern) {
+    glUniform3fv(s->u_color, 1, m->color);
+    glUniform1f(s->u_spec, m->specular);
+    glUniform1f(s->u_shine, m->shininess);
+    glUniform1i(s->u_mode, m->mode);
+    glUniform4fv(s->u_pattern, 1, pattern);
+}
+
+int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int x, int y, int w, int h, int fb_w,
+                  int fb_h, ds_error *err) {
+    ds_scene_layout L;
+    ds_scene_layout_of(s, st, &L);
+    s->vp[0] = x;
+    s->vp[1] = y;
+    s->vp[2] = w;
+    s->vp[3] = h;
+    set_camera(s, w, h);
+    if (!build_rock(s, st, L.bit_offset))
+        return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory building the rock");
+
+    glViewport(x, fb_h - y - h, w, h);
+    glScissor(x, fb_h - y - h, w, h);
+    glEnable(GL_SCISSOR_TEST);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_BLEND);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(s->bg_prog);
+    glUniform3f(s->u_bg_top, 0.925f, 0.945f, 0.965f);
+    glUniform3f(s->u_bg_bottom, 0.80f, 0.835f, 0.87f);
+    glBindVertexArray(s->bg_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glUseProgram(s->prog);
+    glUniformMatrix4fv(s->u_view_proj, 1, GL_FALSE, s->view_proj);
+    glUniform3fv(s->u_eye, 1, s->eye);
+
+    float model[XF_COUNT][16], normal[XF_COUNT][9];
+    double spring_scale = L.spring_length / (WINDOW_Y1 - MANDREL_TOP);
+    model_matrix(0, 0, 1, model[XF_WORLD], normal[XF_WORLD]);
+    model_matrix(st->bit_angle, L.bit_offset, 1, model[XF_BIT], normal[XF_BIT]);
+    model_matrix(st->bha_angle, L.upper_offset, 1, model[XF_UPPER], normal[XF_UPPER]);
+    model_matrix(0, L.upper_offset, 1, model[XF_HOUSING], normal[XF_HOUSING]);
+    model_matrix(st->bha_angle, MANDREL_TOP + L.bit_offset, spring_scale > 0.05 ? spring_scale : 0.05,
+                 model[XF_SPRING], normal[XF_SPRING]);
+
+    glBindVertexArray(s->vao);
+    ds_rgba rc = ds_regime_color(st->regime);
+    for (int i = 0; i < s->n_parts; i++) {
+        const part *p = &s->parts[i];
+        material m = p->mat;
+        float pattern[4];
+        memcpy(pattern, m.pattern, sizeof pattern);
+        if (p->kind == P_HOUSING) pattern[1] = (float)fmod(st->bha_angle, TWO_PI);
+        if (p->kind == P_REGIME) {
+            m.color[0] = rc.r;
+            m.color[1] = rc.g;
+            m.color[2] = rc.b;
+        }
+        glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[p->xf]);
+        glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[p->xf]);
+        set_material(s, &m, pattern);
+        glDrawArrays(GL_TRIANGLES, p->first, p->count);
+    }
+
+    /* rock: one upload into a buffer that only ever grows */
+    size_t bytes = (size_t)s->rock.n * 6 * sizeof(float);
+    glBindVertexArray(s->rock_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, s->rock_vbo);
+    if (bytes > s->rock_bytes) {
+        s->rock_bytes = bytes * 3 / 2;
+        glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)s->rock_bytes, NULL, GL_DYNAMIC_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)bytes, s->rock.v);
+    glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[XF_WORLD]);
+    glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[XF_WORLD]);
+    static const unsigned int rock_rgb[ROCK_PARTS] = {0xdcc39a, 0xc2a276, 0xa98658};
+    for (int k = 0; k < ROCK_PARTS; k++) {
+        material m = mat(rock_rgb[k], 0.08f, 12.0f, k == 0 ? 0 : 2);
+        m.pattern[0] = 0.045f;
+        set_material(s, &m, m.pattern);
+        glDrawArrays(GL_TRIANGLES, s->rock_first[k], s->rock_count[k]);
+    }
+    glBindVertexArray(0);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    glViewport(0, 0, fb_w, fb_h);
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR)
+        return ds_error_set(err, DS_ERR_GL, "scene: drawing failed: %s", ds_gl_error_name(e));
+    return DS_OK;
+}
+
+int ds_scene_project(const ds_scene *s, double x, double y, double z, float *px, float *py) {
+    const float *m = s->view_proj;
+    double c[4];
+    for (int r = 0; r < 4; r++)
+        c[r] = (double)m[r] * x + (double)m[4 + r] * y + (double)m[8 + r] * z + (double)m[12 + r];
+    if (!(c[3] > 1e-9)) return 0;
+    double nx = c[0] / c[3], ny = c[1] / c[3];
+    *px = (float)(s->vp[0] + (0.5 * nx + 0.5) * s->vp[2]);
+    *py = (float)(s->vp[1] + (0.5 - 0.5 * ny) * s->vp[3]);
+    return 1;
+}
+
+int ds_scene_triangles(const ds_scene *s) {
+    return (s->static_vertices + s->rock.n) / 3;
+}
+
+/* ---- annotations ------------------------------------------------------ */
+
+/* 1, 2 or 5 times a power of ten, at most v. */
+static double nice_below(double v) {
+    double p = pow(10.0, floor(log10(v)));
+    return v >= 5 * p ? 5 * p : v >= 2 * p ? 2 * p : p;
+}
+
+static void format_length(double m, char *buf, size_t size) {
+    if (m >= 1e-3)
+        snprintf(buf, size, "%g mm", m * 1e3);
+    else
+        snprintf(buf, size, "%g \\mum", m * 1e6);
+}
+
+typedef struct label {
+    const char *text;
+    double r, psi_off, y; /* anchor: radius, angle from the silhouette, height [m] */
+    int moves;            /* 0 fixed, 1 with the bit, 2 with the upper body */
+    int right;
+} label;
+
+/* A vertical scale bar of `len_px` pixels at (x, y_bottom), with a label. */
+static void scale_bar(ds_canvas *c, float x, float yb, float len_px, const char *text, float fs,
+                      ds_rgba ink) {
+    ds_line_style ls = ds_line_solid(2.0f, ink);
+    ds_canvas_line(c, x, yb, x, yb - len_px, &ls);
+    ds_canvas_line(c, x - 4, yb, x + 4, yb, &ls);
+    ds_canvas_line(c, x - 4, yb - len_px, x + 4, yb - len_px, &ls);
+    ds_text_style ts = {fs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_canvas_text(c, text, x + 9, yb - 0.5f * len_px, &ts, ink);
+}
+
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c) {
+    ds_scene_layout L;
+    ds_scene_layout_of(s, st, &L);
+    const float vx = (float)s->vp[0], vy = (float)s->vp[1], vw = (float)s->vp[2],
+                vh = (float)s->vp[3];
+    float fs = (float)clampd((double)vh / 44.0, 11.0, 24.0);
+    const ds_rgba ink = ds_rgb_hex(0x1d2733, 1), lead = ds_rgb_hex(0x1d2733, 0.75f);
+    const double az = 0.5 * PI + 0.45;
+    const double a = s->setup.bit_radius;
+    char blades[64];
+    snprintf(blades, sizeof blades, "PDC bit, %d blades", s->setup.blades);
+    const label tool[] = {
+        {"drill collar", COLLAR_R, 0, 1.2, 2, 0},
+        {"antistall tool: upper body", BHA_R, 0, 0.57, 2, 0},
+        {"spring (K_b)", SPRING_R + SPRING_WIRE, -PI / 2 + 0.25, 0.9, 2, 1},
+        {"helical spline, lower body", MANDREL_R, 0, 0.5 * (SUB_Y1 + HOUSING_BOT), 1, 1},
+        {"lower BHA (shortened)", BHA_R, 0, 0.31, 1, 0},
+        {blades, 0.88 * a, 0, 0.13, 1, 0},
+        {"bottomhole: a step d_n per blade", 0.6 * a, -PI / 2 - 0.3, 0.0, 1, 1},
+        {"rock, cut away", ROCK_R, -0.2, -0.12, 0, 1},
+    };
+    const label bench[] = {
+        {"drill collar", COLLAR_R, 0, 1.2, 1, 0},
+        {"BHA: no tool (benchmark)", BHA_R, 0, 0.7, 1, 0},
+        {blades, 0.88 * a, 0, 0.13, 1, 0},
+        {"bottomhole: a step d_n per blade", 0.6 * a, -PI / 2 - 0.3, 0.0, 1, 1},
+        {"rock, cut away", ROCK_R, -0.2, -0.12, 0, 1},
+    };
+    int is_tool = s->setup.model == DS_MODEL_TOOL;
+    const label *lab = is_tool ? tool : bench;
+    int n_lab = is_tool ? (int)(sizeof tool / sizeof tool[0]) : (int)(sizeof bench / sizeof bench[0]);
+    ds_text_style ls_left = {fs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_text_style ls_right = {fs, DS_ALIGN_RIGHT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_line_style leader = ds_line_solid(1.2f, lead);
+    for (int i = 0; i < n_lab; i++) {
+        const label *l = &lab[i];
+        /* silhouettes: left at az + pi/2, right at az - pi/2 */
+        double psi = (l->right ? az - 0.5 * PI : az + 0.5 * PI) + (l->right ? -1 : 1) * l->psi_off;
+        double y = l->y + (l->moves == 1 ? L.bit_offset : l->moves == 2 ? L.upper_offset : 0.0);
+        if (l->moves == 1 && l->y < 0.01 && l->r < a) y = surface_y(s, st, L.bit_offset, psi, 0);
+        float px, py;
+        if (!ds_scene_project(s, l->r * cos(psi), y, l->r * sin(psi), &px, &py)) continue;
+        float w = ds_font_measure(l->text, fs).width;
+        float tx = l->right ? vx + vw - 8 : vx + 8;
+        float ty = py;
+        float end = l->right ? tx - w - 6 : tx + w + 6;
+        if ((l->right && end < px + 4) || (!l->right && end > px - 4)) {
+            /* no room beside the part: put the label above its anchor */
+            ty = py - 1.6f * fs;
+            end = l->right ? tx - w - 6 : tx + w + 6;
+        }
+        ds_canvas_fill_rect(c, l->right ? tx - w - 3 : tx - 3, ty - 0.62f * fs, w + 6, 1.24f * fs,
+                            ds_rgb_hex(0xf4f7fa, 0.8f));
+        ds_canvas_text(c, l->text, tx, ty, l->right ? &ls_right : &ls_left, ink);
+        ds_canvas_line(c, end, ty, px, py, &leader);
+        ds_canvas_fill_circle(c, px, py, 2.6f, ink);
+    }
+
+    /* regime badge */
+    const char *name = ds_regime_name(st->regime);
+    char up[48];
+    size_t k = 0;
+    for (; name[k] && k + 1 < sizeof up; k++)
+        up[k] = (name[k] >= 'a' && name[k] <= 'z') ? (char)(name[k] - 'a' + 'A') : name[k];
+    up[k] = '\0';
+    float bfs = fs * 1.15f;
+    float bw = ds_font_measure(up, bfs).width + 20;
+    ds_canvas_fill_rect(c, vx + 8, vy + 8, bw, 1.7f * bfs, ds_regime_color(st->regime));
+    ds_canvas_text(c, up, vx + 18, vy + 8 + 0.85f * bfs,
+                   &(ds_text_style){bfs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f},
+                   ds_rgb_hex(0xffffff, 1));
+
+    /* scale bars: pixels per scene metre at the axis, bit level */
+    float p0x, p0y, p1x, p1y;
+    if (!ds_scene_project(s, 0, L.bit_offset, 0, &p0x, &p0y) ||
+        !ds_scene_project(s, 0, L.bit_offset + 0.1, 0, &p1x, &p1y))
+        return;
+    double px_per_m = (double)(p0y - p1y) / 0.1;
+    char text[160], len[32];
+    float x = vx + 14, yb = vy + vh - 12;
+    double Xa = s->setup.axial_exaggeration;
+    double real = nice_below(0.10 / Xa);
+    format_length(real, len, sizeof len);
+    snprintf(text, sizeof text, "%s: bit motion about its mean, rock relief (\\times%g)", len, Xa);
+    scale_bar(c, x, yb, (float)(real * Xa * px_per_m), text, fs * 0.9f, ink);
+    if (is_tool) {
+        double Xt = s->setup.tool_exaggeration;
+        double rt = nice_below(0.10 / Xt);
+        format_length(rt, len, sizeof len);
+        snprintf(text, sizeof text, "%s: tool contraction (\\times%g; %.0f mm nominal)%s", len, Xt,
+                 s->setup.nominal_contraction * 1e3, L.clamped ? ", clamped" : "");
+        scale_bar(c, x, yb - (float)(real * Xa * px_per_m) - 1.4f * fs,
+                  (float)(rt * Xt * px_per_m), text, fs * 0.9f, ink);
+    }
+}

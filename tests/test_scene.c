@@ -1,0 +1,175 @@
+/* ds_scene through a real context: both models render, the drawn parts sit
+ * where ds_scene_layout_of says, the tool's two bodies separate by the
+ * scaled contraction (in the geometry and in the image), and the picture
+ * depends on the state only. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drillscope/ds_canvas.h"
+#include "drillscope/ds_gl.h"
+#include "drillscope/ds_png.h"
+#include "drillscope/ds_scene.h"
+#include "ds_test.h"
+
+enum { W = 480, H = 640 };
+
+static ds_scene_setup setup_for(ds_model_kind model) {
+    ds_scene_setup s = {0};
+    s.model = model;
+    s.blades = 6;
+    s.bit_radius = 0.16;
+    s.nominal_contraction = 0.148;
+    s.helix_lead = 0.509;
+    s.axial_exaggeration = 50;
+    s.tool_exaggeration = 5;
+    s.width = W;
+    s.height = H;
+    return s;
+}
+
+/* A staircase like the simulation's: the last 2 pi/n of one blade's path,
+ * rising linearly by doc towards the oldest point. */
+static void ramp(double *profile, int n, double doc) {
+    for (int i = 0; i < n; i++) profile[i] = -doc * (1.0 - (double)i / (n - 1));
+}
+
+static void render(ds_gl *gl, ds_canvas *c, ds_scene *s, const ds_scene_state *st,
+                   unsigned char *rgb, int annotate) {
+    ds_error err;
+    ds_gl_bind(gl);
+    ds_canvas_begin(c, W, H);
+    ds_canvas_clear(c, ds_rgb_hex(0xffffff, 1));
+    CHECK(ds_scene_draw(s, st, 0, 0, W, H, W, H, &err) == DS_OK);
+    if (annotate) ds_scene_annotate(s, st, c);
+    CHECK(ds_canvas_flush(c, &err) == DS_OK);
+    CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
+}
+
+static void save(const char *name, const unsigned char *rgb) {
+    const char *dir = getenv("DS_BINARY_DIR");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir ? dir : ".", name);
+    ds_error err;
+    CHECK(ds_png_write_rgb(path, rgb, W, H, 0, NULL, &err) == DS_OK);
+}
+
+/* Lowest image row (largest y) in column x where the housing's orange is
+ * seen: the housing is the only orange part. */
+static int housing_bottom_row(const unsigned char *rgb, int x) {
+    int last = -1;
+    for (int y = 0; y < H; y++) {
+        const unsigned char *p = rgb + ((size_t)y * W + (size_t)x) * 3;
+        if (p[0] > 120 && p[0] > p[1] + 40 && p[1] > p[2] + 30) last = y;
+    }
+    return last;
+}
+
+static void test_tool(ds_gl *gl, ds_canvas *c) {
+    ds_error err;
+    ds_scene_setup su = setup_for(DS_MODEL_TOOL);
+    ds_scene *s = NULL;
+    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    if (!s) return;
+    double profile[33];
+    ramp(profile, 33, 0.4e-3);
+    ds_scene_state st = {0.3, 0.25, 0.2e-3, 0.0, 0.4e-3, DS_REGIME_DRILLING, profile, 33};
+    unsigned char *a = malloc((size_t)W * H * 3), *b = malloc((size_t)W * H * 3);
+    render(gl, c, s, &st, a, 1);
+    save("test_scene_tool.png", a);
+    printf("tool scene: %d triangles\n", ds_scene_triangles(s));
+    CHECK(ds_scene_triangles(s) < 6000);
+
+    /* geometry: the bodies separate by exaggeration x contraction */
+    ds_scene_layout l0, l1;
+    ds_scene_layout_of(s, &st, &l0);
+    ds_scene_state st1 = st;
+    st1.tool_contraction = 12e-3;
+    ds_scene_layout_of(s, &st1, &l1);
+    CHECK_NEAR(l0.exposed_spline - l1.exposed_spline, 5 * 12e-3, 1e-12);
+    CHECK_NEAR(l0.spring_length - l1.spring_length, 5 * 12e-3, 1e-12);
+    CHECK_NEAR(l1.bit_offset, -50 * 0.2e-3, 1e-12);
+    CHECK(!l0.clamped && !l1.clamped);
+
+    /* image: the housing's lower edge moves down by the projected amount */
+    render(gl, c, s, &st1, b, 0);
+    save("test_scene_tool_contracted.png", b);
+    render(gl, c, s, &st, a, 0);
+    float x0, y0, x1, y1;
+    CHECK(ds_scene_project(s, 0, l0.housing_bottom, 0.106, &x0, &y0));
+    CHECK(ds_scene_project(s, 0, l1.housing_bottom, 0.106, &x1, &y1));
+    int col = (int)x0;
+    int r0 = housing_bottom_row(a, col), r1 = housing_bottom_row(b, col);
+    printf("housing bottom row %d -> %d (projected %.1f -> %.1f)\n", r0, r1, (double)y0,
+           (double)y1);
+    CHECK(r0 > 0 && r1 > 0);
+    CHECK_NEAR(r1 - r0, y1 - y0, 3.0);
+    CHECK(y1 - y0 > 10.0f);
+
+    /* the same state draws the same picture; a new angle draws another */
+    render(gl, c, s, &st, b, 1);
+    render(gl, c, s, &st, a, 1);
+    CHECK(memcmp(a, b, (size_t)W * H * 3) == 0);
+    st1 = st;
+    st1.bit_angle += 0.2;
+    render(gl, c, s, &st1, b, 1);
+    CHECK(memcmp(a, b, (size_t)W * H * 3) != 0);
+
+    /* a clamped contraction says so */
+    st1 = st;
+    st1.tool_contraction = 1.0;
+    ds_scene_layout_of(s, &st1, &l1);
+    CHECK(l1.clamped);
+    CHECK(l1.exposed_spline > 0 && l1.spring_length > 0);
+    free(a);
+    free(b);
+    ds_scene_free(s);
+}
+
+static void test_benchmark(ds_gl *gl, ds_canvas *c) {
+    ds_error err;
+    ds_scene_setup su = setup_for(DS_MODEL_BENCHMARK);
+    ds_scene *s = NULL;
+    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    if (!s) return;
+    double profile[33];
+    ramp(profile, 33, 0.3e-3);
+    ds_scene_state st = {1.0, 1.0, -0.5e-3, 0.0, 0.3e-3, DS_REGIME_TORSIONAL_STICK, profile, 33};
+    unsigned char *a = malloc((size_t)W * H * 3);
+    render(gl, c, s, &st, a, 1);
+    save("test_scene_benchmark.png", a);
+    /* no orange housing without the tool */
+    CHECK(housing_bottom_row(a, W / 2) < 0);
+    ds_scene_layout l;
+    ds_scene_layout_of(s, &st, &l);
+    CHECK(l.exposed_spline == 0.0 && l.upper_offset == l.bit_offset);
+    free(a);
+    ds_scene_free(s);
+}
+
+static void test_bad_setup(void) {
+    ds_error err;
+    ds_scene_setup su = setup_for(DS_MODEL_TOOL);
+    su.blades = 0;
+    ds_scene *s = (ds_scene *)&su;
+    CHECK(ds_scene_create(&su, &s, &err) == DS_ERR_RANGE && s == NULL);
+    su = setup_for(DS_MODEL_TOOL);
+    su.axial_exaggeration = 0;
+    CHECK(ds_scene_create(&su, &s, &err) == DS_ERR_RANGE);
+}
+
+int main(void) {
+    ds_gl *gl = NULL;
+    ds_canvas *c = NULL;
+    ds_error err;
+    if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK || ds_canvas_create(&c, &err) != DS_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return 1;
+    }
+    test_tool(gl, c);
+    test_benchmark(gl, c);
+    test_bad_setup();
+    ds_canvas_free(c);
+    ds_gl_free(gl);
+    return ds_test_finish();
+}
