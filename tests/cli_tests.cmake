@@ -10,3 +10,10 @@ target_link_libraries(test_report PRIVATE drillscope)
 add_test(NAME test_report
          COMMAND test_report $<TARGET_FILE:drillscope_cli> ${CMAKE_CURRENT_LIST_DIR}/configs/report_small.ini
                  ${PROJECT_BINARY_DIR}/test_report_work)
+# Faults: bad input, unwritable outputs, file size limit, SIGINT, bit bounce.
+add_executable(test_faults ${CMAKE_CURRENT_LIST_DIR}/test_faults.c)
+target_include_directories(test_faults PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(test_faults PRIVATE ${DS_WARNINGS})
+add_test(NAME test_faults
+         COMMAND test_faults $<TARGET_FILE:drillscope_cli> ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/test_faults_work)

@@ -77,7 +77,7 @@ int ds_cli_load_scenario(const ds_cli_common *c, ds_scenario *out) {
     ds_config_free(cfg);
     if (rc != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
-        return ds_cli_exit_code(rc);
+        return DS_EXIT_USAGE; /* unreadable, malformed or out of range: bad input */
     }
     return 0;
 }

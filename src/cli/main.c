@@ -1,4 +1,6 @@
 /* drillscope: command-line program; one subcommand per job. */
+#define _POSIX_C_SOURCE 200809L
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -42,6 +44,8 @@ static void usage(FILE *out) {
 }
 
 int main(int argc, char **argv) {
+    /* a file size limit must fail the write (EFBIG, reported), not kill us */
+    signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) {
         usage(stderr);
         return DS_EXIT_USAGE;

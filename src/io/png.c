@@ -34,7 +34,11 @@ typedef struct png_sink {
 
 static void on_error(png_structp png, png_const_charp msg) {
     const png_sink *s = png_get_error_ptr(png);
-    ds_error_set(s->err, DS_ERR_IO, "%s: PNG: %s", s->path, msg);
+    /* libpng's "Write Error" comes from a failed fwrite: errno says why */
+    if (strcmp(msg, "Write Error") == 0 && errno)
+        ds_error_set(s->err, DS_ERR_IO, "%s: write failed: %s", s->path, strerror(errno));
+    else
+        ds_error_set(s->err, DS_ERR_IO, "%s: PNG: %s", s->path, msg);
     png_longjmp(png, 1);
 }
 

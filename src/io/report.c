@@ -275,6 +275,9 @@ static void on_job_done(int index, int done, int total, void *user) {
     if (k->opt->progress) k->opt->progress(k->stage, done, total, k->opt->progress_user);
 }
 
+/* 4 runs of 1e6 samples: about 0.5 GB at most */
+#define MAX_RECORDED_SAMPLES 1e6
+
 static int load_common(const ds_report_options *opt, const char *config_name, const char *text,
                        size_t len, ds_report_data *d, ds_error *err) {
     memset(d, 0, sizeof *d);
@@ -298,6 +301,17 @@ static int load_common(const ds_report_options *opt, const char *config_name, co
     for (int p = 0; p < d->points; p++)
         d->sweep_rop[p] =
             rs->sweep_from + (rs->sweep_to - rs->sweep_from) * p / (double)(d->points - 1);
+    /* the figures keep every sample of the four runs in memory */
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        double n = d->scen[s].run.duration * d->scen[s].run.sample_rate;
+        if (n > MAX_RECORDED_SAMPLES)
+            return ds_error_set(err, DS_ERR_RANGE,
+                                "%s: scenario %s: run.duration x run.sample_rate = %.3g samples; "
+                                "the report keeps every sample for its figures and allows at "
+                                "most %.0g (about %.0f MB): lower run.sample_rate",
+                                config_name, d->scen[s].name, n, MAX_RECORDED_SAMPLES,
+                                MAX_RECORDED_SAMPLES * (double)sizeof(ds_sample) / 1e6);
+    }
     return DS_OK;
 }
 
@@ -377,7 +391,7 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
     char *text = NULL;
     size_t len = 0;
     int rc = read_file(opt->config_path, &text, &len, err);
-    if (rc != DS_OK) return rc;
+    if (rc != DS_OK) return err->code = DS_ERR_CONFIG; /* a missing config is bad input */
     ds_report_data d;
     rc = load_common(opt, opt->config_path, text, len, &d, err);
     char parts[4096];
