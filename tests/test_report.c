@@ -325,6 +325,26 @@ int main(int argc, char **argv) {
         CHECK(same_file(pa, pb));
     }
 
+    /* the frame sequences: 6 frames per scenario in chunks of 4, so each
+     * shard rendered part of every sequence; they match the single run */
+    static const char *const scen[4] = {"bm_50", "ast_50", "bm_120", "ast_120"};
+    for (int s = 0; s < 4; s++) {
+        char pa[8192], pb[8192];
+        for (int k = 1; k <= 6; k++) {
+            snprintf(pa, sizeof pa, "%s/frames/%s/frame_%05d.png", single, scen[s], k);
+            CHECK(png_ok(pa, 640, 360));
+            snprintf(pb, sizeof pb, "%s/frames/%s/frame_%05d.png", merged, scen[s], k);
+            CHECK(same_file(pa, pb));
+        }
+        snprintf(pa, sizeof pa, "%s/frames/%s/frame_%05d.png", single, scen[s], 7);
+        CHECK(png_ok(pa, 0, 0) == 0); /* exactly 6: no seventh frame */
+        snprintf(pa, sizeof pa, "%s/frames/%s/frames.csv", single, scen[s]);
+        snprintf(pb, sizeof pb, "%s/frames/%s/frames.csv", merged, scen[s]);
+        int rows = 0;
+        CHECK(csv_valid(pa, &rows) && rows == 6);
+        CHECK(same_file(pa, pb));
+    }
+
     /* 3. running again reuses every finished part and gives the same files */
     snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --quiet", bin, cfg, single);
     CHECK(run(cmd) == 0);

@@ -32,6 +32,11 @@ typedef struct ds_animate_options {
     double window;              /* strip charts' trailing window [s] */
     double trail;               /* E-S trail [s] */
     int encoders;               /* PNG encoder threads (>= 1) */
+    int first, last;            /* write only frames first..last (1-based; 0: from the
+                                   first / to the last); the frames before are still
+                                   simulated at their times, so a range renders exactly
+                                   what the whole sequence would (shards, resumes) */
+    const char *csv_path;       /* the frames' CSV (NULL: DIR/frames.csv) */
     const volatile int *cancel; /* nonzero stops after the current frame (may be NULL) */
     /* called after each frame is queued (may be NULL) */
     void (*progress)(int frame, int total, double t, void *user);

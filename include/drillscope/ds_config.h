@@ -39,6 +39,7 @@ typedef struct ds_report_settings {
     int sweep_points;            /* points per sweep, evenly spaced */
     double target_wob;           /* <W> at which the ROP is read off (Fig. 7) [N] */
     int threads;                 /* simulation threads; 0: one per core */
+    int frame_chunk;             /* animation frames per task (the unit shards share) */
 } ds_report_settings;
 
 /* Fills the [report] defaults: 4..40 ft/hr in 19 points, 75 kN, all cores. */

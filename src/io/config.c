@@ -139,6 +139,8 @@ static const ds_config_key KEYS[] = {
         "averaged WOB at which the ROP of each model is read off (Fig. 7)"),
     INT("report.threads", report.threads, CLOSED(0.0, 1024.0),
         "simulation threads; 0: one per core (results do not depend on it)"),
+    INT("report.frame_chunk", report.frame_chunk, CLOSED(1.0, 1e6),
+        "animation frames per task: the unit of work shards share and resumes redo"),
 
     NUM("animation.from", animation.from, DS_DIM_TIME, "s", GE0,
         "simulated time of the first frame"),
@@ -181,7 +183,8 @@ const ds_config_key *ds_config_find_key(const char *name) {
 void ds_report_settings_defaults(ds_report_settings *r) {
     const double ft_per_hr = 0.3048 / 3600.0;
     *r = (ds_report_settings){.sweep_from = 4.0 * ft_per_hr, .sweep_to = 40.0 * ft_per_hr,
-                              .sweep_points = 19, .target_wob = 75e3, .threads = 0};
+                              .sweep_points = 19, .target_wob = 75e3, .threads = 0,
+                              .frame_chunk = 60};
 }
 
 void ds_animation_settings_defaults(ds_animation_settings *a) {

@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "drillscope/ds_animate.h"
 #include "drillscope/ds_file.h"
 #include "io/report_impl.h"
 
@@ -127,22 +128,37 @@ static int resolve_scenarios(const char *name, const char *text, size_t len,
 
 /* ---- tasks ------------------------------------------------------------------- */
 
-typedef enum task_kind { TASK_RUN, TASK_SWEEP } task_kind;
+typedef enum task_kind { TASK_RUN, TASK_SWEEP, TASK_FRAMES } task_kind;
 
 typedef struct task {
     task_kind kind;
-    int scen, point;
+    int scen, point; /* point: sweep point, or frame chunk */
 } task;
 
-/* The fixed task order: the four runs, then each scenario's sweep. */
+static int frame_total(const ds_scenario *s) {
+    const ds_animation_settings *a = &s->animation;
+    double to = a->to < 0 ? s->run.duration : a->to;
+    return ds_animate_frame_count(a->from, to, a->fps, a->speed);
+}
+
+static int frame_chunks(const ds_report_data *d, int s) {
+    const int chunk = d->scen[DS_BM_50].report.frame_chunk;
+    return d->animations ? (frame_total(&d->scen[s]) + chunk - 1) / chunk : 0;
+}
+
+/* The fixed task order: the four runs, each scenario's sweep, the frame
+ * chunks of each animation. */
 static int plan_tasks(const ds_report_data *d, task **out) {
     int n = DS_REPORT_SCENARIOS * (1 + d->points);
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) n += frame_chunks(d, s);
     task *t = calloc((size_t)n, sizeof *t);
     if (!t) return -1;
     int k = 0;
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) t[k++] = (task){TASK_RUN, s, 0};
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
         for (int p = 0; p < d->points; p++) t[k++] = (task){TASK_SWEEP, s, p};
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
+        for (int c = 0; c < frame_chunks(d, s); c++) t[k++] = (task){TASK_FRAMES, s, c};
     *out = t;
     return n;
 }
@@ -154,10 +170,13 @@ static void task_job(const ds_report_data *d, const task *t, ds_batch_job *job) 
 }
 
 static void part_name(const task *t, char *out, size_t size) {
+    const char *name = ds_report_scenario_names[t->scen];
     if (t->kind == TASK_RUN)
-        snprintf(out, size, "run_%s.part", ds_report_scenario_names[t->scen]);
+        snprintf(out, size, "run_%s.part", name);
+    else if (t->kind == TASK_SWEEP)
+        snprintf(out, size, "sweep_%s_%03d.part", name, t->point);
     else
-        snprintf(out, size, "sweep_%s_%03d.part", ds_report_scenario_names[t->scen], t->point);
+        snprintf(out, size, "frames_%s_%03d.part", name, t->point);
 }
 
 static ds_batch_result *task_result(ds_report_data *d, const task *t) {
@@ -282,6 +301,7 @@ static int load_common(const ds_report_options *opt, const char *config_name, co
                        size_t len, ds_report_data *d, ds_error *err) {
     memset(d, 0, sizeof *d);
     snprintf(d->config_name, sizeof d->config_name, "%s", config_name);
+    d->animations = opt->animations;
     config_hash(text, len, opt->sets, opt->n_sets, d->config_hash);
     int rc = resolve_scenarios(config_name, text, len, opt->sets, opt->n_sets, d, err);
     if (rc != DS_OK) return rc;
@@ -363,6 +383,90 @@ static int run_stage(ds_report_data *d, const ds_report_options *opt, const task
     return rc;
 }
 
+/* ---- frame chunks ---------------------------------------------------------- */
+
+static int write_frames_part(const char *path, const char *hash, const ds_animate_result *r,
+                             ds_error *err) {
+    ds_afile f;
+    int rc = ds_afile_open(&f, path, err);
+    if (rc != DS_OK) return rc;
+    fprintf(f.fp, "drillscope-frames 1\nconfig %s\nframes %d\nstatus %d\nmessage %s\n", hash,
+            r->frames, r->status, r->message);
+    return ds_afile_commit(&f, err);
+}
+
+/* 1 if the chunk's part exists for this configuration; *frames written. */
+static int read_frames_part(const char *path, const char *hash, int *frames) {
+    FILE *fp = fopen(path, "r");
+    if (!fp) return 0;
+    char line[1024], h[64] = "";
+    int ok = fgets(line, sizeof line, fp) && strcmp(line, "drillscope-frames 1\n") == 0 &&
+             fscanf(fp, "config %63s frames %d", h, frames) == 2 && strcmp(h, hash) == 0;
+    fclose(fp);
+    return ok;
+}
+
+static void frames_dir(const char *dir, int s, char *out, size_t size) {
+    ds_path_printf(out, size, NULL, "%s/frames/%s", dir, ds_report_scenario_names[s]);
+}
+
+typedef struct frame_progress {
+    const ds_report_options *opt;
+    int done, total;
+} frame_progress;
+
+static void on_frame(int frame, int total, double t, void *user) {
+    (void)total;
+    (void)t;
+    (void)frame;
+    frame_progress *p = user;
+    p->done++;
+    if (p->opt->progress) p->opt->progress("frames", p->done, p->total, p->opt->progress_user);
+}
+
+/* Renders this shard's frame chunks that are not done yet. */
+static int run_frames(ds_report_data *d, const ds_report_options *opt, const task *tasks,
+                      int n_tasks, const char *parts, ds_error *err) {
+    const int count = opt->shard_count > 0 ? opt->shard_count : 1;
+    frame_progress prog = {.opt = opt};
+    for (int pass = 0; pass < 2; pass++) /* count, then render */
+        for (int i = 0; i < n_tasks; i++) {
+            const task *t = &tasks[i];
+            if (t->kind != TASK_FRAMES || i % count != opt->shard_index) continue;
+            char name[64], path[4096];
+            part_name(t, name, sizeof name);
+            path_join(path, sizeof path, parts, name);
+            int done;
+            if (read_frames_part(path, d->config_hash, &done)) continue;
+            const ds_scenario *sc = &d->scen[t->scen];
+            const int chunk = d->scen[DS_BM_50].report.frame_chunk;
+            const int total = frame_total(sc), first = t->point * chunk + 1;
+            const int last = first + chunk - 1 < total ? first + chunk - 1 : total;
+            if (pass == 0) {
+                prog.total += last - first + 1;
+                continue;
+            }
+            char out[4096], csv[4096];
+            frames_dir(opt->out_dir, t->scen, out, sizeof out);
+            ds_path_printf(csv, sizeof csv, NULL, "%s/frames_%s_%03d.csv", parts,
+                           ds_report_scenario_names[t->scen], t->point);
+            ds_animate_options ao;
+            ds_animate_options_from(&sc->animation, &ao);
+            ao.out_dir = out;
+            ao.first = first;
+            ao.last = last;
+            ao.csv_path = csv;
+            ao.cancel = opt->cancel;
+            ao.progress = on_frame;
+            ao.progress_user = &prog;
+            ds_animate_result res;
+            int rc = ds_animate_run(sc, &ao, &res, err);
+            if (rc != DS_OK) return rc;
+            if ((rc = write_frames_part(path, d->config_hash, &res, err)) != DS_OK) return rc;
+        }
+    return DS_OK;
+}
+
 /* Seconds each shard spent, added up by merge. */
 static int write_timings(const char *parts, const ds_report_options *opt,
                          const ds_report_timings *t, ds_error *err) {
@@ -416,6 +520,9 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
             /* the name the user gave, for the report's pages */
             path_join(path, sizeof path, parts, "config_name.txt");
             if (rc == DS_OK) rc = write_text(path, opt->config_path, strlen(opt->config_path), err);
+            /* whether the shards render frames: merge must expect them */
+            path_join(path, sizeof path, parts, "animations.txt");
+            if (rc == DS_OK) rc = write_text(path, opt->animations ? "1\n" : "0\n", 2, err);
         }
     }
     task *tasks = NULL;
@@ -427,6 +534,9 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
     t0 = now_s();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_SWEEP, parts, "sweeps", err);
     d.timings.sweep += now_s() - t0;
+    t0 = now_s();
+    if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, parts, err);
+    d.timings.render += now_s() - t0;
     if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
     free(tasks);
     free(text);
@@ -540,6 +650,71 @@ static int record_all(ds_report_data *d, const volatile int *cancel, ds_error *e
     return rc;
 }
 
+static int copy_file(const char *from, const char *to, ds_error *err) {
+    char *data = NULL;
+    size_t len = 0;
+    int rc = read_file(from, &data, &len, err);
+    if (rc == DS_OK) rc = write_text(to, data, len, err);
+    free(data);
+    return rc;
+}
+
+/* Frames of shards into out_dir, and one frames.csv per scenario from the
+ * chunks' rows, in frame order. */
+static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
+                           const char *const *dirs, const int *home, const int *count,
+                           const char *out_dir, ds_error *err) {
+    int rc = DS_OK;
+    for (int s = 0; rc == DS_OK && s < DS_REPORT_SCENARIOS; s++) {
+        if (!frame_chunks(d, s)) continue;
+        char out[4096], path[4096];
+        frames_dir(out_dir, s, out, sizeof out);
+        if ((rc = ds_mkdir_p(out, err)) != DS_OK) break;
+        ds_afile csv;
+        path_join(path, sizeof path, out, "frames.csv");
+        if ((rc = ds_afile_open(&csv, path, err)) != DS_OK) break;
+        int header_done = 0;
+        d->frames[s] = 0;
+        d->frame_fps[s] = d->scen[s].animation.fps;
+        for (int i = 0; rc == DS_OK && i < n_tasks; i++) {
+            const task *t = &tasks[i];
+            if (t->kind != TASK_FRAMES || t->scen != s) continue;
+            const char *src = dirs[home[i]];
+            const int first = t->point * d->scen[DS_BM_50].report.frame_chunk + 1;
+            if (strcmp(src, out_dir) != 0) {
+                char sdir[4096];
+                frames_dir(src, s, sdir, sizeof sdir);
+                for (int k = first; rc == DS_OK && k < first + count[i]; k++) {
+                    char a[4096], b[4096];
+                    ds_path_printf(a, sizeof a, NULL, "%s/frame_%05d.png", sdir, k);
+                    ds_path_printf(b, sizeof b, NULL, "%s/frame_%05d.png", out, k);
+                    rc = copy_file(a, b, err);
+                }
+            }
+            d->frames[s] += count[i];
+            char chunk[4096];
+            ds_path_printf(chunk, sizeof chunk, NULL, "%s/parts/frames_%s_%03d.csv", src,
+                           ds_report_scenario_names[s], t->point);
+            char *rows = NULL;
+            size_t len = 0;
+            if (rc == DS_OK && read_file(chunk, &rows, &len, err) == DS_OK) {
+                /* the header line once, then every chunk's rows */
+                const char *body = strchr(rows, '\n');
+                body = body ? body + 1 : rows + len;
+                if (!header_done) fwrite(rows, 1, (size_t)(body - rows), csv.fp);
+                header_done = 1;
+                fwrite(body, 1, len - (size_t)(body - rows), csv.fp);
+            }
+            free(rows);
+        }
+        if (rc == DS_OK)
+            rc = ds_afile_commit(&csv, err);
+        else
+            ds_afile_abort(&csv);
+    }
+    return rc;
+}
+
 /* Adds the seconds the shards recorded in dir (timings_K_of_N.txt); returns
  * their sum. */
 static double add_shard_timings(const char *dir, ds_report_timings *t) {
@@ -594,12 +769,21 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     if (read_file(name_path, &stored, &stored_len, err) == DS_OK)
         snprintf(config_name, sizeof config_name, "%s", stored);
     free(stored);
+    ds_path_printf(name_path, sizeof name_path, NULL, "%s/parts/animations.txt", dirs[0]);
+    if (read_file(name_path, &stored, &stored_len, err) == DS_OK) {
+        o.animations = stored[0] == '1';
+        free(stored);
+    }
     ds_report_data d;
     rc = load_common(&o, config_name, text, len, &d, err);
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     int missing = 0;
     char first_missing[64] = "";
+    int *frame_home = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_home);
+    int *frame_count = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_count);
+    if (rc == DS_OK && (!frame_home || !frame_count))
+        rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
     for (int i = 0; rc == DS_OK && i < n_tasks; i++) {
         char name[64];
         part_name(&tasks[i], name, sizeof name);
@@ -607,7 +791,16 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
         for (int k = 0; k < n_dirs && !found; k++) {
             char path[4096];
             ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dirs[k], name);
-            found = read_part(path, d.config_hash, task_result(&d, &tasks[i]));
+            if (tasks[i].kind == TASK_FRAMES) {
+                int frames = 0;
+                found = read_frames_part(path, d.config_hash, &frames);
+                if (found) {
+                    frame_home[i] = k;
+                    frame_count[i] = frames;
+                }
+            } else {
+                found = read_part(path, d.config_hash, task_result(&d, &tasks[i]));
+            }
         }
         if (!found && missing++ == 0) snprintf(first_missing, sizeof first_missing, "%s", name);
     }
@@ -646,10 +839,14 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     double shard_seconds = 0.0;
     for (int k = 0; rc == DS_OK && k < n_dirs; k++)
         shard_seconds += add_shard_timings(dirs[k], &d.timings);
+    if (rc == DS_OK)
+        rc = assemble_frames(&d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
     if (rc == DS_OK) rc = ds_report_figures(&d, out_dir, err);
     d.timings.total = now_s() - t_start + shard_seconds;
     if (rc == DS_OK) rc = ds_report_summary(&d, out_dir, err);
     if (rc == DS_OK) rc = ds_report_html(&d, out_dir, err);
+    free(frame_home);
+    free(frame_count);
     free(tasks);
     free(text);
     free_sets(sets, n_sets);

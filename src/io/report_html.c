@@ -152,12 +152,17 @@ int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err) 
         any = 1;
         fprintf(fp, "<div class=\"fig\"><a href=\"%s\"><img src=\"%s\" alt=\"first frame of %s\">"
                     "</a><div class=\"caption\"><b>%s</b>: %d frames in frames/%s/ "
-                    "(<a href=\"frames/%s/frames.csv\">frame times and states</a>). To make a "
-                    "video:<pre>ffmpeg -framerate 30 -i frames/%s/frame_%%05d.png -c:v libx264 "
+                    "(<a href=\"frames/%s/frames.csv\">frame times and states</a>), "
+                    "t = %.2f to %.2f s at %.3g simulated seconds per video second. To make a "
+                    "video:<pre>ffmpeg -framerate %g -i frames/%s/frame_%%05d.png -c:v libx264 "
                     "-pix_fmt yuv420p %s.mp4</pre></div></div>\n",
                 first, first, ds_report_scenario_names[s], ds_report_scenario_names[s],
                 d->frames[s], ds_report_scenario_names[s], ds_report_scenario_names[s],
-                ds_report_scenario_names[s], ds_report_scenario_names[s]);
+                d->scen[s].animation.from,
+                d->scen[s].animation.from +
+                    (d->frames[s] - 1) * d->scen[s].animation.speed / d->frame_fps[s],
+                d->scen[s].animation.speed, d->frame_fps[s], ds_report_scenario_names[s],
+                ds_report_scenario_names[s]);
     }
     if (!any) fprintf(fp, "<p>No frame sequences in this report.</p>\n");
 

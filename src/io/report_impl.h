@@ -41,7 +41,9 @@ typedef struct ds_report_data {
     double transient_bm_50;   /* seconds before the bm_50 limit cycle, NaN if unknown */
     ds_report_figure figures[DS_REPORT_MAX_FIGURES];
     int n_figures;
+    int animations;                  /* 1: the report renders the frame sequences */
     int frames[DS_REPORT_SCENARIOS]; /* frames rendered per scenario (0: none) */
+    double frame_fps[DS_REPORT_SCENARIOS];
     ds_report_timings timings;
 } ds_report_data;
 

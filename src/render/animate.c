@@ -279,7 +279,12 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
         rc = ds_frame_create(&fs, &frame, err);
     }
     char csv_path[4096];
-    snprintf(csv_path, sizeof csv_path, "%s/frames.csv", o->out_dir);
+    if (o->csv_path)
+        snprintf(csv_path, sizeof csv_path, "%s", o->csv_path);
+    else
+        snprintf(csv_path, sizeof csv_path, "%s/frames.csv", o->out_dir);
+    const int first_frame = o->first > 0 ? o->first : 1;
+    const int last_frame = o->last > 0 && o->last < total ? o->last : total;
     if (rc == DS_OK && (rc = ds_csv_open(&csv, csv_path, CSV_HEADER, CSV_COLUMNS, err)) == DS_OK)
         csv_open = 1;
     if (rc == DS_OK) {
@@ -295,7 +300,7 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
         if (threads == 0) rc = ds_error_set(err, DS_ERR_NOMEM, "animate: no encoder thread");
     }
 
-    for (int k = 1; rc == DS_OK && k <= total; k++) {
+    for (int k = 1; rc == DS_OK && k <= last_frame; k++) {
         if (o->cancel && *o->cancel) {
             rc = ds_error_set(err, DS_STOP_INTERRUPTED, "animate: interrupted at frame %d", k);
             break;
@@ -321,6 +326,7 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
             rc = ds_error_set(err, DS_ERR_INTERNAL, "animate: sample window overflow");
             break;
         }
+        if (k < first_frame) continue; /* simulated at its time, not drawn */
         ds_sample now;
         ds_sim_current(sim, &now);
         size_t first = window_start(&h, t);
