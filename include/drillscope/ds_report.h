@@ -23,6 +23,15 @@
 extern "C" {
 #endif
 
+/* Wall-clock seconds spent per kind of work (over all shards, after merge). */
+typedef struct ds_report_timings {
+    double simulate; /* the scenario runs and the recorded series for the figures */
+    double sweep;    /* the V_0 sweeps */
+    double render;   /* figures and animation frames (frame PNGs encode alongside) */
+    double encode;   /* figure PNG encoding */
+    double total;
+} ds_report_timings;
+
 /* Progress of a stage: done of total units ("sweep", 12, 76). */
 typedef void (*ds_report_progress_fn)(const char *stage, int done, int total, void *user);
 
@@ -37,6 +46,7 @@ typedef struct ds_report_options {
     ds_report_progress_fn progress;
     void *progress_user;
     const volatile int *cancel;   /* nonzero: stop soon (DS_STOP_INTERRUPTED) */
+    ds_report_timings *timings;   /* if not NULL, filled when the report is assembled */
 } ds_report_options;
 
 /* Runs this shard's tasks (all of them unsharded) and, unsharded, merges.

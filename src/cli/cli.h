@@ -45,6 +45,10 @@ void ds_cli_error(const char *command, const char *fmt, ...)
 #endif
     ;
 
+/* Installs SIGINT/SIGTERM handlers; the flag turns nonzero on either (pass
+ * it as the cancel pointer of long work). */
+const volatile int *ds_cli_interrupt_flag(void);
+
 /* The value after an option, or NULL (message printed) if missing. */
 const char *ds_cli_value(int argc, char **argv, int *i, const char *command);
 

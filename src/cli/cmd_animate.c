@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "drillscope/ds_file.h"
 #include "drillscope/ds_animate.h"
 
 static void help(void) {
@@ -139,9 +140,16 @@ int ds_cmd_animate(int argc, char **argv) {
     progress p = {c.quiet, isatty(2), -1};
     o.progress = on_progress;
     o.progress_user = &p;
+    o.cancel = ds_cli_interrupt_flag();
     ds_animate_result res;
     ds_error err;
     rc = ds_animate_run(&s, &o, &res, &err);
+    if (rc == DS_STOP_INTERRUPTED) {
+        ds_remove_temporaries(dir);
+        fprintf(stderr, "drillscope animate: interrupted after %d frames (kept in %s)\n",
+                res.frames, dir);
+        return DS_EXIT_INTERRUPTED;
+    }
     if (rc != DS_OK) {
         fprintf(stderr, "%s: scenario %s: %s\n", c.config, s.name, err.message);
         return ds_cli_exit_code(rc);

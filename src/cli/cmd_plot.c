@@ -66,7 +66,12 @@ int ds_cmd_plot(int argc, char **argv) {
     ds_error err;
     ds_record rec;
     ds_record_init(&rec);
-    rc = ds_record_run(&s.phys, &s.run, NULL, &rec, &err);
+    rc = ds_record_run(&s.phys, &s.run, ds_cli_interrupt_flag(), &rec, &err);
+    if (rc == DS_STOP_INTERRUPTED) {
+        ds_record_free(&rec);
+        fprintf(stderr, "drillscope plot: interrupted; nothing written\n");
+        return DS_EXIT_INTERRUPTED;
+    }
     if (rc < 0) {
         fprintf(stderr, "%s: scenario %s: %s\n", c.config, s.name, err.message);
         ds_record_free(&rec);

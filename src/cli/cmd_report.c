@@ -1,6 +1,5 @@
 /* drillscope report / merge: the paper reproduced, sharded or not. */
 #define _POSIX_C_SOURCE 200809L
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,24 +8,6 @@
 #include "cli/progress.h"
 #include "drillscope/ds_file.h"
 #include "drillscope/ds_report.h"
-
-/* Set by SIGINT/SIGTERM; the report polls it (simulations every 1024
- * steps, frames every frame), so it stops within a second. */
-static volatile sig_atomic_t interrupted;
-
-static void on_signal(int sig) {
-    (void)sig;
-    interrupted = 1;
-}
-
-static void install_handlers(void) {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
 
 /* Leaves no temporaries behind in the report's directories. */
 static void clean(const char *dir) {
@@ -40,8 +21,9 @@ static void clean(const char *dir) {
             ds_remove_temporaries(sub);
 }
 
-static int finish(int rc, const ds_error *err, int failed, const char *dir, const char *what) {
-    if (rc == DS_STOP_INTERRUPTED || interrupted) {
+static int finish(int rc, const ds_error *err, int failed, const char *dir, const char *what,
+                  const volatile int *interrupted) {
+    if (rc == DS_STOP_INTERRUPTED || *interrupted) {
         clean(dir);
         fprintf(stderr, "drillscope %s: interrupted; finished results are kept in %s/parts; run "
                         "the same command again to finish the job\n",
@@ -59,6 +41,13 @@ static int finish(int rc, const ds_error *err, int failed, const char *dir, cons
         return DS_EXIT_FAILED;
     }
     return DS_EXIT_OK;
+}
+
+static void print_timings(const ds_report_timings *t, const char *dir) {
+    fprintf(stderr,
+            "report written: %s/index.html\n"
+            "time: simulate %.2f s, sweeps %.2f s, render %.2f s, encode %.2f s, total %.2f s\n",
+            dir, t->simulate, t->sweep, t->render, t->encode, t->total);
 }
 
 static void report_help(void) {
@@ -137,9 +126,10 @@ int ds_cmd_report(int argc, char **argv) {
     ds_progress_init(&prog, c.quiet);
     opt.progress = ds_progress_update;
     opt.progress_user = &prog;
-    opt.cancel = (const volatile int *)&interrupted;
-    install_handlers();
+    opt.cancel = ds_cli_interrupt_flag();
     int failed = 0;
+    ds_report_timings t;
+    opt.timings = &t;
     int rc = ds_report_run(&opt, &failed, &err);
     ds_progress_finish(&prog);
     if (rc == DS_OK && !c.quiet) {
@@ -147,9 +137,9 @@ int ds_cmd_report(int argc, char **argv) {
             fprintf(stderr, "shard %d/%d done: partial results in %s/parts\n", opt.shard_index,
                     opt.shard_count, opt.out_dir);
         else
-            fprintf(stderr, "report written: %s/index.html\n", opt.out_dir);
+            print_timings(&t, opt.out_dir);
     }
-    return finish(rc, &err, failed, opt.out_dir, "report");
+    return finish(rc, &err, failed, opt.out_dir, "report", opt.cancel);
 }
 
 int ds_cmd_merge(int argc, char **argv) {
@@ -182,12 +172,13 @@ int ds_cmd_merge(int argc, char **argv) {
     ds_progress_init(&prog, quiet);
     ds_report_options opt = {.shard_count = 1, .threads = -1, .animations = 1,
                              .progress = ds_progress_update, .progress_user = &prog,
-                             .cancel = (const volatile int *)&interrupted};
-    install_handlers();
+                             .cancel = ds_cli_interrupt_flag()};
     ds_error err;
     int failed = 0;
+    ds_report_timings t;
+    opt.timings = &t;
     int rc = ds_report_merge(dirs, n, out, &opt, &failed, &err);
     ds_progress_finish(&prog);
-    if (rc == DS_OK && !quiet) fprintf(stderr, "report written: %s/index.html\n", out);
-    return finish(rc, &err, failed, out, "merge");
+    if (rc == DS_OK && !quiet) print_timings(&t, out);
+    return finish(rc, &err, failed, out, "merge", opt.cancel);
 }

@@ -82,6 +82,7 @@ int ds_cmd_simulate(int argc, char **argv) {
     ds_error err;
     csv_sink sink = {.model = s.run.model};
     ds_sim_options opt = {0};
+    opt.cancel = ds_cli_interrupt_flag();
     if (csv_path) {
         if ((rc = ds_results_csv_open(&sink.csv, csv_path, s.run.model, &err)) != DS_OK) {
             fprintf(stderr, "%s\n", err.message);
@@ -102,6 +103,12 @@ int ds_cmd_simulate(int argc, char **argv) {
     ds_sim_stats st;
     ds_sim_get_stats(sim, &st);
     ds_sim_free(sim);
+    if (st.status == DS_STOP_INTERRUPTED) {
+        /* a run cut short is no result: no CSV or JSON under the final names */
+        if (csv_path) ds_csv_abort(&sink.csv);
+        fprintf(stderr, "%s: scenario %s: %s; nothing written\n", c.config, s.name, st.message);
+        return DS_EXIT_INTERRUPTED;
+    }
     if (csv_path && (rc = ds_csv_close(&sink.csv, &err)) != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
         return ds_cli_exit_code(rc);

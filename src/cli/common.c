@@ -1,4 +1,6 @@
 /* cli/common: option parsing and scenario loading shared by subcommands. */
+#define _POSIX_C_SOURCE 200809L
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -80,4 +82,23 @@ int ds_cli_load_scenario(const ds_cli_common *c, ds_scenario *out) {
         return DS_EXIT_USAGE; /* unreadable, malformed or out of range: bad input */
     }
     return 0;
+}
+
+/* The program's one piece of process-wide state: a signal handler can only
+ * talk through a static flag.  Work polls it through a const pointer. */
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig) {
+    (void)sig;
+    interrupted = 1;
+}
+
+const volatile int *ds_cli_interrupt_flag(void) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    return (const volatile int *)&interrupted;
 }

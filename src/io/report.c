@@ -843,6 +843,7 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
         rc = assemble_frames(&d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
     if (rc == DS_OK) rc = ds_report_figures(&d, out_dir, err);
     d.timings.total = now_s() - t_start + shard_seconds;
+    if (opt->timings) *opt->timings = d.timings;
     if (rc == DS_OK) rc = ds_report_summary(&d, out_dir, err);
     if (rc == DS_OK) rc = ds_report_html(&d, out_dir, err);
     free(frame_home);

@@ -14,11 +14,6 @@ enum { DS_REPORT_SCENARIOS = 4 };
 enum { DS_BM_50 = 0, DS_AST_50 = 1, DS_BM_120 = 2, DS_AST_120 = 3 };
 extern const char *const ds_report_scenario_names[DS_REPORT_SCENARIOS];
 
-/* Wall-clock seconds spent per kind of work. */
-typedef struct ds_report_timings {
-    double simulate, sweep, render, encode, total;
-} ds_report_timings;
-
 /* A figure written by the report: file stem and caption for the gallery. */
 typedef struct ds_report_figure {
     char stem[32];          /* "fig05" -> fig05.png, fig05.csv */
