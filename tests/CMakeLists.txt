@@ -5,7 +5,7 @@ function(ds_add_test name)
   target_compile_options(${name} PRIVATE ${DS_WARNINGS})
   target_link_libraries(${name} PRIVATE drillscope)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES
+  set_tests_properties(${name} PROPERTIES LABELS unit
     ENVIRONMENT "DS_SOURCE_DIR=${PROJECT_SOURCE_DIR};DS_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 

@@ -103,7 +103,9 @@ static void test_run(ds_model_kind model, const char *name) {
     snprintf(b, sizeof b, "%s_again", a);
     o.out_dir = b;
     o.encoders = 2;
-    CHECK(ds_animate_run(&s, &o, &res, &err) == DS_OK && res.frames == 11);
+    rc = ds_animate_run(&s, &o, &res, &err);
+    if (rc != DS_OK) fprintf(stderr, "%s\n", err.message);
+    CHECK(rc == DS_OK && res.frames == 11);
     int w = 0, h = 0, w2 = 0, h2 = 0;
     unsigned char *f1 = load(a, 5, &w, &h), *g1 = load(b, 5, &w2, &h2), *f2 = load(a, 6, &w, &h);
     CHECK(f1 && g1 && f2 && w == 640 && h == 360 && w2 == 640 && h2 == 360);

@@ -56,6 +56,7 @@ typedef struct ds_animation_settings {
     double tool_exaggeration;   /* tool contraction drawn this many times */
     double window;              /* strip charts' trailing window [s] */
     double trail;               /* E-S diagram trail [s] */
+    int captions;               /* 1: teaching captions on every frame */
 } ds_animation_settings;
 
 /* Fills the [animation] defaults: the whole run at 30 fps, speed 1,

@@ -32,6 +32,7 @@ typedef struct ds_frame_setup {
     double tool_exaggeration;    /* tool contraction */
     double window;               /* strip charts' trailing window [s] */
     double trail;                /* E-S trail [s] (at most window) */
+    int captions;                /* 1: a caption box explains the current regime */
 } ds_frame_setup;
 
 typedef struct ds_frame_input {

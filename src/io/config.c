@@ -160,6 +160,8 @@ static const ds_config_key KEYS[] = {
         "trailing window of the strip charts"),
     NUM("animation.trail", animation.trail, DS_DIM_TIME, "s", OPEN(0.0, 3600.0),
         "trail of the state in the E-S diagram"),
+    BOOL("animation.captions", animation.captions,
+         "on: captions explain on every frame what the bit, the tool and the weight do"),
 
     STR("scenario.description", description,
         "one line describing the scenario (write `description = \"...\"`)"),

@@ -36,6 +36,7 @@ void ds_animate_options_from(const ds_animation_settings *a, ds_animate_options 
     o->tool_exaggeration = a->tool_exaggeration;
     o->window = a->window;
     o->trail = a->trail;
+    o->captions = a->captions;
     o->encoders = 1;
 }
 
@@ -275,7 +276,8 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
     if (rc == DS_OK) rc = ds_gl_create(o->width, o->height, 4, &gl, err);
     if (rc == DS_OK) {
         ds_frame_setup fs = {o->width, o->height, &s, ds_sim_groups(sim),
-                             o->axial_exaggeration, o->tool_exaggeration, o->window, trail};
+                             o->axial_exaggeration, o->tool_exaggeration, o->window, trail,
+                             o->captions};
         rc = ds_frame_create(&fs, &frame, err);
     }
     char csv_path[4096];

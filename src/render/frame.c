@@ -258,6 +258,60 @@ static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     return rc;
 }
 
+/* Teaching captions: what the bit, the tool and the weight do right now,
+ * in a few short lines over the bottom of the 3-D view. */
+static void draw_caption(ds_frame *f, const ds_frame_input *in) {
+    const ds_sample *now = in->now;
+    const int tool = f->scenario.run.model == DS_MODEL_TOOL;
+    /* how the tool moved over the last half second */
+    double dc = 0.0;
+    for (size_t i = 0; i < in->n_history; i++)
+        if (in->history[i].t >= now->t - 0.5) {
+            dc = now->tool_contraction - in->history[i].tool_contraction;
+            break;
+        }
+    char l[4][160];
+    int n = 0;
+    const double wf_max = f->groups.wf_max / 1e3;
+    switch (now->regime) {
+    case DS_REGIME_DRILLING:
+        snprintf(l[n++], sizeof l[0], "Drilling: the bit turns and moves down, cutting rock.");
+        snprintf(l[n++], sizeof l[0], "The wearflats carry all they can, W_f = W_{f,max} = %.0f kN;",
+                 wf_max);
+        snprintf(l[n++], sizeof l[0], "the cutters take the rest, W_c = %.1f kN.", now->wc / 1e3);
+        break;
+    case DS_REGIME_AXIAL_STICK:
+        snprintf(l[n++], sizeof l[0], "Axial stick: the bit has stopped moving down, still turning.");
+        snprintf(l[n++], sizeof l[0], "The wearflats now carry less, W_f = %.1f kN < %.0f kN;",
+                 now->wf / 1e3, wf_max);
+        snprintf(l[n++], sizeof l[0], "the cutters carry W_c = %.1f kN.", now->wc / 1e3);
+        break;
+    case DS_REGIME_TORSIONAL_STICK:
+        snprintf(l[n++], sizeof l[0], "Torsional stick: the bit stands still.");
+        snprintf(l[n++], sizeof l[0], "The string winds up until its torque beats the cutting");
+        snprintf(l[n++], sizeof l[0], "and wearflat resistance; then the bit slips.");
+        break;
+    case DS_REGIME_LIFT_OFF:
+        snprintf(l[n++], sizeof l[0], "Lift-off: the bit moves up, off the rock face;");
+        snprintf(l[n++], sizeof l[0], "no wearflat contact, W_f = 0.");
+        break;
+    }
+    if (tool && fabs(dc) > 0.2e-3)
+        snprintf(l[n++], sizeof l[0], "The tool %s along its helix (%+.1f mm in 0.5 s).",
+                 dc > 0 ? "contracts" : "extends again", dc * 1e3);
+    const float u = f->u, pad = 8 * u, line = 19 * u;
+    const float bw = f->view.w - 2 * pad, bh = (float)n * line + 1.2f * pad;
+    /* below the regime badge, over the top of the collar: the bit, the tool
+     * and the scale bars stay in view */
+    const float bx = f->view.x + pad, by = f->view.y + 44 * u;
+    ds_canvas *c = f->canvas;
+    ds_canvas_fill_rect(c, bx, by, bw, bh, ds_rgb_hex(0x1d2733, 0.86f));
+    ds_text_style ts = {14.5f * u, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    for (int i = 0; i < n; i++)
+        ds_canvas_text(c, l[i], bx + pad, by + 0.6f * pad + line * ((float)i + 0.5f), &ts,
+                       ds_rgb_hex(0xffffff, 1));
+}
+
 int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     const ds_scenario *sc = &f->scenario;
     const ds_sample *now = in->now;
@@ -285,6 +339,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
                            (int)f->view.h, W, H, err);
     if (rc != DS_OK) return rc;
     ds_scene_annotate(f->scene, &st, c);
+    if (f->setup.captions) draw_caption(f, in);
 
     /* title */
     char title[512], name[160];
