@@ -105,6 +105,27 @@ int main(int argc, char **argv) {
              small);
     CHECK(run(cmd, err, sizeof err) == 2);
     CHECK(strstr(err, "limit") != NULL);
+    /* requests beyond sense are refused before anything is written */
+    snprintf(dir, sizeof dir, "%s/frames_never", work);
+    snprintf(cmd, sizeof cmd,
+             "'%s' animate '%s' --scenario ast_50 -o '%s' --fps 1000 --speed 0.0001", bin, small,
+             dir);
+    CHECK(run(cmd, err, sizeof err) == 2);
+    CHECK(strstr(err, "the limit is 1000000") != NULL);
+    CHECK(!exists(dir));
+    snprintf(cmd, sizeof cmd, "'%s' animate '%s' --scenario ast_50 -o '%s' --size 100000x100000",
+             bin, small, dir);
+    CHECK(run(cmd, err, sizeof err) == 2);
+    CHECK(!exists(dir));
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --set report.sweep_points=2000000", bin,
+             small, dir);
+    CHECK(run(cmd, err, sizeof err) == 2);
+    CHECK(strstr(err, "between 2 and 10000") != NULL);
+    CHECK(!exists(dir));
+    snprintf(cmd, sizeof cmd, "'%s' simulate '%s' --scenario bm_50 --set run.duration=1e12s", bin,
+             small);
+    CHECK(run(cmd, err, sizeof err) == 2);
+    CHECK(strstr(err, "limit") != NULL);
     snprintf(cmd, sizeof cmd, "'%s' frobnicate", bin);
     CHECK(run(cmd, err, sizeof err) == 2);
 

@@ -21,6 +21,10 @@
 extern "C" {
 #endif
 
+/* Requests for more frames than this are refused before anything is
+ * written (at 1280x720 a frame is ~0.2 MB). */
+#define DS_ANIMATE_MAX_FRAMES 1000000
+
 typedef struct ds_animate_options {
     const char *out_dir;        /* created if missing */
     double from, to;            /* simulated interval [s]; to < 0: the run's duration */

@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "cli/cli.h"
+#include "drillscope/ds_animate.h"
 #include "drillscope/ds_plot.h"
 #include "drillscope/ds_render_bench.h"
 #include "drillscope/ds_sim.h"
@@ -110,7 +111,8 @@ int ds_cmd_bench(int argc, char **argv) {
     ds_config_free(cfg);
     if (render) {
         printf("rendering\n");
-        if (ds_bench_render_base(stdout, &err) != DS_OK || ds_bench_plot(stdout, &err) != DS_OK) {
+        if (ds_bench_render_base(stdout, &err) != DS_OK || ds_bench_plot(stdout, &err) != DS_OK ||
+            ds_bench_animation(stdout, &err) != DS_OK) {
             fprintf(stderr, "bench: %s\n", err.message);
             return ds_cli_exit_code(err.code);
         }

@@ -321,6 +321,23 @@ static int load_common(const ds_report_options *opt, const char *config_name, co
     for (int p = 0; p < d->points; p++)
         d->sweep_rop[p] =
             rs->sweep_from + (rs->sweep_to - rs->sweep_from) * p / (double)(d->points - 1);
+    for (int s = 0; opt->animations && s < DS_REPORT_SCENARIOS; s++) {
+        const ds_animation_settings *a = &d->scen[s].animation;
+        double to = a->to < 0 ? d->scen[s].run.duration : a->to;
+        double frames = (to - a->from) * a->fps / a->speed + 1.0;
+        if (frames > DS_ANIMATE_MAX_FRAMES)
+            return ds_error_set(err, DS_ERR_RANGE,
+                                "%s: scenario %s: %.3g animation frames requested; the limit is "
+                                "%d (raise animation.speed, lower animation.fps or narrow "
+                                "animation.from/to)",
+                                config_name, d->scen[s].name, frames, DS_ANIMATE_MAX_FRAMES);
+        if (a->from > d->scen[s].run.duration || to > d->scen[s].run.duration)
+            return ds_error_set(err, DS_ERR_RANGE,
+                                "%s: scenario %s: the animation (%g to %g s) must lie inside the "
+                                "run (0 to %g s)",
+                                config_name, d->scen[s].name, a->from, to,
+                                d->scen[s].run.duration);
+    }
     /* the figures keep every sample of the four runs in memory */
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         double n = d->scen[s].run.duration * d->scen[s].run.sample_rate;

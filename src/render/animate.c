@@ -223,6 +223,13 @@ static int check_options(const ds_animate_options *o, double to, ds_error *err) 
         return ds_error_set(err, DS_ERR_RANGE, "animate: exaggerations must be positive");
     if (!(o->window > 0 && o->window <= 3600) || !(o->trail > 0))
         return ds_error_set(err, DS_ERR_RANGE, "animate: window and trail must be positive");
+    const double frames = (to - o->from) * o->fps / o->speed + 1.0;
+    if (frames > DS_ANIMATE_MAX_FRAMES)
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "animate: %.3g frames requested (from %g s to %g s at %g frames/s, "
+                            "speed %g); the limit is %d: raise the speed, lower fps or shorten "
+                            "the interval",
+                            frames, o->from, to, o->fps, o->speed, DS_ANIMATE_MAX_FRAMES);
     if (o->encoders < 1 || o->encoders > MAX_ENCODERS)
         return ds_error_set(err, DS_ERR_RANGE, "animate: 1 to %d encoder threads", MAX_ENCODERS);
     return DS_OK;
