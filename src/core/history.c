@@ -107,9 +107,10 @@ static double solve_interval(const ds_history *h, const ds_hist_sample *a,
         double df = cubic_slope(&f, u);
         double next = (df > 0.0) ? u - fu / df : 0.5 * (lo + hi);
         if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
-        /* Newton converges quadratically: once a step is below 1e-9 of
-         * the interval, the next would change u by ~1e-18 */
-        if (fabs(next - u) < 1e-9) return next;
+        /* Newton converges quadratically: after a step below 1e-5 of the
+         * interval the remaining error is ~1e-10 of it times the cubic's
+         * curvature ratio, far below the Hermite interpolation error */
+        if (fabs(next - u) < 1e-5) return next;
         u = next;
     }
     return u;

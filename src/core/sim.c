@@ -141,34 +141,56 @@ static observation observe(const ds_model *m, const double *X, double zhat, ds_r
     return o;
 }
 
-static double event_value(const ds_model *m, ds_regime r, event_kind ev, const double *X,
-                          double zhat) {
+/* What the switching functions of a regime read, computed once per state
+ * (g and the reaction only where the regime has them). */
+typedef struct switch_inputs {
+    double y_dot, theta_dot, delta, g, reaction;
+} switch_inputs;
+
+static switch_inputs switch_inputs_at(const ds_model *m, ds_regime r, const double *X,
+                                      double zhat) {
+    const ds_groups *g = &m->g;
+    switch_inputs si;
+    si.y_dot = g->v0 + X[bit_axial(m)];
+    si.theta_dot = g->omega0 + X[bit_rot(m)];
+    si.delta = g->delta0 + helical(m, X) - zhat;
+    const int stuck = r == DS_REGIME_AXIAL_STICK || r == DS_REGIME_TORSIONAL_STICK;
+    si.g = stuck ? ds_affine_eval(&m->regime[r].g, X, zhat, m->nx) : 0.0;
+    si.reaction = r == DS_REGIME_TORSIONAL_STICK
+                      ? ds_affine_eval(&m->regime[r].torque, X, zhat, m->nx)
+                      : 0.0;
+    return si;
+}
+
+static double event_from(const ds_model *m, const switch_inputs *si, event_kind ev) {
     const ds_groups *g = &m->g;
     switch (ev) {
-    case EV_BIT_STOPS: return g->v0 + X[bit_axial(m)];
-    case EV_BIT_LANDS: return -(g->v0 + X[bit_axial(m)]);
-    case EV_ROTATION_STOPS: return g->omega0 + X[bit_rot(m)];
-    case EV_DOC:
-        /* d_n = 0 is allowed (a bit resting on its own cut for a whole blade
-         * passage); only a negative DOC, beyond rounding, is a bounce */
-        return g->delta0 + helical(m, X) - zhat + DOC_TOL;
-    case EV_G_LOW: return ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
-    case EV_G_HIGH: return 1.0 - ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
+    case EV_BIT_STOPS: return si->y_dot;
+    case EV_BIT_LANDS: return -si->y_dot;
+    case EV_ROTATION_STOPS: return si->theta_dot;
+    /* d_n = 0 is allowed (a bit resting on its own cut for a whole blade
+     * passage); only a negative DOC, beyond rounding, is a bounce */
+    case EV_DOC: return si->delta + DOC_TOL;
+    case EV_G_LOW: return si->g;
+    case EV_G_HIGH: return 1.0 - si->g;
     case EV_SLIP:
     case EV_BACKWARD: {
         /* the held bit resists up to the frozen cutting torque plus the
          * wearflat friction torque, in either direction */
         const double n = (double)g->n;
-        double gv = ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
-        double gc = gv < 0.0 ? 0.0 : (gv > 1.0 ? 1.0 : gv);
-        double delta = g->delta0 + helical(m, X) - zhat;
-        double capacity = n * delta + n * g->beta * g->lambda_n * (1.0 - gc);
-        double reaction = ds_affine_eval(&m->regime[r].torque, X, zhat, m->nx);
-        return ev == EV_SLIP ? capacity - reaction : capacity + reaction;
+        const double gc = si->g < 0.0 ? 0.0 : (si->g > 1.0 ? 1.0 : si->g);
+        const double capacity = n * si->delta + n * g->beta * g->lambda_n * (1.0 - gc);
+        return ev == EV_SLIP ? capacity - si->reaction : capacity + si->reaction;
     }
     case EV_NONE: break;
     }
     return 1.0;
+}
+
+static double event_value(const ds_model *m, ds_regime r, event_kind ev, const double *X,
+                          double zhat) {
+    const switch_inputs si = switch_inputs_at(m, r, X, zhat);
+    return event_from(m, &si, ev);
 }
 
 static void derivative(const ds_model *m, ds_regime r, const double *X, double zhat,
@@ -524,9 +546,11 @@ static int delay_failure(ds_sim *s, ds_error *err) {
                         (s->tau - s->tau_d) * s->model.g.t_star);
 }
 
-static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
+/* The step, inlined for each state size so its loops unroll (the hot path:
+ * every step of every run). */
+static inline __attribute__((always_inline)) int take_step_n(ds_sim *s, const ds_propagator *P,
+                                                             ds_error *err, const int nx) {
     const ds_model *m = &s->model;
-    const int nx = m->nx;
     const double h = P->h, tau0 = s->tau, z0 = s->zhat;
     const double dz0 = s->zslope * bit_dtheta(s, s->X);
     double X1[DS_MAX_X];
@@ -558,9 +582,10 @@ static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
     dense d;
     int have_dense = 0;
     if (m->bit_rock) {
+        const switch_inputs si = switch_inputs_at(m, s->regime, X1, z1);
         for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++) {
             event_kind ev = REGIME_EVENTS[s->regime][k];
-            double v1 = event_value(m, s->regime, ev, X1, z1);
+            double v1 = event_from(m, &si, ev);
             int fires = s->armed[k] ? v1 <= 0.0 : v1 < -EVENT_TOL;
             if (!fires) {
                 if (v1 > EVENT_TOL) s->armed[k] = 1;
@@ -613,6 +638,10 @@ static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
     if (first_sigma > 0.0 && push_history(s, s->tau, s->X) != 0)
         return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
     return switch_regime(s, first, err);
+}
+
+static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
+    return s->model.nx == 4 ? take_step_n(s, P, err, 4) : take_step_n(s, P, err, 6);
 }
 
 /* ---- life cycle ----------------------------------------------------------- */
