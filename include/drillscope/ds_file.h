@@ -28,6 +28,11 @@ int ds_afile_commit(ds_afile *f, ds_error *err);
 /* Closes and removes the temporary; safe to call on a failed/closed file. */
 void ds_afile_abort(ds_afile *f);
 
+/* Reads a whole file (at most max_bytes) into a NUL-terminated buffer owned
+ * by the caller (free()).  DS_ERR_IO "path: reason", DS_ERR_RANGE if larger
+ * than max_bytes, DS_ERR_NOMEM. */
+int ds_file_read(const char *path, size_t max_bytes, char **text, size_t *len, ds_error *err);
+
 /* snprintf for paths: DS_ERR_RANGE ("path too long") instead of a silently
  * truncated name. */
 int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...)

@@ -139,3 +139,38 @@ int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...) 
                             size - 1, out);
     return DS_OK;
 }
+
+int ds_file_read(const char *path, size_t max_bytes, char **text, size_t *len, ds_error *err) {
+    *text = NULL;
+    if (len) *len = 0;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return ds_error_set(err, DS_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap + 1);
+    int rc = DS_OK;
+    while (buf) {
+        size_t got = fread(buf + n, 1, cap - n, fp);
+        n += got;
+        if (n < cap) break;
+        if (cap >= max_bytes) {
+            rc = ds_error_set(err, DS_ERR_RANGE, "%s: larger than %zu bytes", path, max_bytes);
+            break;
+        }
+        char *nb = realloc(buf, cap * 2 + 1);
+        if (!nb) break;
+        buf = nb;
+        cap *= 2;
+    }
+    if (rc == DS_OK && (!buf || (n == cap && cap < max_bytes)))
+        rc = ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
+    if (rc == DS_OK && ferror(fp)) rc = ds_error_set(err, DS_ERR_IO, "%s: read error", path);
+    fclose(fp);
+    if (rc != DS_OK) {
+        free(buf);
+        return rc;
+    }
+    buf[n] = '\0';
+    *text = buf;
+    if (len) *len = n;
+    return DS_OK;
+}

@@ -57,37 +57,10 @@ static void config_hash(const char *text, size_t len, const char *const *sets, i
     snprintf(out, 17, "%016llx", h);
 }
 
+/* Parts, configurations and chunk rows are small; 256 MiB bounds a
+ * corrupted or hostile directory. */
 static int read_file(const char *path, char **text, size_t *len, ds_error *err) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return ds_error_set(err, DS_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap + 1);
-    size_t got;
-    while (buf && (got = fread(buf + n, 1, cap - n, fp)) > 0) {
-        n += got;
-        if (n == cap) {
-            if (cap > ((size_t)64 << 20)) break; /* far beyond any config */
-            char *nb = realloc(buf, cap * 2 + 1);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    int failed = ferror(fp);
-    fclose(fp);
-    if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
-    if (failed) {
-        free(buf);
-        return ds_error_set(err, DS_ERR_IO, "%s: read error", path);
-    }
-    buf[n] = '\0';
-    *text = buf;
-    *len = n;
-    return DS_OK;
+    return ds_file_read(path, (size_t)256 << 20, text, len, err);
 }
 
 static int write_text(const char *path, const char *text, size_t len, ds_error *err) {

@@ -6,25 +6,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "render/bench_util.h"
 #include "drillscope/ds_plot.h"
 
 enum { W = 1280, H = 720, PANELS = 4, N = 22000, WARMUP = 3, FRAMES = 25 };
-
-static double now_ms(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
-
-static int cmp_double(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *t, int n) {
-    qsort(t, (size_t)n, sizeof *t, cmp_double);
-    return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-}
 
 /* Stick-slip-like signals over 220 s: sawtooth bursts, noise, a spike. */
 static void make_signals(double *t, double *y) {
@@ -76,13 +61,13 @@ int ds_bench_plot(FILE *out, ds_error *err) {
     for (int i = 0; i < WARMUP + FRAMES && rc == DS_OK; i++) {
         ds_figure *f = NULL;
         const unsigned char *rgb = NULL;
-        double t0 = now_ms();
+        double t0 = ds_bench_now_ms();
         rc = build(&f, t, y, err);
-        double t1 = now_ms();
+        double t1 = ds_bench_now_ms();
         if (rc == DS_OK) rc = ds_plot_renderer_render(r, f, &rgb, err);
-        double t2 = now_ms();
+        double t2 = ds_bench_now_ms();
         if (rc == DS_OK) rc = ds_png_write_rgb(path, rgb, W, H, 0, NULL, err);
-        double t3 = now_ms();
+        double t3 = ds_bench_now_ms();
         ds_figure_free(f);
         if (i >= WARMUP) {
             tb[i - WARMUP] = t1 - t0;
@@ -92,8 +77,8 @@ int ds_bench_plot(FILE *out, ds_error *err) {
         }
     }
     if (rc == DS_OK) {
-        double mb = median(tb, FRAMES), mr = median(tr, FRAMES), mp = median(tp, FRAMES);
-        double mt = median(tt, FRAMES);
+        double mb = ds_bench_median(tb, FRAMES), mr = ds_bench_median(tr, FRAMES), mp = ds_bench_median(tp, FRAMES);
+        double mt = ds_bench_median(tt, FRAMES);
         fprintf(out, "plot: figure %dx%d, %d panels of %d-point series, no MSAA (medians of %d)\n",
                 W, H, PANELS, N, FRAMES);
         fprintf(out, "plot:   build + layout %.2f ms, render + readback %.2f ms, PNG write %.2f ms\n",

@@ -1,5 +1,6 @@
 /* ds_render_bench: a realistic plot figure timed through the render base. */
 #define _POSIX_C_SOURCE 200809L
+#include "render/bench_util.h"
 #include "drillscope/ds_render_bench.h"
 
 #include <math.h>
@@ -20,12 +21,6 @@ typedef struct panel {
     int n;
     double y0, y1;          /* data range of the y axis */
 } panel;
-
-static double now_ms(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
 
 /* A stick-slip-like signal: a sawtooth with noise and a slow modulation. */
 static double signal_at(int k, int i, unsigned int *seed) {
@@ -147,17 +142,6 @@ static long file_size(const char *path) {
     return n;
 }
 
-static int cmp_double(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* Median of n timings (sorts them): robust against a busy machine. */
-static double median(double *t, int n) {
-    qsort(t, (size_t)n, sizeof *t, cmp_double);
-    return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-}
-
 /* Times the figure at one sample count; leaves the last image in rgb. */
 static int bench_figure(FILE *out, const panel *panels, int samples, unsigned char *rgb,
                         const char *path, ds_error *err) {
@@ -168,19 +152,19 @@ static int bench_figure(FILE *out, const panel *panels, int samples, unsigned ch
     double t_build[FRAMES], t_draw[FRAMES], t_read[FRAMES], t_frame[FRAMES], t_png[FRAMES];
     int labels = 0, verts = 0;
     for (int f = 0; f < WARMUP + FRAMES && rc == DS_OK; f++) {
-        double t0 = now_ms();
+        double t0 = ds_bench_now_ms();
         ds_gl_bind(gl);
         ds_canvas_begin(c, FIG_W, FIG_H);
         labels = draw_figure(c, panels);
         verts = ds_canvas_pending_vertices(c);
-        double t1 = now_ms();
+        double t1 = ds_bench_now_ms();
         rc = ds_canvas_flush(c, err);
         glFinish();
-        double t2 = now_ms();
+        double t2 = ds_bench_now_ms();
         if (rc == DS_OK) rc = ds_gl_read_rgb(gl, rgb, err);
-        double t3 = now_ms();
+        double t3 = ds_bench_now_ms();
         if (rc == DS_OK) rc = ds_png_write_rgb(path, rgb, FIG_W, FIG_H, 0, NULL, err);
-        double t4 = now_ms();
+        double t4 = ds_bench_now_ms();
         if (f >= WARMUP) {
             int i = f - WARMUP;
             t_build[i] = t1 - t0;
@@ -197,11 +181,11 @@ static int bench_figure(FILE *out, const panel *panels, int samples, unsigned ch
                      "%d labels, %d vertices\n", FIG_W, FIG_H, ds_gl_samples(gl), N_PANELS, pts,
                 N_RAW, labels, verts);
         fprintf(out, "render:   geometry %.2f + draw %.2f + resolve/readback %.2f ms (medians)\n",
-                median(t_build, FRAMES), median(t_draw, FRAMES), median(t_read, FRAMES));
+                ds_bench_median(t_build, FRAMES), ds_bench_median(t_draw, FRAMES), ds_bench_median(t_read, FRAMES));
         fprintf(out, "render:   canvas figure, %d samples, render + readback       %7.2f ms/frame\n",
-                ds_gl_samples(gl), median(t_frame, FRAMES));
+                ds_gl_samples(gl), ds_bench_median(t_frame, FRAMES));
         fprintf(out, "render:   canvas figure, %d samples, render + readback + PNG %7.2f ms/frame\n",
-                ds_gl_samples(gl), median(t_png, FRAMES));
+                ds_gl_samples(gl), ds_bench_median(t_png, FRAMES));
     }
     ds_canvas_free(c);
     ds_gl_free(gl);
@@ -245,13 +229,13 @@ int ds_bench_render_base(FILE *out, ds_error *err) {
         o.strategy = enc[i].s;
         double t[FRAMES];
         for (int r = 0; r < FRAMES && rc == DS_OK; r++) {
-            double t0 = now_ms();
+            double t0 = ds_bench_now_ms();
             rc = ds_png_write_rgb(path, rgb, FIG_W, FIG_H, 0, &o, err);
-            t[r] = now_ms() - t0;
+            t[r] = ds_bench_now_ms() - t0;
         }
         if (rc == DS_OK)
             fprintf(out, "render: PNG encode+write %dx%d %-43s %6.2f ms, %5ld KiB\n", FIG_W,
-                    FIG_H, enc[i].name, median(t, FRAMES), file_size(path) / 1024);
+                    FIG_H, enc[i].name, ds_bench_median(t, FRAMES), file_size(path) / 1024);
     }
     if (rc == DS_OK) rc = ds_png_write_rgb(path, rgb, FIG_W, FIG_H, 0, NULL, err);
     if (rc == DS_OK) fprintf(out, "render: last figure kept as %s\n", path);

@@ -1,6 +1,8 @@
 /* ds_shader: shader sources (embedded or DRILLSCOPE_SHADER_DIR) and programs. */
 #include "drillscope/ds_shader.h"
 
+#include "drillscope/ds_file.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,35 +17,9 @@ static char *dup_str(const char *s) {
     return d;
 }
 
-/* Reads a whole file into a NUL-terminated malloc'd string. */
+/* Reads a whole shader file (1 MiB is far beyond any shader). */
 static int read_text(const char *path, char **out, ds_error *err) {
-    *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return ds_error_set(err, DS_ERR_IO, "%s: cannot read shader: %s", path, strerror(errno));
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - 1 - n, fp);
-        if (n < cap - 1) break;
-        char *p = realloc(buf, cap * 2);
-        if (!p) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = p;
-        cap *= 2;
-    }
-    int failed = ferror(fp);
-    fclose(fp);
-    if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
-    if (failed) {
-        free(buf);
-        return ds_error_set(err, DS_ERR_IO, "%s: read error", path);
-    }
-    buf[n] = '\0';
-    *out = buf;
-    return DS_OK;
+    return ds_file_read(path, (size_t)1 << 20, out, NULL, err);
 }
 
 int ds_shader_source(const char *name, char **source, char **origin, ds_error *err) {
