@@ -92,6 +92,8 @@ static int encode(FILE *fp, const char *path, const unsigned char *rgb, int widt
         return DS_ERR_IO; /* on_error filled err */
     }
     png_init_io(png, fp);
+    /* big zlib output chunks: fewer IDAT chunks, CRCs and write calls */
+    png_set_compression_buffer_size(png, 1 << 18);
     png_set_compression_level(png, o->zlib_level);
     png_set_compression_strategy(png, strategies[o->strategy]);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, filters[o->filter]);
@@ -119,6 +121,8 @@ int ds_png_write_rgb(const char *path, const unsigned char *rgb, int width, int 
                             o.zlib_level, (int)o.filter, (int)o.strategy);
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
+    /* one large stdio buffer: the image leaves in a few big writes */
+    if (rc == DS_OK) setvbuf(f.fp, NULL, _IOFBF, 1 << 20);
     if (rc != DS_OK) return rc;
     rc = encode(f.fp, path, rgb, width, height, stride ? (size_t)stride : (size_t)width * 3, &o,
                 err);

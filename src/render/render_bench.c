@@ -1,6 +1,5 @@
 /* ds_render_bench: a realistic plot figure timed through the render base. */
 #define _POSIX_C_SOURCE 200809L
-#include "render/bench_util.h"
 #include "drillscope/ds_render_bench.h"
 
 #include <math.h>
@@ -9,6 +8,7 @@
 #include <time.h>
 
 #include "drillscope/ds_canvas.h"
+#include "render/bench_util.h"
 #include "drillscope/ds_gl.h"
 #include "drillscope/ds_png.h"
 #include "render/gl_impl.h"
