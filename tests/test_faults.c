@@ -148,6 +148,31 @@ int main(int argc, char **argv) {
     count_files(dir, &tmp, &files);
     CHECK(tmp == 0);
 
+    /* disk full and a read-only directory, on small tmpfs mounts (root, as
+     * CI runs): the write fails with the system's reason, nothing partial */
+    if (geteuid() == 0) {
+        char full[1024], ro[1024];
+        snprintf(full, sizeof full, "%.900s/full", work);
+        snprintf(ro, sizeof ro, "%.900s/ro", work);
+        snprintf(cmd, sizeof cmd,
+                 "mkdir -p '%s' '%s' && mount -t tmpfs -o size=256k tmpfs '%s' && "
+                 "mount -t tmpfs -o ro,size=64k tmpfs '%s'",
+                 full, ro, full, ro);
+        CHECK(run(cmd, err, sizeof err) == 0);
+        snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/report' --no-animations", bin, small,
+                 full);
+        CHECK(run(cmd, err, sizeof err) == 3);
+        CHECK(strstr(err, "No space left on device") != NULL);
+        tmp = files = 0;
+        count_files(full, &tmp, &files);
+        CHECK(tmp == 0);
+        snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --no-animations", bin, small, ro);
+        CHECK(run(cmd, err, sizeof err) == 3);
+        CHECK(strstr(err, "Read-only file system") != NULL);
+        snprintf(cmd, sizeof cmd, "umount '%s'; umount '%s'", full, ro);
+        CHECK(system(cmd) == 0);
+    }
+
     /* SIGINT in the middle: exit 130 within a second, finished parts kept,
      * temporaries removed; running again finishes the job */
     snprintf(path, sizeof path, "%s/long.ini", work);
