@@ -154,10 +154,20 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
         snprintf(label, sizeof label, "%s: \\eta = %.3f", r->label,
                  r->E[0] > 0 ? eps / r->E[0] : (double)NAN);
         ds_panel_series(p, label, ds_xy_strided(r->S, r->E, 1, sizeof(double), 1e-6, 1e-6), &ps);
-        /* the label beside the point, pointing at it */
-        ds_panel_annotate(p, r->label, r->S[0] * 1e-6, r->E[0] * 1e-6,
-                          r->S[0] * 1e-6 - 0.12 * smax * 1e-6,
-                          r->E[0] * 1e-6 + (0.08 + 0.06 * i) * emax * 1e-6, 1);
+        /* the label beside the point, pointing at it: alternately above-left
+         * and below-right of the friction line, so neighbouring points (a
+         * model pair at one speed) do not share a spot; kept inside */
+        const int above = i % 2 == 0;
+        double lx = r->S[0] + (above ? -0.16 : 0.10) * smax;
+        double ly = r->E[0] + (above ? 0.11 : -0.11) * emax;
+        if (ly > 0.93 * emax) { /* no room above: go left, at the point's height */
+            ly = r->E[0];
+            lx = r->S[0] - 0.28 * smax;
+        }
+        if (ly < 0.05 * emax) ly = r->E[0] + 0.11 * emax;
+        if (lx < 0.08 * smax) lx = 0.08 * smax;
+        if (lx > 0.85 * smax) lx = 0.85 * smax;
+        ds_panel_annotate(p, r->label, r->S[0] * 1e-6, r->E[0] * 1e-6, lx * 1e-6, ly * 1e-6, 1);
     }
     ds_panel_annotate(p, "cutting point (\\zeta\\epsilon, \\epsilon)", es->cut_s[0] * 1e-6, eps * 1e-6,
                       es->cut_s[0] * 1e-6 + 0.12 * smax * 1e-6, eps * 1e-6 - 0.12 * emax * 1e-6, 1);
