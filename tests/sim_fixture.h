@@ -56,10 +56,4 @@ static inline int fixture_run(fixture *f) {
     return f->rc;
 }
 
-/* Time of the k-th (0-based) switch from `from` to `to`, or -1. */
-static inline double fixture_event_time(const fixture *f, ds_regime from, ds_regime to, int k) {
-    for (int i = 0; i < f->n_events; i++)
-        if (f->events[i].from == from && f->events[i].to == to && k-- == 0) return f->events[i].t;
-    return -1.0;
-}
 #endif

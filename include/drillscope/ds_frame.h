@@ -55,8 +55,6 @@ void ds_frame_free(ds_frame *f);
 /* Draws the whole frame into the bound framebuffer (width x height). */
 int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err);
 
-/* The 3-D scene inside the frame (for tests and measurements). */
-const struct ds_scene *ds_frame_scene(const ds_frame *f);
 
 #ifdef __cplusplus
 }

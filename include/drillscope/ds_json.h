@@ -27,7 +27,6 @@ void ds_json_number(ds_json *j, const char *key, double v);
 void ds_json_integer(ds_json *j, const char *key, long long v);
 void ds_json_string(ds_json *j, const char *key, const char *s);
 void ds_json_bool(ds_json *j, const char *key, int v);
-void ds_json_null(ds_json *j, const char *key);
 /* Writes s as a JSON string literal (quotes included) to fp. */
 void ds_json_write_string(FILE *fp, const char *s);
 

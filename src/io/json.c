@@ -67,11 +67,6 @@ void ds_json_bool(ds_json *j, const char *key, int v) {
     fputs(v ? "true" : "false", j->fp);
 }
 
-void ds_json_null(ds_json *j, const char *key) {
-    member(j, key);
-    fputs("null", j->fp);
-}
-
 void ds_json_write_string(FILE *fp, const char *s) {
     fputc('"', fp);
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {

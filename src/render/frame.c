@@ -93,10 +93,6 @@ void ds_frame_free(ds_frame *f) {
     free(f);
 }
 
-const struct ds_scene *ds_frame_scene(const ds_frame *f) {
-    return f->scene;
-}
-
 /* [lo, hi] widened to whole ticks, so the axis jumps in steps instead of
  * breathing with every sample. */
 static void nice_range(double lo, double hi, double min_span, double *a, double *b) {
