@@ -198,6 +198,20 @@ int main(void) {
     CHECK(ds_gl_resize(gl, 64, 48, &err) == DS_OK);
     test_pattern_through_png(gl, png);
 
+    /* a driver without multisampling (its limit lowered to 0): the context
+     * still comes up, with a warning, and renders without it */
+    setenv("DRILLSCOPE_GL_MAX_SAMPLES", "0", 1);
+    ds_gl *gl_nomsaa = NULL;
+    CHECK(ds_gl_create(64, 48, 4, &gl_nomsaa, &err) == DS_OK);
+    unsetenv("DRILLSCOPE_GL_MAX_SAMPLES");
+    if (gl_nomsaa) {
+        CHECK(ds_gl_samples(gl_nomsaa) == 0);
+        snprintf(png, sizeof png, "%s/pattern_fallback.png", dir);
+        test_pattern_through_png(gl_nomsaa, png);
+        ds_gl_free(gl_nomsaa);
+        ds_gl_bind(gl);
+    }
+
     /* a second, single-sample context alive at the same time */
     ds_gl *gl0 = NULL;
     CHECK(ds_gl_create(64, 48, 0, &gl0, &err) == DS_OK);

@@ -94,6 +94,14 @@ static GLenum make_target(int w, int h, int samples, int with_depth, GLuint *fbo
 static int build_targets(ds_gl *gl, int samples, ds_error *err) {
     GLint max_samples = 0;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    /* DRILLSCOPE_GL_MAX_SAMPLES lowers the driver's limit: to render without
+     * multisampling anywhere, and to exercise the fallback on a driver that
+     * has it */
+    const char *limit = getenv("DRILLSCOPE_GL_MAX_SAMPLES");
+    if (limit && *limit) {
+        long l = strtol(limit, NULL, 10);
+        if (l >= 0 && l < max_samples) max_samples = (GLint)l;
+    }
     if (samples > max_samples) {
         if (max_samples < 2)
             fprintf(stderr,
