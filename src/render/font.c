@@ -19,7 +19,7 @@
 #define BEAR 5.0f
 #define CAP 42.0f
 #define DESC 14.0f
-#define DOT_R 0.7f       /* dots are tiny rings, a little heavier than a stem */
+#define DOT_R 1.3f       /* dots are small rings, so a period at 12 px reads as a dot, not a comma */
 #define THIN_SPACE 10.0f /* \, as in TeX: 1/6 em */
 
 /* Scripts: 0.7 of the parent size, never below 0.49 (TeX's scriptscript);
