@@ -1,3 +1,0 @@
-#version 330 core
-layout(location = 0) in vec2 p;
-void main() { gl_Position = vec4(p, 0.0, 1.0); }
