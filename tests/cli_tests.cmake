@@ -17,4 +17,6 @@ target_compile_options(test_faults PRIVATE ${DS_WARNINGS})
 add_test(NAME test_faults
          COMMAND test_faults $<TARGET_FILE:drillscope_cli> ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/test_faults_work)
-set_tests_properties(install_check test_report test_faults PROPERTIES LABELS e2e)
+set_tests_properties(test_report test_faults PROPERTIES LABELS e2e)
+# installs and links without the sanitizer runtime: not for sanitizer builds
+set_tests_properties(install_check PROPERTIES LABELS install)
