@@ -169,8 +169,10 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
         if (lx > 0.85 * smax) lx = 0.85 * smax;
         ds_panel_annotate(p, r->label, r->S[0] * 1e-6, r->E[0] * 1e-6, lx * 1e-6, ly * 1e-6, 1);
     }
+    /* below-right of the point, but clear of the S axis and its labels */
+    const double cut_ly = fmax(eps - 0.12 * emax, 0.07 * emax);
     ds_panel_annotate(p, "cutting point (\\zeta\\epsilon, \\epsilon)", es->cut_s[0] * 1e-6, eps * 1e-6,
-                      es->cut_s[0] * 1e-6 + 0.12 * smax * 1e-6, eps * 1e-6 - 0.12 * emax * 1e-6, 1);
+                      es->cut_s[0] * 1e-6 + 0.14 * smax * 1e-6, cut_ly * 1e-6, 1);
     return DS_OK;
 }
 
