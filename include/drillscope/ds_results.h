@@ -21,8 +21,9 @@ const char *ds_results_status_name(int status);
  * wob_mean_kN, ..., efficiency, stick fractions, steps, status. */
 void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stats *st);
 
-/* The sample CSV: header of names and units, one row per sample. */
-int ds_results_csv_open(ds_csv *csv, const char *path, ds_model_kind model, ds_error *err);
+/* The sample CSV: header of names and units, one row per sample (one layout
+ * for both models: the contraction column is 0 for the benchmark). */
+int ds_results_csv_open(ds_csv *csv, const char *path, ds_error *err);
 void ds_results_csv_row(ds_csv *csv, const ds_sample *s, ds_model_kind model);
 
 #ifdef __cplusplus

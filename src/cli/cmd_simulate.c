@@ -84,7 +84,7 @@ int ds_cmd_simulate(int argc, char **argv) {
     ds_sim_options opt = {0};
     opt.cancel = ds_cli_interrupt_flag();
     if (csv_path) {
-        if ((rc = ds_results_csv_open(&sink.csv, csv_path, s.run.model, &err)) != DS_OK) {
+        if ((rc = ds_results_csv_open(&sink.csv, csv_path, &err)) != DS_OK) {
             fprintf(stderr, "%s\n", err.message);
             return ds_cli_exit_code(rc);
         }

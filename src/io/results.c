@@ -68,8 +68,7 @@ static const char *const HEADER[] = {
     "regime"};
 enum { COLUMNS = (int)(sizeof HEADER / sizeof HEADER[0]) };
 
-int ds_results_csv_open(ds_csv *csv, const char *path, ds_model_kind model, ds_error *err) {
-    (void)model; /* the contraction column is 0 for the benchmark, kept for one layout */
+int ds_results_csv_open(ds_csv *csv, const char *path, ds_error *err) {
     return ds_csv_open(csv, path, HEADER, COLUMNS, err);
 }
 
