@@ -11,8 +11,9 @@
  *  - the stiff parts (bit/rock spring n psi, tool spring, helix coupling nu)
  *    cost no accuracy and impose no step limit, so the step is set by how
  *    smooth the delayed input is, i.e. by the delay, not by the stiffest mode;
- *  - a step is one 6x6 matrix-vector product and one history lookup (about
- *    20 ns), against four right-hand sides and four lookups for RK4;
+ *  - a step is one 6x6 matrix-vector product and one history lookup
+ *    (~80-130 ns measured, `drillscope bench`), against four right-hand
+ *    sides and four lookups for RK4;
  *  - it is third order (local error O(h^4) from the quadratic input), which
  *    the convergence test measures.
  * Switches (stick, slip, lift-off, landing, torsional stick and slip, bit
