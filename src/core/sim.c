@@ -109,8 +109,9 @@ struct ds_sim {
     double acc_X[DS_REGIME_COUNT][DS_MAX_X];
     double acc_z[DS_REGIME_COUNT];
     /* torsional stick: the wearflat takes g clamped to [0, 1], the held bit
-     * the rest, and the clamp is not affine: integrated on its own */
-    double acc_g_clamped;
+     * the rest, g_clamped - g >= 0; the clamp is not affine, so this excess
+     * is integrated on its own (and so can never come out negative) */
+    double acc_held;
     double vmin, vmax, wmin, wmax, cmin, cmax;
     ds_sim_stats stats;
 };
@@ -273,8 +274,8 @@ static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, doub
     s->acc_z[r] += ha * z0 + hb * z1;
     if (r == DS_REGIME_TORSIONAL_STICK) {
         const ds_affine *ga = &m->regime[r].g;
-        s->acc_g_clamped += ha * clamp01(ds_affine_eval(ga, X0, z0, nx)) +
-                            hb * clamp01(ds_affine_eval(ga, X1, z1, nx));
+        const double g0 = ds_affine_eval(ga, X0, z0, nx), g1 = ds_affine_eval(ga, X1, z1, nx);
+        s->acc_held += ha * (clamp01(g0) - g0) + hb * (clamp01(g1) - g1);
     }
     double v = m->g.v0 + X1[bit_axial(m)], w = m->g.omega0 + X1[bit_rot(m)];
     double c = (m->kind == DS_MODEL_TOOL) ? X1[0] - X1[1] : 0.0;
@@ -284,16 +285,6 @@ static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, doub
     if (w > s->wmax) s->wmax = w;
     if (c < s->cmin) s->cmin = c;
     if (c > s->cmax) s->cmax = c;
-}
-
-/* Integral of the raw g over the torsional-stick time. */
-static double mean_raw_g_held(const ds_sim *s) {
-    const ds_model *m = &s->model;
-    const int r = DS_REGIME_TORSIONAL_STICK;
-    const ds_affine *ga = &m->regime[r].g;
-    double gi = ga->c * s->acc_time[r] + ga->z * s->acc_z[r];
-    for (int i = 0; i < m->nx; i++) gi += ga->x[i] * s->acc_X[r][i];
-    return m->bit_rock ? gi : s->acc_time[r];
 }
 
 /* Time means of delta, g and T/C from the per-regime integrals. */
@@ -807,7 +798,7 @@ void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     o->doc_mean = T > 0 ? Ls * mean.delta : nan;
     o->wc_mean = n * a * b->zeta * eps * o->doc_mean;
     /* mean.g integrates the raw g; the wearflat carries it clamped */
-    const double held = T > 0 ? (s->acc_g_clamped - mean_raw_g_held(s)) / T : 0.0;
+    const double held = T > 0 ? s->acc_held / T : 0.0;
     o->wf_mean = T > 0 ? g->wf_max * (1.0 - mean.g - held) : nan;
     o->w_hold_mean = g->wf_max * held;
     if (!s->model.bit_rock) o->wc_mean = o->wf_mean = o->w_hold_mean = 0.0;
