@@ -300,6 +300,36 @@ int main(int argc, char **argv) {
     /* a bad JSON text would be caught: the checker is not vacuous */
     CHECK(!json_valid("{\"a\": 1,}") && !json_valid("[1 2]") && json_valid("{\"a\": [1, -2.5e3, null]}"));
 
+    /* every number of a scenario survives the part files: the report's
+     * entry equals `simulate --json` of the same scenario, line by line */
+    for (int s = 0; s < 4; s++) {
+        static const char *const names[4] = {"bm_50", "ast_50", "bm_120", "ast_120"};
+        char sim_json[8192];
+        snprintf(sim_json, sizeof sim_json, "%s/%s.json", work, names[s]);
+        snprintf(cmd, sizeof cmd, "'%s' simulate '%s' --scenario %s --json '%s' --quiet", bin, cfg,
+                 names[s], sim_json);
+        CHECK(run(cmd) == 0);
+        char *direct = slurp(sim_json, NULL);
+        snprintf(path, sizeof path, "%s/summary.json", single);
+        char *report = slurp(path, NULL);
+        int lines = 0, found = 0;
+        for (char *line = direct ? strtok(direct, "\n") : NULL; line && report;
+             line = strtok(NULL, "\n")) {
+            while (*line == ' ') line++;
+            if (!strchr(line, ':')) continue;
+            char key[4096];
+            snprintf(key, sizeof key, "%s", line);
+            size_t n = strlen(key);
+            if (n && key[n - 1] == ',') key[n - 1] = '\0'; /* the last member has no comma */
+            lines++;
+            found += strstr(report, key) != NULL;
+            if (!strstr(report, key)) fprintf(stderr, "%s: not in summary.json: %s\n", names[s], key);
+        }
+        CHECK(lines > 30 && found == lines);
+        free(direct);
+        free(report);
+    }
+
     /* 2. two shards, separate processes, different thread counts, merged */
     snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --shard 0/2 --threads 1 --quiet", bin, cfg,
              s0);

@@ -163,7 +163,8 @@ static const struct {
     const char *name;
     size_t offset;
 } STAT_DOUBLES[] = {
-    STAT(t_end), STAT(window), STAT(wob_mean), STAT(wc_mean), STAT(wf_mean), STAT(tob_mean),
+    STAT(t_end), STAT(window), STAT(wob_mean), STAT(wc_mean), STAT(wf_mean), STAT(w_hold_mean),
+    STAT(tob_mean),
     STAT(tc_mean), STAT(tf_mean), STAT(doc_mean), STAT(bit_velocity_min), STAT(bit_velocity_max),
     STAT(bit_speed_min), STAT(bit_speed_max), STAT(contraction_min), STAT(contraction_max),
     STAT(regime_fraction[0]), STAT(regime_fraction[1]), STAT(regime_fraction[2]),
