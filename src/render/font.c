@@ -19,7 +19,7 @@
 #define BEAR 5.0f
 #define CAP 42.0f
 #define DESC 14.0f
-#define DOT_R 1.3f       /* dots are small rings, so a period at 12 px reads as a dot, not a comma */
+#define DOT_R 1.0f       /* half the length of a dot's stroke: a period at 12 px reads as a dot */
 #define THIN_SPACE 10.0f /* \, as in TeX: 1/6 em */
 
 /* Scripts: 0.7 of the parent size, never below 0.49 (TeX's scriptscript);
@@ -392,9 +392,11 @@ static void draw_path(sink *k, const char *p) {
             break;
         case 'L': point(k, v[0], v[1]); break;
         case 'A': arc(k, v[0], v[1], v[2], v[3], v[4], v[5]); break;
-        default: /* '.' */
+        default: /* '.': a dot is one short stroke; its round caps make it a
+                    disc (one segment, where a ring took a dozen) */
             begin_line(k);
-            arc(k, v[0] + DOT_R, v[1], DOT_R, DOT_R, 0.0f, 360.0f);
+            point(k, v[0], v[1]);
+            point(k, v[0] + 2.0f * DOT_R, v[1]);
             break;
         }
     }
