@@ -44,7 +44,8 @@ int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...)
 /* mkdir -p; DS_ERR_IO naming the component that could not be created. */
 int ds_mkdir_p(const char *dir, ds_error *err);
 
-/* Removes every leftover temporary (*.tmp-drillscope-*) in dir; returns count. */
+/* Removes every leftover temporary (*.tmp-drillscope-*) in dir and its
+ * subdirectories; returns the count. */
 int ds_remove_temporaries(const char *dir);
 
 #ifdef __cplusplus

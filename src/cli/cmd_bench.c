@@ -7,16 +7,11 @@
 #include <time.h>
 
 #include "cli/cli.h"
+#include "drillscope/ds_clock.h"
 #include "drillscope/ds_animate.h"
 #include "drillscope/ds_plot.h"
 #include "drillscope/ds_render_bench.h"
 #include "drillscope/ds_sim.h"
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Best of `repeats` wall times of one run; fills stats of the last run. */
 static int time_run(const ds_scenario *s, int repeats, double *best, ds_sim_stats *st) {
@@ -24,10 +19,10 @@ static int time_run(const ds_scenario *s, int repeats, double *best, ds_sim_stat
     for (int k = 0; k < repeats; k++) {
         ds_sim *sim;
         ds_error err;
-        double t0 = now_s();
+        double t0 = ds_clock_seconds();
         int rc = ds_sim_create(&s->phys, &s->run, NULL, &sim, &err);
         if (rc == DS_OK) rc = ds_sim_run(sim, &err);
-        double t1 = now_s();
+        double t1 = ds_clock_seconds();
         if (rc < 0) {
             fprintf(stderr, "bench: %s: %s\n", s->name, err.message);
             ds_sim_free(sim);

@@ -9,29 +9,18 @@
 #include "drillscope/ds_file.h"
 #include "drillscope/ds_report.h"
 
-/* Leaves no temporaries behind in the report's directories. */
-static void clean(const char *dir) {
-    char sub[4096];
-    ds_remove_temporaries(dir);
-    if (ds_path_printf(sub, sizeof sub, NULL, "%s/parts", dir) == DS_OK) ds_remove_temporaries(sub);
-    if (ds_path_printf(sub, sizeof sub, NULL, "%s/thumbs", dir) == DS_OK) ds_remove_temporaries(sub);
-    static const char *const scen[] = {"bm_50", "ast_50", "bm_120", "ast_120"};
-    for (int s = 0; s < 4; s++)
-        if (ds_path_printf(sub, sizeof sub, NULL, "%s/frames/%s", dir, scen[s]) == DS_OK)
-            ds_remove_temporaries(sub);
-}
 
 static int finish(int rc, const ds_error *err, int failed, const char *dir, const char *what,
                   const volatile int *interrupted) {
     if (rc == DS_STOP_INTERRUPTED || *interrupted) {
-        clean(dir);
+        ds_remove_temporaries(dir);
         fprintf(stderr, "drillscope %s: interrupted; finished results are kept in %s/parts; run "
                         "the same command again to finish the job\n",
                 what, dir);
         return DS_EXIT_INTERRUPTED;
     }
     if (rc != DS_OK) {
-        clean(dir);
+        ds_remove_temporaries(dir);
         fprintf(stderr, "%s\n", err->message);
         return ds_cli_exit_code(rc);
     }

@@ -2,16 +2,12 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli/progress.h"
 
+#include "drillscope/ds_clock.h"
+
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void ds_progress_init(ds_progress *p, int quiet) {
     memset(p, 0, sizeof *p);
@@ -26,10 +22,10 @@ void ds_progress_update(const char *stage, int done, int total, void *user) {
     if (strcmp(stage, p->stage) != 0) {
         if (p->tty && p->stage[0]) fputc('\n', stderr);
         snprintf(p->stage, sizeof p->stage, "%s", stage);
-        p->start = now_s();
+        p->start = ds_clock_seconds();
         p->last_decile = -1;
     }
-    const double elapsed = now_s() - p->start;
+    const double elapsed = ds_clock_seconds() - p->start;
     const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
     if (p->tty) {
         enum { WIDTH = 30 };

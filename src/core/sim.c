@@ -730,10 +730,6 @@ void ds_sim_free(ds_sim *s) {
     free(s);
 }
 
-static void finish(ds_sim *s) {
-    s->done = 1;
-}
-
 int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
     if (s->done) return s->stats.status;
     const double target = fmin(t_end / s->model.g.t_star, s->tau_end);
@@ -768,7 +764,7 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
             return DS_STOP_INTERRUPTED;
         }
     }
-    if (s->tau >= s->tau_end - eps) finish(s);
+    if (s->tau >= s->tau_end - eps) s->done = 1;
     return DS_OK;
 }
 

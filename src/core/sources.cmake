@@ -1,6 +1,7 @@
 # Sources of src/core (simulation core), listed explicitly.
 set(DS_CORE_SOURCES
   src/core/error.c
+  src/core/clock.c
   src/core/params.c
   src/core/linalg.c
   src/core/model.c

@@ -110,24 +110,34 @@ int ds_mkdir_p(const char *dir, ds_error *err) {
     return DS_OK;
 }
 
-int ds_remove_temporaries(const char *dir) {
+/* Output trees are shallow (DIR/frames/NAME); the bound keeps a
+ * pathological tree from recursing without end. */
+enum { MAX_TREE_DEPTH = 8 };
+
+static int remove_temporaries_below(const char *dir, int depth) {
     DIR *d = opendir(dir);
     if (!d) return 0;
     int count = 0;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+        size_t n = strlen(dir) + strlen(e->d_name) + 2;
+        char *p = malloc(n);
+        if (!p) break;
+        snprintf(p, n, "%s/%s", dir, e->d_name);
+        struct stat st;
         if (strstr(e->d_name, TMP_MARK)) {
-            size_t n = strlen(dir) + strlen(e->d_name) + 2;
-            char *p = malloc(n);
-            if (!p) break;
-            snprintf(p, n, "%s/%s", dir, e->d_name);
             if (remove(p) == 0) count++;
-            free(p);
+        } else if (depth < MAX_TREE_DEPTH && lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) {
+            count += remove_temporaries_below(p, depth + 1); /* never through a symlink */
         }
+        free(p);
     }
     closedir(d);
     return count;
 }
+
+int ds_remove_temporaries(const char *dir) { return remove_temporaries_below(dir, 0); }
 
 int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...) {
     va_list ap;

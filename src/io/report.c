@@ -1,5 +1,6 @@
 /* ds_report: tasks, shards, part files, merge. */
 #define _POSIX_C_SOURCE 200809L
+#include "drillscope/ds_clock.h"
 #include "drillscope/ds_report.h"
 
 #include <dirent.h>
@@ -19,12 +20,6 @@
 
 const char *const ds_report_scenario_names[DS_REPORT_SCENARIOS] = {"bm_50", "ast_50", "bm_120",
                                                                    "ast_120"};
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int ds_report_parse_shard(const char *text, int *index, int *count, ds_error *err) {
     char *end;
@@ -519,15 +514,15 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
-    double t0 = now_s();
+    double t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_RUN, parts, "scenarios", err);
-    d.timings.simulate += now_s() - t0;
-    t0 = now_s();
+    d.timings.simulate += ds_clock_seconds() - t0;
+    t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_SWEEP, parts, "sweeps", err);
-    d.timings.sweep += now_s() - t0;
-    t0 = now_s();
+    d.timings.sweep += ds_clock_seconds() - t0;
+    t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, parts, err);
-    d.timings.render += now_s() - t0;
+    d.timings.render += ds_clock_seconds() - t0;
     if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
     free(tasks);
     free(text);
@@ -739,7 +734,7 @@ static double add_shard_timings(const char *dir, ds_report_timings *t) {
 
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                     const ds_report_options *opt, int *failed_scenarios, ds_error *err) {
-    const double t_start = now_s();
+    const double t_start = ds_clock_seconds();
     if (failed_scenarios) *failed_scenarios = 0;
     if (n_dirs < 1) return ds_error_set(err, DS_ERR_USAGE, "merge: no directories given");
     for (int k = 0; k < n_dirs; k++)
@@ -822,9 +817,9 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                 ds_batch_rop_at_wob(rop, wob, n, d.scen[s].report.target_wob);
             if (d.run[s].stats.status != DS_OK && failed_scenarios) (*failed_scenarios)++;
         }
-        double t0 = now_s();
+        double t0 = ds_clock_seconds();
         rc = record_all(&d, opt->cancel, err);
-        d.timings.simulate += now_s() - t0;
+        d.timings.simulate += ds_clock_seconds() - t0;
         d.transient_bm_50 = transient_time(&d.rec[DS_BM_50], d.scen[DS_BM_50].run.average_from);
     }
     double shard_seconds = 0.0;
@@ -833,7 +828,7 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     if (rc == DS_OK)
         rc = assemble_frames(&d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
     if (rc == DS_OK) rc = ds_report_figures(&d, out_dir, err);
-    d.timings.total = now_s() - t_start + shard_seconds;
+    d.timings.total = ds_clock_seconds() - t_start + shard_seconds;
     if (opt->timings) *opt->timings = d.timings;
     if (rc == DS_OK) rc = ds_report_summary(&d, out_dir, err);
     if (rc == DS_OK) rc = ds_report_html(&d, out_dir, err);

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "drillscope/ds_clock.h"
 #include "drillscope/ds_canvas.h"
 #include "drillscope/ds_csv.h"
 #include "drillscope/ds_esdiagram.h"
@@ -19,12 +20,6 @@
 static const double FT_PER_HR = 0.3048 / 3600.0;
 static const double PI = 3.14159265358979323846;
 enum { THUMB_WIDTH = 360 };
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct out {
     ds_report_data *d;
@@ -70,10 +65,10 @@ static int write_thumbnail(const char *dir, const char *stem, const unsigned cha
 /* Renders a figure of w x h pixels, writes stem.png and its thumbnail. */
 static int emit(out *o, ds_figure *fig, int w, int h, const char *stem, const char *title,
                 ds_error *err) {
-    double t0 = now_s();
+    double t0 = ds_clock_seconds();
     const unsigned char *rgb = NULL;
     int rc = ds_plot_renderer_render(o->renderer, fig, &rgb, err);
-    double t1 = now_s();
+    double t1 = ds_clock_seconds();
     o->d->timings.render += t1 - t0;
     if (rc != DS_OK) return rc;
     char path[4096];
@@ -83,7 +78,7 @@ static int emit(out *o, ds_figure *fig, int w, int h, const char *stem, const ch
     po.config_name = o->d->config_name;
     rc = ds_png_write_rgb(path, rgb, w, h, 0, &po, err);
     if (rc == DS_OK) rc = write_thumbnail(o->dir, stem, rgb, w, h, err);
-    o->d->timings.encode += now_s() - t1;
+    o->d->timings.encode += ds_clock_seconds() - t1;
     return rc;
 }
 
@@ -551,7 +546,7 @@ static int table2(out *o, ds_error *err) {
     if (rc != DS_OK) return rc;
 
     const int W = 960, H = 400;
-    double t0 = now_s();
+    double t0 = ds_clock_seconds();
     ds_gl *gl = NULL;
     ds_canvas *cv = NULL;
     rc = ds_gl_create(W, H, 4, &gl, err);
@@ -605,7 +600,7 @@ static int table2(out *o, ds_error *err) {
         rc = ds_canvas_flush(cv, err);
     }
     if (rc == DS_OK) rc = ds_gl_read_rgb(gl, rgb, err);
-    double t1 = now_s();
+    double t1 = ds_clock_seconds();
     d->timings.render += t1 - t0;
     if (rc == DS_OK) {
         ds_path_printf(path, sizeof path, NULL, "%s/table2.png", o->dir);
@@ -615,7 +610,7 @@ static int table2(out *o, ds_error *err) {
         rc = ds_png_write_rgb(path, rgb, W, H, 0, &po, err);
         if (rc == DS_OK) rc = write_thumbnail(o->dir, "table2", rgb, W, H, err);
     }
-    d->timings.encode += now_s() - t1;
+    d->timings.encode += ds_clock_seconds() - t1;
     free(rgb);
     if (cv) ds_canvas_free(cv);
     ds_gl_free(gl);

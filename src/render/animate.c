@@ -3,6 +3,7 @@
  * image slots between them: the renderer waits for a free slot, so memory
  * never grows with the frame count). */
 #define _POSIX_C_SOURCE 200809L
+#include "drillscope/ds_clock.h"
 #include "drillscope/ds_animate.h"
 
 #include <dirent.h>
@@ -49,12 +50,6 @@ int ds_animate_frame_count(double from, double to, double fps, double speed) {
 
 double ds_animate_frame_time(double from, double fps, double speed, int k) {
     return from + (double)(k - 1) * speed / fps;
-}
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* ---- the trailing window of samples ----------------------------------- */
@@ -238,7 +233,7 @@ static int check_options(const ds_animate_options *o, double to, ds_error *err) 
 int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animate_result *res,
                    ds_error *err) {
     memset(res, 0, sizeof *res);
-    double t_start = now_s();
+    double t_start = ds_clock_seconds();
     double to = o->to < 0 ? sc->run.duration : o->to;
     int rc = check_options(o, to, err);
     if (rc != DS_OK) return rc;
@@ -392,7 +387,7 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
     free(h.s);
     free(sector);
     free(rev);
-    res->seconds = now_s() - t_start;
+    res->seconds = ds_clock_seconds() - t_start;
     return rc;
 }
 

@@ -4,13 +4,10 @@
 #define DS_RENDER_BENCH_UTIL_H
 
 #include <stdlib.h>
-#include <time.h>
 
-static inline double ds_bench_now_ms(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
+#include "drillscope/ds_clock.h"
+
+static inline double ds_bench_now_ms(void) { return 1e3 * ds_clock_seconds(); }
 
 static inline int ds_bench_cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
