@@ -1,19 +1,19 @@
 #version 330 core
 // ds_plot dense series: the line is the union of vertical spans, one per
 // pixel column (the min/max of the polyline over that column), widened by a
-// disc of the line's half width.  Coverage comes from the distance to the
-// nearest span, as in canvas.frag, so the edge is anti-aliased without MSAA.
-// Each texel holds its column's span (xy) and the union of the two
-// neighbours' spans (zw): lines up to 3 px wide need one fetch.  (The union
-// over-covers only where the column's own span covers anyway, because a
-// connected line's span touches both neighbours.)
+// disc of the line's half width (at most 1.5 px, see DENSE_MAX_WIDTH).
+// Coverage comes from the distance to the nearest span, as in canvas.frag,
+// so the edge is anti-aliased without MSAA.  Each texel holds its column's
+// span (xy) and the union of the two neighbours' spans (zw), so one fetch
+// serves a pixel.  (The union over-covers only where the column's own span
+// covers anyway, because a connected line's span touches both neighbours.)
+// No loop over wider neighbourhoods: llvmpipe pays for one even when it
+// runs zero times.
 uniform sampler2D u_cols;  // RGBA32F [px, top-down]; x > y: empty
 uniform int u_row;         // this series' row in u_cols
-uniform int u_ncols;       // columns in this series' row
-uniform int u_radius;      // columns either side that can reach a pixel
 uniform float u_x0;        // pixel x of the left edge of column 0
 uniform float u_height;    // framebuffer height [px] (gl_FragCoord is bottom-up)
-uniform float u_hw;        // half line width [px]
+uniform float u_hw;        // half line width [px], <= 1.5
 uniform vec4 u_color;      // straight alpha
 
 out vec4 o_color;  // premultiplied
@@ -26,14 +26,6 @@ void main() {
     vec4 t = texelFetch(u_cols, ivec2(c, u_row), 0);
     float d0 = gap(t.xy, y), d1 = gap(t.zw, y);
     float best = min(d0 * d0, 1.0 + d1 * d1);
-    for (int k = 2; k <= u_radius; k++) {  // wide lines only
-        for (int s = -1; s <= 1; s += 2) {
-            int j = c + s * k;
-            if (j < 0 || j >= u_ncols) continue;
-            float d = gap(texelFetch(u_cols, ivec2(j, u_row), 0).xy, y);
-            best = min(best, float(k * k) + d * d);
-        }
-    }
     float a = u_color.a * clamp(u_hw + 0.5 - sqrt(best), 0.0, 1.0);
     if (a <= 0.0) discard;
     o_color = vec4(u_color.rgb * a, a);

@@ -25,6 +25,8 @@ static const float TICK_FONT = 12.0f, LABEL_FONT = 13.0f, TITLE_FONT = 14.0f;
 static const float FIG_TITLE_FONT = 16.5f, LEGEND_FONT = 12.0f, NOTE_FONT = 11.5f;
 static const float TICK_LEN = 5.0f, GAP = 4.0f, PAD = 10.0f;
 static const float LEGEND_SAMPLE = 26.0f; /* length of a legend's line sample */
+/* widest line [px] the dense-series shader draws (it reads one column either side) */
+static const float DENSE_MAX_WIDTH = 3.0f;
 
 /* ---- ticks --------------------------------------------------------------- */
 
@@ -120,10 +122,17 @@ void ds_plot_tick_label(const ds_ticks *t, int i, char *buf, size_t size) {
 
 /* ---- min/max per pixel column ------------------------------------------- */
 
+/* Written as selects so they compile to minss/maxss: noisy data would
+ * mispredict branches. */
 static void extend(float *lo, float *hi, int c, double v) {
     float f = (float)v;
-    if (f < lo[c]) lo[c] = f;
-    if (f > hi[c]) hi[c] = f;
+    lo[c] = f < lo[c] ? f : lo[c];
+    hi[c] = f > hi[c] ? f : hi[c];
+}
+
+static void merge_run(float *lo, float *hi, int c, float run_lo, float run_hi) {
+    lo[c] = run_lo < lo[c] ? run_lo : lo[c];
+    hi[c] = run_hi > hi[c] ? run_hi : hi[c];
 }
 
 /* One segment in column space (u in columns, v already mapped). */
@@ -174,6 +183,11 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
     const char *px = (const char *)d->x, *py = (const char *)d->y;
     double pu = 0, pv = 0, last_x = -INFINITY;
     int have = 0, monotonic = 1, alone = 0;
+    /* dense data: most segments start and end in one column.  A run of them
+     * is reduced in registers and merged into lo/hi when the column changes
+     * (min/max merge in any order, so the other segments need not wait). */
+    int run_c = -1;
+    float run_lo = 0, run_hi = 0;
     for (size_t i = 0; i < d->n; i++) {
         double x, y;
         memcpy(&x, px + i * stride, sizeof x);
@@ -188,7 +202,17 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
         if (x < last_x) monotonic = 0;
         last_x = x;
         double u = (x - ua) * ku, v = y * kv + bv;
-        if (have) {
+        if (have && u >= 0 && pu >= 0 && u < cols && (int)u == (int)pu) {
+            if ((int)u != run_c) {
+                if (run_c >= 0) merge_run(lo, hi, run_c, run_lo, run_hi);
+                run_c = (int)u;
+                run_lo = run_hi = (float)pv;
+            }
+            float f = (float)v;
+            run_lo = f < run_lo ? f : run_lo;
+            run_hi = f > run_hi ? f : run_hi;
+            alone = 0;
+        } else if (have) {
             span_segment(lo, hi, cols, pu, pv, u, v);
             alone = 0;
         } else {
@@ -199,6 +223,7 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
         have = 1;
     }
     if (alone && pu >= 0 && pu < cols) extend(lo, hi, (int)pu, pv);
+    if (run_c >= 0) merge_run(lo, hi, run_c, run_lo, run_hi);
     return monotonic;
 }
 
@@ -689,8 +714,10 @@ static int panel_columns(ds_panel *p) {
         /* column c covers pixels [a->x + c, a->x + c + 1] */
         double ua = ((double)a->x - t->tx) / t->sx;
         int monotonic = column_ranges(&s->d, ua, t->sx, t->sy, t->ty, cols, s->lo, s->hi);
+        /* the column shader reaches one column either side: lines up to
+         * DENSE_MAX_WIDTH px; wider ones are drawn as strokes */
         s->dense = monotonic && s->st.line == DS_PLOT_SOLID && s->d.n >= (size_t)cols / 2 &&
-                   s->st.marker < 0;
+                   s->st.marker < 0 && s->st.width * p->fig->scale <= DENSE_MAX_WIDTH;
     }
     return 1;
 }
@@ -780,11 +807,18 @@ int ds_figure_panel_layout(const ds_figure *f, int i, ds_panel_layout *out) {
 
 /* ---- GPU state for dense series ----------------------------------------- */
 
-enum { CHUNK = 8 }; /* columns per quad: few triangles, few idle fragments */
+/* Columns per quad: few triangles, few idle fragments.  Quads start on
+ * multiples of CHUNK pixels and their tops and bottoms on multiples of
+ * BLOCK, so llvmpipe's 4x4 blocks inside them are whole: a partly covered
+ * block is rasterised by the slow path and shaded for all 16 pixels. */
+enum { CHUNK = 16, BLOCK = 4 };
+
+static float snap_down(float y) { return floorf(y / BLOCK) * BLOCK; }
+static float snap_up(float y) { return ceilf(y / BLOCK) * BLOCK; }
 
 struct ds_plot_gpu {
     GLuint program, vao, vbo, tex;
-    GLint u_target, u_cols, u_row, u_ncols, u_radius, u_x0, u_height, u_hw, u_color;
+    GLint u_target, u_cols, u_row, u_x0, u_height, u_hw, u_color;
     float *quads;   /* 12 floats (two triangles) per chunk, reused */
     size_t cap_quads;
     float *texels;  /* RG pairs, reused */
@@ -805,8 +839,6 @@ int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
     g->u_target = glGetUniformLocation(pr, "u_target");
     g->u_cols = glGetUniformLocation(pr, "u_cols");
     g->u_row = glGetUniformLocation(pr, "u_row");
-    g->u_ncols = glGetUniformLocation(pr, "u_ncols");
-    g->u_radius = glGetUniformLocation(pr, "u_radius");
     g->u_x0 = glGetUniformLocation(pr, "u_x0");
     g->u_height = glGetUniformLocation(pr, "u_height");
     g->u_hw = glGetUniformLocation(pr, "u_hw");
@@ -912,28 +944,34 @@ static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, int ro
         alpha = 2.0f * hw;
         hw = 0.5f;
     }
-    int radius = (int)ceilf(hw + 0.5f) - 1; /* |k| < hw + 0.5 can reach */
-    if (radius < 1) radius = 1;
-    int nchunks = (s->cols + CHUNK - 1) / CHUNK;
+    /* chunks start at multiples of CHUNK framebuffer pixels */
+    const float x_first = a->x + ox;
+    const int shift = ((int)x_first % CHUNK + CHUNK) % CHUNK;
+    int nchunks = (s->cols + shift + CHUNK - 1) / CHUNK;
     if (!gpu_reserve(&g->quads, &g->cap_quads, (size_t)nchunks * 12)) {
         return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for series quads");
     }
     int nq = 0;
     float top = a->y + oy, bot = a->y + a->h + oy;
     for (int ch = 0; ch < nchunks; ch++) {
-        int c0 = ch * CHUNK, c1 = c0 + CHUNK < s->cols ? c0 + CHUNK : s->cols;
+        int c0 = ch * CHUNK - shift, c1 = c0 + CHUNK < s->cols ? c0 + CHUNK : s->cols;
+        if (c0 < 0) c0 = 0;
         float lo = INFINITY, hi = -INFINITY;
-        for (int c = c0 - radius; c < c1 + radius; c++) {
+        for (int c = c0 - 1; c < c1 + 1; c++) { /* a neighbour reaches 1 column */
             if (c < 0 || c >= s->cols || !(s->lo[c] <= s->hi[c])) continue;
             lo = fminf(lo, s->lo[c]);
             hi = fmaxf(hi, s->hi[c]);
         }
         if (!(lo <= hi)) continue;
-        float y0 = fmaxf(floorf(lo - hw - 1.0f) + oy, top);
-        float y1 = fminf(ceilf(hi + hw + 1.0f) + oy, bot);
+        float y0 = fmaxf(snap_down(lo - hw - 1.0f + oy), top);
+        float y1 = fminf(snap_up(hi + hw + 1.0f + oy), bot);
         if (!(y1 > y0)) continue;
-        float x0 = a->x + (float)c0 + ox, x1 = a->x + (float)c1 + ox;
+        float x0 = x_first + (float)c0, x1 = x_first + (float)c1;
         float *q = g->quads + (size_t)nq * 12;
+        if (nq > 0 && q[-12 + 2] == x0 && q[-12 + 1] == y0 && q[-12 + 11] == y1) {
+            q[-12 + 2] = q[-12 + 8] = q[-12 + 10] = x1; /* widen the previous quad */
+            continue;
+        }
         float v[12] = {x0, y0, x1, y0, x0, y1, x0, y1, x1, y0, x1, y1};
         memcpy(q, v, sizeof v);
         nq++;
@@ -943,8 +981,6 @@ static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, int ro
     glUniform2f(g->u_target, (float)target_w, (float)target_h);
     glUniform1i(g->u_cols, 0);
     glUniform1i(g->u_row, row);
-    glUniform1i(g->u_ncols, s->cols);
-    glUniform1i(g->u_radius, radius);
     glUniform1f(g->u_x0, a->x + ox);
     glUniform1f(g->u_height, (float)target_h);
     glUniform1f(g->u_hw, hw);
