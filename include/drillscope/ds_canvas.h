@@ -97,6 +97,13 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err);
  * geometry, which that clear would have covered anyway. */
 void ds_canvas_clear(ds_canvas *c, ds_rgba color);
 
+/* Fills a rectangle in PIXELS (edges round to whole pixels; the transform
+ * and the clip are not applied) with an opaque colour by a scissored clear:
+ * far cheaper than drawing it.  Draws what is pending first, so the order
+ * of drawing is kept; returns what that ds_canvas_flush returns. */
+int ds_canvas_clear_rect(ds_canvas *c, float x, float y, float w, float h, ds_rgba color,
+                         ds_error *err);
+
 /* Clipping: push intersects the current clip with a rectangle in PIXELS
  * (the transform is not applied; edges round to whole pixels); pop restores
  * the previous one.  Depth is limited to DS_CANVAS_CLIP_DEPTH; a deeper push

@@ -497,6 +497,21 @@ void ds_canvas_clear(ds_canvas *c, ds_rgba color) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 }
 
+int ds_canvas_clear_rect(ds_canvas *c, float x, float y, float w, float h, ds_rgba color,
+                         ds_error *err) {
+    int rc = ds_canvas_flush(c, err);
+    if (rc != DS_OK) return rc;
+    int x0 = (int)lroundf(x), y0 = (int)lroundf(y);
+    int x1 = (int)lroundf(x + w), y1 = (int)lroundf(y + h);
+    if (x1 <= x0 || y1 <= y0) return DS_OK;
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x0, c->height - y1, x1 - x0, y1 - y0); /* GL's origin is bottom-left */
+    glClearColor(color.r, color.g, color.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    return DS_OK;
+}
+
 /* Makes a GL buffer at least `bytes` big (fresh storage each frame, so the
  * driver never waits for the previous frame's draw) and fills it. */
 static void upload(GLenum target, size_t *cap, const void *data, size_t bytes) {

@@ -1290,8 +1290,8 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
     float *cov = buf + 2 * SPARSE_BUF;
     ds_canvas_set_transform(c, ds_transform_identity());
-    ds_canvas_fill_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1));
-    int row = upload_columns(f, g, oy, err);
+    rc = ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
+    int row = rc == DS_OK ? upload_columns(f, g, oy, err) : 0;
     if (row < 0) rc = DS_ERR_NOMEM;
     row = 0;
     for (int i = 0; i < f->np && rc == DS_OK; i++) {

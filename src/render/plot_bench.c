@@ -27,7 +27,7 @@ static void make_signals(double *t, double *y) {
 }
 
 static int build(ds_figure **out, const double *t, const double *y, ds_error *err) {
-    static const char *ylab[PANELS] = {"\\dot{U}_b [mm/s]", "W [kN]", "T [kN m]",
+    static const char *ylab[PANELS] = {"dU_b/dt [mm/s]", "W [kN]", "T [kN m]",
                                        "\\Omega_b [rev/min]"};
     int rc = ds_figure_create(W, H, PANELS, 1, out, err);
     if (rc != DS_OK) return rc;
