@@ -6,12 +6,62 @@
 #include <string.h>
 
 /* cap is a power of two, so the ring index is a mask, not a division */
-static const ds_hist_sample *at(const ds_history *h, size_t i) {
+static ds_hist_node *node(const ds_history *h, size_t i) {
     return &h->buf[(h->head + i) & (h->cap - 1)];
 }
 
-double ds_history_theta(const ds_history *h, const ds_hist_sample *s) {
-    return h->omega0 * s->t + s->phi;
+/* A cubic on one interval in monomial form, c0 + c1 u + c2 u^2 + c3 u^3
+ * over u in [0, 1], from Hermite end values and time derivatives. */
+typedef struct cubic { double c0, c1, c2, c3; } cubic;
+
+static cubic hermite_cubic(double dt, double p0, double d0, double p1, double d1) {
+    const double m0 = d0 * dt, m1 = d1 * dt, dp = p1 - p0;
+    return (cubic){p0, m0, 3.0 * dp - 2.0 * m0 - m1, -2.0 * dp + m0 + m1};
+}
+
+/* Fills the interval cubics of node a, whose next sample is b. */
+static void build_interval(const ds_history *h, ds_hist_node *a, const ds_hist_node *b) {
+    const double dt = b->s.t - a->s.t;
+    if (!(dt > 0.0)) {
+        a->dt = 0.0; /* left/right limits at an event: never interpolated */
+        return;
+    }
+    const double w = h->omega0, vw = h->v_over_w;
+    a->dt = dt;
+    const cubic th = hermite_cubic(dt, a->theta, w + a->s.dphi, b->theta, w + b->s.dphi);
+    a->th[0] = th.c1;
+    a->th[1] = th.c2;
+    a->th[2] = th.c3;
+    const cubic z = hermite_cubic(dt, a->s.ub - vw * a->s.phi, a->s.dub - vw * a->s.dphi,
+                                  b->s.ub - vw * b->s.phi, b->s.dub - vw * b->s.dphi);
+    a->z[0] = z.c0;
+    a->z[1] = z.c1;
+    a->z[2] = z.c2;
+    a->z[3] = z.c3;
+    /* the inverse u(s), s = (theta - theta_a) / dtheta in [0, 1], as a
+     * Hermite cubic with end slopes dtheta / theta_u clamped to [0, 3] (the
+     * Fritsch-Carlson bound: monotone, so the guess stays in [0, 1]); it
+     * is O(dt^4) off the root, so one Newton step usually ends the solve */
+    const double dtheta = b->theta - a->theta, m0 = th.c1, m1 = dt * (w + b->s.dphi);
+    if (!(dtheta > 0.0)) {
+        /* bit held still: only the end points are ever looked up */
+        a->inv_dtheta = 0.0;
+        a->guess[0] = a->guess[1] = a->guess[2] = 0.0;
+        return;
+    }
+    const double p0 = 3.0 * m0 > dtheta ? dtheta / m0 : 3.0;
+    const double p1 = 3.0 * m1 > dtheta ? dtheta / m1 : 3.0;
+    a->inv_dtheta = 1.0 / dtheta;
+    a->guess[0] = p0;
+    a->guess[1] = 3.0 - 2.0 * p0 - p1;
+    a->guess[2] = p0 + p1 - 2.0;
+}
+
+/* The interval fields are filled when the next sample arrives. */
+static void set_node(const ds_history *h, ds_hist_node *n, const ds_hist_sample *s) {
+    n->s = *s;
+    n->theta = h->omega0 * s->t + s->phi;
+    n->dt = 0.0;
 }
 
 int ds_history_init(ds_history *h, double omega0, double v0, double keep_angle,
@@ -28,7 +78,7 @@ int ds_history_init(ds_history *h, double omega0, double v0, double keep_angle,
     /* the nominal motion up to t = 0, then the (perturbed) start */
     ds_hist_sample left = h->before;
     left.t = start->t;
-    h->buf[0] = left;
+    set_node(h, &h->buf[0], &left);
     h->count = 1;
     h->nominal_kept = 1;
     return ds_history_push(h, start, 0);
@@ -41,9 +91,9 @@ void ds_history_free(ds_history *h) {
 
 static int grow(ds_history *h) {
     size_t cap = h->cap * 2;
-    ds_hist_sample *nb = malloc(cap * sizeof *nb);
+    ds_hist_node *nb = malloc(cap * sizeof *nb);
     if (!nb) return -1;
-    for (size_t i = 0; i < h->count; i++) nb[i] = *at(h, i);
+    for (size_t i = 0; i < h->count; i++) nb[i] = *node(h, i);
     free(h->buf);
     h->buf = nb;
     h->cap = cap;
@@ -53,58 +103,45 @@ static int grow(ds_history *h) {
 
 int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
     if (replace_last && h->count >= 2) {
-        h->buf[(h->head + h->count - 1) & (h->cap - 1)] = *s;
+        ds_hist_node *last = node(h, h->count - 1);
+        set_node(h, last, s);
+        build_interval(h, node(h, h->count - 2), last);
         return 0;
     }
     /* drop samples no lookup can reach any more: keep the interval holding
      * the cursor and everything within keep_angle of the newest sample */
-    const double oldest_needed = ds_history_theta(h, s) - h->keep_angle;
-    while (h->count > 2 && h->cursor > 0 && ds_history_theta(h, at(h, 1)) < oldest_needed) {
+    const double oldest_needed = h->omega0 * s->t + s->phi - h->keep_angle;
+    while (h->count > 2 && h->cursor > 0 && node(h, 1)->theta < oldest_needed) {
         h->head = (h->head + 1) & (h->cap - 1);
         h->count--;
         h->nominal_kept = 0;
         h->cursor--;
     }
     if (h->count == h->cap && grow(h) != 0) return -1;
-    h->buf[(h->head + h->count) & (h->cap - 1)] = *s;
+    ds_hist_node *n = node(h, h->count);
+    set_node(h, n, s);
+    build_interval(h, node(h, h->count - 1), n);
     h->count++;
     return 0;
 }
 
-/* A cubic on one interval in monomial form, c0 + c1 u + c2 u^2 + c3 u^3
- * over u in [0, 1], from Hermite end values and time derivatives. */
-typedef struct cubic { double c0, c1, c2, c3; } cubic;
-
-static cubic hermite_cubic(double dt, double p0, double d0, double p1, double d1) {
-    const double m0 = d0 * dt, m1 = d1 * dt, dp = p1 - p0;
-    return (cubic){p0, m0, 3.0 * dp - 2.0 * m0 - m1, -2.0 * dp + m0 + m1};
-}
-static double cubic_value(const cubic *c, double u) {
-    return c->c0 + u * (c->c1 + u * (c->c2 + u * c->c3));
-}
-/* derivative with respect to u */
-static double cubic_slope(const cubic *c, double u) {
-    return c->c1 + u * (2.0 * c->c2 + u * 3.0 * c->c3);
-}
-
-/* Finds u in [0,1] with theta(u) = target on interval [a, b] (theta(a) <=
- * target <= theta(b)): Newton steps kept inside a shrinking bracket. */
-static double solve_interval(const ds_history *h, const ds_hist_sample *a,
-                             const ds_hist_sample *b, double target) {
-    const double dt = b->t - a->t;
-    const double f0 = ds_history_theta(h, a) - target, f1 = ds_history_theta(h, b) - target;
+/* Finds u in [0,1] with theta(u) = target on the interval of node a
+ * (theta_a <= target <= theta_b): Newton steps from the inverse
+ * interpolant's guess, kept inside a shrinking bracket. */
+static double solve_interval(const ds_hist_node *a, double theta_b, double target) {
+    const double f0 = a->theta - target, f1 = theta_b - target;
     if (f0 >= 0.0) return 0.0;
     if (f1 <= 0.0) return 1.0;
-    /* theta(u) - target as a cubic in u */
-    cubic f = hermite_cubic(dt, f0, h->omega0 + a->dphi, f1, h->omega0 + b->dphi);
+    const double c1 = a->th[0], c2 = a->th[1], c3 = a->th[2];
     /* |f| below the rounding of theta itself cannot be improved */
     const double ftol = 8.0 * 2.2e-16 * (fabs(target) + 1.0);
-    double lo = 0.0, hi = 1.0, u = f0 / (f0 - f1);
+    const double s = -f0 * a->inv_dtheta;
+    double lo = 0.0, hi = 1.0, u = s * (a->guess[0] + s * (a->guess[1] + s * a->guess[2]));
     for (int iter = 0; iter < 60; iter++) {
-        double fu = cubic_value(&f, u);
+        double fu = f0 + u * (c1 + u * (c2 + u * c3));
         if (fabs(fu) <= ftol) return u;
         if (fu < 0.0) lo = u; else hi = u;
-        double df = cubic_slope(&f, u);
+        double df = c1 + u * (2.0 * c2 + u * 3.0 * c3);
         double next = (df > 0.0) ? u - fu / df : 0.5 * (lo + hi);
         if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
         /* Newton converges quadratically: after a step below 1e-5 of the
@@ -116,61 +153,48 @@ static double solve_interval(const ds_history *h, const ds_hist_sample *a,
     return u;
 }
 
-static void evaluate(const ds_hist_sample *a, const ds_hist_sample *b, double u, double *t,
-                     double *ub, double *dub, double *phi, double *dphi) {
-    const double dt = b->t - a->t;
-    cubic cu = hermite_cubic(dt, a->ub, a->dub, b->ub, b->dub);
-    cubic cp = hermite_cubic(dt, a->phi, a->dphi, b->phi, b->dphi);
-    *t = a->t + u * dt;
-    *ub = cubic_value(&cu, u);
-    *dub = cubic_slope(&cu, u) / dt;
-    *phi = cubic_value(&cp, u);
-    *dphi = cubic_slope(&cp, u) / dt;
-}
-
-static void fill_delayed(const ds_history *h, double t, double ub, double dub, double phi,
-                         double dphi, ds_delayed *out) {
-    out->t = t;
-    out->z = ub - h->v_over_w * phi;
-    const double dtheta = h->omega0 + dphi;
-    /* dz/dtheta = y'/theta' - v0/omega0, with y' = v0 + u_b'; at a point
-     * where the bit is at rest both vanish together and y'/theta' -> 0 */
-    const double dy = h->v_over_w * h->omega0 + dub;
-    out->dz_dtheta = (dtheta > 1e-12 * h->omega0 ? dy / dtheta : 0.0) - h->v_over_w;
-}
-
 int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
-    if (theta_target < ds_history_theta(h, at(h, 0))) {
+    const double vw = h->v_over_w;
+    if (theta_target < node(h, 0)->theta) {
         if (!h->nominal_kept) return -1; /* older than what is kept */
         /* before t = 0: nominal motion theta = omega0 t + phi_before */
-        double t = (theta_target - h->before.phi) / h->omega0;
-        fill_delayed(h, t, h->before.ub, 0.0, h->before.phi, 0.0, out);
+        out->t = (theta_target - h->before.phi) / h->omega0;
+        out->z = h->before.ub - vw * h->before.phi;
+        out->dz_dtheta = 0.0; /* z is constant on the nominal motion */
         return 0;
     }
     size_t i = h->cursor;
     if (i + 1 >= h->count) i = h->count >= 2 ? h->count - 2 : 0;
-    while (i > 0 && ds_history_theta(h, at(h, i)) > theta_target) i--;
-    while (i + 1 < h->count && ds_history_theta(h, at(h, i + 1)) < theta_target) i++;
+    while (i > 0 && node(h, i)->theta > theta_target) i--;
+    while (i + 1 < h->count && node(h, i + 1)->theta < theta_target) i++;
     if (i + 1 >= h->count) return -1;
     /* skip zero-length intervals (left/right limits at an event) */
-    while (at(h, i + 1)->t <= at(h, i)->t && i + 2 < h->count &&
-           ds_history_theta(h, at(h, i + 1)) <= theta_target)
+    while (!(node(h, i)->dt > 0.0) && i + 2 < h->count && node(h, i + 1)->theta <= theta_target)
         i++;
     h->cursor = i;
-    const ds_hist_sample *a = at(h, i), *b = at(h, i + 1);
-    double t, ub, dub, phi, dphi;
-    if (b->t <= a->t) {
-        t = b->t; ub = b->ub; dub = b->dub; phi = b->phi; dphi = b->dphi;
-    } else {
-        double u = solve_interval(h, a, b, theta_target);
-        evaluate(a, b, u, &t, &ub, &dub, &phi, &dphi);
+    const ds_hist_node *a = node(h, i), *b = node(h, i + 1);
+    if (!(a->dt > 0.0)) {
+        out->t = b->s.t;
+        out->z = b->s.ub - vw * b->s.phi;
+        /* dz/dtheta = y'/theta' - v0/omega0, with y' = v0 + u_b'; at a point
+         * where the bit is at rest both vanish together and y'/theta' -> 0 */
+        const double dtheta = h->omega0 + b->s.dphi;
+        out->dz_dtheta = dtheta > 1e-12 * h->omega0 ? (b->s.dub - vw * b->s.dphi) / dtheta : -vw;
+        return 0;
     }
-    fill_delayed(h, t, ub, dub, phi, dphi, out);
+    const double u = solve_interval(a, b->theta, theta_target);
+    out->t = a->s.t + u * a->dt;
+    out->z = a->z[0] + u * (a->z[1] + u * (a->z[2] + u * a->z[3]));
+    /* dz/dtheta = (dz/du) / (dtheta/du); where the bit is at rest both
+     * vanish together, y'/theta' -> 0 and dz/dtheta -> -v0/omega0 */
+    const double dth = a->th[0] + u * (2.0 * a->th[1] + u * 3.0 * a->th[2]);
+    const double dz = a->z[1] + u * (2.0 * a->z[2] + u * 3.0 * a->z[3]);
+    out->dz_dtheta = dth > 1e-12 * h->omega0 * a->dt ? dz / dth : -vw;
     return 0;
 }
 
 double ds_history_oldest_theta(const ds_history *h) {
-    return ds_history_theta(h, at(h, 0));
+    return node(h, 0)->theta;
 }
 
 int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub) {
@@ -180,20 +204,22 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
         return 0;
     }
     if (h->count < 2 || theta < ds_history_oldest_theta(h) ||
-        theta > ds_history_theta(h, at(h, h->count - 1)))
+        theta > node(h, h->count - 1)->theta)
         return -1;
     size_t lo = 0, hi = h->count - 1; /* theta(lo) <= theta <= theta(hi) */
     while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
-        if (ds_history_theta(h, at(h, mid)) <= theta) lo = mid; else hi = mid;
+        if (node(h, mid)->theta <= theta) lo = mid; else hi = mid;
     }
-    const ds_hist_sample *a = at(h, lo), *b = at(h, hi);
-    if (b->t <= a->t) {
-        *t = b->t;
-        *ub = b->ub;
+    const ds_hist_node *a = node(h, lo), *b = node(h, hi);
+    if (!(a->dt > 0.0)) {
+        *t = b->s.t;
+        *ub = b->s.ub;
         return 0;
     }
-    double u = solve_interval(h, a, b, theta), dub, phi, dphi;
-    evaluate(a, b, u, t, ub, &dub, &phi, &dphi);
+    const double u = solve_interval(a, b->theta, theta);
+    const cubic c = hermite_cubic(a->dt, a->s.ub, a->s.dub, b->s.ub, b->s.dub);
+    *t = a->s.t + u * a->dt;
+    *ub = c.c0 + u * (c.c1 + u * (c.c2 + u * c.c3));
     return 0;
 }

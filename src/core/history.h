@@ -7,7 +7,11 @@
  * initial perturbation), known in closed form.  Only the samples the delay
  * can still reach (plus a requested angle for drawing the bottomhole
  * profile) are kept, in a ring buffer, so memory does not grow with the run
- * (only with the longest torsional stick, during which the delay grows). */
+ * (only with the longest torsional stick, during which the delay grows).
+ *
+ * Every lookup of the delay (one per integrator step) needs the cubics of
+ * one interval; they are built once, when the interval's right-hand sample
+ * is pushed, instead of at each lookup. */
 #ifndef DS_CORE_HISTORY_H
 #define DS_CORE_HISTORY_H
 
@@ -20,8 +24,22 @@ typedef struct ds_hist_sample {
     double phi, dphi;  /* phi_b, phi_b' */
 } ds_hist_sample;
 
+/* A kept sample and the interval from it to the next sample, as cubics in
+ * u = (t - s.t) / dt over [0, 1] (filled when the next sample arrives). */
+typedef struct ds_hist_node {
+    ds_hist_sample s;
+    double theta;      /* total bit angle omega0 t + phi_b at the sample */
+    double dt;         /* interval length; 0 at an event (left/right limits) */
+    double th[3];      /* theta(u) - theta = th[0] u + th[1] u^2 + th[2] u^3 */
+    double z[4];       /* z(u) = z[0] + z[1] u + z[2] u^2 + z[3] u^3 */
+    /* first guess of u at an angle: the cubic Hermite interpolant of the
+     * inverse, u ~ s (g[0] + s (g[1] + s g[2])), s = (theta - theta_a) inv_dtheta */
+    double inv_dtheta;
+    double guess[3];
+} ds_hist_node;
+
 typedef struct ds_history {
-    ds_hist_sample *buf; /* ring buffer, owned */
+    ds_hist_node *buf;   /* ring buffer, owned */
     size_t cap, head, count;
     size_t cursor;       /* interval (from head) of the last delay lookup */
     double omega0, v_over_w;
@@ -46,9 +64,6 @@ void ds_history_free(ds_history *h);
  * the motion is linear and its end points describe it exactly.  Returns 0 or
  * -1 when memory runs out. */
 int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last);
-
-/* Total bit angle theta = omega0 t + phi_b of a sample. */
-double ds_history_theta(const ds_history *h, const ds_hist_sample *s);
 
 /* Solves theta(t_d) = theta_target with the moving cursor.  Returns 0, or -1
  * if the target lies beyond the newest sample (the delay is shorter than the

@@ -10,12 +10,6 @@
  * then the reaction torque (torsional stick) */
 enum { MAX_UNKNOWNS = DS_MAX_Q + 2, MAX_INPUTS = 2 * DS_MAX_Q + 2 };
 
-double ds_affine_eval(const ds_affine *a, const double *X, double zhat, int nx) {
-    double v = a->c + a->z * zhat;
-    for (int i = 0; i < nx; i++) v += a->x[i] * X[i];
-    return v;
-}
-
 /* Fills the mass, damping and stiffness matrices and the bit/rock force
  * directions: the generalized force is -s delta^ + s_g g. */
 static void assemble(ds_model *m, const ds_groups *g, double *damp, double *stiff, double *s,
@@ -128,10 +122,10 @@ int ds_model_build(ds_model *m, const ds_groups *g, ds_model_kind kind, int bit_
     m->kind = kind;
     m->g = *g;
     m->bit_rock = bit_rock;
-    m->nq = (kind == DS_MODEL_BENCHMARK) ? 2 : 3;
-    m->nx = 2 * m->nq;
-    m->ia = (kind == DS_MODEL_BENCHMARK) ? 0 : 1;
-    m->it = m->nq - 1;
+    m->nq = ds_model_nq(kind);
+    m->nx = ds_model_nx(kind);
+    m->ia = ds_model_ia(kind);
+    m->it = ds_model_it(kind);
     m->nominal_torque = (double)g->n * (g->delta0 + g->beta * g->lambda_n);
     double damp[DS_MAX_Q * DS_MAX_Q], stiff[DS_MAX_Q * DS_MAX_Q], s[DS_MAX_Q], sg[DS_MAX_Q];
     assemble(m, g, damp, stiff, s, sg);

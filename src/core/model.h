@@ -48,11 +48,24 @@ typedef struct ds_model {
     ds_regime_system regime[DS_REGIME_COUNT];
 } ds_model;
 
+/* State layout of each model: q = (u, phi) or (u, u_b, phi_b).  Inline so
+ * that, for a constant kind, the integrator's specialised step indexes the
+ * state with constants. */
+static inline int ds_model_nq(ds_model_kind k) { return k == DS_MODEL_BENCHMARK ? 2 : 3; }
+static inline int ds_model_nx(ds_model_kind k) { return 2 * ds_model_nq(k); }
+static inline int ds_model_ia(ds_model_kind k) { return k == DS_MODEL_BENCHMARK ? 0 : 1; }
+static inline int ds_model_it(ds_model_kind k) { return ds_model_nq(k) - 1; }
+
 int ds_model_build(ds_model *m, const ds_groups *g, ds_model_kind kind, int bit_rock,
                    ds_error *err);
 
-/* Evaluates an affine map. */
-double ds_affine_eval(const ds_affine *a, const double *X, double zhat, int nx);
+/* Evaluates an affine map (inline: with a constant nx the loop unrolls in
+ * the integrator's step). */
+static inline double ds_affine_eval(const ds_affine *a, const double *X, double zhat, int nx) {
+    double v = a->c + a->z * zhat;
+    for (int i = 0; i < nx; i++) v += a->x[i] * X[i];
+    return v;
+}
 
 /* Bit held still (torsional stick entry): sets the bit's axial and angular
  * velocities to rest (-v0, -omega0) through the impulse the constraints

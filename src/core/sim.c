@@ -85,6 +85,7 @@ struct ds_sim {
     ds_history hist;
 
     double h;           /* regular step */
+    double blade;       /* 2 pi / n, the angle between blades */
     double tau_end;     /* duration */
     double tau_avg;     /* start of the averaging window */
     double sample_dt;   /* output sampling interval */
@@ -116,20 +117,24 @@ struct ds_sim {
     ds_sim_stats stats;
 };
 
-static int bit_axial(const ds_model *m) { return m->nq + m->ia; }
-static int bit_rot(const ds_model *m) { return m->nq + m->it; }
+/* The helpers below take the model kind separately from the model: called
+ * with a constant kind (the specialised step) they index the state with
+ * constants and unroll their loops; elsewhere they get m->kind. */
+static inline int bit_axial(ds_model_kind k) { return ds_model_nq(k) + ds_model_ia(k); }
+static inline int bit_rot(ds_model_kind k) { return ds_model_nq(k) + ds_model_it(k); }
 
-static double helical(const ds_model *m, const double *X) {
-    double z = 0.0;
-    for (int i = 0; i < m->nq; i++) z += m->cz[i] * X[i];
-    return z;
+/* z = cz . q; cz has only the bit's entries, 1 and -v0/omega0 */
+static inline double helical(const ds_model *m, ds_model_kind k, const double *X) {
+    return X[ds_model_ia(k)] + m->cz[ds_model_it(k)] * X[ds_model_it(k)];
 }
+
+static double clamp01(double g) { return g < 0.0 ? 0.0 : (g > 1.0 ? 1.0 : g); }
 
 static observation observe(const ds_model *m, const double *X, double zhat, ds_regime r) {
     const ds_groups *g = &m->g;
     const double n = (double)g->n;
     observation o;
-    o.delta = g->delta0 + helical(m, X) - zhat;
+    o.delta = g->delta0 + helical(m, m->kind, X) - zhat;
     o.g = ds_affine_eval(&m->regime[r].g, X, zhat, m->nx);
     if (r == DS_REGIME_TORSIONAL_STICK)
         o.torque = ds_affine_eval(&m->regime[r].torque, X, zhat, m->nx);
@@ -139,50 +144,36 @@ static observation observe(const ds_model *m, const double *X, double zhat, ds_r
         o.g = 1.0; /* no contact at all */
         o.torque = 0.0;
     }
-    o.g_contact = o.g < 0.0 ? 0.0 : (o.g > 1.0 ? 1.0 : o.g);
+    o.g_contact = clamp01(o.g);
     return o;
 }
 
-/* What the switching functions of a regime read, computed once per state
- * (g and the reaction only where the regime has them). */
-typedef struct switch_inputs {
-    double y_dot, theta_dot, delta, g, reaction;
-} switch_inputs;
-
-static switch_inputs switch_inputs_at(const ds_model *m, ds_regime r, const double *X,
-                                      double zhat) {
+/* Switching function ev of regime r at (X, zhat); each reads only what it
+ * needs (g and the reaction exist only in the stuck regimes). */
+static inline __attribute__((always_inline)) double
+event_value_k(const ds_model *m, ds_model_kind k, ds_regime r, event_kind ev, const double *X,
+              double zhat) {
     const ds_groups *g = &m->g;
-    switch_inputs si;
-    si.y_dot = g->v0 + X[bit_axial(m)];
-    si.theta_dot = g->omega0 + X[bit_rot(m)];
-    si.delta = g->delta0 + helical(m, X) - zhat;
-    const int stuck = r == DS_REGIME_AXIAL_STICK || r == DS_REGIME_TORSIONAL_STICK;
-    si.g = stuck ? ds_affine_eval(&m->regime[r].g, X, zhat, m->nx) : 0.0;
-    si.reaction = r == DS_REGIME_TORSIONAL_STICK
-                      ? ds_affine_eval(&m->regime[r].torque, X, zhat, m->nx)
-                      : 0.0;
-    return si;
-}
-
-static double event_from(const ds_model *m, const switch_inputs *si, event_kind ev) {
-    const ds_groups *g = &m->g;
+    const int nx = ds_model_nx(k);
     switch (ev) {
-    case EV_BIT_STOPS: return si->y_dot;
-    case EV_BIT_LANDS: return -si->y_dot;
-    case EV_ROTATION_STOPS: return si->theta_dot;
+    case EV_BIT_STOPS: return g->v0 + X[bit_axial(k)];
+    case EV_BIT_LANDS: return -(g->v0 + X[bit_axial(k)]);
+    case EV_ROTATION_STOPS: return g->omega0 + X[bit_rot(k)];
     /* d_n = 0 is allowed (a bit resting on its own cut for a whole blade
      * passage); only a negative DOC, beyond rounding, is a bounce */
-    case EV_DOC: return si->delta + DOC_TOL;
-    case EV_G_LOW: return si->g;
-    case EV_G_HIGH: return 1.0 - si->g;
+    case EV_DOC: return g->delta0 + helical(m, k, X) - zhat + DOC_TOL;
+    case EV_G_LOW: return ds_affine_eval(&m->regime[r].g, X, zhat, nx);
+    case EV_G_HIGH: return 1.0 - ds_affine_eval(&m->regime[r].g, X, zhat, nx);
     case EV_SLIP:
     case EV_BACKWARD: {
         /* the held bit resists up to the frozen cutting torque plus the
          * wearflat friction torque, in either direction */
         const double n = (double)g->n;
-        const double gc = si->g < 0.0 ? 0.0 : (si->g > 1.0 ? 1.0 : si->g);
-        const double capacity = n * si->delta + n * g->beta * g->lambda_n * (1.0 - gc);
-        return ev == EV_SLIP ? capacity - si->reaction : capacity + si->reaction;
+        const double delta = g->delta0 + helical(m, k, X) - zhat;
+        const double gc = clamp01(ds_affine_eval(&m->regime[r].g, X, zhat, nx));
+        const double reaction = ds_affine_eval(&m->regime[r].torque, X, zhat, nx);
+        const double capacity = n * delta + n * g->beta * g->lambda_n * (1.0 - gc);
+        return ev == EV_SLIP ? capacity - reaction : capacity + reaction;
     }
     case EV_NONE: break;
     }
@@ -191,19 +182,28 @@ static double event_from(const ds_model *m, const switch_inputs *si, event_kind 
 
 static double event_value(const ds_model *m, ds_regime r, event_kind ev, const double *X,
                           double zhat) {
-    const switch_inputs si = switch_inputs_at(m, r, X, zhat);
-    return event_from(m, &si, ev);
+    return m->kind == DS_MODEL_TOOL ? event_value_k(m, DS_MODEL_TOOL, r, ev, X, zhat)
+                                    : event_value_k(m, DS_MODEL_BENCHMARK, r, ev, X, zhat);
 }
 
-static void derivative(const ds_model *m, ds_regime r, const double *X, double zhat,
-                       double *dX) {
+static inline __attribute__((always_inline)) void
+derivative_k(const ds_model *m, ds_model_kind k, ds_regime r, const double *X, double zhat,
+             double *dX) {
     const ds_regime_system *sys = &m->regime[r];
-    const int nx = m->nx;
+    const int nx = ds_model_nx(k);
     for (int i = 0; i < nx; i++) {
         double v = sys->b[i] * zhat + sys->c[i];
         for (int j = 0; j < nx; j++) v += sys->A[i * nx + j] * X[j];
         dX[i] = v;
     }
+}
+
+static void derivative(const ds_model *m, ds_regime r, const double *X, double zhat,
+                       double *dX) {
+    if (m->kind == DS_MODEL_TOOL)
+        derivative_k(m, DS_MODEL_TOOL, r, X, zhat, dX);
+    else
+        derivative_k(m, DS_MODEL_BENCHMARK, r, X, zhat, dX);
 }
 
 /* ---- physical output ---------------------------------------------------- */
@@ -225,8 +225,8 @@ static void make_sample(const ds_sim *s, double tau, const double *X, double zha
     o->tob = s->phys.string.torsional_stiffness * ob.torque;
     o->tf = o->tob - o->tc;
     o->delay = (tau - tau_d) * ts;
-    o->bit_velocity = (g->v0 + X[bit_axial(m)]) * Ls / ts;
-    o->bit_speed = (g->omega0 + X[bit_rot(m)]) / ts;
+    o->bit_velocity = (g->v0 + X[bit_axial(m->kind)]) * Ls / ts;
+    o->bit_speed = (g->omega0 + X[bit_rot(m->kind)]) / ts;
     o->bit_depth = X[m->ia] * Ls;
     o->bha_depth = X[0] * Ls;
     o->bit_angle = g->omega0 * tau + X[m->it];
@@ -253,14 +253,14 @@ static void describe_state(const ds_sim *s, double tau, const double *X, double 
 
 /* ---- statistics ---------------------------------------------------------- */
 
-static double clamp01(double g) { return g < 0.0 ? 0.0 : (g > 1.0 ? 1.0 : g); }
-
-static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, double tau1,
-                       const double *X1, double z1) {
+/* Adds the step [tau0, tau1] of regime r to the integrals (inline: every
+ * step of the averaging window passes here). */
+static inline __attribute__((always_inline)) void
+accumulate_k(ds_sim *s, ds_model_kind k, ds_regime r, double tau0, const double *X0, double z0,
+             double tau1, const double *X1, double z1) {
     if (tau1 <= s->tau_avg) return;
     const ds_model *m = &s->model;
-    const int nx = m->nx;
-    const ds_regime r = s->regime;
+    const int nx = ds_model_nx(k);
     /* trapezoid; a window starting inside the step starts from the value
      * interpolated there */
     double w0 = 0.0, dt = tau1 - tau0;
@@ -277,8 +277,8 @@ static void accumulate(ds_sim *s, double tau0, const double *X0, double z0, doub
         const double g0 = ds_affine_eval(ga, X0, z0, nx), g1 = ds_affine_eval(ga, X1, z1, nx);
         s->acc_held += ha * (clamp01(g0) - g0) + hb * (clamp01(g1) - g1);
     }
-    double v = m->g.v0 + X1[bit_axial(m)], w = m->g.omega0 + X1[bit_rot(m)];
-    double c = (m->kind == DS_MODEL_TOOL) ? X1[0] - X1[1] : 0.0;
+    double v = m->g.v0 + X1[bit_axial(k)], w = m->g.omega0 + X1[bit_rot(k)];
+    double c = (k == DS_MODEL_TOOL) ? X1[0] - X1[1] : 0.0;
     if (v < s->vmin) s->vmin = v;
     if (v > s->vmax) s->vmax = v;
     if (w < s->wmin) s->wmin = w;
@@ -329,18 +329,18 @@ static observation mean_observation(const ds_sim *s, double *total_time) {
 
 /* ---- history interface ---------------------------------------------------- */
 
-static void hist_sample(const ds_sim *s, double tau, const double *X, ds_hist_sample *o) {
-    const ds_model *m = &s->model;
+static inline void hist_sample(ds_model_kind k, double tau, const double *X,
+                               ds_hist_sample *o) {
     o->t = tau;
-    o->ub = X[m->ia];
-    o->dub = X[bit_axial(m)];
-    o->phi = X[m->it];
-    o->dphi = X[bit_rot(m)];
+    o->ub = X[ds_model_ia(k)];
+    o->dub = X[bit_axial(k)];
+    o->phi = X[ds_model_it(k)];
+    o->dphi = X[bit_rot(k)];
 }
 
 static int push_history(ds_sim *s, double tau, const double *X) {
     ds_hist_sample hs;
-    hist_sample(s, tau, X, &hs);
+    hist_sample(s->model.kind, tau, X, &hs);
     /* while the bit is held its motion is linear in time, so the samples
      * between the first and the newest of one stick add nothing */
     int replace = (s->regime == DS_REGIME_TORSIONAL_STICK && s->held_samples >= 2);
@@ -351,7 +351,7 @@ static int push_history(ds_sim *s, double tau, const double *X) {
 /* Delayed input at the bit angle theta: zhat, dz/dtheta there, tau_d. */
 static int delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
     ds_delayed d;
-    if (ds_history_delay(&s->hist, theta - TWO_PI / (double)s->model.g.n, &d) != 0) return -1;
+    if (ds_history_delay(&s->hist, theta - s->blade, &d) != 0) return -1;
     *zhat = d.z;
     *zslope = d.dz_dtheta;
     *tau_d = d.t;
@@ -362,7 +362,7 @@ static double bit_theta(const ds_sim *s, double tau, const double *X) {
     return s->model.g.omega0 * tau + X[s->model.it];
 }
 static double bit_dtheta(const ds_sim *s, const double *X) {
-    return s->model.g.omega0 + X[bit_rot(&s->model)];
+    return s->model.g.omega0 + X[bit_rot(s->model.kind)];
 }
 
 /* ---- dense output over one step ----------------------------------------- */
@@ -372,7 +372,7 @@ typedef struct dense {
     const double *X0, *X1;
     double dX0[DS_MAX_X], dX1[DS_MAX_X];
     double z0, z1, z2; /* zhat(s) = z0 + z1 s + z2 s^2 */
-    int nx;
+    ds_model_kind kind;
 } dense;
 
 static void dense_init(dense *d, const ds_sim *s, double h, const double *X0, const double *X1,
@@ -380,7 +380,7 @@ static void dense_init(dense *d, const ds_sim *s, double h, const double *X0, co
     d->h = h;
     d->X0 = X0;
     d->X1 = X1;
-    d->nx = s->model.nx;
+    d->kind = s->model.kind;
     d->z0 = z0;
     d->z1 = dz0;
     d->z2 = z2;
@@ -388,30 +388,41 @@ static void dense_init(dense *d, const ds_sim *s, double h, const double *X0, co
     derivative(&s->model, s->regime, X1, zend, d->dX1);
 }
 
-static void dense_eval(const dense *d, double sigma, double *X, double *z) {
+static inline __attribute__((always_inline)) void dense_eval_k(const dense *d, ds_model_kind k,
+                                                               double sigma, double *X, double *z) {
     double u = sigma / d->h, u2 = u * u, u3 = u2 * u;
     double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-    for (int i = 0; i < d->nx; i++)
+    for (int i = 0; i < ds_model_nx(k); i++)
         X[i] = h00 * d->X0[i] + h10 * d->h * d->dX0[i] + h01 * d->X1[i] + h11 * d->h * d->dX1[i];
     *z = d->z0 + sigma * (d->z1 + sigma * d->z2);
 }
 
+static void dense_eval(const dense *d, double sigma, double *X, double *z) {
+    if (d->kind == DS_MODEL_TOOL)
+        dense_eval_k(d, DS_MODEL_TOOL, sigma, X, z);
+    else
+        dense_eval_k(d, DS_MODEL_BENCHMARK, sigma, X, z);
+}
+
 /* Root of a switching function on (0, h], Illinois method on the dense
  * output; returns the first point where the function is <= -offset. */
-static double locate(const ds_sim *s, const dense *d, event_kind ev, double offset) {
+static inline __attribute__((always_inline)) double
+locate_k(const ds_sim *s, const dense *d, ds_model_kind k, event_kind ev, double offset) {
+    const ds_model *m = &s->model;
+    const ds_regime r = s->regime;
     double X[DS_MAX_X], z;
     double lo = 0.0, hi = d->h;
-    dense_eval(d, lo, X, &z);
-    double flo = event_value(&s->model, s->regime, ev, X, z) + offset;
-    dense_eval(d, hi, X, &z);
-    double fhi = event_value(&s->model, s->regime, ev, X, z) + offset;
+    dense_eval_k(d, k, lo, X, &z);
+    double flo = event_value_k(m, k, r, ev, X, z) + offset;
+    dense_eval_k(d, k, hi, X, &z);
+    double fhi = event_value_k(m, k, r, ev, X, z) + offset;
     if (!(flo > 0.0)) return 0.0;
     int side = 0;
     for (int iter = 0; iter < 100 && hi - lo > 1e-14 * d->h; iter++) {
         double c = hi - fhi * (hi - lo) / (fhi - flo);
         if (!(c > lo && c < hi)) c = 0.5 * (lo + hi);
-        dense_eval(d, c, X, &z);
-        double fc = event_value(&s->model, s->regime, ev, X, z) + offset;
+        dense_eval_k(d, k, c, X, &z);
+        double fc = event_value_k(m, k, r, ev, X, z) + offset;
         if (fc <= 0.0) {
             hi = c;
             fhi = fc;
@@ -425,6 +436,11 @@ static double locate(const ds_sim *s, const dense *d, event_kind ev, double offs
         }
     }
     return hi;
+}
+
+static double locate(const ds_sim *s, const dense *d, event_kind ev, double offset) {
+    return d->kind == DS_MODEL_TOOL ? locate_k(s, d, DS_MODEL_TOOL, ev, offset)
+                                    : locate_k(s, d, DS_MODEL_BENCHMARK, ev, offset);
 }
 
 /* Emits the samples due in (tau0, upto] from the step's dense output. */
@@ -477,7 +493,7 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
                             "backward rotation (the held bit's reaction torque exceeds its capacity)");
         case EV_BIT_STOPS:
         case EV_BIT_LANDS: {
-            s->X[bit_axial(m)] = -m->g.v0;
+            s->X[bit_axial(m->kind)] = -m->g.v0;
             double g = g_if_stuck(s);
             to = g > 1.0 ? DS_REGIME_LIFT_OFF : (g >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
             break;
@@ -498,7 +514,7 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
         if (from == DS_REGIME_TORSIONAL_STICK && to == DS_REGIME_LIFT_OFF) {
             double dX[DS_MAX_X];
             derivative(m, to, s->X, s->zhat, dX);
-            if (dX[bit_rot(m)] < 0.0)
+            if (dX[bit_rot(m->kind)] < 0.0)
                 return stop_run(s, DS_STOP_BACKWARD_ROTATION,
                                 "backward rotation (the bit lifted off while held and would turn back)");
         }
@@ -538,13 +554,16 @@ static int delay_failure(ds_sim *s, ds_error *err) {
                         (s->tau - s->tau_d) * s->model.g.t_star);
 }
 
-/* The step, inlined for each state size so its loops unroll (the hot path:
- * every step of every run). */
-static inline __attribute__((always_inline)) int take_step_n(ds_sim *s, const ds_propagator *P,
-                                                             ds_error *err, const int nx) {
+/* The step, inlined for each model and regime (the hot path: every step of
+ * every run), so the state is indexed with constants, the loops unroll and
+ * the switch checks fold to the regime's own switching functions. */
+static inline __attribute__((always_inline)) int
+take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kind k,
+            const ds_regime r) {
     const ds_model *m = &s->model;
+    const int nx = ds_model_nx(k);
     const double h = P->h, tau0 = s->tau, z0 = s->zhat;
-    const double dz0 = s->zslope * bit_dtheta(s, s->X);
+    const double dz0 = s->zslope * (m->g.omega0 + s->X[bit_rot(k)]);
     double X1[DS_MAX_X];
     /* predictor: exact response to the linear part of the input */
     for (int i = 0; i < nx; i++) {
@@ -553,14 +572,15 @@ static inline __attribute__((always_inline)) int take_step_n(ds_sim *s, const ds
         X1[i] = v;
     }
     double z1, slope1, tau_d1;
-    if (delayed_input(s, bit_theta(s, tau0 + h, X1), &z1, &slope1, &tau_d1) != 0)
+    if (delayed_input(s, m->g.omega0 * (tau0 + h) + X1[ds_model_it(k)], &z1, &slope1, &tau_d1) !=
+        0)
         return delay_failure(s, err);
     /* corrector: the quadratic term through the delayed value at the end */
     const double z2 = (z1 - z0 - dz0 * h) / (h * h);
     for (int i = 0; i < nx; i++) X1[i] += P->g2[i] * z2;
     /* the correction moves the angle by O(h^3): follow it to first order
      * (the second-order remainder is far below the step's error) */
-    const double dtheta_corr = P->g2[m->it] * z2;
+    const double dtheta_corr = P->g2[ds_model_it(k)] * z2;
     z1 += slope1 * dtheta_corr;
     double sum = 0.0;
     for (int i = 0; i < nx; i++) sum += X1[i];
@@ -574,20 +594,23 @@ static inline __attribute__((always_inline)) int take_step_n(ds_sim *s, const ds
     dense d;
     int have_dense = 0;
     if (m->bit_rock) {
-        const switch_inputs si = switch_inputs_at(m, s->regime, X1, z1);
-        for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++) {
-            event_kind ev = REGIME_EVENTS[s->regime][k];
-            double v1 = event_from(m, &si, ev);
-            int fires = s->armed[k] ? v1 <= 0.0 : v1 < -EVENT_TOL;
+        /* a fixed trip count, unrolled, so each REGIME_EVENTS[r][j] is a
+         * constant and only the regime's own functions are evaluated */
+#pragma GCC unroll 4
+        for (int j = 0; j < MAX_EVENTS; j++) {
+            const event_kind ev = REGIME_EVENTS[r][j];
+            if (ev == EV_NONE) continue;
+            const double v1 = event_value_k(m, k, r, ev, X1, z1);
+            int fires = s->armed[j] ? v1 <= 0.0 : v1 < -EVENT_TOL;
             if (!fires) {
-                if (v1 > EVENT_TOL) s->armed[k] = 1;
+                if (v1 > EVENT_TOL) s->armed[j] = 1;
                 continue;
             }
             if (!have_dense) {
                 dense_init(&d, s, h, s->X, X1, z0, dz0, z2, z1);
                 have_dense = 1;
             }
-            double sigma = locate(s, &d, ev, s->armed[k] ? 0.0 : EVENT_TOL);
+            double sigma = locate(s, &d, ev, s->armed[j] ? 0.0 : EVENT_TOL);
             if (first == EV_NONE || sigma < first_sigma) {
                 first = ev;
                 first_sigma = sigma;
@@ -600,7 +623,7 @@ static inline __attribute__((always_inline)) int take_step_n(ds_sim *s, const ds
             dense_init(&d, s, h, s->X, X1, z0, dz0, z2, z1);
             emit_samples(s, &d, tau0, tau0 + h, s->tau_d, tau_d1);
         }
-        accumulate(s, tau0, s->X, z0, tau0 + h, X1, z1);
+        accumulate_k(s, k, r, tau0, s->X, z0, tau0 + h, X1, z1);
         s->tau = tau0 + h;
         memcpy(s->X, X1, sizeof(double) * (size_t)nx);
         s->zhat = z1;
@@ -620,7 +643,7 @@ static inline __attribute__((always_inline)) int take_step_n(ds_sim *s, const ds
         return delay_failure(s, err);
     if (first_sigma > 0.0) {
         emit_samples(s, &d, tau0, tau_e, s->tau_d, tau_d1);
-        accumulate(s, tau0, s->X, z0, tau_e, Xe, ze);
+        accumulate_k(s, k, r, tau0, s->X, z0, tau_e, Xe, ze);
     }
     s->tau = tau_e;
     memcpy(s->X, Xe, sizeof(double) * (size_t)nx);
@@ -632,9 +655,25 @@ static inline __attribute__((always_inline)) int take_step_n(ds_sim *s, const ds
     return switch_regime(s, first, err);
 }
 
+/* One instance of the step per model and regime. */
+#define STEP_CASES(K)                                                                      \
+    switch (s->regime) {                                                                   \
+    case DS_REGIME_DRILLING: return take_step_k(s, P, err, K, DS_REGIME_DRILLING);         \
+    case DS_REGIME_AXIAL_STICK: return take_step_k(s, P, err, K, DS_REGIME_AXIAL_STICK);   \
+    case DS_REGIME_LIFT_OFF: return take_step_k(s, P, err, K, DS_REGIME_LIFT_OFF);         \
+    case DS_REGIME_TORSIONAL_STICK:                                                        \
+        return take_step_k(s, P, err, K, DS_REGIME_TORSIONAL_STICK);                       \
+    }
+
 static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
-    return s->model.nx == 4 ? take_step_n(s, P, err, 4) : take_step_n(s, P, err, 6);
+    if (s->model.kind == DS_MODEL_TOOL) {
+        STEP_CASES(DS_MODEL_TOOL)
+    } else {
+        STEP_CASES(DS_MODEL_BENCHMARK)
+    }
+    return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");
 }
+#undef STEP_CASES
 
 /* ---- life cycle ----------------------------------------------------------- */
 
@@ -655,7 +694,7 @@ static void initial_state(const ds_model *m, const ds_initial_state *in, double 
 static ds_regime initial_regime(const ds_sim *s) {
     const ds_model *m = &s->model;
     if (!m->bit_rock) return DS_REGIME_DRILLING;
-    double y = m->g.v0 + s->X[bit_axial(m)];
+    double y = m->g.v0 + s->X[bit_axial(m->kind)];
     if (y > 0.0) return DS_REGIME_DRILLING;
     if (y < 0.0) return DS_REGIME_LIFT_OFF;
     double g = g_if_stuck(s);
@@ -680,6 +719,7 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
         return rc;
     }
     s->h = r->step / g.t_star;
+    s->blade = TWO_PI / (double)g.n;
     if (s->h > g.tau_n0 / 8.0) {
         double limit = g.tau_n0 / 8.0 * g.t_star;
         free(s);
@@ -702,9 +742,8 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
                             "the model needs a forward-turning bit at t = 0");
     }
     ds_hist_sample start;
-    hist_sample(s, 0.0, s->X, &start);
-    const double blade = TWO_PI / (double)g.n;
-    double keep = fmax(s->opt.history_angle, blade) + 0.25 * blade;
+    hist_sample(s->model.kind, 0.0, s->X, &start);
+    double keep = fmax(s->opt.history_angle, s->blade) + 0.25 * s->blade;
     if (ds_history_init(&s->hist, g.omega0, g.v0, keep, &start) != 0) {
         ds_history_free(&s->hist);
         free(s);
