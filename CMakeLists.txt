@@ -17,6 +17,8 @@ include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# zlib comes with libpng; the own PNG encoder calls its adler32 directly
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 find_package(Threads REQUIRED)
 
 set(DS_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion
@@ -52,7 +54,7 @@ target_include_directories(drillscope
 target_compile_options(drillscope PRIVATE ${DS_WARNINGS})
 target_compile_definitions(drillscope PRIVATE DS_VERSION="${PROJECT_VERSION}"
                            DS_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
-target_link_libraries(drillscope PUBLIC PkgConfig::OSMESA PkgConfig::PNG Threads::Threads m)
+target_link_libraries(drillscope PUBLIC PkgConfig::OSMESA PkgConfig::PNG PkgConfig::ZLIB Threads::Threads m)
 set_target_properties(drillscope PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 include(src/cli/sources.cmake)

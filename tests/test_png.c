@@ -94,6 +94,7 @@ static void test_round_trip(void) {
     for (int f = DS_PNG_FILTER_NONE; f <= DS_PNG_FILTER_ALL; f++)
         for (int s = DS_PNG_STRATEGY_DEFAULT; s <= DS_PNG_STRATEGY_RLE; s++) {
             ds_png_options q = ds_png_options_default();
+            q.encoder = DS_PNG_ENCODER_ZLIB;
             q.filter = (ds_png_filter)f;
             q.strategy = (ds_png_strategy)s;
             q.zlib_level = (f + s) % 10;
@@ -108,6 +109,62 @@ static void test_round_trip(void) {
     CHECK(count_entries(dir, ".tmp-drillscope-") == 0);
 }
 
+/* Writes img with the own encoder and with zlib; both must read back exact.
+ * Returns the own encoder's size over zlib level 1's. */
+static double both_encoders(const unsigned char *img, int w, int h, int stride) {
+    ds_error err;
+    ds_png_options o = ds_png_options_default();
+    CHECK(o.encoder == DS_PNG_ENCODER_RUNS);
+    CHECK(ds_png_write_rgb(at("e.png"), img, w, h, stride, &o, &err) == DS_OK);
+    unsigned char *rgb = NULL;
+    int rw = 0, rh = 0;
+    CHECK(ds_png_read(at("e.png"), &rgb, &rw, &rh, &err) == DS_OK);
+    int same = rgb && rw == w && rh == h;
+    for (int y = 0; same && y < h; y++)
+        same = memcmp(rgb + (size_t)y * (size_t)w * 3, img + (size_t)y * (size_t)stride,
+                      (size_t)w * 3) == 0;
+    CHECK(same);
+    free(rgb);
+    struct stat own, ref;
+    stat(at("e.png"), &own);
+    o.encoder = DS_PNG_ENCODER_ZLIB;
+    CHECK(ds_png_write_rgb(at("e.png"), img, w, h, stride, &o, &err) == DS_OK);
+    stat(at("e.png"), &ref);
+    return (double)own.st_size / (double)ref.st_size;
+}
+
+/* The own deflate: runs, repeated rows, matches at row ends, several
+ * Huffman blocks (noise: every byte a literal), one-pixel and very wide
+ * images (a row beyond deflate's 32 KiB window: no match with the row
+ * above), and all read back exact by libpng/zlib. */
+static void test_own_encoder(void) {
+    unsigned int seed = 7;
+    const int sizes[][2] = {{1, 1}, {1, 40}, {2, 1}, {3, 3}, {37, 23}, {300, 200}, {11000, 3}};
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        int w = sizes[k][0], h = sizes[k][1], stride = w * 3 + (int)(k % 3);
+        unsigned char *img = calloc((size_t)stride * (size_t)h, 1);
+        for (int kind = 0; kind < 4; kind++) {
+            for (int y = 0; y < h; y++)
+                for (int x = 0; x < w * 3; x++) {
+                    seed = seed * 1103515245u + 12345u;
+                    unsigned char *q = img + (size_t)y * (size_t)stride + (size_t)x;
+                    switch (kind) {
+                    case 0: *q = (unsigned char)(seed >> 24); break;     /* noise */
+                    case 1: *q = x / 3 < w / 2 ? 255 : 30; break;        /* flat */
+                    case 2: *q = (unsigned char)((x / 3 + y) % 7 * 30); break; /* diagonals */
+                    default: /* plot-like: white, rows that repeat, a few lines */
+                        *q = (y % 17 == 0 || x / 3 % 29 == 0) ? (unsigned char)(x % 3 * 90)
+                             : (seed >> 28) == 0 ? (unsigned char)(seed >> 16) : 255;
+                    }
+                }
+            double ratio = both_encoders(img, w, h, stride);
+            if (w == 300 && kind == 3) printf("own/zlib size on a plot-like image: %.2f\n", ratio);
+            if (w == 300 && kind == 1) CHECK(ratio < 2.0); /* flat areas must compress */
+        }
+        free(img);
+    }
+}
+
 static void test_bad_arguments(void) {
     unsigned char px[3] = {1, 2, 3};
     ds_error err;
@@ -115,6 +172,9 @@ static void test_bad_arguments(void) {
     CHECK(ds_png_write_rgb(at("z.png"), px, 1, 1, 2, NULL, &err) == DS_ERR_RANGE);
     ds_png_options o = ds_png_options_default();
     o.zlib_level = 10;
+    CHECK(ds_png_write_rgb(at("z.png"), px, 1, 1, 0, &o, &err) == DS_ERR_RANGE);
+    o = ds_png_options_default();
+    o.encoder = (ds_png_encoder)7;
     CHECK(ds_png_write_rgb(at("z.png"), px, 1, 1, 0, &o, &err) == DS_ERR_RANGE);
     CHECK(access(at("z.png"), F_OK) != 0);
 
@@ -247,7 +307,7 @@ static void test_read_conversions(void) {
 
 static void remove_all(void) {
     const char *names[] = {"a.png", "b.png", "c.png", "text.png", "full.png", "cut.png",
-                           "plainfile", "keep.png", "gray.png", "rgba.png", "pal.png"};
+                           "plainfile", "keep.png", "gray.png", "rgba.png", "pal.png", "e.png"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) remove(at(names[i]));
     ds_remove_temporaries(dir);
     CHECK(rmdir(dir) == 0); /* fails if anything unexpected was left behind */
@@ -260,6 +320,7 @@ int main(void) {
         return 1;
     }
     test_round_trip();
+    test_own_encoder();
     test_bad_arguments();
     test_failed_writes();
     test_read_conversions();

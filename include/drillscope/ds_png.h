@@ -12,6 +12,14 @@
 extern "C" {
 #endif
 
+typedef enum ds_png_encoder {
+    DS_PNG_ENCODER_RUNS = 0, /* drillscope's own deflate (runs and repeated rows,
+                              * dynamic Huffman codes): several times faster than
+                              * zlib on plots and frames, somewhat larger files */
+    DS_PNG_ENCODER_ZLIB      /* zlib at zlib_level, with filter and strategy */
+} ds_png_encoder;
+
+/* filter, zlib_level and strategy apply to DS_PNG_ENCODER_ZLIB */
 typedef enum ds_png_filter {
     DS_PNG_FILTER_NONE = 0,
     DS_PNG_FILTER_SUB,
@@ -28,6 +36,7 @@ typedef enum ds_png_strategy {
 } ds_png_strategy;
 
 typedef struct ds_png_options {
+    ds_png_encoder encoder;
     int zlib_level;           /* 0..9 */
     ds_png_filter filter;
     ds_png_strategy strategy;

@@ -1,5 +1,6 @@
 /* drillscope: command-line program; one subcommand per job. */
 #define _POSIX_C_SOURCE 200809L
+#include <malloc.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -46,6 +47,14 @@ static void usage(FILE *out) {
 int main(int argc, char **argv) {
     /* a file size limit must fail the write (EFBIG, reported), not kill us */
     signal(SIGXFSZ, SIG_IGN);
+    /* Every frame and figure frees and reallocates the same multi-megabyte
+     * buffers (llvmpipe's vertex storage, PNG data).  Above glibc's mmap
+     * threshold each one would come back as fresh pages, and a page fault
+     * costs ~10 us on these VMs: ~430 faults, ~5 ms per 1280x720 figure
+     * (perf stat -e page-faults).  Keeping such blocks in the heap reuses
+     * them. */
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
     if (argc < 2) {
         usage(stderr);
         return DS_EXIT_USAGE;

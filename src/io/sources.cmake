@@ -11,5 +11,6 @@ set(DS_IO_SOURCES
   src/io/units.c
   src/io/ini.c
   src/io/config.c
+  src/io/deflate.c
   src/io/png.c
 )

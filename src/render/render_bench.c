@@ -215,15 +215,23 @@ int ds_bench_render_base(FILE *out, ds_error *err) {
     if (rc == DS_OK) rc = bench_figure(out, panels, 0, rgb, path, err);
     if (rc == DS_OK) rc = bench_figure(out, panels, 4, rgb, path, err);
 
-    static const struct { const char *name; int level; ds_png_filter f; ds_png_strategy s; } enc[] = {
-        {"level 1, NONE, default strategy (default)", 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT},
-        {"level 1, NONE, Z_RLE", 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_RLE},
-        {"level 1, SUB, Z_RLE", 1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_RLE},
-        {"level 1, SUB, default strategy", 1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_DEFAULT},
-        {"level 6, adaptive filters (libpng default)", 6, DS_PNG_FILTER_ALL, DS_PNG_STRATEGY_DEFAULT},
+    static const struct {
+        const char *name;
+        ds_png_encoder e;
+        int level;
+        ds_png_filter f;
+        ds_png_strategy s;
+    } enc[] = {
+        {"own deflate (default)", DS_PNG_ENCODER_RUNS, 0, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT},
+        {"zlib level 1, NONE", DS_PNG_ENCODER_ZLIB, 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT},
+        {"zlib level 1, NONE, Z_RLE", DS_PNG_ENCODER_ZLIB, 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_RLE},
+        {"zlib level 1, SUB", DS_PNG_ENCODER_ZLIB, 1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_DEFAULT},
+        {"zlib level 6, adaptive filters (libpng default)", DS_PNG_ENCODER_ZLIB, 6,
+         DS_PNG_FILTER_ALL, DS_PNG_STRATEGY_DEFAULT},
     };
     for (size_t i = 0; i < sizeof enc / sizeof enc[0] && rc == DS_OK; i++) {
         ds_png_options o = ds_png_options_default();
+        o.encoder = enc[i].e;
         o.zlib_level = enc[i].level;
         o.filter = enc[i].f;
         o.strategy = enc[i].s;
@@ -234,7 +242,7 @@ int ds_bench_render_base(FILE *out, ds_error *err) {
             t[r] = ds_bench_now_ms() - t0;
         }
         if (rc == DS_OK)
-            fprintf(out, "render: PNG encode+write %dx%d %-43s %6.2f ms, %5ld KiB\n", FIG_W,
+            fprintf(out, "render: PNG encode+write %dx%d %-48s %6.2f ms, %5ld KiB\n", FIG_W,
                     FIG_H, enc[i].name, ds_bench_median(t, FRAMES), file_size(path) / 1024);
     }
     if (rc == DS_OK) rc = ds_png_write_rgb(path, rgb, FIG_W, FIG_H, 0, NULL, err);
