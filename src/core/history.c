@@ -20,29 +20,26 @@ static cubic hermite_cubic(double dt, double p0, double d0, double p1, double d1
 }
 
 /* Fills the interval cubics of node a, whose next sample is b. */
-static void build_interval(const ds_history *h, ds_hist_node *a, const ds_hist_node *b) {
-    const double dt = b->s.t - a->s.t;
+static void build_interval(ds_hist_node *a, const ds_hist_node *b) {
+    const double dt = b->t - a->t;
     if (!(dt > 0.0)) {
         a->dt = 0.0; /* left/right limits at an event: never interpolated */
         return;
     }
-    const double w = h->omega0, vw = h->v_over_w;
     a->dt = dt;
-    const cubic th = hermite_cubic(dt, a->theta, w + a->s.dphi, b->theta, w + b->s.dphi);
-    a->th[0] = th.c1;
-    a->th[1] = th.c2;
-    a->th[2] = th.c3;
-    const cubic z = hermite_cubic(dt, a->s.ub - vw * a->s.phi, a->s.dub - vw * a->s.dphi,
-                                  b->s.ub - vw * b->s.phi, b->s.dub - vw * b->s.dphi);
-    a->z[0] = z.c0;
-    a->z[1] = z.c1;
-    a->z[2] = z.c2;
-    a->z[3] = z.c3;
+    /* Hermite cubics from the end values and rates */
+    const double m0 = dt * a->dtheta, m1 = dt * b->dtheta, dtheta = b->theta - a->theta;
+    a->th[0] = m0;
+    a->th[1] = 3.0 * dtheta - 2.0 * m0 - m1;
+    a->th[2] = -2.0 * dtheta + m0 + m1;
+    const double n0 = dt * a->dz, n1 = dt * b->dz, dz = b->z - a->z;
+    a->zc[0] = n0;
+    a->zc[1] = 3.0 * dz - 2.0 * n0 - n1;
+    a->zc[2] = -2.0 * dz + n0 + n1;
     /* the inverse u(s), s = (theta - theta_a) / dtheta in [0, 1], as a
      * Hermite cubic with end slopes dtheta / theta_u clamped to [0, 3] (the
      * Fritsch-Carlson bound: monotone, so the guess stays in [0, 1]); it
      * is O(dt^4) off the root, so one Newton step usually ends the solve */
-    const double dtheta = b->theta - a->theta, m0 = th.c1, m1 = dt * (w + b->s.dphi);
     if (!(dtheta > 0.0)) {
         /* bit held still: only the end points are ever looked up */
         a->inv_dtheta = 0.0;
@@ -59,8 +56,14 @@ static void build_interval(const ds_history *h, ds_hist_node *a, const ds_hist_n
 
 /* The interval fields are filled when the next sample arrives. */
 static void set_node(const ds_history *h, ds_hist_node *n, const ds_hist_sample *s) {
-    n->s = *s;
+    const double vw = h->v_over_w;
+    n->t = s->t;
+    n->ub = s->ub;
+    n->dub = s->dub;
     n->theta = h->omega0 * s->t + s->phi;
+    n->dtheta = h->omega0 + s->dphi;
+    n->z = s->ub - vw * s->phi;
+    n->dz = s->dub - vw * s->dphi;
     n->dt = 0.0;
 }
 
@@ -105,7 +108,7 @@ int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
     if (replace_last && h->count >= 2) {
         ds_hist_node *last = node(h, h->count - 1);
         set_node(h, last, s);
-        build_interval(h, node(h, h->count - 2), last);
+        build_interval(node(h, h->count - 2), last);
         return 0;
     }
     /* drop samples no lookup can reach any more: keep the interval holding
@@ -120,40 +123,31 @@ int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
     if (h->count == h->cap && grow(h) != 0) return -1;
     ds_hist_node *n = node(h, h->count);
     set_node(h, n, s);
-    build_interval(h, node(h, h->count - 1), n);
+    build_interval(node(h, h->count - 1), n);
     h->count++;
     return 0;
+}
+
+double ds_history_solve_from(const ds_hist_node *a, double target, double u, double lo,
+                             double hi) {
+    const double f0 = a->theta - target, ftol = ds_history_ftol(target);
+    for (int iter = 1; iter < 60; iter++)
+        if (ds_history_newton(a, f0, ftol, &u, &lo, &hi)) break;
+    return u;
 }
 
 /* Finds u in [0,1] with theta(u) = target on the interval of node a
  * (theta_a <= target <= theta_b): Newton steps from the inverse
  * interpolant's guess, kept inside a shrinking bracket. */
 static double solve_interval(const ds_hist_node *a, double theta_b, double target) {
-    const double f0 = a->theta - target, f1 = theta_b - target;
-    if (f0 >= 0.0) return 0.0;
-    if (f1 <= 0.0) return 1.0;
-    const double c1 = a->th[0], c2 = a->th[1], c3 = a->th[2];
-    /* |f| below the rounding of theta itself cannot be improved */
-    const double ftol = 8.0 * 2.2e-16 * (fabs(target) + 1.0);
-    const double s = -f0 * a->inv_dtheta;
-    double lo = 0.0, hi = 1.0, u = s * (a->guess[0] + s * (a->guess[1] + s * a->guess[2]));
-    for (int iter = 0; iter < 60; iter++) {
-        double fu = f0 + u * (c1 + u * (c2 + u * c3));
-        if (fabs(fu) <= ftol) return u;
-        if (fu < 0.0) lo = u; else hi = u;
-        double df = c1 + u * (2.0 * c2 + u * 3.0 * c3);
-        double next = (df > 0.0) ? u - fu / df : 0.5 * (lo + hi);
-        if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
-        /* Newton converges quadratically: after a step below 1e-5 of the
-         * interval the remaining error is ~1e-10 of it times the cubic's
-         * curvature ratio, far below the Hermite interpolation error */
-        if (fabs(next - u) < 1e-5) return next;
-        u = next;
-    }
-    return u;
+    if (a->theta - target >= 0.0) return 0.0;
+    if (theta_b - target <= 0.0) return 1.0;
+    double u = ds_history_guess(a, target), lo = 0.0, hi = 1.0;
+    if (ds_history_newton(a, a->theta - target, ds_history_ftol(target), &u, &lo, &hi)) return u;
+    return ds_history_solve_from(a, target, u, lo, hi);
 }
 
-int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
+int ds_history_delay_search(ds_history *h, double theta_target, ds_delayed *out) {
     const double vw = h->v_over_w;
     if (theta_target < node(h, 0)->theta) {
         if (!h->nominal_kept) return -1; /* older than what is kept */
@@ -174,22 +168,14 @@ int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
     h->cursor = i;
     const ds_hist_node *a = node(h, i), *b = node(h, i + 1);
     if (!(a->dt > 0.0)) {
-        out->t = b->s.t;
-        out->z = b->s.ub - vw * b->s.phi;
+        out->t = b->t;
+        out->z = b->z;
         /* dz/dtheta = y'/theta' - v0/omega0, with y' = v0 + u_b'; at a point
          * where the bit is at rest both vanish together and y'/theta' -> 0 */
-        const double dtheta = h->omega0 + b->s.dphi;
-        out->dz_dtheta = dtheta > 1e-12 * h->omega0 ? (b->s.dub - vw * b->s.dphi) / dtheta : -vw;
+        out->dz_dtheta = b->dtheta > 1e-12 * h->omega0 ? b->dz / b->dtheta : -vw;
         return 0;
     }
-    const double u = solve_interval(a, b->theta, theta_target);
-    out->t = a->s.t + u * a->dt;
-    out->z = a->z[0] + u * (a->z[1] + u * (a->z[2] + u * a->z[3]));
-    /* dz/dtheta = (dz/du) / (dtheta/du); where the bit is at rest both
-     * vanish together, y'/theta' -> 0 and dz/dtheta -> -v0/omega0 */
-    const double dth = a->th[0] + u * (2.0 * a->th[1] + u * 3.0 * a->th[2]);
-    const double dz = a->z[1] + u * (2.0 * a->z[2] + u * 3.0 * a->z[3]);
-    out->dz_dtheta = dth > 1e-12 * h->omega0 * a->dt ? dz / dth : -vw;
+    ds_history_eval(h, a, solve_interval(a, b->theta, theta_target), out);
     return 0;
 }
 
@@ -213,13 +199,13 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
     }
     const ds_hist_node *a = node(h, lo), *b = node(h, hi);
     if (!(a->dt > 0.0)) {
-        *t = b->s.t;
-        *ub = b->s.ub;
+        *t = b->t;
+        *ub = b->ub;
         return 0;
     }
     const double u = solve_interval(a, b->theta, theta);
-    const cubic c = hermite_cubic(a->dt, a->s.ub, a->s.dub, b->s.ub, b->s.dub);
-    *t = a->s.t + u * a->dt;
+    const cubic c = hermite_cubic(a->dt, a->ub, a->dub, b->ub, b->dub);
+    *t = a->t + u * a->dt;
     *ub = c.c0 + u * (c.c1 + u * (c.c2 + u * c.c3));
     return 0;
 }

@@ -15,6 +15,7 @@
 #ifndef DS_CORE_HISTORY_H
 #define DS_CORE_HISTORY_H
 
+#include <math.h>
 #include <stddef.h>
 
 /* dimensionless perturbation coordinates of the bit at time t */
@@ -25,13 +26,14 @@ typedef struct ds_hist_sample {
 } ds_hist_sample;
 
 /* A kept sample and the interval from it to the next sample, as cubics in
- * u = (t - s.t) / dt over [0, 1] (filled when the next sample arrives). */
+ * u = (t - t_sample) / dt over [0, 1] (filled when the next sample arrives). */
 typedef struct ds_hist_node {
-    ds_hist_sample s;
-    double theta;      /* total bit angle omega0 t + phi_b at the sample */
-    double dt;         /* interval length; 0 at an event (left/right limits) */
-    double th[3];      /* theta(u) - theta = th[0] u + th[1] u^2 + th[2] u^3 */
-    double z[4];       /* z(u) = z[0] + z[1] u + z[2] u^2 + z[3] u^3 */
+    double t, ub, dub;     /* the sample's time, u_b and u_b' */
+    double theta, dtheta;  /* total bit angle omega0 t + phi_b and theta' */
+    double z, dz;          /* z = u_b - (v0/omega0) phi_b and z' */
+    double dt;             /* interval length; 0 at an event (left/right limits) */
+    double th[3];          /* theta(u) - theta = th[0] u + th[1] u^2 + th[2] u^3 */
+    double zc[3];          /* z(u) - z, likewise */
     /* first guess of u at an angle: the cubic Hermite interpolant of the
      * inverse, u ~ s (g[0] + s (g[1] + s g[2])), s = (theta - theta_a) inv_dtheta */
     double inv_dtheta;
@@ -67,8 +69,8 @@ int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last);
 
 /* Solves theta(t_d) = theta_target with the moving cursor.  Returns 0, or -1
  * if the target lies beyond the newest sample (the delay is shorter than the
- * step) or before what is kept. */
-int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out);
+ * step) or before what is kept.  (Inline below: one call per step.) */
+static inline int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out);
 
 /* The bit's axial perturbation u_b and time at a given angle, without moving
  * the cursor (for drawing).  Returns 0, or -1 outside the kept range. */
@@ -76,5 +78,81 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
 
 /* Oldest angle that can be looked up. */
 double ds_history_oldest_theta(const ds_history *h);
+
+/* ---- the delay lookup ------------------------------------------------------
+ * The common case is inline: the target lies strictly inside the cursor's
+ * interval or the next one (the delayed point moves about one interval per
+ * step) and the first Newton step from the guess ends the solve.  Anything
+ * else goes through the general search, with the same result. */
+
+/* One Newton step on theta(u) - target = f0 + u (th0 + u (th1 + u th2)),
+ * kept inside the bracket [lo, hi]; returns 1 when u has converged. */
+static inline int ds_history_newton(const ds_hist_node *a, double f0, double ftol, double *u,
+                                    double *lo, double *hi) {
+    const double c1 = a->th[0], c2 = a->th[1], c3 = a->th[2], x = *u;
+    const double fu = f0 + x * (c1 + x * (c2 + x * c3));
+    if (fabs(fu) <= ftol) return 1;
+    if (fu < 0.0) *lo = x; else *hi = x;
+    const double df = c1 + x * (2.0 * c2 + x * 3.0 * c3);
+    double next = (df > 0.0) ? x - fu / df : 0.5 * (*lo + *hi);
+    if (!(next >= *lo && next <= *hi)) next = 0.5 * (*lo + *hi);
+    *u = next;
+    /* Newton converges quadratically: after a step below 1e-5 of the
+     * interval the remaining error is ~1e-10 of it times the cubic's
+     * curvature ratio, far below the Hermite interpolation error */
+    return fabs(next - x) < 1e-5;
+}
+
+/* |f| below the rounding of theta itself cannot be improved */
+static inline double ds_history_ftol(double target) {
+    return 8.0 * 2.2e-16 * (fabs(target) + 1.0);
+}
+
+/* The first guess of u for theta_a < target < theta_b. */
+static inline double ds_history_guess(const ds_hist_node *a, double target) {
+    const double s = (target - a->theta) * a->inv_dtheta;
+    return s * (a->guess[0] + s * (a->guess[1] + s * a->guess[2]));
+}
+
+/* The delayed point at u on the interval of node a. */
+static inline void ds_history_eval(const ds_history *h, const ds_hist_node *a, double u,
+                                   ds_delayed *out) {
+    out->t = a->t + u * a->dt;
+    out->z = a->z + u * (a->zc[0] + u * (a->zc[1] + u * a->zc[2]));
+    /* dz/dtheta = (dz/du) / (dtheta/du); where the bit is at rest both
+     * vanish together, y'/theta' -> 0 and dz/dtheta -> -v0/omega0 */
+    const double dth = a->th[0] + u * (2.0 * a->th[1] + u * 3.0 * a->th[2]);
+    const double dz = a->zc[0] + u * (2.0 * a->zc[1] + u * 3.0 * a->zc[2]);
+    out->dz_dtheta = dth > 1e-12 * h->omega0 * a->dt ? dz / dth : -h->v_over_w;
+}
+
+/* Out of line: the general search, and the Newton iteration continued. */
+int ds_history_delay_search(ds_history *h, double theta_target, ds_delayed *out);
+double ds_history_solve_from(const ds_hist_node *a, double target, double u, double lo,
+                             double hi);
+
+static inline int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
+    size_t i = h->cursor;
+    if (i + 2 < h->count) {
+        const size_t mask = h->cap - 1;
+        const ds_hist_node *a = &h->buf[(h->head + i) & mask];
+        const ds_hist_node *b = &h->buf[(h->head + i + 1) & mask];
+        if (b->theta < theta_target) {
+            i++;
+            a = b;
+            b = &h->buf[(h->head + i + 1) & mask];
+        }
+        if (a->theta < theta_target && theta_target < b->theta && a->dt > 0.0) {
+            h->cursor = i;
+            double u = ds_history_guess(a, theta_target), lo = 0.0, hi = 1.0;
+            if (!ds_history_newton(a, a->theta - theta_target, ds_history_ftol(theta_target), &u,
+                                   &lo, &hi))
+                u = ds_history_solve_from(a, theta_target, u, lo, hi);
+            ds_history_eval(h, a, u, out);
+            return 0;
+        }
+    }
+    return ds_history_delay_search(h, theta_target, out);
+}
 
 #endif

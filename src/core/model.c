@@ -179,13 +179,14 @@ void ds_propagator_compute(const ds_model *m, ds_regime r, double h, ds_propagat
     Aug[nx * na + nx + 1] = h;
     Aug[(nx + 1) * na + nx + 2] = h;
     ds_la_expm(na, Aug, E);
+    memset(p, 0, sizeof *p);
     p->h = h;
     for (int i = 0; i < nx; i++) {
-        for (int j = 0; j < nx; j++) p->Phi[i * nx + j] = E[i * na + j];
+        for (int j = 0; j < nx; j++) p->Phi_col[j * DS_MAX_X + i] = E[i * na + j];
         /* w0(s) = z0 + z1 s + z2 s^2 needs w0(0)=z0, w1(0)=z1, w2(0)=2 z2 */
         p->g0[i] = E[i * na + nx];
         p->g1[i] = E[i * na + nx + 1];
-        p->g2[i] = 2.0 * E[i * na + nx + 2];
+        p->g2_h2[i] = 2.0 * E[i * na + nx + 2] / (h * h);
         p->gc[i] = E[i * na + nx + 3];
     }
 }

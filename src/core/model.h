@@ -74,11 +74,14 @@ static inline double ds_affine_eval(const ds_affine *a, const double *X, double 
 double ds_model_hold_bit(const ds_model *m, double *X);
 
 /* Exact propagator of one regime over a step h for inputs zhat(s) = z0 +
- * z1 s + z2 s^2 (0 <= s <= h):  X(h) = Phi X(0) + g0 z0 + g1 z1 + g2 z2 + gc. */
+ * z1 s + z2 s^2 (0 <= s <= h):  X(h) = Phi X(0) + g0 z0 + g1 z1 + g2 z2 + gc.
+ * Phi is stored by columns (column j at Phi_col[j * DS_MAX_X]) so that the
+ * product is a sum of scaled columns, which vectorises; the step computes
+ * z2 h^2 directly, so g2 comes divided by h^2 (g2_h2). */
 typedef struct ds_propagator {
     double h;
-    double Phi[DS_MAX_X * DS_MAX_X];
-    double g0[DS_MAX_X], g1[DS_MAX_X], g2[DS_MAX_X], gc[DS_MAX_X];
+    double Phi_col[DS_MAX_X * DS_MAX_X];
+    double g0[DS_MAX_X], g1[DS_MAX_X], g2_h2[DS_MAX_X], gc[DS_MAX_X];
 } ds_propagator;
 
 void ds_propagator_compute(const ds_model *m, ds_regime r, double h, ds_propagator *p);

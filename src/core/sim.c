@@ -348,8 +348,9 @@ static int push_history(ds_sim *s, double tau, const double *X) {
     return ds_history_push(&s->hist, &hs, replace);
 }
 
-/* Delayed input at the bit angle theta: zhat, dz/dtheta there, tau_d. */
-static int delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
+/* Delayed input at the bit angle theta: zhat, dz/dtheta there, tau_d
+ * (inline: once per step, and the predicted state stays in registers). */
+static inline __attribute__((always_inline)) int delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
     ds_delayed d;
     if (ds_history_delay(&s->hist, theta - s->blade, &d) != 0) return -1;
     *zhat = d.z;
@@ -375,15 +376,16 @@ typedef struct dense {
     ds_model_kind kind;
 } dense;
 
+/* zhat over the step is z0 + dz0 s + (z2h2 / h^2) s^2 */
 static void dense_init(dense *d, const ds_sim *s, double h, const double *X0, const double *X1,
-                       double z0, double dz0, double z2, double zend) {
+                       double z0, double dz0, double z2h2, double zend) {
     d->h = h;
     d->X0 = X0;
     d->X1 = X1;
     d->kind = s->model.kind;
     d->z0 = z0;
     d->z1 = dz0;
-    d->z2 = z2;
+    d->z2 = z2h2 / (h * h);
     derivative(&s->model, s->regime, X0, z0, d->dX0);
     derivative(&s->model, s->regime, X1, zend, d->dX1);
 }
@@ -566,22 +568,20 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     const double dz0 = s->zslope * (m->g.omega0 + s->X[bit_rot(k)]);
     double X1[DS_MAX_X];
     /* predictor: exact response to the linear part of the input */
-    for (int i = 0; i < nx; i++) {
-        double v = P->gc[i] + P->g0[i] * z0 + P->g1[i] * dz0;
-        for (int j = 0; j < nx; j++) v += P->Phi[i * nx + j] * s->X[j];
-        X1[i] = v;
-    }
+    for (int i = 0; i < nx; i++) X1[i] = P->gc[i] + P->g0[i] * z0 + P->g1[i] * dz0;
+    for (int j = 0; j < nx; j++)
+        for (int i = 0; i < nx; i++) X1[i] += P->Phi_col[j * DS_MAX_X + i] * s->X[j];
     double z1, slope1, tau_d1;
     if (delayed_input(s, m->g.omega0 * (tau0 + h) + X1[ds_model_it(k)], &z1, &slope1, &tau_d1) !=
         0)
         return delay_failure(s, err);
-    /* corrector: the quadratic term through the delayed value at the end */
-    const double z2 = (z1 - z0 - dz0 * h) / (h * h);
-    for (int i = 0; i < nx; i++) X1[i] += P->g2[i] * z2;
+    /* corrector: the quadratic term through the delayed value at the end,
+     * z2 = e / h^2 */
+    const double e = z1 - z0 - dz0 * h;
+    for (int i = 0; i < nx; i++) X1[i] += P->g2_h2[i] * e;
     /* the correction moves the angle by O(h^3): follow it to first order
      * (the second-order remainder is far below the step's error) */
-    const double dtheta_corr = P->g2[ds_model_it(k)] * z2;
-    z1 += slope1 * dtheta_corr;
+    z1 += slope1 * (P->g2_h2[ds_model_it(k)] * e);
     double sum = 0.0;
     for (int i = 0; i < nx; i++) sum += X1[i];
     if (!isfinite(sum) || !isfinite(z1))
@@ -607,7 +607,7 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
                 continue;
             }
             if (!have_dense) {
-                dense_init(&d, s, h, s->X, X1, z0, dz0, z2, z1);
+                dense_init(&d, s, h, s->X, X1, z0, dz0, e, z1);
                 have_dense = 1;
             }
             double sigma = locate(s, &d, ev, s->armed[j] ? 0.0 : EVENT_TOL);
@@ -620,7 +620,7 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
 
     if (first == EV_NONE) {
         if (s->opt.on_sample && (double)s->next_sample * s->sample_dt <= tau0 + h) {
-            dense_init(&d, s, h, s->X, X1, z0, dz0, z2, z1);
+            dense_init(&d, s, h, s->X, X1, z0, dz0, e, z1);
             emit_samples(s, &d, tau0, tau0 + h, s->tau_d, tau_d1);
         }
         accumulate_k(s, k, r, tau0, s->X, z0, tau0 + h, X1, z1);
