@@ -5,10 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* cap is a power of two, so the ring index is a mask, not a division */
-static ds_hist_node *node(const ds_history *h, size_t i) {
-    return &h->buf[(h->head + i) & (h->cap - 1)];
-}
+static ds_hist_node *node(const ds_history *h, size_t i) { return ds_history_node(h, i); }
 
 /* A cubic on one interval in monomial form, c0 + c1 u + c2 u^2 + c3 u^3
  * over u in [0, 1], from Hermite end values and time derivatives. */
@@ -17,54 +14,6 @@ typedef struct cubic { double c0, c1, c2, c3; } cubic;
 static cubic hermite_cubic(double dt, double p0, double d0, double p1, double d1) {
     const double m0 = d0 * dt, m1 = d1 * dt, dp = p1 - p0;
     return (cubic){p0, m0, 3.0 * dp - 2.0 * m0 - m1, -2.0 * dp + m0 + m1};
-}
-
-/* Fills the interval cubics of node a, whose next sample is b. */
-static void build_interval(ds_hist_node *a, const ds_hist_node *b) {
-    const double dt = b->t - a->t;
-    if (!(dt > 0.0)) {
-        a->dt = 0.0; /* left/right limits at an event: never interpolated */
-        return;
-    }
-    a->dt = dt;
-    /* Hermite cubics from the end values and rates */
-    const double m0 = dt * a->dtheta, m1 = dt * b->dtheta, dtheta = b->theta - a->theta;
-    a->th[0] = m0;
-    a->th[1] = 3.0 * dtheta - 2.0 * m0 - m1;
-    a->th[2] = -2.0 * dtheta + m0 + m1;
-    const double n0 = dt * a->dz, n1 = dt * b->dz, dz = b->z - a->z;
-    a->zc[0] = n0;
-    a->zc[1] = 3.0 * dz - 2.0 * n0 - n1;
-    a->zc[2] = -2.0 * dz + n0 + n1;
-    /* the inverse u(s), s = (theta - theta_a) / dtheta in [0, 1], as a
-     * Hermite cubic with end slopes dtheta / theta_u clamped to [0, 3] (the
-     * Fritsch-Carlson bound: monotone, so the guess stays in [0, 1]); it
-     * is O(dt^4) off the root, so one Newton step usually ends the solve */
-    if (!(dtheta > 0.0)) {
-        /* bit held still: only the end points are ever looked up */
-        a->inv_dtheta = 0.0;
-        a->guess[0] = a->guess[1] = a->guess[2] = 0.0;
-        return;
-    }
-    const double p0 = 3.0 * m0 > dtheta ? dtheta / m0 : 3.0;
-    const double p1 = 3.0 * m1 > dtheta ? dtheta / m1 : 3.0;
-    a->inv_dtheta = 1.0 / dtheta;
-    a->guess[0] = p0;
-    a->guess[1] = 3.0 - 2.0 * p0 - p1;
-    a->guess[2] = p0 + p1 - 2.0;
-}
-
-/* The interval fields are filled when the next sample arrives. */
-static void set_node(const ds_history *h, ds_hist_node *n, const ds_hist_sample *s) {
-    const double vw = h->v_over_w;
-    n->t = s->t;
-    n->ub = s->ub;
-    n->dub = s->dub;
-    n->theta = h->omega0 * s->t + s->phi;
-    n->dtheta = h->omega0 + s->dphi;
-    n->z = s->ub - vw * s->phi;
-    n->dz = s->dub - vw * s->dphi;
-    n->dt = 0.0;
 }
 
 int ds_history_init(ds_history *h, double omega0, double v0, double keep_angle,
@@ -81,7 +30,7 @@ int ds_history_init(ds_history *h, double omega0, double v0, double keep_angle,
     /* the nominal motion up to t = 0, then the (perturbed) start */
     ds_hist_sample left = h->before;
     left.t = start->t;
-    set_node(h, &h->buf[0], &left);
+    ds_history_set_node(h, &h->buf[0], &left);
     h->count = 1;
     h->nominal_kept = 1;
     return ds_history_push(h, start, 0);
@@ -92,7 +41,7 @@ void ds_history_free(ds_history *h) {
     h->buf = NULL;
 }
 
-static int grow(ds_history *h) {
+int ds_history_grow(ds_history *h) {
     size_t cap = h->cap * 2;
     ds_hist_node *nb = malloc(cap * sizeof *nb);
     if (!nb) return -1;
@@ -101,30 +50,6 @@ static int grow(ds_history *h) {
     h->buf = nb;
     h->cap = cap;
     h->head = 0;
-    return 0;
-}
-
-int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
-    if (replace_last && h->count >= 2) {
-        ds_hist_node *last = node(h, h->count - 1);
-        set_node(h, last, s);
-        build_interval(node(h, h->count - 2), last);
-        return 0;
-    }
-    /* drop samples no lookup can reach any more: keep the interval holding
-     * the cursor and everything within keep_angle of the newest sample */
-    const double oldest_needed = h->omega0 * s->t + s->phi - h->keep_angle;
-    while (h->count > 2 && h->cursor > 0 && node(h, 1)->theta < oldest_needed) {
-        h->head = (h->head + 1) & (h->cap - 1);
-        h->count--;
-        h->nominal_kept = 0;
-        h->cursor--;
-    }
-    if (h->count == h->cap && grow(h) != 0) return -1;
-    ds_hist_node *n = node(h, h->count);
-    set_node(h, n, s);
-    build_interval(node(h, h->count - 1), n);
-    h->count++;
     return 0;
 }
 

@@ -64,8 +64,8 @@ void ds_history_free(ds_history *h);
 /* Appends a sample (time not before the newest).  With replace_last, the
  * newest sample is overwritten instead: used while the bit is held still, when
  * the motion is linear and its end points describe it exactly.  Returns 0 or
- * -1 when memory runs out. */
-int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last);
+ * -1 when memory runs out.  (Inline below: one call per step.) */
+static inline int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last);
 
 /* Solves theta(t_d) = theta_target with the moving cursor.  Returns 0, or -1
  * if the target lies beyond the newest sample (the delay is shorter than the
@@ -78,6 +78,88 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
 
 /* Oldest angle that can be looked up. */
 double ds_history_oldest_theta(const ds_history *h);
+
+/* ---- the push ----------------------------------------------------------- */
+
+/* cap is a power of two, so the ring index is a mask, not a division */
+static inline ds_hist_node *ds_history_node(const ds_history *h, size_t i) {
+    return &h->buf[(h->head + i) & (h->cap - 1)];
+}
+
+/* Fills the interval cubics of node a, whose next sample is b. */
+static inline void ds_history_build_interval(ds_hist_node *a, const ds_hist_node *b) {
+    const double dt = b->t - a->t;
+    if (!(dt > 0.0)) {
+        a->dt = 0.0; /* left/right limits at an event: never interpolated */
+        return;
+    }
+    a->dt = dt;
+    /* Hermite cubics from the end values and rates */
+    const double m0 = dt * a->dtheta, m1 = dt * b->dtheta, dtheta = b->theta - a->theta;
+    a->th[0] = m0;
+    a->th[1] = 3.0 * dtheta - 2.0 * m0 - m1;
+    a->th[2] = -2.0 * dtheta + m0 + m1;
+    const double n0 = dt * a->dz, n1 = dt * b->dz, dz = b->z - a->z;
+    a->zc[0] = n0;
+    a->zc[1] = 3.0 * dz - 2.0 * n0 - n1;
+    a->zc[2] = -2.0 * dz + n0 + n1;
+    /* the inverse u(s), s = (theta - theta_a) / dtheta in [0, 1], as a
+     * Hermite cubic with end slopes dtheta / theta_u clamped to [0, 3] (the
+     * Fritsch-Carlson bound: monotone, so the guess stays in [0, 1]); it
+     * is O(dt^4) off the root, so one Newton step usually ends the solve */
+    if (!(dtheta > 0.0)) {
+        /* bit held still: only the end points are ever looked up */
+        a->inv_dtheta = 0.0;
+        a->guess[0] = a->guess[1] = a->guess[2] = 0.0;
+        return;
+    }
+    const double p0 = 3.0 * m0 > dtheta ? dtheta / m0 : 3.0;
+    const double p1 = 3.0 * m1 > dtheta ? dtheta / m1 : 3.0;
+    a->inv_dtheta = 1.0 / dtheta;
+    a->guess[0] = p0;
+    a->guess[1] = 3.0 - 2.0 * p0 - p1;
+    a->guess[2] = p0 + p1 - 2.0;
+}
+
+/* The interval fields are filled when the next sample arrives. */
+static inline void ds_history_set_node(const ds_history *h, ds_hist_node *n, const ds_hist_sample *s) {
+    const double vw = h->v_over_w;
+    n->t = s->t;
+    n->ub = s->ub;
+    n->dub = s->dub;
+    n->theta = h->omega0 * s->t + s->phi;
+    n->dtheta = h->omega0 + s->dphi;
+    n->z = s->ub - vw * s->phi;
+    n->dz = s->dub - vw * s->dphi;
+    n->dt = 0.0;
+}
+
+/* Doubles the ring buffer (out of line: rare).  Returns 0 or -1. */
+int ds_history_grow(ds_history *h);
+
+static inline int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
+    if (replace_last && h->count >= 2) {
+        ds_hist_node *last = ds_history_node(h, h->count - 1);
+        ds_history_set_node(h, last, s);
+        ds_history_build_interval(ds_history_node(h, h->count - 2), last);
+        return 0;
+    }
+    /* drop samples no lookup can reach any more: keep the interval holding
+     * the cursor and everything within keep_angle of the newest sample */
+    const double oldest_needed = h->omega0 * s->t + s->phi - h->keep_angle;
+    while (h->count > 2 && h->cursor > 0 && ds_history_node(h, 1)->theta < oldest_needed) {
+        h->head = (h->head + 1) & (h->cap - 1);
+        h->count--;
+        h->nominal_kept = 0;
+        h->cursor--;
+    }
+    if (h->count == h->cap && ds_history_grow(h) != 0) return -1;
+    ds_hist_node *n = ds_history_node(h, h->count);
+    ds_history_set_node(h, n, s);
+    ds_history_build_interval(ds_history_node(h, h->count - 1), n);
+    h->count++;
+    return 0;
+}
 
 /* ---- the delay lookup ------------------------------------------------------
  * The common case is inline: the target lies strictly inside the cursor's
