@@ -122,7 +122,8 @@ static inline void ds_history_build_interval(ds_hist_node *a, const ds_hist_node
 }
 
 /* The interval fields are filled when the next sample arrives. */
-static inline void ds_history_set_node(const ds_history *h, ds_hist_node *n, const ds_hist_sample *s) {
+static inline void ds_history_set_node(const ds_history *h, ds_hist_node *n,
+                                       const ds_hist_sample *s) {
     const double vw = h->v_over_w;
     n->t = s->t;
     n->ub = s->ub;

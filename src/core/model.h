@@ -79,9 +79,10 @@ double ds_model_hold_bit(const ds_model *m, double *X);
  * product is a sum of scaled columns, which vectorises; the step computes
  * z2 h^2 directly, so g2 comes divided by h^2 (g2_h2). */
 typedef struct ds_propagator {
-    double h;
-    double Phi_col[DS_MAX_X * DS_MAX_X];
+    /* aligned columns: SSE2 can multiply them straight from memory */
+    _Alignas(16) double Phi_col[DS_MAX_X * DS_MAX_X];
     double g0[DS_MAX_X], g1[DS_MAX_X], g2_h2[DS_MAX_X], gc[DS_MAX_X];
+    double h;
 } ds_propagator;
 
 void ds_propagator_compute(const ds_model *m, ds_regime r, double h, ds_propagator *p);

@@ -11,9 +11,11 @@
  *  - the stiff parts (bit/rock spring n psi, tool spring, helix coupling nu)
  *    cost no accuracy and impose no step limit, so the step is set by how
  *    smooth the delayed input is, i.e. by the delay, not by the stiffest mode;
- *  - a step is one 6x6 matrix-vector product and one history lookup
- *    (~80-130 ns measured, `drillscope bench`), against four right-hand
- *    sides and four lookups for RK4;
+ *  - a step is one 6x6 matrix-vector product and one history lookup,
+ *    against four right-hand sides and four lookups for RK4.  Measured
+ *    (ast_50, bm_50): ~770 and ~580 instructions per step (callgrind),
+ *    ~69 and ~47 ns per step (`drillscope bench`, best of 5 on a shared
+ *    2-core x86-64 VM), switches, history and averages included;
  *  - it is third order (local error O(h^4) from the quadratic input), which
  *    the convergence test measures.
  * Switches (stick, slip, lift-off, landing, torsional stick and slip, bit
@@ -350,7 +352,8 @@ static int push_history(ds_sim *s, double tau, const double *X) {
 
 /* Delayed input at the bit angle theta: zhat, dz/dtheta there, tau_d
  * (inline: once per step, and the predicted state stays in registers). */
-static inline __attribute__((always_inline)) int delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
+static inline __attribute__((always_inline)) int
+delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
     ds_delayed d;
     if (ds_history_delay(&s->hist, theta - s->blade, &d) != 0) return -1;
     *zhat = d.z;
