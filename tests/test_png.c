@@ -109,6 +109,18 @@ static void test_round_trip(void) {
     CHECK(count_entries(dir, ".tmp-drillscope-") == 0);
 }
 
+static int same_bytes(const char *a, const char *b) {
+    char *x = NULL, *y = NULL;
+    size_t nx = 0, ny = 0;
+    ds_error err;
+    int ok = ds_file_read(a, (size_t)1 << 26, &x, &nx, &err) == DS_OK &&
+             ds_file_read(b, (size_t)1 << 26, &y, &ny, &err) == DS_OK && nx == ny &&
+             memcmp(x, y, nx) == 0;
+    free(x);
+    free(y);
+    return ok;
+}
+
 /* Writes img with the own encoder and with zlib; both must read back exact.
  * Returns the own encoder's size over zlib level 1's. */
 static double both_encoders(const unsigned char *img, int w, int h, int stride) {
@@ -127,6 +139,13 @@ static double both_encoders(const unsigned char *img, int w, int h, int stride) 
     free(rgb);
     struct stat own, ref;
     stat(at("e.png"), &own);
+    /* bands compressed on several threads: the same bytes */
+    for (int threads = 2; threads <= 8; threads *= 2) {
+        ds_png_options ot = o;
+        ot.threads = threads;
+        CHECK(ds_png_write_rgb(at("t.png"), img, w, h, stride, &ot, &err) == DS_OK);
+        CHECK(same_bytes(at("e.png"), at("t.png")));
+    }
     o.encoder = DS_PNG_ENCODER_ZLIB;
     CHECK(ds_png_write_rgb(at("e.png"), img, w, h, stride, &o, &err) == DS_OK);
     stat(at("e.png"), &ref);
@@ -139,7 +158,7 @@ static double both_encoders(const unsigned char *img, int w, int h, int stride) 
  * above), and all read back exact by libpng/zlib. */
 static void test_own_encoder(void) {
     unsigned int seed = 7;
-    const int sizes[][2] = {{1, 1}, {1, 40}, {2, 1}, {3, 3}, {37, 23}, {300, 200}, {11000, 3}};
+    const int sizes[][2] = {{1, 1}, {1, 40}, {2, 1}, {3, 3}, {37, 23}, {300, 200}, {40, 800}, {11000, 3}};
     for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
         int w = sizes[k][0], h = sizes[k][1], stride = w * 3 + (int)(k % 3);
         unsigned char *img = calloc((size_t)stride * (size_t)h, 1);
@@ -175,6 +194,9 @@ static void test_bad_arguments(void) {
     CHECK(ds_png_write_rgb(at("z.png"), px, 1, 1, 0, &o, &err) == DS_ERR_RANGE);
     o = ds_png_options_default();
     o.encoder = (ds_png_encoder)7;
+    CHECK(ds_png_write_rgb(at("z.png"), px, 1, 1, 0, &o, &err) == DS_ERR_RANGE);
+    o = ds_png_options_default();
+    o.threads = 0;
     CHECK(ds_png_write_rgb(at("z.png"), px, 1, 1, 0, &o, &err) == DS_ERR_RANGE);
     CHECK(access(at("z.png"), F_OK) != 0);
 
@@ -307,7 +329,7 @@ static void test_read_conversions(void) {
 
 static void remove_all(void) {
     const char *names[] = {"a.png", "b.png", "c.png", "text.png", "full.png", "cut.png",
-                           "plainfile", "keep.png", "gray.png", "rgba.png", "pal.png", "e.png"};
+                           "plainfile", "keep.png", "gray.png", "rgba.png", "pal.png", "e.png", "t.png"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) remove(at(names[i]));
     ds_remove_temporaries(dir);
     CHECK(rmdir(dir) == 0); /* fails if anything unexpected was left behind */

@@ -37,6 +37,9 @@ typedef enum ds_png_strategy {
 
 typedef struct ds_png_options {
     ds_png_encoder encoder;
+    int threads;              /* own encoder: threads for one image, 1..64 (the
+                               * file's bytes do not depend on it); default:
+                               * one per CPU, at most 8 */
     int zlib_level;           /* 0..9 */
     ds_png_filter filter;
     ds_png_strategy strategy;

@@ -14,6 +14,7 @@
  * of the time. */
 #include "io/deflate.h"
 
+#include <pthread.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -213,17 +214,10 @@ static int dist_code(size_t d) {
     return c;
 }
 
-/* One block: Huffman codes from the symbols' frequencies, header, symbols. */
-static void write_block(writer *w, const symbol *s, int ns, const tables *t, int final) {
-    uint32_t lf[NLIT] = {0}, df[NDIST] = {0};
-    for (int i = 0; i < ns; i++) {
-        if (s[i].len == 0) {
-            lf[s[i].value]++;
-        } else {
-            lf[257 + t->len_sym[s[i].len]]++;
-            df[t->dist_sym[s[i].value]]++;
-        }
-    }
+/* One block: Huffman codes from the symbols' frequencies (counted as the
+ * symbols were made), header, symbols. */
+static void write_block(writer *w, const symbol *s, int ns, const tables *t, uint32_t *lf,
+                        const uint32_t *df, int final) {
     lf[256] = 1;
     uint8_t ll[NLIT + NDIST];
     code lc[NLIT], dc[NDIST];
@@ -285,26 +279,28 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, int
         put(w, cc[rle[i]].bits, cc[rle[i]].len);
         if (rle[i] >= 16) put(w, extra[i], RLE_EXTRA_BITS[rle[i] - 16]);
     }
-    /* a match's length and distance are constant per (len, candidate): the
-     * distance part is looked up once per candidate */
-    code dist_code_of[2];
-    uint32_t dist_extra[2];
-    int dist_extra_bits[2];
+    /* a match is two writes: length code with its extra bits, distance
+     * code with its extra bits (both fit 32 bits), looked up per length
+     * and per candidate */
+    uint32_t len_bits[MAX_MATCH + 1], dist_bits[2];
+    uint8_t len_n[MAX_MATCH + 1], dist_n[2];
+    for (int l = MIN_MATCH; l <= MAX_MATCH; l++) {
+        int ls = t->len_sym[l];
+        const code *c = &lc[257 + ls];
+        len_bits[l] = c->bits | (uint32_t)(l - LEN_BASE[ls]) << c->len;
+        len_n[l] = (uint8_t)(c->len + LEN_EXTRA[ls]);
+    }
     for (int k = 0; k < 2; k++) {
         int dsym = t->dist_sym[k];
-        dist_code_of[k] = dc[dsym];
-        dist_extra[k] = (uint32_t)(t->dist[k] - DIST_BASE[dsym]);
-        dist_extra_bits[k] = DIST_EXTRA[dsym];
+        dist_bits[k] = dc[dsym].bits | (uint32_t)(t->dist[k] - DIST_BASE[dsym]) << dc[dsym].len;
+        dist_n[k] = (uint8_t)(dc[dsym].len + DIST_EXTRA[dsym]);
     }
     for (int i = 0; i < ns; i++) {
         if (s[i].len == 0) {
             put(w, lc[s[i].value].bits, lc[s[i].value].len);
         } else {
-            int ls = t->len_sym[s[i].len], k = s[i].value;
-            put(w, lc[257 + ls].bits, lc[257 + ls].len);
-            put(w, (uint32_t)(s[i].len - LEN_BASE[ls]), LEN_EXTRA[ls]);
-            put(w, dist_code_of[k].bits, dist_code_of[k].len);
-            put(w, dist_extra[k], dist_extra_bits[k]);
+            put(w, len_bits[s[i].len], len_n[s[i].len]);
+            put(w, dist_bits[s[i].value], dist_n[s[i].value]);
         }
     }
     put(w, lc[256].bits, lc[256].len);
@@ -318,57 +314,69 @@ typedef struct lz {
     symbol *sym;
     int ns;
     const tables *t;
+    uint32_t lf[NLIT], df[NDIST]; /* this block's symbol frequencies */
 } lz;
 
 static void emit(lz *z, uint16_t len, uint8_t value, int final) {
     z->sym[z->ns].len = len;
     z->sym[z->ns].value = value;
+    if (len == 0) {
+        z->lf[value]++;
+    } else {
+        z->lf[257 + z->t->len_sym[len]]++;
+        z->df[z->t->dist_sym[value]]++;
+    }
     if (++z->ns == BLOCK_SYMBOLS || final) {
-        write_block(&z->w, z->sym, z->ns, z->t, final);
+        write_block(&z->w, z->sym, z->ns, z->t, z->lf, z->df, final);
         z->ns = 0;
+        memset(z->lf, 0, sizeof z->lf);
+        memset(z->df, 0, sizeof z->df);
     }
 }
 
-int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride,
-                     unsigned char **out, size_t *out_len) {
-    *out = NULL;
-    *out_len = 0;
-    const size_t row = (size_t)width * 3 + 1; /* a scanline in the stream */
-    const int bytes = width * 3;
-    tables t;
-    for (int l = MIN_MATCH, c = 0; l <= MAX_MATCH; l++) {
-        while (c + 1 < 29 && LEN_BASE[c + 1] <= l) c++;
-        t.len_sym[l] = (uint8_t)c;
-    }
-    t.dist[0] = 3;
-    t.dist[1] = row;
-    t.dist_sym[0] = dist_code(3);
-    t.dist_sym[1] = dist_code(row);
+/* A band of rows, compressed on its own: bands are cut at fixed rows (so
+ * the bytes do not depend on the number of threads) and joined as one
+ * stream.  A band may match the row above it, which the decoder already
+ * has; every band but the last ends on a byte boundary (an empty stored
+ * block, as zlib's Z_SYNC_FLUSH does). */
+typedef struct band {
+    const unsigned char *rgb; /* the whole image */
+    const tables *t;
+    int width, y0, y1, last;
+    size_t stride;
+    unsigned char *out; /* malloc'd */
+    size_t len;
+    uLong adler; /* of this band's stream bytes */
+    int failed;
+} band;
+
+static void encode_band(band *b) {
+    const int bytes = b->width * 3;
+    const size_t row = (size_t)bytes + 1;
     const int above_ok = row <= WINDOW;
-    lz z = {{0}, malloc(sizeof(symbol) * BLOCK_SYMBOLS), 0, &t};
-    if (!z.sym || !reserve(&z.w, row * (size_t)height / 8 + 1024)) {
+    lz z = {{0}, malloc(sizeof(symbol) * BLOCK_SYMBOLS), 0, b->t, {0}, {0}};
+    if (!z.sym || !reserve(&z.w, row * (size_t)(b->y1 - b->y0) / 8 + 1024)) {
         free(z.sym);
         free(z.w.buf);
-        return -1;
+        b->failed = 1;
+        return;
     }
-    z.w.buf[0] = 0x78; /* deflate, 32 KiB window */
-    z.w.buf[1] = 0x01; /* fastest; (0x78 * 256 + 0x01) % 31 == 0 */
-    z.w.len = 2;
     uLong adler = adler32(0L, Z_NULL, 0);
     static const unsigned char FILTER_NONE = 0;
-    for (int y = 0; y < height && !z.w.failed; y++) {
-        const unsigned char *r = rgb + (size_t)y * stride;
-        const unsigned char *up = y > 0 && above_ok ? r - stride : NULL;
-        const int last_row = y == height - 1;
+    for (int y = b->y0; y < b->y1 && !z.w.failed; y++) {
+        const unsigned char *r = b->rgb + (size_t)y * b->stride;
+        const unsigned char *up = y > 0 && above_ok ? r - b->stride : NULL;
+        const int final = b->last && y == b->y1 - 1;
         adler = adler32_z(adler32_z(adler, &FILTER_NONE, 1), r, (size_t)bytes);
         int i = 0; /* pixel bytes done */
         /* the filter byte: with the row above, as one match */
-        int l1 = up ? 1 + match_length_rows(r, up, bytes < MAX_MATCH - 1 ? bytes : MAX_MATCH - 1) : 0;
+        int l1 = up ? 1 + match_length_rows(r, up, bytes < MAX_MATCH - 1 ? bytes : MAX_MATCH - 1)
+                    : 0;
         if (l1 >= MIN_MATCH) {
             i = l1 - 1;
-            emit(&z, (uint16_t)l1, 1, last_row && i == bytes);
+            emit(&z, (uint16_t)l1, 1, final && i == bytes);
         } else {
-            emit(&z, 0, 0, last_row && bytes == 0);
+            emit(&z, 0, 0, 0);
         }
         while (i < bytes) {
             int max = bytes - i < MAX_MATCH ? bytes - i : MAX_MATCH;
@@ -378,21 +386,107 @@ int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t str
                 int k = l1 > l0; /* the nearer distance on a tie: fewer extra bits */
                 int l = k ? l1 : l0;
                 i += l;
-                emit(&z, (uint16_t)l, (uint8_t)k, last_row && i == bytes);
+                emit(&z, (uint16_t)l, (uint8_t)k, final && i == bytes);
             } else {
-                emit(&z, 0, r[i], last_row && i + 1 == bytes);
+                emit(&z, 0, r[i], final && i + 1 == bytes);
                 i++;
             }
         }
     }
+    if (!b->last && z.ns > 0 && !z.w.failed)
+        write_block(&z.w, z.sym, z.ns, z.t, z.lf, z.df, 0);
     free(z.sym);
     if (z.w.failed || !reserve(&z.w, 16)) {
         free(z.w.buf);
-        return -1;
+        b->failed = 1;
+        return;
     }
+    if (!b->last) put(&z.w, 0, 3); /* empty stored block: BFINAL 0, BTYPE 00 */
     flush_bits(&z.w);
-    for (int sh = 24; sh >= 0; sh -= 8) z.w.buf[z.w.len++] = (unsigned char)(adler >> sh);
-    *out = z.w.buf;
-    *out_len = z.w.len;
-    return 0;
+    if (!b->last) {
+        static const unsigned char LEN_NLEN[4] = {0x00, 0x00, 0xff, 0xff};
+        memcpy(z.w.buf + z.w.len, LEN_NLEN, 4);
+        z.w.len += 4;
+    }
+    b->out = z.w.buf;
+    b->len = z.w.len;
+    b->adler = adler;
+}
+
+typedef struct band_run {
+    band *first;
+    int n;
+} band_run;
+
+static void *band_thread(void *arg) {
+    const band_run *r = arg;
+    for (int k = 0; k < r->n; k++) encode_band(r->first + k);
+    return NULL;
+}
+
+enum { MAX_BANDS = 8, BAND_ROWS = 96 };
+
+int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride,
+                     int threads, unsigned char **out, size_t *out_len) {
+    *out = NULL;
+    *out_len = 0;
+    const size_t row = (size_t)width * 3 + 1; /* a scanline in the stream */
+    tables t;
+    for (int l = MIN_MATCH, c = 0; l <= MAX_MATCH; l++) {
+        while (c + 1 < 29 && LEN_BASE[c + 1] <= l) c++;
+        t.len_sym[l] = (uint8_t)c;
+    }
+    t.dist[0] = 3;
+    t.dist[1] = row;
+    t.dist_sym[0] = dist_code(3);
+    t.dist_sym[1] = dist_code(row);
+
+    int nb = height / BAND_ROWS;
+    nb = nb < 1 ? 1 : nb > MAX_BANDS ? MAX_BANDS : nb;
+    band bands[MAX_BANDS];
+    for (int k = 0; k < nb; k++)
+        bands[k] = (band){rgb, &t, width, (int)((long long)height * k / nb),
+                          (int)((long long)height * (k + 1) / nb), k == nb - 1, stride,
+                          NULL, 0, 0, 0};
+    /* threads take contiguous runs of bands; this thread takes the first */
+    int nt = threads < 1 ? 1 : threads > nb ? nb : threads;
+    pthread_t tid[MAX_BANDS];
+    int started[MAX_BANDS] = {0};
+    band_run runs[MAX_BANDS];
+    for (int k = 0; k < nt; k++) {
+        int a = nb * k / nt, e = nb * (k + 1) / nt;
+        runs[k] = (band_run){bands + a, e - a};
+    }
+    for (int k = 1; k < nt; k++) {
+        started[k] = pthread_create(&tid[k], NULL, band_thread, &runs[k]) == 0;
+        if (!started[k]) band_thread(&runs[k]); /* no thread: do it here */
+    }
+    band_thread(&runs[0]);
+    for (int k = 1; k < nt; k++)
+        if (started[k]) pthread_join(tid[k], NULL);
+
+    size_t total = 2 + 4;
+    int failed = 0;
+    for (int k = 0; k < nb; k++) {
+        total += bands[k].len;
+        failed |= bands[k].failed;
+    }
+    unsigned char *z = failed ? NULL : malloc(total);
+    if (z) {
+        z[0] = 0x78; /* deflate, 32 KiB window */
+        z[1] = 0x01; /* fastest; (0x78 * 256 + 0x01) % 31 == 0 */
+        size_t at = 2;
+        uLong adler = adler32(0L, Z_NULL, 0);
+        for (int k = 0; k < nb; k++) {
+            memcpy(z + at, bands[k].out, bands[k].len);
+            at += bands[k].len;
+            adler = adler32_combine(adler, bands[k].adler,
+                                    (z_off_t)(row * (size_t)(bands[k].y1 - bands[k].y0)));
+        }
+        for (int sh = 24; sh >= 0; sh -= 8) z[at++] = (unsigned char)(adler >> sh);
+        *out = z;
+        *out_len = at;
+    }
+    for (int k = 0; k < nb; k++) free(bands[k].out);
+    return z ? 0 : -1;
 }

@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L
 /* ds_png: libpng writer and reader.
  *
  * The image data is compressed by drillscope's own deflate (io/deflate.c)
@@ -18,14 +19,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include "drillscope/ds_file.h"
 #include "io/deflate.h"
 
 ds_png_options ds_png_options_default(void) {
-    ds_png_options o = {DS_PNG_ENCODER_RUNS, 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT,
-                         NULL, NULL, NULL};
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    int threads = cpus < 1 ? 1 : cpus > 8 ? 8 : (int)cpus;
+    ds_png_options o = {DS_PNG_ENCODER_RUNS, threads, 1, DS_PNG_FILTER_NONE,
+                        DS_PNG_STRATEGY_DEFAULT, NULL, NULL, NULL};
     return o;
 }
 
@@ -112,7 +116,7 @@ static int encode(FILE *fp, const char *path, const unsigned char *rgb, int widt
     } else {
         unsigned char *z = NULL;
         size_t zlen = 0;
-        if (ds_deflate_image(rgb, width, height, stride, &z, &zlen) != 0)
+        if (ds_deflate_image(rgb, width, height, stride, o->threads, &z, &zlen) != 0)
             png_error(png, "out of memory");
         idat = z;
         /* libpng computes each chunk's CRC; IEND ends the file (png_write_end
@@ -136,12 +140,15 @@ int ds_png_write_rgb(const char *path, const unsigned char *rgb, int width, int 
         (stride != 0 && stride < 3 * width))
         return ds_error_set(err, DS_ERR_RANGE, "%s: bad PNG size %dx%d (stride %d)", path,
                             width, height, stride);
-    if ((int)o.encoder < 0 || o.encoder > DS_PNG_ENCODER_ZLIB || o.zlib_level < 0 ||
+    if ((int)o.encoder < 0 || o.encoder > DS_PNG_ENCODER_ZLIB || o.threads < 1 ||
+        o.threads > 64 || o.zlib_level < 0 ||
         o.zlib_level > 9 || (int)o.filter < 0 ||
         o.filter > DS_PNG_FILTER_ALL || (int)o.strategy < 0 || o.strategy > DS_PNG_STRATEGY_RLE)
         return ds_error_set(err, DS_ERR_RANGE,
-                            "%s: bad PNG options (encoder %d, zlib level %d, filter %d, strategy %d)",
-                            path, (int)o.encoder, o.zlib_level, (int)o.filter, (int)o.strategy);
+                            "%s: bad PNG options (encoder %d, threads %d, zlib level %d, filter %d, "
+                            "strategy %d)",
+                            path, (int)o.encoder, o.threads, o.zlib_level, (int)o.filter,
+                            (int)o.strategy);
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
     /* one large stdio buffer: the image leaves in a few big writes */

@@ -298,6 +298,7 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
         q.width = o->width;
         q.height = o->height;
         q.png = ds_png_options_default();
+        q.png.threads = 1; /* the encoder threads are the parallelism */
         q.png.title = s.name;
         for (; threads < o->encoders; threads++)
             if (pthread_create(&tid[threads], NULL, encoder_main, &q) != 0) break;

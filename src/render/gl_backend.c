@@ -245,11 +245,11 @@ int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
     for (int y = 0; y < h; y++) {
         const unsigned char *s = gl->rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
         unsigned char *d = rgb + (size_t)y * (size_t)w * 3;
-        for (int x = 0; x < w; x++, s += 4, d += 3) {
-            d[0] = s[0];
-            d[1] = s[1];
-            d[2] = s[2];
-        }
+        /* four bytes per pixel, each store's fourth byte overwritten by the
+         * next pixel: one load and one store instead of three of each */
+        int x = 0;
+        for (; x + 1 < w; x++, s += 4, d += 3) memcpy(d, s, 4);
+        memcpy(d, s, 3); /* the row's last pixel: no byte to spare after it */
     }
     return DS_OK;
 }
