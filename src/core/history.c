@@ -1,11 +1,12 @@
-/* history: ring buffer of bit samples, Hermite interpolation, angle search. */
+/* history: the buffer of bit samples, Hermite interpolation, angle search. */
 #include "core/history.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-static ds_hist_node *node(const ds_history *h, size_t i) { return ds_history_node(h, i); }
+/* the i-th kept sample */
+static ds_hist_node *node(const ds_history *h, size_t i) { return &h->buf[h->first + i]; }
 
 /* A cubic on one interval in monomial form, c0 + c1 u + c2 u^2 + c3 u^3
  * over u in [0, 1], from Hermite end values and time derivatives. */
@@ -22,7 +23,7 @@ int ds_history_init(ds_history *h, double omega0, double v0, double keep_angle,
     h->omega0 = omega0;
     h->v_over_w = v0 / omega0;
     h->keep_angle = keep_angle;
-    h->cap = 256;
+    h->cap = 1024;
     h->buf = malloc(h->cap * sizeof *h->buf);
     if (!h->buf) return -1;
     h->before = *start;
@@ -31,7 +32,7 @@ int ds_history_init(ds_history *h, double omega0, double v0, double keep_angle,
     ds_hist_sample left = h->before;
     left.t = start->t;
     ds_history_set_node(h, &h->buf[0], &left);
-    h->count = 1;
+    h->end = 1;
     h->nominal_kept = 1;
     return ds_history_push(h, start, 0);
 }
@@ -41,21 +42,28 @@ void ds_history_free(ds_history *h) {
     h->buf = NULL;
 }
 
-int ds_history_grow(ds_history *h) {
-    size_t cap = h->cap * 2;
-    ds_hist_node *nb = malloc(cap * sizeof *nb);
-    if (!nb) return -1;
-    for (size_t i = 0; i < h->count; i++) nb[i] = *node(h, i);
-    free(h->buf);
-    h->buf = nb;
-    h->cap = cap;
-    h->head = 0;
+int ds_history_make_room(ds_history *h) {
+    const size_t count = ds_history_count(h);
+    if (2 * count > h->cap) {
+        const size_t cap = 2 * h->cap;
+        ds_hist_node *nb = malloc(cap * sizeof *nb);
+        if (!nb) return -1;
+        memcpy(nb, h->buf + h->first, count * sizeof *nb);
+        free(h->buf);
+        h->buf = nb;
+        h->cap = cap;
+    } else {
+        memmove(h->buf, h->buf + h->first, count * sizeof *h->buf);
+    }
+    h->cursor -= h->first;
+    h->first = 0;
+    h->end = count;
     return 0;
 }
 
 double ds_history_solve_from(const ds_hist_node *a, double target, double u, double lo,
                              double hi) {
-    const double f0 = a->theta - target, ftol = ds_history_ftol(target);
+    const double f0 = a->p[DS_TH] - target, ftol = ds_history_ftol(target);
     for (int iter = 1; iter < 60; iter++)
         if (ds_history_newton(a, f0, ftol, &u, &lo, &hi)) break;
     return u;
@@ -65,16 +73,16 @@ double ds_history_solve_from(const ds_hist_node *a, double target, double u, dou
  * (theta_a <= target <= theta_b): Newton steps from the inverse
  * interpolant's guess, kept inside a shrinking bracket. */
 static double solve_interval(const ds_hist_node *a, double theta_b, double target) {
-    if (a->theta - target >= 0.0) return 0.0;
+    if (a->p[DS_TH] - target >= 0.0) return 0.0;
     if (theta_b - target <= 0.0) return 1.0;
     double u = ds_history_guess(a, target), lo = 0.0, hi = 1.0;
-    if (ds_history_newton(a, a->theta - target, ds_history_ftol(target), &u, &lo, &hi)) return u;
+    if (ds_history_newton(a, a->p[DS_TH] - target, ds_history_ftol(target), &u, &lo, &hi)) return u;
     return ds_history_solve_from(a, target, u, lo, hi);
 }
 
 int ds_history_delay_search(ds_history *h, double theta_target, ds_delayed *out) {
     const double vw = h->v_over_w;
-    if (theta_target < node(h, 0)->theta) {
+    if (theta_target < node(h, 0)->p[DS_TH]) {
         if (!h->nominal_kept) return -1; /* older than what is kept */
         /* before t = 0: nominal motion theta = omega0 t + phi_before */
         out->t = (theta_target - h->before.phi) / h->omega0;
@@ -82,30 +90,31 @@ int ds_history_delay_search(ds_history *h, double theta_target, ds_delayed *out)
         out->dz_dtheta = 0.0; /* z is constant on the nominal motion */
         return 0;
     }
-    size_t i = h->cursor;
-    if (i + 1 >= h->count) i = h->count >= 2 ? h->count - 2 : 0;
-    while (i > 0 && node(h, i)->theta > theta_target) i--;
-    while (i + 1 < h->count && node(h, i + 1)->theta < theta_target) i++;
-    if (i + 1 >= h->count) return -1;
+    const size_t count = ds_history_count(h);
+    size_t i = h->cursor - h->first;
+    if (i + 1 >= count) i = count >= 2 ? count - 2 : 0;
+    while (i > 0 && node(h, i)->p[DS_TH] > theta_target) i--;
+    while (i + 1 < count && node(h, i + 1)->p[DS_TH] < theta_target) i++;
+    if (i + 1 >= count) return -1;
     /* skip zero-length intervals (left/right limits at an event) */
-    while (!(node(h, i)->dt > 0.0) && i + 2 < h->count && node(h, i + 1)->theta <= theta_target)
+    while (!(node(h, i)->dt > 0.0) && i + 2 < count && node(h, i + 1)->p[DS_TH] <= theta_target)
         i++;
-    h->cursor = i;
+    h->cursor = h->first + i;
     const ds_hist_node *a = node(h, i), *b = node(h, i + 1);
     if (!(a->dt > 0.0)) {
         out->t = b->t;
-        out->z = b->z;
+        out->z = b->p[DS_Z];
         /* dz/dtheta = y'/theta' - v0/omega0, with y' = v0 + u_b'; at a point
          * where the bit is at rest both vanish together and y'/theta' -> 0 */
-        out->dz_dtheta = b->dtheta > 1e-12 * h->omega0 ? b->dz / b->dtheta : -vw;
+        out->dz_dtheta = b->dp[DS_TH] > 1e-12 * h->omega0 ? b->dp[DS_Z] / b->dp[DS_TH] : -vw;
         return 0;
     }
-    ds_history_eval(h, a, solve_interval(a, b->theta, theta_target), out);
+    ds_history_eval(h, a, solve_interval(a, b->p[DS_TH], theta_target), out);
     return 0;
 }
 
 double ds_history_oldest_theta(const ds_history *h) {
-    return node(h, 0)->theta;
+    return node(h, 0)->p[DS_TH];
 }
 
 int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub) {
@@ -114,13 +123,14 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
         *ub = h->before.ub;
         return 0;
     }
-    if (h->count < 2 || theta < ds_history_oldest_theta(h) ||
-        theta > node(h, h->count - 1)->theta)
+    const size_t count = ds_history_count(h);
+    if (count < 2 || theta < ds_history_oldest_theta(h) ||
+        theta > node(h, count - 1)->p[DS_TH])
         return -1;
-    size_t lo = 0, hi = h->count - 1; /* theta(lo) <= theta <= theta(hi) */
+    size_t lo = 0, hi = count - 1; /* theta(lo) <= theta <= theta(hi) */
     while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
-        if (node(h, mid)->theta <= theta) lo = mid; else hi = mid;
+        if (node(h, mid)->p[DS_TH] <= theta) lo = mid; else hi = mid;
     }
     const ds_hist_node *a = node(h, lo), *b = node(h, hi);
     if (!(a->dt > 0.0)) {
@@ -128,7 +138,7 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
         *ub = b->ub;
         return 0;
     }
-    const double u = solve_interval(a, b->theta, theta);
+    const double u = solve_interval(a, b->p[DS_TH], theta);
     const cubic c = hermite_cubic(a->dt, a->ub, a->dub, b->ub, b->dub);
     *t = a->t + u * a->dt;
     *ub = c.c0 + u * (c.c1 + u * (c.c2 + u * c.c3));

@@ -6,7 +6,7 @@
  * Before the first sample the motion is the nominal one (shifted by the
  * initial perturbation), known in closed form.  Only the samples the delay
  * can still reach (plus a requested angle for drawing the bottomhole
- * profile) are kept, in a ring buffer, so memory does not grow with the run
+ * profile) are kept, in one buffer, so memory does not grow with the run
  * (only with the longest torsional stick, during which the delay grows).
  *
  * Every lookup of the delay (one per integrator step) needs the cubics of
@@ -25,25 +25,33 @@ typedef struct ds_hist_sample {
     double phi, dphi;  /* phi_b, phi_b' */
 } ds_hist_sample;
 
+/* Index of theta and z in the pairs below: the two are interpolated with the
+ * same formulas, so they are stored side by side and built as one vector. */
+enum { DS_TH = 0, DS_Z = 1 };
+
 /* A kept sample and the interval from it to the next sample, as cubics in
  * u = (t - t_sample) / dt over [0, 1] (filled when the next sample arrives). */
 typedef struct ds_hist_node {
-    double t, ub, dub;     /* the sample's time, u_b and u_b' */
-    double theta, dtheta;  /* total bit angle omega0 t + phi_b and theta' */
-    double z, dz;          /* z = u_b - (v0/omega0) phi_b and z' */
-    double dt;             /* interval length; 0 at an event (left/right limits) */
-    double th[3];          /* theta(u) - theta = th[0] u + th[1] u^2 + th[2] u^3 */
-    double zc[3];          /* z(u) - z, likewise */
+    double t, dt;          /* the sample's time; interval length, 0 at an event */
+    double ub, dub;        /* u_b and u_b' */
+    double p[2];           /* total bit angle theta = omega0 t + phi_b, and
+                            * z = u_b - (v0/omega0) phi_b */
+    double dp[2];          /* theta', z' */
+    /* theta(u) - theta = c1 u + c2 u^2 + c3 u^3, z likewise */
+    double c1[2], c2[2], c3[2];
     /* first guess of u at an angle: the cubic Hermite interpolant of the
      * inverse, u ~ s (g[0] + s (g[1] + s g[2])), s = (theta - theta_a) inv_dtheta */
     double inv_dtheta;
     double guess[3];
 } ds_hist_node;
 
+/* The kept samples are buf[first, end); new ones are appended and the kept
+ * stretch is moved back to the start when it reaches the end of the buffer
+ * (every few hundred steps), so indexing is a plain offset. */
 typedef struct ds_history {
-    ds_hist_node *buf;   /* ring buffer, owned */
-    size_t cap, head, count;
-    size_t cursor;       /* interval (from head) of the last delay lookup */
+    ds_hist_node *buf;   /* owned, cap nodes */
+    size_t cap, first, end;
+    size_t cursor;       /* absolute index of the last delay lookup's interval */
     double omega0, v_over_w;
     double keep_angle;   /* angle kept behind the newest sample */
     ds_hist_sample before; /* constant perturbation of the motion before t = 0 */
@@ -79,12 +87,10 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
 /* Oldest angle that can be looked up. */
 double ds_history_oldest_theta(const ds_history *h);
 
-/* ---- the push ----------------------------------------------------------- */
+/* Number of kept samples. */
+static inline size_t ds_history_count(const ds_history *h) { return h->end - h->first; }
 
-/* cap is a power of two, so the ring index is a mask, not a division */
-static inline ds_hist_node *ds_history_node(const ds_history *h, size_t i) {
-    return &h->buf[(h->head + i) & (h->cap - 1)];
-}
+/* ---- the push ----------------------------------------------------------- */
 
 /* Fills the interval cubics of node a, whose next sample is b. */
 static inline void ds_history_build_interval(ds_hist_node *a, const ds_hist_node *b) {
@@ -94,27 +100,29 @@ static inline void ds_history_build_interval(ds_hist_node *a, const ds_hist_node
         return;
     }
     a->dt = dt;
-    /* Hermite cubics from the end values and rates */
-    const double m0 = dt * a->dtheta, m1 = dt * b->dtheta, dtheta = b->theta - a->theta;
-    a->th[0] = m0;
-    a->th[1] = 3.0 * dtheta - 2.0 * m0 - m1;
-    a->th[2] = -2.0 * dtheta + m0 + m1;
-    const double n0 = dt * a->dz, n1 = dt * b->dz, dz = b->z - a->z;
-    a->zc[0] = n0;
-    a->zc[1] = 3.0 * dz - 2.0 * n0 - n1;
-    a->zc[2] = -2.0 * dz + n0 + n1;
+    /* Hermite cubics from the end values and rates, theta and z alike */
+    double m0[2], m1[2], d[2];
+    for (int k = 0; k < 2; k++) {
+        m0[k] = dt * a->dp[k];
+        m1[k] = dt * b->dp[k];
+        d[k] = b->p[k] - a->p[k];
+        a->c1[k] = m0[k];
+        a->c2[k] = 3.0 * d[k] - 2.0 * m0[k] - m1[k];
+        a->c3[k] = -2.0 * d[k] + m0[k] + m1[k];
+    }
     /* the inverse u(s), s = (theta - theta_a) / dtheta in [0, 1], as a
      * Hermite cubic with end slopes dtheta / theta_u clamped to [0, 3] (the
      * Fritsch-Carlson bound: monotone, so the guess stays in [0, 1]); it
      * is O(dt^4) off the root, so one Newton step usually ends the solve */
+    const double dtheta = d[DS_TH];
     if (!(dtheta > 0.0)) {
         /* bit held still: only the end points are ever looked up */
         a->inv_dtheta = 0.0;
         a->guess[0] = a->guess[1] = a->guess[2] = 0.0;
         return;
     }
-    const double p0 = 3.0 * m0 > dtheta ? dtheta / m0 : 3.0;
-    const double p1 = 3.0 * m1 > dtheta ? dtheta / m1 : 3.0;
+    const double p0 = 3.0 * m0[DS_TH] > dtheta ? dtheta / m0[DS_TH] : 3.0;
+    const double p1 = 3.0 * m1[DS_TH] > dtheta ? dtheta / m1[DS_TH] : 3.0;
     a->inv_dtheta = 1.0 / dtheta;
     a->guess[0] = p0;
     a->guess[1] = 3.0 - 2.0 * p0 - p1;
@@ -126,53 +134,56 @@ static inline void ds_history_set_node(const ds_history *h, ds_hist_node *n,
                                        const ds_hist_sample *s) {
     const double vw = h->v_over_w;
     n->t = s->t;
+    n->dt = 0.0;
     n->ub = s->ub;
     n->dub = s->dub;
-    n->theta = h->omega0 * s->t + s->phi;
-    n->dtheta = h->omega0 + s->dphi;
-    n->z = s->ub - vw * s->phi;
-    n->dz = s->dub - vw * s->dphi;
-    n->dt = 0.0;
+    n->p[DS_TH] = h->omega0 * s->t + s->phi;
+    n->p[DS_Z] = s->ub - vw * s->phi;
+    n->dp[DS_TH] = h->omega0 + s->dphi;
+    n->dp[DS_Z] = s->dub - vw * s->dphi;
 }
 
-/* Doubles the ring buffer (out of line: rare).  Returns 0 or -1. */
-int ds_history_grow(ds_history *h);
+/* Moves the kept samples to the start of the buffer, doubling it first when
+ * they fill more than half (out of line: every few hundred pushes).
+ * Returns 0 or -1. */
+int ds_history_make_room(ds_history *h);
 
 static inline int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
-    if (replace_last && h->count >= 2) {
-        ds_hist_node *last = ds_history_node(h, h->count - 1);
+    if (replace_last && ds_history_count(h) >= 2) {
+        ds_hist_node *last = &h->buf[h->end - 1];
         ds_history_set_node(h, last, s);
-        ds_history_build_interval(ds_history_node(h, h->count - 2), last);
+        ds_history_build_interval(last - 1, last);
         return 0;
     }
     /* drop samples no lookup can reach any more: keep the interval holding
      * the cursor and everything within keep_angle of the newest sample */
     const double oldest_needed = h->omega0 * s->t + s->phi - h->keep_angle;
-    while (h->count > 2 && h->cursor > 0 && ds_history_node(h, 1)->theta < oldest_needed) {
-        h->head = (h->head + 1) & (h->cap - 1);
-        h->count--;
+    while (h->end - h->first > 2 && h->cursor > h->first &&
+           h->buf[h->first + 1].p[DS_TH] < oldest_needed) {
+        h->first++;
         h->nominal_kept = 0;
-        h->cursor--;
     }
-    if (h->count == h->cap && ds_history_grow(h) != 0) return -1;
-    ds_hist_node *n = ds_history_node(h, h->count);
+    if (h->end == h->cap && ds_history_make_room(h) != 0) return -1;
+    ds_hist_node *n = &h->buf[h->end];
     ds_history_set_node(h, n, s);
-    ds_history_build_interval(ds_history_node(h, h->count - 1), n);
-    h->count++;
+    ds_history_build_interval(n - 1, n);
+    h->end++;
     return 0;
 }
 
 /* ---- the delay lookup ------------------------------------------------------
- * The common case is inline: the target lies strictly inside the cursor's
- * interval or the next one (the delayed point moves about one interval per
- * step) and the first Newton step from the guess ends the solve.  Anything
- * else goes through the general search, with the same result. */
+ * The common case is inline: the target lies strictly inside an interval a
+ * few steps from the cursor's (the delayed point moves about one interval
+ * per step; faster while the bit turns faster than it did one blade back,
+ * and back by one after an event's lookup) and the first Newton step from
+ * the guess ends the solve.  Anything else goes through the general search,
+ * with the same result. */
 
-/* One Newton step on theta(u) - target = f0 + u (th0 + u (th1 + u th2)),
+/* One Newton step on theta(u) - target = f0 + u (c1 + u (c2 + u c3)),
  * kept inside the bracket [lo, hi]; returns 1 when u has converged. */
 static inline int ds_history_newton(const ds_hist_node *a, double f0, double ftol, double *u,
                                     double *lo, double *hi) {
-    const double c1 = a->th[0], c2 = a->th[1], c3 = a->th[2], x = *u;
+    const double c1 = a->c1[DS_TH], c2 = a->c2[DS_TH], c3 = a->c3[DS_TH], x = *u;
     const double fu = f0 + x * (c1 + x * (c2 + x * c3));
     if (fabs(fu) <= ftol) return 1;
     if (fu < 0.0) *lo = x; else *hi = x;
@@ -193,7 +204,7 @@ static inline double ds_history_ftol(double target) {
 
 /* The first guess of u for theta_a < target < theta_b. */
 static inline double ds_history_guess(const ds_hist_node *a, double target) {
-    const double s = (target - a->theta) * a->inv_dtheta;
+    const double s = (target - a->p[DS_TH]) * a->inv_dtheta;
     return s * (a->guess[0] + s * (a->guess[1] + s * a->guess[2]));
 }
 
@@ -201,12 +212,12 @@ static inline double ds_history_guess(const ds_hist_node *a, double target) {
 static inline void ds_history_eval(const ds_history *h, const ds_hist_node *a, double u,
                                    ds_delayed *out) {
     out->t = a->t + u * a->dt;
-    out->z = a->z + u * (a->zc[0] + u * (a->zc[1] + u * a->zc[2]));
+    out->z = a->p[DS_Z] + u * (a->c1[DS_Z] + u * (a->c2[DS_Z] + u * a->c3[DS_Z]));
     /* dz/dtheta = (dz/du) / (dtheta/du); where the bit is at rest both
      * vanish together, y'/theta' -> 0 and dz/dtheta -> -v0/omega0 */
-    const double dth = a->th[0] + u * (2.0 * a->th[1] + u * 3.0 * a->th[2]);
-    const double dz = a->zc[0] + u * (2.0 * a->zc[1] + u * 3.0 * a->zc[2]);
-    out->dz_dtheta = dth > 1e-12 * h->omega0 * a->dt ? dz / dth : -h->v_over_w;
+    double d[2];
+    for (int k = 0; k < 2; k++) d[k] = a->c1[k] + u * (2.0 * a->c2[k] + u * 3.0 * a->c3[k]);
+    out->dz_dtheta = d[DS_TH] > 1e-12 * h->omega0 * a->dt ? d[DS_Z] / d[DS_TH] : -h->v_over_w;
 }
 
 /* Out of line: the general search, and the Newton iteration continued. */
@@ -215,21 +226,17 @@ double ds_history_solve_from(const ds_hist_node *a, double target, double u, dou
                              double hi);
 
 static inline int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
-    size_t i = h->cursor;
-    if (i + 2 < h->count) {
-        const size_t mask = h->cap - 1;
-        const ds_hist_node *a = &h->buf[(h->head + i) & mask];
-        const ds_hist_node *b = &h->buf[(h->head + i + 1) & mask];
-        if (b->theta < theta_target) {
-            i++;
-            a = b;
-            b = &h->buf[(h->head + i + 1) & mask];
-        }
-        if (a->theta < theta_target && theta_target < b->theta && a->dt > 0.0) {
-            h->cursor = i;
+    if (h->end - h->first >= 2) {
+        const ds_hist_node *a = &h->buf[h->cursor];
+        const ds_hist_node *const first = &h->buf[h->first], *const last = &h->buf[h->end - 1];
+        while (a + 1 < last && a[1].p[DS_TH] < theta_target) a++;
+        while (a > first && a->p[DS_TH] > theta_target) a--;
+        if (a < last && a->p[DS_TH] < theta_target && theta_target < a[1].p[DS_TH] &&
+            a->dt > 0.0) {
+            h->cursor = (size_t)(a - h->buf);
             double u = ds_history_guess(a, theta_target), lo = 0.0, hi = 1.0;
-            if (!ds_history_newton(a, a->theta - theta_target, ds_history_ftol(theta_target), &u,
-                                   &lo, &hi))
+            if (!ds_history_newton(a, a->p[DS_TH] - theta_target, ds_history_ftol(theta_target),
+                                   &u, &lo, &hi))
                 u = ds_history_solve_from(a, theta_target, u, lo, hi);
             ds_history_eval(h, a, u, out);
             return 0;

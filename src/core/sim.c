@@ -340,14 +340,20 @@ static inline void hist_sample(ds_model_kind k, double tau, const double *X,
     o->dphi = X[bit_rot(k)];
 }
 
-static int push_history(ds_sim *s, double tau, const double *X) {
+/* inline with a constant kind in the step (one push per step) */
+static inline __attribute__((always_inline)) int
+push_history_k(ds_sim *s, ds_model_kind k, double tau, const double *X) {
     ds_hist_sample hs;
-    hist_sample(s->model.kind, tau, X, &hs);
+    hist_sample(k, tau, X, &hs);
     /* while the bit is held its motion is linear in time, so the samples
      * between the first and the newest of one stick add nothing */
     int replace = (s->regime == DS_REGIME_TORSIONAL_STICK && s->held_samples >= 2);
     if (s->regime == DS_REGIME_TORSIONAL_STICK) s->held_samples++;
     return ds_history_push(&s->hist, &hs, replace);
+}
+
+static int push_history(ds_sim *s, double tau, const double *X) {
+    return push_history_k(s, s->model.kind, tau, X);
 }
 
 /* Delayed input at the bit angle theta: zhat, dz/dtheta there, tau_d
@@ -632,7 +638,7 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
         s->zhat = z1;
         s->zslope = slope1;
         s->tau_d = tau_d1;
-        if (push_history(s, s->tau, s->X) != 0)
+        if (push_history_k(s, k, s->tau, s->X) != 0)
             return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
         return DS_OK;
     }
