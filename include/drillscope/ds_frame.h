@@ -18,6 +18,7 @@
 
 #include "drillscope/ds_config.h"
 #include "drillscope/ds_error.h"
+#include "drillscope/ds_gl.h"
 #include "drillscope/ds_sim.h"
 
 #ifdef __cplusplus
@@ -25,6 +26,7 @@ extern "C" {
 #endif
 
 typedef struct ds_frame_setup {
+    ds_gl *gl;                   /* the single-sampled image drawn into, width x height */
     int width, height;           /* [px] */
     const ds_scenario *scenario; /* resolved; copied */
     const ds_groups *groups;     /* of the scenario's simulation; copied */

@@ -49,6 +49,28 @@ int ds_gl_width(const ds_gl *gl);
 int ds_gl_height(const ds_gl *gl);
 int ds_gl_samples(const ds_gl *gl); /* samples actually in use (0 = none) */
 
+/* A layer: a render target of its own size in gl's context, multisampled,
+ * for the part of an image that needs it (the 3-D view) while the rest is
+ * drawn single-sampled with analytic anti-aliasing: on llvmpipe 4x MSAA
+ * costs in clears, blending and the resolve over every pixel it covers.
+ * gl must be single-sampled (samples 0).  samples as for ds_gl_create,
+ * with the same limit and fallback.  *out is the caller's (ds_gl_layer_free,
+ * before ds_gl_free). */
+typedef struct ds_gl_layer ds_gl_layer;
+int ds_gl_layer_create(ds_gl *gl, int width, int height, int samples, ds_gl_layer **out,
+                       ds_error *err);
+
+/* Binds the layer's framebuffer with the viewport on the whole layer. */
+void ds_gl_layer_bind(ds_gl_layer *l);
+
+/* Resolves the layer into gl's image with the layer's top-left corner at
+ * pixel (x, y) of the image (top-down; the layer must fit), then binds gl's
+ * render framebuffer again.  DS_ERR_GL on a GL error. */
+int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err);
+
+int ds_gl_layer_samples(const ds_gl_layer *l); /* samples in use (0 = none) */
+void ds_gl_layer_free(ds_gl_layer *l);
+
 /* Destroys the framebuffers and the context; NULL is allowed.  The context
  * must not be current on another thread. */
 void ds_gl_free(ds_gl *gl);

@@ -275,9 +275,10 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
         so.cancel = o->cancel;
         rc = ds_sim_create(&s.phys, &s.run, &so, &sim, err);
     }
-    if (rc == DS_OK) rc = ds_gl_create(o->width, o->height, 4, &gl, err);
+    /* single-sampled: the frame multisamples its 3-D view in a layer */
+    if (rc == DS_OK) rc = ds_gl_create(o->width, o->height, 0, &gl, err);
     if (rc == DS_OK) {
-        ds_frame_setup fs = {o->width, o->height, &s, ds_sim_groups(sim),
+        ds_frame_setup fs = {gl, o->width, o->height, &s, ds_sim_groups(sim),
                              o->axial_exaggeration, o->tool_exaggeration, o->window, trail,
                              o->captions};
         rc = ds_frame_create(&fs, &frame, err);

@@ -24,6 +24,7 @@ struct ds_frame {
     ds_scenario scenario;
     ds_groups groups;
     ds_scene *scene;
+    ds_gl_layer *view_layer; /* the 3-D view, multisampled; the rest is not */
     ds_canvas *canvas;
     ds_plot_gpu *gpu;
     float u;  /* size unit: 1 at 720 px high */
@@ -37,7 +38,7 @@ static rect mk(float x, float y, float w, float h) {
 
 int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) {
     *out = NULL;
-    if (!setup || !setup->scenario || !setup->groups || setup->width < 480 ||
+    if (!setup || !setup->gl || !setup->scenario || !setup->groups || setup->width < 480 ||
         setup->height < 270 || setup->width > 8192 || setup->height > 8192 ||
         !(setup->window > 0) || !(setup->trail > 0))
         return ds_error_set(err, DS_ERR_RANGE,
@@ -75,6 +76,8 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     ss.width = (int)f->view.w;
     ss.height = (int)f->view.h;
     int rc = ds_scene_create(&ss, &f->scene, err);
+    if (rc == DS_OK)
+        rc = ds_gl_layer_create(setup->gl, ss.width, ss.height, 4, &f->view_layer, err);
     if (rc == DS_OK) rc = ds_canvas_create(&f->canvas, err);
     if (rc == DS_OK) rc = ds_plot_gpu_create(&f->gpu, err);
     if (rc != DS_OK) {
@@ -88,6 +91,7 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
 void ds_frame_free(ds_frame *f) {
     if (!f) return;
     ds_scene_free(f->scene);
+    ds_gl_layer_free(f->view_layer);
     ds_canvas_free(f->canvas);
     ds_plot_gpu_free(f->gpu);
     free(f);
@@ -331,10 +335,17 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     st.regime = now->regime;
     st.profile = in->sector;
     st.n_profile = in->n_sector;
-    int rc = ds_scene_draw(f->scene, &st, (int)f->view.x, (int)f->view.y, (int)f->view.w,
-                           (int)f->view.h, W, H, err);
+    const int vw = (int)f->view.w, vh = (int)f->view.h;
+    ds_gl_layer_bind(f->view_layer);
+    int rc = ds_scene_draw(f->scene, &st, 0, 0, vw, vh, vw, vh, err);
+    if (rc == DS_OK) rc = ds_gl_layer_resolve(f->view_layer, (int)f->view.x, (int)f->view.y, err);
     if (rc != DS_OK) return rc;
+    /* the scene was drawn at the layer's origin: its annotations move with
+     * the view to where the layer was resolved */
+    ds_transform at_view = {1, 1, f->view.x, f->view.y};
+    ds_canvas_set_transform(c, at_view);
     ds_scene_annotate(f->scene, &st, c);
+    ds_canvas_set_transform(c, ds_transform_identity());
     if (f->setup.captions) draw_caption(f, in);
 
     /* title */

@@ -91,12 +91,12 @@ static GLenum make_target(int w, int h, int samples, int with_depth, GLuint *fbo
 
 /* Builds the framebuffers for gl->width x gl->height with up to `samples`;
  * falls back to no multisampling (with a warning) when that fails. */
-static int build_targets(ds_gl *gl, int samples, ds_error *err) {
+/* The sample count to ask for: `samples` within the driver's limit, which
+ * DRILLSCOPE_GL_MAX_SAMPLES lowers (to render without multisampling
+ * anywhere, and to exercise the fallback on a driver that has it). */
+static int usable_samples(int samples) {
     GLint max_samples = 0;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-    /* DRILLSCOPE_GL_MAX_SAMPLES lowers the driver's limit: to render without
-     * multisampling anywhere, and to exercise the fallback on a driver that
-     * has it */
     const char *limit = getenv("DRILLSCOPE_GL_MAX_SAMPLES");
     if (limit && *limit) {
         long l = strtol(limit, NULL, 10);
@@ -110,6 +110,11 @@ static int build_targets(ds_gl *gl, int samples, ds_error *err) {
                     (int)max_samples);
         samples = max_samples < 2 ? 0 : (int)max_samples;
     }
+    return samples;
+}
+
+static int build_targets(ds_gl *gl, int samples, ds_error *err) {
+    samples = usable_samples(samples);
     if (samples > 0) {
         GLenum st = make_target(gl->width, gl->height, samples, 1, &gl->fbo_ms, &gl->rb_ms_color,
                                 &gl->rb_ms_depth);
@@ -252,6 +257,86 @@ int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
         memcpy(d, s, 3); /* the row's last pixel: no byte to spare after it */
     }
     return DS_OK;
+}
+
+struct ds_gl_layer {
+    ds_gl *gl;
+    int width, height, samples;
+    GLuint fbo, color, depth;
+};
+
+int ds_gl_layer_create(ds_gl *gl, int width, int height, int samples, ds_gl_layer **out,
+                       ds_error *err) {
+    *out = NULL;
+    make_current(gl);
+    if (gl->samples > 0)
+        return ds_error_set(err, DS_ERR_GL, "gl: a layer needs a single-sampled image");
+    if (width < 1 || height < 1 || width > gl->width || height > gl->height || samples < 0)
+        return ds_error_set(err, DS_ERR_RANGE, "gl: bad layer size %dx%d in a %dx%d image",
+                            width, height, gl->width, gl->height);
+    ds_gl_layer *l = calloc(1, sizeof *l);
+    if (!l) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
+    l->gl = gl;
+    l->width = width;
+    l->height = height;
+    l->samples = usable_samples(samples);
+    GLenum st = make_target(width, height, l->samples, 1, &l->fbo, &l->color, &l->depth);
+    GLenum e = take_gl_error();
+    if ((st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) && l->samples > 0) {
+        fprintf(stderr,
+                "gl: multisampling unavailable (%d-sample layer %s, %s), rendering without "
+                "anti-aliasing\n",
+                l->samples, fbo_status_name(st), ds_gl_error_name(e));
+        ds_gl_layer_free(l);
+        return ds_gl_layer_create(gl, width, height, 0, out, err);
+    }
+    if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
+        ds_gl_layer_free(l);
+        ds_gl_bind(gl);
+        return ds_error_set(err, DS_ERR_GL, "gl: cannot create a %dx%d layer (%s, %s)", width,
+                            height, fbo_status_name(st), ds_gl_error_name(e));
+    }
+    ds_gl_bind(gl);
+    *out = l;
+    return DS_OK;
+}
+
+void ds_gl_layer_bind(ds_gl_layer *l) {
+    make_current(l->gl);
+    glBindFramebuffer(GL_FRAMEBUFFER, l->fbo);
+    glViewport(0, 0, l->width, l->height);
+}
+
+int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err) {
+    ds_gl *gl = l->gl;
+    make_current(gl);
+    if (x < 0 || y < 0 || x + l->width > gl->width || y + l->height > gl->height)
+        return ds_error_set(err, DS_ERR_RANGE, "gl: a %dx%d layer at (%d, %d) leaves the image",
+                            l->width, l->height, x, y);
+    int y0 = gl->height - y - l->height; /* GL rows are bottom-up */
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, l->fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl->fbo);
+    glDisable(GL_SCISSOR_TEST);
+    glBlitFramebuffer(0, 0, l->width, l->height, x, y0, x + l->width, y0 + l->height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    GLenum e = take_gl_error();
+    ds_gl_bind(gl);
+    if (e != GL_NO_ERROR)
+        return ds_error_set(err, DS_ERR_GL, "gl: resolving a layer failed: %s",
+                            ds_gl_error_name(e));
+    return DS_OK;
+}
+
+int ds_gl_layer_samples(const ds_gl_layer *l) { return l->samples; }
+
+void ds_gl_layer_free(ds_gl_layer *l) {
+    if (!l) return;
+    make_current(l->gl);
+    if (l->fbo) glDeleteFramebuffers(1, &l->fbo);
+    GLuint rbs[2] = {l->color, l->depth};
+    glDeleteRenderbuffers(2, rbs);
+    ds_gl_bind(l->gl);
+    free(l);
 }
 
 int ds_gl_width(const ds_gl *gl) { return gl->width; }

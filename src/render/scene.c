@@ -895,8 +895,15 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int x, int y, int w, in
 
     glViewport(x, fb_h - y - h, w, h);
     glScissor(x, fb_h - y - h, w, h);
-    glEnable(GL_SCISSOR_TEST);
+    /* a scissored clear is a slow path in llvmpipe: only when the view is a
+     * part of the framebuffer */
+    const int whole = x == 0 && y == 0 && w == fb_w && h == fb_h;
+    if (whole)
+        glDisable(GL_SCISSOR_TEST);
+    else
+        glEnable(GL_SCISSOR_TEST);
     glClear(GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_SCISSOR_TEST);
     glDisable(GL_BLEND);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
