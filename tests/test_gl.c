@@ -1,6 +1,7 @@
 /* ds_gl + ds_shader through a real OSMesa context: an asymmetric pattern
  * through PNG and back (orientation, channel order), multisampled edges,
- * resize, two contexts, shader override directory and compile errors. */
+ * resize, two contexts, multisampled layers resolved at an offset, shader
+ * override directory and compile errors. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>
@@ -164,6 +165,49 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     CHECK(src == NULL);
 }
 
+/* A multisampled layer resolved into a single-sampled image (cyan) at an
+ * offset: red, with a green 5x4 block at its own top-left. */
+static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
+    ds_error err;
+    ds_gl_layer *l = NULL;
+    CHECK(ds_gl_layer_create(gl_ms, 20, 10, 4, &l, &err) == DS_ERR_GL && l == NULL);
+    CHECK(ds_gl_layer_create(gl0, 65, 10, 4, &l, &err) == DS_ERR_RANGE && l == NULL);
+    CHECK(ds_gl_layer_create(gl0, 20, 10, 4, &l, &err) == DS_OK);
+    if (!l) return;
+    CHECK(ds_gl_layer_samples(l) == 4);
+    ds_gl_layer_bind(l);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(1, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    block(10, 0, 0, 5, 4, 0, 1, 0);
+    CHECK(ds_gl_layer_resolve(l, 30, 20, &err) == DS_OK);
+    CHECK(ds_gl_layer_resolve(l, 50, 20, &err) == DS_ERR_RANGE);
+    CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
+    const struct { int x, y; unsigned char r, g, b; } probe[] = {
+        {30, 20, 0, 255, 0},   {34, 23, 0, 255, 0},   {35, 20, 255, 0, 0}, {30, 24, 255, 0, 0},
+        {49, 29, 255, 0, 0},   {29, 20, 0, 255, 255}, {50, 25, 0, 255, 255},
+        {40, 19, 0, 255, 255}, {40, 30, 0, 255, 255}};
+    for (size_t i = 0; i < sizeof probe / sizeof probe[0]; i++) {
+        const unsigned char *p = rgb + ((size_t)probe[i].y * 64 + (size_t)probe[i].x) * 3;
+        CHECK(p[0] == probe[i].r && p[1] == probe[i].g && p[2] == probe[i].b);
+    }
+    ds_gl_layer_free(l);
+    /* without multisampling (limit 0) a layer is a plain target */
+    setenv("DRILLSCOPE_GL_MAX_SAMPLES", "0", 1);
+    CHECK(ds_gl_layer_create(gl0, 20, 10, 4, &l, &err) == DS_OK);
+    unsetenv("DRILLSCOPE_GL_MAX_SAMPLES");
+    if (l) {
+        CHECK(ds_gl_layer_samples(l) == 0);
+        ds_gl_layer_bind(l);
+        glClearColor(0, 0, 1, 1);
+        glClear(GL_COLOR_BUFFER_BIT);
+        CHECK(ds_gl_layer_resolve(l, 0, 0, &err) == DS_OK);
+        CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
+        CHECK(rgb[0] == 0 && rgb[1] == 0 && rgb[2] == 255);
+        ds_gl_layer_free(l);
+    }
+}
+
 int main(void) {
     const char *bin = getenv("DS_BINARY_DIR");
     char dir[512], png[600];
@@ -231,6 +275,7 @@ int main(void) {
         CHECK(check_pattern(rgb, 64, 48));
         CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
         CHECK(rgb[0] == 0 && rgb[1] == 255 && rgb[2] == 255);
+        test_layer(gl, gl0, rgb);
         free(rgb);
         ds_gl_free(gl0);
     }
