@@ -33,6 +33,13 @@
 
 #include "core/history.h"
 #include "core/model.h"
+#include "core/sim_isa.h"
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define DS_HAVE_AVX2_STEP 1
+#else
+#define DS_HAVE_AVX2_STEP 0
+#endif
 
 static const double TWO_PI = 6.28318530717958647692;
 
@@ -78,13 +85,28 @@ typedef struct observation {
     double torque;    /* T / C */
 } observation;
 
+/* Every switching function is affine in (X, zhat), except that the held
+ * bit's capacity reads g clamped to [0, 1].  Along a step X is the cubic
+ * Hermite dense output and zhat a quadratic, so each affine part is a cubic
+ * in u = sigma / h, built once per located switch from its values and rates
+ * at the step's ends; the root search then evaluates that cubic, not the
+ * whole dense state. */
+typedef struct event_form {
+    ds_affine f;   /* affine part */
+    ds_affine df;  /* rate of f.x . X along the regime's flow: (A^T f.x) . X + (f.x . b) zhat + f.x . c */
+    double kc;     /* coefficient of clamp01(g); 0 when the function has no such term */
+    ds_affine g, dg; /* g and its rate, when kc != 0 */
+} event_form;
+
 struct ds_sim {
     ds_physical_params phys;
     ds_run_settings run;
     ds_sim_options opt;
     ds_model model;
     ds_propagator prop[DS_REGIME_COUNT]; /* at the regular step */
+    event_form events[DS_REGIME_COUNT][MAX_EVENTS]; /* REGIME_EVENTS as forms */
     ds_history hist;
+    int (*step)(ds_sim *, const ds_propagator *, ds_error *); /* take_step_k's instance */
 
     double h;           /* regular step */
     double blade;       /* 2 pi / n, the angle between blades */
@@ -415,25 +437,107 @@ static void dense_eval(const dense *d, double sigma, double *X, double *z) {
         dense_eval_k(d, DS_MODEL_BENCHMARK, sigma, X, z);
 }
 
-/* Root of a switching function on (0, h], Illinois method on the dense
- * output; returns the first point where the function is <= -offset. */
+
+typedef struct event_cubic { double c[4]; } event_cubic;
+
+/* the rate form of a along regime system sys */
+static ds_affine rate_form(const ds_affine *a, const ds_regime_system *sys, int nx) {
+    ds_affine r = {{0.0}, 0.0, 0.0};
+    for (int i = 0; i < nx; i++) {
+        for (int j = 0; j < nx; j++) r.x[j] += a->x[i] * sys->A[i * nx + j];
+        r.z += a->x[i] * sys->b[i];
+        r.c += a->x[i] * sys->c[i];
+    }
+    return r;
+}
+
+/* The form of event ev in regime r (the same functions as event_value_k). */
+static event_form make_event_form(const ds_model *m, ds_regime r, event_kind ev) {
+    const ds_groups *g = &m->g;
+    const ds_regime_system *sys = &m->regime[r];
+    const double n = (double)g->n, fric = n * g->beta * g->lambda_n;
+    const int nx = m->nx;
+    event_form e;
+    memset(&e, 0, sizeof e);
+    switch (ev) {
+    case EV_BIT_STOPS: e.f.x[bit_axial(m->kind)] = 1.0; e.f.c = g->v0; break;
+    case EV_BIT_LANDS: e.f.x[bit_axial(m->kind)] = -1.0; e.f.c = -g->v0; break;
+    case EV_ROTATION_STOPS: e.f.x[bit_rot(m->kind)] = 1.0; e.f.c = g->omega0; break;
+    case EV_DOC:
+        e.f.x[m->ia] = 1.0;
+        e.f.x[m->it] = m->cz[m->it];
+        e.f.z = -1.0;
+        e.f.c = g->delta0 + DOC_TOL;
+        break;
+    case EV_G_LOW: e.f = sys->g; break;
+    case EV_G_HIGH:
+        for (int i = 0; i < nx; i++) e.f.x[i] = -sys->g.x[i];
+        e.f.z = -sys->g.z;
+        e.f.c = 1.0 - sys->g.c;
+        break;
+    case EV_SLIP:
+    case EV_BACKWARD: {
+        /* n delta + fric (1 - clamp01(g)) -+ reaction */
+        const double sign = ev == EV_SLIP ? -1.0 : 1.0;
+        for (int i = 0; i < nx; i++) e.f.x[i] = sign * sys->torque.x[i];
+        e.f.x[m->ia] += n;
+        e.f.x[m->it] += n * m->cz[m->it];
+        e.f.z = -n + sign * sys->torque.z;
+        e.f.c = n * g->delta0 + fric + sign * sys->torque.c;
+        e.kc = -fric;
+        e.g = sys->g;
+        e.dg = rate_form(&sys->g, sys, nx);
+        break;
+    }
+    case EV_NONE: break;
+    }
+    e.df = rate_form(&e.f, sys, nx);
+    return e;
+}
+
+/* The cubic in u of affine a (rate form da) over the step: Hermite in the
+ * state part, plus a.z times zhat = z0 + dz0 h u + e u^2. */
+static inline __attribute__((always_inline)) event_cubic
+event_cubic_k(ds_model_kind k, const ds_affine *a, const ds_affine *da, double h,
+              const double *X0, const double *X1, double z0, double dz0, double e, double zend) {
+    const int nx = ds_model_nx(k);
+    double F0 = 0.0, F1 = 0.0, r0 = da->c + da->z * z0, r1 = da->c + da->z * zend;
+    for (int i = 0; i < nx; i++) {
+        F0 += a->x[i] * X0[i];
+        F1 += a->x[i] * X1[i];
+        r0 += da->x[i] * X0[i];
+        r1 += da->x[i] * X1[i];
+    }
+    const double m0 = h * r0, m1 = h * r1, dF = F1 - F0;
+    event_cubic c = {{a->c + a->z * z0 + F0, m0 + a->z * dz0 * h,
+                      3.0 * dF - 2.0 * m0 - m1 + a->z * e, -2.0 * dF + m0 + m1}};
+    return c;
+}
+
+static inline double cubic_at(const event_cubic *c, double u) {
+    return c->c[0] + u * (c->c[1] + u * (c->c[2] + u * c->c[3]));
+}
+
+/* Root of switching function j of the current regime on (0, h], Illinois
+ * method on its cubic; returns the first point where the function is
+ * <= -offset.  f0 and f1 are its values at the step's ends. */
 static inline __attribute__((always_inline)) double
-locate_k(const ds_sim *s, const dense *d, ds_model_kind k, event_kind ev, double offset) {
-    const ds_model *m = &s->model;
-    const ds_regime r = s->regime;
-    double X[DS_MAX_X], z;
-    double lo = 0.0, hi = d->h;
-    dense_eval_k(d, k, lo, X, &z);
-    double flo = event_value_k(m, k, r, ev, X, z) + offset;
-    dense_eval_k(d, k, hi, X, &z);
-    double fhi = event_value_k(m, k, r, ev, X, z) + offset;
+locate_k(ds_model_kind k, const event_form *ef, double h, const double *X0,
+         const double *X1, double z0, double dz0, double e, double zend, double f0, double f1,
+         double offset) {
+    double flo = f0 + offset, fhi = f1 + offset;
     if (!(flo > 0.0)) return 0.0;
+    const event_cubic P = event_cubic_k(k, &ef->f, &ef->df, h, X0, X1, z0, dz0, e, zend);
+    event_cubic G = {{0.0, 0.0, 0.0, 0.0}};
+    const int clamped = ef->kc != 0.0;
+    if (clamped) G = event_cubic_k(k, &ef->g, &ef->dg, h, X0, X1, z0, dz0, e, zend);
+    double lo = 0.0, hi = 1.0;
     int side = 0;
-    for (int iter = 0; iter < 100 && hi - lo > 1e-14 * d->h; iter++) {
+    for (int iter = 0; iter < 100 && hi - lo > 1e-14; iter++) {
         double c = hi - fhi * (hi - lo) / (fhi - flo);
         if (!(c > lo && c < hi)) c = 0.5 * (lo + hi);
-        dense_eval_k(d, k, c, X, &z);
-        double fc = event_value_k(m, k, r, ev, X, z) + offset;
+        double fc = cubic_at(&P, c) + offset;
+        if (clamped) fc += ef->kc * clamp01(cubic_at(&G, c));
         if (fc <= 0.0) {
             hi = c;
             fhi = fc;
@@ -446,12 +550,7 @@ locate_k(const ds_sim *s, const dense *d, ds_model_kind k, event_kind ev, double
             side = 1;
         }
     }
-    return hi;
-}
-
-static double locate(const ds_sim *s, const dense *d, event_kind ev, double offset) {
-    return d->kind == DS_MODEL_TOOL ? locate_k(s, d, DS_MODEL_TOOL, ev, offset)
-                                    : locate_k(s, d, DS_MODEL_BENCHMARK, ev, offset);
+    return hi * h;
 }
 
 /* Emits the samples due in (tau0, upto] from the step's dense output. */
@@ -601,7 +700,6 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     event_kind first = EV_NONE;
     double first_sigma = h;
     dense d;
-    int have_dense = 0;
     if (m->bit_rock) {
         /* a fixed trip count, unrolled, so each REGIME_EVENTS[r][j] is a
          * constant and only the regime's own functions are evaluated */
@@ -615,11 +713,9 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
                 if (v1 > EVENT_TOL) s->armed[j] = 1;
                 continue;
             }
-            if (!have_dense) {
-                dense_init(&d, s, h, s->X, X1, z0, dz0, e, z1);
-                have_dense = 1;
-            }
-            double sigma = locate(s, &d, ev, s->armed[j] ? 0.0 : EVENT_TOL);
+            const double v0 = event_value_k(m, k, r, ev, s->X, z0);
+            double sigma = locate_k(k, &s->events[r][j], h, s->X, X1, z0, dz0, e, z1, v0, v1,
+                                    s->armed[j] ? 0.0 : EVENT_TOL);
             if (first == EV_NONE || sigma < first_sigma) {
                 first = ev;
                 first_sigma = sigma;
@@ -644,6 +740,7 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     }
 
     /* advance to the switch on the dense output, then change regime */
+    dense_init(&d, s, h, s->X, X1, z0, dz0, e, z1);
     double Xe[DS_MAX_X], ze;
     dense_eval(&d, first_sigma, Xe, &ze);
     const double tau_e = tau0 + first_sigma;
@@ -664,25 +761,45 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     return switch_regime(s, first, err);
 }
 
-/* One instance of the step per model and regime. */
-#define STEP_CASES(K)                                                                      \
-    switch (s->regime) {                                                                   \
-    case DS_REGIME_DRILLING: return take_step_k(s, P, err, K, DS_REGIME_DRILLING);         \
-    case DS_REGIME_AXIAL_STICK: return take_step_k(s, P, err, K, DS_REGIME_AXIAL_STICK);   \
-    case DS_REGIME_LIFT_OFF: return take_step_k(s, P, err, K, DS_REGIME_LIFT_OFF);         \
-    case DS_REGIME_TORSIONAL_STICK:                                                        \
-        return take_step_k(s, P, err, K, DS_REGIME_TORSIONAL_STICK);                       \
+/* One instance of the step per model and regime, compiled twice: for any
+ * x86-64 and with AVX2 (the 6x6 products and the history's pairs in wider
+ * vectors).  Both round identically: the same operations in the same
+ * order, no contraction into fused multiply-adds (AVX2 does not imply FMA,
+ * and sim.c is built with -ffp-contract=off); test_step_isa compares them
+ * bit for bit. */
+#define DEFINE_STEP(NAME, K, ATTR)                                                         \
+    static ATTR int NAME(ds_sim *s, const ds_propagator *P, ds_error *err) {               \
+        switch (s->regime) {                                                               \
+        case DS_REGIME_DRILLING: return take_step_k(s, P, err, K, DS_REGIME_DRILLING);     \
+        case DS_REGIME_AXIAL_STICK: return take_step_k(s, P, err, K, DS_REGIME_AXIAL_STICK); \
+        case DS_REGIME_LIFT_OFF: return take_step_k(s, P, err, K, DS_REGIME_LIFT_OFF);     \
+        case DS_REGIME_TORSIONAL_STICK:                                                    \
+            return take_step_k(s, P, err, K, DS_REGIME_TORSIONAL_STICK);                   \
+        }                                                                                  \
+        return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");                  \
     }
 
-static int take_step(ds_sim *s, const ds_propagator *P, ds_error *err) {
-    if (s->model.kind == DS_MODEL_TOOL) {
-        STEP_CASES(DS_MODEL_TOOL)
-    } else {
-        STEP_CASES(DS_MODEL_BENCHMARK)
+DEFINE_STEP(step_tool, DS_MODEL_TOOL, )
+DEFINE_STEP(step_benchmark, DS_MODEL_BENCHMARK, )
+#if DS_HAVE_AVX2_STEP
+DEFINE_STEP(step_tool_avx2, DS_MODEL_TOOL, __attribute__((target("avx2"))))
+DEFINE_STEP(step_benchmark_avx2, DS_MODEL_BENCHMARK, __attribute__((target("avx2"))))
+#endif
+#undef DEFINE_STEP
+
+int ds_sim_use_avx2(ds_sim *s, int on) {
+    const int tool = s->model.kind == DS_MODEL_TOOL;
+    s->step = tool ? step_tool : step_benchmark;
+#if DS_HAVE_AVX2_STEP
+    if (on && __builtin_cpu_supports("avx2")) {
+        s->step = tool ? step_tool_avx2 : step_benchmark_avx2;
+        return 1;
     }
-    return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");
+#else
+    (void)on;
+#endif
+    return 0;
 }
-#undef STEP_CASES
 
 /* ---- life cycle ----------------------------------------------------------- */
 
@@ -740,8 +857,11 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
     s->tau_end = r->duration / g.t_star;
     s->tau_avg = r->average_from / g.t_star;
     s->sample_dt = 1.0 / (r->sample_rate * g.t_star);
-    for (int k = 0; k < DS_REGIME_COUNT; k++)
+    for (int k = 0; k < DS_REGIME_COUNT; k++) {
         ds_propagator_compute(&s->model, (ds_regime)k, s->h, &s->prop[k]);
+        for (int j = 0; j < MAX_EVENTS && REGIME_EVENTS[k][j] != EV_NONE; j++)
+            s->events[k][j] = make_event_form(&s->model, (ds_regime)k, REGIME_EVENTS[k][j]);
+    }
 
     initial_state(&s->model, &r->initial, s->X);
     if (!(bit_dtheta(s, s->X) > 0.0)) {
@@ -765,6 +885,7 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
     s->vmin = s->wmin = s->cmin = INFINITY;
     s->vmax = s->wmax = s->cmax = -INFINITY;
     s->regime = initial_regime(s);
+    ds_sim_use_avx2(s, 1);
     for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++)
         s->armed[k] = event_value(&s->model, s->regime, REGIME_EVENTS[s->regime][k], s->X,
                                   s->zhat) > EVENT_TOL;
@@ -799,7 +920,7 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
             ds_propagator_compute(&s->model, s->regime, remaining, &last);
             P = &last;
         }
-        int rc = take_step(s, P, err);
+        int rc = s->step(s, P, err);
         if (rc != DS_OK) {
             if (rc < 0) s->done = 1;
             return rc;

@@ -10,3 +10,9 @@ set(DS_CORE_SOURCES
   src/core/record.c
   src/core/batch.c
 )
+
+# The integrator's step is compiled for baseline x86-64 and for AVX2, and the
+# two must round identically: never contract a * b + c into a fused
+# multiply-add (ISO C mode already implies this; say it so that no
+# toolchain default changes it).
+set_source_files_properties(src/core/sim.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
