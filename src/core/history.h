@@ -148,7 +148,11 @@ static inline void ds_history_set_node(const ds_history *h, ds_hist_node *n,
  * Returns 0 or -1. */
 int ds_history_make_room(ds_history *h);
 
-static inline int ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
+/* always inline: the step's only call, and without it GCC keeps one
+ * out-of-line copy for all instances of the step */
+static inline __attribute__((always_inline)) int ds_history_push(ds_history *h,
+                                                                 const ds_hist_sample *s,
+                                                                 int replace_last) {
     if (replace_last && ds_history_count(h) >= 2) {
         ds_hist_node *last = &h->buf[h->end - 1];
         ds_history_set_node(h, last, s);
@@ -226,7 +230,8 @@ double ds_history_solve_from(const ds_hist_node *a, double target, double u, dou
                              double hi);
 
 static inline int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
-    if (h->end - h->first >= 2) {
+    {
+        /* at least two samples are always kept (init pushes the start) */
         const ds_hist_node *a = &h->buf[h->cursor];
         const ds_hist_node *const first = &h->buf[h->first], *const last = &h->buf[h->end - 1];
         while (a + 1 < last && a[1].p[DS_TH] < theta_target) a++;

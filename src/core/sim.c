@@ -122,7 +122,7 @@ struct ds_sim {
     double zslope;      /* dz/dtheta at tau_d: zhat' = zslope theta'(tau) */
     double tau_d;
     ds_regime regime;
-    int armed[MAX_EVENTS];
+    unsigned armed;     /* bit j: REGIME_EVENTS[regime][j] has been above EVENT_TOL */
     int held_samples;   /* history samples pushed during this torsional stick */
     int done;           /* the run ended (duration reached or stopped) */
 
@@ -642,9 +642,10 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
         }
         /* arm the new regime's switches; one already violated fires now */
         ev = EV_NONE;
+        s->armed = 0;
         for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[to][k] != EV_NONE; k++) {
             double v = event_value(m, to, REGIME_EVENTS[to][k], s->X, s->zhat);
-            s->armed[k] = v > EVENT_TOL;
+            s->armed |= (unsigned)(v > EVENT_TOL) << k;
             if (v < -EVENT_TOL && ev == EV_NONE) ev = REGIME_EVENTS[to][k];
         }
         if (ev == EV_NONE) return DS_OK;
@@ -701,24 +702,39 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     double first_sigma = h;
     dense d;
     if (m->bit_rock) {
-        /* a fixed trip count, unrolled, so each REGIME_EVENTS[r][j] is a
-         * constant and only the regime's own functions are evaluated */
+        /* fixed trip counts, unrolled, so each REGIME_EVENTS[r][j] is a
+         * constant and only the regime's own functions are evaluated (the
+         * values first, so g is computed once where two functions read it);
+         * an armed function fires at <= 0, one not yet armed (violated
+         * within rounding since the switch) only beyond -EVENT_TOL */
+        double v1[MAX_EVENTS];
+        unsigned armed = s->armed, fired = 0;
+#pragma GCC unroll 4
+        for (int j = 0; j < MAX_EVENTS; j++)
+            v1[j] = REGIME_EVENTS[r][j] == EV_NONE
+                        ? 1.0
+                        : event_value_k(m, k, r, REGIME_EVENTS[r][j], X1, z1);
 #pragma GCC unroll 4
         for (int j = 0; j < MAX_EVENTS; j++) {
-            const event_kind ev = REGIME_EVENTS[r][j];
-            if (ev == EV_NONE) continue;
-            const double v1 = event_value_k(m, k, r, ev, X1, z1);
-            int fires = s->armed[j] ? v1 <= 0.0 : v1 < -EVENT_TOL;
-            if (!fires) {
-                if (v1 > EVENT_TOL) s->armed[j] = 1;
-                continue;
-            }
-            const double v0 = event_value_k(m, k, r, ev, s->X, z0);
-            double sigma = locate_k(k, &s->events[r][j], h, s->X, X1, z0, dz0, e, z1, v0, v1,
-                                    s->armed[j] ? 0.0 : EVENT_TOL);
-            if (first == EV_NONE || sigma < first_sigma) {
-                first = ev;
-                first_sigma = sigma;
+            if (REGIME_EVENTS[r][j] == EV_NONE) continue;
+            const int was_armed = (armed >> j) & 1u;
+            fired |= (unsigned)(was_armed ? v1[j] <= 0.0 : v1[j] < -EVENT_TOL) << j;
+            armed |= (unsigned)(v1[j] > EVENT_TOL) << j;
+        }
+        s->armed = armed;
+        if (fired) {
+#pragma GCC unroll 4
+            for (int j = 0; j < MAX_EVENTS; j++) {
+                const event_kind ev = REGIME_EVENTS[r][j];
+                if (ev == EV_NONE || !((fired >> j) & 1u)) continue;
+                /* a function that fires is <= 0 at the end: its bit is as before */
+                const double v0 = event_value_k(m, k, r, ev, s->X, z0);
+                const double sigma = locate_k(k, &s->events[r][j], h, s->X, X1, z0, dz0, e, z1,
+                                              v0, v1[j], ((armed >> j) & 1u) ? 0.0 : EVENT_TOL);
+                if (first == EV_NONE || sigma < first_sigma) {
+                    first = ev;
+                    first_sigma = sigma;
+                }
             }
         }
     }
@@ -887,8 +903,9 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
     s->regime = initial_regime(s);
     ds_sim_use_avx2(s, 1);
     for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++)
-        s->armed[k] = event_value(&s->model, s->regime, REGIME_EVENTS[s->regime][k], s->X,
-                                  s->zhat) > EVENT_TOL;
+        s->armed |= (unsigned)(event_value(&s->model, s->regime, REGIME_EVENTS[s->regime][k],
+                                           s->X, s->zhat) > EVENT_TOL)
+                    << k;
     *out = s;
     return DS_OK;
 }
