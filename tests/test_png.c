@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "drillscope/ds_file.h"
 #include "drillscope/ds_png.h"
@@ -121,6 +122,38 @@ static int same_bytes(const char *a, const char *b) {
     return ok;
 }
 
+/* Inflates the IDAT stream of a PNG with zlib itself (which checks the
+ * Adler-32, as libpng need not) and compares it with filter byte 0 + row. */
+static int idat_inflates_to(const char *path, const unsigned char *img, int w, int h,
+                            int stride) {
+    char *file = NULL;
+    size_t n = 0;
+    ds_error err;
+    if (ds_file_read(path, (size_t)1 << 26, &file, &n, &err) != DS_OK) return 0;
+    const unsigned char *d = (const unsigned char *)file;
+    unsigned char *z = malloc(n);
+    size_t zn = 0;
+    for (size_t i = 8; i + 12 <= n;) {
+        size_t len = (size_t)d[i] << 24 | (size_t)d[i + 1] << 16 | (size_t)d[i + 2] << 8 | d[i + 3];
+        if (memcmp(d + i + 4, "IDAT", 4) == 0) {
+            memcpy(z + zn, d + i + 8, len);
+            zn += len;
+        }
+        i += 12 + len;
+    }
+    size_t row = (size_t)w * 3 + 1;
+    uLongf out_len = (uLongf)(row * (size_t)h);
+    unsigned char *out = malloc(out_len + 1);
+    int ok = uncompress(out, &out_len, z, (uLong)zn) == Z_OK && out_len == row * (size_t)h;
+    for (int y = 0; ok && y < h; y++)
+        ok = out[(size_t)y * row] == 0 &&
+             memcmp(out + (size_t)y * row + 1, img + (size_t)y * (size_t)stride, row - 1) == 0;
+    free(out);
+    free(z);
+    free(file);
+    return ok;
+}
+
 /* Writes img with the own encoder and with zlib; both must read back exact.
  * Returns the own encoder's size over zlib level 1's. */
 static double both_encoders(const unsigned char *img, int w, int h, int stride) {
@@ -136,6 +169,7 @@ static double both_encoders(const unsigned char *img, int w, int h, int stride) 
         same = memcmp(rgb + (size_t)y * (size_t)w * 3, img + (size_t)y * (size_t)stride,
                       (size_t)w * 3) == 0;
     CHECK(same);
+    CHECK(idat_inflates_to(at("e.png"), img, w, h, stride));
     free(rgb);
     struct stat own, ref;
     stat(at("e.png"), &own);

@@ -20,6 +20,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <zlib.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 enum {
     MIN_MATCH = 3,
@@ -306,6 +309,50 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
     put(w, lc[256].bits, lc[256].len);
 }
 
+/* Adler-32 (RFC 1950) continuing from `adler`; zlib's byte-serial loop was
+ * a quarter of the encoder's time.  With SSE2 (every x86-64), 16 bytes at a
+ * time: s1 gains their sum (psadbw), s2 gains 16 s1 plus the bytes weighted
+ * 16..1 (pmaddwd), the 16 s1 terms summed as a prefix of the block sums.
+ * Reduced modulo 65521 every 5552 bytes (zlib's bound for 32-bit sums). */
+static uint32_t adler32_rows(uint32_t adler, const unsigned char *p, size_t n) {
+    enum { BASE = 65521, NMAX = 5552 };
+    uint32_t s1 = adler & 0xffff, s2 = adler >> 16;
+    while (n > 0) {
+        size_t chunk = n < NMAX ? n : NMAX, k = 0;
+        n -= chunk;
+#if defined(__SSE2__)
+        const __m128i zero = _mm_setzero_si128();
+        const __m128i w_lo = _mm_setr_epi16(16, 15, 14, 13, 12, 11, 10, 9);
+        const __m128i w_hi = _mm_setr_epi16(8, 7, 6, 5, 4, 3, 2, 1);
+        __m128i sums = zero, prefix = zero, weighted = zero;
+        size_t blocks = chunk / 16;
+        for (; k < blocks * 16; k += 16, p += 16) {
+            __m128i v = _mm_loadu_si128((const __m128i *)(const void *)p);
+            prefix = _mm_add_epi32(prefix, sums);
+            sums = _mm_add_epi32(sums, _mm_sad_epu8(v, zero));
+            weighted = _mm_add_epi32(
+                weighted, _mm_add_epi32(_mm_madd_epi16(_mm_unpacklo_epi8(v, zero), w_lo),
+                                        _mm_madd_epi16(_mm_unpackhi_epi8(v, zero), w_hi)));
+        }
+        uint32_t a[4], b[4], c[4];
+        _mm_storeu_si128((__m128i *)(void *)a, sums);
+        _mm_storeu_si128((__m128i *)(void *)b, prefix);
+        _mm_storeu_si128((__m128i *)(void *)c, weighted);
+        uint64_t add2 = (uint64_t)16 * blocks * s1 + (uint64_t)16 * (b[0] + b[2]) +
+                        (uint64_t)c[0] + c[1] + c[2] + c[3];
+        s2 = (uint32_t)((s2 + add2) % BASE);
+        s1 += a[0] + a[2];
+#endif
+        for (; k < chunk; k++) {
+            s1 += *p++;
+            s2 += s1;
+        }
+        s1 %= BASE;
+        s2 %= BASE;
+    }
+    return s2 << 16 | s1;
+}
+
 /* The LZ77 pass over the stream without building it: row y is its filter
  * byte then its pixels, and the byte one scanline back is the same byte of
  * row y - 1.  Matches stop at the end of a row (one symbol more per row). */
@@ -346,7 +393,7 @@ typedef struct band {
     size_t stride;
     unsigned char *out; /* malloc'd */
     size_t len;
-    uLong adler; /* of this band's stream bytes */
+    uint32_t adler; /* of this band's stream bytes */
     int failed;
 } band;
 
@@ -361,13 +408,13 @@ static void encode_band(band *b) {
         b->failed = 1;
         return;
     }
-    uLong adler = adler32(0L, Z_NULL, 0);
+    uint32_t adler = 1; /* Adler-32 of nothing */
     static const unsigned char FILTER_NONE = 0;
     for (int y = b->y0; y < b->y1 && !z.w.failed; y++) {
         const unsigned char *r = b->rgb + (size_t)y * b->stride;
         const unsigned char *up = y > 0 && above_ok ? r - b->stride : NULL;
         const int final = b->last && y == b->y1 - 1;
-        adler = adler32_z(adler32_z(adler, &FILTER_NONE, 1), r, (size_t)bytes);
+        adler = adler32_rows(adler32_rows(adler, &FILTER_NONE, 1), r, (size_t)bytes);
         int i = 0; /* pixel bytes done */
         /* the filter byte: with the row above, as one match */
         int l1 = up ? 1 + match_length_rows(r, up, bytes < MAX_MATCH - 1 ? bytes : MAX_MATCH - 1)

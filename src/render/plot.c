@@ -1304,6 +1304,9 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
             if (s->dense) {
                 rc = ds_canvas_flush(c, err);
                 if (rc == DS_OK) rc = draw_dense(g, p, s, row++, ox, oy, tw, th, err);
+                /* hands what is queued to llvmpipe's rasteriser threads, which
+                 * then work while this thread builds the next panel */
+                glFlush();
             } else {
                 ds_canvas_push_clip(c, a->x + ox, a->y + oy, a->w, a->h);
                 draw_sparse(c, p, s, ox, oy, buf, SPARSE_BUF);
