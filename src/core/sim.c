@@ -707,21 +707,29 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
          * values first, so g is computed once where two functions read it);
          * an armed function fires at <= 0, one not yet armed (violated
          * within rounding since the switch) only beyond -EVENT_TOL */
-        double v1[MAX_EVENTS];
-        unsigned armed = s->armed, fired = 0;
-#pragma GCC unroll 4
-        for (int j = 0; j < MAX_EVENTS; j++)
-            v1[j] = REGIME_EVENTS[r][j] == EV_NONE
-                        ? 1.0
-                        : event_value_k(m, k, r, REGIME_EVENTS[r][j], X1, z1);
+        double v1[MAX_EVENTS], lowest = 1.0;
+        unsigned armed = s->armed, fired = 0, all = 0;
 #pragma GCC unroll 4
         for (int j = 0; j < MAX_EVENTS; j++) {
-            if (REGIME_EVENTS[r][j] == EV_NONE) continue;
-            const int was_armed = (armed >> j) & 1u;
-            fired |= (unsigned)(was_armed ? v1[j] <= 0.0 : v1[j] < -EVENT_TOL) << j;
-            armed |= (unsigned)(v1[j] > EVENT_TOL) << j;
+            if (REGIME_EVENTS[r][j] == EV_NONE) {
+                v1[j] = 1.0;
+                continue;
+            }
+            v1[j] = event_value_k(m, k, r, REGIME_EVENTS[r][j], X1, z1);
+            lowest = v1[j] < lowest ? v1[j] : lowest;
+            all |= 1u << j;
         }
-        s->armed = armed;
+        /* the common case: every function armed, none at or below zero */
+        if (armed != all || !(lowest > 0.0)) {
+#pragma GCC unroll 4
+            for (int j = 0; j < MAX_EVENTS; j++) {
+                if (REGIME_EVENTS[r][j] == EV_NONE) continue;
+                const int was_armed = (armed >> j) & 1u;
+                fired |= (unsigned)(was_armed ? v1[j] <= 0.0 : v1[j] < -EVENT_TOL) << j;
+                armed |= (unsigned)(v1[j] > EVENT_TOL) << j;
+            }
+            s->armed = armed;
+        }
         if (fired) {
 #pragma GCC unroll 4
             for (int j = 0; j < MAX_EVENTS; j++) {
