@@ -70,13 +70,13 @@ double ds_history_solve_from(const ds_hist_node *a, double target, double u, dou
 }
 
 /* Finds u in [0,1] with theta(u) = target on the interval of node a
- * (theta_a <= target <= theta_b): Newton steps from the inverse
- * interpolant's guess, kept inside a shrinking bracket. */
+ * (theta_a <= target <= theta_b): the first step, then Newton steps
+ * kept inside a shrinking bracket. */
 static double solve_interval(const ds_hist_node *a, double theta_b, double target) {
     if (a->p[DS_TH] - target >= 0.0) return 0.0;
     if (theta_b - target <= 0.0) return 1.0;
-    double u = ds_history_guess(a, target), lo = 0.0, hi = 1.0;
-    if (ds_history_newton(a, a->p[DS_TH] - target, ds_history_ftol(target), &u, &lo, &hi)) return u;
+    double u, lo = 0.0, hi = 1.0;
+    if (ds_history_first_step(a, target, &u, &lo, &hi)) return u;
     return ds_history_solve_from(a, target, u, lo, hi);
 }
 

@@ -206,21 +206,49 @@ static inline double ds_history_ftol(double target) {
     return 8.0 * 2.2e-16 * (fabs(target) + 1.0);
 }
 
-/* The first guess of u for theta_a < target < theta_b. */
-static inline double ds_history_guess(const ds_hist_node *a, double target) {
-    const double s = (target - a->p[DS_TH]) * a->inv_dtheta;
-    return s * (a->guess[0] + s * (a->guess[1] + s * a->guess[2]));
+/* The solve's first step, for theta_a < target < theta_b: the guess from
+ * the inverse interpolant, then one Newton step whose derivative comes from
+ * that interpolant too (du/dtheta at the guess: a product, no division).
+ * That derivative is off by O(dt^3) relative, which leaves an error
+ * |step (1 - theta_u rate)| after the step; the exact derivative, computed
+ * beside the chain of dependent operations, bounds it, and the step is
+ * accepted only when that is at rounding level (1e-14 of the interval: a
+ * looser 1e-10 measurably moved the switches), else the exact iteration
+ * goes on (a few per cent of the lookups).  Returns 1 when u has converged;
+ * else u and [lo, hi] seed the exact Newton iteration.  The polynomials are in Estrin's form (fewer
+ * dependent operations): the lookup is on the longest chain between steps. */
+static inline int ds_history_first_step(const ds_hist_node *a, double target, double *u,
+                                        double *lo, double *hi) {
+    const double s = (target - a->p[DS_TH]) * a->inv_dtheta, s2 = s * s;
+    const double g = a->guess[0] * s + s2 * (a->guess[1] + a->guess[2] * s);
+    const double rate = ((a->guess[0] + 2.0 * a->guess[1] * s) + 3.0 * a->guess[2] * s2) *
+                        a->inv_dtheta; /* du/dtheta of the inverse interpolant */
+    const double c1 = a->c1[DS_TH], c2 = a->c2[DS_TH], c3 = a->c3[DS_TH], g2 = g * g;
+    const double f = ((a->p[DS_TH] - target) + c1 * g) + g2 * (c2 + c3 * g);
+    *u = g;
+    if (fabs(f) <= ds_history_ftol(target)) return 1;
+    if (f < 0.0) *lo = g; else *hi = g;
+    if (!(rate > 0.0)) return 0;
+    const double step = f * rate;
+    const double next = g - step;
+    if (!(next >= *lo && next <= *hi)) return 0;
+    *u = next;
+    /* as an exact step below 1e-5 (see ds_history_newton), and what the
+     * approximate derivative leaves at rounding level */
+    const double df = c1 + g * (2.0 * c2 + 3.0 * c3 * g);
+    return fabs(step) < 1e-5 && fabs(step * (1.0 - df * rate)) < 1e-14;
 }
 
 /* The delayed point at u on the interval of node a. */
 static inline void ds_history_eval(const ds_history *h, const ds_hist_node *a, double u,
                                    ds_delayed *out) {
+    const double u2 = u * u;
     out->t = a->t + u * a->dt;
-    out->z = a->p[DS_Z] + u * (a->c1[DS_Z] + u * (a->c2[DS_Z] + u * a->c3[DS_Z]));
+    out->z = (a->p[DS_Z] + a->c1[DS_Z] * u) + u2 * (a->c2[DS_Z] + a->c3[DS_Z] * u);
     /* dz/dtheta = (dz/du) / (dtheta/du); where the bit is at rest both
      * vanish together, y'/theta' -> 0 and dz/dtheta -> -v0/omega0 */
     double d[2];
-    for (int k = 0; k < 2; k++) d[k] = a->c1[k] + u * (2.0 * a->c2[k] + u * 3.0 * a->c3[k]);
+    for (int k = 0; k < 2; k++) d[k] = (a->c1[k] + 2.0 * a->c2[k] * u) + 3.0 * a->c3[k] * u2;
     out->dz_dtheta = d[DS_TH] > 1e-12 * h->omega0 * a->dt ? d[DS_Z] / d[DS_TH] : -h->v_over_w;
 }
 
@@ -239,9 +267,8 @@ static inline int ds_history_delay(ds_history *h, double theta_target, ds_delaye
         if (a < last && a->p[DS_TH] < theta_target && theta_target < a[1].p[DS_TH] &&
             a->dt > 0.0) {
             h->cursor = (size_t)(a - h->buf);
-            double u = ds_history_guess(a, theta_target), lo = 0.0, hi = 1.0;
-            if (!ds_history_newton(a, a->p[DS_TH] - theta_target, ds_history_ftol(theta_target),
-                                   &u, &lo, &hi))
+            double u, lo = 0.0, hi = 1.0;
+            if (!ds_history_first_step(a, theta_target, &u, &lo, &hi))
                 u = ds_history_solve_from(a, theta_target, u, lo, hi);
             ds_history_eval(h, a, u, out);
             return 0;

@@ -35,8 +35,10 @@
 #include "core/model.h"
 #include "core/sim_isa.h"
 
-#if defined(__GNUC__) && defined(__x86_64__)
+/* the AVX2 step needs GCC's prefer-vector-width (see DEFINE_STEP) */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define DS_HAVE_AVX2_STEP 1
+#define DS_AVX2_128 __attribute__((target("avx2,prefer-vector-width=128")))
 #else
 #define DS_HAVE_AVX2_STEP 0
 #endif
@@ -381,13 +383,18 @@ static int push_history(ds_sim *s, double tau, const double *X) {
 /* Delayed input at the bit angle theta: zhat, dz/dtheta there, tau_d
  * (inline: once per step, and the predicted state stays in registers). */
 static inline __attribute__((always_inline)) int
-delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
+delayed_input_at(ds_sim *s, double theta_d, double *zhat, double *zslope, double *tau_d) {
     ds_delayed d;
-    if (ds_history_delay(&s->hist, theta - s->blade, &d) != 0) return -1;
+    if (ds_history_delay(&s->hist, theta_d, &d) != 0) return -1;
     *zhat = d.z;
     *zslope = d.dz_dtheta;
     *tau_d = d.t;
     return 0;
+}
+
+static inline __attribute__((always_inline)) int
+delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau_d) {
+    return delayed_input_at(s, theta - s->blade, zhat, zslope, tau_d);
 }
 
 static double bit_theta(const ds_sim *s, double tau, const double *X) {
@@ -680,13 +687,24 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     for (int i = 0; i < nx; i++) X1[i] = P->gc[i] + P->g0[i] * z0 + P->g1[i] * dz0;
     for (int j = 0; j < nx; j++)
         for (int i = 0; i < nx; i++) X1[i] += P->Phi_col[j * DS_MAX_X + i] * s->X[j];
+    /* the predicted angle gates the history lookup, the longest chain of
+     * dependent operations from one step to the next: it gets its own
+     * short sum (pairs, then the pairs) instead of waiting for X1's last
+     * column */
+    const int it = ds_model_it(k);
+    double part[DS_MAX_X / 2 + 1];
+    for (int j = 0; j < nx / 2; j++)
+        part[j] = P->Phi_col[2 * j * DS_MAX_X + it] * s->X[2 * j] +
+                  P->Phi_col[(2 * j + 1) * DS_MAX_X + it] * s->X[2 * j + 1];
+    part[nx / 2] = P->g0[it] * z0 + P->g1[it] * dz0;
+    double dtheta1 = nx == 6 ? (part[0] + part[1]) + (part[2] + part[3]) : (part[0] + part[1]) + part[2];
+    /* the angle one blade back: the part not depending on X added last */
+    const double theta_d = (m->g.omega0 * (tau0 + h) - s->blade) + (dtheta1 + P->gc[it]);
     double z1, slope1, tau_d1;
-    if (delayed_input(s, m->g.omega0 * (tau0 + h) + X1[ds_model_it(k)], &z1, &slope1, &tau_d1) !=
-        0)
-        return delay_failure(s, err);
+    if (delayed_input_at(s, theta_d, &z1, &slope1, &tau_d1) != 0) return delay_failure(s, err);
     /* corrector: the quadratic term through the delayed value at the end,
-     * z2 = e / h^2 */
-    const double e = z1 - z0 - dz0 * h;
+     * z2 = e / h^2 (z1 is the last to arrive: subtracted last) */
+    const double e = z1 - (z0 + dz0 * h);
     for (int i = 0; i < nx; i++) X1[i] += P->g2_h2[i] * e;
     /* the correction moves the angle by O(h^3): follow it to first order
      * (the second-order remainder is far below the step's error) */
@@ -786,11 +804,13 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
 }
 
 /* One instance of the step per model and regime, compiled twice: for any
- * x86-64 and with AVX2 (the 6x6 products and the history's pairs in wider
- * vectors).  Both round identically: the same operations in the same
- * order, no contraction into fused multiply-adds (AVX2 does not imply FMA,
- * and sim.c is built with -ffp-contract=off); test_step_isa compares them
- * bit for bit. */
+ * x86-64 and with AVX2 limited to 128-bit vectors (three-operand forms,
+ * ~13 % fewer instructions; 256-bit vectors measured ~10 ns per step
+ * slower on the shared VM, whose CPU lowers its clock for them).  Both
+ * round identically: the same operations in the same order, no
+ * contraction into fused multiply-adds (AVX2 does not imply FMA, and sim.c
+ * is built with -ffp-contract=off); test_step_isa compares them bit for
+ * bit. */
 #define DEFINE_STEP(NAME, K, ATTR)                                                         \
     static ATTR int NAME(ds_sim *s, const ds_propagator *P, ds_error *err) {               \
         switch (s->regime) {                                                               \
@@ -806,8 +826,8 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
 DEFINE_STEP(step_tool, DS_MODEL_TOOL, )
 DEFINE_STEP(step_benchmark, DS_MODEL_BENCHMARK, )
 #if DS_HAVE_AVX2_STEP
-DEFINE_STEP(step_tool_avx2, DS_MODEL_TOOL, __attribute__((target("avx2"))))
-DEFINE_STEP(step_benchmark_avx2, DS_MODEL_BENCHMARK, __attribute__((target("avx2"))))
+DEFINE_STEP(step_tool_avx2, DS_MODEL_TOOL, DS_AVX2_128)
+DEFINE_STEP(step_benchmark_avx2, DS_MODEL_BENCHMARK, DS_AVX2_128)
 #endif
 #undef DEFINE_STEP
 
