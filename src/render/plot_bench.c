@@ -45,7 +45,7 @@ static int build(ds_figure **out, const double *t, const double *y, ds_error *er
                            "axial stick");
         ds_panel_legend(p, DS_LEGEND_ABOVE);
     }
-    return ds_figure_layout(f, err);
+    return DS_OK; /* drawing lays the figure out, as it does for every caller */
 }
 
 int ds_bench_plot(FILE *out, ds_error *err) {
@@ -81,7 +81,7 @@ int ds_bench_plot(FILE *out, ds_error *err) {
         double mt = ds_bench_median(tt, FRAMES);
         fprintf(out, "plot: figure %dx%d, %d panels of %d-point series, no MSAA (medians of %d)\n",
                 W, H, PANELS, N, FRAMES);
-        fprintf(out, "plot:   build + layout %.2f ms, render + readback %.2f ms, PNG write %.2f ms\n",
+        fprintf(out, "plot:   build %.2f ms, layout + render + readback %.2f ms, PNG write %.2f ms\n",
                 mb, mr, mp);
         fprintf(out, "plot:   total %.2f ms per figure (%s)\n", mt, path);
     }
