@@ -9,9 +9,10 @@
  * that repeat, vertical lines), compared eight bytes at a time, so a flat
  * area costs a compare per 258 bytes and nothing is hashed.  Each block of
  * symbols gets its own dynamic Huffman codes, so the literals of
- * anti-aliased edges and shading still compress.  Files come out ~10-40 %
- * larger than zlib level 1 (measured by `drillscope bench`), at a fraction
- * of the time. */
+ * anti-aliased edges and shading still compress.  Against zlib level 1 on
+ * the report's images: the dense time-series figures come out up to 22 %
+ * smaller, the animation frames 6 % and the text-only table 26 % larger
+ * (zlib finds the repeated glyphs), in a third of the time or less. */
 #include "io/deflate.h"
 
 #include <pthread.h>
