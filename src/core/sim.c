@@ -13,14 +13,19 @@
  *    smooth the delayed input is, i.e. by the delay, not by the stiffest mode;
  *  - a step is one 6x6 matrix-vector product and one history lookup,
  *    against four right-hand sides and four lookups for RK4.  Measured
- *    (ast_50, bm_50): ~770 and ~580 instructions per step (callgrind),
- *    ~69 and ~47 ns per step (`drillscope bench`, best of 5 on a shared
- *    2-core x86-64 VM), switches, history and averages included;
+ *    (ast_50, bm_50): ~626 and ~506 instructions per step (callgrind, AVX2
+ *    step), ~59 and ~39 ns per step (`drillscope bench`, best of 5 on a
+ *    shared 2-core x86-64 VM), switches, history and averages included.
+ *    At that point the step is bound both by its instruction count and by
+ *    its chain of dependent operations (predicted angle -> delay lookup ->
+ *    corrector -> next step, ~120 cycles, two divisions in it), which is
+ *    why that chain is written with short sums;
  *  - it is third order (local error O(h^4) from the quadratic input), which
  *    the convergence test measures.
  * Switches (stick, slip, lift-off, landing, torsional stick and slip, bit
  * bounce, backward rotation) are roots of switching functions located inside
- * the step on the cubic Hermite dense output (Illinois method); the step then
+ * the step on the cubic Hermite dense output (Illinois method, on each
+ * function's own cubic along that output; see event_form); the step then
  * restarts from the switch in the new regime, so trajectories converge as the
  * step shrinks.  The history keeps what the delay can reach (core/history.h).
  */
