@@ -47,7 +47,8 @@ typedef struct ds_hist_node {
 
 /* The kept samples are buf[first, end); new ones are appended and the kept
  * stretch is moved back to the start when it reaches the end of the buffer
- * (every few hundred steps), so indexing is a plain offset. */
+ * (every few hundred steps), so indexing is a plain offset.  buf[end] is a
+ * sentinel: only its angle is set, to +infinity. */
 typedef struct ds_history {
     ds_hist_node *buf;   /* owned, cap nodes */
     size_t cap, first, end;
@@ -167,11 +168,12 @@ static inline __attribute__((always_inline)) int ds_history_push(ds_history *h,
         h->first++;
         h->nominal_kept = 0;
     }
-    if (h->end == h->cap && ds_history_make_room(h) != 0) return -1;
+    if (h->end + 1 == h->cap && ds_history_make_room(h) != 0) return -1;
     ds_hist_node *n = &h->buf[h->end];
     ds_history_set_node(h, n, s);
     ds_history_build_interval(n - 1, n);
     h->end++;
+    n[1].p[DS_TH] = INFINITY; /* the sentinel */
     return 0;
 }
 
@@ -259,13 +261,14 @@ double ds_history_solve_from(const ds_hist_node *a, double target, double u, dou
 
 static inline int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
     {
-        /* at least two samples are always kept (init pushes the start) */
+        /* the cursor's interval always exists (init pushes the start); the
+         * sentinel after the newest sample stops the forward walk there, on
+         * a node whose interval is not built yet (dt = 0: the search then
+         * reports a target beyond the history) */
         const ds_hist_node *a = &h->buf[h->cursor];
-        const ds_hist_node *const first = &h->buf[h->first], *const last = &h->buf[h->end - 1];
-        while (a + 1 < last && a[1].p[DS_TH] < theta_target) a++;
-        while (a > first && a->p[DS_TH] > theta_target) a--;
-        if (a < last && a->p[DS_TH] < theta_target && theta_target < a[1].p[DS_TH] &&
-            a->dt > 0.0) {
+        while (a[1].p[DS_TH] < theta_target) a++;
+        while (a > h->buf + h->first && a->p[DS_TH] > theta_target) a--;
+        if (a->p[DS_TH] < theta_target && theta_target < a[1].p[DS_TH] && a->dt > 0.0) {
             h->cursor = (size_t)(a - h->buf);
             double u, lo = 0.0, hi = 1.0;
             if (!ds_history_first_step(a, theta_target, &u, &lo, &hi))
