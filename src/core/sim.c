@@ -13,8 +13,8 @@
  *    smooth the delayed input is, i.e. by the delay, not by the stiffest mode;
  *  - a step is one 6x6 matrix-vector product and one history lookup,
  *    against four right-hand sides and four lookups for RK4.  Measured
- *    (ast_50, bm_50): ~626 and ~506 instructions per step (callgrind, AVX2
- *    step), ~59 and ~39 ns per step (`drillscope bench`, best of 5 on a
+ *    (ast_50, bm_50): ~621 and ~497 instructions per step (callgrind, AVX2
+ *    step), ~58 and ~40 ns per step (`drillscope bench`, best of 5 on a
  *    shared 2-core x86-64 VM), switches, history and averages included.
  *    At that point the step is bound both by its instruction count and by
  *    its chain of dependent operations (predicted angle -> delay lookup ->
