@@ -203,11 +203,13 @@ static void test_own_encoder(void) {
                     unsigned char *q = img + (size_t)y * (size_t)stride + (size_t)x;
                     switch (kind) {
                     case 0: *q = (unsigned char)(seed >> 24); break;     /* noise */
-                    case 1: *q = x / 3 < w / 2 ? 255 : 30; break;        /* flat */
+                    case 1: *q = (unsigned char)(x / 3 < w / 2 ? 255 : 30); break; /* flat */
                     case 2: *q = (unsigned char)((x / 3 + y) % 7 * 30); break; /* diagonals */
                     default: /* plot-like: white, rows that repeat, a few lines */
-                        *q = (y % 17 == 0 || x / 3 % 29 == 0) ? (unsigned char)(x % 3 * 90)
-                             : (seed >> 28) == 0 ? (unsigned char)(seed >> 16) : 255;
+                        if (y % 17 == 0 || x / 3 % 29 == 0)
+                            *q = (unsigned char)(x % 3 * 90);
+                        else
+                            *q = (unsigned char)((seed >> 28) == 0 ? (seed >> 16) & 0xffu : 255u);
                     }
                 }
             double ratio = both_encoders(img, w, h, stride);

@@ -58,7 +58,7 @@ int ds_history_make_room(ds_history *h) {
     h->cursor -= h->first;
     h->first = 0;
     h->end = count;
-    h->buf[count].p[DS_TH] = INFINITY; /* the sentinel */
+    h->buf[count].p[DS_TH] = HUGE_VAL; /* the sentinel */
     return 0;
 }
 

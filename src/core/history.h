@@ -173,7 +173,7 @@ static inline __attribute__((always_inline)) int ds_history_push(ds_history *h,
     ds_history_set_node(h, n, s);
     ds_history_build_interval(n - 1, n);
     h->end++;
-    n[1].p[DS_TH] = INFINITY; /* the sentinel */
+    n[1].p[DS_TH] = HUGE_VAL; /* the sentinel */
     return 0;
 }
 

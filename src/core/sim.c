@@ -931,8 +931,8 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
         ds_sim_free(s);
         return ds_error_set(err, DS_ERR_INTERNAL, "sim: no delayed state at t = 0");
     }
-    s->vmin = s->wmin = s->cmin = INFINITY;
-    s->vmax = s->wmax = s->cmax = -INFINITY;
+    s->vmin = s->wmin = s->cmin = HUGE_VAL;
+    s->vmax = s->wmax = s->cmax = -HUGE_VAL;
     s->regime = initial_regime(s);
     ds_sim_use_avx2(s, 1);
     for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++)
