@@ -82,7 +82,10 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int x, int y, int w, in
 /* Annotations drawn with the canvas over the last ds_scene_draw rectangle:
  * part labels with leader lines, the regime badge, and the scale bars that
  * state both exaggeration factors. */
-void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c);
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c,
+                       float top_clear);
+/* (top_clear: part labels stay below this many pixels from the view's top,
+ * to keep clear of what is drawn there, such as a caption box; 0: none) */
 
 /* Pixel position (top-left origin) of scene point (x, y, z) in the last
  * drawn rectangle; 0 if behind the camera. */

@@ -259,7 +259,16 @@ static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
 }
 
 /* Teaching captions: what the bit, the tool and the weight do right now,
- * in a few short lines over the bottom of the 3-D view. */
+ * in a few short lines (at most CAPTION_LINES) at the top of the 3-D view,
+ * below the regime badge. */
+enum { CAPTION_LINES = 4 };
+static const float CAPTION_TOP = 44, CAPTION_PAD = 8, CAPTION_LINE = 19; /* [px at 720] */
+
+/* Where the part labels must start to stay clear of the tallest caption. */
+static float caption_clearance(const ds_frame *f) {
+    return f->u * (CAPTION_TOP + CAPTION_LINES * CAPTION_LINE + 1.2f * CAPTION_PAD + 6);
+}
+
 static void draw_caption(ds_frame *f, const ds_frame_input *in) {
     const ds_sample *now = in->now;
     const int tool = f->scenario.run.model == DS_MODEL_TOOL;
@@ -270,7 +279,7 @@ static void draw_caption(ds_frame *f, const ds_frame_input *in) {
             dc = now->tool_contraction - in->history[i].tool_contraction;
             break;
         }
-    char l[4][160];
+    char l[CAPTION_LINES][160];
     int n = 0;
     const double wf_max = f->groups.wf_max / 1e3;
     switch (now->regime) {
@@ -299,11 +308,11 @@ static void draw_caption(ds_frame *f, const ds_frame_input *in) {
     if (tool && fabs(dc) > 0.2e-3)
         snprintf(l[n++], sizeof l[0], "The tool %s along its helix (%+.1f mm in 0.5 s).",
                  dc > 0 ? "contracts" : "extends again", dc * 1e3);
-    const float u = f->u, pad = 8 * u, line = 19 * u;
+    const float u = f->u, pad = CAPTION_PAD * u, line = CAPTION_LINE * u;
     const float bw = f->view.w - 2 * pad, bh = (float)n * line + 1.2f * pad;
     /* below the regime badge, over the top of the collar: the bit, the tool
      * and the scale bars stay in view */
-    const float bx = f->view.x + pad, by = f->view.y + 44 * u;
+    const float bx = f->view.x + pad, by = f->view.y + CAPTION_TOP * u;
     ds_canvas *c = f->canvas;
     ds_canvas_fill_rect(c, bx, by, bw, bh, ds_rgb_hex(0x1d2733, 0.86f));
     ds_text_style ts = {14.5f * u, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
@@ -344,7 +353,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
      * the view to where the layer was resolved */
     ds_transform at_view = {1, 1, f->view.x, f->view.y};
     ds_canvas_set_transform(c, at_view);
-    ds_scene_annotate(f->scene, &st, c);
+    ds_scene_annotate(f->scene, &st, c, f->setup.captions ? caption_clearance(f) : 0.0f);
     ds_canvas_set_transform(c, ds_transform_identity());
     if (f->setup.captions) draw_caption(f, in);
 

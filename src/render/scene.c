@@ -1024,7 +1024,8 @@ static void scale_bar(ds_canvas *c, float x, float yb, float len_px, const char 
     ds_canvas_text(c, text, x + 9, yb - 0.5f * len_px, &ts, ink);
 }
 
-void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c) {
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c,
+                       float top_clear) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
     const float vx = (float)s->vp[0], vy = (float)s->vp[1], vw = (float)s->vp[2],
@@ -1075,6 +1076,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
             ty = py - 1.6f * fs;
             end = l->right ? tx - w - 6 : tx + w + 6;
         }
+        if (ty - 0.62f * fs < vy + top_clear) ty = vy + top_clear + 0.62f * fs;
         ds_canvas_fill_rect(c, l->right ? tx - w - 3 : tx - 3, ty - 0.62f * fs, w + 6, 1.24f * fs,
                             ds_rgb_hex(0xf4f7fa, 0.8f));
         ds_canvas_text(c, l->text, tx, ty, l->right ? &ls_right : &ls_left, ink);
