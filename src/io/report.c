@@ -573,7 +573,7 @@ static void free_sets(char **sets, int n) {
 /* The length of the limit cycle's transient: the first time after which the
  * bit speed's oscillation keeps 95 % of its steady peak-to-peak amplitude. */
 static double transient_time(const ds_record *r, double average_from) {
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (size_t i = 0; i < r->n_samples; i++)
         if (r->samples[i].t >= average_from) {
             lo = fmin(lo, r->samples[i].bit_speed);
@@ -585,7 +585,7 @@ static double transient_time(const ds_record *r, double average_from) {
      * already swings as much as the limit cycle */
     const double window = 20.0;
     for (size_t i = 0; i < r->n_samples; i++) {
-        double wlo = INFINITY, whi = -INFINITY;
+        double wlo = HUGE_VAL, whi = -HUGE_VAL;
         const double t0 = r->samples[i].t;
         if (t0 + window > r->samples[r->n_samples - 1].t) break;
         for (size_t j = i; j < r->n_samples && r->samples[j].t <= t0 + window; j++) {

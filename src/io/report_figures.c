@@ -366,7 +366,7 @@ static int fig07(out *o, const sweep_arrays *a, ds_error *err) {
              target);
     ds_figure_title(fig, buf);
     /* the read-off lines need fixed lower y limits: same for both panels */
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int s = 0; s < 4; s++)
         for (int p = 0; p < d->points; p++)
             if (isfinite(a->v[s][0][p])) {

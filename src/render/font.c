@@ -645,7 +645,7 @@ static float run(const char *m, float size, sink *k) {
                 prev = cp;
                 break;
             }
-            frame s = script_frame(&e, f, t.kind);
+            frame s = script_frame(&e, f, (int)t.kind);
             if (u.kind == T_GLYPH) {
                 e.pen += draw_glyph(k, u.cp, e.pen, s.shift, s.em);
                 end_script(&e, &s);

@@ -186,7 +186,7 @@ static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
         ds_panel_xrange(p, x0, x1);
         ds_panel_xtick_labels(p, k == 3);
         if (k == 3) ds_panel_xlabel(p, "t [s]");
-        double lo = INFINITY, hi = -INFINITY;
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
         for (int i = 0; i < s->n_series; i++) field_range(h, n, s->off[i], s->scale, &lo, &hi);
         if (k == 1) {
             lo = fmin(lo, 0.0);
@@ -351,7 +351,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     if (rc != DS_OK) return rc;
     /* the scene was drawn at the layer's origin: its annotations move with
      * the view to where the layer was resolved */
-    ds_transform at_view = {1, 1, f->view.x, f->view.y};
+    ds_transform at_view = {1, 1, (double)f->view.x, (double)f->view.y};
     ds_canvas_set_transform(c, at_view);
     ds_scene_annotate(f->scene, &st, c, f->setup.captions ? caption_clearance(f) : 0.0f);
     ds_canvas_set_transform(c, ds_transform_identity());

@@ -181,7 +181,7 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
     }
     size_t stride = d->stride ? d->stride : sizeof(double);
     const char *px = (const char *)d->x, *py = (const char *)d->y;
-    double pu = 0, pv = 0, last_x = -INFINITY;
+    double pu = 0, pv = 0, last_x = -HUGE_VAL;
     int have = 0, monotonic = 1, alone = 0;
     /* dense data: most segments start and end in one column.  A run of them
      * is reduced in registers and merged into lo/hi when the column changes
@@ -383,9 +383,9 @@ int ds_figure_create(int width, int height, int rows, int cols, ds_figure **out,
     for (int i = 0; i < f->np; i++) {
         ds_panel *p = &f->p[i];
         p->fig = f;
-        p->xr[0] = p->xr[1] = p->yr[0] = p->yr[1] = NAN;
+        p->xr[0] = p->xr[1] = p->yr[0] = p->yr[1] = (double)NAN;
         p->xtick_labels = 1;
-        p->cursor = NAN;
+        p->cursor = (double)NAN;
         char letter[8];
         snprintf(letter, sizeof letter, "(%c)", i < 26 ? 'a' + i : '?');
         set_str(f, &p->letter, letter);
@@ -524,8 +524,8 @@ static float text_w(const char *m, float size) { return m ? ds_font_measure(m, s
 
 /* Data extent of the panel's series (and reference lines for y). */
 static void data_extent(const ds_panel *p, double *x0, double *x1, double *y0, double *y1) {
-    *x0 = *y0 = INFINITY;
-    *x1 = *y1 = -INFINITY;
+    *x0 = *y0 = HUGE_VAL;
+    *x1 = *y1 = -HUGE_VAL;
     for (int k = 0; k < p->ns; k++) {
         const series *s = &p->s[k];
         const char *px = (const char *)s->d.x, *py = (const char *)s->d.y;

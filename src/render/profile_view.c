@@ -64,7 +64,8 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
         if (d->revolution && -d->revolution[k] > relief && k >= d->n - 1 - d->n / d->blades)
             relief = -d->revolution[k];
     double top = -1.45 * relief * 1e3, bottom = 0.45 * relief * 1e3;
-    ds_transform t = ds_transform_data_to_rect(0.0, 360.0, bottom, top, px, py, pw, ph);
+    ds_transform t = ds_transform_data_to_rect(0.0, 360.0, bottom, top, (double)px, (double)py,
+                                               (double)pw, (double)ph);
 #define TX(a) ((float)((a) * t.sx + t.tx))
 #define TY(v) ((float)((v) * t.sy + t.ty))
 

@@ -107,8 +107,9 @@ static int draw_figure(ds_canvas *c, const panel *panels) {
             labels++;
         }
         ds_canvas_push_clip(c, p->x, p->y, p->w, p->h);
-        ds_canvas_set_transform(c, ds_transform_data_to_rect(0, 10, p->y0, p->y1, p->x, p->y,
-                                                             p->w, p->h));
+        ds_canvas_set_transform(c, ds_transform_data_to_rect(0, 10, (double)p->y0, (double)p->y1,
+                                                             (double)p->x, (double)p->y,
+                                                             (double)p->w, (double)p->h));
         ds_line_style ls = ds_line_solid(1.5f, ds_rgb_hex(colors[k], 1));
         ds_canvas_polyline_xy(c, p->px, p->py, p->n, &ls);
         ds_canvas_set_transform(c, ds_transform_identity());

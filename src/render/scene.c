@@ -472,8 +472,8 @@ static void build_cutters(ds_scene *s, mesh *m, int *mark) {
     for (int i = 0; i < faces.n && !faces.failed; i++) {
         double p[3], nn[3];
         for (int k = 0; k < 3; k++) {
-            p[k] = faces.v[6 * i + k];
-            nn[k] = faces.v[6 * i + 3 + k];
+            p[k] = (double)faces.v[6 * i + k];
+            nn[k] = (double)faces.v[6 * i + 3 + k];
         }
         mesh_vertex(m, p, nn);
     }
