@@ -2,6 +2,7 @@
  * multisampled FBO, resolve by glBlitFramebuffer, top-down RGB readback. */
 #include "drillscope/ds_gl.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -250,11 +251,23 @@ int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
     for (int y = 0; y < h; y++) {
         const unsigned char *s = gl->rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
         unsigned char *d = rgb + (size_t)y * (size_t)w * 3;
-        /* four bytes per pixel, each store's fourth byte overwritten by the
-         * next pixel: one load and one store instead of three of each */
+        /* two pixels per 8-byte load, packed to 6 bytes and stored as 8 (the
+         * next store overwrites the 2 extra bytes); the row's last pixels go
+         * byte-wise, with no room to spare after them */
         int x = 0;
-        for (; x + 1 < w; x++, s += 4, d += 3) memcpy(d, s, 4);
-        memcpy(d, s, 3); /* the row's last pixel: no byte to spare after it */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+        for (; x + 3 < w; x += 2, s += 8, d += 6) {
+            uint64_t two;
+            memcpy(&two, s, 8);
+            two = (two & 0xffffffu) | ((two >> 8) & 0xffffff000000u); /* little-endian */
+            memcpy(d, &two, 8);
+        }
+#endif
+        for (; x < w; x++, s += 4, d += 3) {
+            d[0] = s[0];
+            d[1] = s[1];
+            d[2] = s[2];
+        }
     }
     return DS_OK;
 }
