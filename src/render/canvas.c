@@ -40,7 +40,6 @@ typedef struct paint {
 struct ds_canvas {
     GLuint program[2], vao, vbo, ibo; /* program[dashed] */
     GLint u_target[2];
-    size_t vbo_bytes, ibo_bytes; /* GPU buffer capacities */
     vertex *v;
     unsigned int *idx;
     batch *b;
@@ -512,12 +511,11 @@ int ds_canvas_clear_rect(ds_canvas *c, float x, float y, float w, float h, ds_rg
     return DS_OK;
 }
 
-/* Makes a GL buffer at least `bytes` big (fresh storage each frame, so the
- * driver never waits for the previous frame's draw) and fills it. */
-static void upload(GLenum target, size_t *cap, const void *data, size_t bytes) {
-    if (bytes > *cap) *cap = bytes + bytes / 2;
-    glBufferData(target, (GLsizeiptr)*cap, NULL, GL_STREAM_DRAW);
-    glBufferSubData(target, 0, (GLsizeiptr)bytes, data);
+/* Fresh storage of exactly `bytes`, filled: the driver never waits for a
+ * draw still queued on the old storage, and llvmpipe allocates (and
+ * clears) no more than is drawn, which counts when a frame flushes often. */
+static void upload(GLenum target, const void *data, size_t bytes) {
+    glBufferData(target, (GLsizeiptr)bytes, data, GL_STREAM_DRAW);
 }
 
 int ds_canvas_flush(ds_canvas *c, ds_error *err) {
@@ -538,8 +536,8 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err) {
     int current = 1;
     glBindVertexArray(c->vao);
     glBindBuffer(GL_ARRAY_BUFFER, c->vbo);
-    upload(GL_ARRAY_BUFFER, &c->vbo_bytes, c->v, (size_t)c->nv * sizeof *c->v);
-    upload(GL_ELEMENT_ARRAY_BUFFER, &c->ibo_bytes, c->idx, (size_t)c->ni * sizeof *c->idx);
+    upload(GL_ARRAY_BUFFER, c->v, (size_t)c->nv * sizeof *c->v);
+    upload(GL_ELEMENT_ARRAY_BUFFER, c->idx, (size_t)c->ni * sizeof *c->idx);
     glEnable(GL_BLEND);
     glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDisable(GL_DEPTH_TEST);
