@@ -9,6 +9,7 @@
 #include "drillscope/ds_gl.h"
 #include "drillscope/ds_png.h"
 #include "ds_test.h"
+#include "render/polyline.h"
 
 enum { W = 240, H = 160 };
 static unsigned char img[W * H * 3];
@@ -198,7 +199,59 @@ static void test_errors_and_reuse(ds_gl *gl, ds_canvas *c) {
     CHECK(near_rgb(130, 52, 255, 0, 0, 2) && white(130, 47) && white(142, 50));
 }
 
+/* Distance from (px, py) to the polyline xy[0 .. n). */
+static float polyline_distance(const float *xy, int n, float px, float py) {
+    float best = 1e30f;
+    for (int i = 0; i + 1 < n; i++) {
+        float ax = xy[2 * i], ay = xy[2 * i + 1], dx = xy[2 * i + 2] - ax, dy = xy[2 * i + 3] - ay;
+        float len2 = dx * dx + dy * dy, t = len2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        float ex = ax + t * dx - px, ey = ay + t * dy - py, d = sqrtf(ex * ex + ey * ey);
+        if (d < best) best = d;
+    }
+    return best;
+}
+
+/* Glyph polylines are simplified before drawing: the shape stays within
+ * the tolerance, corners and turnarounds stay, short ones are untouched. */
+static void test_polyline_simplify(void) {
+    float line[10] = {0, 0, 1, 0, 2, 0, 3, 0, 4, 0};
+    CHECK(ds_polyline_simplify(line, 5, 0.15f) == 2 && line[2] == 4 && line[3] == 0);
+    float turn[6] = {0, 0, 10, 0, 5, 0}; /* out and back along one line */
+    CHECK(ds_polyline_simplify(turn, 3, 0.15f) == 3 && turn[2] == 10);
+    float corner[6] = {0, 0, 5, 0, 5, 5};
+    CHECK(ds_polyline_simplify(corner, 3, 0.15f) == 3);
+    float two[4] = {1, 2, 3, 4};
+    CHECK(ds_polyline_simplify(two, 2, 0.15f) == 2 && two[0] == 1 && two[3] == 4);
+    /* a circle of radius 5 px in 48 points: fewer points, the same shape */
+    enum { N = 48 };
+    float arc[2 * N], orig[2 * N];
+    for (int i = 0; i < N; i++) {
+        float a = 6.2831853f * (float)i / (float)(N - 1);
+        arc[2 * i] = orig[2 * i] = 5.0f * cosf(a);
+        arc[2 * i + 1] = orig[2 * i + 1] = 5.0f * sinf(a);
+    }
+    int m = ds_polyline_simplify(arc, N, 0.15f);
+    CHECK(m < N / 2 && m > 4);
+    float worst = 0;
+    for (int i = 0; i < N; i++) {
+        float d = polyline_distance(arc, m, orig[2 * i], orig[2 * i + 1]);
+        if (d > worst) worst = d;
+    }
+    CHECK(worst <= 0.15f + 1e-5f);
+    printf("circle r = 5 px: %d of %d points kept, farthest dropped point %.3f px off\n", m, N,
+           (double)worst);
+    /* more than 64 points: left alone */
+    float many[2 * 70];
+    for (int i = 0; i < 70; i++) {
+        many[2 * i] = (float)i;
+        many[2 * i + 1] = 0;
+    }
+    CHECK(ds_polyline_simplify(many, 70, 0.15f) == 70);
+}
+
 int main(void) {
+    test_polyline_simplify();
     ds_error err;
     ds_gl *gl = NULL;
     if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK) {

@@ -8,10 +8,12 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "drillscope/ds_gl.h"
 #include "drillscope/ds_shader.h"
 #include "render/gl_impl.h"
+#include "render/polyline.h"
 
 /* A fill's "half width": coverage is 1 everywhere. */
 #define FILL_HW 1.0e6f
@@ -419,6 +421,11 @@ void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size
 
 /* ---- text -------------------------------------------------------------- */
 
+/* Glyph curves are finer than plot sizes need; see render/polyline.h.  The
+ * dropped points save a quad (two triangles) each: text is most of a
+ * figure's triangles, and llvmpipe pays per triangle. */
+static const float TEXT_TOLERANCE = 0.15f; /* [px] */
+
 void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
                     const ds_text_style *style, ds_rgba color) {
     if (c->error.code != DS_OK || !markup || !*markup) return;
@@ -431,7 +438,7 @@ void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
     }
     ds_line_style st = ds_line_solid(ds_font_stroke_width(style->size), color);
     points pts = {NULL, NULL, NULL, 0};
-    const ds_strokes *s = &c->strokes;
+    ds_strokes *s = &c->strokes;
     for (int k = 0; k < s->n_lines; k++) {
         int a = s->start[k], b = k + 1 < s->n_lines ? s->start[k + 1] : s->n_points;
         pts.xy = s->xy + 2 * a;
@@ -439,7 +446,7 @@ void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
             paint p = make_paint(color, 1.0f);
             capsule(c, pts.xy[0], pts.xy[1], pts.xy[0], pts.xy[1], 0.5f * st.width, 0, &p);
         } else {
-            stroke(c, &pts, b - a, &st);
+            stroke(c, &pts, ds_polyline_simplify(s->xy + 2 * a, b - a, TEXT_TOLERANCE), &st);
         }
     }
 }

@@ -3,6 +3,7 @@ set(DS_RENDER_SOURCES
   src/render/font.c
   src/render/gl_backend.c
   src/render/shader.c
+  src/render/polyline.c
   src/render/canvas.c
   src/render/render_bench.c
   src/render/scene.c
