@@ -472,7 +472,8 @@ static void *band_thread(void *arg) {
     return NULL;
 }
 
-enum { MAX_BANDS = 8, BAND_ROWS = 96 };
+/* 8 bands for most images (720 rows and up): an even split on 2 or 4 threads */
+enum { MAX_BANDS = 8, BAND_ROWS = 64 };
 
 int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride,
                      int threads, unsigned char **out, size_t *out_len) {
