@@ -1076,7 +1076,9 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
             ty = py - 1.6f * fs;
             end = l->right ? tx - w - 6 : tx + w + 6;
         }
-        if (ty - 0.62f * fs < vy + top_clear) ty = vy + top_clear + 0.62f * fs;
+        /* below the caption box, if any, and (on the left) the regime badge */
+        float clear = l->right ? top_clear : fmaxf(top_clear, 8 + 1.7f * 1.15f * fs + 4);
+        if (ty - 0.62f * fs < vy + clear) ty = vy + clear + 0.62f * fs;
         ds_canvas_fill_rect(c, l->right ? tx - w - 3 : tx - 3, ty - 0.62f * fs, w + 6, 1.24f * fs,
                             ds_rgb_hex(0xf4f7fa, 0.8f));
         ds_canvas_text(c, l->text, tx, ty, l->right ? &ls_right : &ls_left, ink);
@@ -1091,7 +1093,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     for (; name[k] && k + 1 < sizeof up; k++)
         up[k] = (name[k] >= 'a' && name[k] <= 'z') ? (char)(name[k] - 'a' + 'A') : name[k];
     up[k] = '\0';
-    float bfs = fs * 1.15f;
+    float bfs = fs * 1.15f; /* the labels keep below: see above */
     float bw = ds_font_measure(up, bfs).width + 20;
     ds_canvas_fill_rect(c, vx + 8, vy + 8, bw, 1.7f * bfs, ds_regime_color(st->regime));
     ds_canvas_text(c, up, vx + 18, vy + 8 + 0.85f * bfs,
