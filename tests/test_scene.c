@@ -40,7 +40,7 @@ static void render(ds_gl *gl, ds_canvas *c, ds_scene *s, const ds_scene_state *s
     ds_gl_bind(gl);
     ds_canvas_begin(c, W, H);
     ds_canvas_clear(c, ds_rgb_hex(0xffffff, 1));
-    CHECK(ds_scene_draw(s, st, 0, 0, W, H, W, H, &err) == DS_OK);
+    CHECK(ds_scene_draw(s, st, W, H, &err) == DS_OK);
     if (annotate) ds_scene_annotate(s, st, c, 0.0f);
     CHECK(ds_canvas_flush(c, &err) == DS_OK);
     CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);

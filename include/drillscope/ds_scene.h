@@ -72,14 +72,14 @@ void ds_scene_free(ds_scene *s); /* NULL ok; the creating context must be curren
 /* Pure geometry: no GL. */
 void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_layout *out);
 
-/* Draws the scene into the pixel rectangle (x, y, w, h) (origin top-left)
- * of a framebuffer of fb_w x fb_h pixels: background, depth cleared there,
- * depth test on.  Leaves the viewport on the whole framebuffer, the depth
- * test off and the scissor off, as ds_canvas expects.  DS_ERR_GL. */
-int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int x, int y, int w, int h, int fb_w,
-                  int fb_h, ds_error *err);
+/* Draws the scene over the whole bound target of w x h pixels (a frame
+ * gives it a multisampled layer of its own): background, depth cleared,
+ * depth test on while drawing.  Leaves the viewport on the target, the
+ * depth test and the scissor off, as ds_canvas expects.  DS_ERR_GL. */
+int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
 
-/* Annotations drawn with the canvas over the last ds_scene_draw rectangle:
+/* Annotations drawn with the canvas over the last ds_scene_draw target (in
+ * its pixels, origin top-left; a canvas transform places them elsewhere):
  * part labels with leader lines, the regime badge, and the scale bars that
  * state both exaggeration factors. */
 void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c,

@@ -8,7 +8,6 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "drillscope/ds_gl.h"
 #include "drillscope/ds_shader.h"

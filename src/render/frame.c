@@ -346,7 +346,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     st.n_profile = in->n_sector;
     const int vw = (int)f->view.w, vh = (int)f->view.h;
     ds_gl_layer_bind(f->view_layer);
-    int rc = ds_scene_draw(f->scene, &st, 0, 0, vw, vh, vw, vh, err);
+    int rc = ds_scene_draw(f->scene, &st, vw, vh, err);
     if (rc == DS_OK) rc = ds_gl_layer_resolve(f->view_layer, (int)f->view.x, (int)f->view.y, err);
     if (rc != DS_OK) return rc;
     /* the scene was drawn at the layer's origin: its annotations move with

@@ -981,7 +981,7 @@ static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, int ro
     glUniform2f(g->u_target, (float)target_w, (float)target_h);
     glUniform1i(g->u_cols, 0);
     glUniform1i(g->u_row, row);
-    glUniform1f(g->u_x0, a->x + ox);
+    glUniform1f(g->u_x0, x_first);
     glUniform1f(g->u_height, (float)target_h);
     glUniform1f(g->u_hw, hw);
     glUniform4f(g->u_color, s->st.color.r, s->st.color.g, s->st.color.b, s->st.color.a * alpha);

@@ -114,7 +114,7 @@ struct ds_scene {
     int cap_rim;
     float view_proj[16];
     float eye[3];
-    int vp[4]; /* last rectangle, top-left origin */
+    int vp_w, vp_h; /* size of the last drawn target [px] */
     double wedge0, wedge1; /* cut-away [rad], world angles */
 };
 
@@ -881,29 +881,18 @@ static void set_material(const ds_scene *s, const material *m, const float *patt
     glUniform4fv(s->u_pattern, 1, pattern);
 }
 
-int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int x, int y, int w, int h, int fb_w,
-                  int fb_h, ds_error *err) {
+int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
-    s->vp[0] = x;
-    s->vp[1] = y;
-    s->vp[2] = w;
-    s->vp[3] = h;
+    s->vp_w = w;
+    s->vp_h = h;
     set_camera(s, w, h);
     if (!build_rock(s, st, L.bit_offset))
         return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory building the rock");
 
-    glViewport(x, fb_h - y - h, w, h);
-    glScissor(x, fb_h - y - h, w, h);
-    /* a scissored clear is a slow path in llvmpipe: only when the view is a
-     * part of the framebuffer */
-    const int whole = x == 0 && y == 0 && w == fb_w && h == fb_h;
-    if (whole)
-        glDisable(GL_SCISSOR_TEST);
-    else
-        glEnable(GL_SCISSOR_TEST);
+    glViewport(0, 0, w, h);
+    glDisable(GL_SCISSOR_TEST); /* a whole-target clear: llvmpipe's fast one */
     glClear(GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_SCISSOR_TEST);
     glDisable(GL_BLEND);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
@@ -967,8 +956,6 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int x, int y, int w, in
     }
     glBindVertexArray(0);
     glDisable(GL_DEPTH_TEST);
-    glDisable(GL_SCISSOR_TEST);
-    glViewport(0, 0, fb_w, fb_h);
     GLenum e = glGetError();
     if (e != GL_NO_ERROR)
         return ds_error_set(err, DS_ERR_GL, "scene: drawing failed: %s", ds_gl_error_name(e));
@@ -982,8 +969,8 @@ int ds_scene_project(const ds_scene *s, double x, double y, double z, float *px,
         c[r] = (double)m[r] * x + (double)m[4 + r] * y + (double)m[8 + r] * z + (double)m[12 + r];
     if (!(c[3] > 1e-9)) return 0;
     double nx = c[0] / c[3], ny = c[1] / c[3];
-    *px = (float)(s->vp[0] + (0.5 * nx + 0.5) * s->vp[2]);
-    *py = (float)(s->vp[1] + (0.5 - 0.5 * ny) * s->vp[3]);
+    *px = (float)((0.5 * nx + 0.5) * s->vp_w);
+    *py = (float)((0.5 - 0.5 * ny) * s->vp_h);
     return 1;
 }
 
@@ -1028,9 +1015,11 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
                        float top_clear) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
-    const float vx = (float)s->vp[0], vy = (float)s->vp[1], vw = (float)s->vp[2],
-                vh = (float)s->vp[3];
+    /* in the coordinates of the drawn target, origin top-left */
+    const float vw = (float)s->vp_w, vh = (float)s->vp_h;
     float fs = (float)clampd((double)vh / 44.0, 11.0, 24.0);
+    /* the regime badge, top left: BADGE px in, bfs high text */
+    const float BADGE = 8, bfs = fs * 1.15f, badge_h = 1.7f * bfs;
     const ds_rgba ink = ds_rgb_hex(0x1d2733, 1), lead = ds_rgb_hex(0x1d2733, 0.75f);
     const double az = 0.5 * PI + 0.45;
     const double a = s->setup.bit_radius;
@@ -1068,7 +1057,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         float px, py;
         if (!ds_scene_project(s, l->r * cos(psi), y, l->r * sin(psi), &px, &py)) continue;
         float w = ds_font_measure(l->text, fs).width;
-        float tx = l->right ? vx + vw - 8 : vx + 8;
+        float tx = l->right ? vw - 8 : 8;
         float ty = py;
         float end = l->right ? tx - w - 6 : tx + w + 6;
         if ((l->right && end < px + 4) || (!l->right && end > px - 4)) {
@@ -1077,8 +1066,8 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
             end = l->right ? tx - w - 6 : tx + w + 6;
         }
         /* below the caption box, if any, and (on the left) the regime badge */
-        float clear = l->right ? top_clear : fmaxf(top_clear, 8 + 1.7f * 1.15f * fs + 4);
-        if (ty - 0.62f * fs < vy + clear) ty = vy + clear + 0.62f * fs;
+        float clear = l->right ? top_clear : fmaxf(top_clear, BADGE + badge_h + 4);
+        if (ty - 0.62f * fs < clear) ty = clear + 0.62f * fs;
         ds_canvas_fill_rect(c, l->right ? tx - w - 3 : tx - 3, ty - 0.62f * fs, w + 6, 1.24f * fs,
                             ds_rgb_hex(0xf4f7fa, 0.8f));
         ds_canvas_text(c, l->text, tx, ty, l->right ? &ls_right : &ls_left, ink);
@@ -1093,10 +1082,9 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     for (; name[k] && k + 1 < sizeof up; k++)
         up[k] = (name[k] >= 'a' && name[k] <= 'z') ? (char)(name[k] - 'a' + 'A') : name[k];
     up[k] = '\0';
-    float bfs = fs * 1.15f; /* the labels keep below: see above */
     float bw = ds_font_measure(up, bfs).width + 20;
-    ds_canvas_fill_rect(c, vx + 8, vy + 8, bw, 1.7f * bfs, ds_regime_color(st->regime));
-    ds_canvas_text(c, up, vx + 18, vy + 8 + 0.85f * bfs,
+    ds_canvas_fill_rect(c, BADGE, BADGE, bw, badge_h, ds_regime_color(st->regime));
+    ds_canvas_text(c, up, BADGE + 10, BADGE + 0.5f * badge_h,
                    &(ds_text_style){bfs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f},
                    ds_rgb_hex(0xffffff, 1));
 
@@ -1107,7 +1095,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         return;
     double px_per_m = (double)(p0y - p1y) / 0.1;
     char text[160], len[32];
-    float x = vx + 14, yb = vy + vh - 12;
+    float x = 14, yb = vh - 12;
     double Xa = s->setup.axial_exaggeration;
     double real = nice_below(0.10 / Xa);
     format_length(real, len, sizeof len);
