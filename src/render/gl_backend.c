@@ -60,14 +60,17 @@ static void make_current(ds_gl *gl) {
         OSMesaMakeCurrent(gl->ctx, gl->dummy, GL_UNSIGNED_BYTE, 1, 1);
 }
 
-static void delete_targets(ds_gl *gl) {
-    GLuint fbos[2] = {gl->fbo_ms, gl->fbo};
-    GLuint rbs[4] = {gl->rb_ms_color, gl->rb_ms_depth, gl->rb_color, gl->rb_depth};
+static void delete_target(GLuint *fbo, GLuint *color, GLuint *depth) {
+    GLuint rbs[2] = {*color, *depth};
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glDeleteFramebuffers(2, fbos);
-    glDeleteRenderbuffers(4, rbs);
-    gl->fbo_ms = gl->rb_ms_color = gl->rb_ms_depth = 0;
-    gl->fbo = gl->rb_color = gl->rb_depth = 0;
+    if (*fbo) glDeleteFramebuffers(1, fbo);
+    glDeleteRenderbuffers(2, rbs);
+    *fbo = *color = *depth = 0;
+}
+
+static void delete_targets(ds_gl *gl) {
+    delete_target(&gl->fbo_ms, &gl->rb_ms_color, &gl->rb_ms_depth);
+    delete_target(&gl->fbo, &gl->rb_color, &gl->rb_depth);
 }
 
 /* One FBO with a colour and (optionally) a depth+stencil renderbuffer.
@@ -114,21 +117,27 @@ static int usable_samples(int samples) {
     return samples;
 }
 
-static int build_targets(ds_gl *gl, int samples, ds_error *err) {
+/* A multisampled target (colour and depth) of `samples` as usable_samples
+ * allows; returns the samples it has, or 0 after a warning and with nothing
+ * created when the driver refuses (the caller then renders without). */
+static int make_multisampled(int w, int h, int samples, const char *what, GLuint *fbo,
+                             GLuint *color, GLuint *depth) {
     samples = usable_samples(samples);
-    if (samples > 0) {
-        GLenum st = make_target(gl->width, gl->height, samples, 1, &gl->fbo_ms, &gl->rb_ms_color,
-                                &gl->rb_ms_depth);
-        GLenum e = take_gl_error();
-        if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
-            fprintf(stderr,
-                    "gl: multisampling unavailable (%d-sample framebuffer %s, %s), rendering "
-                    "without anti-aliasing\n",
-                    samples, fbo_status_name(st), ds_gl_error_name(e));
-            delete_targets(gl);
-            samples = 0;
-        }
-    }
+    if (samples == 0) return 0;
+    GLenum st = make_target(w, h, samples, 1, fbo, color, depth);
+    GLenum e = take_gl_error();
+    if (st == GL_FRAMEBUFFER_COMPLETE && e == GL_NO_ERROR) return samples;
+    fprintf(stderr,
+            "gl: multisampling unavailable (%d-sample %s %s, %s), rendering without "
+            "anti-aliasing\n",
+            samples, what, fbo_status_name(st), ds_gl_error_name(e));
+    delete_target(fbo, color, depth);
+    return 0;
+}
+
+static int build_targets(ds_gl *gl, int samples, ds_error *err) {
+    samples = make_multisampled(gl->width, gl->height, samples, "framebuffer", &gl->fbo_ms,
+                                &gl->rb_ms_color, &gl->rb_ms_depth);
     GLenum st = make_target(gl->width, gl->height, 0, samples == 0, &gl->fbo, &gl->rb_color,
                             &gl->rb_depth);
     GLenum e = take_gl_error();
@@ -292,22 +301,16 @@ int ds_gl_layer_create(ds_gl *gl, int width, int height, int samples, ds_gl_laye
     l->gl = gl;
     l->width = width;
     l->height = height;
-    l->samples = usable_samples(samples);
-    GLenum st = make_target(width, height, l->samples, 1, &l->fbo, &l->color, &l->depth);
-    GLenum e = take_gl_error();
-    if ((st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) && l->samples > 0) {
-        fprintf(stderr,
-                "gl: multisampling unavailable (%d-sample layer %s, %s), rendering without "
-                "anti-aliasing\n",
-                l->samples, fbo_status_name(st), ds_gl_error_name(e));
-        ds_gl_layer_free(l);
-        return ds_gl_layer_create(gl, width, height, 0, out, err);
-    }
-    if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
-        ds_gl_layer_free(l);
-        ds_gl_bind(gl);
-        return ds_error_set(err, DS_ERR_GL, "gl: cannot create a %dx%d layer (%s, %s)", width,
-                            height, fbo_status_name(st), ds_gl_error_name(e));
+    l->samples = make_multisampled(width, height, samples, "layer", &l->fbo, &l->color,
+                                   &l->depth);
+    if (l->samples == 0) {
+        GLenum st = make_target(width, height, 0, 1, &l->fbo, &l->color, &l->depth);
+        GLenum e = take_gl_error();
+        if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
+            ds_gl_layer_free(l);
+            return ds_error_set(err, DS_ERR_GL, "gl: cannot create a %dx%d layer (%s, %s)",
+                                width, height, fbo_status_name(st), ds_gl_error_name(e));
+        }
     }
     ds_gl_bind(gl);
     *out = l;
@@ -345,9 +348,7 @@ int ds_gl_layer_samples(const ds_gl_layer *l) { return l->samples; }
 void ds_gl_layer_free(ds_gl_layer *l) {
     if (!l) return;
     make_current(l->gl);
-    if (l->fbo) glDeleteFramebuffers(1, &l->fbo);
-    GLuint rbs[2] = {l->color, l->depth};
-    glDeleteRenderbuffers(2, rbs);
+    delete_target(&l->fbo, &l->color, &l->depth);
     ds_gl_bind(l->gl);
     free(l);
 }
