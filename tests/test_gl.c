@@ -64,6 +64,28 @@ static int check_pattern(const unsigned char *rgb, int w, int h) {
     return bad == 0;
 }
 
+/* Every pixel its own colour, set by 1x1 scissored clears: the readback's
+ * flip and RGBA -> RGB packing, over whole 16-pixel groups and a tail. */
+static void test_readback_every_pixel(ds_gl *gl) {
+    const int w = ds_gl_width(gl), h = ds_gl_height(gl);
+    ds_error err;
+    ds_gl_bind(gl);
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            block(h, x, y, 1, 1, (float)(x * 5 % 256) / 255.0f, (float)(y * 23 % 256) / 255.0f,
+                  (float)((x + 3 * y) * 7 % 256) / 255.0f);
+    unsigned char *rgb = malloc((size_t)w * (size_t)h * 3);
+    CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
+    int bad = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            const unsigned char *p = rgb + ((size_t)y * (size_t)w + (size_t)x) * 3;
+            bad += p[0] != x * 5 % 256 || p[1] != y * 23 % 256 || p[2] != (x + 3 * y) * 7 % 256;
+        }
+    CHECK(bad == 0);
+    free(rgb);
+}
+
 static void test_pattern_through_png(ds_gl *gl, const char *png_path) {
     const int w = ds_gl_width(gl), h = ds_gl_height(gl);
     ds_error err;
@@ -238,6 +260,7 @@ int main(void) {
     CHECK(ds_gl_resize(gl, 70, 52, &err) == DS_OK);
     CHECK(ds_gl_width(gl) == 70 && ds_gl_height(gl) == 52);
     CHECK(ds_gl_resize(gl, 0, 52, &err) == DS_ERR_RANGE && ds_gl_width(gl) == 70);
+    test_readback_every_pixel(gl);
     /* pattern coordinates assume 64x48: restore that size */
     CHECK(ds_gl_resize(gl, 64, 48, &err) == DS_OK);
     test_pattern_through_png(gl, png);

@@ -13,9 +13,11 @@
  * the report's images: the dense time-series figures come out up to 22 %
  * smaller, the animation frames 6 % and the text-only table 26 % larger
  * (zlib finds the repeated glyphs), in a third of the time or less. */
+#define _GNU_SOURCE /* sched_getcpu, CPU sets, pthread_attr_setaffinity_np */
 #include "io/deflate.h"
 
 #include <pthread.h>
+#include <sched.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -472,6 +474,32 @@ static void *band_thread(void *arg) {
     return NULL;
 }
 
+/* Starts a band's thread on the CPUs other than this thread's, where it can
+ * run at once.  Left to itself, Linux starts a new thread on its creator's
+ * CPU; on the shared VMs drillscope is measured on (whose kernel packs
+ * threads onto few virtual CPUs) the band thread then waited 0.3-2 ms for
+ * this one to finish its own bands, and two threads took as long as one.
+ * Returns 1 when the thread started. */
+static int start_elsewhere(pthread_t *t, void *(*fn)(void *), void *arg) {
+#if defined(__linux__)
+    cpu_set_t others;
+    const int cpu = sched_getcpu();
+    const size_t here = (size_t)cpu;
+    if (cpu >= 0 && here < CPU_SETSIZE && sched_getaffinity(0, sizeof others, &others) == 0 &&
+        CPU_ISSET(here, &others) && CPU_COUNT(&others) > 1) {
+        CPU_CLR(here, &others);
+        pthread_attr_t attr;
+        if (pthread_attr_init(&attr) == 0) {
+            int ok = pthread_attr_setaffinity_np(&attr, sizeof others, &others) == 0 &&
+                     pthread_create(t, &attr, fn, arg) == 0;
+            pthread_attr_destroy(&attr);
+            if (ok) return 1;
+        }
+    }
+#endif
+    return pthread_create(t, NULL, fn, arg) == 0;
+}
+
 /* 8 bands for most images (720 rows and up): an even split on 2 or 4 threads */
 enum { MAX_BANDS = 8, BAND_ROWS = 64 };
 
@@ -507,7 +535,7 @@ int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t str
         runs[k] = (band_run){bands + a, e - a};
     }
     for (int k = 1; k < nt; k++) {
-        started[k] = pthread_create(&tid[k], NULL, band_thread, &runs[k]) == 0;
+        started[k] = start_elsewhere(&tid[k], band_thread, &runs[k]);
         if (!started[k]) band_thread(&runs[k]); /* no thread: do it here */
     }
     band_thread(&runs[0]);

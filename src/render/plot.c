@@ -212,6 +212,27 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
             run_lo = f < run_lo ? f : run_lo;
             run_hi = f > run_hi ? f : run_hi;
             alone = 0;
+            /* the points that follow in this column, without the tests
+             * above: u in [run_c, run_c + 1) is (int)u == run_c for u >= 0
+             * and fails for NaN; anything else goes back to the loop */
+            const double ulo = run_c, uhi = run_c + 1.0;
+            while (i + 1 < d->n) {
+                double x1, y1;
+                memcpy(&x1, px + (i + 1) * stride, sizeof x1);
+                memcpy(&y1, py + (i + 1) * stride, sizeof y1);
+                x1 *= d->x_scale;
+                y1 *= d->y_scale;
+                const double u1 = (x1 - ua) * ku;
+                if (!(u1 >= ulo && u1 < uhi) || !isfinite(y1) || x1 < last_x) break;
+                const double v1 = y1 * kv + bv;
+                f = (float)v1;
+                run_lo = f < run_lo ? f : run_lo;
+                run_hi = f > run_hi ? f : run_hi;
+                last_x = x1;
+                u = u1;
+                v = v1;
+                i++;
+            }
         } else if (have) {
             span_segment(lo, hi, cols, pu, pv, u, v);
             alone = 0;
