@@ -337,6 +337,35 @@ void ds_canvas_fill_rect(ds_canvas *c, float x, float y, float w, float h, ds_rg
     fill_px_rect(c, x0, y0, x1, y1, &p);
 }
 
+/* The stroke shader's coverage, clamp(hw + 0.5 - |across|), is the exact
+ * overlap of a pixel column with a band at least one pixel wide; the quad
+ * ends where the segment does, so no caps are drawn.  A narrower band is
+ * drawn one pixel wide with its alpha scaled by its width (its coverage
+ * then spreads over the two columns nearest its centre). */
+void ds_canvas_fill_band(ds_canvas *c, float x0, float x1, float y0, float y1, ds_rgba color) {
+    if (x1 < x0) {
+        float t = x0;
+        x0 = x1;
+        x1 = t;
+    }
+    float hw = 0.5f * (x1 - x0), scale = 1.0f;
+    if (hw < 0.5f) {
+        scale = 2.0f * hw;
+        hw = 0.5f;
+    }
+    if (!(scale > 0.0f) || !(y1 > y0)) return;
+    paint p = make_paint(color, scale);
+    vertex *v = reserve(c, 4, 6, 0);
+    if (!v) return;
+    const float mx = 0.5f * (x0 + x1), len = y1 - y0, e = hw + 1.0f;
+    /* the segment runs down the band's middle: along = y - y0, across = mx - x */
+    put(v + 0, mx + e, y0, 0, e, len, hw, 0, &p);
+    put(v + 1, mx - e, y0, 0, -e, len, hw, 0, &p);
+    put(v + 2, mx + e, y1, len, e, len, hw, 0, &p);
+    put(v + 3, mx - e, y1, len, -e, len, hw, 0, &p);
+    quad_indices(c);
+}
+
 void ds_canvas_stroke_rect(ds_canvas *c, float x, float y, float w, float h, float width,
                            ds_rgba color) {
     paint p = make_paint(color, 1.0f);

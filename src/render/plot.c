@@ -1080,17 +1080,25 @@ static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float 
     if (n > 1) ds_canvas_polyline(c, buf, n, &ls);
 }
 
-/* Shaded intervals: per-column coverage, drawn as runs of equal coverage,
- * so edges are anti-aliased and thousands of intervals cost few triangles. */
-static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, float *cov) {
+/* Shaded intervals: one band each, anti-aliased on its edges; intervals of
+ * one colour that overlap are joined first, so an overlap is not shaded
+ * twice.  (Intervals a fraction of a pixel apart share that pixel column,
+ * which blends both: within 1/255 of their summed coverage at the usual
+ * alphas.)  iv has room for 2 * p->nsh floats. */
+static int compare_intervals(const void *a, const void *b) {
+    const float *x = a, *y = b;
+    return (x[0] > y[0]) - (x[0] < y[0]);
+}
+
+static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, float *iv) {
     const ds_plot_rect *a = &p->lay.plot;
     const ds_transform *t = &p->lay.to_px;
-    int cols = (int)a->w;
+    const double cols = (double)a->w;
     for (int g0 = 0; g0 < p->nsh;) {
         int g1 = g0 + 1; /* a group: consecutive shades of one colour */
         while (g1 < p->nsh && memcmp(&p->sh[g1].color, &p->sh[g0].color, sizeof(ds_rgba)) == 0)
             g1++;
-        for (int k = 0; k < cols; k++) cov[k] = 0;
+        int n = 0, sorted = 1;
         for (int i = g0; i < g1; i++) {
             double u0 = p->sh[i].x0 * t->sx + t->tx - (double)a->x;
             double u1 = p->sh[i].x1 * t->sx + t->tx - (double)a->x;
@@ -1099,25 +1107,18 @@ static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, flo
                 u0 = u1;
                 u1 = tmp;
             }
-            if (u1 <= 0 || u0 >= cols) continue;
-            u0 = fmax(u0, 0);
-            u1 = fmin(u1, cols);
-            int k0 = (int)u0, k1 = (int)u1;
-            if (k1 >= cols) k1 = cols - 1;
-            for (int k = k0; k <= k1; k++)
-                cov[k] += (float)(fmin(u1, k + 1.0) - fmax(u0, (double)k));
+            if (!(u1 > 0 && u0 < cols)) continue; /* outside, or NaN */
+            iv[2 * n] = (float)fmax(u0, 0);
+            iv[2 * n + 1] = (float)fmin(u1, cols);
+            sorted &= n == 0 || iv[2 * n] >= iv[2 * n - 2];
+            n++;
         }
-        ds_rgba col = p->sh[g0].color;
-        for (int k = 0; k < cols;) {
-            float v = fminf(cov[k], 1.0f);
-            int run = k + 1;
-            while (run < cols && fabsf(fminf(cov[run], 1.0f) - v) < 0.002f) run++;
-            if (v > 0.002f) {
-                ds_rgba cc = col;
-                cc.a *= v;
-                ds_canvas_fill_rect(c, a->x + (float)k + ox, a->y + oy, (float)(run - k), a->h, cc);
-            }
-            k = run;
+        if (!sorted) qsort(iv, (size_t)n, 2 * sizeof(float), compare_intervals);
+        const ds_rgba col = p->sh[g0].color;
+        for (int i = 0; i < n;) {
+            float u0 = iv[2 * i], u1 = iv[2 * i + 1];
+            for (i++; i < n && iv[2 * i] < u1; i++) u1 = fmaxf(u1, iv[2 * i + 1]);
+            ds_canvas_fill_band(c, a->x + u0 + ox, a->x + u1 + ox, a->y + oy, a->y + a->h + oy, col);
         }
         g0 = g1;
     }
@@ -1307,9 +1308,12 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     GLint vp[4];
     glGetIntegerv(GL_VIEWPORT, vp);
     int tw = vp[2], th = vp[3];
-    float *buf = malloc(sizeof(float) * (2 * SPARSE_BUF + (size_t)f->w));
+    size_t most_shades = 0;
+    for (int i = 0; i < f->np; i++)
+        if ((size_t)f->p[i].nsh > most_shades) most_shades = (size_t)f->p[i].nsh;
+    float *buf = malloc(sizeof(float) * (2 * SPARSE_BUF + 2 * most_shades));
     if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
-    float *cov = buf + 2 * SPARSE_BUF;
+    float *intervals = buf + 2 * SPARSE_BUF;
     ds_canvas_set_transform(c, ds_transform_identity());
     rc = ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
     int row = rc == DS_OK ? upload_columns(f, g, oy, err) : 0;
@@ -1317,7 +1321,7 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     row = 0;
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
         ds_panel *p = &f->p[i];
-        draw_shades(c, p, ox, oy, cov);
+        draw_shades(c, p, ox, oy, intervals);
         draw_axes(c, p, ox, oy, 1);
         const ds_plot_rect *a = &p->lay.plot;
         for (int k = 0; k < p->ns && rc == DS_OK; k++) {
