@@ -301,14 +301,45 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
         dist_bits[k] = dc[dsym].bits | (uint32_t)(t->dist[k] - DIST_BASE[dsym]) << dc[dsym].len;
         dist_n[k] = (uint8_t)(dc[dsym].len + DIST_EXTRA[dsym]);
     }
-    for (int i = 0; i < ns; i++) {
-        if (s[i].len == 0) {
-            put(w, lc[s[i].value].bits, lc[s[i].value].len);
-        } else {
-            put(w, len_bits[s[i].len], len_n[s[i].len]);
-            put(w, dist_bits[s[i].value], dist_n[s[i].value]);
-        }
+    /* Then every symbol is one write of at most 48 bits from one table
+     * (literals at 0..255, a match of length l from candidate k at 256 +
+     * 2 (l - 3) + k), stored eight bytes at a time: no branch on the kind
+     * of symbol, which the rows' mix of literals and matches mispredicted
+     * (a third of the encoder's time).  The room reserved above covers the
+     * eight-byte stores' overhang. */
+    enum { N_SYM = 256 + 2 * (MAX_MATCH - MIN_MATCH + 1) };
+    uint64_t sym_bits[N_SYM];
+    uint8_t sym_n[N_SYM];
+    for (int v = 0; v < 256; v++) {
+        sym_bits[v] = lc[v].bits;
+        sym_n[v] = lc[v].len;
     }
+    for (int l = MIN_MATCH; l <= MAX_MATCH; l++)
+        for (int k = 0; k < 2; k++) {
+            const int i = 256 + 2 * (l - MIN_MATCH) + k;
+            sym_bits[i] = len_bits[l] | (uint64_t)dist_bits[k] << len_n[l];
+            sym_n[i] = (uint8_t)(len_n[l] + dist_n[k]);
+        }
+    while (w->n >= 8) { /* fewer than 8 bits pending, so 48 more fit */
+        w->buf[w->len++] = (unsigned char)w->acc;
+        w->acc >>= 8;
+        w->n -= 8;
+    }
+    unsigned char *out = w->buf + w->len;
+    uint64_t acc = w->acc;
+    int n = w->n;
+    for (int i = 0; i < ns; i++) {
+        const int k = s[i].len ? 256 + 2 * (s[i].len - MIN_MATCH) + s[i].value : s[i].value;
+        acc |= sym_bits[k] << n;
+        n += sym_n[k];
+        memcpy(out, &acc, 8); /* little-endian: the low bits first */
+        out += n >> 3;
+        acc >>= n & ~7;
+        n &= 7;
+    }
+    w->len = (size_t)(out - w->buf);
+    w->acc = acc;
+    w->n = n;
     put(w, lc[256].bits, lc[256].len);
 }
 
