@@ -198,6 +198,52 @@ static void test_render(void) {
     ds_figure_free(f);
 }
 
+/* A dense series wider than the shader's piece of columns (plot.c: PIECE,
+ * 1024): a flat line inked in every column, across the pieces' seams, and
+ * one-sample spikes in three pieces where the data puts them. */
+static void test_dense_pieces(void) {
+    enum { WW = 2600, HH = 200, NP = 40000 };
+    ds_error err;
+    ds_figure *f = NULL;
+    CHECK(ds_figure_create(WW, HH, 1, 1, &f, &err) == DS_OK);
+    if (!f) return;
+    ds_figure_scale(f, 1);
+    ds_panel *p = ds_figure_panel(f, 0);
+    ds_panel_xrange(p, 0, 1);
+    ds_panel_yrange(p, 0, 10);
+    static double x[NP], y[NP];
+    const double spikes[3] = {0.04, 0.45, 0.87};
+    for (int i = 0; i < NP; i++) {
+        x[i] = (double)i / (NP - 1);
+        y[i] = 2;
+    }
+    for (int k = 0; k < 3; k++) y[(int)(spikes[k] * (NP - 1))] = 9;
+    ds_panel_series(p, "dense", ds_xy_arrays(x, y, NP), NULL);
+    ds_plot_renderer *r = NULL;
+    CHECK(ds_plot_renderer_create(WW, HH, 0, &r, &err) == DS_OK);
+    const unsigned char *rgb = NULL;
+    if (r) CHECK(ds_plot_renderer_render(r, f, &rgb, &err) == DS_OK);
+    ds_panel_layout L;
+    CHECK(ds_figure_panel_layout(f, 0, &L) == 0);
+    if (rgb) {
+        img = rgb;
+        iw = WW;
+        CHECK(L.plot.w > 2 * 1024 + 100);
+        const int y2 = (int)(2 * L.to_px.sy + L.to_px.ty), y9 = (int)(8.5 * L.to_px.sy + L.to_px.ty);
+        int gaps = 0;
+        for (int c = (int)L.plot.x + 3; c < (int)(L.plot.x + L.plot.w) - 3; c++)
+            gaps += lum(c, y2) > 160;
+        CHECK(gaps == 0);
+        for (int k = 0; k < 3; k++) {
+            const int c = (int)(spikes[k] * L.to_px.sx + L.to_px.tx);
+            CHECK(lum(c, y9) < 160 || lum(c + 1, y9) < 160 || lum(c - 1, y9) < 160);
+            CHECK(lum(c + 6, y9) > 230 && lum(c - 6, y9) > 230);
+        }
+    }
+    ds_plot_renderer_free(r);
+    ds_figure_free(f);
+}
+
 static void test_errors(void) {
     ds_error err;
     ds_figure *f = NULL;
@@ -225,5 +271,6 @@ int main(void) {
     test_decimation();
     test_errors();
     test_render();
+    test_dense_pieces();
     return ds_test_finish();
 }

@@ -837,14 +837,18 @@ enum { CHUNK = 16, BLOCK = 4 };
 static float snap_down(float y) { return floorf(y / BLOCK) * BLOCK; }
 static float snap_up(float y) { return ceilf(y / BLOCK) * BLOCK; }
 
+/* The column spans reach the shader through a uniform buffer of PIECE
+ * columns (16 KiB: the least GL 3.3 allows, so every driver has it); a
+ * wider series is drawn in pieces.  A per-pixel texture fetch cost ~15 %
+ * more of llvmpipe's time on the bench figure. */
+enum { PIECE = 1024 };
+
 struct ds_plot_gpu {
-    GLuint program, vao, vbo, tex;
-    GLint u_target, u_cols, u_row, u_x0, u_height, u_hw, u_color;
+    GLuint program, vao, vbo, ubo;
+    GLint u_target, u_x0, u_height, u_hw, u_color;
     float *quads;   /* 12 floats (two triangles) per chunk, reused */
     size_t cap_quads;
-    float *texels;  /* RG pairs, reused */
-    size_t cap_texels;
-    int tex_w, tex_h;
+    float spans[4 * PIECE]; /* one piece's columns, as the buffer holds them */
 };
 
 int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
@@ -858,26 +862,22 @@ int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
     }
     GLuint pr = g->program;
     g->u_target = glGetUniformLocation(pr, "u_target");
-    g->u_cols = glGetUniformLocation(pr, "u_cols");
-    g->u_row = glGetUniformLocation(pr, "u_row");
     g->u_x0 = glGetUniformLocation(pr, "u_x0");
     g->u_height = glGetUniformLocation(pr, "u_height");
     g->u_hw = glGetUniformLocation(pr, "u_hw");
     g->u_color = glGetUniformLocation(pr, "u_color");
+    const GLuint block = glGetUniformBlockIndex(pr, "Columns");
+    if (block != GL_INVALID_INDEX) glUniformBlockBinding(pr, block, 0);
     glGenVertexArrays(1, &g->vao);
     glGenBuffers(1, &g->vbo);
-    glGenTextures(1, &g->tex);
+    glGenBuffers(1, &g->ubo);
     glBindVertexArray(g->vao);
     glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), (const void *)0);
     glBindVertexArray(0);
-    glBindTexture(GL_TEXTURE_2D, g->tex);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glBindTexture(GL_TEXTURE_2D, 0);
     GLenum e = glGetError();
-    if (e != GL_NO_ERROR || g->u_color < 0 || g->u_cols < 0) {
+    if (e != GL_NO_ERROR || g->u_color < 0 || block == GL_INVALID_INDEX) {
         ds_plot_gpu_free(g);
         return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the series program: %s",
                             e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
@@ -890,10 +890,9 @@ void ds_plot_gpu_free(ds_plot_gpu *g) {
     if (!g) return;
     if (g->vao) glDeleteVertexArrays(1, &g->vao);
     if (g->vbo) glDeleteBuffers(1, &g->vbo);
-    if (g->tex) glDeleteTextures(1, &g->tex);
+    if (g->ubo) glDeleteBuffers(1, &g->ubo);
     ds_shader_delete(g->program);
     free(g->quads);
-    free(g->texels);
     free(g);
 }
 
@@ -907,116 +906,101 @@ static int gpu_reserve(float **p, size_t *cap, size_t need) {
     return 1;
 }
 
-/* Uploads the columns of every dense series of the figure, one texture row
- * each (offset by the drawing origin oy); returns the number of rows. */
-static int upload_columns(ds_figure *f, ds_plot_gpu *g, float oy, ds_error *err) {
-    int rows = 0, width = 1;
-    for (int i = 0; i < f->np; i++)
-        for (int k = 0; k < f->p[i].ns; k++)
-            if (f->p[i].s[k].dense) {
-                rows++;
-                if (f->p[i].s[k].cols > width) width = f->p[i].s[k].cols;
-            }
-    if (rows == 0) return 0;
-    if (!gpu_reserve(&g->texels, &g->cap_texels, (size_t)rows * (size_t)width * 4)) {
-        ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for series columns");
-        return -1;
-    }
-    int row = 0;
-    for (int i = 0; i < f->np; i++)
-        for (int k = 0; k < f->p[i].ns; k++) {
-            const series *s = &f->p[i].s[k];
-            if (!s->dense) continue;
-            float *t = g->texels + (size_t)row * (size_t)width * 4;
-            for (int c = 0; c < width; c++) {
-                float lo = 1, hi = -1, nlo = INFINITY, nhi = -INFINITY;
-                if (c < s->cols && s->lo[c] <= s->hi[c]) {
-                    lo = s->lo[c] + oy;
-                    hi = s->hi[c] + oy;
-                }
-                for (int j = c - 1; j <= c + 1; j += 2)
-                    if (j >= 0 && j < s->cols && s->lo[j] <= s->hi[j]) {
-                        nlo = fminf(nlo, s->lo[j] + oy);
-                        nhi = fmaxf(nhi, s->hi[j] + oy);
-                    }
-                t[4 * c] = lo;
-                t[4 * c + 1] = hi;
-                t[4 * c + 2] = nlo <= nhi ? nlo : 1;
-                t[4 * c + 3] = nlo <= nhi ? nhi : -1;
-            }
-            row++;
+/* An empty span: its distance to any pixel is huge, with no test in the
+ * shader. */
+static const float EMPTY_LO = 1e15f, EMPTY_HI = -1e15f;
+
+/* Columns c0 .. c0+n of s into g->spans: each column's span (offset by the
+ * drawing origin oy) and the union of its two neighbours' spans. */
+static void piece_spans(ds_plot_gpu *g, const series *s, int c0, int n, float oy) {
+    for (int i = 0; i < n; i++) {
+        const int c = c0 + i;
+        float lo = EMPTY_LO, hi = EMPTY_HI, nlo = EMPTY_LO, nhi = EMPTY_HI;
+        if (s->lo[c] <= s->hi[c]) {
+            lo = s->lo[c] + oy;
+            hi = s->hi[c] + oy;
         }
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, g->tex);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, rows, 0, GL_RGBA, GL_FLOAT, g->texels);
-    g->tex_w = width;
-    g->tex_h = rows;
-    return rows;
+        for (int j = c - 1; j <= c + 1; j += 2)
+            if (j >= 0 && j < s->cols && s->lo[j] <= s->hi[j]) {
+                nlo = fminf(nlo, s->lo[j] + oy);
+                nhi = fmaxf(nhi, s->hi[j] + oy);
+            }
+        float *t = g->spans + 4 * i;
+        t[0] = lo;
+        t[1] = hi;
+        t[2] = nlo;
+        t[3] = nhi;
+    }
 }
 
 /* Draws one dense series as quads over strips of CHUNK columns, each only
- * as tall as the spans that can reach it. */
-static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, int row, float ox,
-                      float oy, int target_w, int target_h, ds_error *err) {
+ * as tall as the spans that can reach it, piece by piece. */
+static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, float ox, float oy,
+                      int target_w, int target_h, ds_error *err) {
     const ds_plot_rect *a = &p->lay.plot;
     float hw = 0.5f * s->st.width * p->fig->scale, alpha = 1.0f;
     if (hw < 0.5f) {
         alpha = 2.0f * hw;
         hw = 0.5f;
     }
-    /* chunks start at multiples of CHUNK framebuffer pixels */
+    /* chunks start at multiples of CHUNK framebuffer pixels, pieces at
+     * multiples of PIECE columns of chunks */
     const float x_first = a->x + ox;
     const int shift = ((int)x_first % CHUNK + CHUNK) % CHUNK;
-    int nchunks = (s->cols + shift + CHUNK - 1) / CHUNK;
-    if (!gpu_reserve(&g->quads, &g->cap_quads, (size_t)nchunks * 12)) {
+    const int nchunks = (s->cols + shift + CHUNK - 1) / CHUNK, per_piece = PIECE / CHUNK;
+    if (!gpu_reserve(&g->quads, &g->cap_quads, (size_t)per_piece * 12)) {
         return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for series quads");
     }
-    int nq = 0;
-    float top = a->y + oy, bot = a->y + a->h + oy;
-    for (int ch = 0; ch < nchunks; ch++) {
-        int c0 = ch * CHUNK - shift, c1 = c0 + CHUNK < s->cols ? c0 + CHUNK : s->cols;
-        if (c0 < 0) c0 = 0;
-        float lo = INFINITY, hi = -INFINITY;
-        for (int c = c0 - 1; c < c1 + 1; c++) { /* a neighbour reaches 1 column */
-            if (c < 0 || c >= s->cols || !(s->lo[c] <= s->hi[c])) continue;
-            lo = fminf(lo, s->lo[c]);
-            hi = fmaxf(hi, s->hi[c]);
-        }
-        if (!(lo <= hi)) continue;
-        float y0 = fmaxf(snap_down(lo - hw - 1.0f + oy), top);
-        float y1 = fminf(snap_up(hi + hw + 1.0f + oy), bot);
-        if (!(y1 > y0)) continue;
-        float x0 = x_first + (float)c0, x1 = x_first + (float)c1;
-        float *q = g->quads + (size_t)nq * 12;
-        if (nq > 0 && q[-12 + 2] == x0 && q[-12 + 1] == y0 && q[-12 + 11] == y1) {
-            q[-12 + 2] = q[-12 + 8] = q[-12 + 10] = x1; /* widen the previous quad */
-            continue;
-        }
-        float v[12] = {x0, y0, x1, y0, x0, y1, x0, y1, x1, y0, x1, y1};
-        memcpy(q, v, sizeof v);
-        nq++;
-    }
-    if (nq == 0) return DS_OK;
     glUseProgram(g->program);
     glUniform2f(g->u_target, (float)target_w, (float)target_h);
-    glUniform1i(g->u_cols, 0);
-    glUniform1i(g->u_row, row);
-    glUniform1f(g->u_x0, x_first);
     glUniform1f(g->u_height, (float)target_h);
     glUniform1f(g->u_hw, hw);
     glUniform4f(g->u_color, s->st.color.r, s->st.color.g, s->st.color.b, s->st.color.a * alpha);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, g->tex);
     glBindVertexArray(g->vao);
     glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)nq * 12 * sizeof(float)), g->quads,
-                 GL_STREAM_DRAW);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, g->ubo);
     glEnable(GL_BLEND);
     glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_SCISSOR_TEST);
-    glDrawArrays(GL_TRIANGLES, 0, nq * 6);
+    const float top = a->y + oy, bot = a->y + a->h + oy;
+    for (int ch0 = 0; ch0 < nchunks; ch0 += per_piece) {
+        const int ch1 = ch0 + per_piece < nchunks ? ch0 + per_piece : nchunks;
+        int nq = 0;
+        for (int ch = ch0; ch < ch1; ch++) {
+            int c0 = ch * CHUNK - shift, c1 = c0 + CHUNK < s->cols ? c0 + CHUNK : s->cols;
+            if (c0 < 0) c0 = 0;
+            float lo = INFINITY, hi = -INFINITY;
+            for (int c = c0 - 1; c < c1 + 1; c++) { /* a neighbour reaches 1 column */
+                if (c < 0 || c >= s->cols || !(s->lo[c] <= s->hi[c])) continue;
+                lo = fminf(lo, s->lo[c]);
+                hi = fmaxf(hi, s->hi[c]);
+            }
+            if (!(lo <= hi)) continue;
+            float y0 = fmaxf(snap_down(lo - hw - 1.0f + oy), top);
+            float y1 = fminf(snap_up(hi + hw + 1.0f + oy), bot);
+            if (!(y1 > y0)) continue;
+            float x0 = x_first + (float)c0, x1 = x_first + (float)c1;
+            float *q = g->quads + (size_t)nq * 12;
+            if (nq > 0 && q[-12 + 2] == x0 && q[-12 + 1] == y0 && q[-12 + 11] == y1) {
+                q[-12 + 2] = q[-12 + 8] = q[-12 + 10] = x1; /* widen the previous quad */
+                continue;
+            }
+            float v[12] = {x0, y0, x1, y0, x0, y1, x0, y1, x1, y0, x1, y1};
+            memcpy(q, v, sizeof v);
+            nq++;
+        }
+        if (nq == 0) continue;
+        int first = ch0 * CHUNK - shift, last = ch1 * CHUNK - shift;
+        if (first < 0) first = 0;
+        if (last > s->cols) last = s->cols;
+        piece_spans(g, s, first, last - first, oy);
+        glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)sizeof g->spans, g->spans, GL_STREAM_DRAW);
+        glUniform1f(g->u_x0, x_first + (float)first);
+        glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)nq * 12 * sizeof(float)), g->quads,
+                     GL_STREAM_DRAW);
+        glDrawArrays(GL_TRIANGLES, 0, nq * 6);
+    }
     glBindVertexArray(0);
     return DS_OK;
 }
@@ -1316,9 +1300,6 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     float *intervals = buf + 2 * SPARSE_BUF;
     ds_canvas_set_transform(c, ds_transform_identity());
     rc = ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
-    int row = rc == DS_OK ? upload_columns(f, g, oy, err) : 0;
-    if (row < 0) rc = DS_ERR_NOMEM;
-    row = 0;
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
         ds_panel *p = &f->p[i];
         draw_shades(c, p, ox, oy, intervals);
@@ -1328,7 +1309,7 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
             const series *s = &p->s[k];
             if (s->dense) {
                 rc = ds_canvas_flush(c, err);
-                if (rc == DS_OK) rc = draw_dense(g, p, s, row++, ox, oy, tw, th, err);
+                if (rc == DS_OK) rc = draw_dense(g, p, s, ox, oy, tw, th, err);
                 /* hands what is queued to llvmpipe's rasteriser threads, which
                  * then work while this thread builds the next panel */
                 glFlush();
