@@ -20,7 +20,7 @@ static int ds_test_passed, ds_test_failed;
 /* |a - b| <= tol, printing both values when it fails */
 #define CHECK_NEAR(a, b, tol)                                                  \
     do {                                                                       \
-        double ds_a_ = (a), ds_b_ = (b), ds_t_ = (tol);                        \
+        double ds_a_ = (double)(a), ds_b_ = (double)(b), ds_t_ = (double)(tol);                        \
         if (fabs(ds_a_ - ds_b_) <= ds_t_) {                                    \
             ds_test_passed++;                                                  \
         } else {                                                               \

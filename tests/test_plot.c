@@ -73,8 +73,8 @@ static void test_ticks(void) {
     CHECK(ds_plot_ticks(1e-9, 3e-9, 5, &t) == DS_OK && t.sci);
     /* degenerate and non-finite ranges are refused */
     CHECK(ds_plot_ticks(3, 3, 5, &t) == DS_ERR_RANGE && t.count == 0);
-    CHECK(ds_plot_ticks(0, NAN, 5, &t) == DS_ERR_RANGE);
-    CHECK(ds_plot_ticks(-INFINITY, 1, 5, &t) == DS_ERR_RANGE);
+    CHECK(ds_plot_ticks(0, (double)NAN, 5, &t) == DS_ERR_RANGE);
+    CHECK(ds_plot_ticks(-HUGE_VAL, 1, 5, &t) == DS_ERR_RANGE);
     CHECK(ds_plot_ticks(1, 1 + 1e-15, 5, &t) == DS_ERR_RANGE);
 }
 
@@ -102,7 +102,7 @@ static void test_decimation(void) {
         CHECK_NEAR(h2[c], c + 1, 1e-6);
     }
     /* NaN breaks the line: the columns between stay empty */
-    double x3[4] = {0, 1, 8, 9}, y3[4] = {1, 1, NAN, 1};
+    double x3[4] = {0, 1, 8, 9}, y3[4] = {1, 1, (double)NAN, 1};
     ds_plot_column_ranges(x3, y3, 4, 0, 0, 10, 10, l2, h2);
     CHECK(l2[0] <= h2[0] && l2[1] <= h2[1]);
     CHECK(l2[5] > h2[5]);

@@ -15,7 +15,7 @@
 
 /* Best of `repeats` wall times of one run; fills stats of the last run. */
 static int time_run(const ds_scenario *s, int repeats, double *best, ds_sim_stats *st) {
-    *best = INFINITY;
+    *best = HUGE_VAL;
     for (int k = 0; k < repeats; k++) {
         ds_sim *sim;
         ds_error err;
