@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (README's test command calls this):
 #   1. a strict build and every test (unit and end to end);
-#   2. an AddressSanitizer + UndefinedBehaviorSanitizer build and the tests again
-#      (all but the install check, which links without the sanitizer runtime);
+#   2. an AddressSanitizer + UndefinedBehaviorSanitizer build with clang, as
+#      strict as the first (so both compilers' warnings are errors), and the
+#      tests again (all but the install check, which links without the
+#      sanitizer runtime);
 #   3. the configuration parser under libFuzzer for 60 s (clang);
 #   4. one end-to-end report under valgrind memcheck, no leaks allowed.
 set -euo pipefail
@@ -16,13 +18,14 @@ cmake -S . -B build-test -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDS_WERROR=ON
 cmake --build build-test -j$jobs
 ctest --test-dir build-test --output-on-failure -j$jobs
 
-stage "2/4 sanitizers (address, undefined), unit and end-to-end tests"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDS_WERROR=ON -DDS_SANITIZE=address,undefined
-cmake --build build-asan -j$jobs
+stage "2/4 sanitizers (address, undefined) with clang, unit and end-to-end tests"
+cmake -S . -B build-asan-clang -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Debug -DDS_WERROR=ON \
+  -DDS_SANITIZE=address,undefined
+cmake --build build-asan-clang -j$jobs
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 LSAN_OPTIONS=suppressions=$src/tests/lsan.supp:print_suppressions=0 \
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j$jobs -LE install
+  ctest --test-dir build-asan-clang --output-on-failure -j$jobs -LE install
 
 stage "3/4 fuzzing the configuration parser for 60 s"
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDS_FUZZ=ON
