@@ -244,6 +244,74 @@ static void test_dense_pieces(void) {
     ds_figure_free(f);
 }
 
+/* Shaded intervals, read back pixel by pixel: a wide one is the shade
+ * blended over white inside and the covered fraction of its edge columns;
+ * two that overlap are shaded once; sub-pixel ones add their coverage in
+ * the one column they share; outside stays white. */
+static int shade_value(double coverage, int channel) {
+    const double alpha = 0.4, c[3] = {0x33, 0x66, 0xcc};
+    return (int)lround(255.0 - coverage * alpha * (255.0 - c[channel]));
+}
+
+static double overlap(double a0, double a1, double b0, double b1) {
+    double lo = a0 > b0 ? a0 : b0, hi = a1 < b1 ? a1 : b1;
+    return hi > lo ? hi - lo : 0.0;
+}
+
+static void test_shades(void) {
+    enum { WW = 800, HH = 300 };
+    ds_error err;
+    ds_figure *f = NULL;
+    CHECK(ds_figure_create(WW, HH, 1, 1, &f, &err) == DS_OK);
+    if (!f) return;
+    ds_figure_scale(f, 1);
+    ds_panel *p = ds_figure_panel(f, 0);
+    ds_panel_xrange(p, 0, 100);
+    ds_panel_yrange(p, 0, 10);
+    ds_panel_legend(p, DS_LEGEND_NONE);
+    const ds_rgba col = ds_rgb_hex(0x3366cc, 0.4f);
+    /* clear of the grid lines at multiples of 10 */
+    ds_panel_shade(p, 12.3, 17.7, col, NULL);
+    ds_panel_shade(p, 32.2, 35.0, col, NULL);
+    ds_panel_shade(p, 33.0, 37.6, col, NULL);
+    ds_panel_layout L;
+    CHECK(ds_figure_layout(f, &err) == DS_OK && ds_figure_panel_layout(f, 0, &L) == 0);
+    /* four intervals a tenth of a pixel wide in screen column j60 */
+    const double sx = L.to_px.sx, tx = L.to_px.tx;
+    const int j60 = (int)floor(64.3 * sx + tx);
+    for (int k = 0; k < 4; k++) {
+        double X = j60 + 0.1 + 0.2 * k;
+        ds_panel_shade(p, (X - tx) / sx, (X + 0.1 - tx) / sx, col, NULL);
+    }
+    ds_plot_renderer *r = NULL;
+    CHECK(ds_plot_renderer_create(WW, HH, 0, &r, &err) == DS_OK);
+    const unsigned char *rgb = NULL;
+    if (r) CHECK(ds_plot_renderer_render(r, f, &rgb, &err) == DS_OK);
+    if (rgb) {
+        img = rgb;
+        iw = WW;
+        CHECK(L.plot.x == floorf(L.plot.x)); /* columns on whole pixels */
+        const int y = (int)(8.7 * L.to_px.sy + L.to_px.ty);
+        int bad = 0;
+        const double X0 = 12.3 * sx + tx, X1 = 17.7 * sx + tx;
+        for (int j = (int)X0 - 2; j <= (int)X1 + 2; j++) /* A, edges included */
+            for (int ch = 0; ch < 3; ch++)
+                bad += abs(px(j, y)[ch] - shade_value(overlap(X0, X1, j, j + 1), ch)) > 3;
+        const double B0 = 32.2 * sx + tx, B1 = 37.6 * sx + tx;
+        for (int j = (int)B0 - 2; j <= (int)B1 + 2; j++) /* B: the union, once */
+            for (int ch = 0; ch < 3; ch++)
+                bad += abs(px(j, y)[ch] - shade_value(overlap(B0, B1, j, j + 1), ch)) > 3;
+        for (int ch = 0; ch < 3; ch++) { /* C: 0.4 of column j60, nothing beside it */
+            bad += abs(px(j60, y)[ch] - shade_value(0.4, ch)) > 3;
+            bad += px(j60 - 1, y)[ch] != 255 || px(j60 + 1, y)[ch] != 255;
+        }
+        CHECK(bad == 0);
+        CHECK(lum((int)(25 * sx + tx), y) == 255); /* between A and B */
+    }
+    ds_plot_renderer_free(r);
+    ds_figure_free(f);
+}
+
 static void test_errors(void) {
     ds_error err;
     ds_figure *f = NULL;
@@ -272,5 +340,6 @@ int main(void) {
     test_errors();
     test_render();
     test_dense_pieces();
+    test_shades();
     return ds_test_finish();
 }

@@ -1064,20 +1064,27 @@ static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float 
     if (n > 1) ds_canvas_polyline(c, buf, n, &ls);
 }
 
-/* Shaded intervals: one band each, anti-aliased on its edges; intervals of
- * one colour that overlap are joined first, so an overlap is not shaded
- * twice.  (Intervals a fraction of a pixel apart share that pixel column,
- * which blends both: within 1/255 of their summed coverage at the usual
- * alphas.)  iv has room for 2 * p->nsh floats. */
+/* Shaded intervals.  Intervals of one colour that overlap are joined first,
+ * so an overlap is not shaded twice.  One at least BAND_MIN px wide is one
+ * band, anti-aliased on its edges; narrower ones (a long run's many short
+ * sticks) add their overlap to each pixel column they touch, drawn as runs
+ * of equal coverage, so their cost is bounded by the plot's width however
+ * many there are.  (Where a band and a narrow interval share a column,
+ * both blend: within 1/255 of their summed coverage at the usual alphas.)
+ * iv has room for 2 * p->nsh floats, cov for the plot's columns. */
+enum { BAND_MIN = 2 };
+
 static int compare_intervals(const void *a, const void *b) {
     const float *x = a, *y = b;
     return (x[0] > y[0]) - (x[0] < y[0]);
 }
 
-static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, float *iv) {
+static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, float *iv,
+                        float *cov) {
     const ds_plot_rect *a = &p->lay.plot;
     const ds_transform *t = &p->lay.to_px;
-    const double cols = (double)a->w;
+    const int cols = (int)a->w;
+    const float top = a->y + oy, bottom = a->y + a->h + oy;
     for (int g0 = 0; g0 < p->nsh;) {
         int g1 = g0 + 1; /* a group: consecutive shades of one colour */
         while (g1 < p->nsh && memcmp(&p->sh[g1].color, &p->sh[g0].color, sizeof(ds_rgba)) == 0)
@@ -1099,10 +1106,30 @@ static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, flo
         }
         if (!sorted) qsort(iv, (size_t)n, 2 * sizeof(float), compare_intervals);
         const ds_rgba col = p->sh[g0].color;
+        int narrow = 0;
+        for (int k = 0; k < cols; k++) cov[k] = 0;
         for (int i = 0; i < n;) {
             float u0 = iv[2 * i], u1 = iv[2 * i + 1];
             for (i++; i < n && iv[2 * i] < u1; i++) u1 = fmaxf(u1, iv[2 * i + 1]);
-            ds_canvas_fill_band(c, a->x + u0 + ox, a->x + u1 + ox, a->y + oy, a->y + a->h + oy, col);
+            if (u1 - u0 >= (float)BAND_MIN) {
+                ds_canvas_fill_band(c, a->x + u0 + ox, a->x + u1 + ox, top, bottom, col);
+                continue;
+            }
+            int k0 = (int)u0, k1 = (int)u1 < cols ? (int)u1 : cols - 1;
+            for (int k = k0; k <= k1; k++)
+                cov[k] += fminf(u1, (float)(k + 1)) - fmaxf(u0, (float)k);
+            narrow = 1;
+        }
+        for (int k = 0; narrow && k < cols;) {
+            float v = fminf(cov[k], 1.0f);
+            int run = k + 1;
+            while (run < cols && fabsf(fminf(cov[run], 1.0f) - v) < 0.002f) run++;
+            if (v > 0.002f) {
+                ds_rgba cc = col;
+                cc.a *= v;
+                ds_canvas_fill_rect(c, a->x + (float)k + ox, top, (float)(run - k), a->h, cc);
+            }
+            k = run;
         }
         g0 = g1;
     }
@@ -1295,14 +1322,14 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     size_t most_shades = 0;
     for (int i = 0; i < f->np; i++)
         if ((size_t)f->p[i].nsh > most_shades) most_shades = (size_t)f->p[i].nsh;
-    float *buf = malloc(sizeof(float) * (2 * SPARSE_BUF + 2 * most_shades));
+    float *buf = malloc(sizeof(float) * (2 * SPARSE_BUF + 2 * most_shades + (size_t)f->w));
     if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
-    float *intervals = buf + 2 * SPARSE_BUF;
+    float *intervals = buf + 2 * SPARSE_BUF, *cov = intervals + 2 * most_shades;
     ds_canvas_set_transform(c, ds_transform_identity());
     rc = ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
         ds_panel *p = &f->p[i];
-        draw_shades(c, p, ox, oy, intervals);
+        draw_shades(c, p, ox, oy, intervals, cov);
         draw_axes(c, p, ox, oy, 1);
         const ds_plot_rect *a = &p->lay.plot;
         for (int k = 0; k < p->ns && rc == DS_OK; k++) {
