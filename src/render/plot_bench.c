@@ -83,7 +83,9 @@ int ds_bench_plot(FILE *out, ds_error *err) {
                 W, H, PANELS, N, FRAMES);
         fprintf(out, "plot:   build %.2f ms, layout + render + readback %.2f ms, PNG write %.2f ms\n",
                 mb, mr, mp);
-        fprintf(out, "plot:   total %.2f ms per figure (%s)\n", mt, path);
+        /* tt is sorted by the median: its spread says how noisy the host was */
+        fprintf(out, "plot:   total %.2f ms per figure (%s); fastest %.2f, 90th percentile %.2f ms\n",
+                mt, path, tt[0], tt[(FRAMES * 9) / 10]);
     }
     ds_plot_renderer_free(r);
     free(t);
