@@ -12,7 +12,7 @@
  * anti-aliased edges and shading still compress.  Against zlib level 1 on
  * the report's images: the dense time-series figures come out up to 22 %
  * smaller, the animation frames 6 % and the text-only table 26 % larger
- * (zlib finds the repeated glyphs), in a third of the time or less. */
+ * (zlib finds the repeated glyphs), in a quarter of the time or less. */
 #define _GNU_SOURCE /* sched_getcpu, CPU sets, pthread_attr_setaffinity_np */
 #include "io/deflate.h"
 
@@ -305,8 +305,9 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
      * (literals at 0..255, a match of length l from candidate k at 256 +
      * 2 (l - 3) + k), stored eight bytes at a time: no branch on the kind
      * of symbol, which the rows' mix of literals and matches mispredicted
-     * (a third of the encoder's time).  The room reserved above covers the
-     * eight-byte stores' overhang. */
+     * (one thread encoded the bench figure in 1.93 ms, against 2.26 ms with
+     * that branch).  The room reserved above covers the eight-byte stores'
+     * overhang. */
     enum { N_SYM = 256 + 2 * (MAX_MATCH - MIN_MATCH + 1) };
     uint64_t sym_bits[N_SYM];
     uint8_t sym_n[N_SYM];

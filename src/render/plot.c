@@ -839,16 +839,15 @@ static float snap_up(float y) { return ceilf(y / BLOCK) * BLOCK; }
 
 /* The column spans reach the shader through a uniform buffer of PIECE
  * columns (16 KiB: the least GL 3.3 allows, so every driver has it); a
- * wider series is drawn in pieces.  A per-pixel texture fetch cost ~15 %
- * more of llvmpipe's time on the bench figure. */
+ * wider series is drawn in pieces.  Read from a texture instead (a fetch
+ * per pixel), the bench figure took ~0.5 ms (7 %) longer. */
 enum { PIECE = 1024 };
 
 struct ds_plot_gpu {
     GLuint program, vao, vbo, ubo;
     GLint u_target, u_x0, u_height, u_hw, u_color;
-    float *quads;   /* 12 floats (two triangles) per chunk, reused */
-    size_t cap_quads;
-    float spans[4 * PIECE]; /* one piece's columns, as the buffer holds them */
+    float quads[12 * (PIECE / CHUNK)]; /* one piece's: 12 floats (two triangles) per chunk */
+    float spans[4 * PIECE];            /* one piece's columns, as the buffer holds them */
 };
 
 int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
@@ -892,18 +891,7 @@ void ds_plot_gpu_free(ds_plot_gpu *g) {
     if (g->vbo) glDeleteBuffers(1, &g->vbo);
     if (g->ubo) glDeleteBuffers(1, &g->ubo);
     ds_shader_delete(g->program);
-    free(g->quads);
     free(g);
-}
-
-static int gpu_reserve(float **p, size_t *cap, size_t need) {
-    if (need <= *cap) return 1;
-    size_t n = need + need / 2;
-    float *q = realloc(*p, n * sizeof *q);
-    if (!q) return 0;
-    *p = q;
-    *cap = n;
-    return 1;
 }
 
 /* An empty span: its distance to any pixel is huge, with no test in the
@@ -935,8 +923,8 @@ static void piece_spans(ds_plot_gpu *g, const series *s, int c0, int n, float oy
 
 /* Draws one dense series as quads over strips of CHUNK columns, each only
  * as tall as the spans that can reach it, piece by piece. */
-static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, float ox, float oy,
-                      int target_w, int target_h, ds_error *err) {
+static void draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, float ox, float oy,
+                       int target_w, int target_h) {
     const ds_plot_rect *a = &p->lay.plot;
     float hw = 0.5f * s->st.width * p->fig->scale, alpha = 1.0f;
     if (hw < 0.5f) {
@@ -948,9 +936,6 @@ static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, float 
     const float x_first = a->x + ox;
     const int shift = ((int)x_first % CHUNK + CHUNK) % CHUNK;
     const int nchunks = (s->cols + shift + CHUNK - 1) / CHUNK, per_piece = PIECE / CHUNK;
-    if (!gpu_reserve(&g->quads, &g->cap_quads, (size_t)per_piece * 12)) {
-        return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for series quads");
-    }
     glUseProgram(g->program);
     glUniform2f(g->u_target, (float)target_w, (float)target_h);
     glUniform1f(g->u_height, (float)target_h);
@@ -1002,7 +987,6 @@ static int draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, float 
         glDrawArrays(GL_TRIANGLES, 0, nq * 6);
     }
     glBindVertexArray(0);
-    return DS_OK;
 }
 
 /* ---- drawing with the canvas ------------------------------------------- */
@@ -1336,7 +1320,7 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
             const series *s = &p->s[k];
             if (s->dense) {
                 rc = ds_canvas_flush(c, err);
-                if (rc == DS_OK) rc = draw_dense(g, p, s, ox, oy, tw, th, err);
+                if (rc == DS_OK) draw_dense(g, p, s, ox, oy, tw, th);
                 /* hands what is queued to llvmpipe's rasteriser threads, which
                  * then work while this thread builds the next panel */
                 glFlush();
