@@ -198,19 +198,28 @@ static void test_render(void) {
     ds_figure_free(f);
 }
 
+/* A one-panel figure at scale 1, x from 0 to x_max, y from 0 to 10. */
+static ds_figure *one_panel(int w, int h, double x_max, ds_panel **p) {
+    ds_error err;
+    ds_figure *f = NULL;
+    CHECK(ds_figure_create(w, h, 1, 1, &f, &err) == DS_OK);
+    if (!f) return NULL;
+    ds_figure_scale(f, 1);
+    *p = ds_figure_panel(f, 0);
+    ds_panel_xrange(*p, 0, x_max);
+    ds_panel_yrange(*p, 0, 10);
+    return f;
+}
+
 /* A dense series wider than the shader's piece of columns (plot.c: PIECE,
  * 1024): a flat line inked in every column, across the pieces' seams, and
  * one-sample spikes in three pieces where the data puts them. */
 static void test_dense_pieces(void) {
     enum { WW = 2600, HH = 200, NP = 40000 };
     ds_error err;
-    ds_figure *f = NULL;
-    CHECK(ds_figure_create(WW, HH, 1, 1, &f, &err) == DS_OK);
+    ds_panel *p = NULL;
+    ds_figure *f = one_panel(WW, HH, 1, &p);
     if (!f) return;
-    ds_figure_scale(f, 1);
-    ds_panel *p = ds_figure_panel(f, 0);
-    ds_panel_xrange(p, 0, 1);
-    ds_panel_yrange(p, 0, 10);
     static double x[NP], y[NP];
     const double spikes[3] = {0.04, 0.45, 0.87};
     for (int i = 0; i < NP; i++) {
@@ -261,13 +270,9 @@ static double overlap(double a0, double a1, double b0, double b1) {
 static void test_shades(void) {
     enum { WW = 800, HH = 300 };
     ds_error err;
-    ds_figure *f = NULL;
-    CHECK(ds_figure_create(WW, HH, 1, 1, &f, &err) == DS_OK);
+    ds_panel *p = NULL;
+    ds_figure *f = one_panel(WW, HH, 100, &p);
     if (!f) return;
-    ds_figure_scale(f, 1);
-    ds_panel *p = ds_figure_panel(f, 0);
-    ds_panel_xrange(p, 0, 100);
-    ds_panel_yrange(p, 0, 10);
     ds_panel_legend(p, DS_LEGEND_NONE);
     const ds_rgba col = ds_rgb_hex(0x3366cc, 0.4f);
     /* clear of the grid lines at multiples of 10 */
