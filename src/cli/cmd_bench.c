@@ -4,11 +4,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli/cli.h"
-#include "drillscope/ds_clock.h"
 #include "drillscope/ds_animate.h"
+#include "drillscope/ds_clock.h"
 #include "drillscope/ds_plot.h"
 #include "drillscope/ds_render_bench.h"
 #include "drillscope/ds_sim.h"

@@ -2,12 +2,11 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli/progress.h"
 
-#include "drillscope/ds_clock.h"
-
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
+
+#include "drillscope/ds_clock.h"
 
 void ds_progress_init(ds_progress *p, int quiet) {
     memset(p, 0, sizeof *p);

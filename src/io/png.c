@@ -5,9 +5,9 @@
  * unless the options ask for zlib; libpng writes the signature, IHDR and
  * text chunks and frames the IDAT and IEND chunks either way.  Measured on
  * a 1280x720 plot figure (`drillscope bench`, 2 cores): the own encoder
- * takes 2.3-2.8 ms on one thread, 1.8-2.3 ms on two (200 KiB); zlib level 1
- * with filter NONE 7.5-12 ms (176 KiB) and libpng's defaults (level 6,
- * adaptive filters) ~33 ms (170 KiB).  With zlib, NONE beat SUB on flat plot
+ * takes ~1.9 ms on one thread, 1.5-2.5 ms on two (203 KiB); zlib level 1
+ * with filter NONE 7-8 ms (178 KiB) and libpng's defaults (level 6,
+ * adaptive filters) ~34 ms (171 KiB).  With zlib, NONE beat SUB on flat plot
  * backgrounds in both time and size.
  *
  * libpng reports errors by longjmp: every object a longjmp can skip is either

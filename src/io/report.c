@@ -1,6 +1,5 @@
 /* ds_report: tasks, shards, part files, merge. */
 #define _POSIX_C_SOURCE 200809L
-#include "drillscope/ds_clock.h"
 #include "drillscope/ds_report.h"
 
 #include <dirent.h>
@@ -12,9 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 
 #include "drillscope/ds_animate.h"
+#include "drillscope/ds_clock.h"
 #include "drillscope/ds_file.h"
 #include "io/report_impl.h"
 

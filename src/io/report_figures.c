@@ -5,10 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-#include "drillscope/ds_clock.h"
 #include "drillscope/ds_canvas.h"
+#include "drillscope/ds_clock.h"
 #include "drillscope/ds_csv.h"
 #include "drillscope/ds_esdiagram.h"
 #include "drillscope/ds_file.h"

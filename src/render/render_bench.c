@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "drillscope/ds_canvas.h"
 #include "render/bench_util.h"
