@@ -132,9 +132,10 @@ void ds_canvas_fill_rect(ds_canvas *c, float x, float y, float w, float h, ds_rg
 void ds_canvas_stroke_rect(ds_canvas *c, float x, float y, float w, float h, float width,
                            ds_rgba color);
 /* A band x0..x1 (pixels, fractional) over rows y0..y1, anti-aliased on its
- * left and right edges (each pixel column covered by its exact overlap) and
- * hard at the top and bottom; for shaded intervals: one quad each, however
- * narrow.  Not transformed. */
+ * left and right edges (each pixel column covered by its exact overlap, for
+ * a band at least a pixel wide; a narrower one is a pixel wide with its
+ * alpha scaled by its width) and hard at the top and bottom, as one quad.
+ * Not transformed. */
 void ds_canvas_fill_band(ds_canvas *c, float x0, float x1, float y0, float y1, ds_rgba color);
 void ds_canvas_fill_triangle(ds_canvas *c, float x0, float y0, float x1, float y1, float x2,
                              float y2, ds_rgba color);

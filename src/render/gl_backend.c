@@ -237,10 +237,18 @@ void ds_gl_bind(ds_gl *gl) {
     glViewport(0, 0, gl->width, gl->height);
 }
 
+/* The last n pixels of a row, byte by byte: no room to spare after them. */
+static void rgb_tail(const unsigned char *s, unsigned char *d, int n) {
+    for (int i = 0; i < n; i++, s += 4, d += 3) {
+        d[0] = s[0];
+        d[1] = s[1];
+        d[2] = s[2];
+    }
+}
+
 /* Bottom-up RGBA rows to top-down RGB: two pixels per 8-byte load, packed
  * to 6 bytes and stored as 8 (the next store overwrites the 2 extra
- * bytes); the row's last pixels go byte-wise, with no room to spare after
- * them. */
+ * bytes); the row's last pixels go byte-wise. */
 static void rgba_rows_to_rgb_scalar(const unsigned char *rgba, int w, int h, unsigned char *rgb) {
     for (int y = 0; y < h; y++) {
         const unsigned char *s = rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
@@ -254,11 +262,7 @@ static void rgba_rows_to_rgb_scalar(const unsigned char *rgba, int w, int h, uns
             memcpy(d, &two, 8);
         }
 #endif
-        for (; x < w; x++, s += 4, d += 3) {
-            d[0] = s[0];
-            d[1] = s[1];
-            d[2] = s[2];
-        }
+        rgb_tail(s, d, w - x);
     }
 }
 
@@ -288,11 +292,7 @@ rgba_rows_to_rgb_ssse3(const unsigned char *rgba, int w, int h, unsigned char *r
             _mm_storeu_si128((__m128i *)(void *)(d + 16), o1);
             _mm_storeu_si128((__m128i *)(void *)(d + 32), o2);
         }
-        for (; x < w; x++, s += 4, d += 3) {
-            d[0] = s[0];
-            d[1] = s[1];
-            d[2] = s[2];
-        }
+        rgb_tail(s, d, w - x);
     }
 }
 #endif
