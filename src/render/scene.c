@@ -996,7 +996,7 @@ static void format_length(double m, char *buf, size_t size) {
 typedef struct label {
     const char *text;
     double r, psi_off, y; /* anchor: radius, angle from the silhouette, height [m] */
-    double y_low;         /* lowest height of the part the anchor may slide to (0: y) */
+    double slide;         /* how far down its part the anchor may slide [m] */
     int moves;            /* 0 fixed, 1 with the bit, 2 with the upper body */
     int right;
 } label;
@@ -1027,7 +1027,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     char blades[64];
     snprintf(blades, sizeof blades, "PDC bit, %d blades", s->setup.blades);
     const label tool[] = {
-        {"drill collar", COLLAR_R, 0, 1.2, COLLAR_Y0, 2, 0},
+        {"drill collar", COLLAR_R, 0, 1.2, 1.2 - COLLAR_Y0, 2, 0},
         {"antistall tool: upper body", BHA_R, 0, 0.57, 0, 2, 0},
         {"spring (K_b)", SPRING_R + SPRING_WIRE, -PI / 2 + 0.25, 0.9, 0, 2, 1},
         {"helical spline, lower body", MANDREL_R, 0, 0.5 * (SUB_Y1 + HOUSING_BOT), 0, 1, 1},
@@ -1037,7 +1037,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         {"rock, cut away", ROCK_R, -0.2, -0.12, 0, 0, 1},
     };
     const label bench[] = {
-        {"drill collar", COLLAR_R, 0, 1.2, COLLAR_Y0, 1, 0},
+        {"drill collar", COLLAR_R, 0, 1.2, 1.2 - COLLAR_Y0, 1, 0},
         {"BHA: no tool (benchmark)", BHA_R, 0, 0.7, 0, 1, 0},
         {blades, 0.88 * a, 0, 0.13, 0, 1, 0},
         {"bottomhole: a step d_n per blade", 0.6 * a, -PI / 2 - 0.3, 0.0, 0, 1, 1},
@@ -1053,16 +1053,15 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         const label *l = &lab[i];
         /* silhouettes: left at az + pi/2, right at az - pi/2 */
         double psi = (l->right ? az - 0.5 * PI : az + 0.5 * PI) + (l->right ? -1 : 1) * l->psi_off;
-        const double moved = l->moves == 1 ? L.bit_offset : l->moves == 2 ? L.upper_offset : 0.0;
-        double y = l->y + moved;
+        double y = l->y + (l->moves == 1 ? L.bit_offset : l->moves == 2 ? L.upper_offset : 0.0);
         if (l->moves == 1 && l->y < 0.01 && l->r < a) y = surface_y(s, st, L.bit_offset, psi, 0);
         float px, py;
         if (!ds_scene_project(s, l->r * cos(psi), y, l->r * sin(psi), &px, &py)) continue;
         /* an anchor under the caption box slides down its part to where the
          * part shows; a part hidden all along gets no label */
         if (top_clear > 0.0f && py < top_clear + 3.0f) {
-            if (!(l->y_low > 0.0) ||
-                !ds_scene_project(s, l->r * cos(psi), l->y_low + moved, l->r * sin(psi), &px, &py) ||
+            if (!(l->slide > 0.0) ||
+                !ds_scene_project(s, l->r * cos(psi), y - l->slide, l->r * sin(psi), &px, &py) ||
                 py < top_clear + 3.0f)
                 continue;
         }
