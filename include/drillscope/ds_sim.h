@@ -78,6 +78,7 @@ typedef struct ds_sim_stats {
     long long steps;          /* integrator steps taken */
     long long events;         /* regime switches */
     long long impulsive_entries; /* torsional stick entries with an axial velocity jump */
+    long long history_bytes;  /* memory of the delay's history buffer, at its largest */
     double wob_mean, wc_mean, wf_mean;  /* [N]; wob_mean includes w_hold_mean */
     double w_hold_mean;                 /* [N] */
     double tob_mean, tc_mean, tf_mean;  /* [N m] */

@@ -36,10 +36,11 @@ static int time_run(const ds_scenario *s, int repeats, double *best, ds_sim_stat
 
 static void help(void) {
     printf("usage: drillscope bench [CONFIG] [--no-render]\n\n"
-           "Prints nanoseconds per integrator step for both models, the wall time of every\n"
-           "scenario in CONFIG (default configs/paper.ini), how far the averages of ast_50\n"
-           "move when the step is halved, and the rendering figures (PNG encode, canvas\n"
-           "figure).  Timings are the best of several runs on one core.\n");
+           "Prints nanoseconds per integrator step for both models, in their stick/slip\n"
+           "limit cycles and on their nominal solutions (where no switch occurs), the wall\n"
+           "time of every scenario in CONFIG (default configs/paper.ini), how far the\n"
+           "averages of ast_50 move when the step is halved, and the rendering figures (PNG\n"
+           "encode, canvas figure).  Timings are the best of several runs on one core.\n");
 }
 
 int ds_cmd_bench(int argc, char **argv) {
@@ -76,9 +77,15 @@ int ds_cmd_bench(int argc, char **argv) {
         double t;
         ds_sim_stats st;
         if (time_run(&s, 5, &t, &st) != DS_OK) continue;
-        printf("  %-10s %s model: %8.1f ns/step (%lld steps, %lld switches)\n", s.name,
-               s.run.model == DS_MODEL_TOOL ? "tool     " : "benchmark", t / (double)st.steps * 1e9,
-               st.steps, st.events);
+        const char *model = s.run.model == DS_MODEL_TOOL ? "tool     " : "benchmark";
+        printf("  %-10s %s model, limit cycle:      %6.1f ns/step (%lld steps, %lld switches)\n",
+               s.name, model, t / (double)st.steps * 1e9, st.steps, st.events);
+        /* the same run started on its nominal solution stays there: no
+         * switches, every branch predictable, the step's cost alone */
+        memset(&s.run.initial, 0, sizeof s.run.initial);
+        if (time_run(&s, 5, &t, &st) != DS_OK) continue;
+        printf("  %-10s %s model, nominal solution: %6.1f ns/step (%lld steps, %lld switches)\n",
+               s.name, model, t / (double)st.steps * 1e9, st.steps, st.events);
     }
     printf("wall time per scenario of %s (best of 3)\n", config);
     for (int i = 0; i < ds_config_scenario_count(cfg); i++) {

@@ -43,6 +43,14 @@ void ds_history_free(ds_history *h) {
 }
 
 int ds_history_make_room(ds_history *h) {
+    /* keep the interval holding the cursor and everything within
+     * keep_angle of the newest sample */
+    const double oldest_needed = h->buf[h->end - 1].p[DS_TH] - h->keep_angle;
+    while (h->end - h->first > 2 && h->cursor > h->first &&
+           h->buf[h->first + 1].p[DS_TH] < oldest_needed) {
+        h->first++;
+        h->nominal_kept = 0;
+    }
     const size_t count = ds_history_count(h);
     if (2 * count > h->cap) {
         const size_t cap = 2 * h->cap;

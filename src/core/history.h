@@ -4,10 +4,11 @@
  * theta(tau) - theta(tau - tau_n) = 2 pi / n.
  *
  * Before the first sample the motion is the nominal one (shifted by the
- * initial perturbation), known in closed form.  Only the samples the delay
- * can still reach (plus a requested angle for drawing the bottomhole
- * profile) are kept, in one buffer, so memory does not grow with the run
- * (only with the longest torsional stick, during which the delay grows).
+ * initial perturbation), known in closed form.  The samples are kept in one
+ * buffer, and those the delay can no longer reach (beyond a requested angle
+ * for drawing the bottomhole profile) are dropped whenever it fills, so
+ * memory does not grow with the run (only with the longest torsional stick,
+ * during which the delay grows).
  *
  * Every lookup of the delay (one per integrator step) needs the cubics of
  * one interval; they are built once, when the interval's right-hand sample
@@ -45,10 +46,11 @@ typedef struct ds_hist_node {
     double guess[3];
 } ds_hist_node;
 
-/* The kept samples are buf[first, end); new ones are appended and the kept
- * stretch is moved back to the start when it reaches the end of the buffer
- * (every few hundred steps), so indexing is a plain offset.  buf[end] is a
- * sentinel: only its angle is set, to +infinity. */
+/* The kept samples are buf[first, end); new ones are appended and, when
+ * they reach the end of the buffer (every few hundred steps), those out of
+ * reach are dropped and the rest moved back to the start, so indexing is a
+ * plain offset.  buf[end] is a sentinel: only its angle is set, to
+ * +infinity. */
 typedef struct ds_history {
     ds_hist_node *buf;   /* owned, cap nodes */
     size_t cap, first, end;
@@ -144,9 +146,10 @@ static inline void ds_history_set_node(const ds_history *h, ds_hist_node *n,
     n->dp[DS_Z] = s->dub - vw * s->dphi;
 }
 
-/* Moves the kept samples to the start of the buffer, doubling it first when
- * they fill more than half (out of line: every few hundred pushes).
- * Returns 0 or -1. */
+/* Drops the samples no lookup can reach any more, moves the rest to the
+ * start of the buffer, doubling it first when they fill more than half (out
+ * of line: once per few hundred pushes, which is also why old samples are
+ * dropped here and not at every push).  Returns 0 or -1. */
 int ds_history_make_room(ds_history *h);
 
 /* always inline: the step's only call, and without it GCC keeps one
@@ -159,14 +162,6 @@ static inline __attribute__((always_inline)) int ds_history_push(ds_history *h,
         ds_history_set_node(h, last, s);
         ds_history_build_interval(last - 1, last);
         return 0;
-    }
-    /* drop samples no lookup can reach any more: keep the interval holding
-     * the cursor and everything within keep_angle of the newest sample */
-    const double oldest_needed = h->omega0 * s->t + s->phi - h->keep_angle;
-    while (h->end - h->first > 2 && h->cursor > h->first &&
-           h->buf[h->first + 1].p[DS_TH] < oldest_needed) {
-        h->first++;
-        h->nominal_kept = 0;
     }
     if (h->end + 1 == h->cap && ds_history_make_room(h) != 0) return -1;
     ds_hist_node *n = &h->buf[h->end];
@@ -227,18 +222,19 @@ static inline int ds_history_first_step(const ds_hist_node *a, double target, do
                         a->inv_dtheta; /* du/dtheta of the inverse interpolant */
     const double c1 = a->c1[DS_TH], c2 = a->c2[DS_TH], c3 = a->c3[DS_TH], g2 = g * g;
     const double f = ((a->p[DS_TH] - target) + c1 * g) + g2 * (c2 + c3 * g);
-    *u = g;
-    if (fabs(f) <= ds_history_ftol(target)) return 1;
-    if (f < 0.0) *lo = g; else *hi = g;
-    if (!(rate > 0.0)) return 0;
-    const double step = f * rate;
-    const double next = g - step;
-    if (!(next >= *lo && next <= *hi)) return 0;
-    *u = next;
-    /* as an exact step below 1e-5 (see ds_history_newton), and what the
-     * approximate derivative leaves at rounding level */
+    const int below = f < 0.0;
+    *lo = below ? g : 0.0;
+    *hi = below ? 1.0 : g;
+    const double step = f * rate, next = g - step;
     const double df = c1 + g * (2.0 * c2 + 3.0 * c3 * g);
-    return fabs(step) < 1e-5 && fabs(step * (1.0 - df * rate)) < 1e-14;
+    /* every test is evaluated and the caller takes one branch on the
+     * outcome: separate branches here mispredicted often (their outcomes
+     * follow the stick/slip cycle) */
+    const int at_root = fabs(f) <= ds_history_ftol(target);
+    const int stepped = (rate > 0.0) & (next >= *lo) & (next <= *hi);
+    const int settled = (fabs(step) < 1e-5) & (fabs(step * (1.0 - df * rate)) < 1e-14);
+    *u = (stepped & !at_root) ? next : g;
+    return at_root | (stepped & settled);
 }
 
 /* The delayed point at u on the interval of node a. */

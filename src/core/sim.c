@@ -1001,6 +1001,7 @@ void ds_sim_current(const ds_sim *s, ds_sample *out) {
 
 void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     *o = s->stats;
+    o->history_bytes = (long long)(s->hist.cap * sizeof *s->hist.buf);
     const ds_groups *g = &s->model.g;
     const ds_bit_params *b = &s->phys.bit;
     const double n = (double)b->blades, a = b->radius, eps = b->specific_energy;

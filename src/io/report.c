@@ -174,10 +174,10 @@ static int write_part(const char *path, const char *hash, const ds_batch_result 
     int rc = ds_afile_open(&f, path, err);
     if (rc != DS_OK) return rc;
     FILE *fp = f.fp;
-    fprintf(fp, "drillscope-part 1\nconfig %s\nrc %d\nstatus %d\nsteps %lld\nevents %lld\n"
-                "impulsive %lld\n",
+    fprintf(fp, "drillscope-part 2\nconfig %s\nrc %d\nstatus %d\nsteps %lld\nevents %lld\n"
+                "impulsive %lld\nhistory %lld\n",
             hash, r->rc, r->stats.status, r->stats.steps, r->stats.events,
-            r->stats.impulsive_entries);
+            r->stats.impulsive_entries, r->stats.history_bytes);
     for (int i = 0; i < N_STAT_DOUBLES; i++) {
         double v;
         memcpy(&v, (const char *)&r->stats + STAT_DOUBLES[i].offset, sizeof v);
@@ -195,7 +195,7 @@ static int read_part(const char *path, const char *hash, ds_batch_result *r) {
     char line[2048];
     int ok = 0, fields = 0;
     memset(r, 0, sizeof *r);
-    if (fgets(line, sizeof line, fp) && strcmp(line, "drillscope-part 1\n") == 0) ok = 1;
+    if (fgets(line, sizeof line, fp) && strcmp(line, "drillscope-part 2\n") == 0) ok = 1;
     while (ok && fgets(line, sizeof line, fp)) {
         line[strcspn(line, "\n")] = '\0';
         char *sp = strchr(line, ' ');
@@ -213,6 +213,8 @@ static int read_part(const char *path, const char *hash, ds_batch_result *r) {
             r->stats.events = atoll(value);
         } else if (strcmp(line, "impulsive") == 0) {
             r->stats.impulsive_entries = atoll(value);
+        } else if (strcmp(line, "history") == 0) {
+            r->stats.history_bytes = atoll(value);
         } else if (strcmp(line, "message") == 0) {
             snprintf(r->stats.message, sizeof r->stats.message, "%s", value);
         } else if (strcmp(line, "error") == 0) {

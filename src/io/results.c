@@ -59,6 +59,7 @@ void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stat
     ds_json_integer(j, "steps", st->steps);
     ds_json_integer(j, "events", st->events);
     ds_json_integer(j, "impulsive_torsional_stick_entries", st->impulsive_entries);
+    ds_json_integer(j, "history_bytes", st->history_bytes);
 }
 
 static const char *const HEADER[] = {
