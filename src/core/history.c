@@ -43,12 +43,21 @@ void ds_history_free(ds_history *h) {
 }
 
 int ds_history_make_room(ds_history *h) {
-    /* keep the interval holding the cursor and everything within
-     * keep_angle of the newest sample */
+    /* keep the interval holding the cursor, the last two samples and
+     * every sample within keep_angle of the newest: the new first sample
+     * is the one before the oldest needed, found by bisection (the angles
+     * never decrease: the bit does not turn back within a run) */
     const double oldest_needed = h->buf[h->end - 1].p[DS_TH] - h->keep_angle;
-    while (h->end - h->first > 2 && h->cursor > h->first &&
-           h->buf[h->first + 1].p[DS_TH] < oldest_needed) {
-        h->first++;
+    size_t lo = h->first + 1, hi = h->end; /* the first angle >= oldest_needed is in [lo, hi] */
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (h->buf[mid].p[DS_TH] < oldest_needed) lo = mid + 1; else hi = mid;
+    }
+    size_t first = lo - 1;
+    if (first > h->cursor) first = h->cursor;
+    if (first > h->end - 2) first = h->end - 2;
+    if (first > h->first) {
+        h->first = first;
         h->nominal_kept = 0;
     }
     const size_t count = ds_history_count(h);
