@@ -13,13 +13,16 @@
  *    smooth the delayed input is, i.e. by the delay, not by the stiffest mode;
  *  - a step is one 6x6 matrix-vector product and one history lookup,
  *    against four right-hand sides and four lookups for RK4.  Measured
- *    (ast_50, bm_50): ~621 and ~497 instructions per step (callgrind, AVX2
- *    step), ~58 and ~40 ns per step (`drillscope bench`, best of 5 on a
- *    shared 2-core x86-64 VM), switches, history and averages included.
- *    At that point the step is bound both by its instruction count and by
+ *    (ast_50, bm_50): ~602 and ~477 instructions per step (callgrind, AVX2
+ *    step), ~57 and ~40 ns per step in their limit cycles and ~39 and ~35
+ *    ns on their nominal solutions, where nothing switches (`drillscope
+ *    bench` on a shared 2-core AMD EPYC VM), history and averages
+ *    included.  The step is bound by its instruction count more than by
  *    its chain of dependent operations (predicted angle -> delay lookup ->
- *    corrector -> next step, ~120 cycles, two divisions in it), which is
- *    why that chain is written with short sums;
+ *    corrector -> next step: ~70 cycles by its operations' latencies,
+ *    written with short sums):
+ *    stepping two simulations alternately on one core, which doubles the
+ *    independent work in flight, gained 6 %;
  *  - it is third order (local error O(h^4) from the quadratic input), which
  *    the convergence test measures.
  * Switches (stick, slip, lift-off, landing, torsional stick and slip, bit
