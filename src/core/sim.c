@@ -19,10 +19,9 @@
  *    bench` on a shared 2-core AMD EPYC VM), history and averages
  *    included.  The step is bound by its instruction count more than by
  *    its chain of dependent operations (predicted angle -> delay lookup ->
- *    corrector -> next step: ~70 cycles by its operations' latencies,
- *    written with short sums):
- *    stepping two simulations alternately on one core, which doubles the
- *    independent work in flight, gained 6 %;
+ *    corrector -> next step, written with short sums: ~70 cycles by the
+ *    operations' latencies): stepping two simulations alternately on one
+ *    core, which doubles the independent work in flight, gained 6 %;
  *  - it is third order (local error O(h^4) from the quadratic input), which
  *    the convergence test measures.
  * Switches (stick, slip, lift-off, landing, torsional stick and slip, bit
