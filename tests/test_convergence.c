@@ -10,27 +10,10 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 /* state at the end of a short smooth run (no switch) at step h */
 static int smooth_run(ds_model_kind model, double h, double duration, ds_sample *out) {
     fixture f;
-    fixture_init(&f, model, 50.0);
-    f.run.duration = duration;
-    f.run.average_from = 0.0;
-    f.run.step = h;
-    /* displacements only: the history before t = 0 is the nominal motion
-     * shifted by the same amounts, so no velocity jumps at t = 0 (a jump
-     * would be a kink in the delayed input and cost an order) */
-    f.run.initial.bit_depth = 2e-3;
-    f.run.initial.bit_angle = 0.01;
-    f.run.initial.tool_contraction = 2e-5;
+    fixture_init_smooth(&f, model, h, duration);
     if (fixture_run(&f) != DS_OK) return -1;
     *out = f.last;
     return f.n_events;
-}
-
-static double state_error(const ds_sample *a, const ds_sample *ref) {
-    /* mixed state error, each part scaled to its natural size */
-    return fabs(a->bit_velocity - ref->bit_velocity) / 1e-3 +
-           fabs(a->bit_depth - ref->bit_depth) / 1e-4 +
-           fabs(a->bit_speed - ref->bit_speed) / 1.0 +
-           fabs(a->tool_contraction - ref->tool_contraction) / 1e-4;
 }
 
 int main(void) {
@@ -56,7 +39,7 @@ int main(void) {
         double err[3];
         for (int k = 0; k < 3; k++) {
             CHECK(smooth_run((ds_model_kind)model, h0 / (1 << k), T, &s[k]) == 0);
-            err[k] = state_error(&s[k], &ref);
+            err[k] = fixture_state_error(&s[k], &ref);
         }
         double p1 = log2(err[0] / err[1]), p2 = log2(err[1] / err[2]);
         printf("model %d: errors %.3e %.3e %.3e, observed orders %.2f %.2f (method: 3)\n", model,
