@@ -1,6 +1,7 @@
 /* Memory stays flat however long the run: the history keeps only what the
- * delay can still reach, so four times the duration holds the same buffer
- * (both models, through their stick/slip limit cycles). */
+ * delay can still reach (one blade passage back, more steps of it while the
+ * bit turns slowly), so four times the duration on the same stick/slip limit
+ * cycle holds the same buffer (both models, 50 rev/min). */
 #include "ds_test.h"
 #include "sim_fixture.h"
 

@@ -1,56 +1,45 @@
-/* The integrator against an independent solution of the same equations: a
- * classical Runge-Kutta method at a step 64 times finer, written here from
- * MODEL.md (Eqs. 21-23 for the tool, A-1 and A-2 for the benchmark; the
- * drilling regime, g = 0) with its own history and its own solve of the
- * delay equation theta(tau) - theta(tau_d) = 2 pi / n.  Nothing of
- * core/model.c or core/history.h is used, so an error in the assembled
- * equations, the propagators or the delayed input shows here even where
- * the integrator converges to itself.  On a 1-s stretch without switches:
- * the error at the default step is small, and it shrinks at the method's
- * order (3) as the step halves. */
+/* The integrator against an independent solution of the same equations: the
+ * classical Runge-Kutta method at a step 64 times finer than the finest
+ * compared, written here from MODEL.md (Eqs. 21-23 for the tool, A-1 and
+ * A-2 for the benchmark) with its own history, its own solve of the delay
+ * equation theta(tau) - theta(tau_d) = 2 pi / n, and its own regimes
+ * (drilling g = 0, lift-off g = 1, axial stick u_b'' = 0 with g from the
+ * equations), whose switches it finds by bisection on the step length.
+ * Nothing of core/model.c or core/history.h is used, so an error in the
+ * assembled equations, the propagators, the delayed input or a regime's
+ * constraint shows here even where the integrator converges to itself.
+ *  1. A stretch without switches: the error shrinks at the method's order.
+ *  2. Axial stick/slip and lift-off: the same switches, within microseconds
+ *     of the reference's, closer as the step shrinks. */
 #include <math.h>
 #include <stdlib.h>
 
 #include "ds_test.h"
 #include "sim_fixture.h"
 
-static const double DURATION = 1.0, STEP = 5e-3; /* s */
 static const double TWO_PI = 6.28318530717958647692;
 
 /* ---- the reference ------------------------------------------------------- */
 
-enum { NQ_MAX = 3 };
+enum { NQ_MAX = 3, NX_MAX = 6, MAX_SWITCHES = 16 };
 
 typedef struct reference {
     ds_groups g;
-    int tool, nq;                 /* q = (u, u_b, phi_b) or (u, phi) */
-    double minv[NQ_MAX][NQ_MAX];  /* inverse of the mass matrix */
+    int tool, nq, ia, it;         /* q = (u, u_b, phi_b) or (u, phi); the bit's entries */
+    double mass[NQ_MAX][NQ_MAX];  /* M q'' = F + sg g */
+    double sg[NQ_MAX];            /* the wearflat force per unit of g */
     double theta0, z0;            /* before tau = 0: theta = omega0 tau + theta0, z = z0 */
-    double theta_now;             /* omega0 tau at the stage being evaluated */
     /* history of the bit: time, angle theta, helical z, and their rates */
     double *t, *th, *dth, *z, *dz;
     int count, cap, cursor;
-    int failed;                   /* a lookup went beyond the history */
+    int failed;                   /* a lookup beyond the history, a regime outside the reference */
+    ds_regime regime;
+    ds_event switches[MAX_SWITCHES];
+    int n_switches;
 } reference;
 
-/* the bit's coordinates in q: axial, angular */
-static int bit_axial(const reference *r) { return r->tool ? 1 : 0; }
-static int bit_angular(const reference *r) { return r->nq - 1; }
-
-static void invert3(double a[3][3], double out[3][3]) {
-    const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                       a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                       a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            /* cofactor of a[j][i] over det */
-            const int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
-            out[i][j] = (a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]) / det;
-        }
-}
-
-/* z at time t in the past: cubic Hermite on the stored samples (or the
- * nominal motion before t = 0), after solving theta(t) = target */
+/* z at the angle target in the past: cubic Hermite on the stored samples
+ * (or the nominal motion before t = 0), after solving theta(t) = target */
 static double delayed_z(reference *r, double target) {
     if (target <= r->theta0) return r->z0; /* theta before t = 0 is omega0 t + theta0 */
     int k = r->cursor;
@@ -62,8 +51,8 @@ static double delayed_z(reference *r, double target) {
     }
     r->cursor = k;
     const double dt = r->t[k + 1] - r->t[k];
-    /* theta on the interval as a cubic in s in [0, 1]; bisection, then
-     * Newton, to the rounding of theta */
+    /* theta on the interval as a cubic in s in [0, 1]: Newton inside a
+     * bisection bracket, to the rounding of theta */
     const double p0 = r->th[k], p1 = r->th[k + 1], m0 = r->dth[k] * dt, m1 = r->dth[k + 1] * dt;
     double lo = 0.0, hi = 1.0, s = 0.5;
     for (int it = 0; it < 200; it++) {
@@ -83,34 +72,123 @@ static double delayed_z(reference *r, double target) {
            (-2 * s3 + 3 * s2) * r->z[k + 1] + (s3 - s2) * r->dz[k + 1] * dt;
 }
 
-/* X' for X = (q, q'), drilling (g = 0), Eqs. 21-23 or */
-static void rhs(reference *r, const double *X, double *dX) {
+/* Solves a x = b (n <= 3) by Gaussian elimination with partial pivoting. */
+static void solve(int n, double a[NQ_MAX][NQ_MAX + 1], double *x) {
+    for (int c = 0; c < n; c++) {
+        int p = c;
+        for (int i = c + 1; i < n; i++)
+            if (fabs(a[i][c]) > fabs(a[p][c])) p = i;
+        for (int j = 0; j <= n; j++) {
+            const double t = a[c][j];
+            a[c][j] = a[p][j];
+            a[p][j] = t;
+        }
+        for (int i = c + 1; i < n; i++) {
+            const double f = a[i][c] / a[c][c];
+            for (int j = c; j <= n; j++) a[i][j] -= f * a[c][j];
+        }
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        double v = a[i][n];
+        for (int j = i + 1; j < n; j++) v -= a[i][j] * x[j];
+        x[i] = v / a[i][i];
+    }
+}
+
+/* X' for X = (q, q') at time tau in the regime; returns g (the wearflat
+ * variable: 0 drilling, 1 lift-off, from the equations in axial stick) */
+static double rhs(reference *r, ds_regime regime, double tau, const double *X, double *dX) {
     const ds_groups *g = &r->g;
     const int nq = r->nq;
     const double *q = X, *v = X + nq;
     const double n = (double)g->n;
-    const double theta = r->theta_now + q[bit_angular(r)];
-    const double z = q[bit_axial(r)] - g->v0 / g->omega0 * q[bit_angular(r)];
+    const double theta = g->omega0 * tau + q[r->it];
+    const double z = q[r->ia] - g->v0 / g->omega0 * q[r->it];
     /* delta^ = z(tau) - z(tau_d), the DOC perturbation */
     const double dhat = z - delayed_z(r, theta - TWO_PI / n);
-    double f[NQ_MAX]; /* right-hand sides once the accelerations stand alone */
+    double F[NQ_MAX]; /* generalized forces, the wearflat's apart */
     if (r->tool) {
         const double u = q[0], ub = q[1], ph = q[2], du = v[0], dub = v[1];
         const double k = g->kappa, nu = g->nu, eb2 = g->eta_b * g->eta_b;
-        f[0] = -(g->gamma * du + g->gamma_b * (du - dub) + g->eta * g->eta * u +
+        F[0] = -(g->gamma * du + g->gamma_b * (du - dub) + g->eta * g->eta * u +
                  eb2 * (u - ub) + k * (u - ub) + nu * ph);
-        f[1] = -(g->gamma_b * (dub - du) - eb2 * (u - ub) - k * (u - ub) - nu * ph) -
+        F[1] = -(g->gamma_b * (dub - du) - eb2 * (u - ub) - k * (u - ub) - nu * ph) -
                n * g->psi * dhat;
-        f[2] = -(k / nu * (u - ub) + ph) - n * dhat;
+        F[2] = -(k / nu * (u - ub) + ph) - n * dhat;
     } else {
-        f[0] = -(g->gamma * v[0] + g->eta * g->eta * q[0]) - g->psi * n * dhat;
-        f[1] = -q[1] - n * dhat;
+        F[0] = -(g->gamma * v[0] + g->eta * g->eta * q[0]) - g->psi * n * dhat;
+        F[1] = -q[1] - n * dhat;
+    }
+    double acc[NQ_MAX], wear;
+    double a[NQ_MAX][NQ_MAX + 1];
+    if (regime == DS_REGIME_AXIAL_STICK) {
+        /* unknowns: the accelerations but the bit's axial one (zero), and g */
+        double y[NQ_MAX];
+        for (int i = 0; i < nq; i++) {
+            int c = 0;
+            for (int j = 0; j < nq; j++)
+                if (j != r->ia) a[i][c++] = r->mass[i][j];
+            a[i][c] = -r->sg[i];
+            a[i][nq] = F[i];
+        }
+        solve(nq, a, y);
+        for (int j = 0, c = 0; j < nq; j++) acc[j] = j == r->ia ? 0.0 : y[c++];
+        wear = y[nq - 1];
+    } else {
+        wear = regime == DS_REGIME_LIFT_OFF ? 1.0 : 0.0;
+        for (int i = 0; i < nq; i++) {
+            for (int j = 0; j < nq; j++) a[i][j] = r->mass[i][j];
+            a[i][nq] = F[i] + r->sg[i] * wear;
+        }
+        solve(nq, a, acc);
     }
     for (int i = 0; i < nq; i++) {
         dX[i] = v[i];
-        dX[nq + i] = 0.0;
-        for (int j = 0; j < nq; j++) dX[nq + i] += r->minv[i][j] * f[j];
+        dX[nq + i] = acc[i];
     }
+    return wear;
+}
+
+static void rk4(reference *r, ds_regime regime, double tau, const double *X, double h,
+                double *out) {
+    const int nx = 2 * r->nq;
+    double k1[NX_MAX], k2[NX_MAX], k3[NX_MAX], k4[NX_MAX], Y[NX_MAX] = {0};
+    rhs(r, regime, tau, X, k1);
+    for (int i = 0; i < nx; i++) Y[i] = X[i] + 0.5 * h * k1[i];
+    rhs(r, regime, tau + 0.5 * h, Y, k2);
+    for (int i = 0; i < nx; i++) Y[i] = X[i] + 0.5 * h * k2[i];
+    rhs(r, regime, tau + 0.5 * h, Y, k3);
+    for (int i = 0; i < nx; i++) Y[i] = X[i] + h * k3[i];
+    rhs(r, regime, tau + h, Y, k4);
+    for (int i = 0; i < nx; i++) out[i] = X[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+}
+
+/* The regime's switching function: > 0 while it lasts */
+static double switching(reference *r, double tau, const double *X) {
+    const double v = r->g.v0 + X[r->nq + r->ia]; /* the bit's axial velocity */
+    switch (r->regime) {
+    case DS_REGIME_DRILLING: return v;
+    case DS_REGIME_LIFT_OFF: return -v;
+    default: {
+        double dX[NX_MAX];
+        const double wear = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX);
+        return fmin(wear, 1.0 - wear);
+    }
+    }
+}
+
+/* the regime after a switch at (tau, X), the bit's axial velocity set to rest
+ * where it stops or lands */
+static ds_regime next_regime(reference *r, double tau, double *X) {
+    double dX[NX_MAX];
+    if (r->regime != DS_REGIME_AXIAL_STICK) {
+        X[r->nq + r->ia] = -r->g.v0;
+        const double wear = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX);
+        return wear > 1.0 ? DS_REGIME_LIFT_OFF
+                          : (wear >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
+    }
+    const double wear = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX);
+    return wear < 0.5 ? DS_REGIME_DRILLING : DS_REGIME_LIFT_OFF;
 }
 
 static void push(reference *r, double t, const double *X) {
@@ -127,108 +205,191 @@ static void push(reference *r, double t, const double *X) {
         }
     }
     const ds_groups *g = &r->g;
-    const int nq = r->nq, ia = bit_axial(r), it = bit_angular(r);
+    const int nq = r->nq;
     const double vw = g->v0 / g->omega0;
     r->t[r->count] = t;
-    r->th[r->count] = g->omega0 * t + X[it];
-    r->dth[r->count] = g->omega0 + X[nq + it];
-    r->z[r->count] = X[ia] - vw * X[it];
-    r->dz[r->count] = X[nq + ia] - vw * X[nq + it];
+    r->th[r->count] = g->omega0 * t + X[r->it];
+    r->dth[r->count] = g->omega0 + X[nq + r->it];
+    r->z[r->count] = X[r->ia] - vw * X[r->it];
+    r->dz[r->count] = X[nq + r->ia] - vw * X[nq + r->it];
     r->count++;
 }
 
-/* the bit's state at the end, as the simulation reports it */
-static ds_sample reference_run(ds_model_kind model, double h_seconds, int *ok) {
-    fixture f;
-    fixture_init(&f, model, 50.0);
-    ds_params_resolve(&f.phys);
-    reference r = {0};
-    ds_groups_compute(&f.phys, &r.g);
-    const ds_groups *g = &r.g;
-    r.tool = model == DS_MODEL_TOOL;
-    r.nq = r.tool ? 3 : 2;
-    if (r.tool) {
+/* Runs the reference from the fixture's parameters and initial state at
+ * step h; returns the bit's state at the end, as the simulation reports it,
+ * and fills r's switches. */
+static ds_sample reference_run(const fixture *f, double h_seconds, reference *r) {
+    fixture p = *f;
+    ds_params_resolve(&p.phys);
+    memset(r, 0, sizeof *r);
+    ds_groups_compute(&p.phys, &r->g);
+    const ds_groups *g = &r->g;
+    r->tool = p.run.model == DS_MODEL_TOOL;
+    r->nq = r->tool ? 3 : 2;
+    r->ia = r->tool ? 1 : 0;
+    r->it = r->nq - 1;
+    const double n = (double)g->n;
+    if (r->tool) {
         const double k = g->kappa, nu = g->nu;
-        double mass[3][3] = {{1.0 + k, -k, nu}, {-k, g->m_star + k, -nu}, {k / nu, -k / nu, 1.0 + g->i}};
-        invert3(mass, r.minv);
+        const double mass[3][3] = {
+            {1.0 + k, -k, nu}, {-k, g->m_star + k, -nu}, {k / nu, -k / nu, 1.0 + g->i}};
+        memcpy(r->mass, mass, sizeof mass);
+        r->sg[1] = n * g->psi * g->lambda_n;
+        r->sg[2] = n * g->beta * g->lambda_n;
     } else {
-        r.minv[0][0] = r.minv[1][1] = 1.0;
+        r->mass[0][0] = r->mass[1][1] = 1.0;
+        r->sg[0] = g->psi * g->lambda; /* lambda = n lambda_n */
+        r->sg[1] = g->beta * g->lambda;
     }
-    const int nq = r.nq, nx = 2 * nq;
-    double X[2 * NQ_MAX] = {0};
-    X[bit_axial(&r)] = SMOOTH_DEPTH / g->L_star;
-    X[bit_angular(&r)] = SMOOTH_ANGLE;
-    if (r.tool) X[0] = X[1] + SMOOTH_CONTRACTION / g->L_star;
-    r.theta0 = X[bit_angular(&r)];
-    r.z0 = X[bit_axial(&r)] - g->v0 / g->omega0 * X[bit_angular(&r)];
-    const double h = h_seconds / g->t_star, tau_end = DURATION / g->t_star;
-    const long steps = lround(tau_end / h);
-    push(&r, 0.0, X);
-    for (long k = 0; k < steps; k++) {
-        const double tau = (double)k * h;
-        double k1[2 * NQ_MAX], k2[2 * NQ_MAX], k3[2 * NQ_MAX], k4[2 * NQ_MAX], Y[2 * NQ_MAX];
-        r.theta_now = g->omega0 * tau;
-        rhs(&r, X, k1);
-        for (int i = 0; i < nx; i++) Y[i] = X[i] + 0.5 * h * k1[i];
-        r.theta_now = g->omega0 * (tau + 0.5 * h);
-        rhs(&r, Y, k2);
-        for (int i = 0; i < nx; i++) Y[i] = X[i] + 0.5 * h * k2[i];
-        rhs(&r, Y, k3);
-        for (int i = 0; i < nx; i++) Y[i] = X[i] + h * k3[i];
-        r.theta_now = g->omega0 * (tau + h);
-        rhs(&r, Y, k4);
-        for (int i = 0; i < nx; i++) X[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        /* drilling throughout: the bit moves down and turns forward */
-        *ok &= g->v0 + X[nq + bit_axial(&r)] > 0.0 && g->omega0 + X[nq + bit_angular(&r)] > 0.0;
-        push(&r, (double)(k + 1) * h, X);
+    const int nq = r->nq, nx = 2 * nq;
+    const ds_initial_state *in = &p.run.initial;
+    double X[NX_MAX] = {0};
+    X[r->ia] = in->bit_depth / g->L_star;
+    X[nq + r->ia] = in->bit_velocity * g->t_star / g->L_star;
+    X[r->it] = in->bit_angle;
+    X[nq + r->it] = in->bit_speed * g->t_star;
+    if (r->tool) {
+        X[0] = X[1] + in->tool_contraction / g->L_star;
+        X[nq] = X[nq + 1] + in->tool_contraction_rate * g->t_star / g->L_star;
     }
-    *ok &= !r.failed;
+    r->theta0 = X[r->it];
+    r->z0 = X[r->ia] - g->v0 / g->omega0 * X[r->it];
+    r->regime = g->v0 + X[nq + r->ia] > 0.0 ? DS_REGIME_DRILLING : DS_REGIME_LIFT_OFF;
+    const double h = h_seconds / g->t_star, tau_end = p.run.duration / g->t_star;
+    double tau = 0.0;
+    int armed = 1; /* a switch fires only once its function has been positive */
+    push(r, 0.0, X);
+    while (tau < tau_end * (1.0 - 1e-12) && !r->failed) {
+        const double step = fmin(h, tau_end - tau);
+        double Y[NX_MAX];
+        rk4(r, r->regime, tau, X, step, Y);
+        const double s1 = switching(r, tau + step, Y);
+        if (!(armed && s1 <= 0.0)) {
+            memcpy(X, Y, sizeof(double) * (size_t)nx);
+            tau += step;
+            armed |= s1 > 1e-12;
+        } else {
+            /* the switch: bisection on the step length, to rounding */
+            double lo = 0.0, hi = step;
+            for (int it = 0; it < 60 && hi - lo > 1e-15 * (1.0 + tau); it++) {
+                const double mid = 0.5 * (lo + hi);
+                rk4(r, r->regime, tau, X, mid, Y);
+                if (switching(r, tau + mid, Y) <= 0.0) hi = mid; else lo = mid;
+            }
+            rk4(r, r->regime, tau, X, hi, Y);
+            memcpy(X, Y, sizeof(double) * (size_t)nx);
+            tau += hi;
+            const ds_regime from = r->regime;
+            r->regime = next_regime(r, tau, X);
+            if (r->n_switches < MAX_SWITCHES)
+                r->switches[r->n_switches++] =
+                    (ds_event){.t = tau * g->t_star, .from = from, .to = r->regime};
+            armed = 0;
+        }
+        /* the reference has no torsional stick: the bit must keep turning */
+        if (!(g->omega0 + X[nq + r->it] > 0.0)) r->failed = 1;
+        push(r, tau, X);
+    }
     ds_sample s = {0};
-    s.bit_depth = X[bit_axial(&r)] * g->L_star;
-    s.bit_velocity = (g->v0 + X[nq + bit_axial(&r)]) * g->L_star / g->t_star;
-    s.bit_speed = (g->omega0 + X[nq + bit_angular(&r)]) / g->t_star;
-    s.tool_contraction = r.tool ? (X[0] - X[1]) * g->L_star : 0.0;
-    free(r.t);
-    free(r.th);
-    free(r.dth);
-    free(r.z);
-    free(r.dz);
+    s.bit_depth = X[r->ia] * g->L_star;
+    s.bit_velocity = (g->v0 + X[nq + r->ia]) * g->L_star / g->t_star;
+    s.bit_speed = (g->omega0 + X[nq + r->it]) / g->t_star;
+    s.tool_contraction = r->tool ? (X[0] - X[1]) * g->L_star : 0.0;
+    free(r->t);
+    free(r->th);
+    free(r->dth);
+    free(r->z);
+    free(r->dz);
+    r->t = r->th = r->dth = r->z = r->dz = NULL;
     return s;
 }
 
-/* ---- the integrator -------------------------------------------------------- */
+/* ---- the comparisons ------------------------------------------------------- */
 
-static ds_sample simulated(ds_model_kind model, double h, int *switches) {
+/* 1. a 1-s stretch without switches */
+static void smooth_stretch(ds_model_kind model) {
+    const double duration = 1.0, step = 5e-3;
     fixture f;
-    fixture_init_smooth(&f, model, h, DURATION);
-    CHECK(fixture_run(&f) == DS_OK);
-    *switches = f.n_events;
-    return f.last;
+    reference r;
+    fixture_init_smooth(&f, model, step, duration);
+    const ds_sample ref = reference_run(&f, step / 64.0, &r);
+    CHECK(!r.failed && r.n_switches == 0);
+    const ds_sample ref2 = reference_run(&f, step / 128.0, &r);
+    const double ref_error = fixture_state_error(&ref, &ref2);
+    double err[3];
+    for (int k = 0; k < 3; k++) {
+        fixture_init_smooth(&f, model, step / (1 << k), duration);
+        CHECK(fixture_run(&f) == DS_OK);
+        CHECK(f.n_events == 0);
+        err[k] = fixture_state_error(&f.last, &ref);
+    }
+    const double p1 = log2(err[0] / err[1]), p2 = log2(err[1] / err[2]);
+    printf("%s model, no switch: error against the reference at 5, 2.5, 1.25 ms: %.3e %.3e "
+           "%.3e (orders %.2f %.2f); the reference's own error %.1e\n",
+           model ? "tool" : "benchmark", err[0], err[1], err[2], p1, p2, ref_error);
+    CHECK(ref_error < 0.01 * err[2]); /* the reference is far finer than what it measures */
+    /* at the default step: within ~1e-6 m/s, ~1e-7 m and ~1e-3 rad/s */
+    CHECK(err[0] < 5e-3);
+    CHECK(p1 > 2.5 && p1 < 3.6);
+    CHECK(p2 > 2.5 && p2 < 3.6);
+}
+
+/* 2. a run through axial stick and lift-off */
+static void switching_run(const char *name, ds_model_kind model, double duration,
+                          ds_initial_state initial, int expect_switches) {
+    const double steps[3] = {2e-3, 1e-3, 5e-4};
+    fixture f;
+    reference r;
+    fixture_init(&f, model, 50.0);
+    f.run.duration = duration;
+    f.run.average_from = 0.0;
+    f.run.initial = initial;
+    const ds_sample ref_end = reference_run(&f, steps[2] / 64.0, &r);
+    CHECK(!r.failed);
+    /* the reference at half its step: its switch times move by ~1e-11 s */
+    reference r2;
+    reference_run(&f, steps[2] / 128.0, &r2);
+    double ref_moves = r2.n_switches == r.n_switches ? 0.0 : HUGE_VAL;
+    for (int j = 0; j < r.n_switches && j < r2.n_switches; j++)
+        ref_moves = fmax(ref_moves, fabs(r.switches[j].t - r2.switches[j].t));
+    CHECK(r.n_switches == expect_switches);
+    double worst[3] = {0.0, 0.0, 0.0}, end_error[3];
+    for (int k = 0; k < 3; k++) {
+        f.run.step = steps[k];
+        CHECK(fixture_run(&f) == DS_OK);
+        CHECK(f.n_events == r.n_switches);
+        end_error[k] = fixture_state_error(&f.last, &ref_end);
+        for (int j = 0; j < r.n_switches && j < f.n_events; j++) {
+            CHECK(f.events[j].from == r.switches[j].from && f.events[j].to == r.switches[j].to);
+            worst[k] = fmax(worst[k], fabs(f.events[j].t - r.switches[j].t));
+        }
+    }
+    printf("%s: %d switches as the reference's (", name, r.n_switches);
+    for (int j = 0; j < r.n_switches; j++)
+        printf("%s%s -> %s at %.6f s", j ? ", " : "", ds_regime_name(r.switches[j].from),
+               ds_regime_name(r.switches[j].to), r.switches[j].t);
+    printf(");\n  largest time difference at 2, 1, 0.5 ms: %.2e %.2e %.2e s (the reference's "
+           "own: %.1e s); error at the end: %.2e %.2e %.2e\n",
+           worst[0], worst[1], worst[2], ref_moves, end_error[0], end_error[1], end_error[2]);
+    CHECK(ref_moves < 1e-9);
+    /* a switch is located to within microseconds; the convergence is
+     * irregular (a switch leaves a kink in the delayed input one blade
+     * later, and the step across it is not split: see core/sim.c), so the
+     * check is on the envelope, not on every halving */
+    CHECK(worst[0] < 1e-5);
+    CHECK(worst[1] < 2e-6 && worst[2] < 2e-6);
+    CHECK(worst[2] < 0.5 * worst[0]);
+    /* and the state at the end, which a wrong regime constraint moves even
+     * where it leaves the switch times alone (g = 0 is where it is) */
+    CHECK(end_error[2] < 1e-4 && end_error[2] < 0.5 * end_error[0]);
 }
 
 int main(void) {
-    for (int model = 0; model < 2; model++) {
-        int drilling = 1; /* and every lookup inside the history */
-        const ds_sample ref = reference_run((ds_model_kind)model, STEP / 64.0, &drilling);
-        const ds_sample ref2 = reference_run((ds_model_kind)model, STEP / 128.0, &drilling);
-        CHECK(drilling); /* the stretch has no switch: the reference needs none */
-        const double ref_error = fixture_state_error(&ref, &ref2);
-        double err[3];
-        for (int k = 0; k < 3; k++) {
-            int switches;
-            const ds_sample s = simulated((ds_model_kind)model, STEP / (1 << k), &switches);
-            CHECK(switches == 0);
-            err[k] = fixture_state_error(&s, &ref);
-        }
-        const double p1 = log2(err[0] / err[1]), p2 = log2(err[1] / err[2]);
-        printf("%s model: error against the reference at 5, 2.5, 1.25 ms: %.3e %.3e %.3e "
-               "(orders %.2f %.2f); the reference's own error %.1e\n",
-               model ? "tool" : "benchmark", err[0], err[1], err[2], p1, p2, ref_error);
-        CHECK(ref_error < 0.01 * err[2]); /* the reference is far finer than what it measures */
-        /* at the default step: within ~1e-6 m/s, ~1e-7 m and ~1e-3 rad/s */
-        CHECK(err[0] < 5e-3);
-        CHECK(p1 > 2.5 && p1 < 3.6);
-        CHECK(p2 > 2.5 && p2 < 3.6);
-    }
+    smooth_stretch(DS_MODEL_BENCHMARK);
+    smooth_stretch(DS_MODEL_TOOL);
+    switching_run("tool, bit slowed by 1 mm/s", DS_MODEL_TOOL, 0.6,
+                  (ds_initial_state){.bit_velocity = -0.001}, 6);
+    switching_run("benchmark, bit kicked down at 5 cm/s", DS_MODEL_BENCHMARK, 0.31,
+                  (ds_initial_state){.bit_velocity = 0.05}, 3);
     return ds_test_finish();
 }

@@ -29,7 +29,14 @@
  * the step on the cubic Hermite dense output (Illinois method, on each
  * function's own cubic along that output; see event_form); the step then
  * restarts from the switch in the new regime, so trajectories converge as the
- * step shrinks.  The history keeps what the delay can reach (core/history.h).
+ * step shrinks.  A switch (or a velocity kick at t = 0) also leaves a kink
+ * in the delayed input one blade later.  The step across that kink is not
+ * split, since a split needs a propagator for its length, one more matrix
+ * exponential per switch.  There the input's quadratic is off in slope, so
+ * the step's error is O(h^2), with a constant that depends on where in the
+ * step the kink falls: switch times converge irregularly, at about second
+ * order (test_reference: within 1e-6 s of an independent solution at 1 ms).
+ * The history keeps what the delay can reach (core/history.h).
  */
 #include "drillscope/ds_sim.h"
 
