@@ -10,7 +10,8 @@
  * constraint shows here even where the integrator converges to itself.
  *  1. A stretch without switches: the error shrinks at the method's order.
  *  2. Axial stick/slip and lift-off: the same switches, within microseconds
- *     of the reference's, closer as the step shrinks. */
+ *     of the reference's; started displaced only, switch times and states
+ *     converge at the method's order too. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -334,9 +335,15 @@ static void smooth_stretch(ds_model_kind model) {
     CHECK(p2 > 2.5 && p2 < 3.6);
 }
 
-/* 2. a run through axial stick and lift-off */
+/* 2. a run through axial stick/slip (and lift-off).  Started displaced
+ * only, the delayed input stays smooth (a switch keeps the velocities
+ * continuous, so the input is C^1 where it passes one), and switch times
+ * and states converge at the method's order.  Started with a velocity
+ * kick, the input has a kink one blade later, which the step across it
+ * does not resolve (see core/sim.c): convergence is then irregular, and
+ * only its envelope is checked. */
 static void switching_run(const char *name, ds_model_kind model, double duration,
-                          ds_initial_state initial, int expect_switches) {
+                          ds_initial_state initial, int expect_switches, int kicked) {
     const double steps[3] = {2e-3, 1e-3, 5e-4};
     fixture f;
     reference r;
@@ -346,13 +353,14 @@ static void switching_run(const char *name, ds_model_kind model, double duration
     f.run.initial = initial;
     const ds_sample ref_end = reference_run(&f, steps[2] / 64.0, &r);
     CHECK(!r.failed);
+    CHECK(r.n_switches == expect_switches);
     /* the reference at half its step: its switch times move by ~1e-11 s */
     reference r2;
     reference_run(&f, steps[2] / 128.0, &r2);
     double ref_moves = r2.n_switches == r.n_switches ? 0.0 : HUGE_VAL;
     for (int j = 0; j < r.n_switches && j < r2.n_switches; j++)
         ref_moves = fmax(ref_moves, fabs(r.switches[j].t - r2.switches[j].t));
-    CHECK(r.n_switches == expect_switches);
+    CHECK(ref_moves < 1e-9);
     double worst[3] = {0.0, 0.0, 0.0}, end_error[3];
     for (int k = 0; k < 3; k++) {
         f.run.step = steps[k];
@@ -371,25 +379,28 @@ static void switching_run(const char *name, ds_model_kind model, double duration
     printf(");\n  largest time difference at 2, 1, 0.5 ms: %.2e %.2e %.2e s (the reference's "
            "own: %.1e s); error at the end: %.2e %.2e %.2e\n",
            worst[0], worst[1], worst[2], ref_moves, end_error[0], end_error[1], end_error[2]);
-    CHECK(ref_moves < 1e-9);
-    /* a switch is located to within microseconds; the convergence is
-     * irregular (a switch leaves a kink in the delayed input one blade
-     * later, and the step across it is not split: see core/sim.c), so the
-     * check is on the envelope, not on every halving */
+    /* switches are located to within microseconds at 2 ms */
     CHECK(worst[0] < 1e-5);
-    CHECK(worst[1] < 2e-6 && worst[2] < 2e-6);
-    CHECK(worst[2] < 0.5 * worst[0]);
-    /* and the state at the end, which a wrong regime constraint moves even
-     * where it leaves the switch times alone (g = 0 is where it is) */
-    CHECK(end_error[2] < 1e-4 && end_error[2] < 0.5 * end_error[0]);
+    if (!kicked) {
+        /* third order: each halving divides the errors by ~8 (at least 5) */
+        CHECK(worst[0] > 5.0 * worst[1] && worst[1] > 5.0 * worst[2]);
+        CHECK(end_error[0] > 5.0 * end_error[1] && end_error[1] > 5.0 * end_error[2]);
+    } else {
+        CHECK(worst[1] < 2e-6 && worst[2] < 2e-6 && worst[2] < 0.5 * worst[0]);
+        /* the end state too, which a wrong regime constraint moves even
+         * where it leaves the switch times alone (g = 0 is where it is) */
+        CHECK(end_error[2] < 1e-4 && end_error[2] < 0.5 * end_error[0]);
+    }
 }
 
 int main(void) {
     smooth_stretch(DS_MODEL_BENCHMARK);
     smooth_stretch(DS_MODEL_TOOL);
+    switching_run("tool, string displaced 0.1 mm against the bit", DS_MODEL_TOOL, 1.0,
+                  (ds_initial_state){.tool_contraction = 1e-4}, 6, 0);
     switching_run("tool, bit slowed by 1 mm/s", DS_MODEL_TOOL, 0.6,
-                  (ds_initial_state){.bit_velocity = -0.001}, 6);
+                  (ds_initial_state){.bit_velocity = -0.001}, 6, 1);
     switching_run("benchmark, bit kicked down at 5 cm/s", DS_MODEL_BENCHMARK, 0.31,
-                  (ds_initial_state){.bit_velocity = 0.05}, 3);
+                  (ds_initial_state){.bit_velocity = 0.05}, 3, 1);
     return ds_test_finish();
 }

@@ -29,13 +29,16 @@
  * the step on the cubic Hermite dense output (Illinois method, on each
  * function's own cubic along that output; see event_form); the step then
  * restarts from the switch in the new regime, so trajectories converge as the
- * step shrinks.  A switch (or a velocity kick at t = 0) also leaves a kink
- * in the delayed input one blade later.  The step across that kink is not
- * split, since a split needs a propagator for its length, one more matrix
- * exponential per switch.  There the input's quadratic is off in slope, so
- * the step's error is O(h^2), with a constant that depends on where in the
- * step the kink falls: switch times converge irregularly, at about second
- * order (test_reference: within 1e-6 s of an independent solution at 1 ms).
+ * step shrinks: at third order too, since a switch keeps the velocities
+ * continuous and the delayed input stays C^1 where it passes one
+ * (test_reference checks it through axial stick/slip against an
+ * independent solution).  A velocity jump (a
+ * kick at t = 0, an impulsive torsional-stick entry) does leave a kink in
+ * the delayed input one blade later, and the step across it is not split
+ * (a split needs a propagator for its length, one more matrix exponential):
+ * the input's quadratic is off in slope there, that step's error is
+ * O(h^2) with a constant that depends on where the kink falls, and
+ * convergence after it is irregular, about second order.
  * The history keeps what the delay can reach (core/history.h).
  */
 #include "drillscope/ds_sim.h"
