@@ -4,14 +4,16 @@
  * A-2 for the benchmark) with its own history, its own solve of the delay
  * equation theta(tau) - theta(tau_d) = 2 pi / n, and its own regimes
  * (drilling g = 0, lift-off g = 1, axial stick u_b'' = 0 with g from the
- * equations), whose switches it finds by bisection on the step length.
+ * equations, torsional stick with the bit held by an impulse and its
+ * reaction torque from the equations), whose switches it finds by bisection
+ * on the step length.
  * Nothing of core/model.c or core/history.h is used, so an error in the
  * assembled equations, the propagators, the delayed input or a regime's
  * constraint shows here even where the integrator converges to itself.
  *  1. A stretch without switches: the error shrinks at the method's order.
- *  2. Axial stick/slip and lift-off: the same switches, within microseconds
- *     of the reference's; started displaced only, switch times and states
- *     converge at the method's order too. */
+ *  2. Axial stick/slip, lift-off and torsional stick/slip: the same
+ *     switches, within microseconds of the reference's; started displaced
+ *     only, switch times and states converge at the method's order too. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -33,7 +35,8 @@ typedef struct reference {
     /* history of the bit: time, angle theta, helical z, and their rates */
     double *t, *th, *dth, *z, *dz;
     int count, cap, cursor;
-    int failed;                   /* a lookup beyond the history, a regime outside the reference */
+    int failed;                   /* a lookup beyond the history, a stop outside the model */
+    int impulsive;                /* torsional stick entries with an axial velocity jump */
     ds_regime regime;
     ds_event switches[MAX_SWITCHES];
     int n_switches;
@@ -52,6 +55,7 @@ static double delayed_z(reference *r, double target) {
     }
     r->cursor = k;
     const double dt = r->t[k + 1] - r->t[k];
+    if (!(dt > 0.0)) return r->z[k + 1]; /* a switch's left and right limits */
     /* theta on the interval as a cubic in s in [0, 1]: Newton inside a
      * bisection bracket, to the rounding of theta */
     const double p0 = r->th[k], p1 = r->th[k + 1], m0 = r->dth[k] * dt, m1 = r->dth[k + 1] * dt;
@@ -96,9 +100,16 @@ static void solve(int n, double a[NQ_MAX][NQ_MAX + 1], double *x) {
     }
 }
 
-/* X' for X = (q, q') at time tau in the regime; returns g (the wearflat
- * variable: 0 drilling, 1 lift-off, from the equations in axial stick) */
-static double rhs(reference *r, ds_regime regime, double tau, const double *X, double *dX) {
+/* What the regime's equations give besides X': the wearflat variable g
+ * (0 drilling, 1 lift-off, from the equations while the bit is held
+ * axially) and, in torsional stick, the reaction torque T/C on the held bit
+ * and the torque it can hold, T/C of the bit/rock law with g clamped. */
+typedef struct multipliers {
+    double g, reaction, capacity, doc; /* doc: delta, the dimensionless DOC */
+} multipliers;
+
+/* X' for X = (q, q') at time tau in the regime */
+static multipliers rhs(reference *r, ds_regime regime, double tau, const double *X, double *dX) {
     const ds_groups *g = &r->g;
     const int nq = r->nq;
     const double *q = X, *v = X + nq;
@@ -107,47 +118,54 @@ static double rhs(reference *r, ds_regime regime, double tau, const double *X, d
     const double z = q[r->ia] - g->v0 / g->omega0 * q[r->it];
     /* delta^ = z(tau) - z(tau_d), the DOC perturbation */
     const double dhat = z - delayed_z(r, theta - TWO_PI / n);
-    double F[NQ_MAX]; /* generalized forces, the wearflat's apart */
+    double F[NQ_MAX], rock[NQ_MAX] = {0}; /* elastic and damping forces; the cut's */
     if (r->tool) {
         const double u = q[0], ub = q[1], ph = q[2], du = v[0], dub = v[1];
         const double k = g->kappa, nu = g->nu, eb2 = g->eta_b * g->eta_b;
         F[0] = -(g->gamma * du + g->gamma_b * (du - dub) + g->eta * g->eta * u +
                  eb2 * (u - ub) + k * (u - ub) + nu * ph);
-        F[1] = -(g->gamma_b * (dub - du) - eb2 * (u - ub) - k * (u - ub) - nu * ph) -
-               n * g->psi * dhat;
-        F[2] = -(k / nu * (u - ub) + ph) - n * dhat;
+        F[1] = -(g->gamma_b * (dub - du) - eb2 * (u - ub) - k * (u - ub) - nu * ph);
+        F[2] = -(k / nu * (u - ub) + ph);
+        rock[1] = -n * g->psi * dhat;
+        rock[2] = -n * dhat;
     } else {
-        F[0] = -(g->gamma * v[0] + g->eta * g->eta * q[0]) - g->psi * n * dhat;
-        F[1] = -q[1] - n * dhat;
+        F[0] = -(g->gamma * v[0] + g->eta * g->eta * q[0]);
+        F[1] = -q[1];
+        rock[0] = -g->psi * n * dhat;
+        rock[1] = -n * dhat;
     }
-    double acc[NQ_MAX], wear;
-    double a[NQ_MAX][NQ_MAX + 1];
-    if (regime == DS_REGIME_AXIAL_STICK) {
-        /* unknowns: the accelerations but the bit's axial one (zero), and g */
-        double y[NQ_MAX];
-        for (int i = 0; i < nq; i++) {
-            int c = 0;
-            for (int j = 0; j < nq; j++)
-                if (j != r->ia) a[i][c++] = r->mass[i][j];
-            a[i][c] = -r->sg[i];
-            a[i][nq] = F[i];
-        }
-        solve(nq, a, y);
-        for (int j = 0, c = 0; j < nq; j++) acc[j] = j == r->ia ? 0.0 : y[c++];
-        wear = y[nq - 1];
-    } else {
-        wear = regime == DS_REGIME_LIFT_OFF ? 1.0 : 0.0;
-        for (int i = 0; i < nq; i++) {
-            for (int j = 0; j < nq; j++) a[i][j] = r->mass[i][j];
-            a[i][nq] = F[i] + r->sg[i] * wear;
-        }
-        solve(nq, a, acc);
+    /* unknowns: the free accelerations (a held bit's are zero), then g
+     * when the bit is held axially, then the reaction when it is held
+     * torsionally; the torque row of a held bit carries the reaction and
+     * the nominal torque A/C in place of the bit/rock law */
+    const int axial_held = regime == DS_REGIME_AXIAL_STICK || regime == DS_REGIME_TORSIONAL_STICK;
+    const int turn_held = regime == DS_REGIME_TORSIONAL_STICK;
+    const double nominal_torque = n * (g->delta0 + g->beta * g->lambda_n);
+    double a[NQ_MAX][NQ_MAX + 1], y[NQ_MAX];
+    int col_of[NQ_MAX], c = 0;
+    for (int j = 0; j < nq; j++)
+        col_of[j] = (axial_held && j == r->ia) || (turn_held && j == r->it) ? -1 : c++;
+    const int col_g = axial_held ? c++ : -1, col_t = turn_held ? c++ : -1;
+    multipliers m = {.g = regime == DS_REGIME_LIFT_OFF ? 1.0 : 0.0};
+    for (int i = 0; i < nq; i++) {
+        for (int j = 0; j < nq; j++)
+            if (col_of[j] >= 0) a[i][col_of[j]] = r->mass[i][j];
+        const int torque_row = turn_held && i == r->it;
+        if (col_g >= 0) a[i][col_g] = torque_row ? 0.0 : -r->sg[i];
+        if (col_t >= 0) a[i][col_t] = torque_row ? 1.0 : 0.0;
+        a[i][nq] = F[i] + (torque_row ? nominal_torque : rock[i] + r->sg[i] * m.g);
     }
+    solve(nq, a, y);
+    if (col_g >= 0) m.g = y[col_g];
+    if (col_t >= 0) m.reaction = y[col_t];
+    m.doc = g->delta0 + dhat;
+    const double gc = m.g < 0.0 ? 0.0 : (m.g > 1.0 ? 1.0 : m.g);
+    m.capacity = n * m.doc + n * g->beta * g->lambda_n * (1.0 - gc);
     for (int i = 0; i < nq; i++) {
         dX[i] = v[i];
-        dX[nq + i] = acc[i];
+        dX[nq + i] = col_of[i] >= 0 ? y[col_of[i]] : 0.0;
     }
-    return wear;
+    return m;
 }
 
 static void rk4(reference *r, ds_regime regime, double tau, const double *X, double h,
@@ -164,32 +182,83 @@ static void rk4(reference *r, ds_regime regime, double tau, const double *X, dou
     for (int i = 0; i < nx; i++) out[i] = X[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
-/* The regime's switching function: > 0 while it lasts */
-static double switching(reference *r, double tau, const double *X) {
-    const double v = r->g.v0 + X[r->nq + r->ia]; /* the bit's axial velocity */
+/* The regime's switching functions, > 0 while it lasts: returns the lowest
+ * and which it is */
+typedef enum which { W_STOPS, W_LANDS, W_TURN_STOPS, W_DOC, W_G_LOW, W_G_HIGH, W_SLIP, W_BACK } which;
+
+static double switching(reference *r, double tau, const double *X, which *w) {
+    const int nq = r->nq;
+    const double v = r->g.v0 + X[nq + r->ia], turn = r->g.omega0 + X[nq + r->it];
+    double dX[NX_MAX];
+    const multipliers m = rhs(r, r->regime, tau, X, dX);
+    double f[4] = {0.0, 0.0, 0.0, 0.0};
+    which k[4] = {W_STOPS, W_STOPS, W_STOPS, W_STOPS};
+    int count = 0;
+#define ADD(kind, value) (k[count] = (kind), f[count++] = (value))
     switch (r->regime) {
-    case DS_REGIME_DRILLING: return v;
-    case DS_REGIME_LIFT_OFF: return -v;
-    default: {
-        double dX[NX_MAX];
-        const double wear = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX);
-        return fmin(wear, 1.0 - wear);
+    case DS_REGIME_DRILLING: ADD(W_STOPS, v); ADD(W_TURN_STOPS, turn); ADD(W_DOC, m.doc); break;
+    case DS_REGIME_LIFT_OFF: ADD(W_LANDS, -v); ADD(W_TURN_STOPS, turn); ADD(W_DOC, m.doc); break;
+    case DS_REGIME_AXIAL_STICK:
+        ADD(W_G_LOW, m.g); ADD(W_G_HIGH, 1.0 - m.g); ADD(W_TURN_STOPS, turn); ADD(W_DOC, m.doc);
+        break;
+    case DS_REGIME_TORSIONAL_STICK:
+        ADD(W_SLIP, m.capacity - m.reaction); ADD(W_BACK, m.capacity + m.reaction);
+        ADD(W_G_HIGH, 1.0 - m.g);
+        break;
     }
-    }
+#undef ADD
+    int low = 0;
+    for (int i = 1; i < count; i++)
+        if (f[i] < f[low]) low = i;
+    *w = k[low];
+    return f[low];
 }
 
-/* the regime after a switch at (tau, X), the bit's axial velocity set to rest
- * where it stops or lands */
-static ds_regime next_regime(reference *r, double tau, double *X) {
-    double dX[NX_MAX];
-    if (r->regime != DS_REGIME_AXIAL_STICK) {
-        X[r->nq + r->ia] = -r->g.v0;
-        const double wear = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX);
-        return wear > 1.0 ? DS_REGIME_LIFT_OFF
-                          : (wear >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
+/* Holds the bit still (torsional stick entry): the impulses on the bit
+ * that set its axial and angular velocities to rest, passed to the string
+ * through the mass matrix */
+static void hold_bit(reference *r, double *X) {
+    const int nq = r->nq, ia = r->ia, it = r->it;
+    /* the velocity change per unit impulse on each bit coordinate:
+     * the columns ia and it of M^-1, by two solves */
+    double col[2][NQ_MAX];
+    for (int k = 0; k < 2; k++) {
+        double a[NQ_MAX][NQ_MAX + 1];
+        for (int i = 0; i < nq; i++) {
+            for (int j = 0; j < nq; j++) a[i][j] = r->mass[i][j];
+            a[i][nq] = i == (k ? it : ia) ? 1.0 : 0.0;
+        }
+        solve(nq, a, col[k]);
     }
-    const double wear = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX);
-    return wear < 0.5 ? DS_REGIME_DRILLING : DS_REGIME_LIFT_OFF;
+    const double da = -r->g.v0 - X[nq + ia], dt = -r->g.omega0 - X[nq + it];
+    const double det = col[0][ia] * col[1][it] - col[1][ia] * col[0][it];
+    const double Pa = (da * col[1][it] - dt * col[1][ia]) / det;
+    const double Pt = (dt * col[0][ia] - da * col[0][it]) / det;
+    for (int i = 0; i < nq; i++) X[nq + i] += col[0][i] * Pa + col[1][i] * Pt;
+    if (fabs(da) > 1e-12) r->impulsive++;
+}
+
+/* the regime after the switch w at (tau, X) */
+static ds_regime next_regime(reference *r, double tau, double *X, which w) {
+    double dX[NX_MAX];
+    switch (w) {
+    case W_STOPS:
+    case W_LANDS:
+    case W_SLIP: {
+        if (w != W_SLIP) X[r->nq + r->ia] = -r->g.v0;
+        const double g = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX).g;
+        return g > 1.0 ? DS_REGIME_LIFT_OFF : (g >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
+    }
+    case W_G_LOW: return DS_REGIME_DRILLING;
+    case W_G_HIGH:
+        if (r->regime == DS_REGIME_TORSIONAL_STICK) r->failed = 1; /* lifted while held: not here */
+        return DS_REGIME_LIFT_OFF;
+    case W_TURN_STOPS: hold_bit(r, X); return DS_REGIME_TORSIONAL_STICK;
+    case W_DOC:
+    case W_BACK: break;
+    }
+    r->failed = 1; /* bit bounce, backward rotation: outside the model */
+    return r->regime;
 }
 
 static void push(reference *r, double t, const double *X) {
@@ -264,7 +333,8 @@ static ds_sample reference_run(const fixture *f, double h_seconds, reference *r)
         const double step = fmin(h, tau_end - tau);
         double Y[NX_MAX];
         rk4(r, r->regime, tau, X, step, Y);
-        const double s1 = switching(r, tau + step, Y);
+        which w;
+        const double s1 = switching(r, tau + step, Y, &w);
         if (!(armed && s1 <= 0.0)) {
             memcpy(X, Y, sizeof(double) * (size_t)nx);
             tau += step;
@@ -275,20 +345,20 @@ static ds_sample reference_run(const fixture *f, double h_seconds, reference *r)
             for (int it = 0; it < 60 && hi - lo > 1e-15 * (1.0 + tau); it++) {
                 const double mid = 0.5 * (lo + hi);
                 rk4(r, r->regime, tau, X, mid, Y);
-                if (switching(r, tau + mid, Y) <= 0.0) hi = mid; else lo = mid;
+                if (switching(r, tau + mid, Y, &w) <= 0.0) hi = mid; else lo = mid;
             }
             rk4(r, r->regime, tau, X, hi, Y);
             memcpy(X, Y, sizeof(double) * (size_t)nx);
             tau += hi;
+            switching(r, tau, X, &w);
             const ds_regime from = r->regime;
-            r->regime = next_regime(r, tau, X);
+            push(r, tau, X); /* the left limit: a held bit's velocities jump */
+            r->regime = next_regime(r, tau, X, w);
             if (r->n_switches < MAX_SWITCHES)
                 r->switches[r->n_switches++] =
                     (ds_event){.t = tau * g->t_star, .from = from, .to = r->regime};
             armed = 0;
         }
-        /* the reference has no torsional stick: the bit must keep turning */
-        if (!(g->omega0 + X[nq + r->it] > 0.0)) r->failed = 1;
         push(r, tau, X);
     }
     ds_sample s = {0};
@@ -366,13 +436,14 @@ static void switching_run(const char *name, ds_model_kind model, double duration
         f.run.step = steps[k];
         CHECK(fixture_run(&f) == DS_OK);
         CHECK(f.n_events == r.n_switches);
+        CHECK(f.stats.impulsive_entries == r.impulsive);
         end_error[k] = fixture_state_error(&f.last, &ref_end);
         for (int j = 0; j < r.n_switches && j < f.n_events; j++) {
             CHECK(f.events[j].from == r.switches[j].from && f.events[j].to == r.switches[j].to);
             worst[k] = fmax(worst[k], fabs(f.events[j].t - r.switches[j].t));
         }
     }
-    printf("%s: %d switches as the reference's (", name, r.n_switches);
+    printf("%s: %d switches (%d impulsive) as the reference's (", name, r.n_switches, r.impulsive);
     for (int j = 0; j < r.n_switches; j++)
         printf("%s%s -> %s at %.6f s", j ? ", " : "", ds_regime_name(r.switches[j].from),
                ds_regime_name(r.switches[j].to), r.switches[j].t);
@@ -402,5 +473,9 @@ int main(void) {
                   (ds_initial_state){.bit_velocity = -0.001}, 6, 1);
     switching_run("benchmark, bit kicked down at 5 cm/s", DS_MODEL_BENCHMARK, 0.31,
                   (ds_initial_state){.bit_velocity = 0.05}, 3, 1);
+    switching_run("benchmark, bit slowed to 0.3 rev/min", DS_MODEL_BENCHMARK, 1.5,
+                  (ds_initial_state){.bit_speed = -5.2}, 4, 1);
+    switching_run("tool, bit slowed to 0.06 rev/min", DS_MODEL_TOOL, 1.5,
+                  (ds_initial_state){.bit_speed = -5.23}, 3, 1);
     return ds_test_finish();
 }

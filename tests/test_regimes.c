@@ -84,7 +84,7 @@ static int run_case(const scenario *sc, double h, fixture *f, invariants *iv) {
 
 int main(void) {
     const scenario cases[] = {
-        {"torsional stick (benchmark, bit slowed to 0.7 rev/min)", DS_MODEL_BENCHMARK, 1.5,
+        {"torsional stick (benchmark, bit slowed to 0.3 rev/min)", DS_MODEL_BENCHMARK, 1.5,
          {.bit_speed = -5.2},
          {DS_REGIME_DRILLING, DS_REGIME_AXIAL_STICK, DS_REGIME_TORSIONAL_STICK,
           DS_REGIME_AXIAL_STICK},
