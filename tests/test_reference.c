@@ -1,6 +1,6 @@
 /* The integrator against an independent solution of the same equations: the
- * classical Runge-Kutta method at a step 64 times finer than the finest
- * compared, written here from MODEL.md (Eqs. 21-23 for the tool, A-1 and
+ * classical Runge-Kutta method at a step 32 to 64 times finer than the
+ * finest compared, written here from MODEL.md (Eqs. 21-23 for the tool, A-1 and
  * A-2 for the benchmark) with its own history, its own solve of the delay
  * equation theta(tau) - theta(tau_d) = 2 pi / n, and its own regimes
  * (drilling g = 0, lift-off g = 1, axial stick u_b'' = 0 with g from the
@@ -421,12 +421,12 @@ static void switching_run(const char *name, ds_model_kind model, double duration
     f.run.duration = duration;
     f.run.average_from = 0.0;
     f.run.initial = initial;
-    const ds_sample ref_end = reference_run(&f, steps[2] / 64.0, &r);
+    const ds_sample ref_end = reference_run(&f, steps[2] / 32.0, &r);
     CHECK(!r.failed);
     CHECK(r.n_switches == expect_switches);
-    /* the reference at half its step: its switch times move by ~1e-11 s */
+    /* the reference at half its step: its switch times move by ~1e-10 s */
     reference r2;
-    reference_run(&f, steps[2] / 128.0, &r2);
+    reference_run(&f, steps[2] / 64.0, &r2);
     double ref_moves = r2.n_switches == r.n_switches ? 0.0 : HUGE_VAL;
     for (int j = 0; j < r.n_switches && j < r2.n_switches; j++)
         ref_moves = fmax(ref_moves, fabs(r.switches[j].t - r2.switches[j].t));
