@@ -289,12 +289,12 @@ static void push(reference *r, double t, const double *X) {
  * step h; returns the bit's state at the end, as the simulation reports it,
  * and fills r's switches. */
 static ds_sample reference_run(const fixture *f, double h_seconds, reference *r) {
-    fixture p = *f;
-    ds_params_resolve(&p.phys);
+    ds_physical_params phys = f->phys; /* resolved here, as fixture_run resolves its own */
+    ds_params_resolve(&phys);
     memset(r, 0, sizeof *r);
-    ds_groups_compute(&p.phys, &r->g);
+    ds_groups_compute(&phys, &r->g);
     const ds_groups *g = &r->g;
-    r->tool = p.run.model == DS_MODEL_TOOL;
+    r->tool = f->run.model == DS_MODEL_TOOL;
     r->nq = r->tool ? 3 : 2;
     r->ia = r->tool ? 1 : 0;
     r->it = r->nq - 1;
@@ -312,7 +312,7 @@ static ds_sample reference_run(const fixture *f, double h_seconds, reference *r)
         r->sg[1] = g->beta * g->lambda;
     }
     const int nq = r->nq, nx = 2 * nq;
-    const ds_initial_state *in = &p.run.initial;
+    const ds_initial_state *in = &f->run.initial;
     double X[NX_MAX] = {0};
     X[r->ia] = in->bit_depth / g->L_star;
     X[nq + r->ia] = in->bit_velocity * g->t_star / g->L_star;
@@ -325,7 +325,7 @@ static ds_sample reference_run(const fixture *f, double h_seconds, reference *r)
     r->theta0 = X[r->it];
     r->z0 = X[r->ia] - g->v0 / g->omega0 * X[r->it];
     r->regime = g->v0 + X[nq + r->ia] > 0.0 ? DS_REGIME_DRILLING : DS_REGIME_LIFT_OFF;
-    const double h = h_seconds / g->t_star, tau_end = p.run.duration / g->t_star;
+    const double h = h_seconds / g->t_star, tau_end = f->run.duration / g->t_star;
     double tau = 0.0;
     int armed = 1; /* a switch fires only once its function has been positive */
     push(r, 0.0, X);

@@ -34,6 +34,13 @@ static int time_run(const ds_scenario *s, int repeats, double *best, ds_sim_stat
     return DS_OK;
 }
 
+static void print_step_cost(const ds_scenario *s, const char *start, double t,
+                            const ds_sim_stats *st) {
+    printf("  %-10s %s model, %s %6.1f ns/step (%lld steps, %lld switches)\n", s->name,
+           s->run.model == DS_MODEL_TOOL ? "tool     " : "benchmark", start,
+           t / (double)st->steps * 1e9, st->steps, st->events);
+}
+
 static void help(void) {
     printf("usage: drillscope bench [CONFIG] [--no-render]\n\n"
            "Prints nanoseconds per integrator step for both models, in their stick/slip\n"
@@ -77,15 +84,12 @@ int ds_cmd_bench(int argc, char **argv) {
         double t;
         ds_sim_stats st;
         if (time_run(&s, 5, &t, &st) != DS_OK) continue;
-        const char *model = s.run.model == DS_MODEL_TOOL ? "tool     " : "benchmark";
-        printf("  %-10s %s model, limit cycle:      %6.1f ns/step (%lld steps, %lld switches)\n",
-               s.name, model, t / (double)st.steps * 1e9, st.steps, st.events);
+        print_step_cost(&s, "limit cycle:     ", t, &st);
         /* the same run started on its nominal solution stays there: no
          * switches, every branch predictable, the step's cost alone */
         memset(&s.run.initial, 0, sizeof s.run.initial);
         if (time_run(&s, 5, &t, &st) != DS_OK) continue;
-        printf("  %-10s %s model, nominal solution: %6.1f ns/step (%lld steps, %lld switches)\n",
-               s.name, model, t / (double)st.steps * 1e9, st.steps, st.events);
+        print_step_cost(&s, "nominal solution:", t, &st);
     }
     printf("wall time per scenario of %s (best of 3)\n", config);
     for (int i = 0; i < ds_config_scenario_count(cfg); i++) {
