@@ -31,50 +31,11 @@ if(DS_SANITIZE)
   add_link_options(-fsanitize=${DS_SANITIZE})
 endif()
 
-# Shaders are embedded at build time so the program works from any directory;
-# DRILLSCOPE_SHADER_DIR overrides them at run time for development.
-file(GLOB DS_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert
-     ${PROJECT_SOURCE_DIR}/shaders/*.frag)
-set(DS_SHADER_C ${PROJECT_BINARY_DIR}/generated/ds_shaders_embedded.c)
-add_custom_command(
-  OUTPUT ${DS_SHADER_C}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${DS_SHADER_C} -DSHADER_DIR=${PROJECT_SOURCE_DIR}/shaders
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
-  DEPENDS ${DS_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
-  COMMENT "Embedding shaders")
+configure_file(cmake/ds_version.h.in ${PROJECT_BINARY_DIR}/include/drillscope/ds_version.h @ONLY)
 
-include(src/core/sources.cmake)
-include(src/io/sources.cmake)
-include(src/render/sources.cmake)
+add_subdirectory(src)
 
-add_library(drillscope ${DS_CORE_SOURCES} ${DS_IO_SOURCES} ${DS_RENDER_SOURCES} ${DS_SHADER_C})
-target_include_directories(drillscope
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(drillscope PRIVATE ${DS_WARNINGS})
-target_compile_definitions(drillscope PRIVATE DS_VERSION="${PROJECT_VERSION}"
-                           DS_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
-target_link_libraries(drillscope PUBLIC PkgConfig::OSMESA PkgConfig::PNG PkgConfig::ZLIB Threads::Threads m)
-set_target_properties(drillscope PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
-
-include(src/cli/sources.cmake)
-add_executable(drillscope_cli ${DS_CLI_SOURCES})
-set_target_properties(drillscope_cli PROPERTIES OUTPUT_NAME drillscope)
-target_include_directories(drillscope_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(drillscope_cli PRIVATE ${DS_WARNINGS})
-target_compile_definitions(drillscope_cli PRIVATE DS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(drillscope_cli PRIVATE drillscope)
-
-install(TARGETS drillscope drillscope_cli
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/drillscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES configs/paper.ini DESTINATION ${CMAKE_INSTALL_DATADIR}/drillscope OPTIONAL)
-# relocatable: the .pc finds the prefix from its own place (cmake --install --prefix ...)
-file(RELATIVE_PATH DS_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
-configure_file(cmake/drillscope.pc.in ${PROJECT_BINARY_DIR}/drillscope.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/drillscope.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+include(cmake/install.cmake)
 
 enable_testing()
 add_subdirectory(tests)

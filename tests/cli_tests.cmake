@@ -4,7 +4,7 @@ add_test(NAME install_check
                  -P ${CMAKE_CURRENT_LIST_DIR}/install_check.cmake)
 # The report end to end, sharded and not (a reduced config, ~20 s).
 add_executable(test_report ${CMAKE_CURRENT_LIST_DIR}/test_report.c)
-target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(test_report PRIVATE ${DS_LAYER_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(test_report PRIVATE ${DS_WARNINGS})
 target_link_libraries(test_report PRIVATE drillscope)
 add_test(NAME test_report
@@ -12,7 +12,7 @@ add_test(NAME test_report
                  ${PROJECT_BINARY_DIR}/test_report_work)
 # Faults: bad input, unwritable outputs, file size limit, SIGINT, bit bounce.
 add_executable(test_faults ${CMAKE_CURRENT_LIST_DIR}/test_faults.c)
-target_include_directories(test_faults PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(test_faults PRIVATE ${DS_LAYER_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(test_faults PRIVATE ${DS_WARNINGS})
 add_test(NAME test_faults
          COMMAND test_faults $<TARGET_FILE:drillscope_cli> ${PROJECT_SOURCE_DIR}

@@ -10,10 +10,10 @@ if(DS_FUZZ)
     message(FATAL_ERROR "DS_FUZZ needs clang (-DCMAKE_C_COMPILER=clang)")
   endif()
   add_executable(fuzz_config ${CMAKE_CURRENT_LIST_DIR}/fuzz_config.c
-    ${PROJECT_SOURCE_DIR}/src/io/units.c ${PROJECT_SOURCE_DIR}/src/io/ini.c
-    ${PROJECT_SOURCE_DIR}/src/io/config.c ${PROJECT_SOURCE_DIR}/src/core/params.c
-    ${PROJECT_SOURCE_DIR}/src/core/error.c)
-  target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/include)
+    ${PROJECT_SOURCE_DIR}/src/config/units.c ${PROJECT_SOURCE_DIR}/src/config/ini.c
+    ${PROJECT_SOURCE_DIR}/src/config/config.c ${PROJECT_SOURCE_DIR}/src/core/params.c
+    ${PROJECT_SOURCE_DIR}/src/base/error.c)
+  target_include_directories(fuzz_config PRIVATE ${DS_LAYER_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/include)
   target_compile_options(fuzz_config PRIVATE ${DS_WARNINGS} -fsanitize=fuzzer,address,undefined
     -fno-sanitize-recover=all)
   target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -14,7 +14,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "drillscope/ds_font.h"
+#include "ds_font.h"
 
 typedef struct image {
     int w, h;

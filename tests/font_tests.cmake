@@ -3,5 +3,6 @@
 ds_add_test(test_font test_font.c)
 
 add_executable(font_preview font_preview.c)
+target_include_directories(font_preview PRIVATE ${DS_LAYER_INCLUDE_DIRS})
 target_compile_options(font_preview PRIVATE ${DS_WARNINGS})
 target_link_libraries(font_preview PRIVATE drillscope m)

@@ -6,8 +6,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "drillscope/ds_animate.h"
-#include "drillscope/ds_png.h"
+#include "ds_animate.h"
+#include "ds_png.h"
 #include "ds_test.h"
 
 static ds_scenario scenario(ds_model_kind model) {

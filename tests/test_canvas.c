@@ -5,11 +5,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "drillscope/ds_canvas.h"
-#include "drillscope/ds_gl.h"
-#include "drillscope/ds_png.h"
+#include "ds_canvas.h"
+#include "ds_gl.h"
+#include "ds_png.h"
 #include "ds_test.h"
-#include "render/polyline.h"
+#include "polyline.h"
 
 enum { W = 240, H = 160 };
 static unsigned char img[W * H * 3];

@@ -6,7 +6,8 @@
 #include <string.h>
 
 #include "drillscope/ds_config.h"
-#include "drillscope/ds_ini.h"
+#include "ds_config_keys.h"
+#include "ds_ini.h"
 #include "ds_test.h"
 
 static const double PI = 3.14159265358979323846;

@@ -7,8 +7,8 @@
 #include <string.h>
 
 #include "drillscope/ds_config.h"
-#include "drillscope/ds_figures.h"
-#include "drillscope/ds_png.h"
+#include "ds_figures.h"
+#include "ds_png.h"
 #include "drillscope/ds_record.h"
 #include "ds_test.h"
 

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "drillscope/ds_font.h"
+#include "ds_font.h"
 #include "ds_test.h"
 
 #define PI_F 3.14159265f

@@ -8,11 +8,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "drillscope/ds_gl.h"
-#include "drillscope/ds_png.h"
-#include "drillscope/ds_shader.h"
+#include "ds_gl.h"
+#include "ds_png.h"
+#include "ds_shader.h"
 #include "ds_test.h"
-#include "render/gl_impl.h"
+#include "gl_impl.h"
 
 /* Fills a rectangle given in TOP-DOWN pixel coordinates with a scissored
  * clear (GL's scissor origin is bottom-left by specification). */

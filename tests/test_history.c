@@ -4,7 +4,7 @@
  * constant) and an event's zero-length interval are looked up correctly. */
 #include <math.h>
 
-#include "core/history.h"
+#include "history.h"
 #include "ds_test.h"
 
 static const double OMEGA0 = 9.0, V0 = 0.5;

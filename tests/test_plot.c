@@ -7,7 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "drillscope/ds_plot.h"
+#include "ds_figures.h"
+#include "ds_plot.h"
 #include "ds_test.h"
 
 static int is_nice(double step) {
@@ -148,7 +149,7 @@ static void test_render(void) {
     const char *bin = getenv("DS_BINARY_DIR");
     char path[512];
     snprintf(path, sizeof path, "%s/test_plot_layout.png", bin ? bin : ".");
-    int rc = r ? ds_plot_renderer_write_png(r, f, path, NULL, &err) : DS_ERR_GL;
+    int rc = r ? ds_figures_write_png(r, f, path, NULL, &err) : DS_ERR_GL;
     if (rc != DS_OK) fprintf(stderr, "%s\n", err.message);
     CHECK(rc == DS_OK);
     ds_panel_layout L;

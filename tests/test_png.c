@@ -11,8 +11,8 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "drillscope/ds_file.h"
-#include "drillscope/ds_png.h"
+#include "ds_file.h"
+#include "ds_png.h"
 #include "ds_test.h"
 
 static char dir[64];

@@ -12,7 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "drillscope/ds_png.h"
+#include "ds_png.h"
 #include "ds_test.h"
 
 static char *slurp(const char *path, size_t *len) {

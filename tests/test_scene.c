@@ -6,10 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "drillscope/ds_canvas.h"
-#include "drillscope/ds_gl.h"
-#include "drillscope/ds_png.h"
-#include "drillscope/ds_scene.h"
+#include "ds_canvas.h"
+#include "ds_gl.h"
+#include "ds_png.h"
+#include "ds_scene.h"
 #include "ds_test.h"
 
 enum { W = 480, H = 640 };

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/sim_isa.h"
+#include "sim_isa.h"
 #include "ds_test.h"
 #include "sim_fixture.h"
 

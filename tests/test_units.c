@@ -1,7 +1,7 @@
 /* ds_units: conversions to SI, dimensions, names, formatting, errors. */
 #include <string.h>
 
-#include "drillscope/ds_units.h"
+#include "ds_units.h"
 #include "ds_test.h"
 
 static const double PI = 3.14159265358979323846;

@@ -4,9 +4,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
-#include "drillscope/ds_file.h"
-#include "drillscope/ds_animate.h"
+#include "cli.h"
+#include "ds_file.h"
+#include "ds_animate.h"
 
 static void help(void) {
     printf("usage: drillscope animate CONFIG --scenario NAME -o DIR [--from T0] [--to T1]\n"

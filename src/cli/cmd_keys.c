@@ -2,7 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "cli.h"
 
 int ds_cmd_keys(int argc, char **argv) {
     for (int i = 1; i < argc; i++) {

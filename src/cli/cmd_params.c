@@ -3,11 +3,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/cli.h"
-#include "drillscope/ds_json.h"
+#include "cli.h"
+#include "ds_json.h"
 #include "drillscope/ds_params.h"
+#include "ds_constants.h"
 
-static const double PI = 3.14159265358979323846;
 
 static void help(void) {
     printf("usage: drillscope params CONFIG [--scenario NAME] [--set section.key=value]... "
@@ -100,9 +100,9 @@ static void print_text(const ds_scenario *s, const ds_groups *g) {
     printf("  p      = %-12.6g m        lead\n", p->tool.lead);
     printf("  alpha  = %-12.6g m        p / (2 pi)\n", g->alpha);
     printf("\ndrive\n");
-    printf("  Omega0 = %-12.6g rev/min  (%.6g rad/s)\n", p->drive.rotary_speed * 60 / (2 * PI),
+    printf("  Omega0 = %-12.6g rev/min  (%.6g rad/s)\n", p->drive.rotary_speed * DS_RPM_PER_RAD_S,
            p->drive.rotary_speed);
-    printf("  V0     = %-12.6g ft/hr    (%.6g m/s)\n", p->drive.rop * 3600 / 0.3048, p->drive.rop);
+    printf("  V0     = %-12.6g ft/hr    (%.6g m/s)\n", p->drive.rop * DS_FT_HR_PER_M_S, p->drive.rop);
     printf("\nscales and nominal solution\n");
     printf("  t*     = %-12.6g s        sqrt(I/C)\n", g->t_star);
     printf("  L*     = %-12.6g mm       2C/(eps a^2)\n", g->L_star * 1e3);

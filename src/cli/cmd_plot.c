@@ -2,8 +2,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/cli.h"
-#include "drillscope/ds_figures.h"
+#include "cli.h"
+#include "ds_figures.h"
 #include "drillscope/ds_record.h"
 
 static void help(void) {

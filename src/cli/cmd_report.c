@@ -4,9 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/cli.h"
-#include "cli/progress.h"
-#include "drillscope/ds_file.h"
+#include "cli.h"
+#include "progress.h"
+#include "ds_file.h"
 #include "drillscope/ds_report.h"
 
 

@@ -2,10 +2,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/cli.h"
-#include "drillscope/ds_file.h"
-#include "drillscope/ds_results.h"
+#include "cli.h"
+#include "ds_file.h"
+#include "ds_results.h"
 #include "drillscope/ds_sim.h"
+#include "ds_constants.h"
 
 static void help(void) {
     printf("usage: drillscope simulate CONFIG --scenario NAME [--set section.key=value]...\n"
@@ -127,7 +128,7 @@ int ds_cmd_simulate(int argc, char **argv) {
                 "%s: %s model, %.4g rev/min: <W> = %.3f kN (<W_c> = %.3f, <W_f> = %.3f), "
                 "<T> = %.4f kN m, efficiency %.4f, %lld steps\n",
                 s.name, s.run.model == DS_MODEL_TOOL ? "tool" : "benchmark",
-                s.phys.drive.rotary_speed * 60.0 / 6.283185307179586, st.wob_mean / 1e3,
+                s.phys.drive.rotary_speed * DS_RPM_PER_RAD_S, st.wob_mean / 1e3,
                 st.wc_mean / 1e3, st.wf_mean / 1e3, st.tob_mean / 1e3, st.efficiency, st.steps);
     return DS_EXIT_OK;
 }

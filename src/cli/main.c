@@ -5,7 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "cli.h"
+#include "drillscope/ds_version.h"
 
 typedef struct command {
     const char *name;
@@ -60,7 +61,7 @@ int main(int argc, char **argv) {
         return DS_EXIT_USAGE;
     }
     if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
-        printf("drillscope %s\n", DS_VERSION);
+        printf("drillscope %s\n", DRILLSCOPE_VERSION);
         return DS_EXIT_OK;
     }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||

@@ -1,12 +1,12 @@
 /* progress: stderr progress for long work. */
 #define _POSIX_C_SOURCE 200809L
-#include "cli/progress.h"
+#include "progress.h"
 
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
-#include "drillscope/ds_clock.h"
+#include "ds_clock.h"
 
 void ds_progress_init(ds_progress *p, int quiet) {
     memset(p, 0, sizeof *p);

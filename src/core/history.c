@@ -1,5 +1,5 @@
 /* history: the buffer of bit samples, Hermite interpolation, angle search. */
-#include "core/history.h"
+#include "history.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -1,5 +1,5 @@
 /* linalg: Gaussian elimination with partial pivoting, matrix exponential. */
-#include "core/linalg.h"
+#include "linalg.h"
 
 #include <math.h>
 #include <string.h>

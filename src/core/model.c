@@ -1,10 +1,10 @@
 /* model: assembles the regime systems of the benchmark and the tool model. */
-#include "core/model.h"
+#include "model.h"
 
 #include <math.h>
 #include <string.h>
 
-#include "core/linalg.h"
+#include "linalg.h"
 
 /* unknowns of a regime: q'' (nq), then g (axial stick and torsional stick),
  * then the reaction torque (torsional stick) */

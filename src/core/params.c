@@ -7,10 +7,8 @@
 #include "drillscope/ds_params.h"
 
 #include <math.h>
+#include "ds_constants.h"
 
-static const double PI = 3.14159265358979323846;
-static const double FT_PER_HR = 0.3048 / 3600.0; /* m/s */
-static const double RPM = 2.0 * 3.14159265358979323846 / 60.0; /* rad/s */
 
 void ds_params_defaults(ds_physical_params *p) {
     p->bit = (ds_bit_params){
@@ -44,14 +42,14 @@ void ds_params_defaults(ds_physical_params *p) {
         .outer_radius = 0.106,
         .inner_radius = 0.036,
         .helix_radius = 0.081,
-        .lead_angle = PI / 4.0,
+        .lead_angle = DS_PI / 4.0,
         .spring_stiffness = 9.5e5,
         .damping = 14.3e3,
         .lower_mass = (double)NAN,
         .lower_inertia = (double)NAN,
         .lead = (double)NAN,
     };
-    p->drive = (ds_drive_params){.rotary_speed = 50.0 * RPM, .rop = 20.0 * FT_PER_HR};
+    p->drive = (ds_drive_params){.rotary_speed = 50.0 * DS_RAD_S_PER_RPM, .rop = 20.0 * DS_M_S_PER_FT_HR};
 }
 
 void ds_run_defaults(ds_run_settings *r) {
@@ -68,14 +66,14 @@ void ds_run_defaults(ds_run_settings *r) {
 
 /* polar moment of an annulus times pi/2 factor: pi/2 (ro^4 - ri^4) */
 static double annulus_j(double ro, double ri) {
-    return 0.5 * PI * (ro * ro * ro * ro - ri * ri * ri * ri);
+    return 0.5 * DS_PI * (ro * ro * ro * ro - ri * ri * ri * ri);
 }
-static double annulus_area(double ro, double ri) { return PI * (ro * ro - ri * ri); }
+static double annulus_area(double ro, double ri) { return DS_PI * (ro * ro - ri * ri); }
 
 void ds_params_resolve(ds_physical_params *p) {
     ds_string_params *s = &p->string;
     /* 4/pi^2: the first axial/torsional mode's modal mass of a uniform pipe */
-    const double modal = 4.0 / (PI * PI);
+    const double modal = 4.0 / (DS_PI * DS_PI);
     double a_p = annulus_area(s->drillpipe_outer_radius, s->drillpipe_inner_radius);
     double j_p = annulus_j(s->drillpipe_outer_radius, s->drillpipe_inner_radius);
     double a_hp = annulus_area(s->heavy_outer_radius, s->heavy_inner_radius);
@@ -94,7 +92,7 @@ void ds_params_resolve(ds_physical_params *p) {
         t->lower_mass = rho * annulus_area(t->outer_radius, t->inner_radius) * t->lower_length;
     if (isnan(t->lower_inertia))
         t->lower_inertia = rho * t->lower_length * annulus_j(t->outer_radius, t->inner_radius);
-    if (isnan(t->lead)) t->lead = tan(t->lead_angle) * 2.0 * PI * t->helix_radius;
+    if (isnan(t->lead)) t->lead = tan(t->lead_angle) * 2.0 * DS_PI * t->helix_radius;
 }
 
 #define REQUIRE_POSITIVE(value, name)                                                             \
@@ -169,15 +167,15 @@ void ds_groups_compute(const ds_physical_params *p, ds_groups *g) {
     g->gamma_b = p->tool.damping / M * g->t_star;
     g->m_star = p->tool.lower_mass / M;
     g->i = p->tool.lower_inertia / I;
-    g->alpha = p->tool.lead / (2.0 * PI);
+    g->alpha = p->tool.lead / (2.0 * DS_PI);
     g->kappa = I / (M * g->alpha * g->alpha);
     g->nu = g->kappa * g->alpha / g->L_star;
     g->v0 = p->drive.rop * g->t_star / g->L_star;
     g->omega0 = p->drive.rotary_speed * g->t_star;
-    g->tau_n0 = 2.0 * PI / (g->omega0 * n);
+    g->tau_n0 = 2.0 * DS_PI / (g->omega0 * n);
     g->delta0 = g->v0 * g->tau_n0;
 
-    const double d_n0 = p->drive.rop * 2.0 * PI / (n * p->drive.rotary_speed);
+    const double d_n0 = p->drive.rop * 2.0 * DS_PI / (n * p->drive.rotary_speed);
     g->wf_max = n * a * b->wearflat_length * b->contact_strength;
     g->wob_nominal = n * a * b->zeta * eps * d_n0 + g->wf_max;
     g->tob_nominal = 0.5 * n * a * a * eps * d_n0 + 0.5 * b->mu * b->xi * a * g->wf_max;

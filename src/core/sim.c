@@ -48,9 +48,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/history.h"
-#include "core/model.h"
-#include "core/sim_isa.h"
+#include "history.h"
+#include "model.h"
+#include "sim_isa.h"
+#include "ds_constants.h"
 
 /* the AVX2 step needs GCC's prefer-vector-width (see DEFINE_STEP) */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
@@ -60,7 +61,6 @@
 #define DS_HAVE_AVX2_STEP 0
 #endif
 
-static const double TWO_PI = 6.28318530717958647692;
 
 const char *ds_regime_name(ds_regime r) {
     switch (r) {
@@ -290,7 +290,7 @@ static void describe_state(const ds_sim *s, double tau, const double *X, double 
     snprintf(buf, len,
              "t = %.6f s (%s): bit velocity %.4g m/s, rotary speed %.4g rev/min, "
              "depth of cut %.4g mm, WOB %.4g kN, TOB %.4g kN m",
-             o.t, ds_regime_name(r), o.bit_velocity, o.bit_speed * 60.0 / TWO_PI, o.doc * 1e3,
+             o.t, ds_regime_name(r), o.bit_velocity, o.bit_speed * DS_RPM_PER_RAD_S, o.doc * 1e3,
              o.wob * 1e-3, o.tob * 1e-3);
 }
 
@@ -906,7 +906,7 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
         return rc;
     }
     s->h = r->step / g.t_star;
-    s->blade = TWO_PI / (double)g.n;
+    s->blade = DS_TWO_PI / (double)g.n;
     if (s->h > g.tau_n0 / 8.0) {
         double limit = g.tau_n0 / 8.0 * g.t_star;
         free(s);
@@ -1045,7 +1045,7 @@ void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     o->axial_stick_fraction =
         o->regime_fraction[DS_REGIME_AXIAL_STICK] + o->regime_fraction[DS_REGIME_TORSIONAL_STICK];
     o->torsional_stick_fraction = o->regime_fraction[DS_REGIME_TORSIONAL_STICK];
-    const double d_rev = TWO_PI * s->phys.drive.rop / s->phys.drive.rotary_speed;
+    const double d_rev = DS_TWO_PI * s->phys.drive.rop / s->phys.drive.rotary_speed;
     o->mse = 2.0 * o->tob_mean / (a * a * d_rev);
     o->drilling_strength = o->wob_mean / (a * d_rev);
     o->efficiency = eps / o->mse;

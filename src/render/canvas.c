@@ -2,17 +2,17 @@
  * two programs: canvas.* for solid lines, circles and fills, canvas_dash.*
  * for dashed lines (see the shaders for the coverage model); the solid one
  * has fewer inputs, which is what llvmpipe's per-triangle cost depends on. */
-#include "drillscope/ds_canvas.h"
+#include "ds_canvas.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "drillscope/ds_gl.h"
-#include "drillscope/ds_shader.h"
-#include "render/gl_impl.h"
-#include "render/polyline.h"
+#include "ds_gl.h"
+#include "ds_shader.h"
+#include "gl_impl.h"
+#include "polyline.h"
 
 /* A fill's "half width": coverage is 1 everywhere. */
 #define FILL_HW 1.0e6f

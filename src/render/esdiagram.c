@@ -1,13 +1,12 @@
 /* ds_esdiagram: E-S diagram data and its panel. */
-#include "drillscope/ds_esdiagram.h"
+#include "ds_esdiagram.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "ds_constants.h"
 
-#include "drillscope/ds_csv.h"
 
-static const double PI = 3.14159265358979323846;
 
 typedef struct es_run {
     char *label;
@@ -89,7 +88,7 @@ int ds_es_add_run(ds_es_diagram *es, const char *label, double S, double E,
 int ds_es_add_stats(ds_es_diagram *es, const char *label, const ds_sim_stats *stats,
                     const ds_drive_params *drive, double average_from, const ds_sample *samples,
                     size_t n, ds_error *err) {
-    double d = drive->rotary_speed > 0 ? 2.0 * PI * drive->rop / drive->rotary_speed : 0;
+    double d = drive->rotary_speed > 0 ? 2.0 * DS_PI * drive->rop / drive->rotary_speed : 0;
     return ds_es_add_run(es, label, stats->drilling_strength, stats->mse, samples, n, average_from,
                          stats->t_end, d, err);
 }
@@ -176,33 +175,15 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
     return DS_OK;
 }
 
-int ds_es_write_csv(const ds_es_diagram *es, const char *path, ds_error *err) {
-    static const char *const header[3] = {"S [MPa]", "E [MPa]", "item"};
-    ds_csv csv;
-    int rc = ds_csv_open(&csv, path, header, 3, err);
-    if (rc != DS_OK) return rc;
-    double v[2];
-    for (int k = 0; k < 2; k++) {
-        v[0] = es->line_s[k] * 1e-6;
-        v[1] = es->line_e[k] * 1e-6;
-        ds_csv_row(&csv, v, "friction line");
-    }
-    v[0] = es->cut_s[0] * 1e-6;
-    v[1] = es->cut_e[0] * 1e-6;
-    ds_csv_row(&csv, v, "cutting point");
+void ds_es_each_point(const ds_es_diagram *es, ds_es_point_fn fn, void *user) {
+    for (int k = 0; k < 2; k++) fn(es->line_s[k], es->line_e[k], "friction line", user);
+    fn(es->cut_s[0], es->cut_e[0], "cutting point", user);
     char item[320];
     for (int i = 0; i < es->n_runs; i++) {
         const es_run *r = &es->runs[i];
-        v[0] = r->S[0] * 1e-6;
-        v[1] = r->E[0] * 1e-6;
         snprintf(item, sizeof item, "state point %s", r->label);
-        ds_csv_row(&csv, v, item);
+        fn(r->S[0], r->E[0], item, user);
         snprintf(item, sizeof item, "trajectory %s", r->label);
-        for (size_t k = 0; k < r->n; k++) {
-            v[0] = r->ts[k] * 1e-6;
-            v[1] = r->te[k] * 1e-6;
-            ds_csv_row(&csv, v, item);
-        }
+        for (size_t k = 0; k < r->n; k++) fn(r->ts[k], r->te[k], item, user);
     }
-    return ds_csv_close(&csv, err);
 }

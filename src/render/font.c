@@ -3,12 +3,13 @@
  * Glyphs are short path strings on a design grid, parsed at layout time
  * (there is no cache: a label is a few hundred numbers, which costs
  * microseconds, and keeping no state keeps the font thread-safe). */
-#include "drillscope/ds_font.h"
+#include "ds_font.h"
 
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "ds_constants.h"
 
 /* Design grid: 60 units per em, y up from the baseline.  Cap height 42
  * (0.7 em, as the header promises), x-height 30, ascender 44, descender
@@ -338,7 +339,7 @@ static void point(sink *k, float gx, float gy) {
 }
 
 static void arc(sink *k, float cx, float cy, float rx, float ry, float a0, float a1) {
-    const double deg = 3.14159265358979323846 / 180.0;
+    const double deg = DS_PI / 180.0;
     double t0 = (double)a0 * deg, span = (double)(a1 - a0) * deg;
     float sx = cx + rx * (float)cos(t0), sy = cy + ry * (float)sin(t0);
     int cont = k->line_start >= 0 && fabsf(sx - k->pen_gx) < 0.1f && fabsf(sy - k->pen_gy) < 0.1f;

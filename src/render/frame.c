@@ -1,18 +1,18 @@
 /* ds_frame: layout and drawing of the composite animation frame. */
-#include "drillscope/ds_frame.h"
+#include "ds_frame.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "drillscope/ds_canvas.h"
-#include "drillscope/ds_esdiagram.h"
-#include "drillscope/ds_plot.h"
-#include "drillscope/ds_profile_view.h"
-#include "drillscope/ds_scene.h"
+#include "ds_canvas.h"
+#include "ds_esdiagram.h"
+#include "ds_plot.h"
+#include "ds_profile_view.h"
+#include "ds_scene.h"
+#include "ds_constants.h"
 
-#define TWO_PI 6.28318530717958647692
 #define MAX_SHADES 256
 
 typedef struct rect {
@@ -21,7 +21,8 @@ typedef struct rect {
 
 struct ds_frame {
     ds_frame_setup setup;
-    ds_scenario scenario;
+    char name[64];
+    ds_physical_params phys;
     ds_groups groups;
     ds_scene *scene;
     ds_gl_layer *view_layer; /* the 3-D view, multisampled; the rest is not */
@@ -38,7 +39,7 @@ static rect mk(float x, float y, float w, float h) {
 
 int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) {
     *out = NULL;
-    if (!setup || !setup->gl || !setup->scenario || !setup->groups || setup->width < 480 ||
+    if (!setup || !setup->gl || !setup->phys || !setup->name || !setup->groups || setup->width < 480 ||
         setup->height < 270 || setup->width > 8192 || setup->height > 8192 ||
         !(setup->window > 0) || !(setup->trail > 0))
         return ds_error_set(err, DS_ERR_RANGE,
@@ -46,9 +47,11 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     ds_frame *f = calloc(1, sizeof *f);
     if (!f) return ds_error_set(err, DS_ERR_NOMEM, "frame: out of memory");
     f->setup = *setup;
-    f->scenario = *setup->scenario;
+    snprintf(f->name, sizeof f->name, "%s", setup->name);
+    f->phys = *setup->phys;
     f->groups = *setup->groups;
-    f->setup.scenario = &f->scenario;
+    f->setup.name = f->name;
+    f->setup.phys = &f->phys;
     f->setup.groups = &f->groups;
     float W = (float)setup->width, H = (float)setup->height;
     f->u = H / 720.0f;
@@ -66,11 +69,11 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     f->es = mk(rx + rw - esw, below, esw, H - below - gap);
 
     ds_scene_setup ss = {0};
-    ss.model = f->scenario.run.model;
-    ss.blades = f->scenario.phys.bit.blades;
-    ss.bit_radius = f->scenario.phys.bit.radius;
+    ss.model = f->setup.model;
+    ss.blades = f->phys.bit.blades;
+    ss.bit_radius = f->phys.bit.radius;
     ss.nominal_contraction = f->groups.nominal_contraction;
-    ss.helix_lead = TWO_PI * f->groups.alpha;
+    ss.helix_lead = DS_TWO_PI * f->groups.alpha;
     ss.axial_exaggeration = setup->axial_exaggeration;
     ss.tool_exaggeration = setup->tool_exaggeration;
     ss.width = (int)f->view.w;
@@ -158,7 +161,7 @@ static void shade_regimes(ds_panel *p, const ds_sample *h, size_t n, int label) 
 static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     const ds_sample *h = in->history;
     size_t n = in->n_history;
-    int tool = f->scenario.run.model == DS_MODEL_TOOL;
+    int tool = f->setup.model == DS_MODEL_TOOL;
     const strip strips[4] = {
         {"bit axial velocity [mm/s]", {offsetof(ds_sample, bit_velocity)}, {NULL}, 1, 1e3, 2.0},
         {"WOB [kN]",
@@ -171,7 +174,7 @@ static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
         tool ? (strip){"tool contraction [mm]", {offsetof(ds_sample, tool_contraction)}, {NULL}, 1,
                        1e3, 2.0}
              : (strip){"bit speed [rev/min]", {offsetof(ds_sample, bit_speed)}, {NULL}, 1,
-                       60.0 / TWO_PI, 10.0},
+                       DS_RPM_PER_RAD_S, 10.0},
     };
     ds_figure *fig = NULL;
     int rc = ds_figure_create((int)f->strips.w, (int)f->strips.h, 4, 1, &fig, err);
@@ -219,8 +222,8 @@ static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
 }
 
 static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
-    const ds_physical_params *ph = &f->scenario.phys;
-    double d = TWO_PI * ph->drive.rop / ph->drive.rotary_speed;
+    const ds_physical_params *ph = &f->phys;
+    double d = DS_TWO_PI * ph->drive.rop / ph->drive.rotary_speed;
     double a = ph->bit.radius;
     const ds_sample *now = in->now;
     double S = now->wob / (a * d), E = 2.0 * now->tob / (a * a * d);
@@ -271,7 +274,7 @@ static float caption_clearance(const ds_frame *f) {
 
 static void draw_caption(ds_frame *f, const ds_frame_input *in) {
     const ds_sample *now = in->now;
-    const int tool = f->scenario.run.model == DS_MODEL_TOOL;
+    const int tool = f->setup.model == DS_MODEL_TOOL;
     /* how the tool moved over the last half second */
     double dc = 0.0;
     for (size_t i = 0; i < in->n_history; i++)
@@ -322,7 +325,6 @@ static void draw_caption(ds_frame *f, const ds_frame_input *in) {
 }
 
 int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
-    const ds_scenario *sc = &f->scenario;
     const ds_sample *now = in->now;
     int W = f->setup.width, H = f->setup.height;
     float u = f->u;
@@ -360,26 +362,26 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     /* title */
     char title[512], name[160];
     size_t k = 0;
-    for (const char *p = sc->name; *p && k + 2 < sizeof name; p++) {
+    for (const char *p = f->name; *p && k + 2 < sizeof name; p++) {
         if (strchr("_^{}\\$%#&", *p)) name[k++] = '\\';
         name[k++] = *p;
     }
     name[k] = '\0';
-    const char *model = sc->run.model == DS_MODEL_TOOL ? "antistall tool model"
+    const char *model = f->setup.model == DS_MODEL_TOOL ? "antistall tool model"
                                                          : "benchmark model (no tool)";
     snprintf(title, sizeof title, "%s: %s,  %.0f rev/min,  ROP V_0 = %.3g ft/hr", name, model,
-             sc->phys.drive.rotary_speed * 60.0 / TWO_PI, sc->phys.drive.rop * 3600.0 / 0.3048);
+             f->phys.drive.rotary_speed * DS_RPM_PER_RAD_S, f->phys.drive.rop * DS_FT_HR_PER_M_S);
     ds_canvas_fill_rect(c, 0, 0, (float)W, f->title.h, ds_rgb_hex(0x1d2733, 1));
     ds_text_style ts = {20 * u, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
     ds_canvas_text(c, title, 14 * u, 0.5f * f->title.h, &ts, ds_rgb_hex(0xffffff, 1));
     char tt[96];
     snprintf(tt, sizeof tt, "t = %.2f s   bit speed %5.1f rev/min", now->t,
-             now->bit_speed * 60.0 / TWO_PI);
+             now->bit_speed * DS_RPM_PER_RAD_S);
     ts.halign = DS_ALIGN_RIGHT;
     ds_canvas_text(c, tt, (float)W - 14 * u, 0.5f * f->title.h, &ts, ds_rgb_hex(0xffffff, 1));
 
     ds_profile_view_data pd = {in->revolution, in->n_revolution, now->bit_angle,
-                               sc->phys.bit.blades, now->doc, now->regime};
+                               f->phys.bit.blades, now->doc, now->regime};
     ds_profile_view_draw(c, f->profile.x, f->profile.y, f->profile.w, f->profile.h, &pd,
                          1.5 * f->groups.delta0 * f->groups.L_star, 13 * u);
     rc = ds_canvas_flush(c, err);

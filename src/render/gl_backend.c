@@ -1,13 +1,13 @@
 /* ds_gl backend: OSMesa (Mesa 22.3, llvmpipe) -> GL 3.3 core context,
  * multisampled FBO, resolve by glBlitFramebuffer, top-down RGB readback. */
-#include "drillscope/ds_gl.h"
+#include "ds_gl.h"
 
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "render/gl_impl.h"
+#include "gl_impl.h"
 /* glcorearb.h already declared everything; keep osmesa.h from pulling in the
  * legacy <GL/gl.h> on top of it. */
 #define __gl_h_

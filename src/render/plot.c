@@ -1,7 +1,7 @@
 /* ds_plot: figures, panels, layout from font metrics, drawing.  Dense series
  * go through plot_series.* (a few quads per panel); the rest through
  * ds_canvas. */
-#include "drillscope/ds_plot.h"
+#include "ds_plot.h"
 
 #include <float.h>
 #include <math.h>
@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "drillscope/ds_gl.h"
-#include "drillscope/ds_shader.h"
-#include "render/gl_impl.h"
+#include "ds_gl.h"
+#include "ds_shader.h"
+#include "gl_impl.h"
 
 /* ---- style (pixels at scale 1) ------------------------------------------- */
 
@@ -1411,10 +1411,7 @@ int ds_plot_renderer_render(ds_plot_renderer *r, ds_figure *f, const unsigned ch
     return rc;
 }
 
-int ds_plot_renderer_write_png(ds_plot_renderer *r, ds_figure *f, const char *path,
-                               const ds_png_options *opts, ds_error *err) {
-    const unsigned char *rgb = NULL;
-    int rc = ds_plot_renderer_render(r, f, &rgb, err);
-    if (rc == DS_OK) rc = ds_png_write_rgb(path, rgb, r->w, r->h, 0, opts, err);
-    return rc;
+void ds_figure_size(const ds_figure *f, int *width, int *height) {
+    *width = f->w;
+    *height = f->h;
 }

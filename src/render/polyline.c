@@ -1,5 +1,5 @@
 /* ds_polyline_simplify: see render/polyline.h. */
-#include "render/polyline.h"
+#include "polyline.h"
 
 #include <string.h>
 

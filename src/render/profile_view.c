@@ -1,20 +1,20 @@
 /* ds_profile_view: the unrolled bottomhole profile (paper Fig. 3b), live. */
-#include "drillscope/ds_profile_view.h"
+#include "ds_profile_view.h"
 
 #include <math.h>
 #include <stdio.h>
 
-#include "drillscope/ds_plot.h"
+#include "ds_plot.h"
+#include "ds_constants.h"
 
-#define TWO_PI 6.28318530717958647692
-#define DEG (360.0 / TWO_PI)
+#define DEG (360.0 / DS_TWO_PI)
 
 enum { MAX_COLS = 2048 };
 
 /* Profile value a rotation lam (0..span) after the blade passed. */
 static double path_at(const ds_profile_view_data *d, double lam) {
     if (!d->revolution || d->n < 2) return 0.0;
-    double f = (1.0 - lam / TWO_PI) * (d->n - 1);
+    double f = (1.0 - lam / DS_TWO_PI) * (d->n - 1);
     if (f <= 0) return d->revolution[0];
     if (f >= d->n - 1) return d->revolution[d->n - 1];
     int i = (int)f;
@@ -23,18 +23,18 @@ static double path_at(const ds_profile_view_data *d, double lam) {
 }
 
 static double wrap(double a) {
-    a = fmod(a, TWO_PI);
-    return a < 0 ? a + TWO_PI : a;
+    a = fmod(a, DS_TWO_PI);
+    return a < 0 ? a + DS_TWO_PI : a;
 }
 
 /* Rotation since blade j last passed world angle psi, in [0, 2 pi). */
 static double since_blade(const ds_profile_view_data *d, int j, double psi) {
-    return wrap(d->bit_angle + TWO_PI * j / d->blades - psi);
+    return wrap(d->bit_angle + DS_TWO_PI * j / d->blades - psi);
 }
 
 /* The rock surface now: the most recent pass of any blade. */
 static double surface_at(const ds_profile_view_data *d, double psi) {
-    double sector = TWO_PI / d->blades;
+    double sector = DS_TWO_PI / d->blades;
     double lam = fmod(since_blade(d, 0, psi), sector);
     return path_at(d, lam);
 }
@@ -94,7 +94,7 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
     if (cols < 8) cols = 8;
     float edge[2 * (MAX_COLS + 1)];
     for (int i = 0; i <= cols; i++) {
-        double a = TWO_PI * i / cols;
+        double a = DS_TWO_PI * i / cols;
         edge[2 * i] = TX(a * DEG);
         edge[2 * i + 1] = TY(surface_at(d, a) * 1e3);
     }
@@ -110,10 +110,10 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
          * 2 pi/n (later blades have cut below it since) */
         float pts[2 * (MAX_COLS + 1)];
         int np = 0;
-        double bj = wrap(d->bit_angle + TWO_PI * j / d->blades), sector = TWO_PI / d->blades;
+        double bj = wrap(d->bit_angle + DS_TWO_PI * j / d->blades), sector = DS_TWO_PI / d->blades;
         int steps = (int)(0.5 * cols * (1.0 - 1.0 / d->blades));
         for (int i = 0; i <= steps; i++) {
-            double lam = sector + (TWO_PI - sector) * i / (steps > 0 ? steps : 1);
+            double lam = sector + (DS_TWO_PI - sector) * i / (steps > 0 ? steps : 1);
             float gx = TX(wrap(bj - lam) * DEG), gy = TY(path_at(d, lam) * 1e3);
             if (np > 0 && gx > pts[2 * np - 2]) { /* wrapped below 0 deg */
                 if (np > 1) ds_canvas_polyline(c, pts, np, &gh);
@@ -129,16 +129,16 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
         float pts[2 * (MAX_COLS + 1 + 2 * 64)];
         int np = 0;
         for (int i = 0; i <= cols; i++) {
-            double a0 = TWO_PI * i / cols;
+            double a0 = DS_TWO_PI * i / cols;
             pts[2 * np] = edge[2 * i];
             pts[2 * np + 1] = edge[2 * i + 1];
             np++;
             if (i == cols) break;
-            double a1 = TWO_PI * (i + 1) / cols;
+            double a1 = DS_TWO_PI * (i + 1) / cols;
             for (int j = 0; j < d->blades && np < MAX_COLS + 1 + 2 * 64 - 2; j++) {
-                double b = wrap(d->bit_angle + TWO_PI * j / d->blades);
+                double b = wrap(d->bit_angle + DS_TWO_PI * j / d->blades);
                 if (b > a0 && b <= a1) {
-                    double sector = TWO_PI / d->blades;
+                    double sector = DS_TWO_PI / d->blades;
                     pts[2 * np] = TX(b * DEG);
                     pts[2 * np + 1] = TY(path_at(d, 0.0) * 1e3);
                     np++;
@@ -161,7 +161,7 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
     int marked = -1;
     double best = 1e9;
     for (int j = 0; j < d->blades; j++) {
-        double b = wrap(d->bit_angle + TWO_PI * j / d->blades) * DEG;
+        double b = wrap(d->bit_angle + DS_TWO_PI * j / d->blades) * DEG;
         float bx = TX(b);
         ds_canvas_fill_rect(c, bx - bw, py, bw, TY(0) - py, blade);
         ds_canvas_fill_rect(c, bx - 2, TY(0) - 0.35f * (TY(0) - py), 3, 0.35f * (TY(0) - py),
@@ -176,10 +176,10 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
 
     /* d_n in front of one blade */
     if (marked >= 0) {
-        double b = wrap(d->bit_angle + TWO_PI * marked / d->blades) * DEG;
-        double dn_mm = -path_at(d, TWO_PI / d->blades) * 1e3 + path_at(d, 0.0) * 1e3;
+        double b = wrap(d->bit_angle + DS_TWO_PI * marked / d->blades) * DEG;
+        double dn_mm = -path_at(d, DS_TWO_PI / d->blades) * 1e3 + path_at(d, 0.0) * 1e3;
         float ax = TX(b) + 10, y0 = TY(path_at(d, 0.0) * 1e3),
-              y1 = TY(path_at(d, TWO_PI / d->blades) * 1e3);
+              y1 = TY(path_at(d, DS_TWO_PI / d->blades) * 1e3);
         ds_line_style as = ds_line_solid(1.6f, accent);
         ds_canvas_line(c, ax, y0, ax, y1, &as);
         if (fabsf(y0 - y1) > 8) {

@@ -6,19 +6,18 @@
  * position+normal array; parts share one static buffer and differ by
  * transform and material, so a frame is a dozen uniform updates and draws
  * plus the rock, rebuilt into its own small buffer. */
-#include "drillscope/ds_scene.h"
+#include "ds_scene.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "drillscope/ds_gl.h"
-#include "drillscope/ds_shader.h"
-#include "render/gl_impl.h"
+#include "ds_gl.h"
+#include "ds_shader.h"
+#include "gl_impl.h"
+#include "ds_constants.h"
 
-#define PI 3.14159265358979323846
-#define TWO_PI 6.28318530717958647692
 
 /* Vertical layout [m], nominal state, y up from the bit face.  Lengths along
  * the string are shortened to fit one view; radii are true. */
@@ -272,7 +271,7 @@ static void add_frustum(mesh *m, double r0, double y0, double r1, double y1, int
     double dr = r1 - r0, dy = y1 - y0, l = sqrt(dr * dr + dy * dy);
     double nr = dy / l, ny = -dr / l;
     for (int i = 0; i < segs; i++) {
-        double b0 = TWO_PI * i / segs, b1 = TWO_PI * (i + 1) / segs;
+        double b0 = DS_TWO_PI * i / segs, b1 = DS_TWO_PI * (i + 1) / segs;
         double p[4][3], n0[3] = {nr * cos(b0), ny, nr * sin(b0)},
                         n1[3] = {nr * cos(b1), ny, nr * sin(b1)};
         polar(r0, b0, y0, p[0]);
@@ -332,7 +331,7 @@ static void add_cutter(mesh *side, mesh *face, const double *c, const double *w,
     for (int i = 0; i < 3; i++) v[i] /= vl;
     double fc[3] = {c[0] + len * w[0], c[1] + len * w[1], c[2] + len * w[2]};
     for (int k = 0; k < segs; k++) {
-        double t0 = TWO_PI * k / segs, t1 = TWO_PI * (k + 1) / segs;
+        double t0 = DS_TWO_PI * k / segs, t1 = DS_TWO_PI * (k + 1) / segs;
         double n0[3], n1[3], p[4][3];
         for (int i = 0; i < 3; i++) {
             n0[i] = cos(t0) * u[i] + sin(t0) * v[i];
@@ -358,13 +357,13 @@ static void add_spring(mesh *m, double R, double rw, double length, int turns, i
         double cs[2][3], tg[2][3], nr[2][3], bn[2][3];
         double ss[2] = {s0, s1};
         for (int j = 0; j < 2; j++) {
-            double b = TWO_PI * ss[j];
+            double b = DS_TWO_PI * ss[j];
             /* centre line, clipped at the ends so the wire sits on its seats */
             double y = rw + (length - 2 * rw) * ss[j] / turns;
             cs[j][0] = R * cos(b);
             cs[j][1] = y;
             cs[j][2] = R * sin(b);
-            double t[3] = {-R * sin(b) * TWO_PI, pitch, R * cos(b) * TWO_PI};
+            double t[3] = {-R * sin(b) * DS_TWO_PI, pitch, R * cos(b) * DS_TWO_PI};
             double tl = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
             for (int k = 0; k < 3; k++) tg[j][k] = t[k] / tl;
             nr[j][0] = cos(b);
@@ -375,7 +374,7 @@ static void add_spring(mesh *m, double R, double rw, double length, int turns, i
             bn[j][2] = tg[j][0] * nr[j][1] - tg[j][1] * nr[j][0];
         }
         for (int k = 0; k < sides; k++) {
-            double t0 = TWO_PI * k / sides, t1 = TWO_PI * (k + 1) / sides;
+            double t0 = DS_TWO_PI * k / sides, t1 = DS_TWO_PI * (k + 1) / sides;
             double p[4][3], q[4][3];
             double tt[4] = {t0, t0, t1, t1};
             int jj[4] = {0, 1, 1, 0};
@@ -424,13 +423,13 @@ static void build_bit(ds_scene *s, mesh *m, int *mark) {
     int segs = s->segs, n = s->setup.blades;
     double a = s->setup.bit_radius;
     double crown = 0.88 * a;
-    add_cylinder(m, crown, CROWN_Y0, CROWN_Y1, 0, TWO_PI, segs, 1);
-    add_annulus(m, 0, crown, CROWN_Y0, 0, TWO_PI, segs, -1);
+    add_cylinder(m, crown, CROWN_Y0, CROWN_Y1, 0, DS_TWO_PI, segs, 1);
+    add_annulus(m, 0, crown, CROWN_Y0, 0, DS_TWO_PI, segs, -1);
     add_frustum(m, crown, CROWN_Y1, SHANK_R, SHANK_Y0, segs);
-    add_cylinder(m, SHANK_R, SHANK_Y0, SUB_Y0, 0, TWO_PI, segs, 1);
+    add_cylinder(m, SHANK_R, SHANK_Y0, SUB_Y0, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BIT_BODY, 0.35f, 24.0f, 0));
     for (int j = 0; j < n; j++) {
-        double b = TWO_PI * j / n;
+        double b = DS_TWO_PI * j / n;
         double er[3] = {cos(b), 0, sin(b)}, et[3] = {-sin(b), 0, cos(b)};
         double len = a - BLADE_R0;
         double o[3], e0[3], e1[3], e2[3] = {0, BLADE_TOP, 0};
@@ -443,7 +442,7 @@ static void build_bit(ds_scene *s, mesh *m, int *mark) {
     }
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BLADE, 0.35f, 24.0f, 0));
     /* a band on the crown in the colour of the regime */
-    add_cylinder(m, crown + 0.002, CROWN_Y1 - 0.03, CROWN_Y1 - 0.012, 0, TWO_PI, segs, 1);
+    add_cylinder(m, crown + 0.002, CROWN_Y1 - 0.03, CROWN_Y1 - 0.012, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_REGIME, mat(0x2ca02c, 0.2f, 16.0f, 0));
 }
 
@@ -458,7 +457,7 @@ static void build_cutters(ds_scene *s, mesh *m, int *mark) {
     int csegs = s->segs >= 40 ? 8 : 6;
     mesh faces = {0};
     for (int j = 0; j < n; j++) {
-        double b = TWO_PI * j / n;
+        double b = DS_TWO_PI * j / n;
         double er[3] = {cos(b), 0, sin(b)}, et[3] = {-sin(b), 0, cos(b)};
         for (int k = 0; k < per_blade; k++) {
             double r = a - rc - 0.002 - k * (a - BLADE_R0 - 2 * rc) / (per_blade - 1) * 0.95;
@@ -488,35 +487,35 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     collar.pattern[0] = 3.0f; /* stripes: the angle shows */
     if (s->setup.model == DS_MODEL_BENCHMARK) {
         /* no tool: one BHA from the bit up to the collar, turning with the bit */
-        add_cylinder(m, BHA_R, SUB_Y0, HOUSING_TOP, 0, TWO_PI, segs, 1);
-        add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, TWO_PI, segs, -1);
+        add_cylinder(m, BHA_R, SUB_Y0, HOUSING_TOP, 0, DS_TWO_PI, segs, 1);
+        add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, DS_TWO_PI, segs, -1);
         add_frustum(m, BHA_R, HOUSING_TOP, COLLAR_R, COLLAR_Y0, segs);
-        add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, TWO_PI, segs, 1);
+        add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, DS_TWO_PI, segs, 1);
         end_part(s, m, mark, XF_BIT, P_PLAIN, collar);
         return;
     }
     /* lower BHA (below the tool) */
-    add_cylinder(m, BHA_R, SUB_Y0, SUB_Y1, 0, TWO_PI, segs, 1);
-    add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, TWO_PI, segs, -1);
-    add_annulus(m, MANDREL_R, BHA_R, SUB_Y1, 0, TWO_PI, segs, 1);
+    add_cylinder(m, BHA_R, SUB_Y0, SUB_Y1, 0, DS_TWO_PI, segs, 1);
+    add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, DS_TWO_PI, segs, -1);
+    add_annulus(m, MANDREL_R, BHA_R, SUB_Y1, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_PLAIN, collar);
     /* lower tool body: the mandrel with the helical spline */
-    add_cylinder(m, MANDREL_R, SUB_Y1, MANDREL_TOP, 0, TWO_PI, segs, 1);
-    add_annulus(m, 0, MANDREL_R, MANDREL_TOP, 0, TWO_PI, segs, 1);
+    add_cylinder(m, MANDREL_R, SUB_Y1, MANDREL_TOP, 0, DS_TWO_PI, segs, 1);
+    add_annulus(m, 0, MANDREL_R, MANDREL_TOP, 0, DS_TWO_PI, segs, 1);
     material spline = mat(MANDREL, 0.8f, 48.0f, 1);
     spline.pattern[0] = (float)s->setup.helix_lead;
     spline.pattern[1] = SPLINE_STARTS;
     end_part(s, m, mark, XF_BIT, P_PLAIN, spline);
     /* upper tool body: the housing, cut away in front over the window */
     double w0 = s->wedge0 + 0.08, w1 = s->wedge1 - 0.08; /* narrower than the rock's */
-    double rest0 = w1, rest1 = w0 + TWO_PI;
-    int part_segs = (int)ceil(segs * (rest1 - rest0) / TWO_PI);
-    add_cylinder(m, BHA_R, HOUSING_BOT, WINDOW_Y0, 0, TWO_PI, segs, 1);
-    add_cylinder(m, BHA_R, WINDOW_Y1, HOUSING_TOP, 0, TWO_PI, segs, 1);
+    double rest0 = w1, rest1 = w0 + DS_TWO_PI;
+    int part_segs = (int)ceil(segs * (rest1 - rest0) / DS_TWO_PI);
+    add_cylinder(m, BHA_R, HOUSING_BOT, WINDOW_Y0, 0, DS_TWO_PI, segs, 1);
+    add_cylinder(m, BHA_R, WINDOW_Y1, HOUSING_TOP, 0, DS_TWO_PI, segs, 1);
     add_cylinder(m, BHA_R, WINDOW_Y0, WINDOW_Y1, rest0, rest1, part_segs, 1);
-    add_cylinder(m, HOUSING_IN, HOUSING_BOT, WINDOW_Y0, 0, TWO_PI, segs, -1);
+    add_cylinder(m, HOUSING_IN, HOUSING_BOT, WINDOW_Y0, 0, DS_TWO_PI, segs, -1);
     add_cylinder(m, HOUSING_IN, WINDOW_Y0, WINDOW_Y1, rest0, rest1, part_segs, -1);
-    add_annulus(m, HOUSING_IN, BHA_R, HOUSING_BOT, 0, TWO_PI, segs, -1);
+    add_annulus(m, HOUSING_IN, BHA_R, HOUSING_BOT, 0, DS_TWO_PI, segs, -1);
     /* rims of the window */
     add_annulus(m, HOUSING_IN, BHA_R, WINDOW_Y0, w0, w1, 6, 1);
     add_annulus(m, 0, BHA_R, WINDOW_Y1, w0, w1, 6, -1);
@@ -535,7 +534,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     end_part(s, m, mark, XF_HOUSING, P_HOUSING, housing);
     /* collar above the tool */
     add_frustum(m, BHA_R, HOUSING_TOP, COLLAR_R, COLLAR_Y0, segs);
-    add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, TWO_PI, segs, 1);
+    add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_UPPER, P_PLAIN, collar);
     /* the spring between the lower body's top and the seat in the housing */
     add_spring(m, SPRING_R, SPRING_WIRE, WINDOW_Y1 - MANDREL_TOP, SPRING_TURNS,
@@ -587,7 +586,7 @@ static int cmp_angle(const void *a, const void *b) {
  * behind it (freshly cut, low) and +1 just ahead (the step d_n higher). */
 static double surface_y(const ds_scene *s, const ds_scene_state *st, double base, double psi,
                         int side) {
-    double sector = TWO_PI / s->setup.blades;
+    double sector = DS_TWO_PI / s->setup.blades;
     double lam = fmod(st->bit_angle - psi, sector);
     if (lam < 0) lam += sector;
     if (side > 0 && lam < 1e-9) lam = sector;
@@ -610,15 +609,15 @@ static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
     bp[nb++] = w0;
     bp[nb++] = w1;
     for (int j = 0; j < n; j++) {
-        double psi = fmod(st->bit_angle + TWO_PI * j / n - w0, TWO_PI);
-        if (psi < 0) psi += TWO_PI;
+        double psi = fmod(st->bit_angle + DS_TWO_PI * j / n - w0, DS_TWO_PI);
+        if (psi < 0) psi += DS_TWO_PI;
         if (psi > 1e-9 && fabs(psi - (w1 - w0)) > 1e-9) bp[nb++] = w0 + psi;
     }
     qsort(bp, (size_t)nb, sizeof bp[0], cmp_angle);
-    double step = TWO_PI / (n * s->rim_per_sector);
+    double step = DS_TWO_PI / (n * s->rim_per_sector);
     int nr = 0;
     for (int k = 0; k < nb; k++) {
-        double p0 = bp[k], p1 = k + 1 < nb ? bp[k + 1] : w0 + TWO_PI;
+        double p0 = bp[k], p1 = k + 1 < nb ? bp[k + 1] : w0 + DS_TWO_PI;
         if (!rim_push(s, &nr, p0, surface_y(s, st, base, p0, -1))) return 0;
         if (!rim_push(s, &nr, p0, surface_y(s, st, base, p0, +1))) return 0;
         int pieces = (int)ceil((p1 - p0) / step - 1e-9);
@@ -627,7 +626,7 @@ static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
             if (!rim_push(s, &nr, p, surface_y(s, st, base, p, 0))) return 0;
         }
     }
-    if (!rim_push(s, &nr, w0 + TWO_PI, surface_y(s, st, base, w0, -1))) return 0;
+    if (!rim_push(s, &nr, w0 + DS_TWO_PI, surface_y(s, st, base, w0, -1))) return 0;
     for (int i = 0; i + 1 < nr; i++) {
         double mid = 0.5 * (s->rim_psi[i] + s->rim_psi[i + 1]);
         s->rim_in_wedge[i] = mid < w1;
@@ -666,10 +665,10 @@ static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
     }
     /* outer block, its top, the floor of the notch */
     int segs = s->segs;
-    int outer = (int)ceil(segs * (TWO_PI - (w1 - w0)) / TWO_PI);
+    int outer = (int)ceil(segs * (DS_TWO_PI - (w1 - w0)) / DS_TWO_PI);
     for (int i = 0; i < outer; i++) {
-        double b0 = w1 + (w0 + TWO_PI - w1) * i / outer,
-               b1 = w1 + (w0 + TWO_PI - w1) * (i + 1) / outer, p[4][3];
+        double b0 = w1 + (w0 + DS_TWO_PI - w1) * i / outer,
+               b1 = w1 + (w0 + DS_TWO_PI - w1) * (i + 1) / outer, p[4][3];
         double bm = 0.5 * (b0 + b1), out[3] = {cos(bm), 0, sin(bm)};
         polar(ROCK_R, b0, ROCK_BOT, p[0]);
         polar(ROCK_R, b1, ROCK_BOT, p[1]);
@@ -680,7 +679,7 @@ static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
         polar(a, b1, ROCK_TOP, p[1]);
         mesh_flat_quad(m, p[0], p[3], p[2], p[1], up);
     }
-    int notch = (int)ceil(segs * (w1 - w0) / TWO_PI);
+    int notch = (int)ceil(segs * (w1 - w0) / DS_TWO_PI);
     for (int i = 0; i < notch; i++) {
         double b0 = w0 + (w1 - w0) * i / notch, b1 = w0 + (w1 - w0) * (i + 1) / notch, p[4][3];
         polar(a, b0, ROCK_BOT, p[0]);
@@ -763,7 +762,7 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     s->segs = (int)clampd(lod / 12, 20, 56);
     s->rim_per_sector = (int)clampd(2 * s->segs / setup->blades, 4, 32);
     /* camera on the +z side, a little to the left; the cut-away faces it */
-    double cam_psi = 0.5 * PI + 0.45;
+    double cam_psi = 0.5 * DS_PI + 0.45;
     s->wedge0 = cam_psi - 1.2;
     s->wedge1 = cam_psi + 1.2;
 
@@ -857,13 +856,13 @@ void ds_scene_free(ds_scene *s) {
 /* Camera framing the string from the rock block to the collar. */
 static void set_camera(ds_scene *s, int w, int h) {
     double aspect = (double)w / h;
-    double fovy = 24.0 * PI / 180.0;
+    double fovy = 24.0 * DS_PI / 180.0;
     double y_lo = ROCK_BOT - 0.02, y_hi = COLLAR_Y1 + 0.02;
     double half_h = 0.5 * (y_hi - y_lo), half_w = ROCK_R + 0.03;
     /* the labels take the margins: fit the width in the middle 62 % */
     double need = fmax(half_h / tan(0.5 * fovy), half_w / (0.62 * tan(0.5 * fovy) * aspect));
     double dist = need * 1.06 + ROCK_R;
-    double el = 24.0 * PI / 180.0, az = 0.5 * PI + 0.45;
+    double el = 24.0 * DS_PI / 180.0, az = 0.5 * DS_PI + 0.45;
     double at[3] = {0, 0.5 * (y_lo + y_hi) - 0.02, 0};
     double eye[3] = {dist * cos(el) * cos(az), at[1] + dist * sin(el), dist * cos(el) * sin(az)};
     float v[16], p[16];
@@ -924,7 +923,7 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error 
         material m = p->mat;
         float pattern[4];
         memcpy(pattern, m.pattern, sizeof pattern);
-        if (p->kind == P_HOUSING) pattern[1] = (float)fmod(st->bha_angle, TWO_PI);
+        if (p->kind == P_HOUSING) pattern[1] = (float)fmod(st->bha_angle, DS_TWO_PI);
         if (p->kind == P_REGIME) {
             m.color[0] = rc.r;
             m.color[1] = rc.g;
@@ -1022,25 +1021,25 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     /* the regime badge, top left: BADGE px in, bfs high text */
     const float BADGE = 8, bfs = fs * 1.15f, badge_h = 1.7f * bfs;
     const ds_rgba ink = ds_rgb_hex(0x1d2733, 1), lead = ds_rgb_hex(0x1d2733, 0.75f);
-    const double az = 0.5 * PI + 0.45;
+    const double az = 0.5 * DS_PI + 0.45;
     const double a = s->setup.bit_radius;
     char blades[64];
     snprintf(blades, sizeof blades, "PDC bit, %d blades", s->setup.blades);
     const label tool[] = {
         {"drill collar", COLLAR_R, 0, 1.2, 1.2 - COLLAR_Y0, 2, 0},
         {"antistall tool: upper body", BHA_R, 0, 0.57, 0, 2, 0},
-        {"spring (K_b)", SPRING_R + SPRING_WIRE, -PI / 2 + 0.25, 0.9, 0, 2, 1},
+        {"spring (K_b)", SPRING_R + SPRING_WIRE, -DS_PI / 2 + 0.25, 0.9, 0, 2, 1},
         {"helical spline, lower body", MANDREL_R, 0, 0.5 * (SUB_Y1 + HOUSING_BOT), 0, 1, 1},
         {"lower BHA (shortened)", BHA_R, 0, 0.31, 0, 1, 0},
         {blades, 0.88 * a, 0, 0.13, 0, 1, 0},
-        {"bottomhole: a step d_n per blade", 0.6 * a, -PI / 2 - 0.3, 0.0, 0, 1, 1},
+        {"bottomhole: a step d_n per blade", 0.6 * a, -DS_PI / 2 - 0.3, 0.0, 0, 1, 1},
         {"rock, cut away", ROCK_R, -0.2, -0.12, 0, 0, 1},
     };
     const label bench[] = {
         {"drill collar", COLLAR_R, 0, 1.2, 1.2 - COLLAR_Y0, 1, 0},
         {"BHA: no tool (benchmark)", BHA_R, 0, 0.7, 0, 1, 0},
         {blades, 0.88 * a, 0, 0.13, 0, 1, 0},
-        {"bottomhole: a step d_n per blade", 0.6 * a, -PI / 2 - 0.3, 0.0, 0, 1, 1},
+        {"bottomhole: a step d_n per blade", 0.6 * a, -DS_PI / 2 - 0.3, 0.0, 0, 1, 1},
         {"rock, cut away", ROCK_R, -0.2, -0.12, 0, 0, 1},
     };
     int is_tool = s->setup.model == DS_MODEL_TOOL;
@@ -1052,7 +1051,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     for (int i = 0; i < n_lab; i++) {
         const label *l = &lab[i];
         /* silhouettes: left at az + pi/2, right at az - pi/2 */
-        double psi = (l->right ? az - 0.5 * PI : az + 0.5 * PI) + (l->right ? -1 : 1) * l->psi_off;
+        double psi = (l->right ? az - 0.5 * DS_PI : az + 0.5 * DS_PI) + (l->right ? -1 : 1) * l->psi_off;
         double y = l->y + (l->moves == 1 ? L.bit_offset : l->moves == 2 ? L.upper_offset : 0.0);
         if (l->moves == 1 && l->y < 0.01 && l->r < a) y = surface_y(s, st, L.bit_offset, psi, 0);
         float px, py;

@@ -1,14 +1,14 @@
 /* ds_shader: shader sources (embedded or DRILLSCOPE_SHADER_DIR) and programs. */
-#include "drillscope/ds_shader.h"
+#include "ds_shader.h"
 
-#include "drillscope/ds_file.h"
+#include "ds_file.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "render/gl_impl.h"
+#include "gl_impl.h"
 
 static char *dup_str(const char *s) {
     size_t n = strlen(s) + 1;

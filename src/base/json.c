@@ -1,0 +1,87 @@
+/* ds_json: indentation, commas and escaping for the JSON writer. */
+#include "ds_json.h"
+
+#include <math.h>
+
+void ds_json_init(ds_json *j, FILE *fp) {
+    j->fp = fp;
+    j->depth = 0;
+    j->count[0] = 0;
+}
+
+static void member(ds_json *j, const char *key) {
+    if (j->depth > 0) {
+        fputs(j->count[j->depth] ? ",\n" : "\n", j->fp);
+        for (int i = 0; i < j->depth; i++) fputs("  ", j->fp);
+    }
+    j->count[j->depth]++;
+    if (key) {
+        ds_json_write_string(j->fp, key);
+        fputs(": ", j->fp);
+    }
+}
+
+static void open_level(ds_json *j, const char *key, char bracket) {
+    member(j, key);
+    fputc(bracket, j->fp);
+    if (j->depth + 1 < DS_JSON_MAX_DEPTH) j->depth++;
+    j->count[j->depth] = 0;
+}
+
+static void close_level(ds_json *j, char bracket) {
+    int had = j->count[j->depth];
+    if (j->depth > 0) j->depth--;
+    if (had) {
+        fputc('\n', j->fp);
+        for (int i = 0; i < j->depth; i++) fputs("  ", j->fp);
+    }
+    fputc(bracket, j->fp);
+    if (j->depth == 0) fputc('\n', j->fp);
+}
+
+void ds_json_begin_object(ds_json *j, const char *key) { open_level(j, key, '{'); }
+void ds_json_end_object(ds_json *j) { close_level(j, '}'); }
+void ds_json_begin_array(ds_json *j, const char *key) { open_level(j, key, '['); }
+void ds_json_end_array(ds_json *j) { close_level(j, ']'); }
+
+void ds_json_number(ds_json *j, const char *key, double v) {
+    member(j, key);
+    if (isfinite(v))
+        fprintf(j->fp, "%.17g", v);
+    else
+        fputs("null", j->fp);
+}
+
+void ds_json_integer(ds_json *j, const char *key, long long v) {
+    member(j, key);
+    fprintf(j->fp, "%lld", v);
+}
+
+void ds_json_string(ds_json *j, const char *key, const char *s) {
+    member(j, key);
+    ds_json_write_string(j->fp, s);
+}
+
+void ds_json_bool(ds_json *j, const char *key, int v) {
+    member(j, key);
+    fputs(v ? "true" : "false", j->fp);
+}
+
+void ds_json_write_string(FILE *fp, const char *s) {
+    fputc('"', fp);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        switch (*p) {
+        case '"': fputs("\\\"", fp); break;
+        case '\\': fputs("\\\\", fp); break;
+        case '\n': fputs("\\n", fp); break;
+        case '\t': fputs("\\t", fp); break;
+        case '\r': fputs("\\r", fp); break;
+        default:
+            if (*p < 0x20)
+                fprintf(fp, "\\u%04x", *p);
+            else
+                fputc(*p, fp);
+        }
+    }
+    fputc('"', fp);
+}

@@ -1,0 +1,40 @@
+/* ds_bench: the speed figures `drillscope bench` prints.  They are printed,
+ * never asserted (machines are shared and noisy); docs/performance.md keeps
+ * the measurements with their dates. */
+#ifndef DS_BENCH_H
+#define DS_BENCH_H
+
+#include <stdio.h>
+
+#include "drillscope/ds_config.h"
+#include "drillscope/ds_error.h"
+
+/* Integrator cost per step of both models (bm_50 and ast_50 of cfg), in
+ * their limit cycles and on their nominal solutions, then the wall time of
+ * every scenario of cfg and how far its averages move when the step is
+ * halved.  Best of several runs on one core.  DS_OK or the first error. */
+int ds_bench_simulation(const ds_config *cfg, const char *config_name, FILE *out,
+                        ds_error *err);
+
+/* Renders a 1280x720 four-panel plot figure (22,000-point series min/max
+ * decimated to 2 points per pixel column, axes, dashed grids, ~100 labels)
+ * through ds_gl + ds_canvas, and prints one line per figure to out:
+ * milliseconds per frame for building the geometry, for render + readback,
+ * with PNG writing, and per PNG encode for several encoder settings.  The
+ * last figure is kept as $TMPDIR/drillscope-bench-figure.png (or /tmp) for a
+ * look.  Returns DS_OK or the first error (DS_ERR_GL without a context). */
+int ds_bench_render_base(FILE *out, ds_error *err);
+
+/* A 1280x720 four-panel figure of 22,000-point series (two series per
+ * panel, legend, shading, labels) built, rendered and written as PNG
+ * repeatedly; prints medians in ms of build, render + readback, PNG write
+ * and total per figure, and PNG encode alone.  Keeps the last figure as
+ * $TMPDIR/drillscope-bench-plot.png (or /tmp). */
+int ds_bench_plot(FILE *out, ds_error *err);
+
+/* Composite 1280x720 frames per second with PNG writing (Appendix B tool
+ * model at 50 rev/min, into a temporary directory), for 100 and 300 frames,
+ * and the peak RSS growth between the two runs. */
+int ds_bench_animation(FILE *out, ds_error *err);
+
+#endif

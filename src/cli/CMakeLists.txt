@@ -1,0 +1,4 @@
+# cli: the drillscope program: subcommands, progress, exit codes.
+ds_layer(cli DEPENDS bench report
+  SOURCES main.c common.c cmd_params.c cmd_simulate.c cmd_keys.c cmd_bench.c cmd_animate.c
+          cmd_report.c progress.c cmd_plot.c)

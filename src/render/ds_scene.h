@@ -1,0 +1,103 @@
+/* ds_scene: the 3-D bottomhole assembly (drill collar, antistall tool with
+ * its helical spline and spring, lower BHA, PDC bit, rock with the
+ * bottomhole staircase and a cut-away), shaded, lit and drawn into a
+ * viewport of the current framebuffer.
+ *
+ * Scene units are metres, y up, origin on the axis at the nominal bit face;
+ * the frame follows the nominal motion V_0 t, so only perturbations move
+ * things vertically.  Lengths along the string are shortened (the lower BHA
+ * is 44.6 m long); radii are true.  Two stated exaggeration factors make
+ * sub-millimetre motion visible: one for the bit's axial motion and the rock
+ * relief, one for the tool contraction (tens of mm).  Angles are true.
+ *
+ * Static meshes are built once at create (level of detail from the viewport
+ * size); per frame only transforms change, plus the small rock mesh rebuilt
+ * from the profile.  Needs a current GL 3.3 context for create, draw, free. */
+#ifndef DS_SCENE_H
+#define DS_SCENE_H
+
+#include "ds_canvas.h"
+#include "drillscope/ds_error.h"
+#include "drillscope/ds_params.h"
+#include "drillscope/ds_sim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ds_scene_setup {
+    ds_model_kind model;        /* benchmark: no tool drawn */
+    int blades;                 /* n, 1..64 */
+    double bit_radius;          /* a [m] (drawn true) */
+    double nominal_contraction; /* U_0 - U_b0 [m], for the labels */
+    double helix_lead;          /* p = 2 pi alpha [m]: the spline is drawn with it */
+    double axial_exaggeration;  /* bit axial motion and rock relief drawn this many times */
+    double tool_exaggeration;   /* tool contraction drawn this many times */
+    int width, height;          /* viewport size [px]: chooses the level of detail */
+} ds_scene_setup;
+
+/* What one frame shows (physical units, as ds_sample). */
+typedef struct ds_scene_state {
+    double bit_angle, bha_angle; /* Phi_b, Phi [rad] */
+    double bit_depth;            /* U_b - U_b0(t) [m], down positive */
+    double tool_contraction;     /* (U - U_b) - (U_0 - U_b0) [m] */
+    double doc;                  /* d_n [m] */
+    ds_regime regime;
+    /* Rock depth relative to the bit over the last 2 pi/n of bit rotation,
+     * oldest first (ds_sim_profile with span 2 pi/n) [m]; NULL: flat. */
+    const double *profile;
+    int n_profile;
+} ds_scene_state;
+
+/* Where the parts are for a state, in scene units: what the picture shows
+ * (tests measure the drawn contraction here). */
+typedef struct ds_scene_layout {
+    double bit_offset;       /* vertical offset of the bit and lower body [m] */
+    double upper_offset;     /* vertical offset of the upper body and collar [m] */
+    double housing_bottom;   /* y of the upper body's lower end [m] */
+    double mandrel_shoulder; /* y of the lower body's shoulder [m] */
+    double exposed_spline;   /* housing_bottom - mandrel_shoulder [m] (0 without tool) */
+    double spring_length;    /* [m] (0 without tool) */
+    int clamped;             /* 1: the exaggerated contraction exceeded the drawn travel */
+} ds_scene_layout;
+
+typedef struct ds_scene ds_scene;
+
+/* Compiles the shaders and builds the static meshes.  *out owned by the
+ * caller (ds_scene_free).  DS_ERR_RANGE for a bad setup, DS_ERR_GL,
+ * DS_ERR_NOMEM. */
+int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err);
+void ds_scene_free(ds_scene *s); /* NULL ok; the creating context must be current */
+
+/* Pure geometry: no GL. */
+void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_layout *out);
+
+/* Draws the scene over the whole bound target of w x h pixels (a frame
+ * gives it a multisampled layer of its own): background, depth cleared,
+ * depth test on while drawing.  Leaves the viewport on the target, the
+ * depth test and the scissor off, as ds_canvas expects.  DS_ERR_GL. */
+int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
+
+/* Annotations drawn with the canvas over the last ds_scene_draw target (in
+ * its pixels, origin top-left; a canvas transform places them elsewhere):
+ * part labels with leader lines, the regime badge, and the scale bars that
+ * state both exaggeration factors. */
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c,
+                       float top_clear);
+/* (top_clear: part labels stay below this many pixels from the view's top,
+ * to keep clear of what is drawn there, such as a caption box; 0: none) */
+
+/* Pixel position (top-left origin) of scene point (x, y, z) in the last
+ * drawn rectangle; 0 if behind the camera. */
+int ds_scene_project(const ds_scene *s, double x, double y, double z, float *px, float *py);
+
+/* Triangles drawn per frame (static + rock). */
+int ds_scene_triangles(const ds_scene *s);
+
+/* Colour that stands for a regime everywhere (scene badge, charts). */
+ds_rgba ds_regime_color(ds_regime r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,6 @@
+# report: what drillscope writes: run figures, the animation pipeline,
+# results, the paper report (tasks, parts, merge, summary, gallery).
+ds_layer(report DEPENDS base core config image render
+  SOURCES results.c figures.c animate.c report.c report_summary.c report_html.c
+          report_figures.c
+  PRIVATE_LIBS Threads::Threads)

@@ -1,0 +1,77 @@
+/* ds_animate: the animation frame loop.
+ *
+ * Runs one scenario's simulation forward and, at video frame k = 1, 2, ...,
+ * shows simulated time t_k = from + (k - 1) speed / fps (speed: simulated
+ * seconds per video second, below 1 slow motion, above 1 time lapse).  Each
+ * composite frame (ds_frame) is rendered on the calling thread and handed
+ * through a bounded queue to encoder threads that write
+ * DIR/frame_00001.png, ...; DIR/frames.csv gives each frame's time and
+ * state.  Memory is flat in the number of frames: a fixed number of image
+ * buffers and a trailing window of samples.  Frames already written stay
+ * when a run stops early (the result says why). */
+#ifndef DS_ANIMATE_H
+#define DS_ANIMATE_H
+
+#include "drillscope/ds_config.h"
+#include "drillscope/ds_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Requests for more frames than this are refused before anything is
+ * written (at 1280x720 a frame is ~0.2 MB). */
+#define DS_ANIMATE_MAX_FRAMES 1000000
+
+typedef struct ds_animate_options {
+    const char *out_dir;        /* created if missing */
+    double from, to;            /* simulated interval [s]; to < 0: the run's duration */
+    double fps;                 /* video frames per second */
+    double speed;               /* simulated seconds per video second */
+    int width, height;          /* frame size [px] */
+    double axial_exaggeration;  /* bit axial motion and rock relief */
+    double tool_exaggeration;   /* tool contraction */
+    double window;              /* strip charts' trailing window [s] */
+    double trail;               /* E-S trail [s] */
+    int captions;               /* 1: teaching captions (ds_frame_setup.captions) */
+    int encoders;               /* PNG encoder threads (>= 1) */
+    int first, last;            /* write only frames first..last (1-based; 0: from the
+                                   first / to the last); the frames before are still
+                                   simulated at their times, so a range renders exactly
+                                   what the whole sequence would (shards, resumes) */
+    const char *csv_path;       /* the frames' CSV (NULL: DIR/frames.csv) */
+    const volatile int *cancel; /* nonzero stops after the current frame (may be NULL) */
+    /* called after each frame is queued (may be NULL) */
+    void (*progress)(int frame, int total, double t, void *user);
+    void *progress_user;
+} ds_animate_options;
+
+/* Options from a scenario's [animation] settings (out_dir NULL, no
+ * progress, no cancel, one encoder thread). */
+void ds_animate_options_from(const ds_animation_settings *a, ds_animate_options *o);
+
+typedef struct ds_animate_result {
+    int frames;          /* frames written */
+    int total;           /* frames requested */
+    double seconds;      /* wall time */
+    int status;          /* DS_OK or the DS_STOP_* code that ended the simulation */
+    char message[512];   /* why it stopped early, if status != DS_OK */
+} ds_animate_result;
+
+/* Number of frames for [from, to] at fps and speed: every t_k <= to. */
+int ds_animate_frame_count(double from, double to, double fps, double speed);
+/* Simulated time of frame k (1-based). */
+double ds_animate_frame_time(double from, double fps, double speed, int k);
+
+/* Renders the frames.  The scenario must be resolved.  Returns DS_OK (see
+ * result->status for a simulation that left the model's domain),
+ * DS_ERR_RANGE for bad options, DS_ERR_GL, DS_ERR_IO, DS_ERR_NOMEM, or
+ * DS_STOP_INTERRUPTED when cancelled. */
+int ds_animate_run(const ds_scenario *s, const ds_animate_options *o, ds_animate_result *result,
+                   ds_error *err);
+
+
+#ifdef __cplusplus
+}
+#endif
+#endif
