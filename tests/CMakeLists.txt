@@ -13,3 +13,18 @@ endfunction()
 foreach(area core config font render plot cli animate)
   include(${CMAKE_CURRENT_LIST_DIR}/${area}_tests.cmake OPTIONAL)
 endforeach()
+
+# The layering: every include points down the layers' link graph, no cycle;
+# the two fixtures show that an upward include and a cycle are caught.
+add_test(NAME check_layers COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_LIST_DIR}/layers/check_layers.cmake)
+add_test(NAME check_layers_catches_upward COMMAND ${CMAKE_COMMAND}
+         -DROOT=${CMAKE_CURRENT_LIST_DIR}/layers/upward -P ${CMAKE_CURRENT_LIST_DIR}/layers/check_layers.cmake)
+set_tests_properties(check_layers_catches_upward PROPERTIES PASS_REGULAR_EXPRESSION
+  "src/base/low.c: includes \"ds_high.h\" of layer core, which base does not link")
+add_test(NAME check_layers_catches_cycle COMMAND ${CMAKE_COMMAND}
+         -DROOT=${CMAKE_CURRENT_LIST_DIR}/layers/cycle -P ${CMAKE_CURRENT_LIST_DIR}/layers/check_layers.cmake)
+set_tests_properties(check_layers_catches_cycle PROPERTIES PASS_REGULAR_EXPRESSION
+  "link graph has a cycle among: a;b")
+set_tests_properties(check_layers check_layers_catches_upward check_layers_catches_cycle
+                     PROPERTIES LABELS unit)

@@ -34,7 +34,15 @@ typedef struct ds_cli_common {
  * (message printed). */
 int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const char *command);
 
-/* Loads the config and resolves the scenario; prints the error and returns
+enum { DS_CLI_PATH_MAX = 4096 };
+
+/* The configuration file a CONFIG argument names: the path itself when it
+ * exists or contains a '/', otherwise the installed share/drillscope/NAME.
+ * Fills path (DS_CLI_PATH_MAX bytes) and returns 0; prints an error saying
+ * where it looked and returns DS_EXIT_USAGE when it is nowhere. */
+int ds_cli_find_config(const char *name, char *path);
+
+/* Loads the config (found by ds_cli_find_config) and resolves the scenario; prints the error and returns
  * the exit code on failure (0 on success). */
 int ds_cli_load_scenario(const ds_cli_common *c, ds_scenario *out);
 

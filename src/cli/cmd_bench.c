@@ -3,6 +3,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "ds_bench.h"
@@ -11,13 +12,15 @@ static void help(void) {
     printf("usage: drillscope bench [CONFIG] [--no-render]\n\n"
            "Prints nanoseconds per integrator step for both models, in their stick/slip\n"
            "limit cycles and on their nominal solutions (where no switch occurs), the wall\n"
-           "time of every scenario in CONFIG (default configs/paper.ini), how far the\n"
+           "time of every scenario in CONFIG (default: configs/paper.ini here, else the\n"
+           "installed paper.ini), how far the\n"
            "averages of ast_50 move when the step is halved, and the rendering figures (PNG\n"
            "encode, canvas figure).  Timings are the best of several runs on one core.\n");
 }
 
 int ds_cmd_bench(int argc, char **argv) {
-    const char *config = "configs/paper.ini";
+    /* a source checkout's configuration, else the installed one */
+    const char *config = access("configs/paper.ini", R_OK) == 0 ? "configs/paper.ini" : "paper.ini";
     int render = 1;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
@@ -32,13 +35,15 @@ int ds_cmd_bench(int argc, char **argv) {
             return DS_EXIT_USAGE;
         }
     }
+    char config_path[DS_CLI_PATH_MAX];
+    if (ds_cli_find_config(config, config_path) != 0) return DS_EXIT_USAGE;
     ds_config *cfg = NULL;
     ds_error err;
-    if (ds_config_load(config, &cfg, &err) != DS_OK) {
+    if (ds_config_load(config_path, &cfg, &err) != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
         return DS_EXIT_USAGE;
     }
-    int rc = ds_bench_simulation(cfg, config, stdout, &err);
+    int rc = ds_bench_simulation(cfg, config_path, stdout, &err);
     ds_config_free(cfg);
     if (rc != DS_OK) {
         fprintf(stderr, "bench: %s\n", err.message);

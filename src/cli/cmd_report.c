@@ -108,7 +108,9 @@ int ds_cmd_report(int argc, char **argv) {
             return DS_EXIT_USAGE;
         }
     }
-    opt.config_path = c.config;
+    char config_path[DS_CLI_PATH_MAX];
+    if (ds_cli_find_config(c.config, config_path) != 0) return DS_EXIT_USAGE;
+    opt.config_path = config_path;
     opt.sets = c.sets;
     opt.n_sets = c.n_sets;
     ds_progress prog;

@@ -4,6 +4,8 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -71,10 +73,48 @@ int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const cha
     return 0;
 }
 
+/* The installed configurations: beside the program (PREFIX/bin/../share/drillscope,
+ * so a relocated install finds its own), then where CMake installed them. */
+static int data_dirs(char dirs[2][DS_CLI_PATH_MAX]) {
+    int n = 0;
+    char exe[DS_CLI_PATH_MAX];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len > 0) {
+        exe[len] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash) {
+            *slash = '\0';
+            int w = snprintf(dirs[n], DS_CLI_PATH_MAX, "%s/../share/drillscope", exe);
+            if (w > 0 && w < DS_CLI_PATH_MAX) n++;
+        }
+    }
+    snprintf(dirs[n++], DS_CLI_PATH_MAX, "%s", DS_INSTALL_DATADIR);
+    return n;
+}
+
+int ds_cli_find_config(const char *name, char *path) {
+    struct stat st;
+    if (stat(name, &st) == 0 || strchr(name, '/')) {
+        snprintf(path, DS_CLI_PATH_MAX, "%s", name);
+        return 0;
+    }
+    char dirs[2][DS_CLI_PATH_MAX];
+    int n = data_dirs(dirs);
+    for (int i = 0; i < n; i++) {
+        int w = snprintf(path, DS_CLI_PATH_MAX, "%s/%s", dirs[i], name);
+        if (w > 0 && w < DS_CLI_PATH_MAX && stat(path, &st) == 0) return 0;
+    }
+    fprintf(stderr, "%s: no such file (looked in the current directory, %s%s%s)\n", name,
+            dirs[0], n > 1 ? " and " : "", n > 1 ? dirs[1] : "");
+    return DS_EXIT_USAGE;
+}
+
 int ds_cli_load_scenario(const ds_cli_common *c, ds_scenario *out) {
     ds_config *cfg = NULL;
     ds_error err;
-    int rc = ds_config_load(c->config, &cfg, &err);
+    char path[DS_CLI_PATH_MAX];
+    if (ds_cli_find_config(c->config, path) != 0) return DS_EXIT_USAGE;
+    int rc = ds_config_load(path, &cfg, &err);
     if (rc == DS_OK) rc = ds_config_resolve(cfg, c->scenario, c->sets, c->n_sets, out, &err);
     ds_config_free(cfg);
     if (rc != DS_OK) {

@@ -1,0 +1,1 @@
+ds_layer(a DEPENDS b SOURCES a.c)

@@ -1,0 +1,1 @@
+ds_layer(b DEPENDS a SOURCES b.c)

@@ -1,0 +1,1 @@
+#include "ds_a.h"

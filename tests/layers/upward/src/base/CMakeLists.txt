@@ -1,0 +1,1 @@
+ds_layer(base SOURCES low.c)

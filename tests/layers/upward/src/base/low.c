@@ -1,0 +1,1 @@
+#include "ds_high.h"

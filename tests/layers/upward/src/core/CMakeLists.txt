@@ -1,0 +1,1 @@
+ds_layer(core DEPENDS base SOURCES high.c)

@@ -1,0 +1,1 @@
+/* a header of the upper layer */
