@@ -1,6 +1,6 @@
 /* The integrator against an independent solution of the same equations: the
  * classical Runge-Kutta method at a step 32 to 64 times finer than the
- * finest compared, written here from MODEL.md (Eqs. 21-23 for the tool, A-1 and
+ * finest compared, written here from docs/model.md (Eqs. 21-23 for the tool, A-1 and
  * A-2 for the benchmark) with its own history, its own solve of the delay
  * equation theta(tau) - theta(tau_d) = 2 pi / n, and its own regimes
  * (drilling g = 0, lift-off g = 1, axial stick u_b'' = 0 with g from the

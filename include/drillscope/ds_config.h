@@ -30,8 +30,6 @@ extern "C" {
 
 typedef struct ds_config ds_config;
 
-/* One resolved scenario: everything a run needs.  New settings (animation,
- * report) become fields here plus rows in the key table. */
 /* What `drillscope report` sweeps and reads off ([report] keys). */
 typedef struct ds_report_settings {
     double sweep_from, sweep_to; /* prescribed ROP range of the V_0 sweeps [m/s] */
@@ -62,6 +60,8 @@ typedef struct ds_animation_settings {
  * 1280x720, exaggerations 50 and 5, a 10 s window and a 3 s trail. */
 void ds_animation_settings_defaults(ds_animation_settings *a);
 
+/* One resolved scenario: everything a run needs.  New settings (animation,
+ * report) become fields here plus rows in the key table. */
 typedef struct ds_scenario {
     char name[64];         /* "" for the base configuration */
     char description[256];

@@ -1,5 +1,5 @@
 /* ds_sim: one simulation of the benchmark or antistall-tool drillstring model
- * (MODEL.md sections 4-5): a delay-differential inclusion with a
+ * (docs/model.md sections 4-5): a delay-differential inclusion with a
  * state-dependent delay, set-valued wearflat contact and four regimes.
  *
  * Life cycle (after SUNDIALS' CVodeCreate/CVodeFree): ds_sim_create with

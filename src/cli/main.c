@@ -50,10 +50,8 @@ int main(int argc, char **argv) {
     signal(SIGXFSZ, SIG_IGN);
     /* Every frame and figure frees and reallocates the same multi-megabyte
      * buffers (llvmpipe's vertex storage, PNG data).  Above glibc's mmap
-     * threshold each one would come back as fresh pages, and a page fault
-     * costs ~10 us on these VMs: ~430 faults, ~5 ms per 1280x720 figure
-     * (perf stat -e page-faults).  Keeping such blocks in the heap reuses
-     * them. */
+     * threshold each one would come back as fresh pages, page-faulted in
+     * again on every image.  Keeping such blocks in the heap reuses them. */
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     if (argc < 2) {

@@ -1,4 +1,4 @@
-/* model: the benchmark and antistall-tool equations (MODEL.md sections 4-5)
+/* model: the benchmark and antistall-tool equations (docs/model.md sections 4-5)
  * written as one linear system per regime.
  *
  * Coordinates q (dimensionless perturbations): benchmark (u, phi), tool

@@ -12,16 +12,11 @@
  *    cost no accuracy and impose no step limit, so the step is set by how
  *    smooth the delayed input is, i.e. by the delay, not by the stiffest mode;
  *  - a step is one 6x6 matrix-vector product and one history lookup,
- *    against four right-hand sides and four lookups for RK4.  Measured
- *    (ast_50, bm_50): ~602 and ~477 instructions per step (callgrind, AVX2
- *    step), ~57 and ~40 ns per step in their limit cycles and ~39 and ~35
- *    ns on their nominal solutions, where nothing switches (`drillscope
- *    bench` on a shared 2-core AMD EPYC VM), history and averages
- *    included.  The step is bound by its instruction count more than by
- *    its chain of dependent operations (predicted angle -> delay lookup ->
- *    corrector -> next step, written with short sums: ~70 cycles by the
- *    operations' latencies): stepping two simulations alternately on one
- *    core, which doubles the independent work in flight, gained 6 %;
+ *    against four right-hand sides and four lookups for RK4.  The step is
+ *    bound by its instruction count more than by its chain of dependent
+ *    operations (predicted angle -> delay lookup -> corrector -> next
+ *    step, written with short sums), so fewer instructions is what makes
+ *    it faster (docs/performance.md has the costs);
  *  - it is third order (local error O(h^4) from the quadratic input), which
  *    the convergence test measures.
  * Switches (stick, slip, lift-off, landing, torsional stick and slip, bit
@@ -822,8 +817,8 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
 
 /* One instance of the step per model and regime, compiled twice: for any
  * x86-64 and with AVX2 limited to 128-bit vectors (three-operand forms,
- * ~13 % fewer instructions; 256-bit vectors measured ~10 ns per step
- * slower on the shared VM, whose CPU lowers its clock for them).  Both
+ * fewer instructions; 256-bit vectors were slower, as the CPU lowers its
+ * clock for them).  Both
  * round identically: the same operations in the same order, no
  * contraction into fused multiply-adds (AVX2 does not imply FMA, and sim.c
  * is built with -ffp-contract=off); test_step_isa compares them bit for

@@ -2,17 +2,15 @@
  * RGB8 image, each led by PNG filter byte 0 (none).
  *
  * Why not zlib's deflate: drillscope's images are plots and rendered
- * frames, large flat areas with edges, and on them zlib at level 1 spends
- * ~2.7 ns per byte hashing every position (7-8 ms per 1280x720 figure).
- * Here the only match candidates are the pixel to the left (distance 3:
+ * frames, large flat areas with edges, and on them zlib spends most of its
+ * time hashing every position.  Here the only match candidates are the pixel to the left (distance 3:
  * runs of one colour) and the pixel above (distance = one scanline: rows
  * that repeat, vertical lines), compared eight bytes at a time, so a flat
  * area costs a compare per 258 bytes and nothing is hashed.  Each block of
  * symbols gets its own dynamic Huffman codes, so the literals of
- * anti-aliased edges and shading still compress.  Against zlib level 1 on
- * the report's images: the dense time-series figures come out up to 22 %
- * smaller, the animation frames 6 % and the text-only table 26 % larger
- * (zlib finds the repeated glyphs), in a quarter of the time or less. */
+ * anti-aliased edges and shading still compress.  Dense figures come out
+ * smaller than zlib's, text-only ones larger (zlib finds the repeated
+ * glyphs), in a fraction of the time: docs/performance.md has the figures. */
 #define _GNU_SOURCE /* sched_getcpu, CPU sets, pthread_attr_setaffinity_np */
 #include "deflate.h"
 
@@ -304,9 +302,8 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
     /* Then every symbol is one write of at most 48 bits from one table
      * (literals at 0..255, a match of length l from candidate k at 256 +
      * 2 (l - 3) + k), stored eight bytes at a time: no branch on the kind
-     * of symbol, which the rows' mix of literals and matches mispredicted
-     * (one thread encoded the bench figure in 1.93 ms, against 2.26 ms with
-     * that branch).  The room reserved above covers the eight-byte stores'
+     * of symbol, which the rows' mix of literals and matches mispredicts.
+     * The room reserved above covers the eight-byte stores'
      * overhang. */
     enum { N_SYM = 256 + 2 * (MAX_MATCH - MIN_MATCH + 1) };
     uint64_t sym_bits[N_SYM];
@@ -508,9 +505,8 @@ static void *band_thread(void *arg) {
 
 /* Starts a band's thread on the CPUs other than this thread's, where it can
  * run at once.  Left to itself, Linux starts a new thread on its creator's
- * CPU; on the shared VMs drillscope is measured on (whose kernel packs
- * threads onto few virtual CPUs) the band thread then waited 0.3-2 ms for
- * this one to finish its own bands, and two threads took as long as one.
+ * CPU, where it waits for this one to finish its own bands, and two
+ * threads take as long as one.
  * Returns 1 when the thread started. */
 static int start_elsewhere(pthread_t *t, void *(*fn)(void *), void *arg) {
 #if defined(__linux__)

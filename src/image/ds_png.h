@@ -50,7 +50,8 @@ typedef struct ds_png_options {
     const char *config_text;  /* "Config": its text */
 } ds_png_options;
 
-/* Fast defaults (see ds_png.c for the measurements behind them). */
+/* Fast defaults: the own encoder on one thread per CPU (docs/performance.md
+ * gives the measurements behind them). */
 ds_png_options ds_png_options_default(void);
 
 /* Writes width x height RGB8 pixels, rows top-down with `stride` bytes

@@ -1,14 +1,11 @@
 #define _POSIX_C_SOURCE 200809L
 /* ds_png: libpng writer and reader.
  *
- * The image data is compressed by drillscope's own deflate (io/deflate.c)
+ * The image data is compressed by drillscope's own deflate (deflate.c)
  * unless the options ask for zlib; libpng writes the signature, IHDR and
- * text chunks and frames the IDAT and IEND chunks either way.  Measured on
- * a 1280x720 plot figure (`drillscope bench`, 2 cores): the own encoder
- * takes ~1.9 ms on one thread, 1.5-2.5 ms on two (203 KiB); zlib level 1
- * with filter NONE 7-8 ms (178 KiB) and libpng's defaults (level 6,
- * adaptive filters) ~34 ms (171 KiB).  With zlib, NONE beat SUB on flat plot
- * backgrounds in both time and size.
+ * text chunks and frames the IDAT and IEND chunks either way.  With zlib,
+ * filter NONE beats SUB on flat plot backgrounds in both time and size
+ * (docs/performance.md compares the encoders).
  *
  * libpng reports errors by longjmp: every object a longjmp can skip is either
  * created before setjmp and unchanged after it, or volatile. */

@@ -269,9 +269,8 @@ static void rgba_rows_to_rgb_scalar(const unsigned char *rgba, int w, int h, uns
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <tmmintrin.h>
 /* The same with SSSE3: 16 pixels per iteration, each 4 shuffled to 12
- * bytes and joined into three 16-byte stores (0.3 ms against the scalar
- * loop's 0.5 ms per 1280x720 image on the shared VM, perf samples; memory
- * bandwidth bounds both). */
+ * bytes and joined into three 16-byte stores: several times fewer
+ * instructions than the scalar loop, until memory bandwidth bounds it. */
 __attribute__((target("ssse3"))) static void
 rgba_rows_to_rgb_ssse3(const unsigned char *rgba, int w, int h, unsigned char *rgb) {
     const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);

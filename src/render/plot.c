@@ -839,8 +839,8 @@ static float snap_up(float y) { return ceilf(y / BLOCK) * BLOCK; }
 
 /* The column spans reach the shader through a uniform buffer of PIECE
  * columns (16 KiB: the least GL 3.3 allows, so every driver has it); a
- * wider series is drawn in pieces.  Read from a texture instead (a fetch
- * per pixel), the bench figure took ~0.5 ms (7 %) longer. */
+ * wider series is drawn in pieces.  A uniform read is cheaper than the
+ * texture fetch per pixel it replaced. */
 enum { PIECE = 1024 };
 
 struct ds_plot_gpu {

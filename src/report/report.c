@@ -466,7 +466,8 @@ static int write_timings(const char *parts, const ds_report_options *opt,
 }
 
 /* Every path the report builds is the output directory plus a short name:
- * checking the directory once keeps them all far below PATH_BUFFER. */
+ * checking the directory once keeps them all within their 4096-byte
+ * buffers. */
 enum { MAX_DIR = 3000 };
 static int check_dir(const char *dir, ds_error *err) {
     if (strlen(dir) > MAX_DIR)

@@ -374,7 +374,7 @@ static int fig07(out *o, const sweep_arrays *a, ds_error *err) {
             }
     lo = floor(fmin(lo, target) - 1.0);
     hi = ceil(fmax(hi, target) + 1.0);
-    static double line_x[4][2], line_y[4][2];
+    double line_x[4][2], line_y[4][2]; /* the read-off lines: drawn before this returns */
     for (int k = 0; k < 2; k++) {
         ds_panel *p = ds_figure_panel(fig, k);
         const int bm = k == 0 ? DS_BM_50 : DS_BM_120, ast = k == 0 ? DS_AST_50 : DS_AST_120;

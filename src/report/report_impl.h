@@ -52,7 +52,7 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
 /* index.html: gallery, comparison, parameters, timings, ffmpeg commands. */
 int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err);
 
-/* The comparison with the paper (MODEL.md section 6). */
+/* The comparison with the paper (docs/model.md, sections 6 and 7). */
 typedef struct ds_comparison {
     const char *item;        /* what is compared */
     const char *paper_text;  /* as printed: "0.321", "up to 20 %" */
