@@ -20,3 +20,17 @@ add_test(NAME test_faults
 set_tests_properties(test_report test_faults PROPERTIES LABELS e2e)
 # installs and links without the sanitizer runtime: not for sanitizer builds
 set_tests_properties(install_check PROPERTIES LABELS install)
+
+# One whole (small) report under valgrind memcheck, no leaks of drillscope's
+# allowed (the GL driver's own are suppressed: tests/valgrind.supp).
+option(DS_VALGRIND "Register the valgrind run of a whole report (label valgrind)" OFF)
+if(DS_VALGRIND)
+  find_program(DS_VALGRIND_EXE valgrind REQUIRED)
+  add_test(NAME valgrind_report
+           COMMAND ${DS_VALGRIND_EXE} --error-exitcode=1 --leak-check=full
+                   --errors-for-leak-kinds=definite,indirect
+                   --suppressions=${CMAKE_CURRENT_LIST_DIR}/valgrind.supp
+                   $<TARGET_FILE:drillscope_cli> report ${CMAKE_CURRENT_LIST_DIR}/configs/report_tiny.ini
+                   -o ${PROJECT_BINARY_DIR}/valgrind-report --quiet)
+  set_tests_properties(valgrind_report PROPERTIES LABELS valgrind TIMEOUT 1200)
+endif()

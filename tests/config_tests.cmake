@@ -18,4 +18,8 @@ if(DS_FUZZ)
     -fno-sanitize-recover=all)
   target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_config PRIVATE m)
+  add_test(NAME fuzz_config_60s COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:fuzz_config>
+           -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR} -DSECONDS=60
+           -P ${CMAKE_CURRENT_LIST_DIR}/fuzz_run.cmake)
+  set_tests_properties(fuzz_config_60s PROPERTIES LABELS fuzz TIMEOUT 600)
 endif()

@@ -133,9 +133,9 @@ static void test_bad_options(void) {
 }
 
 int main(void) {
-    test_counts();
+    DS_RUN(test_counts);
     test_run(DS_MODEL_TOOL, "tool");
     test_run(DS_MODEL_BENCHMARK, "benchmark");
-    test_bad_options();
+    DS_RUN(test_bad_options);
     return ds_test_finish();
 }

@@ -21,6 +21,7 @@ int main(void) {
     }
     ds_batch_result one[N], two[N], many[N];
     ds_error err;
+    DS_CASE("results bit-identical for 1, 2 and 5 threads");
     CHECK(ds_batch_run(jobs, N, 1, one, NULL, NULL, NULL, &err) == DS_OK);
     CHECK(ds_batch_run(jobs, N, 2, two, NULL, NULL, NULL, &err) == DS_OK);
     CHECK(ds_batch_run(jobs, N, 5, many, NULL, NULL, NULL, &err) == DS_OK);
@@ -32,9 +33,11 @@ int main(void) {
         CHECK(memcmp(&one[i].stats, &many[i].stats, sizeof one[i].stats) == 0);
     }
     /* different jobs really differ (the check above is not vacuous) */
+    DS_CASE("different jobs really differ");
     CHECK(one[0].stats.wob_mean != one[2].stats.wob_mean);
 
     /* a cancelled batch stops and says so */
+    DS_CASE("a cancelled batch stops and says so");
     volatile int cancel = 1;
     CHECK(ds_batch_run(jobs, N, 2, two, &cancel, NULL, NULL, &err) == DS_STOP_INTERRUPTED);
 

@@ -251,7 +251,7 @@ static void test_polyline_simplify(void) {
 }
 
 int main(void) {
-    test_polyline_simplify();
+    DS_RUN(test_polyline_simplify);
     ds_error err;
     ds_gl *gl = NULL;
     if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK) {

@@ -532,14 +532,14 @@ int main(void) {
     CHECK(source_dir != NULL && binary_dir != NULL);
     if (!source_dir || !binary_dir) return ds_test_finish();
     test_corpus(source_dir);
-    test_good();
-    test_defaults();
-    test_overrides();
-    test_blame();
-    test_suggestions();
-    test_values();
+    DS_RUN(test_good);
+    DS_RUN(test_defaults);
+    DS_RUN(test_overrides);
+    DS_RUN(test_blame);
+    DS_RUN(test_suggestions);
+    DS_RUN(test_values);
     test_limits(binary_dir);
-    test_ini();
-    test_keys();
+    DS_RUN(test_ini);
+    DS_RUN(test_keys);
     return ds_test_finish();
 }

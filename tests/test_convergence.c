@@ -18,6 +18,7 @@ static int smooth_run(ds_model_kind model, double h, double duration, ds_sample 
 
 int main(void) {
     /* 1. ast_50 averages: halving the default step changes them < 0.2 % */
+    DS_CASE("ast_50 averages");
     fixture f1, f2;
     fixture_init(&f1, DS_MODEL_TOOL, 50.0);
     f1.run.initial.bit_velocity = 1e-3;
@@ -32,6 +33,7 @@ int main(void) {
     CHECK(f1.stats.events > 100); /* it is a stick/slip limit cycle, not a trivial run */
 
     /* 2. order on a smooth stretch, both models */
+    DS_CASE("order on a smooth stretch, both models");
     for (int model = 0; model < 2; model++) {
         const double T = 1.0, h0 = 8e-3;
         ds_sample ref = {0}, s[3];

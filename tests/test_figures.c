@@ -49,6 +49,7 @@ static void check_png(const char *path, int w, int h) {
 }
 
 int main(void) {
+    DS_CASE("ast_50 figures and their CSVs");
     const char *src = getenv("DS_SOURCE_DIR"), *bin = getenv("DS_BINARY_DIR");
     char cfg_path[512], dir[512], path[700], first[256];
     snprintf(cfg_path, sizeof cfg_path, "%s/configs/paper.ini", src ? src : "..");
@@ -83,6 +84,7 @@ int main(void) {
     CHECK(strcmp(first, "S [MPa],E [MPa],item") == 0);
     CHECK(es_lines > 5); /* friction line, cutting point, state point, trajectory */
     /* a figure too small for five panels is refused, not drawn overlapping */
+    DS_CASE("a figure too small for five panels is refused, not drawn overlapping");
     ds_figure *f = NULL;
     CHECK(ds_figures_timeseries(&rec, &sc, 200, 120, &f, &err) == DS_OK);
     if (f) CHECK(ds_figure_layout(f, &err) == DS_ERR_RANGE);

@@ -257,6 +257,7 @@ int main(void) {
     test_shaders_and_msaa(gl, dir);
 
     /* resize keeps working and the pattern still lands the right way up */
+    DS_CASE("resize keeps working and the pattern still lands the right way up");
     CHECK(ds_gl_resize(gl, 70, 52, &err) == DS_OK);
     CHECK(ds_gl_width(gl) == 70 && ds_gl_height(gl) == 52);
     CHECK(ds_gl_resize(gl, 0, 52, &err) == DS_ERR_RANGE && ds_gl_width(gl) == 70);
@@ -267,6 +268,7 @@ int main(void) {
 
     /* a driver without multisampling (its limit lowered to 0): the context
      * still comes up, with a warning, and renders without it */
+    DS_CASE("a driver without multisampling");
     setenv("DRILLSCOPE_GL_MAX_SAMPLES", "0", 1);
     ds_gl *gl_nomsaa = NULL;
     CHECK(ds_gl_create(64, 48, 4, &gl_nomsaa, &err) == DS_OK);
@@ -280,6 +282,7 @@ int main(void) {
     }
 
     /* a second, single-sample context alive at the same time */
+    DS_CASE("a second, single-sample context alive at the same time");
     ds_gl *gl0 = NULL;
     CHECK(ds_gl_create(64, 48, 0, &gl0, &err) == DS_OK);
     if (gl0) {

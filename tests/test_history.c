@@ -16,6 +16,7 @@ static ds_hist_sample motion(double t) {
 }
 
 int main(void) {
+    DS_CASE("lookups against the exact motion");
     ds_history h;
     ds_hist_sample start = motion(0.0);
     CHECK(ds_history_init(&h, OMEGA0, V0, 3.0, &start) == 0);
@@ -50,6 +51,7 @@ int main(void) {
 
     /* a held stretch: theta constant from t1 to t2; then a zero-length
      * interval (an event's left and right limits); then motion again */
+    DS_CASE("a held stretch");
     const double t1 = 4000 * dt, theta1 = OMEGA0 * t1 + 0.4 * sin(t1);
     ds_hist_sample held = motion(t1);
     held.dphi = -OMEGA0;

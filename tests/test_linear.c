@@ -52,6 +52,7 @@ static double det3(const double *A) {
 
 int main(void) {
     /* benchmark: axial sqrt(K/M - (D/2M)^2), torsional sqrt(C/I) */
+    DS_CASE("benchmark");
     fixture f;
     fixture_init(&f, DS_MODEL_BENCHMARK, 50.0);
     f.run.bit_rock = 0;
@@ -78,6 +79,7 @@ int main(void) {
 
     /* tool model, undamped: Lagrangian in (U, U_b, Phi_b) with
      * Phi = (U - U_b)/alpha + Phi_b; modes from det(K - w^2 M) = 0 */
+    DS_CASE("tool model, undamped");
     fixture_init(&f, DS_MODEL_TOOL, 50.0);
     f.phys.string.axial_damping = 0.0;
     f.phys.tool.damping = 0.0;

@@ -7,6 +7,8 @@
 
 int main(void) {
     for (int model = 0; model < 2; model++) {
+        DS_CASE(model == DS_MODEL_TOOL ? "tool: 4x the duration, same history buffer"
+                                       : "benchmark: 4x the duration, same history buffer");
         long long bytes[2];
         for (int k = 0; k < 2; k++) {
             fixture f;

@@ -5,6 +5,8 @@
 #include "sim_fixture.h"
 
 static void check_nominal(ds_model_kind model, double rpm) {
+    DS_CASE(model == DS_MODEL_TOOL ? (rpm < 100 ? "nominal, tool, 50 rev/min" : "nominal, tool, 120 rev/min")
+                                   : "nominal, benchmark, 50 rev/min");
     fixture f;
     fixture_init(&f, model, rpm);
     f.run.duration = 60.0;
@@ -37,6 +39,7 @@ int main(void) {
     check_nominal(DS_MODEL_TOOL, 50.0);
     check_nominal(DS_MODEL_TOOL, 120.0);
     /* the nominal tool compression itself, from Eq. 18 */
+    DS_CASE("the nominal tool compression itself, from Eq. 18");
     fixture f;
     fixture_init(&f, DS_MODEL_TOOL, 50.0);
     ds_params_resolve(&f.phys);

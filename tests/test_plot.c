@@ -341,11 +341,11 @@ static void test_errors(void) {
 }
 
 int main(void) {
-    test_ticks();
-    test_decimation();
-    test_errors();
-    test_render();
-    test_dense_pieces();
-    test_shades();
+    DS_RUN(test_ticks);
+    DS_RUN(test_decimation);
+    DS_RUN(test_errors);
+    DS_RUN(test_render);
+    DS_RUN(test_dense_pieces);
+    DS_RUN(test_shades);
     return ds_test_finish();
 }

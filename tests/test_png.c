@@ -377,11 +377,11 @@ int main(void) {
         perror("mkdtemp");
         return 1;
     }
-    test_round_trip();
-    test_own_encoder();
-    test_bad_arguments();
-    test_failed_writes();
-    test_read_conversions();
+    DS_RUN(test_round_trip);
+    DS_RUN(test_own_encoder);
+    DS_RUN(test_bad_arguments);
+    DS_RUN(test_failed_writes);
+    DS_RUN(test_read_conversions);
     remove_all();
     return ds_test_finish();
 }

@@ -379,6 +379,7 @@ static ds_sample reference_run(const fixture *f, double h_seconds, reference *r)
 
 /* 1. a 1-s stretch without switches */
 static void smooth_stretch(ds_model_kind model) {
+    DS_CASE(model == DS_MODEL_TOOL ? "smooth stretch, tool" : "smooth stretch, benchmark");
     const double duration = 1.0, step = 5e-3;
     fixture f;
     reference r;
@@ -414,6 +415,7 @@ static void smooth_stretch(ds_model_kind model) {
  * only its envelope is checked. */
 static void switching_run(const char *name, ds_model_kind model, double duration,
                           ds_initial_state initial, int expect_switches, int kicked) {
+    DS_CASE(name);
     const double steps[3] = {2e-3, 1e-3, 5e-4};
     fixture f;
     reference r;

@@ -116,6 +116,7 @@ int main(void) {
     const double steps[] = {2e-3, 1e-3, 5e-4, 2.5e-4};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         const scenario *sc = &cases[c];
+        DS_CASE(sc->name);
         double times[4][4];
         for (int k = 0; k < 4; k++) {
             fixture f;

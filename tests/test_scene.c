@@ -168,7 +168,7 @@ int main(void) {
     }
     test_tool(gl, c);
     test_benchmark(gl, c);
-    test_bad_setup();
+    DS_RUN(test_bad_setup);
     ds_canvas_free(c);
     ds_gl_free(gl);
     return ds_test_finish();

@@ -178,10 +178,10 @@ static void test_format(void) {
 }
 
 int main(void) {
-    test_values();
-    test_unit_parse();
-    test_errors();
-    test_names();
-    test_format();
+    DS_RUN(test_values);
+    DS_RUN(test_unit_parse);
+    DS_RUN(test_errors);
+    DS_RUN(test_names);
+    DS_RUN(test_format);
     return ds_test_finish();
 }
