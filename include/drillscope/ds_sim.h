@@ -69,6 +69,18 @@ typedef struct ds_sim_options {
     const volatile int *cancel; /* if not NULL and nonzero, the run stops (DS_STOP_INTERRUPTED) */
 } ds_sim_options;
 
+/* The averages of ds_sim_stats that carry a confidence interval, in the
+ * order of ds_sim_stats.ci95 and of the bits of ds_sim_stats.unsettled. */
+typedef enum ds_average {
+    DS_AVG_WOB, DS_AVG_WC, DS_AVG_WF, DS_AVG_W_HOLD, /* [N] */
+    DS_AVG_TOB, DS_AVG_TC, DS_AVG_TF,                 /* [N m] */
+    DS_AVG_DOC,                                       /* [m] */
+    DS_AVG_MSE, DS_AVG_DRILLING_STRENGTH, DS_AVG_EFFICIENCY, /* kinematic d */
+    DS_AVG_MSE_TA, DS_AVG_DRILLING_STRENGTH_TA, DS_AVG_EFFICIENCY_TA, /* time-averaged d */
+    DS_AVG_AXIAL_STICK, DS_AVG_TORSIONAL_STICK,       /* fractions of the window */
+    DS_AVG_COUNT
+} ds_average;
+
 /* Averages over the window [average_from, end of run], and run counters. */
 typedef struct ds_sim_stats {
     int status;               /* DS_OK, or the DS_STOP_* code that ended the run */
@@ -89,11 +101,28 @@ typedef struct ds_sim_stats {
     double regime_fraction[DS_REGIME_COUNT];   /* share of the window in each regime */
     double axial_stick_fraction;      /* bit axially at rest: axial or torsional stick */
     double torsional_stick_fraction;
-    /* E-S diagram (Detournay & Defourny 1992), d = 2 pi V_0 / Omega_0 */
+    /* E-S diagram (Detournay & Defourny 1992) with the kinematic depth of
+     * cut per revolution d = 2 pi V_0 / Omega_0: E is the energy spent per
+     * volume of rock removed (docs/model.md section 6) */
     double mse;                 /* E = 2 <T> / (a^2 d) [Pa] */
     double drilling_strength;   /* S = <W> / (a d) [Pa] */
     double efficiency;          /* eps / E */
+    /* the same with the time-averaged depth of cut d = n <d_n>, which
+     * exceeds the kinematic one by the share of time in torsional stick */
+    double mse_time_averaged_doc, drilling_strength_time_averaged_doc;
+    double efficiency_time_averaged_doc;
+    /* 95 % confidence half-widths of the averages (ds_average order, their
+     * units), from batch means over the window; NaN with too few batches */
+    double ci95[DS_AVG_COUNT];
+    int ci_batches;          /* batches behind the WOB's interval, after merging */
+    double ci_batch_length;  /* their length [s] */
+    unsigned unsettled;      /* bit k: average k differs between the window's two
+                                halves by more than their intervals allow */
+    int settled;             /* no average is unsettled */
 } ds_sim_stats;
+
+/* Average k of st, in its SI unit (the field ds_average names). */
+double ds_sim_average(const ds_sim_stats *st, ds_average k);
 
 typedef struct ds_sim ds_sim;
 

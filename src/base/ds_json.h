@@ -1,5 +1,6 @@
-/* ds_json: a small streaming JSON writer (objects, arrays, numbers that
- * round-trip with %.17g, escaped strings; non-finite numbers become null). */
+/* ds_json: a small streaming JSON writer (objects, arrays, numbers in the
+ * shortest form that reads back as the same double, escaped strings;
+ * non-finite numbers become null). */
 #ifndef DS_JSON_H
 #define DS_JSON_H
 
@@ -24,6 +25,11 @@ void ds_json_end_object(ds_json *j);
 void ds_json_begin_array(ds_json *j, const char *key);
 void ds_json_end_array(ds_json *j);
 void ds_json_number(ds_json *j, const char *key, double v);
+/* v with at most `digits` significant digits (the shortest that reads back
+ * as v when there is one): for values converted from SI back into the unit
+ * a user gave them in, whose last bits are conversion noise (20 ft/hr, not
+ * 20.000000000000004). */
+void ds_json_number_digits(ds_json *j, const char *key, double v, int digits);
 void ds_json_integer(ds_json *j, const char *key, long long v);
 void ds_json_string(ds_json *j, const char *key, const char *s);
 void ds_json_bool(ds_json *j, const char *key, int v);

@@ -2,6 +2,8 @@
 #include "ds_json.h"
 
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 void ds_json_init(ds_json *j, FILE *fp) {
     j->fp = fp;
@@ -44,12 +46,42 @@ void ds_json_end_object(ds_json *j) { close_level(j, '}'); }
 void ds_json_begin_array(ds_json *j, const char *key) { open_level(j, key, '['); }
 void ds_json_end_array(ds_json *j) { close_level(j, ']'); }
 
+/* The fewest significant digits that read back as v (rounded first to
+ * max_digits), written as a reader expects: fixed notation for
+ * exponents -4 to 15 (50, 0.005, 20.5), scientific beyond (1e-07). */
+static void write_number(FILE *fp, double v, int max_digits) {
+    if (!isfinite(v)) {
+        fputs("null", fp);
+        return;
+    }
+    char buf[48];
+    if (max_digits < 17) { /* round to max_digits first: drop the noise below them */
+        snprintf(buf, sizeof buf, "%.*e", max_digits - 1, v);
+        v = strtod(buf, NULL);
+    }
+    int digits = 1;
+    for (; digits < 17; digits++) {
+        snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
+        if (strtod(buf, NULL) == v) break;
+    }
+    snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
+    const int exponent = atoi(strchr(buf, 'e') + 1);
+    if (exponent >= -4 && exponent < 16) {
+        const int decimals = digits - 1 - exponent;
+        fprintf(fp, "%.*f", decimals > 0 ? decimals : 0, v);
+    } else {
+        fputs(buf, fp);
+    }
+}
+
 void ds_json_number(ds_json *j, const char *key, double v) {
     member(j, key);
-    if (isfinite(v))
-        fprintf(j->fp, "%.17g", v);
-    else
-        fputs("null", j->fp);
+    write_number(j->fp, v, 17);
+}
+
+void ds_json_number_digits(ds_json *j, const char *key, double v, int digits) {
+    member(j, key);
+    write_number(j->fp, v, digits < 1 ? 1 : (digits > 17 ? 17 : digits));
 }
 
 void ds_json_integer(ds_json *j, const char *key, long long v) {

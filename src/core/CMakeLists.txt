@@ -1,6 +1,6 @@
 # core: the simulation (parameters, models, history, integrator, records, batches).
 ds_layer(core DEPENDS base
-  SOURCES params.c linalg.c model.c history.c sim.c record.c batch.c
+  SOURCES params.c linalg.c model.c history.c sim.c record.c batch.c batch_means.c
   PRIVATE_LIBS Threads::Threads)
 # The integrator's step is compiled for baseline x86-64 and for AVX2, and the
 # two must round identically: never contract a * b + c into a fused

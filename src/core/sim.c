@@ -43,6 +43,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ds_batch_means.h"
 #include "history.h"
 #include "model.h"
 #include "sim_isa.h"
@@ -112,6 +113,18 @@ typedef struct event_form {
     ds_affine g, dg; /* g and its rate, when kc != 0 */
 } event_form;
 
+/* Integrals over the averaging window so far, from which every average
+ * follows (dimensionless; times in tau). */
+typedef struct window_sums {
+    double time;      /* window covered */
+    double delta;     /* DOC delta */
+    double g;         /* raw wearflat variable */
+    double held;      /* torsional stick: g clamped minus g, carried by the held bit */
+    double torque;    /* T / C */
+    double t_axial;   /* bit axially at rest: axial or torsional stick */
+    double t_torsional;
+} window_sums;
+
 struct ds_sim {
     ds_physical_params phys;
     ds_run_settings run;
@@ -152,6 +165,12 @@ struct ds_sim {
      * is integrated on its own (and so can never come out negative) */
     double acc_held;
     double vmin, vmax, wmin, wmax, cmin, cmax;
+    /* batch means (ds_batch_means): the window's sums at the end of each of
+     * its n_batches equal parts, taken at the end of the step that crosses
+     * each boundary */
+    int n_batches, batches_done;
+    double batch_len, next_batch; /* [tau] */
+    window_sums batch_end[DS_BM_MAX_BATCHES];
     ds_sim_stats stats;
 };
 
@@ -291,6 +310,8 @@ static void describe_state(const ds_sim *s, double tau, const double *X, double 
 
 /* ---- statistics ---------------------------------------------------------- */
 
+static void end_batch(ds_sim *s, double tau);
+
 /* Adds the step [tau0, tau1] of regime r to the integrals (inline: every
  * step of the averaging window passes here). */
 static inline __attribute__((always_inline)) void
@@ -323,15 +344,15 @@ accumulate_k(ds_sim *s, ds_model_kind k, ds_regime r, double tau0, const double 
     if (w > s->wmax) s->wmax = w;
     if (c < s->cmin) s->cmin = c;
     if (c > s->cmax) s->cmax = c;
+    if (tau1 >= s->next_batch) end_batch(s, tau1);
 }
 
-/* Time means of delta, g and T/C from the per-regime integrals. */
-static observation mean_observation(const ds_sim *s, double *total_time) {
+/* The window's sums so far, from the per-regime integrals. */
+static window_sums sums_now(const ds_sim *s) {
     const ds_model *m = &s->model;
     const ds_groups *g = &m->g;
     const double n = (double)g->n;
-    observation sum = {0.0, 0.0, 0.0, 0.0};
-    double T = 0.0;
+    window_sums w = {0.0, 0.0, 0.0, s->acc_held, 0.0, 0.0, 0.0};
     for (int r = 0; r < DS_REGIME_COUNT; r++) {
         const double t = s->acc_time[r];
         if (t <= 0.0) continue;
@@ -351,18 +372,39 @@ static observation mean_observation(const ds_sim *s, double *total_time) {
             gi = t;
             torque = 0.0;
         }
-        sum.delta += delta;
-        sum.g += gi;
-        sum.torque += torque;
-        T += t;
+        w.delta += delta;
+        w.g += gi;
+        w.torque += torque;
+        w.time += t;
     }
-    *total_time = T;
-    if (T > 0.0) {
-        sum.delta /= T;
-        sum.g /= T;
-        sum.torque /= T;
+    w.t_axial = s->acc_time[DS_REGIME_AXIAL_STICK] + s->acc_time[DS_REGIME_TORSIONAL_STICK];
+    w.t_torsional = s->acc_time[DS_REGIME_TORSIONAL_STICK];
+    return w;
+}
+
+/* Time means of delta, g and T/C over the window so far. */
+static observation mean_observation(const ds_sim *s, double *total_time) {
+    const window_sums w = sums_now(s);
+    observation mean = {w.delta, w.g, 0.0, w.torque};
+    *total_time = w.time;
+    if (w.time > 0.0) {
+        mean.delta /= w.time;
+        mean.g /= w.time;
+        mean.torque /= w.time;
     }
-    return sum;
+    return mean;
+}
+
+/* Called from the step that crosses a batch boundary: keeps the sums
+ * there and moves to the next boundary (a step longer than a batch leaves
+ * the batches it spans empty, which the estimator skips). */
+static __attribute__((noinline)) void end_batch(ds_sim *s, double tau) {
+    const window_sums w = sums_now(s);
+    while (s->batches_done < s->n_batches && tau >= s->next_batch) {
+        s->batch_end[s->batches_done++] = w;
+        s->next_batch = s->tau_avg + s->batch_len * (double)(s->batches_done + 1);
+    }
+    if (s->batches_done >= s->n_batches) s->next_batch = HUGE_VAL;
 }
 
 /* ---- history interface ---------------------------------------------------- */
@@ -913,6 +955,13 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
     s->tau_end = r->duration / g.t_star;
     s->tau_avg = r->average_from / g.t_star;
     s->sample_dt = 1.0 / (r->sample_rate * g.t_star);
+    /* batches of at least 4 steps, a power of two of them so that they
+     * merge evenly */
+    const double window_steps = (s->tau_end - s->tau_avg) / s->h;
+    s->n_batches = DS_BM_MAX_BATCHES;
+    while (s->n_batches > 1 && 4.0 * s->n_batches > window_steps) s->n_batches /= 2;
+    s->batch_len = (s->tau_end - s->tau_avg) / s->n_batches;
+    s->next_batch = s->tau_avg + s->batch_len;
     for (int k = 0; k < DS_REGIME_COUNT; k++) {
         ds_propagator_compute(&s->model, (ds_regime)k, s->h, &s->prop[k]);
         for (int j = 0; j < MAX_EVENTS && REGIME_EVENTS[k][j] != EV_NONE; j++)
@@ -1006,6 +1055,92 @@ void ds_sim_current(const ds_sim *s, ds_sample *out) {
     make_sample(s, s->tau, s->X, s->zhat, s->tau_d, s->regime, out);
 }
 
+/* Per batch, the integral over it of every averaged quantity (physical
+ * units times dimensionless time), from the sums at the batch ends. */
+enum { I_TIME, I_DOC, I_WC, I_WF, I_WHOLD, I_WOB, I_TOB, I_TC, I_TF, I_AXIAL, I_TORSIONAL, I_COUNT };
+
+static int batch_integrals(const ds_sim *s, double I[I_COUNT][DS_BM_MAX_BATCHES]) {
+    const ds_groups *g = &s->model.g;
+    const ds_bit_params *b = &s->phys.bit;
+    const double n = (double)b->blades, a = b->radius, eps = b->specific_energy;
+    const int rock = s->model.bit_rock;
+    window_sums prev = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    int nb = 0;
+    for (int k = 0; k <= s->batches_done && nb < DS_BM_MAX_BATCHES; k++) {
+        /* the batch in progress ends now, if anything of it has run */
+        const window_sums w = k < s->batches_done ? s->batch_end[k] : sums_now(s);
+        const double dt = w.time - prev.time;
+        if (k == s->batches_done && !(dt > 1e-9 * s->batch_len)) break;
+        const double doc = g->L_star * (w.delta - prev.delta);
+        const double held = w.held - prev.held;
+        I[I_TIME][nb] = dt;
+        I[I_DOC][nb] = doc;
+        I[I_WC][nb] = rock ? n * a * b->zeta * eps * doc : 0.0;
+        I[I_WF][nb] = rock ? g->wf_max * (dt - (w.g - prev.g) - held) : 0.0;
+        I[I_WHOLD][nb] = rock ? g->wf_max * held : 0.0;
+        I[I_WOB][nb] = I[I_WC][nb] + I[I_WF][nb] + I[I_WHOLD][nb];
+        I[I_TOB][nb] = s->phys.string.torsional_stiffness * (w.torque - prev.torque);
+        I[I_TC][nb] = rock ? 0.5 * n * a * a * eps * doc : 0.0;
+        I[I_TF][nb] = I[I_TOB][nb] - I[I_TC][nb];
+        I[I_AXIAL][nb] = w.t_axial - prev.t_axial;
+        I[I_TORSIONAL][nb] = w.t_torsional - prev.t_torsional;
+        prev = w;
+        nb++;
+    }
+    return nb;
+}
+
+/* Confidence half-widths of every average, and the steady-state check:
+ * each average's intervals over the window's two halves must overlap. */
+static void intervals(const ds_sim *s, ds_sim_stats *o) {
+    double I[I_COUNT][DS_BM_MAX_BATCHES];
+    const int nb = batch_integrals(s, I);
+    const ds_bit_params *b = &s->phys.bit;
+    const double n = (double)b->blades, a = b->radius, eps = b->specific_energy;
+    const double d_rev = DS_TWO_PI * s->phys.drive.rop / s->phys.drive.rotary_speed;
+    /* every average is c * sum(num) / sum(den) */
+    static const struct {
+        int num, den;
+    } RATIO[DS_AVG_COUNT] = {
+        [DS_AVG_WOB] = {I_WOB, I_TIME},    [DS_AVG_WC] = {I_WC, I_TIME},
+        [DS_AVG_WF] = {I_WF, I_TIME},      [DS_AVG_W_HOLD] = {I_WHOLD, I_TIME},
+        [DS_AVG_TOB] = {I_TOB, I_TIME},    [DS_AVG_TC] = {I_TC, I_TIME},
+        [DS_AVG_TF] = {I_TF, I_TIME},      [DS_AVG_DOC] = {I_DOC, I_TIME},
+        [DS_AVG_MSE] = {I_TOB, I_TIME},    [DS_AVG_DRILLING_STRENGTH] = {I_WOB, I_TIME},
+        [DS_AVG_EFFICIENCY] = {I_TIME, I_TOB},
+        [DS_AVG_MSE_TA] = {I_TOB, I_DOC},  [DS_AVG_DRILLING_STRENGTH_TA] = {I_WOB, I_DOC},
+        [DS_AVG_EFFICIENCY_TA] = {I_DOC, I_TOB},
+        [DS_AVG_AXIAL_STICK] = {I_AXIAL, I_TIME}, [DS_AVG_TORSIONAL_STICK] = {I_TORSIONAL, I_TIME},
+    };
+    const double scale[DS_AVG_COUNT] = {
+        [DS_AVG_WOB] = 1, [DS_AVG_WC] = 1, [DS_AVG_WF] = 1, [DS_AVG_W_HOLD] = 1,
+        [DS_AVG_TOB] = 1, [DS_AVG_TC] = 1, [DS_AVG_TF] = 1, [DS_AVG_DOC] = 1,
+        [DS_AVG_MSE] = 2.0 / (a * a * d_rev), [DS_AVG_DRILLING_STRENGTH] = 1.0 / (a * d_rev),
+        [DS_AVG_EFFICIENCY] = eps * a * a * d_rev / 2.0,
+        [DS_AVG_MSE_TA] = 2.0 / (a * a * n), [DS_AVG_DRILLING_STRENGTH_TA] = 1.0 / (a * n),
+        [DS_AVG_EFFICIENCY_TA] = eps * a * a * n / 2.0,
+        [DS_AVG_AXIAL_STICK] = 1, [DS_AVG_TORSIONAL_STICK] = 1,
+    };
+    o->unsettled = 0;
+    o->ci_batches = 0;
+    o->ci_batch_length = (double)NAN;
+    for (int k = 0; k < DS_AVG_COUNT; k++) {
+        const double *x = I[RATIO[k].num], *y = I[RATIO[k].den];
+        const ds_bm_interval all = ds_bm_ratio(x, y, nb);
+        o->ci95[k] = fabs(scale[k]) * all.half_width;
+        if (k == DS_AVG_WOB && all.batches > 0) {
+            o->ci_batches = all.batches;
+            o->ci_batch_length = o->window / all.batches;
+        }
+        if (nb >= 4) {
+            const ds_bm_interval first = ds_bm_ratio(x, y, nb / 2);
+            const ds_bm_interval second = ds_bm_ratio(x + nb / 2, y + nb / 2, nb - nb / 2);
+            if (!ds_bm_halves_agree(first, second)) o->unsettled |= 1u << k;
+        }
+    }
+    o->settled = o->unsettled == 0;
+}
+
 void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     *o = s->stats;
     o->history_bytes = (long long)(s->hist.cap * sizeof *s->hist.buf);
@@ -1044,6 +1179,34 @@ void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {
     o->mse = 2.0 * o->tob_mean / (a * a * d_rev);
     o->drilling_strength = o->wob_mean / (a * d_rev);
     o->efficiency = eps / o->mse;
+    const double d_ta = n * o->doc_mean; /* the time-averaged depth of cut per revolution */
+    o->mse_time_averaged_doc = 2.0 * o->tob_mean / (a * a * d_ta);
+    o->drilling_strength_time_averaged_doc = o->wob_mean / (a * d_ta);
+    o->efficiency_time_averaged_doc = eps / o->mse_time_averaged_doc;
+    intervals(s, o);
+}
+
+double ds_sim_average(const ds_sim_stats *st, ds_average k) {
+    switch (k) {
+    case DS_AVG_WOB: return st->wob_mean;
+    case DS_AVG_WC: return st->wc_mean;
+    case DS_AVG_WF: return st->wf_mean;
+    case DS_AVG_W_HOLD: return st->w_hold_mean;
+    case DS_AVG_TOB: return st->tob_mean;
+    case DS_AVG_TC: return st->tc_mean;
+    case DS_AVG_TF: return st->tf_mean;
+    case DS_AVG_DOC: return st->doc_mean;
+    case DS_AVG_MSE: return st->mse;
+    case DS_AVG_DRILLING_STRENGTH: return st->drilling_strength;
+    case DS_AVG_EFFICIENCY: return st->efficiency;
+    case DS_AVG_MSE_TA: return st->mse_time_averaged_doc;
+    case DS_AVG_DRILLING_STRENGTH_TA: return st->drilling_strength_time_averaged_doc;
+    case DS_AVG_EFFICIENCY_TA: return st->efficiency_time_averaged_doc;
+    case DS_AVG_AXIAL_STICK: return st->axial_stick_fraction;
+    case DS_AVG_TORSIONAL_STICK: return st->torsional_stick_fraction;
+    case DS_AVG_COUNT: break;
+    }
+    return (double)NAN;
 }
 
 int ds_sim_profile(const ds_sim *s, double span, int n_points, double *depth) {

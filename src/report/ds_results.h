@@ -16,9 +16,14 @@ extern "C" {
  * "non_finite", "interrupted". */
 const char *ds_results_status_name(int status);
 
+/* The JSON key of average k ("wob_mean_kN", "efficiency", ...). */
+const char *ds_results_average_key(ds_average k);
+
 /* Writes the members of a run's result object (the caller opens and
  * closes the object): model, rotary_speed_rpm, rop_ft_per_hr, duration_s,
- * wob_mean_kN, ..., efficiency, stick fractions, steps, status. */
+ * status, every average with its 95 % half-width as KEY_ci95 (wob_mean_kN,
+ * wob_mean_kN_ci95, ..., efficiency, efficiency_time_averaged_doc, stick
+ * fractions), settled and the unsettled averages, extremes, counters. */
 void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stats *st);
 
 /* The sample CSV: header of names and units, one row per sample (one layout
