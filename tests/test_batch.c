@@ -41,9 +41,21 @@ int main(void) {
     volatile int cancel = 1;
     CHECK(ds_batch_run(jobs, N, 2, two, &cancel, NULL, NULL, &err) == DS_STOP_INTERRUPTED);
 
+    DS_CASE("read-off at a target WOB");
     const double rop[] = {4, 8, 12, 16}, wob[] = {70, 72, 76, 80};
-    CHECK_NEAR(ds_batch_rop_at_wob(rop, wob, 4, 75.0), 11.0, 1e-12);
-    CHECK_NEAR(ds_batch_rop_at_wob(rop, wob, 4, 70.0), 4.0, 1e-12);
-    CHECK(isnan(ds_batch_rop_at_wob(rop, wob, 4, 90.0)));
+    int spans = -1;
+    CHECK_NEAR(ds_batch_rop_at_wob(rop, wob, 4, 75.0, &spans), 11.0, 1e-12);
+    CHECK(spans == 0);
+    CHECK_NEAR(ds_batch_rop_at_wob(rop, wob, 4, 70.0, NULL), 4.0, 1e-12);
+    CHECK(isnan(ds_batch_rop_at_wob(rop, wob, 4, 90.0, &spans)) && spans == 0);
+    DS_CASE("read-off across a failed point");
+    const double gap[] = {70, 72, (double)NAN, 80};
+    CHECK_NEAR(ds_batch_rop_at_wob(rop, gap, 4, 75.0, &spans), 8.0 + 8.0 * 3.0 / 8.0, 1e-12);
+    CHECK(spans == 1);
+    CHECK_NEAR(ds_batch_rop_at_wob(rop, gap, 4, 71.0, &spans), 6.0, 1e-12);
+    CHECK(spans == 0); /* the bracket 4..8 holds no failed point */
+    const double lead[] = {(double)NAN, 72, 76, 80};
+    CHECK_NEAR(ds_batch_rop_at_wob(rop, lead, 4, 74.0, &spans), 10.0, 1e-12);
+    CHECK(spans == 0);
     return ds_test_finish();
 }

@@ -37,10 +37,14 @@ int ds_batch_run(const ds_batch_job *jobs, int n, int threads, ds_batch_result *
 /* Number of online cores (at least 1). */
 int ds_batch_default_threads(void);
 
-/* The prescribed ROP at which a sweep's averaged WOB crosses wob (linear
- * interpolation between the bracketing points; rop and wob_mean in any
- * consistent units, rop increasing).  NaN if the curve does not reach it. */
-double ds_batch_rop_at_wob(const double *rop, const double *wob_mean, int n, double wob);
+/* The prescribed ROP at which a sweep's averaged WOB first crosses wob:
+ * linear interpolation between the bracketing points (rop and wob_mean in
+ * any consistent units, rop increasing).  Failed points (wob_mean NaN) are
+ * skipped: the bracket is then the nearest points that ran on either side,
+ * and *spans_failed (may be NULL) is set to 1 when failed points lie between
+ * them.  NaN if the curve does not reach wob. */
+double ds_batch_rop_at_wob(const double *rop, const double *wob_mean, int n, double wob,
+                           int *spans_failed);
 
 #ifdef __cplusplus
 }

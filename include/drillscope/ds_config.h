@@ -37,9 +37,16 @@ typedef struct ds_report_settings {
     double target_wob;           /* <W> at which the ROP is read off (Fig. 7) [N] */
     int threads;                 /* simulation threads; 0: one per core */
     int frame_chunk;             /* animation frames per task (the unit shards share) */
+    /* the start-up check of the 120 rev/min read-offs: V_0 sweeps started
+     * from a displaced string and averaged from t = 0 */
+    double transient_check_offset;   /* initial bit depth [m]; negative: compressed */
+    double transient_check_duration; /* [s] */
+    char expected_deviations[512];   /* comparison ids, separated by spaces or commas */
 } ds_report_settings;
 
-/* Fills the [report] defaults: 4..40 ft/hr in 19 points, 75 kN, all cores. */
+/* Fills the [report] defaults: 4..40 ft/hr in 19 points, 75 kN, all cores,
+ * a start-up check from a string compressed by 0.3 m over 400 s, no expected
+ * deviations. */
 void ds_report_settings_defaults(ds_report_settings *r);
 
 /* What `drillscope animate` renders ([animation] keys; the command line

@@ -34,6 +34,18 @@ typedef struct ds_report_timings {
 
 /* Progress of a stage: done of total units ("sweep", 12, 76). */
 typedef void (*ds_report_progress_fn)(const char *stage, int done, int total, void *user);
+/* One line that a reader must not miss (a run of a sweep that failed). */
+typedef void (*ds_report_warning_fn)(const char *line, void *user);
+
+/* What the assembled report found, for exit codes (`--strict`). */
+typedef struct ds_report_outcome {
+    int failed_scenarios; /* scenario runs that left the model's domain */
+    int failed_points;    /* V_0 sweep points that did */
+    int comparisons;      /* comparisons with the paper's printed numbers */
+    int disagreements;    /* of those, outside their tolerance */
+    int unexpected;       /* disagreements not listed in report.expected_deviations,
+                             plus listed ones that agree */
+} ds_report_outcome;
 
 typedef struct ds_report_options {
     const char *config_path;
@@ -45,22 +57,25 @@ typedef struct ds_report_options {
     int animations;               /* 0: skip the frame sequences */
     ds_report_progress_fn progress;
     void *progress_user;
+    ds_report_warning_fn warning; /* may be NULL */
+    void *warning_user;
     const volatile int *cancel;   /* nonzero: stop soon (DS_STOP_INTERRUPTED) */
     ds_report_timings *timings;   /* if not NULL, filled when the report is assembled */
 } ds_report_options;
 
 /* Runs this shard's tasks (all of them unsharded) and, unsharded, merges.
- * Returns DS_OK, DS_STOP_INTERRUPTED, or an error (config, I/O, GL).  A
- * scenario that leaves the model's domain does not fail the report: it is
- * marked failed in summary.json and index.html and *failed_scenarios counts
- * it (may be NULL). */
-int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error *err);
+ * Returns DS_OK, DS_STOP_INTERRUPTED, or an error (config, I/O, GL).  A run
+ * that leaves the model's domain does not fail the report: it is marked
+ * failed in the figures, summary.json and index.html, announced through
+ * opt->warning, and counted in *outcome (may be NULL; filled when the
+ * report is assembled). */
+int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err);
 
 /* Assembles the report in out_dir from the parts in dirs (out_dir may be one
  * of them).  DS_ERR_CONFIG if the parts come from different configurations
  * or some are missing (the message says which). */
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
-                    const ds_report_options *opt, int *failed_scenarios, ds_error *err);
+                    const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err);
 
 /* Parses "K/N" (0 <= K < N <= 100000); DS_ERR_USAGE otherwise. */
 int ds_report_parse_shard(const char *text, int *index, int *count, ds_error *err);

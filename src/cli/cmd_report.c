@@ -10,8 +10,11 @@
 #include "drillscope/ds_report.h"
 
 
-static int finish(int rc, const ds_error *err, int failed, const char *dir, const char *what,
-                  const volatile int *interrupted) {
+/* Exit status of report and merge: 1 when a scenario failed; with
+ * --strict also when a sweep point failed or a comparison with the paper
+ * deviated unexpectedly (report.expected_deviations). */
+static int finish(int rc, const ds_error *err, const ds_report_outcome *o, int strict,
+                  const char *dir, const char *what, const volatile int *interrupted) {
     if (rc == DS_STOP_INTERRUPTED || *interrupted) {
         ds_remove_temporaries(dir);
         fprintf(stderr, "drillscope %s: interrupted; finished results are kept in %s/parts; run "
@@ -24,9 +27,16 @@ static int finish(int rc, const ds_error *err, int failed, const char *dir, cons
         fprintf(stderr, "%s\n", err->message);
         return ds_cli_exit_code(rc);
     }
-    if (failed) {
+    if (o->failed_scenarios) {
         fprintf(stderr, "drillscope %s: %d scenario(s) left the model's domain; see %s/index.html\n",
-                what, failed, dir);
+                what, o->failed_scenarios, dir);
+        return DS_EXIT_FAILED;
+    }
+    if (strict && (o->failed_points || o->unexpected)) {
+        fprintf(stderr,
+                "drillscope %s: --strict: %d sweep point(s) failed, %d of %d comparisons with "
+                "the paper deviate unexpectedly; see %s/index.html\n",
+                what, o->failed_points, o->unexpected, o->comparisons, dir);
         return DS_EXIT_FAILED;
     }
     return DS_EXIT_OK;
@@ -40,7 +50,7 @@ static void print_timings(const ds_report_timings *t, const char *dir) {
 }
 
 static void report_help(void) {
-    printf("usage: drillscope report CONFIG -o DIR [--shard K/N] [--threads T]\n"
+    printf("usage: drillscope report CONFIG -o DIR [--shard K/N] [--threads T] [--strict]\n"
            "                         [--no-animations] [--set section.key=value]... [--quiet]\n\n"
            "Reproduces the paper: the scenarios bm_50, ast_50, bm_120, ast_120 of CONFIG, the\n"
            "V_0 sweeps ([report] keys), Figs. 5-11 and Table 2 (PNG + CSV each), the\n"
@@ -49,13 +59,17 @@ static void report_help(void) {
            "'drillscope merge DIR... -o OUT' then assembles the report.  Without --shard the\n"
            "variables SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT choose the shard when set.\n"
            "An interrupted report (SIGINT, SIGTERM) keeps what it finished; running it again\n"
-           "does the rest.  Results do not depend on --threads or on the sharding.\n");
+           "does the rest.  Results do not depend on --threads or on the sharding.\n\n"
+           "Every failed run prints a warning.  Exit status 1 when a scenario failed; with\n"
+           "--strict (for CI) also when a V_0 sweep point failed, or a comparison with the\n"
+           "paper deviates beyond its tolerance and is not listed in\n"
+           "report.expected_deviations, or a listed one agrees again.\n");
 }
 
 int ds_cmd_report(int argc, char **argv) {
     ds_cli_common c = {0};
     ds_report_options opt = {.shard_index = 0, .shard_count = 1, .threads = -1, .animations = 1};
-    int sharded = 0;
+    int sharded = 0, strict = 0;
     ds_error err;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
@@ -82,6 +96,8 @@ int ds_cmd_report(int argc, char **argv) {
             opt.threads = (int)t;
         } else if (strcmp(argv[i], "--no-animations") == 0) {
             opt.animations = 0;
+        } else if (strcmp(argv[i], "--strict") == 0) {
+            strict = 1;
         } else {
             int r = ds_cli_common_arg(&c, argc, argv, &i, "report");
             if (r < 0) return DS_EXIT_USAGE;
@@ -117,11 +133,13 @@ int ds_cmd_report(int argc, char **argv) {
     ds_progress_init(&prog, c.quiet);
     opt.progress = ds_progress_update;
     opt.progress_user = &prog;
+    opt.warning = ds_progress_warning;
+    opt.warning_user = &prog;
     opt.cancel = ds_cli_interrupt_flag();
-    int failed = 0;
+    ds_report_outcome outcome;
     ds_report_timings t;
     opt.timings = &t;
-    int rc = ds_report_run(&opt, &failed, &err);
+    int rc = ds_report_run(&opt, &outcome, &err);
     ds_progress_finish(&prog);
     if (rc == DS_OK && !c.quiet) {
         if (opt.shard_count > 1)
@@ -130,24 +148,26 @@ int ds_cmd_report(int argc, char **argv) {
         else
             print_timings(&t, opt.out_dir);
     }
-    return finish(rc, &err, failed, opt.out_dir, "report", opt.cancel);
+    return finish(rc, &err, &outcome, strict, opt.out_dir, "report", opt.cancel);
 }
 
 int ds_cmd_merge(int argc, char **argv) {
     const char *dirs[1024];
-    int n = 0, quiet = 0;
+    int n = 0, quiet = 0, strict = 0;
     const char *out = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: drillscope merge DIR... -o OUT [--quiet]\n\n"
+            printf("usage: drillscope merge DIR... -o OUT [--strict] [--quiet]\n\n"
                    "Assembles the report from the partial results of 'drillscope report --shard'\n"
                    "in each DIR (OUT may be one of them).  Fails, naming what is missing, unless\n"
-                   "every task of the same configuration is there.\n");
+                   "every task of the same configuration is there.  --strict as for report.\n");
             return DS_EXIT_OK;
         } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
             if (!(out = ds_cli_value(argc, argv, &i, "merge"))) return DS_EXIT_USAGE;
         } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
             quiet = 1;
+        } else if (strcmp(argv[i], "--strict") == 0) {
+            strict = 1;
         } else if (argv[i][0] == '-') {
             ds_cli_error("merge", "unknown option '%s' (see --help)", argv[i]);
             return DS_EXIT_USAGE;
@@ -163,13 +183,14 @@ int ds_cmd_merge(int argc, char **argv) {
     ds_progress_init(&prog, quiet);
     ds_report_options opt = {.shard_count = 1, .threads = -1, .animations = 1,
                              .progress = ds_progress_update, .progress_user = &prog,
+                             .warning = ds_progress_warning, .warning_user = &prog,
                              .cancel = ds_cli_interrupt_flag()};
     ds_error err;
-    int failed = 0;
+    ds_report_outcome outcome;
     ds_report_timings t;
     opt.timings = &t;
-    int rc = ds_report_merge(dirs, n, out, &opt, &failed, &err);
+    int rc = ds_report_merge(dirs, n, out, &opt, &outcome, &err);
     ds_progress_finish(&prog);
     if (rc == DS_OK && !quiet) print_timings(&t, out);
-    return finish(rc, &err, failed, out, "merge", opt.cancel);
+    return finish(rc, &err, &outcome, strict, out, "merge", opt.cancel);
 }

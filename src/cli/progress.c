@@ -48,3 +48,11 @@ void ds_progress_finish(ds_progress *p) {
     if (!p->quiet && p->tty && p->stage[0]) fputc('\n', stderr);
     p->stage[0] = '\0';
 }
+
+void ds_progress_warning(const char *line, void *user) {
+    ds_progress *p = user;
+    /* the bar's line is unfinished: start the warning on a line of its own */
+    if (!p->quiet && p->tty && p->stage[0]) fputc('\n', stderr);
+    fprintf(stderr, "drillscope: warning: %s\n", line);
+    p->stage[0] = '\0'; /* the next update starts the bar afresh */
+}

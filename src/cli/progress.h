@@ -13,6 +13,9 @@ typedef struct ds_progress {
 void ds_progress_init(ds_progress *p, int quiet);
 /* Matches ds_report_progress_fn. */
 void ds_progress_update(const char *stage, int done, int total, void *user);
+/* Matches ds_report_warning_fn: "drillscope: warning: LINE" on stderr, even
+ * with --quiet, on a line of its own (the bar redraws below it). */
+void ds_progress_warning(const char *line, void *user);
 /* Ends the bar's line (terminal). */
 void ds_progress_finish(ds_progress *p);
 

@@ -142,6 +142,13 @@ static const ds_config_key KEYS[] = {
         "simulation threads; 0: one per core (results do not depend on it)"),
     INT("report.frame_chunk", report.frame_chunk, CLOSED(1.0, 1e6),
         "animation frames per task: the unit of work shards share and resumes redo"),
+    NUM("report.transient_check_offset", report.transient_check_offset, DS_DIM_LENGTH, "m", ANY,
+        "initial bit depth of the start-up check at 120 rev/min (negative: compressed string)"),
+    NUM("report.transient_check_duration", report.transient_check_duration, DS_DIM_TIME, "s",
+        OPEN(0.0, 1e5), "length of the start-up check's runs, averaged from t = 0"),
+    STR("report.expected_deviations", report.expected_deviations,
+        "comparison ids known to deviate from the paper (explained in the report); --strict "
+        "fails on any other deviation and on any of these that agrees again"),
 
     NUM("animation.from", animation.from, DS_DIM_TIME, "s", GE0,
         "simulated time of the first frame"),
@@ -187,7 +194,8 @@ void ds_report_settings_defaults(ds_report_settings *r) {
     const double ft_per_hr = DS_M_S_PER_FT_HR;
     *r = (ds_report_settings){.sweep_from = 4.0 * ft_per_hr, .sweep_to = 40.0 * ft_per_hr,
                               .sweep_points = 19, .target_wob = 75e3, .threads = 0,
-                              .frame_chunk = 60};
+                              .frame_chunk = 60, .transient_check_offset = -0.3,
+                              .transient_check_duration = 400.0, .expected_deviations = ""};
 }
 
 void ds_animation_settings_defaults(ds_animation_settings *a) {

@@ -77,14 +77,20 @@ int ds_batch_run(const ds_batch_job *jobs, int n, int threads, ds_batch_result *
     return p.done == n ? DS_OK : ds_error_set(err, DS_ERR_INTERNAL, "batch: %d of %d jobs ran", p.done, n);
 }
 
-double ds_batch_rop_at_wob(const double *rop, const double *wob_mean, int n, double wob) {
-    for (int i = 0; i + 1 < n; i++) {
-        double w0 = wob_mean[i] - wob, w1 = wob_mean[i + 1] - wob;
-        if (!isfinite(w0) || !isfinite(w1)) continue;
+double ds_batch_rop_at_wob(const double *rop, const double *wob_mean, int n, double wob,
+                           int *spans_failed) {
+    if (spans_failed) *spans_failed = 0;
+    int i = 0;
+    while (i < n && !isfinite(wob_mean[i])) i++;
+    for (int j = i + 1; j < n; j++) {
+        if (!isfinite(wob_mean[j])) continue;
+        const double w0 = wob_mean[i] - wob, w1 = wob_mean[j] - wob;
         if ((w0 <= 0.0 && w1 >= 0.0) || (w0 >= 0.0 && w1 <= 0.0)) {
+            if (spans_failed) *spans_failed = j > i + 1;
             if (w1 == w0) return rop[i];
-            return rop[i] + (rop[i + 1] - rop[i]) * (-w0) / (w1 - w0);
+            return rop[i] + (rop[j] - rop[i]) * (-w0) / (w1 - w0);
         }
+        i = j;
     }
     return (double)NAN;
 }

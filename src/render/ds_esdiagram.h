@@ -46,6 +46,11 @@ int ds_es_add_stats(ds_es_diagram *es, const char *label, const ds_sim_stats *st
                     const ds_drive_params *drive, double average_from, const ds_sample *samples,
                     size_t n, ds_error *err);
 
+/* Adds to the run added last its state point with the time-averaged depth
+ * of cut d = n <d_n> [Pa], drawn hollow beside the kinematic one (filled),
+ * with legend entries that say which is which. */
+void ds_es_add_time_averaged(ds_es_diagram *es, double S, double E);
+
 /* Puts the diagram into panel i of f: axes, labels, friction line, cutting
  * point, state points, trajectories, legend.  The figure refers to arrays
  * owned by es: keep es alive until f is drawn. */

@@ -91,6 +91,7 @@ typedef struct ds_series_style {
     ds_plot_line line;
     int marker;         /* a ds_marker, or -1 for none */
     float marker_size;  /* [px] at scale 1 */
+    int hollow;         /* 1: the marker's inside is left white */
 } ds_series_style;
 
 /* Palette colour `index`, solid, 1.5 px, no markers. */
@@ -118,7 +119,9 @@ typedef enum ds_legend_pos {
     DS_LEGEND_UPPER_RIGHT,
     DS_LEGEND_UPPER_LEFT,
     DS_LEGEND_LOWER_RIGHT,
-    DS_LEGEND_LOWER_LEFT
+    DS_LEGEND_LOWER_LEFT,
+    DS_LEGEND_RIGHT,     /* inside, at the right edge, centred vertically (never chosen by AUTO) */
+    DS_LEGEND_LEFT       /* the same at the left edge */
 } ds_legend_pos;
 
 /* A figure of rows x cols panels on a width x height pixel image.  *out is
@@ -155,6 +158,12 @@ void ds_panel_legend(ds_panel *p, ds_legend_pos pos);
 /* A series; label NULL keeps it out of the legend.  style NULL: the next
  * palette colour of this panel. */
 void ds_panel_series(ds_panel *p, const char *label, ds_xy data, const ds_series_style *style);
+/* Vertical error bars on the series added last: +-half_widths[i] (NaN or
+ * 0: none; a bar shorter than a pixel is not drawn), read at the series'
+ * stride and y scale.  Not copied: keep the array valid until drawn.
+ * Dense series (drawn by columns) show no error bars. */
+void ds_panel_series_errors(ds_panel *p, const double *half_widths);
+
 /* A horizontal reference line at y across the axes (e.g. W_f,max). */
 void ds_panel_hline(ds_panel *p, double y, const char *label, const ds_series_style *style);
 /* A shaded interval x0..x1 over the full height; intervals with the same

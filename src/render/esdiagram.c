@@ -11,6 +11,8 @@
 typedef struct es_run {
     char *label;
     double S[1], E[1];  /* state point (arrays: the figure plots them as series) */
+    double S_ta[1], E_ta[1]; /* the same with the time-averaged depth of cut (NaN: none) */
+    double pair_s[2], pair_e[2]; /* the line joining the two */
     double *ts, *te;    /* trajectory [Pa] */
     size_t n;
 } es_run;
@@ -21,6 +23,8 @@ struct ds_es_diagram {
     int n_runs, cap_runs;
     double line_s[2], line_e[2]; /* friction line ends, set by ds_es_plot */
     double cut_s[1], cut_e[1];
+    int time_averaged; /* some run has its time-averaged point: the legend explains both */
+    double none[1];    /* NaN: the legend-only series that say which marker is which */
 };
 
 int ds_es_create(const ds_bit_params *bit, ds_es_diagram **out, ds_error *err) {
@@ -58,6 +62,7 @@ int ds_es_add_run(ds_es_diagram *es, const char *label, double S, double E,
     memset(r, 0, sizeof *r);
     r->S[0] = S;
     r->E[0] = E;
+    r->S_ta[0] = r->E_ta[0] = (double)NAN;
     size_t len = strlen(label ? label : "") + 1;
     r->label = malloc(len);
     size_t m = 0;
@@ -93,6 +98,13 @@ int ds_es_add_stats(ds_es_diagram *es, const char *label, const ds_sim_stats *st
                          stats->t_end, d, err);
 }
 
+void ds_es_add_time_averaged(ds_es_diagram *es, double S, double E) {
+    if (es->n_runs == 0) return;
+    es->runs[es->n_runs - 1].S_ta[0] = S;
+    es->runs[es->n_runs - 1].E_ta[0] = E;
+    es->time_averaged = 1;
+}
+
 int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
     ds_panel *p = ds_figure_panel(f, panel);
     if (!p) return ds_error_set(err, DS_ERR_RANGE, "es: no panel %d", panel);
@@ -106,6 +118,8 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
         const es_run *r = &es->runs[i];
         if (isfinite(r->S[0])) smax = fmax(smax, r->S[0]);
         if (isfinite(r->E[0])) emax = fmax(emax, r->E[0]);
+        if (isfinite(r->S_ta[0])) smax = fmax(smax, r->S_ta[0]);
+        if (isfinite(r->E_ta[0])) emax = fmax(emax, r->E_ta[0]);
         for (size_t k = 0; k < r->n; k++) {
             if (isfinite(r->ts[k])) smax = fmax(smax, r->ts[k]);
             if (isfinite(r->te[k])) emax = fmax(emax, r->te[k]);
@@ -150,9 +164,27 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
         ps.marker = markers[i % 4];
         ps.marker_size = 10.0f;
         char label[320];
-        snprintf(label, sizeof label, "%s: \\eta = %.3f", r->label,
-                 r->E[0] > 0 ? eps / r->E[0] : (double)NAN);
+        if (isfinite(r->E_ta[0]))
+            snprintf(label, sizeof label, "%s: \\eta = %.3f, hollow %.3f", r->label,
+                     r->E[0] > 0 ? eps / r->E[0] : (double)NAN, eps / r->E_ta[0]);
+        else
+            snprintf(label, sizeof label, "%s: \\eta = %.3f", r->label,
+                     r->E[0] > 0 ? eps / r->E[0] : (double)NAN);
         ds_panel_series(p, label, ds_xy_strided(r->S, r->E, 1, sizeof(double), 1e-6, 1e-6), &ps);
+        if (isfinite(r->E_ta[0])) {
+            /* the time-averaged reading: the same marker, hollow, joined to
+             * the kinematic one by a thin line */
+            r->pair_s[0] = r->S[0];
+            r->pair_s[1] = r->S_ta[0];
+            r->pair_e[0] = r->E[0];
+            r->pair_e[1] = r->E_ta[0];
+            ds_series_style js = ds_series_style_default(i);
+            js.width = 1.0f;
+            ds_panel_series(p, NULL, ds_xy_strided(r->pair_s, r->pair_e, 2, sizeof(double), 1e-6, 1e-6), &js);
+            ds_series_style hs = ps;
+            hs.hollow = 1;
+            ds_panel_series(p, NULL, ds_xy_strided(r->S_ta, r->E_ta, 1, sizeof(double), 1e-6, 1e-6), &hs);
+        }
         /* the label beside the point, pointing at it: alternately above-left
          * and below-right of the friction line, so neighbouring points (a
          * model pair at one speed) do not share a spot; kept inside */
@@ -167,6 +199,18 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
         if (lx < 0.08 * smax) lx = 0.08 * smax;
         if (lx > 0.85 * smax) lx = 0.85 * smax;
         ds_panel_annotate(p, r->label, r->S[0] * 1e-6, r->E[0] * 1e-6, lx * 1e-6, ly * 1e-6, 1);
+    }
+    if (es->time_averaged) {
+        es->none[0] = (double)NAN;
+        ds_series_style key = ds_series_style_default(6);
+        key.line = DS_PLOT_NO_LINE;
+        key.marker = DS_MARKER_CIRCLE;
+        key.marker_size = 10.0f;
+        ds_panel_series(p, "filled: d = 2\\pi V_0/\\Omega_0 (energy per rock volume)",
+                        ds_xy_arrays(es->none, es->none, 1), &key);
+        key.hollow = 1;
+        ds_panel_series(p, "hollow: d = n\\langle d_n\\rangle (time average, as the paper)",
+                        ds_xy_arrays(es->none, es->none, 1), &key);
     }
     /* below-right of the point, but clear of the S axis and its labels */
     const double cut_ly = fmax(eps - 0.12 * emax, 0.07 * emax);
@@ -183,6 +227,10 @@ void ds_es_each_point(const ds_es_diagram *es, ds_es_point_fn fn, void *user) {
         const es_run *r = &es->runs[i];
         snprintf(item, sizeof item, "state point %s", r->label);
         fn(r->S[0], r->E[0], item, user);
+        if (isfinite(r->E_ta[0])) {
+            snprintf(item, sizeof item, "state point %s, time-averaged depth of cut", r->label);
+            fn(r->S_ta[0], r->E_ta[0], item, user);
+        }
         snprintf(item, sizeof item, "trajectory %s", r->label);
         for (size_t k = 0; k < r->n; k++) fn(r->ts[k], r->te[k], item, user);
     }

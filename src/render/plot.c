@@ -262,6 +262,7 @@ typedef struct series {
     char *label;
     ds_xy d;
     ds_series_style st;
+    const double *yerr; /* error bar half-widths at d's stride and y scale; NULL: none */
     /* layout results */
     int dense;       /* drawn from columns by the shader */
     float *lo, *hi;  /* pixel spans per plot column (top-down y) */
@@ -367,7 +368,7 @@ ds_rgba ds_plot_color(int index) {
 }
 
 ds_series_style ds_series_style_default(int index) {
-    ds_series_style s = {ds_plot_color(index), 1.5f, DS_PLOT_SOLID, -1, 7.0f};
+    ds_series_style s = {ds_plot_color(index), 1.5f, DS_PLOT_SOLID, -1, 7.0f, 0};
     return s;
 }
 
@@ -480,6 +481,10 @@ void ds_panel_series(ds_panel *p, const char *label, ds_xy data, const ds_series
     s->st = style ? *style : ds_series_style_default(p->ns);
     set_str(p->fig, &s->label, label);
     p->ns++;
+}
+
+void ds_panel_series_errors(ds_panel *p, const double *half_widths) {
+    if (p->ns > 0) p->s[p->ns - 1].yerr = half_widths;
 }
 
 void ds_panel_hline(ds_panel *p, double y, const char *label, const ds_series_style *style) {
@@ -686,11 +691,13 @@ static void place_legend(ds_panel *p, float s, float title_right) {
     float bw, bh;
     legend_box_size(p, s, &bw, &bh);
     float m = 6.0f * s;
-    ds_plot_rect corner[4] = {
+    ds_plot_rect corner[6] = {
         {a->x + a->w - m - bw, a->y + m, bw, bh}, /* upper right */
         {a->x + m, a->y + m, bw, bh},             /* upper left */
         {a->x + a->w - m - bw, a->y + a->h - m - bh, bw, bh},
-        {a->x + m, a->y + a->h - m - bh, bw, bh}};
+        {a->x + m, a->y + a->h - m - bh, bw, bh},
+        {a->x + a->w - m - bw, a->y + 0.5f * (a->h - bh), bw, bh}, /* right, centred */
+        {a->x + m, a->y + 0.5f * (a->h - bh), bw, bh}};
     ds_legend_pos want = p->legend;
     if (want == DS_LEGEND_ABOVE && !above_ok) want = DS_LEGEND_AUTO;
     if (want == DS_LEGEND_AUTO) {
@@ -1005,6 +1012,12 @@ static ds_line_style line_style(const ds_series_style *st, float s) {
     return l;
 }
 
+/* A series' marker at (x, y), hollow ones with a white inside. */
+static void draw_marker(ds_canvas *c, const ds_series_style *st, float x, float y, float size) {
+    ds_canvas_marker(c, (ds_marker)st->marker, x, y, size, st->color);
+    if (st->hollow) ds_canvas_marker(c, (ds_marker)st->marker, x, y, 0.5f * size, ds_rgb_hex(0xffffff, 1));
+}
+
 /* Sparse or non-monotonic series: the polyline thinned to points at least
  * 0.4 px apart (the line stays within that of the data), then markers. */
 static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float ox, float oy,
@@ -1022,12 +1035,22 @@ static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float 
         float X = (float)(x * s->d.x_scale * t->sx + t->tx) + ox;
         float Y = (float)(y * s->d.y_scale * t->sy + t->ty) + oy;
         int finite = isfinite(X) && isfinite(Y);
+        if (s->yerr && finite) {
+            double e;
+            memcpy(&e, (const char *)s->yerr + i * s->d.stride, sizeof e);
+            const float E = (float)fabs(e * s->d.y_scale * t->sy), tick = 3.0f * sc;
+            if (E > 0.5f) {
+                ds_line_style bar = ds_line_solid(1.2f * sc, s->st.color);
+                ds_canvas_line(c, X, Y - E, X, Y + E, &bar);
+                ds_canvas_line(c, X - tick, Y - E, X + tick, Y - E, &bar);
+                ds_canvas_line(c, X - tick, Y + E, X + tick, Y + E, &bar);
+            }
+        }
         if (s->st.marker >= 0 && finite) {
             if (s->st.line == DS_PLOT_NO_LINE) /* a white halo keeps points visible on lines */
                 ds_canvas_marker(c, (ds_marker)s->st.marker, X, Y, (s->st.marker_size + 4) * sc,
                                  ds_rgb_hex(0xffffff, 1));
-            ds_canvas_marker(c, (ds_marker)s->st.marker, X, Y, s->st.marker_size * sc,
-                             s->st.color);
+            draw_marker(c, &s->st, X, Y, s->st.marker_size * sc);
         }
         if (s->st.line == DS_PLOT_NO_LINE) continue;
         if (finite && n > 0 && i + 1 < s->d.n && isfinite(buf[2 * n - 2]) &&
@@ -1133,9 +1156,7 @@ static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e
         ds_line_style ls = line_style(st, s);
         ds_canvas_line(c, x, y, x + len, y, &ls);
     }
-    if (st->marker >= 0)
-        ds_canvas_marker(c, (ds_marker)st->marker, x + 0.5f * len, y, st->marker_size * s,
-                         st->color);
+    if (st->marker >= 0) draw_marker(c, st, x + 0.5f * len, y, st->marker_size * s);
 }
 
 static const char *entry_label(const ds_panel *p, const legend_entry *e) {

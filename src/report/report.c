@@ -14,6 +14,7 @@
 
 #include "ds_animate.h"
 #include "ds_clock.h"
+#include "ds_constants.h"
 #include "ds_file.h"
 #include "report_impl.h"
 
@@ -95,7 +96,7 @@ static int resolve_scenarios(const char *name, const char *text, size_t len,
 
 /* ---- tasks ------------------------------------------------------------------- */
 
-typedef enum task_kind { TASK_RUN, TASK_SWEEP, TASK_FRAMES } task_kind;
+typedef enum task_kind { TASK_RUN, TASK_SWEEP, TASK_TRANSIENT, TASK_FRAMES } task_kind;
 
 typedef struct task {
     task_kind kind;
@@ -113,17 +114,21 @@ static int frame_chunks(const ds_report_data *d, int s) {
     return d->animations ? (frame_total(&d->scen[s]) + chunk - 1) / chunk : 0;
 }
 
-/* The fixed task order: the four runs, each scenario's sweep, the frame
- * chunks of each animation. */
+/* The fixed task order: the four runs, each scenario's sweep, the
+ * start-up checks, the frame chunks of each animation. */
 static int plan_tasks(const ds_report_data *d, task **out) {
     int n = DS_REPORT_SCENARIOS * (1 + d->points);
-    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) n += frame_chunks(d, s);
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
+        n += frame_chunks(d, s) + (ds_report_has_transient_check(s) ? d->points : 0);
     task *t = calloc((size_t)n, sizeof *t);
     if (!t) return -1;
     int k = 0;
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) t[k++] = (task){TASK_RUN, s, 0};
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
         for (int p = 0; p < d->points; p++) t[k++] = (task){TASK_SWEEP, s, p};
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
+        for (int p = 0; ds_report_has_transient_check(s) && p < d->points; p++)
+            t[k++] = (task){TASK_TRANSIENT, s, p};
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
         for (int c = 0; c < frame_chunks(d, s); c++) t[k++] = (task){TASK_FRAMES, s, c};
     *out = t;
@@ -133,7 +138,15 @@ static int plan_tasks(const ds_report_data *d, task **out) {
 static void task_job(const ds_report_data *d, const task *t, ds_batch_job *job) {
     job->phys = d->scen[t->scen].phys;
     job->run = d->scen[t->scen].run;
-    if (t->kind == TASK_SWEEP) job->phys.drive.rop = d->sweep_rop[t->point];
+    if (t->kind == TASK_SWEEP || t->kind == TASK_TRANSIENT)
+        job->phys.drive.rop = d->sweep_rop[t->point];
+    if (t->kind == TASK_TRANSIENT) {
+        const ds_report_settings *rs = &d->scen[t->scen].report;
+        memset(&job->run.initial, 0, sizeof job->run.initial);
+        job->run.initial.bit_depth = rs->transient_check_offset;
+        job->run.duration = rs->transient_check_duration;
+        job->run.average_from = 0.0;
+    }
 }
 
 static void part_name(const task *t, char *out, size_t size) {
@@ -142,11 +155,14 @@ static void part_name(const task *t, char *out, size_t size) {
         snprintf(out, size, "run_%s.part", name);
     else if (t->kind == TASK_SWEEP)
         snprintf(out, size, "sweep_%s_%03d.part", name, t->point);
+    else if (t->kind == TASK_TRANSIENT)
+        snprintf(out, size, "transient_%s_%03d.part", name, t->point);
     else
         snprintf(out, size, "frames_%s_%03d.part", name, t->point);
 }
 
 static ds_batch_result *task_result(ds_report_data *d, const task *t) {
+    if (t->kind == TASK_TRANSIENT) return &d->transient[t->scen][t->point];
     return t->kind == TASK_RUN ? &d->run[t->scen] : &d->sweep[t->scen][t->point];
 }
 
@@ -163,8 +179,17 @@ static const struct {
     STAT(bit_speed_min), STAT(bit_speed_max), STAT(contraction_min), STAT(contraction_max),
     STAT(regime_fraction[0]), STAT(regime_fraction[1]), STAT(regime_fraction[2]),
     STAT(regime_fraction[3]), STAT(axial_stick_fraction), STAT(torsional_stick_fraction),
-    STAT(mse), STAT(drilling_strength), STAT(efficiency),
+    STAT(mse), STAT(drilling_strength), STAT(efficiency), STAT(mse_time_averaged_doc),
+    STAT(drilling_strength_time_averaged_doc), STAT(efficiency_time_averaged_doc),
+    STAT(ci95[DS_AVG_WOB]), STAT(ci95[DS_AVG_WC]), STAT(ci95[DS_AVG_WF]),
+    STAT(ci95[DS_AVG_W_HOLD]), STAT(ci95[DS_AVG_TOB]), STAT(ci95[DS_AVG_TC]),
+    STAT(ci95[DS_AVG_TF]), STAT(ci95[DS_AVG_DOC]), STAT(ci95[DS_AVG_MSE]),
+    STAT(ci95[DS_AVG_DRILLING_STRENGTH]), STAT(ci95[DS_AVG_EFFICIENCY]),
+    STAT(ci95[DS_AVG_MSE_TA]), STAT(ci95[DS_AVG_DRILLING_STRENGTH_TA]),
+    STAT(ci95[DS_AVG_EFFICIENCY_TA]), STAT(ci95[DS_AVG_AXIAL_STICK]),
+    STAT(ci95[DS_AVG_TORSIONAL_STICK]), STAT(ci_batch_length),
 };
+_Static_assert(DS_AVG_COUNT == 16, "every interval has its line in the part file");
 #undef STAT
 enum { N_STAT_DOUBLES = sizeof STAT_DOUBLES / sizeof STAT_DOUBLES[0] };
 
@@ -174,10 +199,11 @@ static int write_part(const char *path, const char *hash, const ds_batch_result 
     int rc = ds_afile_open(&f, path, err);
     if (rc != DS_OK) return rc;
     FILE *fp = f.fp;
-    fprintf(fp, "drillscope-part 2\nconfig %s\nrc %d\nstatus %d\nsteps %lld\nevents %lld\n"
-                "impulsive %lld\nhistory %lld\n",
+    fprintf(fp, "drillscope-part 3\nconfig %s\nrc %d\nstatus %d\nsteps %lld\nevents %lld\n"
+                "impulsive %lld\nhistory %lld\nci_batches %d\nunsettled %u\n",
             hash, r->rc, r->stats.status, r->stats.steps, r->stats.events,
-            r->stats.impulsive_entries, r->stats.history_bytes);
+            r->stats.impulsive_entries, r->stats.history_bytes, r->stats.ci_batches,
+            r->stats.unsettled);
     for (int i = 0; i < N_STAT_DOUBLES; i++) {
         double v;
         memcpy(&v, (const char *)&r->stats + STAT_DOUBLES[i].offset, sizeof v);
@@ -195,7 +221,7 @@ static int read_part(const char *path, const char *hash, ds_batch_result *r) {
     char line[2048];
     int ok = 0, fields = 0;
     memset(r, 0, sizeof *r);
-    if (fgets(line, sizeof line, fp) && strcmp(line, "drillscope-part 2\n") == 0) ok = 1;
+    if (fgets(line, sizeof line, fp) && strcmp(line, "drillscope-part 3\n") == 0) ok = 1;
     while (ok && fgets(line, sizeof line, fp)) {
         line[strcspn(line, "\n")] = '\0';
         char *sp = strchr(line, ' ');
@@ -215,6 +241,11 @@ static int read_part(const char *path, const char *hash, ds_batch_result *r) {
             r->stats.impulsive_entries = atoll(value);
         } else if (strcmp(line, "history") == 0) {
             r->stats.history_bytes = atoll(value);
+        } else if (strcmp(line, "ci_batches") == 0) {
+            r->stats.ci_batches = atoi(value);
+        } else if (strcmp(line, "unsettled") == 0) {
+            r->stats.unsettled = (unsigned)strtoul(value, NULL, 10);
+            r->stats.settled = r->stats.unsettled == 0;
         } else if (strcmp(line, "message") == 0) {
             snprintf(r->stats.message, sizeof r->stats.message, "%s", value);
         } else if (strcmp(line, "error") == 0) {
@@ -285,6 +316,10 @@ static int load_common(const ds_report_options *opt, const char *config_name, co
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         d->sweep[s] = calloc((size_t)d->points, sizeof *d->sweep[s]);
         ok = ok && d->sweep[s];
+        if (ds_report_has_transient_check(s)) {
+            d->transient[s] = calloc((size_t)d->points, sizeof *d->transient[s]);
+            ok = ok && d->transient[s];
+        }
         ds_record_init(&d->rec[s]);
     }
     if (!ok) return ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
@@ -326,6 +361,7 @@ static void free_data(ds_report_data *d) {
     free(d->sweep_rop);
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         free(d->sweep[s]);
+        free(d->transient[s]);
         ds_record_free(&d->rec[s]);
     }
 }
@@ -476,8 +512,8 @@ static int check_dir(const char *dir, ds_error *err) {
     return DS_OK;
 }
 
-int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error *err) {
-    if (failed_scenarios) *failed_scenarios = 0;
+int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
+    if (outcome) memset(outcome, 0, sizeof *outcome);
     int rc0 = check_dir(opt->out_dir, err);
     if (rc0 != DS_OK) return rc0;
     char *text = NULL;
@@ -521,6 +557,8 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
     d.timings.simulate += ds_clock_seconds() - t0;
     t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_SWEEP, parts, "sweeps", err);
+    if (rc == DS_OK)
+        rc = run_stage(&d, opt, tasks, n_tasks, TASK_TRANSIENT, parts, "start-up checks", err);
     d.timings.sweep += ds_clock_seconds() - t0;
     t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, parts, err);
@@ -531,7 +569,7 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
     free_data(&d);
     if (rc == DS_OK && (opt->shard_count <= 1)) {
         const char *dirs[1] = {opt->out_dir};
-        rc = ds_report_merge(dirs, 1, opt->out_dir, opt, failed_scenarios, err);
+        rc = ds_report_merge(dirs, 1, opt->out_dir, opt, outcome, err);
     }
     return rc;
 }
@@ -734,10 +772,74 @@ static double add_shard_timings(const char *dir, ds_report_timings *t) {
     return sum;
 }
 
+/* The ROP at the target WOB of every sweep, and of every start-up check. */
+static int read_offs(ds_report_data *d, ds_error *err) {
+    double *wob = malloc(sizeof(double) * (size_t)d->points);
+    if (!wob) return ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        const double target = d->scen[s].report.target_wob;
+        for (int k = 0; k < 2; k++) {
+            const ds_batch_result *r = k == 0 ? d->sweep[s] : d->transient[s];
+            if (!r) continue;
+            for (int p = 0; p < d->points; p++)
+                wob[p] = r[p].stats.status == DS_OK ? r[p].stats.wob_mean : (double)NAN;
+            if (k == 0)
+                d->rop_at_target[s] = ds_batch_rop_at_wob(d->sweep_rop, wob, d->points, target,
+                                                          &d->rop_spans_failed[s]);
+            else
+                d->rop_at_target_transient[s] = ds_batch_rop_at_wob(
+                    d->sweep_rop, wob, d->points, target, &d->rop_transient_spans_failed[s]);
+        }
+        if (!d->transient[s]) d->rop_at_target_transient[s] = (double)NAN;
+    }
+    free(wob);
+    return DS_OK;
+}
+
+int ds_report_failed_points(const ds_report_data *d, int s) {
+    int n = 0;
+    for (int p = 0; p < d->points; p++) n += d->sweep[s][p].stats.status != DS_OK;
+    return n;
+}
+
+/* One warning line per failed scenario run and per failed sweep point. */
+static void warn_failures(const ds_report_data *d, const ds_report_options *opt) {
+    if (!opt->warning) return;
+    char line[1024];
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        const ds_sim_stats *st = &d->run[s].stats;
+        if (st->status != DS_OK) {
+            snprintf(line, sizeof line, "scenario %s failed: %s", ds_report_scenario_names[s],
+                     st->message);
+            opt->warning(line, opt->warning_user);
+        }
+        for (int p = 0; p < d->points; p++) {
+            const ds_sim_stats *sp = &d->sweep[s][p].stats;
+            if (sp->status == DS_OK) continue;
+            snprintf(line, sizeof line, "sweep %s, V_0 = %.4g ft/hr failed: %s",
+                     ds_report_scenario_names[s], d->sweep_rop[p] * DS_FT_HR_PER_M_S, sp->message);
+            opt->warning(line, opt->warning_user);
+        }
+    }
+}
+
+static void count_outcome(const ds_report_data *d, ds_report_outcome *o) {
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        o->failed_scenarios += d->run[s].stats.status != DS_OK;
+        o->failed_points += ds_report_failed_points(d, s);
+    }
+    ds_comparison rows[DS_REPORT_MAX_COMPARISONS];
+    o->comparisons = ds_report_compare(d, rows);
+    for (int i = 0; i < o->comparisons; i++) {
+        o->disagreements += !rows[i].agrees;
+        o->unexpected += rows[i].agrees == rows[i].expected;
+    }
+}
+
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
-                    const ds_report_options *opt, int *failed_scenarios, ds_error *err) {
+                    const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
     const double t_start = ds_clock_seconds();
-    if (failed_scenarios) *failed_scenarios = 0;
+    if (outcome) memset(outcome, 0, sizeof *outcome);
     if (n_dirs < 1) return ds_error_set(err, DS_ERR_USAGE, "merge: no directories given");
     for (int k = 0; k < n_dirs; k++)
         if (check_dir(dirs[k], err) != DS_OK) return err->code;
@@ -807,18 +909,8 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
         if (rc == DS_OK) rc = write_text(path, text, len, err);
     }
     if (rc == DS_OK) {
-        for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
-            double rop[4096], wob[4096];
-            int n = d.points < 4096 ? d.points : 4096;
-            for (int p = 0; p < n; p++) {
-                rop[p] = d.sweep_rop[p];
-                wob[p] = d.sweep[s][p].stats.status == DS_OK ? d.sweep[s][p].stats.wob_mean
-                                                             : (double)NAN;
-            }
-            d.rop_at_target[s] =
-                ds_batch_rop_at_wob(rop, wob, n, d.scen[s].report.target_wob);
-            if (d.run[s].stats.status != DS_OK && failed_scenarios) (*failed_scenarios)++;
-        }
+        rc = read_offs(&d, err);
+        warn_failures(&d, opt);
         double t0 = ds_clock_seconds();
         rc = record_all(&d, opt->cancel, err);
         d.timings.simulate += ds_clock_seconds() - t0;
@@ -834,6 +926,7 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     if (opt->timings) *opt->timings = d.timings;
     if (rc == DS_OK) rc = ds_report_summary(&d, out_dir, err);
     if (rc == DS_OK) rc = ds_report_html(&d, out_dir, err);
+    if (rc == DS_OK && outcome) count_outcome(&d, outcome);
     free(frame_home);
     free(frame_count);
     free(tasks);

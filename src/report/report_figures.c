@@ -81,6 +81,17 @@ static int emit(out *o, ds_figure *fig, int w, int h, const char *stem, const ch
     return rc;
 }
 
+/* "v \pm ci" with as many decimals as the interval needs to show a digit
+ * (at least `least`, at most 5). */
+static void with_interval(char *buf, size_t size, double v, double ci, int least) {
+    int decimals = least;
+    while (decimals < 5 && isfinite(ci) && ci > 0 && ci < 0.5 * pow(10.0, -decimals)) decimals++;
+    if (isfinite(ci))
+        snprintf(buf, size, "%.*f \\pm %.*f", decimals, v, decimals, ci);
+    else
+        snprintf(buf, size, "%.*f", decimals, v);
+}
+
 /* ---- time series ------------------------------------------------------------ */
 
 static ds_xy field(const ds_record *r, const double *first_field, size_t from, double y_scale) {
@@ -288,72 +299,146 @@ static int fig_force_window(out *o, int which_wf, const char *stem, const char *
 
 /* ---- sweeps ----------------------------------------------------------------- */
 
-static double sweep_value(const ds_report_data *d, int s, int p, int what) {
-    const ds_sim_stats *st = &d->sweep[s][p].stats;
-    if (st->status != DS_OK) return (double)NAN;
-    switch (what) {
-    case 0: return st->wob_mean / 1e3;
-    case 1: return st->wc_mean / 1e3;
-    default: return st->wf_mean / 1e3;
-    }
-}
+static const ds_average SWEEP_AVERAGES[3] = {DS_AVG_WOB, DS_AVG_WC, DS_AVG_WF};
 
 typedef struct sweep_arrays {
     double *rop;          /* [points] ft/hr */
-    double *v[4][3];      /* [scenario][W, Wc, Wf][points] kN */
+    double *v[4][3];      /* [scenario][W, Wc, Wf][points] kN; NaN where the run failed */
+    double *ci[4][3];     /* their 95 % half-widths [kN] */
+    double *fail_x[4];    /* V_0 of the failed points [ft/hr] */
+    double *fail_y[4];    /* where their markers sit, set per panel */
+    int n_fail[4];
 } sweep_arrays;
 
 static int sweep_arrays_fill(const ds_report_data *d, sweep_arrays *a) {
     memset(a, 0, sizeof *a);
-    a->rop = malloc(sizeof(double) * (size_t)d->points);
+    const size_t n = (size_t)d->points;
+    a->rop = malloc(sizeof(double) * n);
     if (!a->rop) return -1;
-    for (int p = 0; p < d->points; p++) a->rop[p] = d->sweep_rop[p] / DS_M_S_PER_FT_HR;
-    for (int s = 0; s < 4; s++)
+    for (int p = 0; p < d->points; p++) a->rop[p] = d->sweep_rop[p] * DS_FT_HR_PER_M_S;
+    for (int s = 0; s < 4; s++) {
         for (int w = 0; w < 3; w++) {
-            a->v[s][w] = malloc(sizeof(double) * (size_t)d->points);
-            if (!a->v[s][w]) return -1;
-            for (int p = 0; p < d->points; p++) a->v[s][w][p] = sweep_value(d, s, p, w);
+            a->v[s][w] = malloc(sizeof(double) * n);
+            a->ci[s][w] = malloc(sizeof(double) * n);
+            if (!a->v[s][w] || !a->ci[s][w]) return -1;
+            for (int p = 0; p < d->points; p++) {
+                const ds_sim_stats *st = &d->sweep[s][p].stats;
+                const int ok = st->status == DS_OK;
+                a->v[s][w][p] = ok ? ds_sim_average(st, SWEEP_AVERAGES[w]) / 1e3 : (double)NAN;
+                a->ci[s][w][p] = ok ? st->ci95[SWEEP_AVERAGES[w]] / 1e3 : (double)NAN;
+            }
         }
+        a->fail_x[s] = malloc(sizeof(double) * n);
+        a->fail_y[s] = malloc(sizeof(double) * n);
+        if (!a->fail_x[s] || !a->fail_y[s]) return -1;
+        for (int p = 0; p < d->points; p++)
+            if (d->sweep[s][p].stats.status != DS_OK) a->fail_x[s][a->n_fail[s]++] = a->rop[p];
+    }
     return 0;
 }
 
 static void sweep_arrays_free(sweep_arrays *a) {
     free(a->rop);
-    for (int s = 0; s < 4; s++)
-        for (int w = 0; w < 3; w++) free(a->v[s][w]);
+    for (int s = 0; s < 4; s++) {
+        for (int w = 0; w < 3; w++) {
+            free(a->v[s][w]);
+            free(a->ci[s][w]);
+        }
+        free(a->fail_x[s]);
+        free(a->fail_y[s]);
+    }
+}
+
+/* A sweep's failed points as crosses at height y, in the model's colour,
+ * with a legend entry saying how they failed. */
+static void failed_markers(ds_panel *p, const ds_report_data *d, sweep_arrays *a, int s,
+                           int color, double y) {
+    if (a->n_fail[s] == 0) return;
+    for (int k = 0; k < a->n_fail[s]; k++) a->fail_y[s][k] = y;
+    char what[256], name[64], label[400];
+    ds_report_failures_text(d, d->sweep[s], what, sizeof what);
+    /* the font's markup: underscores in the scenario's name are literal */
+    size_t k = 0;
+    for (const char *c = ds_report_scenario_names[s]; *c && k + 2 < sizeof name; c++) {
+        if (*c == '_') name[k++] = '\\';
+        name[k++] = *c;
+    }
+    name[k] = '\0';
+    snprintf(label, sizeof label, "failed run (%s): %s", name, what);
+    ds_series_style st = ds_series_style_default(color);
+    st.line = DS_PLOT_NO_LINE;
+    st.marker = DS_MARKER_CROSS;
+    st.marker_size = 11.0f;
+    ds_panel_series(p, label, ds_xy_arrays(a->fail_x[s], a->fail_y[s], (size_t)a->n_fail[s]), &st);
+}
+
+/* What ran of each curve, for a caption: "19 simulations per curve" or
+ * "19 simulations per curve; ast_120: 18 of 19 ran (bit bounce at ...)". */
+static void ran_text(const ds_report_data *d, char *buf, size_t size) {
+    size_t at = (size_t)snprintf(buf, size, "%d simulations per curve", d->points);
+    for (int s = 0; s < DS_REPORT_SCENARIOS && at < size; s++) {
+        const int failed = ds_report_failed_points(d, s);
+        if (!failed) continue;
+        char what[256];
+        ds_report_failures_text(d, d->sweep[s], what, sizeof what);
+        int w = snprintf(buf + at, size - at, "; %s: %d of %d ran (%s)", ds_report_scenario_names[s],
+                         d->points - failed, d->points, what);
+        if (w < 0) break;
+        at += (size_t)w;
+    }
 }
 
 static int write_sweep_csv(const ds_report_data *d, const sweep_arrays *a, const char *path,
                            int what_from, int what_to, ds_error *err) {
     const char *names[3] = {"W", "W_c", "W_f"};
-    char hdr[16][48];
-    const char *header[16];
+    char hdr[32][48];
+    const char *header[32];
     int n = 0;
     snprintf(hdr[n], sizeof hdr[n], "V_0 [ft/hr]");
     header[n] = hdr[n];
     n++;
     for (int w = what_from; w <= what_to; w++)
-        for (int s = 0; s < 4; s++) {
-            snprintf(hdr[n], sizeof hdr[n], "<%s>_%s [kN]", names[w], ds_report_scenario_names[s]);
-            header[n] = hdr[n];
-            n++;
-        }
+        for (int s = 0; s < 4; s++)
+            for (int ci = 0; ci < 2; ci++) {
+                snprintf(hdr[n], sizeof hdr[n], "<%s>_%s%s [kN]", names[w],
+                         ds_report_scenario_names[s], ci ? " ci95" : "");
+                header[n] = hdr[n];
+                n++;
+            }
+    snprintf(hdr[n], sizeof hdr[n], "failed runs");
+    header[n] = hdr[n];
+    n++;
     ds_csv csv;
     int rc = ds_csv_open(&csv, path, header, n, err);
     if (rc != DS_OK) return rc;
     for (int p = 0; p < d->points; p++) {
-        double v[16];
+        double v[32];
         int k = 0;
         v[k++] = a->rop[p];
         for (int w = what_from; w <= what_to; w++)
-            for (int s = 0; s < 4; s++) v[k++] = a->v[s][w][p];
-        ds_csv_row(&csv, v, NULL);
+            for (int s = 0; s < 4; s++) {
+                v[k++] = a->v[s][w][p];
+                v[k++] = a->ci[s][w][p];
+            }
+        /* the CSV writer quotes nothing: no commas in this text */
+        char failed[512] = "";
+        size_t at = 0;
+        for (int s = 0; s < 4 && at < sizeof failed; s++) {
+            const ds_sim_stats *st = &d->sweep[s][p].stats;
+            if (st->status == DS_OK) continue;
+            int w = snprintf(failed + at, sizeof failed - at, "%s%s: %s at t = %.1f s",
+                             at ? "; " : "", ds_report_scenario_names[s],
+                             ds_report_stop_words(st->status), st->t_end);
+            if (w < 0) break;
+            at += (size_t)w;
+        }
+        ds_csv_row(&csv, v, failed);
     }
     return ds_csv_close(&csv, err);
 }
 
 /* Fig. 7: <W> against V_0 with the read-off at the target WOB. */
-static int fig07(out *o, const sweep_arrays *a, ds_error *err) {
+static int fig07(out *o, sweep_arrays *a, ds_error *err) {
     ds_report_data *d = o->d;
     ds_figure *fig;
     int rc = ds_figure_create(1280, 600, 1, 2, &fig, err);
@@ -369,8 +454,8 @@ static int fig07(out *o, const sweep_arrays *a, ds_error *err) {
     for (int s = 0; s < 4; s++)
         for (int p = 0; p < d->points; p++)
             if (isfinite(a->v[s][0][p])) {
-                lo = fmin(lo, a->v[s][0][p]);
-                hi = fmax(hi, a->v[s][0][p]);
+                lo = fmin(lo, a->v[s][0][p] - a->ci[s][0][p]);
+                hi = fmax(hi, a->v[s][0][p] + a->ci[s][0][p]);
             }
     lo = floor(fmin(lo, target) - 1.0);
     hi = ceil(fmax(hi, target) + 1.0);
@@ -393,7 +478,9 @@ static int fig07(out *o, const sweep_arrays *a, ds_error *err) {
             st.width = 2.0f;
             ds_panel_series(p, m == 0 ? "benchmark" : "with antistall tool",
                             ds_xy_arrays(a->rop, a->v[ids[m]][0], (size_t)d->points), &st);
-            double rop = d->rop_at_target[ids[m]] / DS_M_S_PER_FT_HR;
+            ds_panel_series_errors(p, a->ci[ids[m]][0]);
+            failed_markers(p, d, a, ids[m], m, lo + 0.04 * (hi - lo));
+            double rop = d->rop_at_target[ids[m]] * DS_FT_HR_PER_M_S;
             if (isfinite(rop)) {
                 int li = 2 * k + m;
                 line_x[li][0] = line_x[li][1] = rop;
@@ -403,7 +490,8 @@ static int fig07(out *o, const sweep_arrays *a, ds_error *err) {
                 dash.line = DS_PLOT_DASHED;
                 dash.width = 1.3f;
                 ds_panel_series(p, NULL, ds_xy_arrays(line_x[li], line_y[li], 2), &dash);
-                snprintf(buf, sizeof buf, "%.1f ft/hr", rop);
+                snprintf(buf, sizeof buf, "%.1f ft/hr%s", rop,
+                         d->rop_spans_failed[ids[m]] ? " (across a failed run)" : "");
                 ds_panel_annotate(p, buf, rop, lo, rop + (m == 0 ? -4.0 : 4.0),
                                   lo + (target - lo) * 0.35, 1);
             }
@@ -424,7 +512,7 @@ static int fig07(out *o, const sweep_arrays *a, ds_error *err) {
 }
 
 /* Fig. 8: <W_c> and <W_f> against V_0. */
-static int fig08(out *o, const sweep_arrays *a, ds_error *err) {
+static int fig08(out *o, sweep_arrays *a, ds_error *err) {
     ds_report_data *d = o->d;
     ds_figure *fig;
     int rc = ds_figure_create(1280, 600, 1, 2, &fig, err);
@@ -439,7 +527,13 @@ static int fig08(out *o, const sweep_arrays *a, ds_error *err) {
         ds_panel_title(p, buf);
         ds_panel_xlabel(p, "V_0 [ft/hr]");
         ds_panel_ylabel(p, "\\langle W_c\\rangle, \\langle W_f\\rangle [kN]");
-        ds_panel_yrange(p, 0.0, (double)NAN);
+        double top = d->rec[bm].groups.wf_max / 1e3;
+        for (int m = 0; m < 2; m++)
+            for (int w = 1; w <= 2; w++)
+                for (int q = 0; q < d->points; q++)
+                    if (isfinite(a->v[m == 0 ? bm : ast][w][q]))
+                        top = fmax(top, a->v[m == 0 ? bm : ast][w][q] + a->ci[m == 0 ? bm : ast][w][q]);
+        ds_panel_yrange(p, 0.0, 1.05 * top);
         const int ids[2] = {bm, ast};
         const char *lab[2][2] = {{"\\langle W_c\\rangle benchmark", "\\langle W_f\\rangle benchmark"},
                                  {"\\langle W_c\\rangle with tool", "\\langle W_f\\rangle with tool"}};
@@ -452,12 +546,15 @@ static int fig08(out *o, const sweep_arrays *a, ds_error *err) {
                 if (w == 1) st.line = DS_PLOT_DASHED;
                 ds_panel_series(p, lab[m][w - 1],
                                 ds_xy_arrays(a->rop, a->v[ids[m]][w], (size_t)d->points), &st);
+                ds_panel_series_errors(p, a->ci[ids[m]][w]);
             }
+        for (int m = 0; m < 2; m++) failed_markers(p, d, a, ids[m], m, 0.04 * top);
         ds_series_style ref = ds_series_style_default(6);
         ref.line = DS_PLOT_DOTTED;
         ref.width = 1.2f;
         ds_panel_hline(p, d->rec[bm].groups.wf_max / 1e3, "W_{f,max}", &ref);
-        ds_panel_legend(p, DS_LEGEND_AUTO);
+        /* between the W_f curves at the top and the W_c ones at the bottom */
+        ds_panel_legend(p, DS_LEGEND_RIGHT);
     }
     rc = emit(o, fig, 1280, 600, "fig08", "Fig. 8", err);
     ds_figure_free(fig);
@@ -498,6 +595,8 @@ static int fig11(out *o, ds_error *err) {
                  sc->phys.drive.rotary_speed * DS_RPM_PER_RAD_S);
         rc = ds_es_add_stats(runs, label, &d->run[s].stats, &sc->phys.drive, sc->run.average_from,
                              NULL, 0, err);
+        ds_es_add_time_averaged(runs, d->run[s].stats.drilling_strength_time_averaged_doc,
+                                d->run[s].stats.mse_time_averaged_doc);
     }
     if (rc == DS_OK) rc = ds_es_plot(concept, fig, 0, err);
     if (rc == DS_OK) rc = ds_es_plot(runs, fig, 1, err);
@@ -521,30 +620,101 @@ static int fig11(out *o, ds_error *err) {
 
 /* ---- Table 2 ------------------------------------------------------------------ */
 
+/* Table 2's row order: BM 50, BM 120, AST 50, AST 120 */
+static const int TABLE2_ORDER[4] = {DS_BM_50, DS_BM_120, DS_AST_50, DS_AST_120};
+static const double TABLE2_PAPER[4] = {0.321, 0.372, 0.166, 0.205}; /* by scenario index */
+
+static int table2_csv(const ds_report_data *d, const char *dir, ds_error *err) {
+    char path[4096];
+    ds_path_printf(path, sizeof path, NULL, "%s/table2.csv", dir);
+    ds_csv csv;
+    const char *header[] = {"model", "rev/min", "efficiency_paper",
+                            "efficiency_time_averaged_doc", "efficiency_time_averaged_doc_ci95",
+                            "deviation_time_averaged [%]", "efficiency_kinematic",
+                            "efficiency_kinematic_ci95", "settled"};
+    int rc = ds_csv_open(&csv, path, header, 9, err);
+    if (rc != DS_OK) return rc;
+    for (int i = 0; i < 4; i++) {
+        const int s = TABLE2_ORDER[i];
+        const ds_sim_stats *st = &d->run[s].stats;
+        const int ok = st->status == DS_OK;
+        const double nan = (double)NAN, ta = ok ? st->efficiency_time_averaged_doc : nan;
+        fprintf(csv.file.fp, "%s,%.0f,%.3f,%.10g,%.10g,%.10g,%.10g,%.10g,%s\n",
+                d->scen[s].run.model == DS_MODEL_TOOL ? "AST" : "Benchmark",
+                d->scen[s].phys.drive.rotary_speed * DS_RPM_PER_RAD_S, TABLE2_PAPER[s], ta,
+                ok ? st->ci95[DS_AVG_EFFICIENCY_TA] : nan,
+                100.0 * (ta - TABLE2_PAPER[s]) / TABLE2_PAPER[s], ok ? st->efficiency : nan,
+                ok ? st->ci95[DS_AVG_EFFICIENCY] : nan,
+                ok ? (st->settled ? "yes" : "not settled") : "failed");
+    }
+    return ds_csv_close(&csv, err);
+}
+
+/* The table drawn on the canvas: the paper's value, both readings with their
+ * intervals, the deviation from the reading that matches the paper's. */
+static void table2_draw(ds_canvas *cv, const ds_report_data *d, int W) {
+    const ds_rgba ink = ds_rgb_hex(0x222222, 1.0f), grey = ds_rgb_hex(0x777777, 1.0f);
+    const ds_rgba warn = ds_rgb_hex(0xb03a2e, 1.0f);
+    ds_text_style title = {.size = 26.0f, .halign = DS_ALIGN_LEFT, .valign = DS_VALIGN_BASELINE};
+    ds_canvas_text(cv, "Table 2  Results of simulations: drilling efficiency \\eta = \\epsilon/E",
+                   40.0f, 56.0f, &title, ink);
+    const float col[6] = {60.0f, 280.0f, 420.0f, 700.0f, 860.0f, 1120.0f};
+    const char *heads[6] = {"model", "rev/min", "\\eta, paper", "\\eta, d = n\\langle d_n\\rangle",
+                            "deviation", "\\eta, d = 2\\pi V_0/\\Omega_0"};
+    ds_text_style hs = {.size = 22.0f, .halign = DS_ALIGN_RIGHT, .valign = DS_VALIGN_BASELINE};
+    for (int c = 0; c < 6; c++) {
+        hs.halign = c == 0 ? DS_ALIGN_LEFT : DS_ALIGN_RIGHT;
+        ds_canvas_text(cv, heads[c], col[c], 120.0f, &hs, ink);
+    }
+    const float right = (float)W - 40.0f;
+    ds_canvas_line(cv, 40.0f, 136.0f, right, 136.0f, &(ds_line_style){.width = 2.0f, .color = ink});
+    ds_text_style cs = hs;
+    for (int i = 0; i < 4; i++) {
+        const int s = TABLE2_ORDER[i];
+        const ds_sim_stats *st = &d->run[s].stats;
+        const float y = 180.0f + 48.0f * (float)i;
+        char cell[6][96];
+        snprintf(cell[0], 96, "%s", d->scen[s].run.model == DS_MODEL_TOOL ? "AST" : "Benchmark");
+        snprintf(cell[1], 96, "%.0f", d->scen[s].phys.drive.rotary_speed * DS_RPM_PER_RAD_S);
+        snprintf(cell[2], 96, "%.3f", TABLE2_PAPER[s]);
+        if (st->status == DS_OK) {
+            const double ta = st->efficiency_time_averaged_doc;
+            char v[80];
+            with_interval(v, sizeof v, ta, st->ci95[DS_AVG_EFFICIENCY_TA], 3);
+            snprintf(cell[3], 96, "%s%s", v, st->settled ? "" : " *");
+            snprintf(cell[4], 96, "%+.1f %%", 100.0 * (ta - TABLE2_PAPER[s]) / TABLE2_PAPER[s]);
+            with_interval(cell[5], 96, st->efficiency, st->ci95[DS_AVG_EFFICIENCY], 3);
+        } else {
+            snprintf(cell[3], 96, "failed");
+            snprintf(cell[4], 96, "-");
+            snprintf(cell[5], 96, "failed");
+        }
+        const int beyond = st->status == DS_OK &&
+                           fabs(st->efficiency_time_averaged_doc - TABLE2_PAPER[s]) >
+                               st->ci95[DS_AVG_EFFICIENCY_TA];
+        for (int c = 0; c < 6; c++) {
+            cs.halign = c == 0 ? DS_ALIGN_LEFT : DS_ALIGN_RIGHT;
+            ds_canvas_text(cv, cell[c], col[c], y, &cs, c == 4 ? (beyond ? warn : grey) : ink);
+        }
+    }
+    ds_canvas_line(cv, 40.0f, 356.0f, right, 356.0f, &(ds_line_style){.width = 2.0f, .color = ink});
+    ds_text_style note = {.size = 15.0f, .halign = DS_ALIGN_LEFT, .valign = DS_VALIGN_BASELINE};
+    ds_canvas_text(cv,
+                   "AST = antistall tool; V_0 = 20 ft/hr; \\pm: 95 % intervals from batch means "
+                   "over each run's window. The paper's values match the time-averaged depth of "
+                   "cut n\\langle d_n\\rangle;",
+                   40.0f, 386.0f, &note, grey);
+    ds_canvas_text(cv,
+                   "the deviation is from that reading (red: beyond the run's interval). "
+                   "d = 2\\pi V_0/\\Omega_0 gives the energy per rock volume. * not settled.",
+                   40.0f, 408.0f, &note, grey);
+}
+
 static int table2(out *o, ds_error *err) {
     ds_report_data *d = o->d;
-    static const double paper[4] = {0.321, 0.372, 0.166, 0.205};
-    char path[4096];
-    ds_path_printf(path, sizeof path, NULL, "%s/table2.csv", o->dir);
-    ds_csv csv;
-    const char *header[] = {"model", "rev/min", "efficiency_paper", "efficiency_drillscope",
-                            "deviation [%]"};
-    int rc = ds_csv_open(&csv, path, header, 5, err);
+    int rc = table2_csv(d, o->dir, err);
     if (rc != DS_OK) return rc;
-    /* Table 2's row order: BM 50, BM 120, AST 50, AST 120 */
-    static const int order[4] = {DS_BM_50, DS_BM_120, DS_AST_50, DS_AST_120};
-    for (int i = 0; i < 4; i++) {
-        int s = order[i];
-        double eff = d->run[s].stats.status == DS_OK ? d->run[s].stats.efficiency : (double)NAN;
-        fprintf(csv.file.fp, "%s,%.0f,%.3f,%.10g,%.10g\n",
-                d->scen[s].run.model == DS_MODEL_TOOL ? "AST" : "Benchmark",
-                d->scen[s].phys.drive.rotary_speed * DS_RPM_PER_RAD_S, paper[s], eff,
-                100.0 * (eff - paper[s]) / paper[s]);
-    }
-    rc = ds_csv_close(&csv, err);
-    if (rc != DS_OK) return rc;
-
-    const int W = 960, H = 400;
+    const int W = 1200, H = 430;
     double t0 = ds_clock_seconds();
     ds_gl *gl = NULL;
     ds_canvas *cv = NULL;
@@ -556,52 +726,16 @@ static int table2(out *o, ds_error *err) {
     unsigned char *rgb = malloc((size_t)W * (size_t)H * 3);
     if (rc == DS_OK && !rgb) rc = ds_error_set(err, DS_ERR_NOMEM, "table2: out of memory");
     if (rc == DS_OK) {
-        const ds_rgba ink = ds_rgb_hex(0x222222, 1.0f), grey = ds_rgb_hex(0x777777, 1.0f);
         ds_canvas_begin(cv, W, H);
         ds_canvas_clear(cv, ds_rgb_hex(0xffffff, 1.0f));
-        ds_text_style title = {.size = 26.0f, .halign = DS_ALIGN_LEFT, .valign = DS_VALIGN_BASELINE};
-        ds_canvas_text(cv, "Table 2  Results of simulations: drilling efficiency \\eta = \\epsilon/E",
-                       40.0f, 56.0f, &title, ink);
-        const float col[5] = {60.0f, 300.0f, 470.0f, 660.0f, 880.0f};
-        const char *heads[5] = {"model", "rev/min", "\\eta, paper", "\\eta, drillscope",
-                                "deviation"};
-        ds_text_style hs = {.size = 22.0f, .halign = DS_ALIGN_RIGHT, .valign = DS_VALIGN_BASELINE};
-        for (int c = 0; c < 5; c++) {
-            hs.halign = c == 0 ? DS_ALIGN_LEFT : DS_ALIGN_RIGHT;
-            ds_canvas_text(cv, heads[c], col[c], 120.0f, &hs, ink);
-        }
-        ds_canvas_line(cv, 40.0f, 136.0f, 920.0f, 136.0f, &(ds_line_style){.width = 2.0f, .color = ink});
-        ds_text_style cs = hs;
-        for (int i = 0; i < 4; i++) {
-            int s = order[i];
-            float y = 180.0f + 48.0f * (float)i;
-            double eff = d->run[s].stats.status == DS_OK ? d->run[s].stats.efficiency : (double)NAN;
-            char cell[5][64];
-            snprintf(cell[0], 64, "%s", d->scen[s].run.model == DS_MODEL_TOOL ? "AST" : "Benchmark");
-            snprintf(cell[1], 64, "%.0f", d->scen[s].phys.drive.rotary_speed * DS_RPM_PER_RAD_S);
-            snprintf(cell[2], 64, "%.3f", paper[s]);
-            if (isfinite(eff)) {
-                snprintf(cell[3], 64, "%.3f", eff);
-                snprintf(cell[4], 64, "%+.1f %%", 100.0 * (eff - paper[s]) / paper[s]);
-            } else {
-                snprintf(cell[3], 64, "failed");
-                snprintf(cell[4], 64, "-");
-            }
-            for (int c = 0; c < 5; c++) {
-                cs.halign = c == 0 ? DS_ALIGN_LEFT : DS_ALIGN_RIGHT;
-                ds_canvas_text(cv, cell[c], col[c], y, &cs, c == 4 ? grey : ink);
-            }
-        }
-        ds_canvas_line(cv, 40.0f, 356.0f, 920.0f, 356.0f, &(ds_line_style){.width = 2.0f, .color = ink});
-        ds_text_style note = {.size = 15.0f, .halign = DS_ALIGN_LEFT, .valign = DS_VALIGN_BASELINE};
-        ds_canvas_text(cv, "AST = antistall tool; V_0 = 20 ft/hr; averages over each run's window "
-                           "(summary.json)", 40.0f, 386.0f, &note, grey);
+        table2_draw(cv, d, W);
         rc = ds_canvas_flush(cv, err);
     }
     if (rc == DS_OK) rc = ds_gl_read_rgb(gl, rgb, err);
     double t1 = ds_clock_seconds();
     d->timings.render += t1 - t0;
     if (rc == DS_OK) {
+        char path[4096];
         ds_path_printf(path, sizeof path, NULL, "%s/table2.png", o->dir);
         ds_png_options po = ds_png_options_default();
         po.title = "Table 2";
@@ -622,7 +756,7 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
     if (rc != DS_OK) return rc;
     sweep_arrays a;
     if (sweep_arrays_fill(d, &a) != 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
-    char caption[1024];
+    char caption[2048];
     if (rc == DS_OK) rc = fig_velocity_wob(&o, DS_BM_50, DS_AST_50, "fig05", "Fig. 5", 0.0, err);
     if (rc == DS_OK) {
         snprintf(caption, sizeof caption,
@@ -643,21 +777,30 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
     }
     if (rc == DS_OK) rc = fig07(&o, &a, err);
     if (rc == DS_OK) {
+        char ran[512];
+        ran_text(d, ran, sizeof ran);
         snprintf(caption, sizeof caption,
-                 "Averaged WOB against the prescribed ROP V_0 (%d simulations per curve), (a) 50 "
-                 "and (b) 120 rev/min; dashed: the ROP each model reaches at <W> = %.0f kN "
+                 "Averaged WOB against the prescribed ROP V_0 (%s), (a) 50 and (b) 120 rev/min, "
+                 "with 95 %% intervals; crosses: runs that failed, at the V_0 where they failed; "
+                 "dashed: the ROP each model reaches at <W> = %.0f kN "
                  "(benchmark %.1f / %.1f ft/hr, tool %.1f / %.1f ft/hr). Compare paper Fig. 7.",
-                 d->points, d->scen[DS_BM_50].report.target_wob / 1e3,
+                 ran, d->scen[DS_BM_50].report.target_wob / 1e3,
                  d->rop_at_target[DS_BM_50] / DS_M_S_PER_FT_HR, d->rop_at_target[DS_BM_120] / DS_M_S_PER_FT_HR,
                  d->rop_at_target[DS_AST_50] / DS_M_S_PER_FT_HR, d->rop_at_target[DS_AST_120] / DS_M_S_PER_FT_HR);
         add_figure(d, "fig07", "Fig. 7: averaged WOB against V_0", caption);
     }
     if (rc == DS_OK) rc = fig08(&o, &a, err);
-    if (rc == DS_OK)
-        add_figure(d, "fig08", "Fig. 8: averaged cutting and wearflat forces against V_0",
-                   "<W_c> (dashed) and <W_f> (solid) against V_0 for both models, (a) 50 and (b) "
-                   "120 rev/min; dotted: W_f,max = n a l_n sigma = 69.12 kN. The tool lowers <W_f> "
-                   "and raises <W_c>. Compare paper Fig. 8.");
+    if (rc == DS_OK) {
+        char ran[512];
+        ran_text(d, ran, sizeof ran);
+        snprintf(caption, sizeof caption,
+                 "<W_c> (dashed) and <W_f> (solid) against V_0 for both models (%s), (a) 50 and "
+                 "(b) 120 rev/min, with 95 %% intervals; crosses: failed runs; dotted: W_f,max = "
+                 "n a l_n sigma = %.2f kN. The tool lowers <W_f> and raises <W_c>. Compare paper "
+                 "Fig. 8.",
+                 ran, d->rec[DS_BM_50].groups.wf_max / 1e3);
+        add_figure(d, "fig08", "Fig. 8: averaged cutting and wearflat forces against V_0", caption);
+    }
     if (rc == DS_OK) rc = fig_force_window(&o, 1, "fig09", "Fig. 9", 20.0, err);
     if (rc == DS_OK)
         add_figure(d, "fig09", "Fig. 9: wearflat force over time, 120 rev/min",

@@ -31,7 +31,7 @@ static int exists(const char *dir, const char *name) {
 }
 
 static const char STYLE[] =
-    "body{font-family:sans-serif;margin:2em auto;max-width:1200px;color:#222;line-height:1.4}"
+    "body{font-family:sans-serif;margin:2em auto;max-width:1400px;color:#222;line-height:1.4}"
     "h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}"
     "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 8px;"
     "vertical-align:top;font-size:0.9em}th{background:#f2f2f2;text-align:left}"
@@ -42,19 +42,28 @@ static const char STYLE[] =
     "code,pre{background:#f6f6f6;padding:2px 4px;font-size:0.85em}pre{padding:0.6em;"
     "white-space:pre-wrap}";
 
+static double rpm(const ds_report_data *d, int s) {
+    return d->scen[s].phys.drive.rotary_speed * DS_RPM_PER_RAD_S;
+}
+
 static void param_row(FILE *fp, const char *name, const char *symbol, double value,
                       const char *unit) {
     fprintf(fp, "<tr><td>%s</td><td>%s</td><td class=\"num\">%.6g</td><td>%s</td></tr>\n", name,
             symbol, value, unit);
 }
 
-int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err) {
-    char path[4096];
-    ds_path_printf(path, sizeof path, NULL, "%s/index.html", out_dir);
-    ds_afile f;
-    int rc = ds_afile_open(&f, path, err);
-    if (rc != DS_OK) return rc;
-    FILE *fp = f.fp;
+/* "1 frame", "2 frames". */
+static const char *plural(double n, const char *one, const char *many) { return n == 1.0 ? one : many; }
+
+/* A number with its 95 % interval: "74.42 &plusmn; 0.13". */
+static void num_ci(FILE *fp, double v, double ci, int decimals) {
+    if (isfinite(ci))
+        fprintf(fp, "%.*f&nbsp;&plusmn;&nbsp;%.*f", decimals, v, decimals, ci);
+    else
+        fprintf(fp, "%.*f", decimals, v);
+}
+
+static void html_head(FILE *fp, const ds_report_data *d) {
     fprintf(fp, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                 "<title>drillscope report</title><style>%s</style></head><body>\n",
             STYLE);
@@ -66,63 +75,163 @@ int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err) 
     esc(fp, d->config_name);
     fprintf(fp, "</code> (configuration hash %s). Every figure links to its PNG and to a CSV "
                 "of exactly the data it plots; <a href=\"summary.json\">summary.json</a> holds "
-                "every number on this page.</p>\n",
+                "every number on this page. What drillscope implements, and where it departs "
+                "from the paper's printed text, is in the project's <code>docs/model.md</code>."
+                "</p>\n",
             d->config_hash);
+}
 
-    fprintf(fp, "<h2>Scenarios</h2>\n<table><tr><th>scenario</th><th>model</th>"
-                "<th>rev/min</th><th>status</th><th>&lt;W&gt; [kN]</th><th>&lt;W<sub>c</sub>&gt; "
-                "[kN]</th><th>&lt;W<sub>f</sub>&gt; [kN]</th><th>&lt;T&gt; [kN m]</th>"
-                "<th>efficiency</th><th>axial stick</th><th>torsional stick</th>"
-                "<th>simulated</th></tr>\n");
+static void html_scenarios(FILE *fp, const ds_report_data *d) {
+    fprintf(fp, "<h2>Scenarios</h2>\n<p>Averages over each run's window with their 95 %% "
+                "confidence intervals (batch means: the window is cut into batches long enough "
+                "that their means no longer correlate). A run is <i>not settled</i> when an "
+                "average over the first half of its window and one over the second half "
+                "disagree by more than their intervals.</p>\n");
+    fprintf(fp, "<table><tr><th>scenario</th><th>model</th><th>rev/min</th><th>status</th>"
+                "<th>&lt;W&gt; [kN]</th><th>&lt;W<sub>c</sub>&gt; [kN]</th>"
+                "<th>&lt;W<sub>f</sub>&gt; [kN]</th><th>&lt;T&gt; [kN m]</th>"
+                "<th>efficiency, d = 2&pi;V<sub>0</sub>/&Omega;<sub>0</sub></th>"
+                "<th>efficiency, d = n&lt;d<sub>n</sub>&gt;</th><th>axial stick</th>"
+                "<th>torsional stick</th><th>simulated</th></tr>\n");
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         const ds_scenario *sc = &d->scen[s];
         const ds_sim_stats *st = &d->run[s].stats;
-        const int good = st->status == DS_OK;
         fprintf(fp, "<tr><td>%s</td><td>%s</td><td class=\"num\">%.0f</td>",
-                ds_report_scenario_names[s], sc->run.model == DS_MODEL_TOOL ? "with tool" : "benchmark",
+                ds_report_scenario_names[s],
+                sc->run.model == DS_MODEL_TOOL ? "with tool" : "benchmark",
                 sc->phys.drive.rotary_speed * DS_RPM_PER_RAD_S);
-        if (good) {
-            fprintf(fp, "<td>ok</td><td class=\"num\">%.2f</td><td class=\"num\">%.2f</td>"
-                        "<td class=\"num\">%.2f</td><td class=\"num\">%.3f</td>"
-                        "<td class=\"num\">%.3f</td><td class=\"num\">%.0f %%</td>"
-                        "<td class=\"num\">%.0f %%</td>",
-                    st->wob_mean / 1e3, st->wc_mean / 1e3, st->wf_mean / 1e3, st->tob_mean / 1e3,
-                    st->efficiency, 100 * st->axial_stick_fraction,
-                    100 * st->torsional_stick_fraction);
+        if (st->status == DS_OK) {
+            fprintf(fp, "<td>%s</td>", st->settled ? "ok" : "<span class=\"failed\">not settled</span>");
+            const struct {
+                ds_average k;
+                double scale;
+                int decimals;
+            } cols[] = {{DS_AVG_WOB, 1e-3, 2},        {DS_AVG_WC, 1e-3, 2},
+                        {DS_AVG_WF, 1e-3, 2},         {DS_AVG_TOB, 1e-3, 3},
+                        {DS_AVG_EFFICIENCY, 1.0, 3},  {DS_AVG_EFFICIENCY_TA, 1.0, 3},
+                        {DS_AVG_AXIAL_STICK, 100.0, 1}, {DS_AVG_TORSIONAL_STICK, 100.0, 1}};
+            for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++) {
+                fprintf(fp, "<td class=\"num%s\">", st->unsettled & (1u << cols[c].k) ? " bad" : "");
+                num_ci(fp, ds_sim_average(st, cols[c].k) * cols[c].scale,
+                       st->ci95[cols[c].k] * cols[c].scale, cols[c].decimals);
+                fprintf(fp, "%s</td>", cols[c].scale == 100.0 ? " %" : "");
+            }
         } else {
-            fprintf(fp, "<td class=\"failed\" colspan=\"8\">failed: ");
+            fprintf(fp, "<td class=\"failed\" colspan=\"9\">failed: ");
             esc(fp, st->message[0] ? st->message : d->run[s].error);
             fprintf(fp, "</td>");
         }
-        fprintf(fp, "<td class=\"num\">%.0f s, averaged from %.0f s, step %.3g ms</td></tr>\n",
-                sc->run.duration, sc->run.average_from, sc->run.step * 1e3);
+        fprintf(fp, "<td class=\"num\">%.0f&nbsp;s, window from %.0f&nbsp;s</td></tr>\n",
+                sc->run.duration, sc->run.average_from);
     }
     fprintf(fp, "</table>\n");
+}
 
+/* What the two readings of the E-S diagram mean, with this report's numbers. */
+static void html_readings(FILE *fp, const ds_report_data *d) {
+    fprintf(fp, "<h2>Two readings of the E-S diagram</h2>\n<p>E = 2&lt;T&gt;/(a<sup>2</sup>d) "
+                "and S = &lt;W&gt;/(a d) need a depth of cut per revolution d, and the paper "
+                "says only &ldquo;average depth of cut&rdquo;. With the <b>kinematic</b> "
+                "d = 2&pi;V<sub>0</sub>/&Omega;<sub>0</sub>, E is the energy spent per volume "
+                "of rock removed: the physical mechanical specific energy. With the "
+                "<b>time-averaged</b> d = n&lt;d<sub>n</sub>&gt;, every second counts, also "
+                "those the bit spends in torsional stick, where the depth of cut stays frozen "
+                "while no rock is cut, so this d exceeds the kinematic one by about the share of "
+                "time in torsional stick, and the efficiency with it. The paper's Table 2 "
+                "matches the time-averaged reading; Table 2 below shows both.</p>\n");
+    fprintf(fp, "<table><tr><th>scenario</th><th>torsional stick</th>"
+                "<th>n&lt;d<sub>n</sub>&gt; / (2&pi;V<sub>0</sub>/&Omega;<sub>0</sub>)</th>"
+                "<th>efficiency, kinematic</th><th>efficiency, time-averaged</th></tr>\n");
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        const ds_sim_stats *st = &d->run[s].stats;
+        if (st->status != DS_OK) continue;
+        fprintf(fp, "<tr><td>%s</td><td class=\"num\">%.1f %%</td><td class=\"num\">%.3f</td>"
+                    "<td class=\"num\">",
+                ds_report_scenario_names[s], 100.0 * st->torsional_stick_fraction,
+                st->efficiency_time_averaged_doc / st->efficiency);
+        num_ci(fp, st->efficiency, st->ci95[DS_AVG_EFFICIENCY], 3);
+        fprintf(fp, "</td><td class=\"num\">");
+        num_ci(fp, st->efficiency_time_averaged_doc, st->ci95[DS_AVG_EFFICIENCY_TA], 3);
+        fprintf(fp, "</td></tr>\n");
+    }
+    fprintf(fp, "</table>\n");
+    static const int pairs[2][2] = {{DS_BM_50, DS_AST_50}, {DS_BM_120, DS_AST_120}};
+    for (int k = 0; k < 2; k++) {
+        const ds_sim_stats *b = &d->run[pairs[k][0]].stats, *t = &d->run[pairs[k][1]].stats;
+        if (b->status != DS_OK || t->status != DS_OK) continue;
+        const double gain_ta = t->efficiency_time_averaged_doc / b->efficiency_time_averaged_doc - 1.0;
+        const double gain_kin = t->efficiency / b->efficiency - 1.0;
+        fprintf(fp, "<p>At %.0f rev/min the tool raises the time-averaged efficiency by %+.1f %% "
+                    "but the energy per rock volume only by %+.1f %%: %.0f %% of the gain the "
+                    "time-averaged reading reports comes from averaging over torsional stick "
+                    "(%.1f %% of the tool's window against the benchmark's %.1f %%), not from "
+                    "energy saved.</p>\n",
+                rpm(d, pairs[k][1]), 100.0 * gain_ta, 100.0 * gain_kin,
+                gain_ta != 0.0 ? 100.0 * (gain_ta - gain_kin) / gain_ta : 0.0,
+                100.0 * t->torsional_stick_fraction, 100.0 * b->torsional_stick_fraction);
+    }
+}
+
+static void html_failures(FILE *fp, const ds_report_data *d) {
+    int total = 0;
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) total += ds_report_failed_points(d, s);
+    if (total == 0) return;
+    fprintf(fp, "<h2>Failed runs</h2>\n<p>%d %s of the V<sub>0</sub> sweeps left the model's "
+                "domain. Each is drawn as a cross in Figs. 7 and 8 at the V<sub>0</sub> where it "
+                "failed, flagged in the figures' CSV files and listed in summary.json "
+                "(<code>failed_points</code>); no average is shown for it.</p>\n<table><tr>"
+                "<th>sweep</th><th>V<sub>0</sub> [ft/hr]</th><th>what happened</th></tr>\n",
+            total, plural(total, "run", "runs"));
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
+        for (int p = 0; p < d->points; p++) {
+            const ds_sim_stats *st = &d->sweep[s][p].stats;
+            if (st->status == DS_OK) continue;
+            fprintf(fp, "<tr><td>%s</td><td class=\"num\">%.4g</td><td>", ds_report_scenario_names[s],
+                    d->sweep_rop[p] * DS_FT_HR_PER_M_S);
+            esc(fp, st->message);
+            fprintf(fp, "</td></tr>\n");
+        }
+    fprintf(fp, "</table>\n");
+}
+
+static void html_comparison(FILE *fp, const ds_report_data *d) {
     ds_comparison rows[DS_REPORT_MAX_COMPARISONS];
-    int n = ds_report_compare(d, rows);
-    int disagree = 0;
-    for (int i = 0; i < n; i++) disagree += !rows[i].agrees;
-    fprintf(fp, "<h2>The paper's numbers beside drillscope's</h2>\n<p>%d of %d numbers agree "
-                "within the tolerance given in summary.json (5 %% for printed values, 5 points "
-                "for read-off percentages); the others are shown with the most likely reason. "
-                "Nothing in the model was tuned to any of them.</p>\n",
-            n - disagree, n);
-    fprintf(fp, "<table><tr><th>item</th><th>paper</th><th>drillscope</th><th>deviation</th>"
-                "<th>most likely reason</th></tr>\n");
+    const int n = ds_report_compare(d, rows);
+    int disagree = 0, expected = 0;
     for (int i = 0; i < n; i++) {
-        fprintf(fp, "<tr class=\"%s\"><td>", rows[i].agrees ? "good" : "bad");
+        disagree += !rows[i].agrees;
+        expected += !rows[i].agrees && rows[i].expected;
+    }
+    fprintf(fp, "<h2>The paper's numbers beside drillscope's</h2>\n<p>%d of %d numbers agree "
+                "within their tolerance (5 %% for printed values, 5 points for read-off "
+                "percentages); the others are shown with the reason this run's own "
+                "measurements give. &plusmn; is the run's 95 %% interval; <i>beyond scatter</i> "
+                "says whether a deviation is larger than it. Nothing in the model was tuned to "
+                "any of them. %d of the deviations are listed as expected in "
+                "<code>report.expected_deviations</code>, which <code>--strict</code> "
+                "accepts.</p>\n",
+            n - disagree, n, expected);
+    fprintf(fp, "<table><tr><th>item</th><th>paper</th><th>drillscope</th><th>deviation</th>"
+                "<th>beyond scatter</th><th>reason (measured in this run)</th></tr>\n");
+    for (int i = 0; i < n; i++) {
+        fprintf(fp, "<tr class=\"%s\" id=\"%s\"><td>", rows[i].agrees ? "good" : "bad", rows[i].id);
         esc(fp, rows[i].item);
         fprintf(fp, "</td><td class=\"num\">");
         esc(fp, rows[i].paper_text);
         fprintf(fp, "</td><td class=\"num\">");
         esc(fp, rows[i].ours_text);
-        fprintf(fp, "</td><td class=\"num\">%s</td><td>", rows[i].deviation);
+        fprintf(fp, "</td><td class=\"num\">%s</td><td>%s</td><td>", rows[i].deviation,
+                isfinite(rows[i].ours_ci95) ? (rows[i].beyond_scatter ? "yes" : "no") : "no interval");
         esc(fp, rows[i].reason);
+        if (!rows[i].agrees)
+            fprintf(fp, "%s<code>%s</code>%s", rows[i].reason[0] ? " " : "", rows[i].id,
+                    rows[i].expected ? " (expected)" : "");
         fprintf(fp, "</td></tr>\n");
     }
     fprintf(fp, "</table>\n");
+}
 
+static void html_figures(FILE *fp, const ds_report_data *d, const char *out_dir) {
     fprintf(fp, "<h2>Figures</h2>\n<div class=\"gallery\">\n");
     for (int i = 0; i < d->n_figures; i++) {
         const ds_report_figure *fg = &d->figures[i];
@@ -142,31 +251,37 @@ int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err) 
         fprintf(fp, "</div></div>\n");
     }
     fprintf(fp, "</div>\n");
+}
 
-    fprintf(fp, "<h2>Animations</h2>\n");
-    int any = 0;
+static void html_animations(FILE *fp, const ds_report_data *d, const char *out_dir) {
+    int shown[DS_REPORT_SCENARIOS], any = 0;
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
-        if (d->frames[s] <= 0) continue;
         char first[128];
         snprintf(first, sizeof first, "frames/%s/frame_00001.png", ds_report_scenario_names[s]);
-        if (!exists(out_dir, first)) continue;
-        any = 1;
-        fprintf(fp, "<div class=\"fig\"><a href=\"%s\"><img src=\"%s\" alt=\"first frame of %s\">"
-                    "</a><div class=\"caption\"><b>%s</b>: %d frames in frames/%s/ "
+        shown[s] = d->frames[s] > 0 && exists(out_dir, first);
+        any |= shown[s];
+    }
+    if (!any) return; /* no empty section */
+    fprintf(fp, "<h2>Animations</h2>\n");
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        if (!shown[s]) continue;
+        const char *name = ds_report_scenario_names[s];
+        const double speed = d->scen[s].animation.speed;
+        fprintf(fp, "<div class=\"fig\"><a href=\"frames/%s/frame_00001.png\"><img "
+                    "src=\"frames/%s/frame_00001.png\" alt=\"first frame of %s\"></a>"
+                    "<div class=\"caption\"><b>%s</b>: %d %s in frames/%s/ "
                     "(<a href=\"frames/%s/frames.csv\">frame times and states</a>), "
-                    "t = %.2f to %.2f s at %.3g simulated seconds per video second. To make a "
+                    "t = %.2f to %.2f s at %.3g simulated %s per video second. To make a "
                     "video:<pre>ffmpeg -framerate %g -i frames/%s/frame_%%05d.png -c:v libx264 "
                     "-pix_fmt yuv420p %s.mp4</pre></div></div>\n",
-                first, first, ds_report_scenario_names[s], ds_report_scenario_names[s],
-                d->frames[s], ds_report_scenario_names[s], ds_report_scenario_names[s],
-                d->scen[s].animation.from,
-                d->scen[s].animation.from +
-                    (d->frames[s] - 1) * d->scen[s].animation.speed / d->frame_fps[s],
-                d->scen[s].animation.speed, d->frame_fps[s], ds_report_scenario_names[s],
-                ds_report_scenario_names[s]);
+                name, name, name, name, d->frames[s], plural(d->frames[s], "frame", "frames"),
+                name, name, d->scen[s].animation.from,
+                d->scen[s].animation.from + (d->frames[s] - 1) * speed / d->frame_fps[s], speed,
+                plural(speed, "second", "seconds"), d->frame_fps[s], name, name);
     }
-    if (!any) fprintf(fp, "<p>No frame sequences in this report.</p>\n");
+}
 
+static void html_parameters(FILE *fp, const ds_report_data *d) {
     const ds_scenario *sc = &d->scen[DS_AST_50];
     const ds_groups *g = &d->rec[DS_AST_50].groups;
     fprintf(fp, "<h2>Parameters</h2>\n<table><tr><th>physical (Appendix B)</th><th>symbol</th>"
@@ -210,17 +325,39 @@ int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err) 
                 "<td></td></tr><tr><td>W<sub>f,max</sub> = n a l<sub>n</sub> &sigma;</td>"
                 "<td class=\"num\">%.2f kN</td><td class=\"num\">69.12 kN</td></tr></table>\n",
             g->t_star, g->L_star * 1e3, g->wf_max / 1e3);
+}
 
+static void html_timings(FILE *fp, const ds_report_data *d) {
+    int checks = 0;
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) checks += d->transient[s] ? d->points : 0;
     fprintf(fp, "<h2>This run</h2>\n<table><tr><th>work</th><th>seconds</th></tr>"
                 "<tr><td>simulations (scenarios and recorded series)</td><td class=\"num\">%.2f</td></tr>"
-                "<tr><td>V<sub>0</sub> sweeps (%d simulations)</td><td class=\"num\">%.2f</td></tr>"
+                "<tr><td>V<sub>0</sub> sweeps and start-up checks (%d simulations)</td>"
+                "<td class=\"num\">%.2f</td></tr>"
                 "<tr><td>rendering</td><td class=\"num\">%.2f</td></tr>"
                 "<tr><td>PNG encoding</td><td class=\"num\">%.2f</td></tr>"
                 "<tr><td>total</td><td class=\"num\">%.2f</td></tr></table>\n",
-            d->timings.simulate, DS_REPORT_SCENARIOS * d->points, d->timings.sweep,
+            d->timings.simulate, DS_REPORT_SCENARIOS * d->points + checks, d->timings.sweep,
             d->timings.render, d->timings.encode, d->timings.total);
     fprintf(fp, "<p>drillscope %s. Sums over all shards when the report was split.</p>\n",
             DRILLSCOPE_VERSION);
-    fprintf(fp, "</body></html>\n");
+}
+
+int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err) {
+    char path[4096];
+    ds_path_printf(path, sizeof path, NULL, "%s/index.html", out_dir);
+    ds_afile f;
+    int rc = ds_afile_open(&f, path, err);
+    if (rc != DS_OK) return rc;
+    html_head(f.fp, d);
+    html_scenarios(f.fp, d);
+    html_comparison(f.fp, d);
+    html_readings(f.fp, d);
+    html_failures(f.fp, d);
+    html_figures(f.fp, d, out_dir);
+    html_animations(f.fp, d, out_dir);
+    html_parameters(f.fp, d);
+    html_timings(f.fp, d);
+    fprintf(f.fp, "</body></html>\n");
     return ds_afile_commit(&f, err);
 }

@@ -14,11 +14,15 @@ enum { DS_REPORT_SCENARIOS = 4 };
 enum { DS_BM_50 = 0, DS_AST_50 = 1, DS_BM_120 = 2, DS_AST_120 = 3 };
 extern const char *const ds_report_scenario_names[DS_REPORT_SCENARIOS];
 
+/* The 120 rev/min scenarios, whose read-offs the paper may have taken over
+ * a start-up transient: the report tests that hypothesis on them. */
+static inline int ds_report_has_transient_check(int s) { return s == DS_BM_120 || s == DS_AST_120; }
+
 /* A figure written by the report: file stem and caption for the gallery. */
 typedef struct ds_report_figure {
     char stem[32];          /* "fig05" -> fig05.png, fig05.csv */
     char title[128];
-    char caption[1024];
+    char caption[2048];
 } ds_report_figure;
 
 enum { DS_REPORT_MAX_FIGURES = 16 };
@@ -32,6 +36,12 @@ typedef struct ds_report_data {
     double *sweep_rop;        /* [points] prescribed ROP [m/s] */
     ds_batch_result *sweep[DS_REPORT_SCENARIOS]; /* [points] each */
     double rop_at_target[DS_REPORT_SCENARIOS];   /* [m/s], NaN if not reached */
+    int rop_spans_failed[DS_REPORT_SCENARIOS];   /* the read-off interpolates across a failed point */
+    /* the start-up check (ds_report_has_transient_check): the same sweep
+     * started from a displaced string and averaged from t = 0 */
+    ds_batch_result *transient[DS_REPORT_SCENARIOS]; /* [points], NULL without the check */
+    double rop_at_target_transient[DS_REPORT_SCENARIOS];
+    int rop_transient_spans_failed[DS_REPORT_SCENARIOS];
     ds_record rec[DS_REPORT_SCENARIOS];          /* time series for the figures */
     double transient_bm_50;   /* seconds before the bm_50 limit cycle, NaN if unknown */
     ds_report_figure figures[DS_REPORT_MAX_FIGURES];
@@ -41,6 +51,18 @@ typedef struct ds_report_data {
     double frame_fps[DS_REPORT_SCENARIOS];
     ds_report_timings timings;
 } ds_report_data;
+
+/* A run's stop in words: "bit bounce", "backward rotation". */
+const char *ds_report_stop_words(int status);
+
+/* Where a sweep's failed points stopped: "bit bounce at V_0 = 16 ft/hr", or
+ * for many "backward rotation at 19 of 19 points, V_0 = 4 to 40 ft/hr";
+ * "" when none failed. */
+void ds_report_failures_text(const ds_report_data *d, const ds_batch_result *r, char *buf,
+                             size_t size);
+
+/* The number of V_0 sweep points of scenario s that failed. */
+int ds_report_failed_points(const ds_report_data *d, int s);
 
 /* Figures fig05..fig11 and table2 (PNG + CSV each) and their thumbnails;
  * fills d->figures.  Adds render/encode time to d->timings. */
@@ -54,14 +76,18 @@ int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err);
 
 /* The comparison with the paper (docs/model.md, sections 6 and 7). */
 typedef struct ds_comparison {
+    char id[40];             /* stable name, for report.expected_deviations: "efficiency_ast_50" */
     const char *item;        /* what is compared */
     const char *paper_text;  /* as printed: "0.321", "up to 20 %" */
     double paper;            /* the printed number (NaN for text only) */
     double ours;             /* drillscope's value, same units */
+    double ours_ci95;        /* its 95 % half-width (NaN when it has none) */
     char ours_text[64];
     char deviation[64];      /* "+6.2 %", "-3.1 points" */
     char reason[640];        /* most likely reason for a deviation ("" when it agrees) */
-    int agrees;              /* within 5 % or the qualitative claim holds */
+    int agrees;              /* within its tolerance, or the qualitative claim holds */
+    int beyond_scatter;      /* the deviation exceeds the run's own 95 % interval */
+    int expected;            /* listed in report.expected_deviations */
 } ds_comparison;
 
 enum { DS_REPORT_MAX_COMPARISONS = 24 };

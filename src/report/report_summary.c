@@ -1,5 +1,6 @@
 /* report_summary: the comparison with the paper and summary.json. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -13,191 +14,315 @@
 
 static int ok(const ds_report_data *d, int s) { return d->run[s].stats.status == DS_OK; }
 
-/* Largest wearflat reduction 1 - <W_f>/W_f,max over a sweep [%]. */
-static double max_wf_reduction(const ds_report_data *d, int s) {
+
+/* Largest wearflat reduction 1 - <W_f>/W_f,max over a sweep [%], and the
+ * V_0 where it occurs [ft/hr]. */
+static double max_wf_reduction(const ds_report_data *d, int s, double *at) {
     double best = (double)NAN;
     const double wf_max = d->rec[s].groups.wf_max;
+    *at = (double)NAN;
     for (int p = 0; p < d->points; p++) {
         const ds_sim_stats *st = &d->sweep[s][p].stats;
         if (st->status != DS_OK) continue;
         double r = 100.0 * (1.0 - st->wf_mean / wf_max);
-        if (!(r <= best)) best = r;
+        if (!(r <= best)) {
+            best = r;
+            *at = d->sweep_rop[p] * DS_FT_HR_PER_M_S;
+        }
     }
     return best;
+}
+
+/* <W> of a sweep interpolated at V_0 = rop [N] (NaN outside it or next to a
+ * failed point). */
+static double wob_at(const ds_report_data *d, const ds_batch_result *r, double rop) {
+    for (int p = 0; p + 1 < d->points; p++) {
+        const double r0 = d->sweep_rop[p], r1 = d->sweep_rop[p + 1];
+        if (rop < r0 || rop > r1) continue;
+        if (r[p].stats.status != DS_OK || r[p + 1].stats.status != DS_OK) return (double)NAN;
+        const double w = (rop - r0) / (r1 - r0);
+        return r[p].stats.wob_mean * (1.0 - w) + r[p + 1].stats.wob_mean * w;
+    }
+    return (double)NAN;
+}
+
+/* The 95 % half-width of a read-off at the target WOB [ft/hr], from the
+ * <W> intervals of the two points around it and the curve's slope there. */
+static double read_off_ci(const ds_report_data *d, const ds_batch_result *r, double rop) {
+    for (int p = 0; p + 1 < d->points; p++) {
+        const double r0 = d->sweep_rop[p], r1 = d->sweep_rop[p + 1];
+        if (!(rop >= r0 && rop <= r1)) continue;
+        const ds_sim_stats *a = &r[p].stats, *b = &r[p + 1].stats;
+        if (a->status != DS_OK || b->status != DS_OK) return (double)NAN;
+        const double slope = (b->wob_mean - a->wob_mean) / (r1 - r0);
+        const double hw = fmax(a->ci95[DS_AVG_WOB], b->ci95[DS_AVG_WOB]);
+        return fabs(hw / slope) * DS_FT_HR_PER_M_S;
+    }
+    return (double)NAN;
+}
+
+const char *ds_report_stop_words(int status) {
+    switch (status) {
+    case DS_STOP_BIT_BOUNCE: return "bit bounce";
+    case DS_STOP_BACKWARD_ROTATION: return "backward rotation";
+    case DS_STOP_NONFINITE: return "a non-finite state";
+    case DS_STOP_INTERRUPTED: return "interrupted";
+    default: return "an error";
+    }
+}
+
+void ds_report_failures_text(const ds_report_data *d, const ds_batch_result *r, char *buf,
+                             size_t size) {
+    int n = 0, first = -1, last = -1, same = 1;
+    for (int p = 0; p < d->points; p++) {
+        if (r[p].stats.status == DS_OK) continue;
+        if (first < 0) first = p;
+        same = same && r[p].stats.status == r[first].stats.status;
+        last = p;
+        n++;
+    }
+    buf[0] = '\0';
+    if (n == 0) return;
+    if (n <= 3) {
+        size_t at = 0;
+        for (int p = first; p <= last; p++) {
+            if (r[p].stats.status == DS_OK) continue;
+            int w = snprintf(buf + at, size - at, "%s%s at V_0 = %.4g ft/hr", at ? ", " : "",
+                             ds_report_stop_words(r[p].stats.status), d->sweep_rop[p] * DS_FT_HR_PER_M_S);
+            if (w < 0 || (size_t)w >= size - at) break;
+            at += (size_t)w;
+        }
+        return;
+    }
+    snprintf(buf, size, "%s at %d of %d points, V_0 = %.4g to %.4g ft/hr",
+             same ? ds_report_stop_words(r[first].stats.status) : "failures", n, d->points,
+             d->sweep_rop[first] * DS_FT_HR_PER_M_S, d->sweep_rop[last] * DS_FT_HR_PER_M_S);
 }
 
 static void relative(ds_comparison *c, double tolerance) {
     double dev = (c->ours - c->paper) / c->paper;
     snprintf(c->deviation, sizeof c->deviation, "%+.1f %%", 100.0 * dev);
     c->agrees = fabs(dev) <= tolerance;
+    c->beyond_scatter = isfinite(c->ours_ci95) ? fabs(c->ours - c->paper) > c->ours_ci95 : 1;
 }
 
 static void points(ds_comparison *c, double tolerance) {
     double dev = c->ours - c->paper;
     snprintf(c->deviation, sizeof c->deviation, "%+.1f points", dev);
     c->agrees = fabs(dev) <= tolerance;
+    c->beyond_scatter = 1;
+}
+
+static void add_reason(ds_comparison *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void add_reason(ds_comparison *c, const char *fmt, ...) {
+    size_t at = strlen(c->reason);
+    if (at + 2 >= sizeof c->reason) return;
+    if (at) {
+        c->reason[at++] = ' ';
+        c->reason[at] = '\0';
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(c->reason + at, sizeof c->reason - at, fmt, ap);
+    va_end(ap);
+}
+
+/* ---- the comparisons: one function per kind of printed number ----------- */
+
+/* Table 2: the paper's efficiency is compared with the time-averaged
+ * reading, the one that matches its definition (docs/model.md section 6). */
+static void cmp_efficiency(const ds_report_data *d, int s, ds_comparison *c) {
+    const ds_sim_stats *st = &d->run[s].stats;
+    if (!ok(d, s)) {
+        c->ours = c->ours_ci95 = (double)NAN;
+        snprintf(c->ours_text, sizeof c->ours_text, "failed");
+        relative(c, 0.05);
+        add_reason(c, "the run stopped: %s", st->message);
+        return;
+    }
+    c->ours = st->efficiency_time_averaged_doc;
+    c->ours_ci95 = st->ci95[DS_AVG_EFFICIENCY_TA];
+    snprintf(c->ours_text, sizeof c->ours_text, "%.3f \u00b1 %.3f (kinematic %.3f)", c->ours,
+             c->ours_ci95, st->efficiency);
+    relative(c, 0.05);
+    if (c->agrees) return;
+    const double ratio_paper = c->paper / st->efficiency;
+    const double ratio_ours = st->efficiency_time_averaged_doc / st->efficiency;
+    add_reason(c,
+               "The paper's value lies %s this run's kinematic reading (%.3f) and its "
+               "time-averaged one (%.3f): it corresponds to a time-averaged depth of cut %.2f "
+               "times the kinematic one, where this run's is %.2f times (it spends %.1f %% of "
+               "its window in torsional stick, where the depth of cut stays frozen while time "
+               "runs on).",
+               c->paper > st->efficiency && c->paper < c->ours ? "between" : "outside",
+               st->efficiency, c->ours, ratio_paper, ratio_ours,
+               100.0 * st->torsional_stick_fraction);
+    if (c->beyond_scatter)
+        add_reason(c, "The deviation is %.1f times the run's own 95 %% interval.",
+                   fabs(c->ours - c->paper) / c->ours_ci95);
+}
+
+/* Fig. 7: the ROP at which the sweep's <W> reaches the target WOB. */
+static void cmp_rop(const ds_report_data *d, int s, ds_comparison *c) {
+    c->ours = d->rop_at_target[s] * DS_FT_HR_PER_M_S;
+    c->ours_ci95 = read_off_ci(d, d->sweep[s], d->rop_at_target[s]);
+    if (isnan(c->ours))
+        snprintf(c->ours_text, sizeof c->ours_text, "not reached");
+    else
+        snprintf(c->ours_text, sizeof c->ours_text, "%.1f \u00b1 %.2f ft/hr", c->ours, c->ours_ci95);
+    relative(c, 0.05);
+    char failures[256];
+    ds_report_failures_text(d, d->sweep[s], failures, sizeof failures);
+    if (d->rop_spans_failed[s])
+        add_reason(c, "The read-off interpolates across a failed point (%s).", failures);
+    else if (failures[0])
+        add_reason(c, "The sweep has failed points (%s), away from the read-off.", failures);
+    if (c->agrees) return;
+    const double target = d->scen[s].report.target_wob;
+    const double steady = wob_at(d, d->sweep[s], c->paper * DS_M_S_PER_FT_HR);
+    add_reason(c, "In steady state <W> at the paper's %.1f ft/hr is %.1f kN, not %.0f kN.",
+               c->paper, steady / 1e3, target / 1e3);
+    if (ds_report_has_transient_check(s)) {
+        const ds_report_settings *rs = &d->scen[s].report;
+        const double tr = d->rop_at_target_transient[s] * DS_FT_HR_PER_M_S;
+        char tf[256];
+        ds_report_failures_text(d, d->transient[s], tf, sizeof tf);
+        if (isfinite(tr))
+            add_reason(c,
+                       "Start-up check: started from a string %s by %.2f m and averaged from "
+                       "t = 0 over %.0f s, the model reads %.1f ft/hr (%+.1f %% from the paper)%s%s%s.",
+                       rs->transient_check_offset < 0 ? "compressed" : "extended",
+                       fabs(rs->transient_check_offset), rs->transient_check_duration, tr,
+                       100.0 * (tr - c->paper) / c->paper, tf[0] ? "; failed points: " : "", tf,
+                       d->rop_transient_spans_failed[s] ? ", interpolated across one" : "");
+        else
+            add_reason(c,
+                       "Start-up check: started from a string %s by %.2f m and averaged from "
+                       "t = 0 over %.0f s, the model %s%s.",
+                       rs->transient_check_offset < 0 ? "compressed" : "extended",
+                       fabs(rs->transient_check_offset), rs->transient_check_duration,
+                       tf[0] ? "leaves its domain: " : "does not reach the target WOB", tf);
+    }
+    const int bm = s == DS_AST_50 ? DS_BM_50 : (s == DS_AST_120 ? DS_BM_120 : -1);
+    if (bm >= 0) {
+        const double paper_bm = bm == DS_BM_50 ? 10.0 : 15.7;
+        add_reason(c, "The tool's gain over the benchmark at equal WOB is %.2fx here, %.2fx in "
+                      "the paper.",
+                   d->rop_at_target[s] / d->rop_at_target[bm], c->paper / paper_bm);
+    }
+}
+
+static void cmp_wf_max(const ds_report_data *d, int s, ds_comparison *c) {
+    c->ours = d->rec[s].groups.wf_max / 1e3;
+    c->ours_ci95 = (double)NAN; /* exact: a formula of the parameters */
+    snprintf(c->ours_text, sizeof c->ours_text, "%.2f kN", c->ours);
+    relative(c, 0.001);
+}
+
+/* The text's wearflat reduction: the largest over the V_0 sweep. */
+static void cmp_wf_reduction(const ds_report_data *d, int s, ds_comparison *c) {
+    double at;
+    c->ours = max_wf_reduction(d, s, &at);
+    c->ours_ci95 = (double)NAN;
+    const int tool = s == DS_AST_50 || s == DS_AST_120;
+    snprintf(c->ours_text, sizeof c->ours_text, "%s%.1f %%", tool ? "up to " : "", c->ours);
+    points(c, tool ? 5.0 : 1.0);
+    if (!c->agrees)
+        add_reason(c,
+                   "Largest reduction over this sweep (%.0f to %.0f ft/hr, at %.0f ft/hr); the "
+                   "paper reads it off its Fig. 8, whose sweep range and resolution it does not "
+                   "state.",
+                   d->sweep_rop[0] * DS_FT_HR_PER_M_S,
+                   d->sweep_rop[d->points - 1] * DS_FT_HR_PER_M_S, at);
+}
+
+static void cmp_peak_velocity(const ds_report_data *d, int s, ds_comparison *c) {
+    const int bm = s == DS_AST_120 ? DS_BM_120 : DS_BM_50;
+    const double vb = d->run[bm].stats.bit_velocity_max, vt = d->run[s].stats.bit_velocity_max;
+    c->ours = (ok(d, bm) && ok(d, s)) ? vt / vb : (double)NAN;
+    c->ours_ci95 = (double)NAN;
+    snprintf(c->ours_text, sizeof c->ours_text, "%.1fx (%.1f vs %.1f mm/s)", c->ours, vt * 1e3,
+             vb * 1e3);
+    relative(c, 0.25); /* "up to" read off a plot */
+    if (!c->agrees)
+        add_reason(c, "Peaks of a stick/slip limit cycle vary from cycle to cycle; the paper "
+                      "gives an upper bound read off Fig. 5.");
+}
+
+static void cmp_transient(const ds_report_data *d, int s, ds_comparison *c) {
+    c->ours = d->transient_bm_50;
+    c->ours_ci95 = (double)NAN;
+    snprintf(c->ours_text, sizeof c->ours_text, "%.0f s", c->ours);
+    relative(c, 0.25);
+    add_reason(c,
+               "Measured as the first time after which the bit speed swings by 95 %% of its "
+               "limit-cycle amplitude within 20 s; it depends on the initial kick (%s's "
+               "initial.* keys), which the paper gives only as \"small\".",
+               ds_report_scenario_names[s]);
+}
+
+typedef void (*compare_fn)(const ds_report_data *d, int s, ds_comparison *c);
+
+/* Every number the paper prints that the report checks. */
+static const struct {
+    const char *id; /* stem; the scenario's name is appended */
+    int scen;
+    const char *item, *paper_text;
+    double paper;
+    compare_fn fn;
+} COMPARISONS[] = {
+    {"efficiency", DS_BM_50, "efficiency, benchmark, 50 rev/min (Table 2)", "0.321", 0.321, cmp_efficiency},
+    {"efficiency", DS_AST_50, "efficiency, with tool, 50 rev/min (Table 2)", "0.372", 0.372, cmp_efficiency},
+    {"efficiency", DS_BM_120, "efficiency, benchmark, 120 rev/min (Table 2)", "0.166", 0.166, cmp_efficiency},
+    {"efficiency", DS_AST_120, "efficiency, with tool, 120 rev/min (Table 2)", "0.205", 0.205, cmp_efficiency},
+    {"rop_at_target", DS_BM_50, "ROP at <W> = 75 kN, benchmark, 50 rev/min (Fig. 7a)", "10 ft/hr", 10.0, cmp_rop},
+    {"rop_at_target", DS_AST_50, "ROP at <W> = 75 kN, with tool, 50 rev/min (Fig. 7a)", "22.9 ft/hr", 22.9, cmp_rop},
+    {"rop_at_target", DS_BM_120, "ROP at <W> = 75 kN, benchmark, 120 rev/min (Fig. 7b)", "15.7 ft/hr", 15.7, cmp_rop},
+    {"rop_at_target", DS_AST_120, "ROP at <W> = 75 kN, with tool, 120 rev/min (Fig. 7b)", "23.8 ft/hr", 23.8, cmp_rop},
+    {"wf_max", DS_BM_50, "W_f,max = n a l_n sigma", "69.12 kN", 69.12, cmp_wf_max},
+    {"wf_reduction", DS_BM_50, "<W_f> below W_f,max, benchmark, 50 rev/min (text, Fig. 8a)", "~0", 0.0, cmp_wf_reduction},
+    {"wf_reduction", DS_AST_50, "<W_f> below W_f,max, with tool, 50 rev/min (text, Fig. 8a)", "up to 20 %", 20.0, cmp_wf_reduction},
+    {"wf_reduction", DS_BM_120, "<W_f> below W_f,max, benchmark, 120 rev/min (text, Figs. 8b, 9a)", "~0", 0.0, cmp_wf_reduction},
+    {"wf_reduction", DS_AST_120, "<W_f> below W_f,max, with tool, 120 rev/min (text, Figs. 8b, 9b)", "up to 10 %", 10.0, cmp_wf_reduction},
+    {"peak_velocity_ratio", DS_AST_50, "peak bit axial velocity, tool vs benchmark, 50 rev/min (Fig. 5)", "up to 5x", 5.0, cmp_peak_velocity},
+    {"transient", DS_BM_50, "transient before the limit cycle, benchmark, 50 rev/min (text)", "~80 s", 80.0, cmp_transient},
+};
+enum { N_COMPARISONS = (int)(sizeof COMPARISONS / sizeof COMPARISONS[0]) };
+_Static_assert((int)N_COMPARISONS <= (int)DS_REPORT_MAX_COMPARISONS, "room for every comparison");
+
+/* Whether id is one of the space- or comma-separated words of list. */
+static int listed(const char *list, const char *id) {
+    const size_t n = strlen(id);
+    for (const char *p = list; *p;) {
+        p += strspn(p, " ,\t");
+        const size_t w = strcspn(p, " ,\t");
+        if (w == n && strncmp(p, id, n) == 0) return 1;
+        p += w;
+    }
+    return 0;
 }
 
 int ds_report_compare(const ds_report_data *d, ds_comparison *rows) {
-    int n = 0;
-    const double nan = (double)NAN;
-    static const char *const eff_items[4] = {
-        "efficiency, benchmark, 50 rev/min (Table 2)", "efficiency, with tool, 50 rev/min (Table 2)",
-        "efficiency, benchmark, 120 rev/min (Table 2)",
-        "efficiency, with tool, 120 rev/min (Table 2)"};
-    static const double eff_paper[4] = {0.321, 0.372, 0.166, 0.205};
-    static const char *const eff_text[4] = {"0.321", "0.372", "0.166", "0.205"};
-    for (int s = 0; s < 4; s++) {
-        ds_comparison *c = &rows[n++];
+    const char *expected = d->scen[DS_BM_50].report.expected_deviations;
+    for (int i = 0; i < N_COMPARISONS; i++) {
+        ds_comparison *c = &rows[i];
         memset(c, 0, sizeof *c);
-        c->item = eff_items[s];
-        c->paper_text = eff_text[s];
-        c->paper = eff_paper[s];
-        c->ours = ok(d, s) ? d->run[s].stats.efficiency : nan;
-        snprintf(c->ours_text, sizeof c->ours_text, "%.3f", c->ours);
-        relative(c, 0.05);
-        if (!ok(d, s)) {
-            snprintf(c->reason, sizeof c->reason, "the run stopped: %s", d->run[s].stats.message);
-        } else if (!c->agrees && (s == DS_AST_50 || s == DS_AST_120)) {
-            const ds_sim_stats *st = &d->run[s].stats;
-            const double wf_max = d->rec[s].groups.wf_max;
-            /* the W_f reduction Table 2 would need, with T_c at the run's <d_n> */
-            const ds_scenario *sc = &d->scen[s];
-            const double a = sc->phys.bit.radius, eps = sc->phys.bit.specific_energy;
-            const double drev = DS_TWO_PI * sc->phys.drive.rop / sc->phys.drive.rotary_speed;
-            const double t_needed = eps / eff_paper[s] * a * a * drev / 2.0;
-            const double wf_needed = (t_needed - st->tc_mean) / (0.5 * sc->phys.bit.mu * sc->phys.bit.xi * a);
-            snprintf(c->reason, sizeof c->reason,
-                     "Table 2's value needs <T> = %.2f kN m, i.e. <W_f> %.0f %% below W_f,max "
-                     "at 20 ft/hr with this run's cutting torque; the model gives %.1f %% "
-                     "(%.2f kN m). The paper's text reports that reduction only as the "
-                     "largest over V_0 (\"up to %s\"), and does not state its averaging "
-                     "window or how the tool model treats torsional stick, which this run "
-                     "spends %.0f %% of its time in; MODEL.md also notes the printed numbers "
-                     "are not mutually consistent.",
-                     t_needed / 1e3, 100.0 * (1.0 - wf_needed / wf_max),
-                     100.0 * (1.0 - st->wf_mean / wf_max), st->tob_mean / 1e3,
-                     s == DS_AST_50 ? "20 %" : "10 %", 100.0 * st->torsional_stick_fraction);
-        } else if (!c->agrees) {
-            snprintf(c->reason, sizeof c->reason,
-                     "the benchmark stays close to its nominal state (W_f at W_f,max), whose "
-                     "efficiency is eps/(eps + mu xi l_n sigma/d_n0)");
-        }
+        const int s = COMPARISONS[i].scen;
+        if (strcmp(COMPARISONS[i].id, "wf_max") == 0 || strcmp(COMPARISONS[i].id, "transient") == 0)
+            snprintf(c->id, sizeof c->id, "%s", COMPARISONS[i].id);
+        else
+            snprintf(c->id, sizeof c->id, "%s_%s", COMPARISONS[i].id, ds_report_scenario_names[s]);
+        c->item = COMPARISONS[i].item;
+        c->paper_text = COMPARISONS[i].paper_text;
+        c->paper = COMPARISONS[i].paper;
+        COMPARISONS[i].fn(d, s, c);
+        c->expected = listed(expected, c->id);
     }
-    static const char *const rop_items[4] = {
-        "ROP at <W> = 75 kN, benchmark, 50 rev/min (Fig. 7a)",
-        "ROP at <W> = 75 kN, with tool, 50 rev/min (Fig. 7a)",
-        "ROP at <W> = 75 kN, benchmark, 120 rev/min (Fig. 7b)",
-        "ROP at <W> = 75 kN, with tool, 120 rev/min (Fig. 7b)"};
-    static const double rop_paper[4] = {10.0, 22.9, 15.7, 23.8};
-    static const char *const rop_text[4] = {"10 ft/hr", "22.9 ft/hr", "15.7 ft/hr", "23.8 ft/hr"};
-    for (int s = 0; s < 4; s++) {
-        ds_comparison *c = &rows[n++];
-        memset(c, 0, sizeof *c);
-        c->item = rop_items[s];
-        c->paper_text = rop_text[s];
-        c->paper = rop_paper[s];
-        c->ours = d->rop_at_target[s] / DS_M_S_PER_FT_HR;
-        snprintf(c->ours_text, sizeof c->ours_text, "%.1f ft/hr", c->ours);
-        if (isnan(c->ours)) snprintf(c->ours_text, sizeof c->ours_text, "not reached");
-        relative(c, 0.05);
-        if (!c->agrees && s == DS_AST_120) {
-            const double ours_gain = d->rop_at_target[DS_AST_120] / d->rop_at_target[DS_BM_120];
-            snprintf(c->reason, sizeof c->reason,
-                     "both read-offs at 120 rev/min lie above the paper's by about the same "
-                     "factor (see the benchmark row: the paper's 15.7 ft/hr is not consistent "
-                     "with its own Table 2); the tool's gain over the benchmark, %.2fx, is "
-                     "close to the paper's %.2fx",
-                     ours_gain, 23.8 / 15.7);
-        } else if (!c->agrees && s == DS_BM_120) {
-            const ds_scenario *sc = &d->scen[s];
-            const double n_b = (double)sc->phys.bit.blades, a = sc->phys.bit.radius;
-            const double eps = sc->phys.bit.specific_energy, wf_max = d->rec[s].groups.wf_max;
-            const double v = rop_paper[s] * DS_M_S_PER_FT_HR;
-            const double dn0 = v * DS_TWO_PI / (n_b * sc->phys.drive.rotary_speed);
-            const double dn_needed = (sc->report.target_wob - wf_max) /
-                                     (n_b * a * sc->phys.bit.zeta * eps);
-            snprintf(c->reason, sizeof c->reason,
-                     "with W_f near W_f,max (the paper's own Figs. 8-9 at 120 rev/min), "
-                     "<W> = 75 kN at %.1f ft/hr needs a mean depth of cut %.2f times the "
-                     "nominal one; the same depth of cut would raise the cutting torque and "
-                     "put the efficiency near %.3f, far below Table 2's %s. The printed "
-                     "read-off and Table 2 cannot both hold in this model; drillscope "
-                     "follows the model.",
-                     rop_paper[s], dn_needed / dn0,
-                     1.0 / (dn_needed / dn0 + sc->phys.bit.mu * sc->phys.bit.xi *
-                                                  sc->phys.bit.wearflat_length *
-                                                  sc->phys.bit.contact_strength / (eps * dn0)),
-                     "0.166");
-        }
-    }
-    {
-        ds_comparison *c = &rows[n++];
-        memset(c, 0, sizeof *c);
-        c->item = "W_f,max = n a l_n sigma";
-        c->paper_text = "69.12 kN";
-        c->paper = 69.12;
-        c->ours = d->rec[DS_BM_50].groups.wf_max / 1e3;
-        snprintf(c->ours_text, sizeof c->ours_text, "%.2f kN", c->ours);
-        relative(c, 0.001);
-    }
-    static const char *const wf_items[4] = {
-        "<W_f> below W_f,max, benchmark, 50 rev/min (text, Fig. 8a)",
-        "<W_f> below W_f,max, with tool, 50 rev/min (text, Fig. 8a)",
-        "<W_f> below W_f,max, benchmark, 120 rev/min (text, Figs. 8b, 9a)",
-        "<W_f> below W_f,max, with tool, 120 rev/min (text, Figs. 8b, 9b)"};
-    static const double wf_paper[4] = {0.0, 20.0, 0.0, 10.0};
-    static const char *const wf_text[4] = {"~0", "up to 20 %", "~0", "up to 10 %"};
-    for (int s = 0; s < 4; s++) {
-        ds_comparison *c = &rows[n++];
-        memset(c, 0, sizeof *c);
-        c->item = wf_items[s];
-        c->paper_text = wf_text[s];
-        c->paper = wf_paper[s];
-        c->ours = max_wf_reduction(d, s);
-        snprintf(c->ours_text, sizeof c->ours_text, "%s%.1f %%",
-                 (s == DS_AST_50 || s == DS_AST_120) ? "up to " : "", c->ours);
-        points(c, (s == DS_BM_50 || s == DS_BM_120) ? 1.0 : 5.0);
-        if (!c->agrees)
-            snprintf(c->reason, sizeof c->reason,
-                     "largest reduction over the V_0 sweep (%.0f to %.0f ft/hr); the paper "
-                     "reads it off its Fig. 8, whose sweep range and resolution it does not "
-                     "state",
-                     d->sweep_rop[0] / DS_M_S_PER_FT_HR, d->sweep_rop[d->points - 1] / DS_M_S_PER_FT_HR);
-    }
-    {
-        ds_comparison *c = &rows[n++];
-        memset(c, 0, sizeof *c);
-        c->item = "peak bit axial velocity, tool vs benchmark, 50 rev/min (Fig. 5)";
-        c->paper_text = "up to 5x";
-        c->paper = 5.0;
-        double vb = d->run[DS_BM_50].stats.bit_velocity_max;
-        double vt = d->run[DS_AST_50].stats.bit_velocity_max;
-        c->ours = (ok(d, DS_BM_50) && ok(d, DS_AST_50)) ? vt / vb : nan;
-        snprintf(c->ours_text, sizeof c->ours_text, "%.1fx (%.1f vs %.1f mm/s)", c->ours, vt * 1e3,
-                 vb * 1e3);
-        relative(c, 0.25); /* "up to" read off a plot */
-        if (!c->agrees)
-            snprintf(c->reason, sizeof c->reason,
-                     "peaks of a stick/slip limit cycle vary from cycle to cycle; the paper "
-                     "gives an upper bound read off Fig. 5");
-    }
-    {
-        ds_comparison *c = &rows[n++];
-        memset(c, 0, sizeof *c);
-        c->item = "transient before the limit cycle, benchmark, 50 rev/min (text)";
-        c->paper_text = "~80 s";
-        c->paper = 80.0;
-        c->ours = d->transient_bm_50;
-        snprintf(c->ours_text, sizeof c->ours_text, "%.0f s", c->ours);
-        relative(c, 0.25);
-        snprintf(c->reason, sizeof c->reason,
-                 "%sthe first time after which the bit speed swings by 95 %% of its "
-                 "limit-cycle amplitude within 20 s; it depends on the initial kick "
-                 "(initial.* keys), which the paper gives only as \"small\"",
-                 c->agrees ? "measured as " : "");
-    }
-    return n;
+    return N_COMPARISONS;
 }
 
 /* ---- summary.json --------------------------------------------------------- */
@@ -213,6 +338,9 @@ static void per_scenario(ds_json *j, const char *key, const ds_report_data *d,
 static double v_eff(const ds_report_data *d, int s) {
     return ok(d, s) ? d->run[s].stats.efficiency : (double)NAN;
 }
+static double v_eff_ta(const ds_report_data *d, int s) {
+    return ok(d, s) ? d->run[s].stats.efficiency_time_averaged_doc : (double)NAN;
+}
 static double v_wob(const ds_report_data *d, int s) {
     return ok(d, s) ? d->run[s].stats.wob_mean / 1e3 : (double)NAN;
 }
@@ -223,6 +351,35 @@ static double v_wc(const ds_report_data *d, int s) {
     return ok(d, s) ? d->run[s].stats.wc_mean / 1e3 : (double)NAN;
 }
 static double v_rop(const ds_report_data *d, int s) { return d->rop_at_target[s] / DS_M_S_PER_FT_HR; }
+
+/* One sweep's averages with their intervals, point by point (null where a
+ * point failed: its status says why). */
+static void sweep_members(ds_json *j, const ds_report_data *d, const ds_batch_result *r) {
+    static const struct {
+        ds_average k;
+        const char *key;
+        double scale;
+    } COLUMNS[] = {{DS_AVG_WOB, "wob_mean_kN", 1e-3},
+                   {DS_AVG_WC, "wc_mean_kN", 1e-3},
+                   {DS_AVG_WF, "wf_mean_kN", 1e-3},
+                   {DS_AVG_EFFICIENCY, "efficiency", 1.0},
+                   {DS_AVG_EFFICIENCY_TA, "efficiency_time_averaged_doc", 1.0}};
+    for (size_t c = 0; c < sizeof COLUMNS / sizeof COLUMNS[0]; c++)
+        for (int ci = 0; ci < 2; ci++) {
+            char key[80];
+            snprintf(key, sizeof key, "%s%s", COLUMNS[c].key, ci ? "_ci95" : "");
+            ds_json_begin_array(j, key);
+            for (int p = 0; p < d->points; p++) {
+                const ds_sim_stats *st = &r[p].stats;
+                const double v = ci ? st->ci95[COLUMNS[c].k] : ds_sim_average(st, COLUMNS[c].k);
+                ds_json_number(j, NULL, st->status == DS_OK ? v * COLUMNS[c].scale : (double)NAN);
+            }
+            ds_json_end_array(j);
+        }
+    ds_json_begin_array(j, "status");
+    for (int p = 0; p < d->points; p++) ds_json_string(j, NULL, ds_results_status_name(r[p].stats.status));
+    ds_json_end_array(j);
+}
 
 int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *err) {
     char path[4096];
@@ -237,6 +394,7 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_string(&j, "config", d->config_name);
     ds_json_string(&j, "config_hash", d->config_hash);
     per_scenario(&j, "efficiency", d, v_eff);
+    per_scenario(&j, "efficiency_time_averaged_doc", d, v_eff_ta);
     per_scenario(&j, "wob_mean_kN", d, v_wob);
     per_scenario(&j, "wc_mean_kN", d, v_wc);
     per_scenario(&j, "wf_mean_kN", d, v_wf);
@@ -251,23 +409,62 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     }
     ds_json_end_object(&j);
     ds_json_integer(&j, "failed_scenarios", failed);
+    ds_json_begin_object(&j, "settled");
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        if (ok(d, s))
+            ds_json_bool(&j, ds_report_scenario_names[s], d->run[s].stats.settled);
+        else
+            ds_json_number(&j, ds_report_scenario_names[s], (double)NAN);
+    }
+    ds_json_end_object(&j);
+    /* every sweep point that did not run to its end, in sweep order */
+    ds_json_begin_array(&j, "failed_points");
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
+        for (int p = 0; p < d->points; p++) {
+            const ds_sim_stats *st = &d->sweep[s][p].stats;
+            if (st->status == DS_OK) continue;
+            ds_json_begin_object(&j, NULL);
+            ds_json_string(&j, "scenario", ds_report_scenario_names[s]);
+            ds_json_string(&j, "key", "drive.rop");
+            ds_json_number_digits(&j, "value", d->sweep_rop[p] * DS_FT_HR_PER_M_S, 15);
+            ds_json_string(&j, "unit", "ft/hr");
+            ds_json_string(&j, "reason", ds_results_status_name(st->status));
+            ds_json_string(&j, "message", st->message);
+            ds_json_number(&j, "t_s", st->t_end);
+            ds_json_end_object(&j);
+        }
+    ds_json_end_array(&j);
 
     ds_comparison rows[DS_REPORT_MAX_COMPARISONS];
     int n = ds_report_compare(d, rows);
     ds_json_begin_array(&j, "comparison");
     for (int i = 0; i < n; i++) {
         ds_json_begin_object(&j, NULL);
+        ds_json_string(&j, "id", rows[i].id);
         ds_json_string(&j, "item", rows[i].item);
         ds_json_string(&j, "paper", rows[i].paper_text);
         ds_json_string(&j, "drillscope", rows[i].ours_text);
         ds_json_string(&j, "deviation", rows[i].deviation);
         ds_json_number(&j, "paper_value", rows[i].paper);
         ds_json_number(&j, "drillscope_value", rows[i].ours);
+        ds_json_number(&j, "drillscope_ci95", rows[i].ours_ci95);
         ds_json_bool(&j, "agrees", rows[i].agrees);
+        if (isfinite(rows[i].ours_ci95))
+            ds_json_bool(&j, "beyond_scatter", rows[i].beyond_scatter);
+        else
+            ds_json_number(&j, "beyond_scatter", (double)NAN); /* null: no interval */
+        ds_json_bool(&j, "expected_deviation", rows[i].expected);
         ds_json_string(&j, "reason", rows[i].reason);
         ds_json_end_object(&j);
     }
     ds_json_end_array(&j);
+    int disagree = 0, unexpected = 0;
+    for (int i = 0; i < n; i++) {
+        disagree += !rows[i].agrees;
+        unexpected += rows[i].agrees == rows[i].expected;
+    }
+    ds_json_integer(&j, "comparisons_disagreeing", disagree);
+    ds_json_integer(&j, "comparisons_unexpected", unexpected);
 
     ds_json_begin_object(&j, "scenarios");
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
@@ -283,22 +480,23 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_end_array(&j);
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         ds_json_begin_object(&j, ds_report_scenario_names[s]);
-        const char *keys[3] = {"wob_mean_kN", "wc_mean_kN", "wf_mean_kN"};
-        for (int k = 0; k < 3; k++) {
-            ds_json_begin_array(&j, keys[k]);
-            for (int p = 0; p < d->points; p++) {
-                const ds_sim_stats *st = &d->sweep[s][p].stats;
-                double v = k == 0 ? st->wob_mean : (k == 1 ? st->wc_mean : st->wf_mean);
-                ds_json_number(&j, NULL, st->status == DS_OK ? v / 1e3 : (double)NAN);
-            }
-            ds_json_end_array(&j);
-        }
-        ds_json_begin_array(&j, "efficiency");
-        for (int p = 0; p < d->points; p++) {
-            const ds_sim_stats *st = &d->sweep[s][p].stats;
-            ds_json_number(&j, NULL, st->status == DS_OK ? st->efficiency : (double)NAN);
-        }
-        ds_json_end_array(&j);
+        sweep_members(&j, d, d->sweep[s]);
+        ds_json_end_object(&j);
+    }
+    ds_json_end_object(&j);
+
+    /* the start-up check of the 120 rev/min read-offs */
+    const ds_report_settings *rs = &d->scen[DS_BM_50].report;
+    ds_json_begin_object(&j, "startup_check");
+    ds_json_number_digits(&j, "initial_bit_depth_m", rs->transient_check_offset, 15);
+    ds_json_number_digits(&j, "duration_s", rs->transient_check_duration, 15);
+    ds_json_number(&j, "average_from_s", 0.0);
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        if (!d->transient[s]) continue;
+        ds_json_begin_object(&j, ds_report_scenario_names[s]);
+        ds_json_number(&j, "rop_at_target_ft_per_hr",
+                       d->rop_at_target_transient[s] * DS_FT_HR_PER_M_S);
+        sweep_members(&j, d, d->transient[s]);
         ds_json_end_object(&j);
     }
     ds_json_end_object(&j);
