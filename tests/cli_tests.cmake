@@ -34,3 +34,12 @@ if(DS_VALGRIND)
                    -o ${PROJECT_BINARY_DIR}/valgrind-report --quiet)
   set_tests_properties(valgrind_report PROPERTIES LABELS valgrind TIMEOUT 1200)
 endif()
+
+# Failed sweep points shown everywhere; --strict and report.expected_deviations.
+add_executable(test_strict ${CMAKE_CURRENT_LIST_DIR}/test_strict.c)
+target_include_directories(test_strict PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(test_strict PRIVATE ${DS_WARNINGS})
+add_test(NAME test_strict
+         COMMAND test_strict $<TARGET_FILE:drillscope_cli> ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/test_strict_work)
+set_tests_properties(test_strict PROPERTIES LABELS e2e)

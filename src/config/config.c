@@ -728,11 +728,17 @@ static int apply_override(state *st, const char *text, ds_error *err) {
     while (*v == ' ' || *v == '\t') v++;
     size_t vlen = strlen(v);
     while (vlen && (v[vlen - 1] == ' ' || v[vlen - 1] == '\t')) vlen--;
+    /* a string may be quoted, as in the file: section.key="a b" */
+    const int quoted = vlen >= 2 && v[0] == '"' && v[vlen - 1] == '"';
+    if (quoted) {
+        v++;
+        vlen -= 2;
+    }
     char *value = malloc(vlen + 1);
     if (!value) return ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", SET);
     memcpy(value, v, vlen);
     value[vlen] = '\0';
-    int rc = set_key(st, k, value, 0, SET, 0, err);
+    int rc = set_key(st, k, value, quoted, SET, 0, err);
     free(value);
     return rc;
 }

@@ -19,10 +19,13 @@ double ds_bm_t975(int dof) {
 }
 
 /* Whether the residuals x_b - R y_b of B batches are correlated: any
- * autocorrelation at lags 1 .. min(8, B/4) beyond 1.645/sqrt(B).  More than
- * lag 1, because a limit cycle's batch means correlate at the lag of its
- * period over the batch length, and lag 1 of a periodic series can be
- * small. */
+ * autocorrelation at lags 1 .. min(8, B/4) beyond one standard error of
+ * an uncorrelated series, 1/sqrt(B).  More than lag 1, because a limit
+ * cycle's batch means correlate at the lag of its period over the batch
+ * length, and lag 1 of a periodic series can be small; one standard error
+ * rather than a 5 % test, because batches merged too early make the
+ * interval too narrow (its coverage on AR(1) noise fell to 0.92 with the
+ * 5 % test), while merging too often only widens it. */
 static int correlated(const double *x, const double *y, int b, double R) {
     double z[DS_BM_MAX_BATCHES], den = 0.0;
     for (int i = 0; i < b; i++) {
@@ -30,7 +33,7 @@ static int correlated(const double *x, const double *y, int b, double R) {
         den += z[i] * z[i];
     }
     if (!(den > 0.0)) return 0;
-    const double limit = 1.645 / sqrt((double)b);
+    const double limit = 1.0 / sqrt((double)b);
     const int lags = b / 4 < 8 ? b / 4 : 8;
     for (int k = 1; k <= lags; k++) {
         double num = 0.0;

@@ -7,8 +7,8 @@
  * that are too short are correlated, which would make the interval too
  * narrow, so adjacent batches are merged in pairs while an
  * autocorrelation of the batch residuals x_b - R y_b at lags 1 to
- * min(8, B/4) is significant at the 5 % level (above 1.645/sqrt(B) for B
- * batches), down to at least DS_BM_MIN_BATCHES.  The half-width is then the delta method's for a
+ * min(8, B/4) exceeds 1/sqrt(B) for B batches (one standard error of an
+ * uncorrelated series), down to at least DS_BM_MIN_BATCHES.  The half-width is then the delta method's for a
  * ratio: t(0.975, B-1) sqrt(sum (x_b - R y_b)^2 / (B (B-1))) / mean(y_b). */
 #ifndef DS_BATCH_MEANS_H
 #define DS_BATCH_MEANS_H
