@@ -46,10 +46,17 @@ add_custom_command(
 include(src/core/sources.cmake)
 include(src/io/sources.cmake)
 include(src/render/sources.cmake)
+include(src/base/sources.cmake)
+include(src/report/sources.cmake)
 
-add_library(drillscope ${DS_CORE_SOURCES} ${DS_IO_SOURCES} ${DS_RENDER_SOURCES} ${DS_SHADER_C})
+add_library(drillscope ${DS_CORE_SOURCES} ${DS_IO_SOURCES} ${DS_RENDER_SOURCES} ${DS_SHADER_C}
+            ${DS_BASE_NEW_SOURCES} ${DS_REPORT_NEW_SOURCES})
+# src/base and src/report hold headers included by bare name (the layout
+# the restructure moves to); they are for the build tree only, not installed.
 target_include_directories(drillscope
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+         $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/base>
+         $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/report>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(drillscope PRIVATE ${DS_WARNINGS})
 target_compile_definitions(drillscope PRIVATE DS_VERSION="${PROJECT_VERSION}"

@@ -1,0 +1,4 @@
+# New report-layer sources of this branch (compare, the inline player); the
+# lead's restructure lists them in src/report/CMakeLists.txt.
+set(DS_REPORT_NEW_SOURCES
+)
