@@ -22,6 +22,7 @@ static const command COMMANDS[] = {
     {"animate", ds_cmd_animate, "render composite frames of the BHA, profile and plots as PNGs"},
     {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
     {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
+    {"compare", ds_cmd_compare, "compare a report with a baseline (or hash file); diff page, JUnit"},
 };
 static const int N_COMMANDS = (int)(sizeof COMMANDS / sizeof COMMANDS[0]);
 
