@@ -3,3 +3,11 @@
 ds_add_test(test_sha256 ${CMAKE_CURRENT_LIST_DIR}/test_sha256.c)
 ds_add_test(test_json_parse ${CMAKE_CURRENT_LIST_DIR}/test_json_parse.c)
 ds_add_test(test_csv_read ${CMAKE_CURRENT_LIST_DIR}/test_csv_read.c)
+# the comparison, and the program end to end on directories the test makes (~2 s)
+add_executable(test_compare ${CMAKE_CURRENT_LIST_DIR}/test_compare.c)
+target_include_directories(test_compare PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(test_compare PRIVATE ${DS_WARNINGS})
+target_link_libraries(test_compare PRIVATE drillscope)
+add_test(NAME test_compare
+         COMMAND test_compare $<TARGET_FILE:drillscope_cli> ${PROJECT_BINARY_DIR}/test_compare_work)
+set_tests_properties(test_compare PROPERTIES LABELS unit)

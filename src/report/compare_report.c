@@ -317,8 +317,12 @@ static int write_summary(const ds_compare_options *o, const ds_compare_result *r
                 ds_json_integer(&j, "changed_pixels", it->image.changed);
             }
             if (has_diff(o, it) && shows_image(it)) {
-                char *p = path_in("diff", ".", it->file);
-                if (p) ds_json_string(&j, "difference_image", p);
+                size_t n = strlen(it->file) + sizeof "diff/";
+                char *p = malloc(n);
+                if (p) {
+                    snprintf(p, n, "diff/%s", it->file);
+                    ds_json_string(&j, "difference_image", p);
+                }
                 free(p);
             }
         } else if (it->kind == DS_COMPARE_TABLE && it->columns_a) {

@@ -4,4 +4,5 @@ set(DS_REPORT_NEW_SOURCES
   src/report/compare_rules.c
   src/report/compare.c
   src/report/compare_report.c
+  src/report/player.c
 )
