@@ -11,3 +11,12 @@ target_link_libraries(test_compare PRIVATE drillscope)
 add_test(NAME test_compare
          COMMAND test_compare $<TARGET_FILE:drillscope_cli> ${PROJECT_BINARY_DIR}/test_compare_work)
 set_tests_properties(test_compare PROPERTIES LABELS unit)
+# The diff page and the inline player in headless Chromium (skipped, with
+# how to install it, when there is no browser).
+add_executable(test_browser ${CMAKE_CURRENT_LIST_DIR}/test_browser.c)
+target_include_directories(test_browser PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(test_browser PRIVATE ${DS_WARNINGS})
+target_link_libraries(test_browser PRIVATE drillscope)
+add_test(NAME test_browser
+         COMMAND test_browser $<TARGET_FILE:drillscope_cli> ${PROJECT_BINARY_DIR}/test_browser_work)
+set_tests_properties(test_browser PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 300)
