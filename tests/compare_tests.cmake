@@ -20,3 +20,9 @@ target_link_libraries(test_browser PRIVATE drillscope)
 add_test(NAME test_browser
          COMMAND test_browser $<TARGET_FILE:drillscope_cli> ${PROJECT_BINARY_DIR}/test_browser_work)
 set_tests_properties(test_browser PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The CI pipelines parse as YAML and run README's commands (python3 with
+# python3-yaml; a missing python3 fails with what to install).
+add_test(NAME test_pipelines
+         COMMAND sh -c "command -v python3 >/dev/null || { echo 'test_pipelines: python3 is missing: apt-get install python3 python3-yaml' >&2; exit 1; }; exec python3 \"$0\" \"$1\""
+                 ${CMAKE_CURRENT_LIST_DIR}/test_pipelines.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_pipelines PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

@@ -53,7 +53,7 @@ static const char STYLE[] =
     ".dsp{display:inline-block;margin:0.5em 0;max-width:100%;outline:none}"
     ".dsp:focus-visible{box-shadow:0 0 0 3px #79b}"
     ".dsp-view{position:relative;background:#000;line-height:0}"
-    ".dsp-view img{max-width:100%;height:auto;display:block;cursor:pointer}"
+    ".dsp-view img{max-width:100%;height:auto;display:block;margin:0 auto;cursor:pointer}"
     ".dsp.dsp-waiting .dsp-view::after{content:'loading';position:absolute;right:6px;top:6px;"
     "font:12px sans-serif;line-height:1;color:#fff;background:rgba(0,0,0,.6);padding:3px 5px}"
     ".dsp-bar{display:flex;align-items:center;gap:0.5em;padding:0.3em 0;font-size:0.85em}"
@@ -186,7 +186,10 @@ int ds_player_write(FILE *fp, ds_player_page *page, const ds_player_spec *spec, 
         fputs(SCRIPT, fp);
     }
     int id = ++page->players;
-    fprintf(fp, "<figure class=\"dsp\" id=\"dsp-%d\" tabindex=\"0\" data-prefix=\"", id);
+    fprintf(fp, "<figure class=\"dsp\" id=\"dsp-%d\" tabindex=\"0\"", id);
+    /* as wide as a frame (the controls take what is left of that) */
+    if (spec->width > 0) fprintf(fp, " style=\"width:%dpx\"", spec->width < 360 ? 360 : spec->width);
+    fputs(" data-prefix=\"", fp);
     esc_n(fp, spec->pattern, prefix);
     fputs("\" data-suffix=\"", fp);
     esc(fp, spec->pattern + suffix_at);
