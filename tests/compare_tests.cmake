@@ -26,3 +26,16 @@ add_test(NAME test_pipelines
          COMMAND sh -c "command -v python3 >/dev/null || { echo 'test_pipelines: python3 is missing: apt-get install python3 python3-yaml' >&2; exit 1; }; exec python3 \"$0\" \"$1\""
                  ${CMAKE_CURRENT_LIST_DIR}/test_pipelines.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_pipelines PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+# libFuzzer target for the JSON and CSV readers (sources compiled in, for
+# the fuzzer's coverage instrumentation).
+if(DS_FUZZ)
+  add_executable(fuzz_readers ${CMAKE_CURRENT_LIST_DIR}/fuzz_readers.c
+    ${PROJECT_SOURCE_DIR}/src/base/json_parse.c ${PROJECT_SOURCE_DIR}/src/base/csv_read.c
+    ${PROJECT_SOURCE_DIR}/src/io/file.c ${PROJECT_SOURCE_DIR}/src/core/error.c)
+  target_include_directories(fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR}/include
+    ${PROJECT_SOURCE_DIR}/src/base)
+  target_compile_options(fuzz_readers PRIVATE ${DS_WARNINGS} -fsanitize=fuzzer,address,undefined
+    -fno-sanitize-recover=all)
+  target_link_options(fuzz_readers PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_readers PRIVATE m)
+endif()

@@ -31,6 +31,7 @@ enum { SKIP = 77 };
 
 static const char *work;
 
+__attribute__((format(printf, 1, 2)))
 static int sh(const char *fmt, ...) {
     char cmd[4096];
     va_list ap;

@@ -28,6 +28,7 @@ static const char *prog, *work;
 
 /* ---- helpers ---- */
 
+__attribute__((format(printf, 1, 2)))
 static void sh(const char *fmt, ...) {
     char cmd[4096];
     va_list ap;
@@ -39,6 +40,7 @@ static void sh(const char *fmt, ...) {
 
 /* Runs drillscope compare with the arguments (a shell string); output to
  * WORK/out.txt; returns the exit status. */
+__attribute__((format(printf, 1, 2)))
 static int run(const char *fmt, ...) {
     char args[4096], cmd[8192];
     va_list ap;

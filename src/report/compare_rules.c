@@ -142,7 +142,7 @@ static int parse_rule(const ds_ini *ini, const ds_ini_entry *e, rule *ru, ds_err
                             file, e->line, e->key);
     ru->tol.rule = e->key;
     ru->tol.line = e->line;
-    for (; k < n; k++) {
+    while (k < n) {
         const char *w = words[k];
         if (strcmp(w, "ignore") == 0 || strcmp(w, "exact") == 0) {
             if (n - k != 1 || ru->has_rtol || ru->has_atol || ru->has_rms)
@@ -172,7 +172,7 @@ static int parse_rule(const ds_ini *ini, const ds_ini_entry *e, rule *ru, ds_err
         if (has == &ru->has_rtol) ru->tol.rtol = x;
         else if (has == &ru->has_atol) ru->tol.atol = x;
         else ru->tol.image_rms = x;
-        k++;
+        k += 2; /* the keyword and its number */
     }
     return DS_OK;
 }
