@@ -135,6 +135,15 @@ static void skip_space(parser *ps) {
     }
 }
 
+/* A member name fit for a one-line message: at most 40 bytes, control
+ * characters (a decoded \n) shown as '?'. */
+static const char *printable(const char *s, char buf[48]) {
+    size_t n = 0;
+    for (; s[n] && n < 40; n++) buf[n] = (unsigned char)s[n] < 0x20 || s[n] == 0x7F ? '?' : s[n];
+    buf[n] = '\0';
+    return buf;
+}
+
 static int push(parser *ps, const ds_jdoc_value *v) {
     if (ps->n_stack == ps->cap_stack) {
         size_t cap = ps->cap_stack ? ps->cap_stack * 2 : 64;
@@ -396,9 +405,11 @@ static int check_unique(parser *ps, const ds_jdoc_value *keys, size_t n) {
     if (!dup) return DS_OK;
     if (ps->failed) return DS_ERR_CONFIG;
     ps->failed = 1;
+    char name[48];
     return ds_error_set(ps->err, DS_ERR_CONFIG,
-                        "%s:%d:%d: duplicate member name \"%.60s\" (first at line %d, column %d)",
-                        ps->name, dup->line, dup->column, dup->string, first->line, first->column);
+                        "%s:%d:%d: duplicate member name \"%s\" (first at line %d, column %d)",
+                        ps->name, dup->line, dup->column, printable(dup->string, name),
+                        first->line, first->column);
 }
 
 static int parse_container(parser *ps, ds_jdoc_value *v, int depth) {
@@ -431,8 +442,9 @@ static int parse_container(parser *ps, ds_jdoc_value *v, int depth) {
                 if (ps->p >= ps->end || *ps->p != ':') {
                     char what[32];
                     describe(ps, ps->p, what, sizeof what);
-                    return fail_at(ps, ps->p, "expected ':' after member name \"%.40s\", found %s",
-                                   key.string, what);
+                    char name[48];
+                    return fail_at(ps, ps->p, "expected ':' after member name \"%s\", found %s",
+                                   printable(key.string, name), what);
                 }
                 ps->p++;
                 skip_space(ps);

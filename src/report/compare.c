@@ -828,16 +828,21 @@ static int load_hashes(const char *path, ds_jdoc **doc, digest_entry **entries, 
     if (!*entries) return no_memory(err);
     for (size_t i = 0; i < r->length; i++) {
         const ds_jdoc_value *k = &r->keys[i], *v = &r->items[i];
+        char name[84];
+        size_t m = 0;
+        for (; k->string[m] && m < 80; m++)
+            name[m] = (unsigned char)k->string[m] < 0x20 ? '?' : k->string[m];
+        name[m] = '\0';
         if (v->type != DS_JDOC_STRING || !is_hex64(v->string, v->length))
             return ds_error_set(err, DS_ERR_CONFIG,
-                                "%s:%d:%d: the digest of \"%.80s\" must be 64 lower-case "
+                                "%s:%d:%d: the digest of \"%s\" must be 64 lower-case "
                                 "hexadecimal digits",
-                                path, v->line, v->column, k->string);
+                                path, v->line, v->column, name);
         if (k->length == 0 || strlen(k->string) != k->length || k->string[0] == '/' ||
-            strstr(k->string, ".."))
+            strstr(k->string, "..") || strcspn(k->string, "\n\r\t") != k->length)
             return ds_error_set(err, DS_ERR_CONFIG,
-                                "%s:%d:%d: \"%.80s\" is not a relative path inside the directory",
-                                path, k->line, k->column, k->string);
+                                "%s:%d:%d: \"%s\" is not a relative path inside the directory",
+                                path, k->line, k->column, name);
         (*entries)[i] = (digest_entry){k->string, v->string};
     }
     *n = r->length;
