@@ -61,5 +61,6 @@ int ds_cmd_animate(int argc, char **argv);
 int ds_cmd_report(int argc, char **argv);
 int ds_cmd_merge(int argc, char **argv);
 int ds_cmd_plot(int argc, char **argv);
+int ds_cmd_stability(int argc, char **argv);
 
 #endif

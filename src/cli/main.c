@@ -22,6 +22,7 @@ static const command COMMANDS[] = {
     {"animate", ds_cmd_animate, "render composite frames of the BHA, profile and plots as PNGs"},
     {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
     {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
+    {"stability", ds_cmd_stability, "characteristic roots of nominal drilling: growth, frequency, mode"},
 };
 static const int N_COMMANDS = (int)(sizeof COMMANDS / sizeof COMMANDS[0]);
 

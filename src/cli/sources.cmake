@@ -10,4 +10,5 @@ set(DS_CLI_SOURCES
   src/cli/cmd_report.c
   src/cli/progress.c
   src/cli/cmd_plot.c
+  src/cli/cmd_stability.c
 )

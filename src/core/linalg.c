@@ -1,6 +1,7 @@
 /* linalg: Gaussian elimination with partial pivoting, matrix exponential. */
 #include "core/linalg.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -77,4 +78,208 @@ void ds_la_expm(int n, const double *A, double *E) {
         ds_la_matmul(n, E, E, tmp);
         memcpy(E, tmp, sizeof(double) * (size_t)nn);
     }
+}
+
+/* ---- eigenvalues ---------------------------------------------------------
+ * The three classical steps, 1-based inside (H(i, j) is a[i-1][j-1]) so that
+ * the index arithmetic reads as in the published algorithms. */
+#define H(i, j) A[((i) - 1) * n + ((j) - 1)]
+
+/* Scales rows and columns by powers of 2 until their norms are comparable:
+ * a similarity transform that leaves the eigenvalues exact and makes QR's
+ * rounding relative to the balanced norm, not to the largest entry. */
+static void balance(int n, double *A) {
+    const double radix = 2.0, radix2 = radix * radix;
+    int done = 0;
+    while (!done) {
+        done = 1;
+        for (int i = 1; i <= n; i++) {
+            double r = 0.0, c = 0.0;
+            for (int j = 1; j <= n; j++)
+                if (j != i) {
+                    c += fabs(H(j, i));
+                    r += fabs(H(i, j));
+                }
+            if (c == 0.0 || r == 0.0) continue;
+            double g = r / radix, f = 1.0, s = c + r;
+            while (c < g) {
+                f *= radix;
+                c *= radix2;
+            }
+            g = r * radix;
+            while (c > g) {
+                f /= radix;
+                c /= radix2;
+            }
+            if ((c + r) / f < 0.95 * s) {
+                done = 0;
+                for (int j = 1; j <= n; j++) H(i, j) /= f;
+                for (int j = 1; j <= n; j++) H(j, i) *= f;
+            }
+        }
+    }
+}
+
+/* Reduction to upper Hessenberg form by elimination with row pivoting. */
+static void hessenberg(int n, double *A) {
+    for (int m = 2; m < n; m++) {
+        double x = 0.0;
+        int piv = m;
+        for (int j = m; j <= n; j++)
+            if (fabs(H(j, m - 1)) > fabs(x)) {
+                x = H(j, m - 1);
+                piv = j;
+            }
+        if (piv != m) {
+            for (int j = m - 1; j <= n; j++) {
+                double t = H(piv, j); H(piv, j) = H(m, j); H(m, j) = t;
+            }
+            for (int j = 1; j <= n; j++) {
+                double t = H(j, piv); H(j, piv) = H(j, m); H(j, m) = t;
+            }
+        }
+        if (x == 0.0) continue;
+        for (int i = m + 1; i <= n; i++) {
+            double y = H(i, m - 1);
+            if (y == 0.0) continue;
+            y /= x;
+            H(i, m - 1) = 0.0; /* the multiplier is not kept: QR needs a clean form */
+            for (int j = m; j <= n; j++) H(i, j) -= y * H(m, j);
+            for (int j = 1; j <= n; j++) H(j, m) += y * H(j, i);
+        }
+    }
+}
+
+/* Eigenvalues of an upper Hessenberg matrix by the shifted QR algorithm. */
+static int hessenberg_qr(int n, double *A, double *wr, double *wi) {
+    double anorm = 0.0;
+    for (int i = 1; i <= n; i++)
+        for (int j = (i > 1 ? i - 1 : 1); j <= n; j++) anorm += fabs(H(i, j));
+    int nn = n, l = 1;
+    double t = 0.0; /* accumulated exceptional shifts */
+    while (nn >= 1) {
+        int its = 0;
+        do {
+            /* look for a negligible subdiagonal element */
+            for (l = nn; l >= 2; l--) {
+                double s = fabs(H(l - 1, l - 1)) + fabs(H(l, l));
+                if (s == 0.0) s = anorm;
+                if (fabs(H(l, l - 1)) <= DBL_EPSILON * s) {
+                    H(l, l - 1) = 0.0;
+                    break;
+                }
+            }
+            double x = H(nn, nn);
+            if (l == nn) { /* one root found */
+                wr[nn - 1] = x + t;
+                wi[nn - 1] = 0.0;
+                nn--;
+                continue;
+            }
+            double y = H(nn - 1, nn - 1), w = H(nn, nn - 1) * H(nn - 1, nn);
+            if (l == nn - 1) { /* two roots found */
+                double p = 0.5 * (y - x), q = p * p + w, z = sqrt(fabs(q));
+                x += t;
+                if (q >= 0.0) { /* a real pair */
+                    z = p + copysign(z, p);
+                    wr[nn - 2] = wr[nn - 1] = x + z;
+                    if (z != 0.0) wr[nn - 1] = x - w / z;
+                    wi[nn - 2] = wi[nn - 1] = 0.0;
+                } else { /* a complex pair */
+                    wr[nn - 2] = wr[nn - 1] = x + p;
+                    wi[nn - 2] = z;
+                    wi[nn - 1] = -z;
+                }
+                nn -= 2;
+                continue;
+            }
+            if (its == 30) return -1;
+            if (its == 10 || its == 20) { /* exceptional shift */
+                t += x;
+                for (int i = 1; i <= nn; i++) H(i, i) -= x;
+                double s = fabs(H(nn, nn - 1)) + fabs(H(nn - 1, nn - 2));
+                y = x = 0.75 * s;
+                w = -0.4375 * s * s;
+            }
+            its++;
+            /* form the shift and look for two consecutive small subdiagonals */
+            int m;
+            double p = 0.0, q = 0.0, r = 0.0, z = 0.0;
+            for (m = nn - 2; m >= l; m--) {
+                z = H(m, m);
+                r = x - z;
+                double s = y - z;
+                p = (r * s - w) / H(m + 1, m) + H(m, m + 1);
+                q = H(m + 1, m + 1) - z - r - s;
+                r = H(m + 2, m + 1);
+                s = fabs(p) + fabs(q) + fabs(r);
+                p /= s;
+                q /= s;
+                r /= s;
+                if (m == l) break;
+                double u = fabs(H(m, m - 1)) * (fabs(q) + fabs(r));
+                double v = fabs(p) * (fabs(H(m - 1, m - 1)) + fabs(z) + fabs(H(m + 1, m + 1)));
+                if (u <= DBL_EPSILON * v) break;
+            }
+            for (int i = m + 2; i <= nn; i++) {
+                H(i, i - 2) = 0.0;
+                if (i != m + 2) H(i, i - 3) = 0.0;
+            }
+            /* double QR step on rows l..nn and columns m..nn */
+            for (int k = m; k <= nn - 1; k++) {
+                if (k != m) {
+                    p = H(k, k - 1);
+                    q = H(k + 1, k - 1);
+                    r = (k != nn - 1) ? H(k + 2, k - 1) : 0.0;
+                    x = fabs(p) + fabs(q) + fabs(r);
+                    if (x != 0.0) {
+                        p /= x;
+                        q /= x;
+                        r /= x;
+                    }
+                }
+                double s = copysign(sqrt(p * p + q * q + r * r), p);
+                if (s == 0.0) continue;
+                if (k == m) {
+                    if (l != m) H(k, k - 1) = -H(k, k - 1);
+                } else {
+                    H(k, k - 1) = -s * x;
+                }
+                p += s;
+                x = p / s;
+                y = q / s;
+                z = r / s;
+                q /= p;
+                r /= p;
+                for (int j = k; j <= nn; j++) { /* row modification */
+                    p = H(k, j) + q * H(k + 1, j);
+                    if (k != nn - 1) {
+                        p += r * H(k + 2, j);
+                        H(k + 2, j) -= p * z;
+                    }
+                    H(k + 1, j) -= p * y;
+                    H(k, j) -= p * x;
+                }
+                int mmin = nn < k + 3 ? nn : k + 3;
+                for (int i = l; i <= mmin; i++) { /* column modification */
+                    p = x * H(i, k) + y * H(i, k + 1);
+                    if (k != nn - 1) {
+                        p += z * H(i, k + 2);
+                        H(i, k + 2) -= p * r;
+                    }
+                    H(i, k + 1) -= p * q;
+                    H(i, k) -= p;
+                }
+            }
+        } while (l < nn - 1);
+    }
+    return 0;
+}
+#undef H
+
+int ds_la_eigenvalues(int n, double *A, double *wr, double *wi) {
+    if (n <= 0) return 0;
+    balance(n, A);
+    hessenberg(n, A);
+    return hessenberg_qr(n, A, wr, wi);
 }

@@ -1,6 +1,7 @@
-/* linalg: the few dense operations the core needs on matrices of at most
+/* linalg: the few dense operations the core needs, on matrices of at most
  * DS_LA_MAX rows (the largest is the augmented exponential of the tool
- * model, 2*3 + 4 = 10).  Row-major, caller-owned storage. */
+ * model, 2*3 + 4 = 10) except for the eigenvalues, which take any n.
+ * Row-major, caller-owned storage. */
 #ifndef DS_CORE_LINALG_H
 #define DS_CORE_LINALG_H
 
@@ -18,5 +19,13 @@ void ds_la_expm(int n, const double *A, double *E);
 
 /* C = A B for n-by-n matrices (C must not alias A or B). */
 void ds_la_matmul(int n, const double *A, const double *B, double *C);
+
+/* Eigenvalues (wr[k] + i wi[k]) of a real n-by-n matrix: balancing, then
+ * reduction to Hessenberg form by stabilised elimination and the shifted QR
+ * algorithm with Francis double steps (after EISPACK's balanc, elmhes and
+ * hqr, Wilkinson and Reinsch).  A is destroyed.  A complex pair comes out
+ * as two consecutive entries, positive imaginary part first.  Returns 0, or
+ * -1 if the QR iteration did not converge (30 iterations per eigenvalue). */
+int ds_la_eigenvalues(int n, double *A, double *wr, double *wi);
 
 #endif

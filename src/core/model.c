@@ -127,8 +127,8 @@ int ds_model_build(ds_model *m, const ds_groups *g, ds_model_kind kind, int bit_
     m->ia = ds_model_ia(kind);
     m->it = ds_model_it(kind);
     m->nominal_torque = (double)g->n * (g->delta0 + g->beta * g->lambda_n);
-    double damp[DS_MAX_Q * DS_MAX_Q], stiff[DS_MAX_Q * DS_MAX_Q], s[DS_MAX_Q], sg[DS_MAX_Q];
-    assemble(m, g, damp, stiff, s, sg);
+    assemble(m, g, m->damp, m->stiff, m->rock, m->rock_g);
+    const double *damp = m->damp, *stiff = m->stiff, *s = m->rock, *sg = m->rock_g;
 
     double L[DS_MAX_Q * DS_MAX_Q], I[DS_MAX_Q * DS_MAX_Q] = {0};
     memcpy(L, m->mass, sizeof L);

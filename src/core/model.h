@@ -40,7 +40,14 @@ typedef struct ds_model {
     int nq, nx;           /* coordinates, state size 2 nq */
     int ia, it;           /* index of the bit's axial and angular coordinate in q */
     int bit_rock;         /* 0: interaction switched off */
+    /* the equations as written (Eqs. 21-23, A-1/A-2): mass q'' + damp q' +
+     * stiff q = -rock delta^ + rock_g g; linear stability builds its
+     * characteristic matrix from these */
     double mass[DS_MAX_Q * DS_MAX_Q];
+    double damp[DS_MAX_Q * DS_MAX_Q];
+    double stiff[DS_MAX_Q * DS_MAX_Q];
+    double rock[DS_MAX_Q];   /* bit/rock force directions of delta^ */
+    double rock_g[DS_MAX_Q]; /* and of the wearflat variable g */
     double inv_mass[DS_MAX_Q * DS_MAX_Q];
     double cz[DS_MAX_Q];  /* z = cz . q */
     double nominal_torque; /* A/C = n (delta0 + beta lambda_n) */

@@ -9,6 +9,7 @@ set(DS_CORE_SOURCES
   src/core/sim.c
   src/core/record.c
   src/core/batch.c
+  src/core/stability.c
 )
 
 # The integrator's step is compiled for baseline x86-64 and for AVX2, and the
