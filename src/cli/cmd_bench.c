@@ -11,6 +11,7 @@
 #include "drillscope/ds_plot.h"
 #include "drillscope/ds_render_bench.h"
 #include "drillscope/ds_sim.h"
+#include "ds_bench_stability.h"
 
 /* Best of `repeats` wall times of one run; fills stats of the last run. */
 static int time_run(const ds_scenario *s, int repeats, double *best, ds_sim_stats *st) {
@@ -112,6 +113,15 @@ int ds_cmd_bench(int argc, char **argv) {
                s.name, s.run.duration, t * 1e3, s.run.step * 1e3,
                100.0 * fabs(st2.wob_mean - st.wob_mean) / st.wob_mean,
                100.0 * fabs(st2.efficiency - st.efficiency) / st.efficiency);
+    }
+    /* linear stability: a map around the tool's 50 rev/min scenario */
+    ds_scenario ast;
+    if (ds_config_resolve(cfg, "ast_50", NULL, 0, &ast, &err) != DS_OK) {
+        fprintf(stderr, "%s\n", err.message);
+    } else {
+        printf("linear stability (no simulation)\n");
+        if (ds_bench_stability(&ast.phys, DS_MODEL_TOOL, stdout, &err) != DS_OK)
+            fprintf(stderr, "bench: %s\n", err.message);
     }
     ds_config_free(cfg);
     if (render) {

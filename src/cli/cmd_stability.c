@@ -57,6 +57,7 @@ static void json_members(ds_json *j, const ds_scenario *s, const ds_stab_result 
         if (s->run.model == DS_MODEL_TOOL)
             ds_json_number(j, "tool_spring", x->energy_share[DS_STAB_TOOL_SPRING]);
         ds_json_end_object(j);
+        ds_json_number(j, "bit_axial_over_rotary", x->bit_axial_over_rotary);
         ds_json_number(j, "s_re", x->s_re);
         ds_json_number(j, "s_im", x->s_im);
         ds_json_number(j, "residual", x->residual);
@@ -101,15 +102,18 @@ static void print_text(const ds_scenario *s, const ds_stab_result *r) {
            s->name[0] ? s->name : "(base)", tool ? "antistall-tool" : "benchmark",
            s->phys.drive.rotary_speed / RPM, s->phys.drive.rop / FT_PER_HR, r->t_star,
            TWO_PI / (s->phys.drive.rotary_speed * s->phys.bit.blades));
-    printf("\n  %12s %14s %11s %11s  %s\n", "growth [1/s]", "omega [rad/s]", "f [Hz]",
-           "period [s]", "mode (its share of the energy)");
+    printf("\n  %12s %14s %11s %11s %8s  %s\n", "growth [1/s]", "omega [rad/s]", "f [Hz]",
+           "period [s]", "ax/rot", "mode (its share of the energy)");
     for (int i = 0; i < r->n_roots; i++) {
         const ds_stab_root *x = &r->roots[i];
         printf("  %+12.5g %14.6g %11.5g", x->growth_per_s, x->omega_rad_s, x->frequency_hz);
         print_time(x->period_s);
-        printf("  %s (%.0f %%)\n", ds_stab_mode_name(x->mode), 100.0 * x->energy_share[x->mode]);
+        printf(" %8.3g  %s (%.0f %%)\n", x->bit_axial_over_rotary, ds_stab_mode_name(x->mode),
+               100.0 * x->energy_share[x->mode]);
     }
-    printf("\n  every root with growth above %.4g 1/s is listed (Im s >= 0; the argument\n"
+    printf("\n  ax/rot: the mode's swing of the bit's axial velocity relative to V0 over that\n"
+           "  of its rotary speed relative to Omega0 (well above 1: axial stick comes first)\n");
+    printf("  every root with growth above %.4g 1/s is listed (Im s >= 0; the argument\n"
            "  principle counts %d there, a complex pair as two)\n",
            r->sigma_edge / r->t_star, r->region_count);
     int pairs = 0, real = 0;
@@ -125,14 +129,18 @@ static void print_text(const ds_scenario *s, const ds_stab_result *r) {
     if (r->unstable_count > 0) printf(" (%d complex pair%s, %d real)", pairs, pairs == 1 ? "" : "s", real);
     printf("\n\n");
     const ds_stab_root *top = &r->roots[0];
+    const double ratio = top->bit_axial_over_rotary;
+    const char *stick = ratio > 2.0   ? "axial stick first"
+                        : ratio < 0.5 ? "torsional stick first"
+                                      : "axial and torsional stick together (it follows its helix)";
     if (r->unstable_count == 0)
-        printf("verdict: nominal drilling is linearly stable; the slowest mode (%s, %.4g Hz) "
-               "decays with time constant %.4g s\n",
+        printf("verdict: nominal drilling is linearly stable; the slowest mode (%s,\n"
+               "%.4g Hz) decays with time constant %.4g s\n",
                ds_stab_mode_name(top->mode), top->frequency_hz, -1.0 / top->growth_per_s);
     else
-        printf("verdict: nominal drilling is unstable; the %s mode grows fastest, by e every "
-               "%.4g s at %.4g Hz\n",
-               ds_stab_mode_name(top->mode), 1.0 / top->growth_per_s, top->frequency_hz);
+        printf("verdict: nominal drilling is unstable; the %s mode grows fastest,\n"
+               "by e every %.4g s at %.4g Hz, and brings the bit to %s\n",
+               ds_stab_mode_name(top->mode), 1.0 / top->growth_per_s, top->frequency_hz, stick);
 }
 
 int ds_cmd_stability(int argc, char **argv) {

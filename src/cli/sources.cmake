@@ -11,4 +11,5 @@ set(DS_CLI_SOURCES
   src/cli/progress.c
   src/cli/cmd_plot.c
   src/cli/cmd_stability.c
+  src/bench/bench_stability.c
 )

@@ -45,7 +45,13 @@ extern "C" {
 #endif
 
 /* A mode is named after the part of the drillstring that holds the largest
- * share of its energy (see ds_stab_root.energy_share). */
+ * share of its energy (ds_stab_root.energy_share): energy is what the parts
+ * have in common, whatever their coordinates (metres, radians) and scales.
+ * Which stick/slip a growing mode leads to is a different question, that
+ * of its motion at the bit (ds_stab_root.bit_axial_over_rotary): the
+ * benchmark's fast bit/rock modes keep 74 % of their energy in the string's
+ * rotation, yet move the bit axially 140 times more, relative to nominal,
+ * than they change its rotary speed. */
 typedef enum ds_stab_mode {
     DS_STAB_AXIAL_STRING = 0,     /* the string's axial mass and spring */
     DS_STAB_TORSIONAL_STRING = 1, /* the string's inertia and torsional spring */
@@ -70,6 +76,11 @@ typedef struct ds_stab_root {
     double period_s;          /* 2 pi / omega; +inf for a real root */
     ds_stab_mode mode;
     double energy_share[DS_STAB_MODE_COUNT]; /* of the mode's stored energy, by part; sum 1 */
+    /* the mode at the bit: its axial velocity swing relative to V_0 over its
+     * rotary speed swing relative to Omega_0.  Above 1 a growing mode stops
+     * the bit axially (axial stick) before it stops it turning (torsional
+     * stick, which in this model holds the bit axially too) */
+    double bit_axial_over_rotary;
     double residual;          /* |det Delta(s)| over the size of its terms, after Newton */
 } ds_stab_root;
 
@@ -111,6 +122,7 @@ typedef struct ds_stab_system {
     /* energy weights of the mode naming, physical units (see stability.c) */
     double mass_axial, stiff_axial, inertia, stiff_torsion;
     double mass_bit, inertia_bit, stiff_tool, L_star, alpha;
+    double v0, omega0;        /* the nominal rates, dimensionless */
 } ds_stab_system;
 
 /* Builds the system of resolved parameters p (ds_params_resolve) for the

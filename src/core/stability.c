@@ -39,6 +39,24 @@
 
 static const double PI = 3.14159265358979323846;
 
+/* Complex arithmetic of the hot loops written out: C's * and / on complex
+ * operands guard against infinities and overflow (a library call for /),
+ * which the values here (|s| < 1e4, degree 6) never come near. */
+static inline double norm2(double complex z) { return creal(z) * creal(z) + cimag(z) * cimag(z); }
+static inline double mag(double complex z) { return sqrt(norm2(z)); }
+static inline double complex mul(double complex a, double complex b) {
+    return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+                 creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+static inline double complex quot(double complex a, double complex b) {
+    return mul(a, conj(b)) / norm2(b);
+}
+/* e^{-s tau} */
+static inline double complex delay_factor(double complex s, double tau) {
+    const double m = exp(-creal(s) * tau), y = cimag(s) * tau;
+    return CMPLX(m * cos(y), -m * sin(y));
+}
+
 const char *ds_stab_mode_name(ds_stab_mode m) {
     switch (m) {
     case DS_STAB_AXIAL_STRING: return "axial string";
@@ -169,6 +187,8 @@ int ds_stab_system_init(ds_stab_system *sys, const ds_physical_params *p, ds_mod
     sys->inertia_bit = p->tool.lower_inertia;
     sys->stiff_tool = p->tool.spring_stiffness;
     sys->L_star = g.L_star;
+    sys->v0 = g.v0;
+    sys->omega0 = g.omega0;
     sys->alpha = g.alpha;
     return DS_OK;
 }
@@ -183,29 +203,35 @@ void ds_stab_matrix(const ds_stab_system *sys, double complex s, double complex 
         }
 }
 
-/* Horner with the derivative */
-static double complex horner(const double *c, int degree, double complex s, double complex *d) {
-    double complex v = c[degree], dv = 0.0;
+/* Horner with the derivative, for real coefficients */
+static inline double complex horner(const double *c, int degree, double complex s,
+                                    double complex *d) {
+    const double x = creal(s), y = cimag(s);
+    double vr = c[degree], vi = 0.0, dr = 0.0, di = 0.0;
     for (int k = degree - 1; k >= 0; k--) {
-        dv = dv * s + v;
-        v = v * s + c[k];
+        const double tr = dr * x - di * y + vr, ti = dr * y + di * x + vi;
+        dr = tr;
+        di = ti;
+        const double ur = vr * x - vi * y + c[k], ui = vr * y + vi * x;
+        vr = ur;
+        vi = ui;
     }
-    *d = dv;
-    return v;
+    *d = CMPLX(dr, di);
+    return CMPLX(vr, vi);
 }
 
 double complex ds_stab_det(const ds_stab_system *sys, double complex s, double complex *deriv) {
-    const double complex w = cexp(-s * sys->tau);
+    const double complex w = delay_factor(s, sys->tau);
     double complex dp, dq;
     const double complex p = horner(sys->P, sys->degree, s, &dp);
     const double complex q = horner(sys->Q, sys->degree - 2, s, &dq);
-    if (deriv) *deriv = dp + (dq - sys->tau * q) * w;
-    return p + q * w;
+    if (deriv) *deriv = dp + mul(dq - sys->tau * q, w);
+    return p + mul(q, w);
 }
 
 /* Sum of the terms' moduli: the scale against which |det Delta(s)| is small. */
 static double det_scale(const ds_stab_system *sys, double complex s) {
-    const double a = cabs(s), w = exp(-creal(s) * sys->tau);
+    const double a = mag(s), w = exp(-creal(s) * sys->tau);
     double p = 0.0, q = 0.0;
     for (int k = sys->degree; k >= 0; k--) p = p * a + fabs(sys->P[k]);
     for (int k = sys->degree - 2; k >= 0; k--) q = q * a + fabs(sys->Q[k]);
@@ -249,8 +275,9 @@ static int evaluate(const ds_stab_system *sys, double complex s, sample *o, long
     double complex df;
     (*evals)++;
     o->f = ds_stab_det(sys, s, &df);
-    if (!(cabs(o->f) > 0.0) || !isfinite(cabs(o->f)) || !isfinite(cabs(df))) return -1;
-    o->L = df / o->f;
+    const double f2 = norm2(o->f);
+    if (!(f2 > 0.0) || !isfinite(f2) || !isfinite(norm2(df))) return -1;
+    o->L = mul(df, conj(o->f)) / f2;
     return 0;
 }
 
@@ -265,21 +292,22 @@ enum { MAX_STEPS = 1000000 };
 static int arg_change(const ds_stab_system *sys, double complex a, double complex b,
                       double *darg, long *evals) {
     const double complex d = b - a;
-    const double len = cabs(d);
+    const double len = mag(d);
     sample s0, s1;
     if (evaluate(sys, a, &s0, evals) != 0) return -1;
     double t = 0.0, total = 0.0;
     /* first step: a tenth of the distance to the origin or of a turn of
      * the exponential, whichever is shorter; then the error sets it */
-    double h = fmin(1.0, fmin(0.1 * (1.0 + cabs(a)), 0.5 / sys->tau) / len);
+    double h = fmin(1.0, fmin(0.1 * (1.0 + mag(a)), 0.5 / sys->tau) / len);
     for (long steps = 0; t < 1.0; steps++) {
         if (steps > MAX_STEPS) return -2;
         const double t1 = fmin(1.0, t + h), dt = t1 - t;
         if (evaluate(sys, a + t1 * d, &s1, evals) != 0) return -1;
-        const double complex ratio = s1.f / s0.f;
-        const double complex dlog = CMPLX(log(cabs(ratio)), carg(ratio));
-        const double complex trap = 0.5 * dt * d * (s0.L + s1.L);
-        const double e = cabs(dlog - trap);
+        const double complex ratio = mul(s1.f, conj(s0.f)); /* f1/f0 times |f0|^2 */
+        const double complex dlog =
+            CMPLX(0.5 * log(norm2(s1.f) / norm2(s0.f)), atan2(cimag(ratio), creal(ratio)));
+        const double complex trap = 0.5 * dt * mul(d, s0.L + s1.L);
+        const double e = mag(dlog - trap);
         if (fabs(cimag(dlog)) <= STEP_ARG && e <= STEP_TOL) {
             total += cimag(dlog);
             t = t1;
@@ -287,7 +315,7 @@ static int arg_change(const ds_stab_system *sys, double complex a, double comple
             h = dt * fmin(2.0, 0.8 * cbrt(STEP_TOL / fmax(e, 1e-300)));
         } else {
             h = 0.5 * dt;
-            if (h * len < 1e-13 * (1.0 + cabs(a + t * d))) return -1;
+            if (h * len < 1e-13 * (1.0 + mag(a + t * d))) return -1;
         }
     }
     *darg = total;
@@ -342,7 +370,7 @@ typedef struct root {
 
 /* Winding number of det Delta round the circle |z - s| = radius. */
 static int winding(const ds_stab_system *sys, double complex s, double radius, long *evals) {
-    enum { POINTS = 16 };
+    enum { POINTS = 8 }; /* a simple root turns the arg by pi/4 a step; pi/2 is refused */
     sample first, prev, cur;
     if (evaluate(sys, s + radius, &first, evals) != 0) return -1;
     prev = first;
@@ -354,7 +382,8 @@ static int winding(const ds_stab_system *sys, double complex s, double radius, l
         } else {
             cur = first;
         }
-        double d = carg(cur.f / prev.f);
+        const double complex ratio = mul(cur.f, conj(prev.f));
+        const double d = atan2(cimag(ratio), creal(ratio));
         if (fabs(d) > 0.5 * PI) return -1; /* too coarse to follow: not certified */
         total += d;
         prev = cur;
@@ -372,17 +401,18 @@ static int refine(const ds_stab_system *sys, double complex s0, double limit, ro
         double complex df;
         (*evals)++;
         const double complex f = ds_stab_det(sys, s, &df);
-        if (!isfinite(cabs(f)) || !(cabs(df) > 0.0) || !isfinite(cabs(df))) return -1;
-        double complex step = f / df;
+        const double df2 = norm2(df);
+        if (!isfinite(norm2(f)) || !(df2 > 0.0) || !isfinite(df2)) return -1;
+        double complex step = mul(f, conj(df)) / df2;
         /* a step longer than the distance to the origin only jumps about */
-        const double cap = 0.5 * (1.0 + cabs(s));
-        if (cabs(step) > cap) step *= cap / cabs(step);
+        const double cap = 0.5 * (1.0 + mag(s));
+        if (mag(step) > cap) step *= cap / mag(step);
         s -= step;
-        if (cabs(s) > limit) return -1;
+        if (mag(s) > limit) return -1;
         before = last;
-        last = cabs(step);
+        last = mag(step);
         /* converged, or down at the rounding floor (no longer quadratic) */
-        const double size = 1.0 + cabs(s);
+        const double size = 1.0 + mag(s);
         converged = last <= 1e-13 * size || (last <= 1e-9 * size && last > 0.5 * before);
     }
     if (!(last <= 1e-9 * (1.0 + cabs(s)))) return -1;
@@ -530,7 +560,7 @@ static int branch_candidates(const ds_stab_system *sys, double ymax, double offs
                 ok = it > 0;
                 break;
             }
-            const double complex next = (clog(-q / p) + CMPLX(0.0, phase)) / tau;
+            const double complex next = (clog(-quot(q, p)) + CMPLX(0.0, phase)) / tau;
             if (!isfinite(creal(next)) || !isfinite(cimag(next))) break;
             s = next;
         }
@@ -612,6 +642,8 @@ static void fill_root(const ds_stab_system *sys, const root *r, ds_stab_root *ou
     double complex v[3] = {0};
     null_vector(sys, r->s, v);
     mode_energy(sys, r->s, v, out->energy_share);
+    const int ia = sys->kind == DS_MODEL_TOOL ? 1 : 0, it = sys->nq - 1;
+    out->bit_axial_over_rotary = mag(v[ia]) * sys->omega0 / (mag(v[it]) * sys->v0);
     int best = 0;
     for (int k = 1; k < DS_STAB_MODE_COUNT; k++)
         if (out->energy_share[k] > out->energy_share[best]) best = k;
@@ -621,6 +653,8 @@ static void fill_root(const ds_stab_system *sys, const root *r, ds_stab_root *ou
 /* Places the region's edge, counts, and fills out if the counts agree with
  * the roots found.  1: verified; 0: the roots found are not all there are
  * (more candidates needed); < 0: error. */
+enum { EXTRA_ROOTS = 4 };
+
 static int verify(const ds_stab_system *sys, root_set *set, ds_stab_result *out, long *evals,
                   ds_error *err) {
     qsort(set->r, (size_t)set->n, sizeof set->r[0], by_growth);
@@ -661,7 +695,8 @@ static int verify(const ds_stab_system *sys, root_set *set, ds_stab_result *out,
     out->sigma_edge = edge;
     out->region_count = c_edge;
     out->n_roots = K;
-    out->n_extra = (n < DS_STAB_MAX_ROOTS ? n : DS_STAB_MAX_ROOTS) - K;
+    /* a few beyond the edge: enough for the next point's edge to move */
+    out->n_extra = (n < K + EXTRA_ROOTS ? n : K + EXTRA_ROOTS) - K;
     for (int i = 0; i < out->n_roots + out->n_extra; i++) fill_root(sys, &set->r[i], &out->roots[i]);
     return 1;
 }
@@ -693,8 +728,8 @@ int ds_stab_solve(const ds_stab_system *sys, const ds_stab_result *hint, ds_stab
     if (N < 16) N = 16;
     if (N > 64) N = 64;
     enum { CAP = 1024 };
-    double complex *cand = malloc(CAP * sizeof *cand);
-    if (!cand) return ds_error_set(err, DS_ERR_NOMEM, "stability: out of memory");
+    double complex *cand = rc == 0 ? malloc(CAP * sizeof *cand) : NULL;
+    if (rc == 0 && !cand) return ds_error_set(err, DS_ERR_NOMEM, "stability: out of memory");
     for (int attempt = 0; rc == 0 && attempt < 3; attempt++, N *= 2) {
         int n_cand = 0;
         if (spectral_candidates(sys, N, cand, 3 * DS_STAB_MAX_ROOTS, &n_cand) == DS_ERR_NOMEM) {
