@@ -137,6 +137,12 @@ void ds_stab_matrix(const ds_stab_system *sys, double complex s, double complex 
 /* det Delta(s) = P(s) + Q(s) e^{-s tau}; its derivative in *deriv (may be NULL). */
 double complex ds_stab_det(const ds_stab_system *sys, double complex s, double complex *deriv);
 
+/* The mode of a root: the null vector v of Delta(s), in the coordinates q
+ * of Eqs. 21-23 (u, u_b, phi_b) or A-1/A-2 (u, phi), dimensionless
+ * (displacements in L*, angles in rad), its largest component 1: the
+ * perturbation Re(v e^{s tau}) solves the linearised equations. */
+void ds_stab_mode_shape(const ds_stab_system *sys, const ds_stab_root *r, double complex *v);
+
 /* Roots with Re s > sigma (a complex pair counting as two) by the argument
  * principle on a rectangle that encloses all of them, sampled adaptively.
  * DS_ERR_NUMERIC if a root lies on (or within rounding of) its contour. */

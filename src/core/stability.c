@@ -630,6 +630,16 @@ static void null_vector(const ds_stab_system *sys, double complex s, double comp
     }
 }
 
+void ds_stab_mode_shape(const ds_stab_system *sys, const ds_stab_root *r, double complex *v) {
+    double complex w[3] = {0};
+    null_vector(sys, CMPLX(r->s_re, r->s_im), w);
+    int big = 0;
+    for (int k = 1; k < sys->nq; k++)
+        if (mag(w[k]) > mag(w[big])) big = k;
+    const double complex unit = conj(w[big]) / mag(w[big]);
+    for (int k = 0; k < sys->nq; k++) v[k] = mul(w[k], unit) / mag(w[big]);
+}
+
 static void fill_root(const ds_stab_system *sys, const root *r, ds_stab_root *out) {
     memset(out, 0, sizeof *out);
     out->s_re = creal(r->s);
