@@ -113,7 +113,7 @@ static void print_text(const ds_scenario *s, const ds_stab_result *r) {
     }
     printf("\n  ax/rot: the mode's swing of the bit's axial velocity relative to V0 over that\n"
            "  of its rotary speed relative to Omega0 (well above 1: axial stick comes first)\n");
-    printf("  every root with growth above %.4g 1/s is listed (Im s >= 0; the argument\n"
+    printf("\n  every root with growth above %.4g 1/s is listed (Im s >= 0; the argument\n"
            "  principle counts %d there, a complex pair as two)\n",
            r->sigma_edge / r->t_star, r->region_count);
     int pairs = 0, real = 0;
@@ -132,14 +132,14 @@ static void print_text(const ds_scenario *s, const ds_stab_result *r) {
     const double ratio = top->bit_axial_over_rotary;
     const char *stick = ratio > 2.0   ? "axial stick first"
                         : ratio < 0.5 ? "torsional stick first"
-                                      : "axial and torsional stick together (it follows its helix)";
+                                      : "axial and torsional stick together (it keeps to its helix)";
     if (r->unstable_count == 0)
         printf("verdict: nominal drilling is linearly stable; the slowest mode (%s,\n"
                "%.4g Hz) decays with time constant %.4g s\n",
                ds_stab_mode_name(top->mode), top->frequency_hz, -1.0 / top->growth_per_s);
     else
         printf("verdict: nominal drilling is unstable; the %s mode grows fastest,\n"
-               "by e every %.4g s at %.4g Hz, and brings the bit to %s\n",
+               "by e every %.4g s at %.4g Hz, and brings the bit to\n%s\n",
                ds_stab_mode_name(top->mode), 1.0 / top->growth_per_s, top->frequency_hz, stick);
 }
 
