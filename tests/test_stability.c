@@ -21,6 +21,15 @@ static const double FT_PER_HR = 0.3048 / 3600.0;
 
 static ds_config *paper;
 
+/* x + i y (glibc's CMPLX is GCC-only) */
+static double complex cplx(double x, double y) {
+    const union {
+        double part[2];
+        double complex z;
+    } u = {.part = {x, y}};
+    return u.z;
+}
+
 /* A scenario of configs/paper.ini with overrides. */
 static void scenario(const char *name, const char *const *sets, int n_sets, ds_scenario *out) {
     ds_error err;
@@ -32,7 +41,7 @@ static void scenario(const char *name, const char *const *sets, int n_sets, ds_s
 
 /* ---- the characteristic function ------------------------------------------ */
 
-/* MODEL.md section 7, as printed */
+/* the closed form of Germay et al. (2009) and Besselink et al. (2011) */
 static double complex benchmark_closed_form(const ds_groups *g, double complex s, double *scale) {
     const double n = g->n, k = g->v0 / g->omega0;
     const double complex e = 1.0 - cexp(-s * g->tau_n0);
@@ -94,7 +103,7 @@ static double complex det_n(int n, double complex *A) {
 }
 
 /* points spread over the region the roots of interest live in */
-static double complex grid_point(int i, int j) { return CMPLX(-30.0 + 2.5 * i, 7.3 * j); }
+static double complex grid_point(int i, int j) { return cplx(-30.0 + 2.5 * i, 7.3 * j); }
 
 static void check_benchmark_closed_form(const char *label, const char *name,
                                         const char *const *sets, int n_sets) {
@@ -215,7 +224,7 @@ static int fixed_step_count(const ds_stab_system *sys, double sigma, double h, d
         if (fabs(sys->P[n]) * pow(mid, n) > rhs) hi = mid; else lo = mid;
     }
     const double X = 1.5 * hi + 2.0;
-    const double complex corners[4] = {X, CMPLX(X, X), CMPLX(sigma, X), sigma};
+    const double complex corners[4] = {X, cplx(X, X), cplx(sigma, X), sigma};
     double total = 0.0;
     *worst = 0.0;
     double complex prev = ds_stab_det(sys, corners[0], NULL);
@@ -262,7 +271,7 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
         if (r.roots[i].omega_rad_s > 0.0)
             CHECK_NEAR(r.roots[i].period_s * r.roots[i].frequency_hz, 1.0, 1e-12);
         /* every root is one: det Delta vanishes there */
-        const double complex z = CMPLX(r.roots[i].s_re, r.roots[i].s_im);
+        const double complex z = cplx(r.roots[i].s_re, r.roots[i].s_im);
         double complex D[9];
         ds_stab_matrix(&sys, z, D);
         const double complex dm = sys.nq == 2 ? D[0] * D[3] - D[1] * D[2] : det3(D);

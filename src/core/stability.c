@@ -14,16 +14,17 @@
  *     a fast turn of the exponential) fails that test and is halved.
  *  3. Candidates: continuation from a neighbour's roots, else the
  *     eigenvalues of a Chebyshev collocation of the delay equation's
- *     generator.  Only the helical coordinate z = c^T q is delayed, so the
+ *     generator (only the helical coordinate z = c^T q is delayed, so the
  *     collocation needs the history of that one scalar: the matrix has
- *     2 nq + N rows, not 2 nq (N + 1).
+ *     2 nq + N rows, not 2 nq (N + 1)) together with one guess per branch
+ *     of the logarithm in s tau = Log(-Q/P) + 2 pi i k (long delays).
  *  4. Refinement: Newton on det Delta, then a winding number of one on a
  *     small circle round the result certifies a simple root there.
  *  5. Verification: the region's edge is put midway in the widest gap
  *     between the real parts after the 5th (or later) root, and the count
  *     right of it, and right of Re s = 0, must equal the certified roots
- *     found there.  If not, more candidates (a finer collocation); if that
- *     fails too, an error. */
+ *     found there.  If not, more candidates (a finer collocation, branches
+ *     offset by half); if that fails too, an error. */
 #define _POSIX_C_SOURCE 200809L
 #include "ds_stability.h"
 
@@ -39,14 +40,22 @@
 
 static const double PI = 3.14159265358979323846;
 
+/* x + i y (glibc's CMPLX is GCC-only; C11 lays a complex out as double[2]) */
+static inline double complex cplx(double x, double y) {
+    const union {
+        double part[2];
+        double complex z;
+    } u = {.part = {x, y}};
+    return u.z;
+}
 /* Complex arithmetic of the hot loops written out: C's * and / on complex
  * operands guard against infinities and overflow (a library call for /),
  * which the values here (|s| < 1e4, degree 6) never come near. */
 static inline double norm2(double complex z) { return creal(z) * creal(z) + cimag(z) * cimag(z); }
 static inline double mag(double complex z) { return sqrt(norm2(z)); }
 static inline double complex mul(double complex a, double complex b) {
-    return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
-                 creal(a) * cimag(b) + cimag(a) * creal(b));
+    return cplx(creal(a) * creal(b) - cimag(a) * cimag(b),
+                creal(a) * cimag(b) + cimag(a) * creal(b));
 }
 static inline double complex quot(double complex a, double complex b) {
     return mul(a, conj(b)) / norm2(b);
@@ -54,7 +63,7 @@ static inline double complex quot(double complex a, double complex b) {
 /* e^{-s tau} */
 static inline double complex delay_factor(double complex s, double tau) {
     const double m = exp(-creal(s) * tau), y = cimag(s) * tau;
-    return CMPLX(m * cos(y), -m * sin(y));
+    return cplx(m * cos(y), -m * sin(y));
 }
 
 const char *ds_stab_mode_name(ds_stab_mode m) {
@@ -216,8 +225,8 @@ static inline double complex horner(const double *c, int degree, double complex 
         vr = ur;
         vi = ui;
     }
-    *d = CMPLX(dr, di);
-    return CMPLX(vr, vi);
+    *d = cplx(dr, di);
+    return cplx(vr, vi);
 }
 
 double complex ds_stab_det(const ds_stab_system *sys, double complex s, double complex *deriv) {
@@ -305,7 +314,7 @@ static int arg_change(const ds_stab_system *sys, double complex a, double comple
         if (evaluate(sys, a + t1 * d, &s1, evals) != 0) return -1;
         const double complex ratio = mul(s1.f, conj(s0.f)); /* f1/f0 times |f0|^2 */
         const double complex dlog =
-            CMPLX(0.5 * log(norm2(s1.f) / norm2(s0.f)), atan2(cimag(ratio), creal(ratio)));
+            cplx(0.5 * log(norm2(s1.f) / norm2(s0.f)), atan2(cimag(ratio), creal(ratio)));
         const double complex trap = 0.5 * dt * mul(d, s0.L + s1.L);
         const double e = mag(dlog - trap);
         if (fabs(cimag(dlog)) <= STEP_ARG && e <= STEP_TOL) {
@@ -330,11 +339,11 @@ static int count_two(const ds_stab_system *sys, double x_lo, double x_hi, int *n
     double right, top_hi, top_lo = 0.0, v_hi, v_lo = 0.0;
     /* the upper halves of the two rectangles [x_hi, X] and [x_lo, X] x [-Y, Y],
      * counter-clockwise, in pieces that the two share */
-    int bad = arg_change(sys, X, CMPLX(X, Y), &right, evals);
-    if (!bad) bad = arg_change(sys, CMPLX(X, Y), CMPLX(x_hi, Y), &top_hi, evals);
-    if (!bad) bad = arg_change(sys, CMPLX(x_hi, Y), x_hi, &v_hi, evals);
-    if (!bad && x_lo < x_hi) bad = arg_change(sys, CMPLX(x_hi, Y), CMPLX(x_lo, Y), &top_lo, evals);
-    if (!bad && x_lo < x_hi) bad = arg_change(sys, CMPLX(x_lo, Y), x_lo, &v_lo, evals);
+    int bad = arg_change(sys, X, cplx(X, Y), &right, evals);
+    if (!bad) bad = arg_change(sys, cplx(X, Y), cplx(x_hi, Y), &top_hi, evals);
+    if (!bad) bad = arg_change(sys, cplx(x_hi, Y), x_hi, &v_hi, evals);
+    if (!bad && x_lo < x_hi) bad = arg_change(sys, cplx(x_hi, Y), cplx(x_lo, Y), &top_lo, evals);
+    if (!bad && x_lo < x_hi) bad = arg_change(sys, cplx(x_lo, Y), x_lo, &v_lo, evals);
     if (bad == -2)
         return ds_error_set(err, DS_ERR_NUMERIC,
                             "stability: the counting contour needs more than %d samples a side",
@@ -377,7 +386,7 @@ static int winding(const ds_stab_system *sys, double complex s, double radius, l
     double total = 0.0;
     for (int k = 1; k <= POINTS; k++) {
         if (k < POINTS) {
-            if (evaluate(sys, s + radius * CMPLX(cos(2.0 * PI * k / POINTS), sin(2.0 * PI * k / POINTS)), &cur, evals) != 0)
+            if (evaluate(sys, s + radius * cplx(cos(2.0 * PI * k / POINTS), sin(2.0 * PI * k / POINTS)), &cur, evals) != 0)
                 return -1;
         } else {
             cur = first;
@@ -519,7 +528,7 @@ static int spectral_candidates(const ds_stab_system *sys, int N, double complex 
     if (rc == 0) {
         for (int k = 0; k < m; k++) {
             if (wi[k] < 0.0) continue;
-            const double complex z = CMPLX(wr[k], wi[k]);
+            const double complex z = cplx(wr[k], wi[k]);
             /* sorted insertion, rightmost first, at most cap kept */
             int pos = n < cap ? n : cap;
             while (pos > 0 && creal(cand[pos - 1]) < wr[k]) pos--;
@@ -550,7 +559,7 @@ static int branch_candidates(const ds_stab_system *sys, double ymax, double offs
     int n = 0;
     for (int k = 0; n < cap && 2.0 * PI * (k + offset) <= ymax * tau; k++) {
         const double phase = 2.0 * PI * (k + offset);
-        double complex s = CMPLX(0.0, phase / tau);
+        double complex s = cplx(0.0, phase / tau);
         int ok = 1;
         for (int it = 0; it < 4 && ok; it++) {
             double complex dp, dq;
@@ -560,7 +569,7 @@ static int branch_candidates(const ds_stab_system *sys, double ymax, double offs
                 ok = it > 0;
                 break;
             }
-            const double complex next = (clog(-quot(q, p)) + CMPLX(0.0, phase)) / tau;
+            const double complex next = (clog(-quot(q, p)) + cplx(0.0, phase)) / tau;
             if (!isfinite(creal(next)) || !isfinite(cimag(next))) break;
             s = next;
         }
@@ -632,7 +641,7 @@ static void null_vector(const ds_stab_system *sys, double complex s, double comp
 
 void ds_stab_mode_shape(const ds_stab_system *sys, const ds_stab_root *r, double complex *v) {
     double complex w[3] = {0};
-    null_vector(sys, CMPLX(r->s_re, r->s_im), w);
+    null_vector(sys, cplx(r->s_re, r->s_im), w);
     int big = 0;
     for (int k = 1; k < sys->nq; k++)
         if (mag(w[k]) > mag(w[big])) big = k;
@@ -723,7 +732,7 @@ int ds_stab_solve(const ds_stab_system *sys, const ds_stab_result *hint, ds_stab
         for (int i = 0; i < hint->n_roots + hint->n_extra; i++) {
             const ds_stab_root *h = &hint->roots[i];
             root r;
-            if (refine(sys, CMPLX(h->growth_per_s * sys->t_star, h->omega_rad_s * sys->t_star), limit, &r,
+            if (refine(sys, cplx(h->growth_per_s * sys->t_star, h->omega_rad_s * sys->t_star), limit, &r,
                        &evals) == 0)
                 add_root(set, r);
         }
