@@ -60,7 +60,8 @@ set_target_properties(drillscope PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
 include(src/cli/sources.cmake)
 add_executable(drillscope_cli ${DS_CLI_SOURCES})
 set_target_properties(drillscope_cli PROPERTIES OUTPUT_NAME drillscope)
-target_include_directories(drillscope_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/core)
+target_include_directories(drillscope_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/core
+                           ${PROJECT_SOURCE_DIR}/src/bench)
 target_compile_options(drillscope_cli PRIVATE ${DS_WARNINGS})
 target_compile_definitions(drillscope_cli PRIVATE DS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(drillscope_cli PRIVATE drillscope)

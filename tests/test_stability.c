@@ -83,7 +83,8 @@ static double complex det_n(int n, double complex *A) {
     for (int c = 0; c < n; c++) {
         int p = c;
         for (int r = c + 1; r < n; r++)
-            if (cabs(A[r * n + c]) > cabs(A[p * n + c])) p = r;
+            if (cabs(A[r * n + c]) > cabs(A[p * n + c]))
+                p = r;
         if (p != c) {
             for (int j = 0; j < n; j++) {
                 double complex t = A[c * n + j];
@@ -93,17 +94,21 @@ static double complex det_n(int n, double complex *A) {
             d = -d;
         }
         d *= A[c * n + c];
-        if (A[c * n + c] == 0.0) return 0.0;
+        if (A[c * n + c] == 0.0)
+            return 0.0;
         for (int r = c + 1; r < n; r++) {
             double complex f = A[r * n + c] / A[c * n + c];
-            for (int j = c; j < n; j++) A[r * n + j] -= f * A[c * n + j];
+            for (int j = c; j < n; j++)
+                A[r * n + j] -= f * A[c * n + j];
         }
     }
     return d;
 }
 
 /* points spread over the region the roots of interest live in */
-static double complex grid_point(int i, int j) { return cplx(-30.0 + 2.5 * i, 7.3 * j); }
+static double complex grid_point(int i, int j) {
+    return cplx(-30.0 + 2.5 * i, 7.3 * j);
+}
 
 static void check_benchmark_closed_form(const char *label, const char *name,
                                         const char *const *sets, int n_sets) {
@@ -141,7 +146,8 @@ static void check_derivative(const ds_stab_system *sys) {
             ds_stab_det(sys, z, &d);
             const double complex fd =
                 (ds_stab_det(sys, z + h, NULL) - ds_stab_det(sys, z - h, NULL)) / (2.0 * h);
-            worst = fmax(worst, cabs(d - fd) / (cabs(d) + 1e-12 * cabs(ds_stab_det(sys, z, NULL)) / h));
+            worst =
+                fmax(worst, cabs(d - fd) / (cabs(d) + 1e-12 * cabs(ds_stab_det(sys, z, NULL)) / h));
         }
     CHECK(worst < 1e-6);
 }
@@ -169,22 +175,27 @@ static void check_tool_matrix(const char *name) {
             tool_delta(&g, z, -1.0, F);
             ds_stab_matrix(&sys, z, E);
             double size = 0.0;
-            for (int k = 0; k < 9; k++) size += cabs(D[k]);
-            for (int k = 0; k < 9; k++) worst_entry = fmax(worst_entry, cabs(D[k] - E[k]) / size);
+            for (int k = 0; k < 9; k++)
+                size += cabs(D[k]);
+            for (int k = 0; k < 9; k++)
+                worst_entry = fmax(worst_entry, cabs(D[k] - E[k]) / size);
             /* scale: the product of the rows' sizes bounds every term of det */
             double scale = 1.0;
-            for (int r = 0; r < 3; r++) scale *= cabs(D[3 * r]) + cabs(D[3 * r + 1]) + cabs(D[3 * r + 2]);
+            for (int r = 0; r < 3; r++)
+                scale *= cabs(D[3 * r]) + cabs(D[3 * r + 1]) + cabs(D[3 * r + 2]);
             const double complex ref = det3(D), f = ds_stab_det(&sys, z, NULL);
             worst_det = fmax(worst_det, cabs(f - ref) / scale);
             /* a sign error in the bit/rock term must show */
-            flipped = fmin(flipped, cabs(det3(F) - ref) / scale + (cimag(z) == 0.0 && creal(z) == 0.0 ? HUGE_VAL : 0.0));
+            flipped = fmin(flipped, cabs(det3(F) - ref) / scale +
+                                        (cimag(z) == 0.0 && creal(z) == 0.0 ? HUGE_VAL : 0.0));
             /* det(s I - A - b cz^T e^{-s tau}) det(M) */
             double complex S[36];
             const double complex w = cexp(-z * g.tau_n0);
             for (int r = 0; r < 6; r++)
                 for (int c = 0; c < 6; c++) {
                     S[r * 6 + c] = (r == c ? z : 0.0) - m.regime[DS_REGIME_DRILLING].A[r * 6 + c];
-                    if (c < 3) S[r * 6 + c] -= m.regime[DS_REGIME_DRILLING].b[r] * m.cz[c] * w;
+                    if (c < 3)
+                        S[r * 6 + c] -= m.regime[DS_REGIME_DRILLING].b[r] * m.cz[c] * w;
                 }
             worst_model = fmax(worst_model, cabs(det_n(6, S) * det_mass - ref) / scale);
         }
@@ -200,7 +211,9 @@ static void check_tool_matrix(const char *name) {
 
 /* ---- counting --------------------------------------------------------------- */
 
-static int multiplicity(const ds_stab_root *r) { return r->s_im > 0.0 ? 2 : 1; }
+static int multiplicity(const ds_stab_root *r) {
+    return r->s_im > 0.0 ? 2 : 1;
+}
 
 /* Roots right of sigma by the argument principle with fixed steps of h
  * (written independently of stability.c's adaptive one): the rectangle
@@ -213,15 +226,21 @@ static int fixed_step_count(const ds_stab_system *sys, double sigma, double h, d
     double lo = 1.0, hi = 1.0;
     for (;;) {
         double rhs = 0.0;
-        for (int k = 0; k < n; k++) rhs += (fabs(sys->P[k]) + (k <= n - 2 ? w * fabs(sys->Q[k]) : 0.0)) * pow(hi, k);
-        if (fabs(sys->P[n]) * pow(hi, n) > rhs) break;
+        for (int k = 0; k < n; k++)
+            rhs += (fabs(sys->P[k]) + (k <= n - 2 ? w * fabs(sys->Q[k]) : 0.0)) * pow(hi, k);
+        if (fabs(sys->P[n]) * pow(hi, n) > rhs)
+            break;
         hi *= 2.0;
     }
     lo = hi / 2.0;
     for (int it = 0; it < 60; it++) {
         double mid = 0.5 * (lo + hi), rhs = 0.0;
-        for (int k = 0; k < n; k++) rhs += (fabs(sys->P[k]) + (k <= n - 2 ? w * fabs(sys->Q[k]) : 0.0)) * pow(mid, k);
-        if (fabs(sys->P[n]) * pow(mid, n) > rhs) hi = mid; else lo = mid;
+        for (int k = 0; k < n; k++)
+            rhs += (fabs(sys->P[k]) + (k <= n - 2 ? w * fabs(sys->Q[k]) : 0.0)) * pow(mid, k);
+        if (fabs(sys->P[n]) * pow(mid, n) > rhs)
+            hi = mid;
+        else
+            lo = mid;
     }
     const double X = 1.5 * hi + 2.0;
     const double complex corners[4] = {X, cplx(X, X), cplx(sigma, X), sigma};
@@ -250,7 +269,8 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
     ds_stab_result r;
     ds_error err;
     int rc = ds_stab_system_init(&sys, p, kind, &err);
-    if (rc == DS_OK) rc = ds_stab_solve(&sys, NULL, &r, &err);
+    if (rc == DS_OK)
+        rc = ds_stab_solve(&sys, NULL, &r, &err);
     CHECK(rc == DS_OK);
     if (rc != DS_OK) {
         fprintf(stderr, "%s: %s\n", label, err.message);
@@ -260,14 +280,18 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
     int listed = 0, listed_rhp = 0;
     for (int i = 0; i < r.n_roots; i++) {
         listed += multiplicity(&r.roots[i]);
-        if (r.roots[i].s_re > 0.0) listed_rhp += multiplicity(&r.roots[i]);
+        if (r.roots[i].s_re > 0.0)
+            listed_rhp += multiplicity(&r.roots[i]);
         CHECK(r.roots[i].s_im >= 0.0);
         CHECK(r.roots[i].s_re > r.sigma_edge);
         CHECK(r.roots[i].residual < 1e-10);
-        if (i > 0) CHECK(r.roots[i].growth_per_s <= r.roots[i - 1].growth_per_s);
+        if (i > 0)
+            CHECK(r.roots[i].growth_per_s <= r.roots[i - 1].growth_per_s);
         /* the physical units */
-        CHECK_NEAR(r.roots[i].growth_per_s, r.roots[i].s_re / sys.t_star, 1e-12 * (1.0 + fabs(r.roots[i].growth_per_s)));
-        CHECK_NEAR(r.roots[i].omega_rad_s, r.roots[i].s_im / sys.t_star, 1e-12 * (1.0 + r.roots[i].omega_rad_s));
+        CHECK_NEAR(r.roots[i].growth_per_s, r.roots[i].s_re / sys.t_star,
+                   1e-12 * (1.0 + fabs(r.roots[i].growth_per_s)));
+        CHECK_NEAR(r.roots[i].omega_rad_s, r.roots[i].s_im / sys.t_star,
+                   1e-12 * (1.0 + r.roots[i].omega_rad_s));
         if (r.roots[i].omega_rad_s > 0.0)
             CHECK_NEAR(r.roots[i].period_s * r.roots[i].frequency_hz, 1.0, 1e-12);
         /* every root is one: det Delta vanishes there */
@@ -292,9 +316,11 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
         }
         CHECK(big < 1e-9 * size);
     }
-    for (int i = r.n_roots; i < r.n_roots + r.n_extra; i++) CHECK(r.roots[i].s_re < r.sigma_edge);
+    for (int i = r.n_roots; i < r.n_roots + r.n_extra; i++)
+        CHECK(r.roots[i].s_re < r.sigma_edge);
     CHECK(listed == r.region_count);
-    if (r.sigma_edge < 0.0) CHECK(listed_rhp == r.unstable_count);
+    if (r.sigma_edge < 0.0)
+        CHECK(listed_rhp == r.unstable_count);
     int c0 = -1;
     CHECK(ds_stab_count(&sys, 0.0, &c0, NULL) == DS_OK);
     CHECK(c0 == r.unstable_count);
@@ -303,7 +329,8 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
     for (int i = 0; i + 1 < r.n_roots; i++) {
         right += multiplicity(&r.roots[i]);
         const double gap = r.roots[i].s_re - r.roots[i + 1].s_re;
-        if (gap < 1e-6) continue;
+        if (gap < 1e-6)
+            continue;
         int c = -1;
         CHECK(ds_stab_count(&sys, r.roots[i + 1].s_re + 0.5 * gap, &c, NULL) == DS_OK);
         CHECK(c == right);
@@ -342,7 +369,8 @@ static void on_sample(const ds_sample *s, void *user) {
 
 static void on_event(const ds_event *e, void *user) {
     trace *tr = user;
-    if (!(tr->first_event < HUGE_VAL)) tr->first_event = e->t;
+    if (!(tr->first_event < HUGE_VAL))
+        tr->first_event = e->t;
 }
 
 /* Runs s from the nominal solution with the bit's axial velocity kicked by
@@ -362,13 +390,15 @@ static int run_kicked(const ds_scenario *s0, double x0, double duration, double 
     tr->n = 0;
     tr->V0 = s.phys.drive.rop;
     tr->t_nonlinear = tr->first_event = HUGE_VAL;
-    ds_sim_options opt = {.on_sample = on_sample, .sample_user = tr, .on_event = on_event,
-                          .event_user = tr};
+    ds_sim_options opt = {
+        .on_sample = on_sample, .sample_user = tr, .on_event = on_event, .event_user = tr};
     ds_sim *sim = NULL;
     ds_error err;
     int rc = ds_sim_create(&s.phys, &s.run, &opt, &sim, &err);
-    if (rc == DS_OK) rc = ds_sim_run(sim, &err);
-    if (rc < 0) fprintf(stderr, "%s: %s\n", s.name, err.message);
+    if (rc == DS_OK)
+        rc = ds_sim_run(sim, &err);
+    if (rc < 0)
+        fprintf(stderr, "%s: %s\n", s.name, err.message);
     ds_sim_free(sim);
     return rc;
 }
@@ -387,20 +417,24 @@ static int fit_peaks(const trace *tr, double t0, double t1, double *growth, doub
     int n = 0;
     for (int i = 1; i + 1 < tr->n; i++) {
         const double a = tr->depth[i - 1], b = tr->depth[i], c = tr->depth[i + 1];
-        if (!(b > a && b >= c && b > 0.0)) continue;
+        if (!(b > a && b >= c && b > 0.0))
+            continue;
         const double den = a - 2.0 * b + c, d = den != 0.0 ? 0.5 * (a - c) / den : 0.0;
         const double tp = tr->t[i] + d * (tr->t[i + 1] - tr->t[i]), vp = b - 0.25 * (a - c) * d;
-        if (tp < t0 || tp > t1) continue;
+        if (tp < t0 || tp > t1)
+            continue;
         const double y = log(vp);
         st += tp;
         sy += y;
         stt += tp * tp;
         sty += tp * y;
-        if (n == 0) first = tp;
+        if (n == 0)
+            first = tp;
         last = tp;
         n++;
     }
-    if (n < 3) return n;
+    if (n < 3)
+        return n;
     *growth = (n * sty - st * sy) / (n * stt - st * st);
     *log_amp0 = (sy - *growth * st) / n;
     *omega = 2.0 * PI * (n - 1) / (last - first);
@@ -431,18 +465,19 @@ static void check_against_simulation(const char *label, const char *name, const 
     const double window = fmax(20.0 * T, fmin(log(1e3) / fabs(sigma), 250.0 * T));
     const double duration = settle + window;
     double x0 = 1e-9;
-    if (sigma > 0.0) x0 = fmax(1e-14, fmin(1e-9, 1e-3 * s.phys.drive.rop * exp(-sigma * duration)));
+    if (sigma > 0.0)
+        x0 = fmax(1e-14, fmin(1e-9, 1e-3 * s.phys.drive.rop * exp(-sigma * duration)));
     const double delay = 2.0 * PI / (s.phys.drive.rotary_speed * s.phys.bit.blades);
     const double step = fmin(fmin(s.run.step, T / 50.0), delay / 8.0);
     trace tr;
     int rc = run_kicked(&s, x0, duration, step, fmin(1.0 / step, 40.0 / T), &tr);
     CHECK(rc == DS_OK);
-    double growth = NAN, w = NAN, a0;
+    double growth = (double)NAN, w = (double)NAN, a0;
     const int peaks = fit_peaks(&tr, settle, fmin(duration, tr.t_nonlinear), &growth, &w, &a0);
     printf("%s: root %.6g 1/s at %.6g rad/s; run (kick %.1e m/s, fit over %d peaks from %.4g s): "
            "%.6g 1/s (%+.2f %%) at %.6g rad/s (%+.3f %%)\n",
-           label, sigma, omega, x0, peaks, settle, growth, 100.0 * (growth - sigma) / fabs(sigma), w,
-           100.0 * (w - omega) / omega);
+           label, sigma, omega, x0, peaks, settle, growth, 100.0 * (growth - sigma) / fabs(sigma),
+           w, 100.0 * (w - omega) / omega);
     CHECK(peaks >= 8);
     CHECK_NEAR(growth, sigma, 0.03 * fabs(sigma));
     CHECK_NEAR(w, omega, 0.01 * omega);
@@ -469,9 +504,10 @@ static void check_transient(const char *name) {
     /* kicks small enough for 10 periods of linear growth after the next
      * mode has fallen behind (see check_against_simulation) */
     const double settle = fmax(3.0 * T, log(1e3) / (sigma - r.roots[1].growth_per_s));
-    const double big = fmax(1e-12, fmin(1e-9, 1e-2 * s.phys.drive.rop * exp(-sigma * (settle + 10.0 * T))));
+    const double big =
+        fmax(1e-12, fmin(1e-9, 1e-2 * s.phys.drive.rop * exp(-sigma * (settle + 10.0 * T))));
     const double kicks[2] = {big, big / 100.0};
-    double first[2], predicted = NAN;
+    double first[2], predicted = (double)NAN;
     for (int k = 0; k < 2; k++) {
         trace tr;
         const double duration = log(s.phys.drive.rop / kicks[k]) / sigma + 20.0 * T;
@@ -511,15 +547,16 @@ static void check_extremes(void) {
     const struct {
         double rpm, ft_per_hr, kb, damping;
     } cases[] = {
-        {3, 20, 9.5e5, 1}, {5, 20, 9.5e5, 1}, {300, 20, 9.5e5, 1}, {600, 20, 9.5e5, 1},
-        {50, 0.5, 9.5e5, 1}, {50, 200, 9.5e5, 1}, {50, 20, 1e4, 1}, {50, 20, 1e9, 1},
-        {5, 20, 1e9, 1}, {5, 20, 1e4, 1}, {300, 200, 1e9, 1}, {3, 0.5, 1e9, 1},
-        {50, 20, 9.5e5, 0}, {150, 40, 1e4, 0},
+        {3, 20, 9.5e5, 1},   {5, 20, 9.5e5, 1},   {300, 20, 9.5e5, 1}, {600, 20, 9.5e5, 1},
+        {50, 0.5, 9.5e5, 1}, {50, 200, 9.5e5, 1}, {50, 20, 1e4, 1},    {50, 20, 1e9, 1},
+        {5, 20, 1e9, 1},     {5, 20, 1e4, 1},     {300, 200, 1e9, 1},  {3, 0.5, 1e9, 1},
+        {50, 20, 9.5e5, 0},  {150, 40, 1e4, 0},
     };
     int ok = 0, clean = 0;
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
         for (int model = 0; model < 2; model++) {
-            if (model == DS_MODEL_BENCHMARK && cases[c].kb != 9.5e5) continue;
+            if (model == DS_MODEL_BENCHMARK && cases[c].kb != 9.5e5)
+                continue;
             ds_physical_params p = base.phys;
             p.drive.rotary_speed = cases[c].rpm * RPM;
             p.drive.rop = cases[c].ft_per_hr * FT_PER_HR;
@@ -529,7 +566,7 @@ static void check_extremes(void) {
             char label[128];
             snprintf(label, sizeof label, "%s, %g rev/min, %g ft/hr, K_b %g N/m%s",
                      model ? "tool" : "benchmark", cases[c].rpm, cases[c].ft_per_hr, cases[c].kb,
-                     cases[c].damping ? "" : ", undamped");
+                     cases[c].damping != 0.0 ? "" : ", undamped");
             ds_stab_result r;
             ds_error err;
             ds_error_clear(&err);
@@ -595,9 +632,11 @@ static void check_map(void) {
     ds_stab_cell one[NI * NJ], two[NI * NJ];
     int failed = -1;
     ds_error err;
-    CHECK(ds_stab_grid(&s.phys, DS_MODEL_TOOL, NI, NJ, map_point, &axes, 1, one, &failed, &err) == DS_OK);
+    CHECK(ds_stab_grid(&s.phys, DS_MODEL_TOOL, NI, NJ, map_point, &axes, 1, one, &failed, &err) ==
+          DS_OK);
     CHECK(failed == 0);
-    CHECK(ds_stab_grid(&s.phys, DS_MODEL_TOOL, NI, NJ, map_point, &axes, 2, two, &failed, &err) == DS_OK);
+    CHECK(ds_stab_grid(&s.phys, DS_MODEL_TOOL, NI, NJ, map_point, &axes, 2, two, &failed, &err) ==
+          DS_OK);
     CHECK(failed == 0);
     CHECK(memcmp(one, two, sizeof one) == 0);
     int continued = 0;
@@ -610,8 +649,10 @@ static void check_map(void) {
             const ds_stab_cell *c = &one[i * NJ + j];
             CHECK(c->status == DS_OK);
             CHECK(c->unstable_count == r.unstable_count);
-            CHECK_NEAR(c->growth_per_s, r.roots[0].growth_per_s, 1e-9 * (1.0 + fabs(r.roots[0].growth_per_s)));
-            CHECK_NEAR(c->omega_rad_s, r.roots[0].omega_rad_s, 1e-9 * (1.0 + r.roots[0].omega_rad_s));
+            CHECK_NEAR(c->growth_per_s, r.roots[0].growth_per_s,
+                       1e-9 * (1.0 + fabs(r.roots[0].growth_per_s)));
+            CHECK_NEAR(c->omega_rad_s, r.roots[0].omega_rad_s,
+                       1e-9 * (1.0 + r.roots[0].omega_rad_s));
             continued += c->continued;
         }
     printf("map %dx%d: %d of %d points by continuation, identical on 1 and 2 threads\n", NI, NJ,
@@ -648,7 +689,8 @@ int main(void) {
     }
 
     /* against simulation: the four scenarios and points around them */
-    for (int k = 0; k < 4; k++) check_against_simulation(scenarios[k], scenarios[k], NULL, 0);
+    for (int k = 0; k < 4; k++)
+        check_against_simulation(scenarios[k], scenarios[k], NULL, 0);
     {
         /* map points where the rightmost root leads the next by enough to
          * dominate before the nonlinear terms do (where two roots grow

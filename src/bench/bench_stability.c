@@ -10,7 +10,7 @@
 enum { MAP_SIZE = 100 };
 
 static const double RPM = 6.28318530717958647692 / 60.0; /* rad/s */
-static const double FT_PER_HR = 0.3048 / 3600.0;        /* m/s */
+static const double FT_PER_HR = 0.3048 / 3600.0;         /* m/s */
 
 /* point (i, j): V_0 along i, rotary speed along j */
 static void map_point(int i, int j, ds_physical_params *p, void *user) {
@@ -22,16 +22,18 @@ static void map_point(int i, int j, ds_physical_params *p, void *user) {
 int ds_bench_stability(const ds_physical_params *base, ds_model_kind kind, FILE *out,
                        ds_error *err) {
     ds_stab_cell *cells = malloc(MAP_SIZE * MAP_SIZE * sizeof *cells);
-    if (!cells) return ds_error_set(err, DS_ERR_NOMEM, "bench: out of memory");
+    if (!cells)
+        return ds_error_set(err, DS_ERR_NOMEM, "bench: out of memory");
     const int thread_counts[2] = {1, 2};
     int rc = DS_OK;
     for (int k = 0; k < 2 && rc == DS_OK; k++) {
         int failed = 0;
         const double t0 = ds_clock_seconds();
-        rc = ds_stab_grid(base, kind, MAP_SIZE, MAP_SIZE, map_point, NULL, thread_counts[k],
-                          cells, &failed, err);
+        rc = ds_stab_grid(base, kind, MAP_SIZE, MAP_SIZE, map_point, NULL, thread_counts[k], cells,
+                          &failed, err);
         const double t = ds_clock_seconds() - t0;
-        if (rc != DS_OK) break;
+        if (rc != DS_OK)
+            break;
         if (failed) {
             rc = err->code;
             break;
@@ -43,10 +45,9 @@ int ds_bench_stability(const ds_physical_params *base, ds_model_kind kind, FILE 
         }
         fprintf(out,
                 "  stability map %dx%d (%s model, 30-150 rev/min x 5-40 ft/hr), %d thread%s: "
-                "%8.0f cells/s, %.3f s (%.1f %% continued, %d cells unstable)\n",
+                "%8.0f cells/s, %.3f s (%d cells by continuation, %d unstable)\n",
                 MAP_SIZE, MAP_SIZE, kind == DS_MODEL_TOOL ? "tool" : "benchmark", thread_counts[k],
-                thread_counts[k] == 1 ? " " : "s", MAP_SIZE * MAP_SIZE / t, t,
-                100.0 * continued / (MAP_SIZE * MAP_SIZE), unstable);
+                thread_counts[k] == 1 ? " " : "s", MAP_SIZE * MAP_SIZE / t, t, continued, unstable);
     }
     free(cells);
     return rc;

@@ -9,8 +9,8 @@
 #include "ds_stability.h"
 
 static const double TWO_PI = 6.28318530717958647692;
-static const double RPM = 6.28318530717958647692 / 60.0;   /* rad/s */
-static const double FT_PER_HR = 0.3048 / 3600.0;          /* m/s */
+static const double RPM = 6.28318530717958647692 / 60.0; /* rad/s */
+static const double FT_PER_HR = 0.3048 / 3600.0;         /* m/s */
 
 static void help(void) {
     printf("usage: drillscope stability CONFIG --scenario NAME [--set section.key=value]...\n"
@@ -28,7 +28,9 @@ static void help(void) {
            "Exit status 1 if the roots cannot be resolved (nothing unverified is printed).\n");
 }
 
-static const char *model_name(ds_model_kind k) { return k == DS_MODEL_TOOL ? "tool" : "benchmark"; }
+static const char *model_name(ds_model_kind k) {
+    return k == DS_MODEL_TOOL ? "tool" : "benchmark";
+}
 
 static void json_members(ds_json *j, const ds_scenario *s, const ds_stab_result *r) {
     ds_json_string(j, "scenario", s->name);
@@ -79,7 +81,8 @@ static int write_json(const char *path, const ds_scenario *s, const ds_stab_resu
     }
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
-    if (rc != DS_OK) return rc;
+    if (rc != DS_OK)
+        return rc;
     ds_json_init(&j, f.fp);
     ds_json_begin_object(&j, NULL);
     json_members(&j, s, r);
@@ -126,13 +129,15 @@ static void print_text(const ds_scenario *s, const ds_stab_result *r) {
         }
     printf("  unstable: %d root%s in the open right half plane", r->unstable_count,
            r->unstable_count == 1 ? "" : "s");
-    if (r->unstable_count > 0) printf(" (%d complex pair%s, %d real)", pairs, pairs == 1 ? "" : "s", real);
+    if (r->unstable_count > 0)
+        printf(" (%d complex pair%s, %d real)", pairs, pairs == 1 ? "" : "s", real);
     printf("\n\n");
     const ds_stab_root *top = &r->roots[0];
     const double ratio = top->bit_axial_over_rotary;
-    const char *stick = ratio > 2.0   ? "axial stick first"
-                        : ratio < 0.5 ? "torsional stick first"
-                                      : "axial and torsional stick together (it keeps to its helix)";
+    const char *stick = ratio > 2.0 ? "axial stick first"
+                        : ratio < 0.5
+                            ? "torsional stick first"
+                            : "axial and torsional stick together (it keeps to its helix)";
     if (r->unstable_count == 0)
         printf("verdict: nominal drilling is linearly stable; the slowest mode (%s,\n"
                "%.4g Hz) decays with time constant %.4g s\n",
@@ -152,11 +157,13 @@ int ds_cmd_stability(int argc, char **argv) {
             return DS_EXIT_OK;
         }
         if (strcmp(argv[i], "--json") == 0) {
-            if (!(json_path = ds_cli_value(argc, argv, &i, "stability"))) return DS_EXIT_USAGE;
+            if (!(json_path = ds_cli_value(argc, argv, &i, "stability")))
+                return DS_EXIT_USAGE;
             continue;
         }
         int r = ds_cli_common_arg(&c, argc, argv, &i, "stability");
-        if (r < 0) return DS_EXIT_USAGE;
+        if (r < 0)
+            return DS_EXIT_USAGE;
         if (r == 0) {
             ds_cli_error("stability", "unknown option '%s' (see --help)", argv[i]);
             return DS_EXIT_USAGE;
@@ -168,7 +175,8 @@ int ds_cmd_stability(int argc, char **argv) {
     }
     ds_scenario s;
     int rc = ds_cli_load_scenario(&c, &s);
-    if (rc) return rc;
+    if (rc)
+        return rc;
     ds_error err;
     ds_stab_result res;
     rc = ds_stability(&s.phys, s.run.model, NULL, &res, &err);
@@ -180,6 +188,7 @@ int ds_cmd_stability(int argc, char **argv) {
         fprintf(stderr, "%s\n", err.message);
         return ds_cli_exit_code(rc);
     }
-    if (!c.quiet && !(json_path && strcmp(json_path, "-") == 0)) print_text(&s, &res);
+    if (!c.quiet && !(json_path && strcmp(json_path, "-") == 0))
+        print_text(&s, &res);
     return DS_EXIT_OK;
 }

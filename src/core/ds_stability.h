@@ -63,17 +63,17 @@ enum { DS_STAB_MODE_COUNT = 3 };
 const char *ds_stab_mode_name(ds_stab_mode m);
 
 enum {
-    DS_STAB_MIN_ROOTS = 5,  /* rightmost roots (Im s >= 0) every result resolves, at least */
-    DS_STAB_MAX_ROOTS = 32  /* roots a result holds */
+    DS_STAB_MIN_ROOTS = 5, /* rightmost roots (Im s >= 0) every result resolves, at least */
+    DS_STAB_MAX_ROOTS = 32 /* roots a result holds */
 };
 
 /* One characteristic root with Im s >= 0 (its conjugate is a root too). */
 typedef struct ds_stab_root {
-    double s_re, s_im;        /* s, dimensionless */
-    double growth_per_s;      /* Re s / t* [1/s]; > 0: the mode grows */
-    double omega_rad_s;       /* Im s / t* [rad/s] */
-    double frequency_hz;      /* omega / (2 pi) */
-    double period_s;          /* 2 pi / omega; +inf for a real root */
+    double s_re, s_im;   /* s, dimensionless */
+    double growth_per_s; /* Re s / t* [1/s]; > 0: the mode grows */
+    double omega_rad_s;  /* Im s / t* [rad/s] */
+    double frequency_hz; /* omega / (2 pi) */
+    double period_s;     /* 2 pi / omega; +inf for a real root */
     ds_stab_mode mode;
     double energy_share[DS_STAB_MODE_COUNT]; /* of the mode's stored energy, by part; sum 1 */
     /* the mode at the bit: its axial velocity swing relative to V_0 over its
@@ -81,12 +81,12 @@ typedef struct ds_stab_root {
      * the bit axially (axial stick) before it stops it turning (torsional
      * stick, which in this model holds the bit axially too) */
     double bit_axial_over_rotary;
-    double residual;          /* |det Delta(s)| over the size of its terms, after Newton */
+    double residual; /* |det Delta(s)| over the size of its terms, after Newton */
 } ds_stab_root;
 
 typedef struct ds_stab_result {
     ds_model_kind model;
-    double t_star;            /* [s] */
+    double t_star; /* [s] */
     /* roots in the open right half plane, a complex pair counting as two,
      * by the argument principle (and equal to the roots listed there) */
     int unstable_count;
@@ -96,33 +96,33 @@ typedef struct ds_stab_result {
      * not necessarily all of them, kept for continuation */
     int n_roots, n_extra;
     ds_stab_root roots[DS_STAB_MAX_ROOTS];
-    double sigma_edge;        /* the region's left edge, Re s (dimensionless) */
-    int region_count;         /* roots right of it by the argument principle (pair = 2) */
+    double sigma_edge; /* the region's left edge, Re s (dimensionless) */
+    int region_count;  /* roots right of it by the argument principle (pair = 2) */
     /* how the roots were found: 1 continuation from the hint, 0 the
      * generator's eigenvalues (collocation points in spectral_points) */
     int continued;
     int spectral_points;
-    long evaluations;         /* evaluations of det Delta, Newton and contours */
+    long evaluations; /* evaluations of det Delta, Newton and contours */
 } ds_stab_result;
 
 /* The characteristic function of one parameter set: built once per point
  * (about a microsecond), read only afterwards. */
 typedef struct ds_stab_system {
     ds_model_kind kind;
-    int nq;                   /* coordinates: 2 (u, phi) or 3 (u, u_b, phi_b) */
-    int degree;               /* of P: 2 nq */
-    double tau;               /* tau_n0 */
-    double t_star;            /* [s] */
-    double M[9], D[9], K[9];  /* nq x nq, row-major, of the equations as written */
-    double r[3], c[3];        /* Delta's delayed part (1 - e^{-s tau}) r c^T */
-    double P[7], Q[7];        /* coefficients, P[k] of s^k */
+    int nq;                  /* coordinates: 2 (u, phi) or 3 (u, u_b, phi_b) */
+    int degree;              /* of P: 2 nq */
+    double tau;              /* tau_n0 */
+    double t_star;           /* [s] */
+    double M[9], D[9], K[9]; /* nq x nq, row-major, of the equations as written */
+    double r[3], c[3];       /* Delta's delayed part (1 - e^{-s tau}) r c^T */
+    double P[7], Q[7];       /* coefficients, P[k] of s^k */
     /* the first-order form X' = A0 X + b c^T q(tau - tau_n0), X = (q, q'), for
      * the collocation */
     double A0[36], b[6];
     /* energy weights of the mode naming, physical units (see stability.c) */
     double mass_axial, stiff_axial, inertia, stiff_torsion;
     double mass_bit, inertia_bit, stiff_tool, L_star, alpha;
-    double v0, omega0;        /* the nominal rates, dimensionless */
+    double v0, omega0; /* the nominal rates, dimensionless */
 } ds_stab_system;
 
 /* Builds the system of resolved parameters p (ds_params_resolve) for the
@@ -166,12 +166,12 @@ int ds_stability(const ds_physical_params *p, ds_model_kind kind, const ds_stab_
 
 /* What a map keeps of one point. */
 typedef struct ds_stab_cell {
-    int status;               /* DS_OK, or the error that point gave */
+    int status; /* DS_OK, or the error that point gave */
     int unstable_count;
-    double growth_per_s;      /* the rightmost root's; NaN if status != DS_OK */
+    double growth_per_s; /* the rightmost root's; NaN if status != DS_OK */
     double omega_rad_s;
     ds_stab_mode mode;
-    int continued;            /* 1 if continuation sufficed */
+    int continued; /* 1 if continuation sufficed */
 } ds_stab_cell;
 
 /* Sets the parameters of point (i, j), 0 <= i < ni, 0 <= j < nj; p arrives
@@ -184,8 +184,8 @@ typedef void (*ds_stab_point_fn)(int i, int j, ds_physical_params *p, void *user
  * ran (their own outcomes are in cells; *failed counts the errors, the
  * first message lands in err), DS_ERR_NOMEM/DS_ERR_INTERNAL otherwise. */
 int ds_stab_grid(const ds_physical_params *base, ds_model_kind kind, int ni, int nj,
-                 ds_stab_point_fn point, void *user, int threads, ds_stab_cell *cells,
-                 int *failed, ds_error *err);
+                 ds_stab_point_fn point, void *user, int threads, ds_stab_cell *cells, int *failed,
+                 ds_error *err);
 
 #ifdef __cplusplus
 }
