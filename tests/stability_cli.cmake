@@ -62,5 +62,16 @@ expect_run(2 out ${config} --scenario bm_50 --bogus)
 if(EXISTS ${WORK}/nope.json)
   message(FATAL_ERROR "a failed run wrote its JSON")
 endif()
+# roots it cannot resolve: exit 1, the reason, and no root printed or
+# written (the tool at 1 rev/min with a 1e11 N/m spring, past the range
+# the method is built for; if it ever resolves, pick another such case)
+execute_process(COMMAND ${PROGRAM} stability ${config} --scenario ast_50 --json ${WORK}/hard.json
+                        --set tool.spring_stiffness=1e11N/m --set drive.rotary_speed=1rpm
+                        --set drive.rop=300ft/hr
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT out STREQUAL "" OR EXISTS ${WORK}/hard.json)
+  message(FATAL_ERROR "unresolved roots: exit ${rc}, stdout '${out}'")
+endif()
+expect_text("${err}" "could not resolve")
 # an unwritable output: exit 3
 expect_run(3 out ${config} --scenario bm_50 --json ${WORK}/missing/dir/out.json)
