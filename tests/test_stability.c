@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/linalg.h"
 #include "core/model.h"
 #include "drillscope/ds_config.h"
 #include "drillscope/ds_sim.h"
@@ -207,6 +208,41 @@ static void check_tool_matrix(const char *name) {
     CHECK(worst_model < 1e-10);
     CHECK(flipped > 1e-8 || flipped == HUGE_VAL);
     check_derivative(&sys);
+}
+
+/* The eigenvalue routine on matrices with known spectra: the companion
+ * matrix of (x - 1)(x - 2)(x + 3)(x^2 + 2x + 5) (roots 1, 2, -3, -1 +- 2i)
+ * and a similarity transform of it that is far from normal. */
+static void check_eigenvalues(void) {
+    /* the coefficients from the roots: c[j] multiplies x^j, c[5] = 1 */
+    double complex c[6] = {1.0};
+    const double complex roots[5] = {1.0, 2.0, -3.0, cplx(-1.0, 2.0), cplx(-1.0, -2.0)};
+    int deg = 0;
+    for (int k = 0; k < 5; k++) { /* c(x) *= (x - root) */
+        for (int j = deg + 1; j > 0; j--)
+            c[j] = c[j - 1] - roots[k] * c[j];
+        c[0] = -roots[k] * c[0];
+        deg++;
+    }
+    for (int variant = 0; variant < 2; variant++) {
+        double A[25] = {0}, wr[5], wi[5];
+        for (int j = 0; j < 5; j++)
+            A[j] = -creal(c[4 - j]) / creal(c[5]);
+        for (int i = 1; i < 5; i++)
+            A[i * 5 + i - 1] = 1.0;
+        if (variant == 1) { /* S A S^-1 with S = diag(1, 10, 100, 1000, 1e4) */
+            for (int i = 0; i < 5; i++)
+                for (int j = 0; j < 5; j++)
+                    A[i * 5 + j] *= pow(10.0, i - j);
+        }
+        CHECK(ds_la_eigenvalues(5, A, wr, wi) == 0);
+        for (int k = 0; k < 5; k++) {
+            double best = HUGE_VAL;
+            for (int e = 0; e < 5; e++)
+                best = fmin(best, cabs(cplx(wr[e], wi[e]) - roots[k]));
+            CHECK(best < 1e-10);
+        }
+    }
 }
 
 /* ---- counting --------------------------------------------------------------- */
@@ -671,6 +707,7 @@ int main(void) {
     }
     const char *scenarios[4] = {"bm_50", "ast_50", "bm_120", "ast_120"};
 
+    check_eigenvalues();
     /* the characteristic function */
     check_benchmark_closed_form("bm_50", "bm_50", NULL, 0);
     check_benchmark_closed_form("bm_120", "bm_120", NULL, 0);

@@ -181,8 +181,9 @@ typedef void (*ds_stab_point_fn)(int i, int j, ds_physical_params *p, void *user
 
 /* Solves the ni x nj grid on `threads` threads (0: one per online core);
  * cells[i * nj + j] receives point (i, j).  Returns DS_OK when every point
- * ran (their own outcomes are in cells; *failed counts the errors, the
- * first message lands in err), DS_ERR_NOMEM/DS_ERR_INTERNAL otherwise. */
+ * ran (their own outcomes are in cells; *failed counts the errors and err
+ * gets the message of the first to fail in time, which with several
+ * threads may be any of them), DS_ERR_NOMEM otherwise. */
 int ds_stab_grid(const ds_physical_params *base, ds_model_kind kind, int ni, int nj,
                  ds_stab_point_fn point, void *user, int threads, ds_stab_cell *cells, int *failed,
                  ds_error *err);
