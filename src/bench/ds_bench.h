@@ -8,6 +8,7 @@
 
 #include "drillscope/ds_config.h"
 #include "drillscope/ds_error.h"
+#include "drillscope/ds_params.h"
 
 /* Integrator cost per step of both models (bm_50 and ast_50 of cfg), in
  * their limit cycles and on their nominal solutions, then the wall time of
@@ -15,6 +16,13 @@
  * halved.  Best of several runs on one core.  DS_OK or the first error. */
 int ds_bench_simulation(const ds_config *cfg, const char *config_name, FILE *out,
                         ds_error *err);
+
+/* Times a 100 x 100 stability map of `kind` over rotary speed 30-150 rev/min
+ * and V_0 5-40 ft/hr, the other parameters from base (resolved), on one
+ * thread and on two, and prints cells per second and the wall time of each
+ * to out (one line each).  Returns DS_OK, or the first point's error. */
+int ds_bench_stability(const ds_physical_params *base, ds_model_kind kind, FILE *out,
+                       ds_error *err);
 
 /* Renders a 1280x720 four-panel plot figure (22,000-point series min/max
  * decimated to 2 points per pixel column, axes, dashed grids, ~100 labels)

@@ -70,5 +70,6 @@ int ds_cmd_report(int argc, char **argv);
 int ds_cmd_merge(int argc, char **argv);
 int ds_cmd_plot(int argc, char **argv);
 int ds_cmd_compare(int argc, char **argv);
+int ds_cmd_stability(int argc, char **argv);
 
 #endif

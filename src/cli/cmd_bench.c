@@ -44,6 +44,13 @@ int ds_cmd_bench(int argc, char **argv) {
         return DS_EXIT_USAGE;
     }
     int rc = ds_bench_simulation(cfg, config_path, stdout, &err);
+    /* linear stability: a map around the tool's 50 rev/min scenario */
+    ds_scenario ast;
+    if (rc == DS_OK) rc = ds_config_resolve(cfg, "ast_50", NULL, 0, &ast, &err);
+    if (rc == DS_OK) {
+        printf("linear stability (no simulation)\n");
+        rc = ds_bench_stability(&ast.phys, DS_MODEL_TOOL, stdout, &err);
+    }
     ds_config_free(cfg);
     if (rc != DS_OK) {
         fprintf(stderr, "bench: %s\n", err.message);
