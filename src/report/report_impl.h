@@ -74,7 +74,7 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
 /* index.html: gallery, comparison, parameters, timings, ffmpeg commands. */
 int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err);
 
-/* The comparison with the paper (docs/model.md, sections 6 and 7). */
+/* The comparison with the paper (docs/model.md, sections 6 and 8). */
 typedef struct ds_comparison {
     char id[40];             /* stable name, for report.expected_deviations: "efficiency_ast_50" */
     const char *item;        /* what is compared */
