@@ -9,6 +9,7 @@
 #include "ds_config_keys.h"
 #include "ds_constants.h"
 #include "ds_ini.h"
+#include "ds_map_spec.h"
 
 /* ---- the key table --------------------------------------------------- */
 
@@ -443,6 +444,33 @@ static int enum_error(const ds_config_key *k, const char *v, const char *loc, ds
                         k->name, list, v);
 }
 
+int ds_config_parse_number(const ds_config_key *k, const char *text, const char *loc,
+                           double *si, ds_error *err) {
+    if (k->type == DS_KEY_NUMBER) return parse_number(k, text, loc, si, err);
+    int n;
+    if (k->type != DS_KEY_INTEGER)
+        return ds_error_set(err, DS_ERR_CONFIG, "%s: %s is not a number", loc, k->name);
+    if (!parse_integer(text, &n))
+        return ds_error_set(err, DS_ERR_CONFIG, "%s: %s expects a whole number, got '%.40s'", loc,
+                            k->name, text);
+    if (!in_range(&k->range, n)) {
+        char range[160];
+        range_text(k, range, sizeof range);
+        return ds_error_set(err, DS_ERR_RANGE, "%s: %s must be %s (is %d)", loc, k->name, range, n);
+    }
+    *si = n;
+    return DS_OK;
+}
+
+void ds_config_override_si(const ds_config_key *k, double si, char *buf, size_t size) {
+    char unit[64];
+    ds_dim_si_unit(k->dim, unit, sizeof unit);
+    if (k->type == DS_KEY_INTEGER)
+        snprintf(buf, size, "%s=%.0f", k->name, si);
+    else
+        snprintf(buf, size, "%s=%.17g%s%s", k->name, si, unit[0] ? " " : "", unit);
+}
+
 /* Parses value for key k and stores it into s. */
 static int store_value(const ds_config_key *k, const char *v, int quoted, const char *loc,
                        ds_scenario *s, ds_error *err) {
@@ -589,6 +617,14 @@ static int apply_section(state *st, const char *file, const ds_ini_section *sec,
 static int check_header(const char *file, const ds_ini_section *sec, ds_error *err) {
     char loc[LOC_MAX];
     format_where(loc, sizeof loc, file, sec->line);
+    if (strcmp(sec->name, "map") == 0) { /* checked by ds_config_map once all is loaded */
+        if (!sec->arg)
+            return ds_error_set(err, DS_ERR_CONFIG, "%s: a map needs a name: [map NAME]", loc);
+        if (strlen(sec->arg) >= sizeof((ds_map_spec *)0)->name)
+            return ds_error_set(err, DS_ERR_CONFIG, "%s: map name longer than %zu characters",
+                                loc, sizeof((ds_map_spec *)0)->name - 1);
+        return DS_OK;
+    }
     int is_scenario = strcmp(sec->name, SCENARIO) == 0;
     if (is_scenario && !sec->arg)
         return ds_error_set(err, DS_ERR_CONFIG, "%s: a scenario needs a name: [scenario NAME]",
@@ -641,12 +677,19 @@ static int load_ini(ds_ini *ini, ds_config **out, ds_error *err) {
         const ds_ini_section *sec = &ini->sections[i];
         rc = check_header(ini->name, sec, err);
         if (rc != DS_OK) break;
+        if (strcmp(sec->name, "map") == 0) continue;
         scenario_defaults(&scratch->s);
         scratch->seq = 0;
         rc = apply_section(scratch, ini->name, sec, err);
         if (sec->arg) cfg->scenarios[cfg->n_scenarios++] = sec;
     }
     free(scratch);
+    /* every map too, now that the scenarios they name are known */
+    ds_map_spec *map = rc == DS_OK ? malloc(sizeof *map) : NULL;
+    if (rc == DS_OK && !map) rc = ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", ini->name);
+    for (int i = 0; rc == DS_OK && i < ds_config_map_count(cfg); i++)
+        rc = ds_config_map(cfg, ds_config_map_name(cfg, i), map, err);
+    free(map);
     if (rc != DS_OK) {
         ds_config_free(cfg);
         return rc;
@@ -669,6 +712,8 @@ int ds_config_load(const char *path, ds_config **out, ds_error *err) {
     int rc = ds_ini_load(path, DS_INI_MAX_BYTES, &ini, err);
     return rc == DS_OK ? load_ini(ini, out, err) : rc;
 }
+
+const ds_ini *ds_config_ini(const ds_config *cfg) { return cfg->ini; }
 
 int ds_config_scenario_count(const ds_config *cfg) {
     return cfg->n_scenarios;

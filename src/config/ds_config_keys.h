@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "drillscope/ds_config.h"
+#include "ds_ini.h"
 #include "ds_units.h"
 
 typedef enum ds_key_type {
@@ -44,5 +45,18 @@ int ds_config_key_count(void);
 const ds_config_key *ds_config_key_at(int i);
 /* Looks up "section.key"; NULL if unknown. */
 const ds_config_key *ds_config_find_key(const char *name);
+
+/* The configuration's parsed file (for the [map NAME] sections). */
+const ds_ini *ds_config_ini(const ds_config *cfg);
+
+/* Parses a value for a number or integer key as a configuration line would
+ * ("50 rpm", "6"): unit, dimension and range checked, SI out.  loc starts
+ * the error message ("file:line" or "--x"). */
+int ds_config_parse_number(const ds_config_key *k, const char *text, const char *loc,
+                           double *si, ds_error *err);
+
+/* The override "section.key=VALUE UNIT" that sets key k to si exactly
+ * (%.17g in SI base units, which read back to the same double). */
+void ds_config_override_si(const ds_config_key *k, double si, char *buf, size_t size);
 
 #endif

@@ -64,6 +64,10 @@ int ds_dim_equal(ds_dim a, ds_dim b);
  * without a name, its exponents ("kg m^2 s^-3") into buf; returns buf. */
 const char *ds_dim_name(ds_dim d, char *buf, size_t size);
 
+/* The dimension's SI unit in base units, as the unit parser reads it
+ * ("m s^-1", "kg m^2 s^-2 rad^-1"; "" when dimensionless); returns buf. */
+const char *ds_dim_si_unit(ds_dim d, char *buf, size_t size);
+
 /* As ds_dim_name with an article for messages: "a length", "an angle",
  * "dimensionless", "kg m^2 s^-3". */
 const char *ds_dim_describe(ds_dim d, char *buf, size_t size);

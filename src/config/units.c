@@ -287,6 +287,11 @@ const char *ds_dim_name(ds_dim d, char *buf, size_t size) {
         snprintf(buf, size, "%s", name);
         return buf;
     }
+    return ds_dim_si_unit(d, buf, size);
+}
+
+const char *ds_dim_si_unit(ds_dim d, char *buf, size_t size) {
+    if (size == 0) return buf;
     const int exps[4] = {d.kg, d.m, d.s, d.rad};
     static const char *const base[4] = {"kg", "m", "s", "rad"};
     size_t used = 0;

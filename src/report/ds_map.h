@@ -1,0 +1,83 @@
+/* ds_map: maps of the operating envelope and of the tool's design.
+ *
+ * A map (ds_map_spec) is a grid of cells over two configuration keys; in
+ * each cell both models (or one) run the base scenario with the cell's
+ * values, exactly as `drillscope simulate` would run it with those values
+ * as --set overrides: the same averages, bit for bit.  A metric is read off
+ * each cell's run (ds_map_metric): averages with their 95 % intervals,
+ * comparisons of the two models, the ROP at a target WOB (read off a V_0
+ * sweep by linear interpolation, as Fig. 7 does), and the rightmost root of
+ * the linearised model (no simulation).
+ *
+ * Runs that do not depend on a cell's values are run once: a benchmark
+ * cell of a map over the tool's keys is the same run everywhere.  Work runs
+ * on a thread pool; the results do not depend on the thread count. */
+#ifndef DS_MAP_H
+#define DS_MAP_H
+
+#include "drillscope/ds_batch.h"
+#include "drillscope/ds_config.h"
+#include "drillscope/ds_report.h"
+#include "ds_map_spec.h"
+#include "ds_stability.h"
+
+/* What a cell's value is worth. */
+typedef enum ds_map_status {
+    DS_MAP_OK = 0,
+    DS_MAP_NOT_SETTLED = 1, /* the run's two window halves disagree (ds_sim_stats.settled) */
+    DS_MAP_NOT_REACHED = 2, /* the sweep's <W> never reaches the target WOB */
+    DS_MAP_FAILED = 3       /* the run left the model's domain, or no root could be resolved */
+} ds_map_status;
+
+/* "ok", "not_settled", "not_reached", "failed". */
+const char *ds_map_status_name(ds_map_status s);
+
+typedef struct ds_map_request {
+    const ds_config *cfg;
+    const char *config_name;
+    const ds_map_spec *spec;
+    const char *const *sets; /* --set overrides, before the spec's own and the axes */
+    int n_sets;
+    int threads;             /* 0: one per core */
+    ds_report_progress_fn progress; /* (stage, done, total): may be NULL */
+    void *progress_user;
+    const volatile int *cancel;
+} ds_map_request;
+
+typedef struct ds_map_result ds_map_result;
+
+/* Resolves every cell (a cell the configuration rejects fails the call
+ * with its message before anything runs: DS_ERR_CONFIG/DS_ERR_RANGE), runs
+ * what the metrics need and keeps it.  *out owned by the caller
+ * (ds_map_free).  DS_STOP_INTERRUPTED when cancelled. */
+int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err);
+void ds_map_free(ds_map_result *r);
+
+const ds_map_spec *ds_map_spec_of(const ds_map_result *r);
+/* Axis values in SI: x(i), i < spec.x.n; y(j), j < spec.y.n.  Cell (i, j)
+ * is index i + nx * j. */
+double ds_map_x(const ds_map_result *r, int i);
+double ds_map_y(const ds_map_result *r, int j);
+
+/* Metric m of model (DS_MODEL_BENCHMARK or DS_MODEL_TOOL; ignored for the
+ * comparisons) in cell (i, j), in the unit its name gives; *ci its 95 %
+ * half-width (NaN when it has none), *status what it is worth and *reason
+ * (may be NULL) why it failed ("" otherwise; valid while r lives).  The
+ * value is NaN when the status is DS_MAP_FAILED or DS_MAP_NOT_REACHED. */
+double ds_map_value(const ds_map_result *r, ds_map_metric m, ds_model_kind model, int i, int j,
+                    double *ci, ds_map_status *status, const char **reason);
+
+/* The base scenario of mark k of the spec, resolved (for drawing the
+ * paper's operating points on the map): its values of the two axes in SI
+ * (NaN when the scenario does not set the key). */
+int ds_map_mark(const ds_map_result *r, int k, double *x, double *y, const char **name);
+
+/* Runs the map needed, runs it ran once for cells that share it. */
+typedef struct ds_map_counts {
+    long cells, simulations, shared, stability_points;
+    long failed, not_settled, not_reached;
+    double seconds;
+} ds_map_counts;
+void ds_map_counts_of(const ds_map_result *r, ds_map_counts *out);
+
+#endif
