@@ -50,7 +50,7 @@ include(src/render/sources.cmake)
 add_library(drillscope ${DS_CORE_SOURCES} ${DS_IO_SOURCES} ${DS_RENDER_SOURCES} ${DS_SHADER_C})
 target_include_directories(drillscope
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/render)
 target_compile_options(drillscope PRIVATE ${DS_WARNINGS})
 target_compile_definitions(drillscope PRIVATE DS_VERSION="${PROJECT_VERSION}"
                            DS_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")

@@ -1,7 +1,8 @@
 # One small test program per module; each registers itself with ds_add_test.
 function(ds_add_test name)
   add_executable(${name} ${ARGN})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/render
+                             ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${name} PRIVATE ${DS_WARNINGS})
   target_link_libraries(${name} PRIVATE drillscope)
   add_test(NAME ${name} COMMAND ${name})

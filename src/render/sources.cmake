@@ -10,6 +10,8 @@ set(DS_RENDER_SOURCES
   src/render/profile_view.c
   src/render/frame.c
   src/render/animate.c
+  src/render/colormap.c
+  src/render/contour.c
   src/render/plot.c
   src/render/plot_bench.c
   src/render/esdiagram.c
