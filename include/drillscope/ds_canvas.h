@@ -153,6 +153,12 @@ void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size
 void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
                     const ds_text_style *style, ds_rgba color);
 
+/* The same text on a halo: its strokes drawn first `halo` px wider on
+ * each side in halo_color, so it stays readable over lines and colours. */
+void ds_canvas_text_halo(ds_canvas *c, const char *markup, float x, float y,
+                         const ds_text_style *style, ds_rgba color, ds_rgba halo_color,
+                         float halo);
+
 /* Vertices pending (for tests and benchmarks). */
 int ds_canvas_pending_vertices(const ds_canvas *c);
 

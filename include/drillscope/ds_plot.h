@@ -9,6 +9,14 @@
  * vertical cursor and a legend.  The layout is computed from font metrics
  * (ds_font_measure), so labels neither overlap nor leave the figure.
  *
+ * Axes are linear or logarithmic (ds_panel_xlog / ds_panel_ylog: ticks at
+ * 1-2-5 x 10^k or at decades, data <= 0 left out).  A panel may hold a
+ * heatmap of a field on a rectilinear grid (ds_panel_heatmap) with a colour
+ * bar beside it, hatched failed cells and marked not-settled ones with
+ * legend entries, and labelled contour lines of that field
+ * (ds_panel_contours); series drawn on the same panel (operating points as
+ * markers) sit above it.
+ *
  * Dense series (x non-decreasing, solid, more points than the panel has
  * pixel columns / 2) are reduced to the min/max of the line over every
  * pixel column and drawn by a fragment shader from that table, a few
@@ -47,6 +55,9 @@ extern "C" {
 typedef struct ds_ticks {
     double step, first;
     int count, decimals, sci;
+    /* 0: linear, tick i = first + i*step; 1: decades, tick i = 10^(first + i*step);
+     * 2: 1-2-5 x 10^k, tick i the (first + i)-th of ..., 1, 2, 5, 10, 20, ... (1 is the 0th) */
+    int log;
 } ds_ticks;
 
 enum { DS_TICKS_MAX = 64 };
@@ -54,9 +65,17 @@ enum { DS_TICKS_MAX = 64 };
 /* lo > hi is swapped; lo == hi or non-finite input gives count 0 and
  * DS_ERR_RANGE.  target is clamped to 2..DS_TICKS_MAX/2. */
 int ds_plot_ticks(double lo, double hi, int target, ds_ticks *out);
+/* Ticks for a logarithmic axis over [lo, hi], 0 < lo < hi: 1-2-5 x 10^k
+ * when that gives at least 3 ticks and at most target + 2; otherwise, if
+ * the range holds at least two powers of ten, decades (every 1, 2, 3, 5,
+ * 10, ... decades, the fewest that stay within target + 1 ticks); else the
+ * linear ticks of ds_plot_ticks (log 0), which a log axis places at their
+ * logarithms.  sci: labels as m\times10^{e} (values >= 1e5 or < 1e-3).
+ * DS_ERR_RANGE (count 0) for lo <= 0 or a degenerate or non-finite range. */
+int ds_plot_log_ticks(double lo, double hi, int target, ds_ticks *out);
 /* Value of tick i (exact zero for the tick at 0). */
 double ds_plot_tick_value(const ds_ticks *t, int i);
-/* Label of tick i in ds_font markup ("0.5", "-20", "2\times10^{5}"). */
+/* Label of tick i in ds_font markup ("0.5", "-20", "2\times10^{5}", "10^{5}"). */
 void ds_plot_tick_label(const ds_ticks *t, int i, char *buf, size_t size);
 
 /* ---- min/max decimation -------------------------------------------------- */
@@ -152,6 +171,10 @@ void ds_panel_yrange(ds_panel *p, double lo, double hi);
  * sharing the x axis of the panel below). */
 void ds_panel_xtick_labels(ds_panel *p, int show);
 void ds_panel_legend(ds_panel *p, ds_legend_pos pos);
+/* Logarithmic axes (on = 1; default 0).  Data, ranges and reference lines
+ * at values <= 0 are left out; a fixed range end <= 0 stays automatic. */
+void ds_panel_xlog(ds_panel *p, int on);
+void ds_panel_ylog(ds_panel *p, int on);
 
 /* A series; label NULL keeps it out of the legend.  style NULL: the next
  * palette colour of this panel. */
@@ -168,6 +191,71 @@ void ds_panel_annotate(ds_panel *p, const char *markup, double x, double y, doub
 /* A vertical cursor line at x (NaN removes it), with an optional label. */
 void ds_panel_cursor(ds_panel *p, double x, const char *label);
 
+/* ---- heatmaps and contour lines ----------------------------------------- */
+
+typedef struct ds_colormap ds_colormap; /* src/render/ds_colormap.h */
+
+/* What became of the run at a grid point. */
+typedef enum ds_cell_status {
+    DS_CELL_OK = 0,
+    DS_CELL_FAILED = 1,   /* no value: hatched, with a legend entry */
+    DS_CELL_UNSETTLED = 2 /* a value whose averages had not settled: a dot, with a legend entry */
+} ds_cell_status;
+
+/* A field on a rectilinear grid: z[j * nx + i] is the value at the grid
+ * point (x[i], y[j]), NaN where there is none.  x and y are strictly
+ * monotone (either way, any spacing; positive on a log axis).  status is
+ * NULL (all ok) or one ds_cell_status per point, in z's order.  Not
+ * copied: the arrays must stay valid until the figure is drawn. */
+typedef struct ds_field {
+    const double *x, *y;
+    int nx, ny;
+    const double *z;
+    const unsigned char *status;
+} ds_field;
+
+/* A heatmap of the field: each grid point's cell is a rectangle centred on
+ * it with edges halfway (in axis coordinates, so geometric on a log axis)
+ * to its neighbours, the outer cells as wide as their inner neighbour's
+ * half-spacing on both sides (a single point: one unit, or one decade, in
+ * all), coloured through `map` (copied; values outside its range take its
+ * end colours, NaN its nodata colour).  Failed cells are hatched and
+ * not-settled ones carry a small dot; the legend gets an entry for each
+ * kind present ("failed", "not settled" unless ds_panel_heatmap_labels
+ * says otherwise).  A colour bar with ticks and bar_label (NULL: none)
+ * stands right of the plot area, inside the panel's space.  Without a
+ * fixed range the axes span the cells exactly.  One heatmap per panel (a
+ * second call replaces the first).  A grid that is not strictly monotone
+ * (or not positive on a log axis), or nx or ny < 1, is a DS_ERR_RANGE from
+ * ds_figure_layout naming the panel. */
+void ds_panel_heatmap(ds_panel *p, const ds_field *field, const ds_colormap *map,
+                      const char *bar_label);
+/* The legend's words for failed and not-settled cells (NULL: the defaults;
+ * "" leaves the entry out). */
+void ds_panel_heatmap_labels(ds_panel *p, const char *failed, const char *unsettled);
+
+typedef struct ds_contour_lines_style {
+    ds_rgba color;    /* lines and their labels */
+    float width;      /* [px] at scale 1 */
+    float bold_width; /* the bold level's [px] */
+    int labels;       /* label the levels along the lines (1) or not (0) */
+} ds_contour_lines_style;
+
+/* Dark grey, 0.9 px, bold 2.2 px, labelled. */
+ds_contour_lines_style ds_contour_lines_style_default(void);
+
+/* Contour lines of the panel's heatmap field at the n given levels
+ * (copied), or, for levels NULL or n = 0, at the colour bar's ticks.
+ * bold: a level drawn bold (added if it is not among them; NaN: none),
+ * e.g. gain = 1.  Lines are traced on the grid points (ds_contour: linear
+ * between points in axis coordinates, holes at missing values) and carry
+ * their level as a label, along a straight enough stretch inside the plot,
+ * on a halo, with the line broken under it; labels keep clear of one
+ * another and of marker series.  style NULL: the default.  Without a
+ * heatmap nothing is drawn. */
+void ds_panel_contours(ds_panel *p, const double *levels, int n, double bold,
+                       const ds_contour_lines_style *style);
+
 /* ---- layout ------------------------------------------------------------ */
 
 typedef struct ds_plot_rect {
@@ -180,8 +268,17 @@ typedef struct ds_panel_layout {
     ds_plot_rect legend;  /* legend box (w = 0: none) */
     double x0, x1, y0, y1; /* axis ranges in data units */
     ds_ticks xticks, yticks;
-    ds_transform to_px;   /* data -> pixel centre coordinates */
+    ds_transform to_px;   /* axis coordinates -> pixel centre coordinates; an axis
+                             coordinate is the value, or log10 of it on a log axis */
+    int xlog, ylog;
+    ds_plot_rect colorbar; /* the colour bar's gradient (w = 0: none) */
+    ds_ticks cticks;      /* its ticks (values of the field) */
+    int legend_entries;
 } ds_panel_layout;
+
+/* The pixel position of data point (x, y) in a panel (log axes included);
+ * NaN for a value <= 0 on a log axis. */
+void ds_panel_layout_point(const ds_panel_layout *L, double x, double y, double *px, double *py);
 
 /* Computes ranges, ticks and every rectangle.  Drawing calls it again, so
  * call it only to query.  Returns the sticky error (DS_ERR_NOMEM) or

@@ -454,8 +454,9 @@ void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size
  * figure's triangles, and llvmpipe pays per triangle. */
 static const float TEXT_TOLERANCE = 0.15f; /* [px] */
 
-void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
-                    const ds_text_style *style, ds_rgba color) {
+/* Text stroked `extra` px wider than the font's own stroke width. */
+static void text_strokes(ds_canvas *c, const char *markup, float x, float y,
+                         const ds_text_style *style, ds_rgba color, float extra) {
     if (c->error.code != DS_OK || !markup || !*markup) return;
     float px, py;
     map(c, (double)x, (double)y, &px, &py);
@@ -464,7 +465,7 @@ void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
         fail(c, DS_ERR_NOMEM, "out of memory laying out text");
         return;
     }
-    ds_line_style st = ds_line_solid(ds_font_stroke_width(style->size), color);
+    ds_line_style st = ds_line_solid(ds_font_stroke_width(style->size) + extra, color);
     points pts = {NULL, NULL, NULL, 0};
     ds_strokes *s = &c->strokes;
     for (int k = 0; k < s->n_lines; k++) {
@@ -477,6 +478,18 @@ void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
             stroke(c, &pts, ds_polyline_simplify(s->xy + 2 * a, b - a, TEXT_TOLERANCE), &st);
         }
     }
+}
+
+void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
+                    const ds_text_style *style, ds_rgba color) {
+    text_strokes(c, markup, x, y, style, color, 0.0f);
+}
+
+void ds_canvas_text_halo(ds_canvas *c, const char *markup, float x, float y,
+                         const ds_text_style *style, ds_rgba color, ds_rgba halo_color,
+                         float halo) {
+    if (halo > 0.0f) text_strokes(c, markup, x, y, style, halo_color, 2.0f * halo);
+    text_strokes(c, markup, x, y, style, color, 0.0f);
 }
 
 /* ---- state ------------------------------------------------------------- */

@@ -305,6 +305,14 @@ double ds_colormap_bar_position(const ds_colormap *m, double value) {
     return clamp01((u - u0) / (u1 - u0));
 }
 
+double ds_colormap_bar_value(const ds_colormap *m, double q) {
+    if (isnan(q)) return (double)NAN;
+    q = clamp01(q);
+    if (!m->log) return q == 1 ? m->hi : m->lo + q * (m->hi - m->lo);
+    const double u0 = log10(m->lo), u1 = log10(m->hi);
+    return q == 1 ? m->hi : q == 0 ? m->lo : pow(10.0, u0 + q * (u1 - u0));
+}
+
 ds_rgba ds_colormap_at(const ds_colormap *m, double t) {
     if (isnan(t)) return m->nodata;
     t = clamp01(t);

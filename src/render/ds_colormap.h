@@ -69,6 +69,9 @@ double ds_colormap_position(const ds_colormap *m, double value);
 /* Where a colour bar for [lo, hi] puts a value: 0 at lo, 1 at hi, linear
  * in the value or its log10; clamped; NaN as above. */
 double ds_colormap_bar_position(const ds_colormap *m, double value);
+/* The value a colour bar for [lo, hi] puts at q in [0, 1] (clamped): the
+ * inverse of ds_colormap_bar_position. */
+double ds_colormap_bar_value(const ds_colormap *m, double q);
 /* The map's colour at position t in [0, 1] (clamped; NaN: nodata). */
 ds_rgba ds_colormap_at(const ds_colormap *m, double t);
 /* The colour of a value: ds_colormap_at(m, ds_colormap_position(m, value)).

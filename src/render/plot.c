@@ -11,6 +11,8 @@
 
 #include "drillscope/ds_gl.h"
 #include "drillscope/ds_shader.h"
+#include "ds_colormap.h"
+#include "ds_contour.h"
 #include "render/gl_impl.h"
 
 /* ---- style (pixels at scale 1) ------------------------------------------- */
@@ -85,15 +87,90 @@ int ds_plot_ticks(double lo, double hi, int target, ds_ticks *out) {
     return DS_OK;
 }
 
+/* The k-th value of ..., 0.5, 1, 2, 5, 10, ... (k = 0: 1). */
+static const double M125[3] = {1, 2, 5};
+static double value_125(long k) {
+    long e = k >= 0 ? k / 3 : -((-k + 2) / 3);
+    return M125[k - 3 * e] * pow10i((int)e);
+}
+
+int ds_plot_log_ticks(double lo, double hi, int target, ds_ticks *out) {
+    memset(out, 0, sizeof *out);
+    if (lo > hi) {
+        double t = lo;
+        lo = hi;
+        hi = t;
+    }
+    if (!(lo > 0) || !isfinite(hi) || !(hi > lo * (1 + 1e-12))) return DS_ERR_RANGE;
+    if (target < 2) target = 2;
+    if (target > DS_TICKS_MAX / 2) target = DS_TICKS_MAX / 2;
+    const double l0 = log10(lo), l1 = log10(hi), tol = 1e-9;
+    /* 1-2-5 x 10^k inside [lo, hi] */
+    long k0 = 3 * (long)floor(l0) - 3, k1;
+    while (value_125(k0) < lo * (1 - tol)) k0++;
+    for (k1 = k0; value_125(k1 + 1) <= hi * (1 + tol) && k1 - k0 < 3 * DS_TICKS_MAX; k1++) {}
+    const long n125 = value_125(k1) <= hi * (1 + tol) ? k1 - k0 + 1 : 0;
+    const double d0 = ceil(l0 - tol), d1 = floor(l1 + tol);
+    const double decades = d1 - d0 + 1;
+    double top = hi, bottom = lo;
+    if (n125 >= 3 && n125 <= target + 2) {
+        out->log = 2;
+        out->first = (double)k0;
+        out->step = 1;
+        out->count = (int)n125;
+        top = value_125(k1);
+        bottom = value_125(k0);
+    } else if (decades >= 2) {
+        static const double steps[] = {1, 2, 3, 5, 10, 20, 30, 50, 100};
+        double st = 1;
+        for (size_t k = 0; k < sizeof steps / sizeof steps[0]; k++) {
+            st = steps[k];
+            if (floor(d1 / st) - ceil(d0 / st) + 1 <= target + 1) break;
+        }
+        const double a = ceil(d0 / st) * st, b = floor(d1 / st) * st;
+        out->log = 1;
+        out->first = a;
+        out->step = st;
+        out->count = (int)((b - a) / st + 0.5) + 1;
+        top = pow10i((int)b);
+        bottom = pow10i((int)a);
+    } else {
+        return ds_plot_ticks(lo, hi, target, out);
+    }
+    out->sci = top >= 1e5 || bottom < 1e-3;
+    return DS_OK;
+}
+
 double ds_plot_tick_value(const ds_ticks *t, int i) {
+    if (t->log == 1) return pow10i((int)(t->first + i * t->step));
+    if (t->log == 2) return value_125((long)t->first + i);
     double k = floor(t->first / t->step + 0.5) + i;
     double v = k * t->step;
     return k == 0 ? 0.0 : v;
 }
 
+/* A log tick's label: m\times10^{e} with m = 1, 2 or 5 (10^{e} for 1), or
+ * the plain number. */
+static void log_tick_label(const ds_ticks *t, double v, char *buf, size_t size) {
+    const int e = (int)floor(log10(v) + 1e-9);
+    const int m = (int)(v / pow10i(e) + 0.5);
+    if (t->sci) {
+        if (m == 1)
+            snprintf(buf, size, "10^{%d}", e);
+        else
+            snprintf(buf, size, "%d\\times10^{%d}", m, e);
+        return;
+    }
+    snprintf(buf, size, "%.*f", e < 0 ? -e : 0, v);
+}
+
 void ds_plot_tick_label(const ds_ticks *t, int i, char *buf, size_t size) {
     if (size == 0) return;
     double v = ds_plot_tick_value(t, i);
+    if (t->log) {
+        log_tick_label(t, v, buf, size);
+        return;
+    }
     if (v == 0.0) {
         snprintf(buf, size, "0");
         return;
@@ -171,10 +248,19 @@ static void span_segment(float *lo, float *hi, int cols, double u0, double v0, d
     }
 }
 
-/* Columns from u = (x*xs - ua) * ku, values v = y*ys*kv + bv.  Returns 1 if
- * the x values never decrease. */
-static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double bv, int cols,
-                         float *lo, float *hi) {
+/* An axis coordinate: the value, or on a log axis its log10 (NaN for a
+ * value <= 0, which then drops out like any non-finite point). */
+static double axis_u(int log, double v) {
+    if (!log) return v;
+    return v > 0 ? log10(v) : (double)NAN;
+}
+static double axis_v(int log, double u) { return log ? pow(10.0, u) : u; }
+
+/* Columns from u = (X - ua) * ku, values v = Y*kv + bv, where X and Y are
+ * the axis coordinates of x*xs and y*ys.  Returns 1 if the x values never
+ * decrease. */
+static int column_ranges(const ds_xy *d, int xlog, int ylog, double ua, double ku, double kv,
+                         double bv, int cols, float *lo, float *hi) {
     for (int c = 0; c < cols; c++) {
         lo[c] = INFINITY;
         hi[c] = -INFINITY;
@@ -194,6 +280,8 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
         memcpy(&y, py + i * stride, sizeof y);
         x *= d->x_scale;
         y *= d->y_scale;
+        if (xlog) x = axis_u(1, x);
+        if (ylog) y = axis_u(1, y);
         if (!isfinite(x) || !isfinite(y)) {
             if (alone && pu >= 0 && pu < cols) extend(lo, hi, (int)pu, pv);
             have = alone = 0;
@@ -222,6 +310,8 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
                 memcpy(&y1, py + (i + 1) * stride, sizeof y1);
                 x1 *= d->x_scale;
                 y1 *= d->y_scale;
+                if (xlog) x1 = axis_u(1, x1);
+                if (ylog) y1 = axis_u(1, y1);
                 const double u1 = (x1 - ua) * ku;
                 if (!(u1 >= ulo && u1 < uhi) || !isfinite(y1) || x1 < last_x) break;
                 const double v1 = y1 * kv + bv;
@@ -253,7 +343,7 @@ void ds_plot_column_ranges(const double *x, const double *y, size_t n, size_t st
     if (cols < 1) return;
     ds_xy d = ds_xy_strided(x, y, n, stride, 1, 1);
     double ku = x1 != x0 ? cols / (x1 - x0) : 0;
-    column_ranges(&d, x0, ku, 1, 0, cols, lo, hi);
+    column_ranges(&d, 0, 0, x0, ku, 1, 0, cols, lo, hi);
 }
 
 /* ---- figure model -------------------------------------------------------- */
@@ -287,8 +377,25 @@ typedef struct annot {
     int arrow;
 } annot;
 
+/* The panel's field, its colours and its contour lines. */
+typedef struct heatmap {
+    ds_field f;
+    ds_colormap map;
+    char *bar_label, *failed_label, *unsettled_label;
+    int failed_default, unsettled_default; /* labels not set: use the defaults */
+    double *levels;
+    int n_levels, contours;
+    double bold;
+    ds_contour_lines_style cst;
+    /* layout */
+    double *ex, *ey; /* cell edges in axis coordinates, nx + 1 and ny + 1 */
+    int has_failed, has_unsettled;
+} heatmap;
+
+enum { LEGEND_SERIES, LEGEND_HLINE, LEGEND_SHADE, LEGEND_FAILED, LEGEND_UNSETTLED };
+
 typedef struct legend_entry {
-    int kind;  /* 0 series, 1 hline, 2 shade */
+    int kind;  /* LEGEND_* */
     int index;
     float label_w;
 } legend_entry;
@@ -308,13 +415,15 @@ struct ds_panel {
     annot *a;
     int na, cap_a;
     double cursor;
+    int xlog, ylog;
+    heatmap *heat; /* NULL: none */
     /* layout */
     ds_panel_layout lay;
     ds_legend_pos legend_used;
     legend_entry *le;
     int nle, cap_le;
     float left, right, top, bottom; /* margins [px] */
-    float ytick_w;
+    float ytick_w, ctick_w;
 };
 
 struct ds_figure {
@@ -430,6 +539,15 @@ static void panel_free(ds_panel *p) {
     for (int i = 0; i < p->nsh; i++)
         if (p->sh[i].owns_label) free(p->sh[i].label);
     for (int i = 0; i < p->na; i++) free(p->a[i].text);
+    if (p->heat) {
+        free(p->heat->bar_label);
+        free(p->heat->failed_label);
+        free(p->heat->unsettled_label);
+        free(p->heat->levels);
+        free(p->heat->ex);
+        free(p->heat->ey);
+        free(p->heat);
+    }
     free(p->s);
     free(p->h);
     free(p->sh);
@@ -539,11 +657,164 @@ void ds_panel_cursor(ds_panel *p, double x, const char *label) {
     set_str(p->fig, &p->cursor_label, label);
 }
 
+void ds_panel_xlog(ds_panel *p, int on) { p->xlog = on != 0; }
+void ds_panel_ylog(ds_panel *p, int on) { p->ylog = on != 0; }
+
+/* The panel's heatmap record, created on first use (NULL: out of memory). */
+static heatmap *heat_of(ds_panel *p) {
+    if (p->heat) return p->heat;
+    p->heat = calloc(1, sizeof *p->heat);
+    if (!p->heat) {
+        fig_fail(p->fig, "for a heatmap");
+        return NULL;
+    }
+    p->heat->failed_default = p->heat->unsettled_default = 1;
+    p->heat->bold = (double)NAN;
+    return p->heat;
+}
+
+void ds_panel_heatmap(ds_panel *p, const ds_field *field, const ds_colormap *map,
+                      const char *bar_label) {
+    heatmap *h = heat_of(p);
+    if (!h) return;
+    h->f = *field;
+    h->map = *map;
+    set_str(p->fig, &h->bar_label, bar_label);
+}
+
+void ds_panel_heatmap_labels(ds_panel *p, const char *failed, const char *unsettled) {
+    heatmap *h = heat_of(p);
+    if (!h) return;
+    h->failed_default = failed == NULL;
+    h->unsettled_default = unsettled == NULL;
+    set_str(p->fig, &h->failed_label, failed);
+    set_str(p->fig, &h->unsettled_label, unsettled);
+}
+
+ds_contour_lines_style ds_contour_lines_style_default(void) {
+    ds_contour_lines_style s = {ds_rgb_hex(0x1a1a1a, 0.9f), 0.9f, 2.2f, 1};
+    return s;
+}
+
+void ds_panel_contours(ds_panel *p, const double *levels, int n, double bold,
+                       const ds_contour_lines_style *style) {
+    heatmap *h = heat_of(p);
+    if (!h) return;
+    free(h->levels);
+    h->levels = NULL;
+    h->n_levels = 0;
+    if (levels && n > 0) {
+        h->levels = malloc(sizeof(double) * (size_t)n);
+        if (!h->levels) {
+            fig_fail(p->fig, "for contour levels");
+            return;
+        }
+        memcpy(h->levels, levels, sizeof(double) * (size_t)n);
+        h->n_levels = n;
+    }
+    h->contours = 1;
+    h->bold = bold;
+    h->cst = style ? *style : ds_contour_lines_style_default();
+}
+
 /* ---- layout -------------------------------------------------------------- */
+
+/* The colour bar: gap from the plot area and width [px at scale 1]. */
+static const float BAR_GAP = 12.0f, BAR_W = 14.0f;
 
 static float text_w(const char *m, float size) { return m ? ds_font_measure(m, size).width : 0; }
 
-/* Data extent of the panel's series (and reference lines for y). */
+static int has_field(const ds_panel *p) {
+    return p->heat && p->heat->f.z && p->heat->f.x && p->heat->f.y;
+}
+
+/* Data -> pixel on the panel's laid-out axes (NaN for <= 0 on a log axis). */
+static double map_x(const ds_panel *p, double x) {
+    return axis_u(p->xlog, x) * p->lay.to_px.sx + p->lay.to_px.tx;
+}
+static double map_y(const ds_panel *p, double y) {
+    return axis_u(p->ylog, y) * p->lay.to_px.sy + p->lay.to_px.ty;
+}
+
+void ds_panel_layout_point(const ds_panel_layout *L, double x, double y, double *px, double *py) {
+    *px = axis_u(L->xlog, x) * L->to_px.sx + L->to_px.tx;
+    *py = axis_u(L->ylog, y) * L->to_px.sy + L->to_px.ty;
+}
+
+/* The n + 1 edges of the cells around n grid coordinates, in axis
+ * coordinates: halfway between neighbours, the outer ones mirrored. */
+static void cell_edges(const double *v, int n, int log, double *e) {
+    const double u0 = axis_u(log, v[0]);
+    if (n == 1) {
+        e[0] = u0 - 0.5;
+        e[1] = u0 + 0.5;
+        return;
+    }
+    for (int i = 1; i < n; i++) e[i] = 0.5 * (axis_u(log, v[i - 1]) + axis_u(log, v[i]));
+    const double un = axis_u(log, v[n - 1]);
+    e[0] = u0 - (e[1] - u0);
+    e[n] = un + (un - e[n - 1]);
+}
+
+/* Why grid coordinates v cannot be a heatmap axis, or NULL. */
+static const char *bad_axis(const double *v, int n, int log, int *where) {
+    int dir = 0;
+    for (int i = 0; i < n; i++) {
+        *where = i;
+        if (!isfinite(axis_u(log, v[i])))
+            return log ? "is not positive and finite (a log axis)" : "is not finite";
+        if (i == 0) continue;
+        const int d = v[i] > v[i - 1] ? 1 : v[i] < v[i - 1] ? -1 : 0;
+        if (d == 0 || (dir && d != dir)) return "breaks the strictly monotone grid";
+        dir = d;
+    }
+    return NULL;
+}
+
+/* Checks the heatmap's grid and lays out its cells. */
+static int heat_prepare(ds_panel *p, int index, ds_error *err) {
+    heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    if (f->nx < 1 || f->ny < 1 || (double)f->nx * (double)f->ny > (double)(1 << 28))
+        return ds_error_set(err, DS_ERR_RANGE, "plot: panel %d: a heatmap of %d x %d points",
+                            index + 1, f->nx, f->ny);
+    int where = 0;
+    const char *why = bad_axis(f->x, f->nx, p->xlog, &where);
+    if (why)
+        return ds_error_set(err, DS_ERR_RANGE, "plot: panel %d: heatmap x[%d] = %g %s", index + 1,
+                            where, f->x[where], why);
+    why = bad_axis(f->y, f->ny, p->ylog, &where);
+    if (why)
+        return ds_error_set(err, DS_ERR_RANGE, "plot: panel %d: heatmap y[%d] = %g %s", index + 1,
+                            where, f->y[where], why);
+    double *ex = realloc(h->ex, sizeof(double) * (size_t)(f->nx + 1));
+    if (ex) h->ex = ex;
+    double *ey = ex ? realloc(h->ey, sizeof(double) * (size_t)(f->ny + 1)) : NULL;
+    if (ey) h->ey = ey;
+    if (!ex || !ey) {
+        fig_fail(p->fig, "for heatmap cells");
+        return ds_error_set(err, DS_ERR_NOMEM, "%s", p->fig->error.message);
+    }
+    cell_edges(f->x, f->nx, p->xlog, h->ex);
+    cell_edges(f->y, f->ny, p->ylog, h->ey);
+    h->has_failed = h->has_unsettled = 0;
+    const size_t n = (size_t)f->nx * (size_t)f->ny;
+    for (size_t k = 0; f->status && k < n; k++) {
+        h->has_failed |= f->status[k] == DS_CELL_FAILED;
+        h->has_unsettled |= f->status[k] == DS_CELL_UNSETTLED;
+    }
+    return DS_OK;
+}
+
+static const char *failed_label(const heatmap *h) {
+    return h->failed_default ? "failed" : h->failed_label;
+}
+static const char *unsettled_label(const heatmap *h) {
+    return h->unsettled_default ? "not settled" : h->unsettled_label;
+}
+
+/* Extent of the panel's series, reference lines (y) and heatmap cells, in
+ * axis coordinates. */
 static void data_extent(const ds_panel *p, double *x0, double *x1, double *y0, double *y1) {
     *x0 = *y0 = HUGE_VAL;
     *x1 = *y1 = -HUGE_VAL;
@@ -554,8 +825,8 @@ static void data_extent(const ds_panel *p, double *x0, double *x1, double *y0, d
             double x, y;
             memcpy(&x, px + i * s->d.stride, sizeof x);
             memcpy(&y, py + i * s->d.stride, sizeof y);
-            x *= s->d.x_scale;
-            y *= s->d.y_scale;
+            x = axis_u(p->xlog, x * s->d.x_scale);
+            y = axis_u(p->ylog, y * s->d.y_scale);
             if (!isfinite(x) || !isfinite(y)) continue;
             if (x < *x0) *x0 = x;
             if (x > *x1) *x1 = x;
@@ -563,11 +834,20 @@ static void data_extent(const ds_panel *p, double *x0, double *x1, double *y0, d
             if (y > *y1) *y1 = y;
         }
     }
-    for (int k = 0; k < p->nh; k++)
-        if (isfinite(p->h[k].y)) {
-            *y0 = fmin(*y0, p->h[k].y);
-            *y1 = fmax(*y1, p->h[k].y);
+    for (int k = 0; k < p->nh; k++) {
+        const double y = axis_u(p->ylog, p->h[k].y);
+        if (isfinite(y)) {
+            *y0 = fmin(*y0, y);
+            *y1 = fmax(*y1, y);
         }
+    }
+    if (has_field(p)) {
+        const heatmap *h = p->heat;
+        *x0 = fmin(*x0, fmin(h->ex[0], h->ex[h->f.nx]));
+        *x1 = fmax(*x1, fmax(h->ex[0], h->ex[h->f.nx]));
+        *y0 = fmin(*y0, fmin(h->ey[0], h->ey[h->f.ny]));
+        *y1 = fmax(*y1, fmax(h->ey[0], h->ey[h->f.ny]));
+    }
 }
 
 /* Turns a data extent and the user's fixed ends into a drawable range. */
@@ -604,23 +884,35 @@ static float widest_tick_label(const ds_ticks *t, float size) {
     return w;
 }
 
-/* Ticks for an axis `len` px long, whose labels need `room_px` each. */
-static void axis_ticks(double lo, double hi, float len, float per_tick, ds_ticks *t) {
+/* Ticks for a linear or log axis `len` px long, whose labels need
+ * `per_tick` px each. */
+static void axis_ticks(int log, double lo, double hi, float len, float per_tick, ds_ticks *t) {
     int target = (int)(len / per_tick);
     if (target < 2) target = 2;
     if (target > 10) target = 10;
-    if (ds_plot_ticks(lo, hi, target, t) != DS_OK) memset(t, 0, sizeof *t);
+    int rc = log ? ds_plot_log_ticks(lo, hi, target, t) : ds_plot_ticks(lo, hi, target, t);
+    if (rc != DS_OK) memset(t, 0, sizeof *t);
+}
+
+/* The least distance between neighbouring ticks on an axis len px long. */
+static float tick_spacing(const ds_ticks *t, int log, double lo, double hi, float len) {
+    if (!log) return len * (float)(t->step / (hi - lo));
+    const double u0 = axis_u(1, lo), k = (double)len / (axis_u(1, hi) - u0);
+    double least = HUGE_VAL;
+    for (int i = 1; i < t->count; i++)
+        least = fmin(least, k * (axis_u(1, ds_plot_tick_value(t, i)) -
+                                 axis_u(1, ds_plot_tick_value(t, i - 1))));
+    return (float)least;
 }
 
 /* x ticks whose labels do not collide: fewer ticks until they fit. */
-static void x_axis_ticks(double lo, double hi, float len, float font, ds_ticks *t) {
+static void x_axis_ticks(int log, double lo, double hi, float len, float font, ds_ticks *t) {
     float per = 7.0f * font;
     for (int iter = 0; iter < 8; iter++) {
-        axis_ticks(lo, hi, len, per, t);
+        axis_ticks(log, lo, hi, len, per, t);
         if (t->count < 2) return;
         float w = widest_tick_label(t, font);
-        float spacing = len * (float)(t->step / (hi - lo));
-        if (w + 1.5f * font <= spacing) return;
+        if (w + 1.5f * font <= tick_spacing(t, log, lo, hi, len)) return;
         per *= 1.4f;
     }
 }
@@ -638,6 +930,14 @@ static void build_legend(ds_panel *p, float font) {
     for (int i = 0; i < p->nsh; i++)
         if (p->sh[i].legend && room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
             p->le[p->nle++] = (legend_entry){2, i, text_w(p->sh[i].label, font)};
+    if (!has_field(p)) return;
+    const heatmap *h = p->heat;
+    const char *fl = failed_label(h), *ul = unsettled_label(h);
+    if (h->has_failed && fl && room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
+        p->le[p->nle++] = (legend_entry){LEGEND_FAILED, 0, text_w(fl, font)};
+    if (h->has_unsettled && ul &&
+        room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
+        p->le[p->nle++] = (legend_entry){LEGEND_UNSETTLED, 0, text_w(ul, font)};
 }
 
 /* Size of the boxed (vertical) legend. */
@@ -668,7 +968,7 @@ static int busy(const ds_panel *p, const ds_plot_rect *r) {
             if (s->lo[c] <= r->y + r->h + 2 && s->hi[c] >= r->y - 2) n++;
     }
     for (int k = 0; k < p->nh; k++) {
-        double y = p->h[k].y * p->lay.to_px.sy + p->lay.to_px.ty;
+        double y = map_y(p, p->h[k].y);
         if (y >= (double)r->y - 2 && y <= (double)(r->y + r->h) + 2) n += (int)r->w;
     }
     return n;
@@ -693,6 +993,9 @@ static void place_legend(ds_panel *p, float s, float title_right) {
         {a->x + m, a->y + a->h - m - bh, bw, bh}};
     ds_legend_pos want = p->legend;
     if (want == DS_LEGEND_ABOVE && !above_ok) want = DS_LEGEND_AUTO;
+    /* over a heatmap every corner hides data: above if there is room */
+    if (want == DS_LEGEND_AUTO && has_field(p))
+        want = above_ok ? DS_LEGEND_ABOVE : DS_LEGEND_UPPER_RIGHT;
     if (want == DS_LEGEND_AUTO) {
         int best = 0, best_n = busy(p, &corner[0]);
         for (int k = 1; k < 4; k++) {
@@ -734,7 +1037,8 @@ static int panel_columns(ds_panel *p) {
         }
         /* column c covers pixels [a->x + c, a->x + c + 1] */
         double ua = ((double)a->x - t->tx) / t->sx;
-        int monotonic = column_ranges(&s->d, ua, t->sx, t->sy, t->ty, cols, s->lo, s->hi);
+        int monotonic = column_ranges(&s->d, p->xlog, p->ylog, ua, t->sx, t->sy, t->ty, cols,
+                                      s->lo, s->hi);
         /* the column shader reaches one column either side: lines up to
          * DENSE_MAX_WIDTH px; wider ones are drawn as strokes */
         s->dense = monotonic && s->st.line == DS_PLOT_SOLID && s->d.n >= (size_t)cols / 2 &&
@@ -755,26 +1059,43 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
     /* pass 1: ranges, ticks and the margins they need */
     for (int i = 0; i < f->np; i++) {
         ds_panel *p = &f->p[i];
+        if (has_field(p)) {
+            int rc = heat_prepare(p, i, err);
+            if (rc != DS_OK) return rc;
+        }
         double x0, x1, y0, y1;
         data_extent(p, &x0, &x1, &y0, &y1);
-        settle_range(&x0, &x1, p->xr, 0.0);
-        settle_range(&y0, &y1, p->yr, 0.05);
-        p->lay.x0 = x0;
-        p->lay.x1 = x1;
-        p->lay.y0 = y0;
-        p->lay.y1 = y1;
+        const double fx[2] = {axis_u(p->xlog, p->xr[0]), axis_u(p->xlog, p->xr[1])};
+        const double fy[2] = {axis_u(p->ylog, p->yr[0]), axis_u(p->ylog, p->yr[1])};
+        settle_range(&x0, &x1, fx, 0.0);
+        settle_range(&y0, &y1, fy, has_field(p) ? 0.0 : 0.05); /* cells fill the plot */
+        p->lay.x0 = axis_v(p->xlog, x0);
+        p->lay.x1 = axis_v(p->xlog, x1);
+        p->lay.y0 = axis_v(p->ylog, y0);
+        p->lay.y1 = axis_v(p->ylog, y1);
+        p->lay.xlog = p->xlog;
+        p->lay.ylog = p->ylog;
         p->top = header_needed(p) ? title_f * 1.35f + GAP * s : 0.6f * tick_f;
         p->bottom = TICK_LEN * s + GAP * s + (p->xtick_labels ? tick_f * 0.95f : 0) +
                     (p->xlabel ? GAP * s + label_f * 1.1f : 0) + 2.0f * s;
         float est_h = cell_h - p->top - p->bottom - 6.0f * s;
-        axis_ticks(y0, y1, est_h, 2.6f * tick_f, &p->lay.yticks);
+        axis_ticks(p->ylog, p->lay.y0, p->lay.y1, est_h, 2.6f * tick_f, &p->lay.yticks);
         p->ytick_w = widest_tick_label(&p->lay.yticks, tick_f);
         p->left = (p->ylabel ? label_f * 1.15f + GAP * s : 0) + p->ytick_w + GAP * s + TICK_LEN * s;
         p->right = 8.0f * s;
         if (p->xtick_labels) { /* the last x label is centred on the right edge */
             ds_ticks xt;
-            x_axis_ticks(x0, x1, cell_w - p->left - 20.0f * s, tick_f, &xt);
+            x_axis_ticks(p->xlog, p->lay.x0, p->lay.x1, cell_w - p->left - 20.0f * s, tick_f, &xt);
             p->right = fmaxf(p->right, 0.5f * widest_tick_label(&xt, tick_f) + 3.0f * s);
+        }
+        memset(&p->lay.cticks, 0, sizeof p->lay.cticks);
+        if (has_field(p)) { /* the colour bar, its ticks and label take the right margin */
+            const ds_colormap *m = &p->heat->map;
+            axis_ticks(m->log, m->lo, m->hi, est_h, 2.6f * tick_f, &p->lay.cticks);
+            p->ctick_w = widest_tick_label(&p->lay.cticks, tick_f);
+            const float bar = (BAR_GAP + BAR_W + 0.8f * TICK_LEN + GAP + 4.0f) * s + p->ctick_w +
+                              (p->heat->bar_label ? GAP * s + label_f * 1.15f : 0);
+            p->right = fmaxf(p->right, bar);
         }
     }
     /* pass 2: align plot areas along rows and columns */
@@ -804,13 +1125,19 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
             return ds_error_set(err, DS_ERR_RANGE,
                                 "plot: a %dx%d px figure with %dx%d panels is too small for its "
                                 "labels", f->w, f->h, f->rows, f->cols);
-        x_axis_ticks(p->lay.x0, p->lay.x1, a->w, tick_f, &p->lay.xticks);
+        x_axis_ticks(p->xlog, p->lay.x0, p->lay.x1, a->w, tick_f, &p->lay.xticks);
         /* the frame's border pixels hold the axis ends */
-        p->lay.to_px = ds_transform_data_to_rect(p->lay.x0, p->lay.x1, p->lay.y0, p->lay.y1,
-                                                 (double)a->x + 0.5, (double)a->y + 0.5,
-                                                 (double)a->w - 1, (double)a->h - 1);
+        p->lay.to_px = ds_transform_data_to_rect(
+            axis_u(p->xlog, p->lay.x0), axis_u(p->xlog, p->lay.x1), axis_u(p->ylog, p->lay.y0),
+            axis_u(p->ylog, p->lay.y1), (double)a->x + 0.5, (double)a->y + 0.5, (double)a->w - 1,
+            (double)a->h - 1);
+        p->lay.colorbar = (ds_plot_rect){0, 0, 0, 0};
+        if (has_field(p))
+            p->lay.colorbar =
+                (ds_plot_rect){floorf(a->x + a->w + BAR_GAP * s), a->y, roundf(BAR_W * s), a->h};
         if (!panel_columns(p)) break;
         build_legend(p, LEGEND_FONT * s);
+        p->lay.legend_entries = p->nle;
         float title_right = a->x;
         if (p->letter) title_right += text_w(p->letter, title_f) + 0.4f * title_f;
         if (p->title) title_right += text_w(p->title, title_f);
@@ -1010,7 +1337,6 @@ static ds_line_style line_style(const ds_series_style *st, float s) {
 static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float ox, float oy,
                         float *buf, int cap) {
     float sc = p->fig->scale;
-    const ds_transform *t = &p->lay.to_px;
     ds_line_style ls = line_style(&s->st, sc);
     const char *px = (const char *)s->d.x, *py = (const char *)s->d.y;
     int n = 0;
@@ -1019,8 +1345,8 @@ static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float 
         double x, y;
         memcpy(&x, px + i * s->d.stride, sizeof x);
         memcpy(&y, py + i * s->d.stride, sizeof y);
-        float X = (float)(x * s->d.x_scale * t->sx + t->tx) + ox;
-        float Y = (float)(y * s->d.y_scale * t->sy + t->ty) + oy;
+        float X = (float)map_x(p, x * s->d.x_scale) + ox;
+        float Y = (float)map_y(p, y * s->d.y_scale) + oy;
         int finite = isfinite(X) && isfinite(Y);
         if (s->st.marker >= 0 && finite) {
             if (s->st.line == DS_PLOT_NO_LINE) /* a white halo keeps points visible on lines */
@@ -1066,7 +1392,6 @@ static int compare_intervals(const void *a, const void *b) {
 static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, float *iv,
                         float *cov) {
     const ds_plot_rect *a = &p->lay.plot;
-    const ds_transform *t = &p->lay.to_px;
     const int cols = (int)a->w;
     const float top = a->y + oy, bottom = a->y + a->h + oy;
     for (int g0 = 0; g0 < p->nsh;) {
@@ -1075,8 +1400,8 @@ static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, flo
             g1++;
         int n = 0, sorted = 1;
         for (int i = g0; i < g1; i++) {
-            double u0 = p->sh[i].x0 * t->sx + t->tx - (double)a->x;
-            double u1 = p->sh[i].x1 * t->sx + t->tx - (double)a->x;
+            double u0 = map_x(p, p->sh[i].x0) - (double)a->x;
+            double u1 = map_x(p, p->sh[i].x1) - (double)a->x;
             if (u1 < u0) {
                 double tmp = u0;
                 u0 = u1;
@@ -1175,9 +1500,8 @@ static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
 static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, float ox,
                             float oy) {
     float s = p->fig->scale, font = LEGEND_FONT * s;
-    const ds_transform *t = &p->lay.to_px;
-    float tx = (float)(an->tx * t->sx + t->tx) + ox, ty = (float)(an->ty * t->sy + t->ty) + oy;
-    float x = (float)(an->x * t->sx + t->tx) + ox, y = (float)(an->y * t->sy + t->ty) + oy;
+    float tx = (float)map_x(p, an->tx) + ox, ty = (float)map_y(p, an->ty) + oy;
+    float x = (float)map_x(p, an->x) + ox, y = (float)map_y(p, an->y) + oy;
     if (!isfinite(tx) || !isfinite(ty)) return;
     ds_text_metrics m = ds_font_measure(an->text, font);
     float bw = 0.5f * m.width + 3.0f * s, bh = 0.5f * 0.7f * font + 4.0f * s;
@@ -1206,21 +1530,34 @@ static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, fl
     ds_canvas_text(c, an->text, tx, ty, &ts, ink);
 }
 
+/* The minor ticks of a log axis labelled at every decade: 2..9 x 10^k
+ * inside [lo, hi]; calls back with each value. */
+static int minor_ticks(const ds_ticks *t, double lo, double hi, double *out, int max) {
+    if (t->log != 1 || t->step != 1) return 0;
+    int n = 0;
+    for (int e = (int)floor(log10(lo)); e <= (int)ceil(log10(hi)) && n < max; e++)
+        for (int m = 2; m <= 9 && n < max; m++) {
+            const double v = m * pow10i(e);
+            if (v >= lo && v <= hi) out[n++] = v;
+        }
+    return n;
+}
+
 /* Grid, frame, ticks, labels, letter and title of one panel. */
 static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int grid_only) {
     const float s = p->fig->scale, tick_f = TICK_FONT * s, label_f = LABEL_FONT * s;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
-    const ds_transform *t = &p->lay.to_px;
     ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1), grid = ds_rgb_hex(GRID, 1);
     char buf[64];
     float gw = fmaxf(1.0f, roundf(s));
     if (grid_only) {
+        if (has_field(p)) return; /* the cells would cover it */
         for (int i = 0; i < p->lay.xticks.count; i++) {
-            float x = floorf((float)(ds_plot_tick_value(&p->lay.xticks, i) * t->sx + t->tx)) + ox;
+            float x = floorf((float)map_x(p, ds_plot_tick_value(&p->lay.xticks, i))) + ox;
             if (x > a.x && x < a.x + a.w - 1) ds_canvas_fill_rect(c, x, a.y, gw, a.h, grid);
         }
         for (int i = 0; i < p->lay.yticks.count; i++) {
-            float y = floorf((float)(ds_plot_tick_value(&p->lay.yticks, i) * t->sy + t->ty)) + oy;
+            float y = floorf((float)map_y(p, ds_plot_tick_value(&p->lay.yticks, i))) + oy;
             if (y > a.y && y < a.y + a.h - 1) ds_canvas_fill_rect(c, a.x, y, a.w, gw, grid);
         }
         return;
@@ -1230,7 +1567,7 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
     ds_text_style yt = {tick_f, DS_ALIGN_RIGHT, DS_VALIGN_MIDDLE, 0};
     float tl = TICK_LEN * s;
     for (int i = 0; i < p->lay.xticks.count; i++) {
-        float x = floorf((float)(ds_plot_tick_value(&p->lay.xticks, i) * t->sx + t->tx)) + ox;
+        float x = floorf((float)map_x(p, ds_plot_tick_value(&p->lay.xticks, i))) + ox;
         ds_canvas_fill_rect(c, x, a.y + a.h, gw, tl, frame);
         if (p->xtick_labels) {
             ds_plot_tick_label(&p->lay.xticks, i, buf, sizeof buf);
@@ -1238,11 +1575,20 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
         }
     }
     for (int i = 0; i < p->lay.yticks.count; i++) {
-        float y = floorf((float)(ds_plot_tick_value(&p->lay.yticks, i) * t->sy + t->ty)) + oy;
+        float y = floorf((float)map_y(p, ds_plot_tick_value(&p->lay.yticks, i))) + oy;
         ds_canvas_fill_rect(c, a.x - tl, y, tl, gw, frame);
         ds_plot_tick_label(&p->lay.yticks, i, buf, sizeof buf);
         ds_canvas_text(c, buf, a.x - tl - GAP * s, y + 0.5f * gw, &yt, ink);
     }
+    double minor[8 * DS_TICKS_MAX];
+    int nm = p->xlog ? minor_ticks(&p->lay.xticks, p->lay.x0, p->lay.x1, minor, 8 * DS_TICKS_MAX) : 0;
+    for (int i = 0; i < nm; i++)
+        ds_canvas_fill_rect(c, floorf((float)map_x(p, minor[i])) + ox, a.y + a.h, gw, 0.55f * tl,
+                            frame);
+    nm = p->ylog ? minor_ticks(&p->lay.yticks, p->lay.y0, p->lay.y1, minor, 8 * DS_TICKS_MAX) : 0;
+    for (int i = 0; i < nm; i++)
+        ds_canvas_fill_rect(c, a.x - 0.55f * tl, floorf((float)map_y(p, minor[i])) + oy,
+                            0.55f * tl, gw, frame);
     if (p->xlabel) {
         ds_text_style ls = {label_f, DS_ALIGN_CENTER, DS_VALIGN_TOP, 0};
         float y = a.y + a.h + tl + GAP * s + (p->xtick_labels ? tick_f * 0.95f + GAP * s : 0);
@@ -1266,10 +1612,9 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
 static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, float *buf) {
     const float s = p->fig->scale;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
-    const ds_transform *t = &p->lay.to_px;
     ds_canvas_push_clip(c, a.x, a.y, a.w, a.h);
     for (int i = 0; i < p->nh; i++) {
-        float y = (float)(p->h[i].y * t->sy + t->ty) + oy;
+        float y = (float)map_y(p, p->h[i].y) + oy;
         ds_line_style ls = line_style(&p->h[i].st, s);
         buf[0] = a.x;
         buf[1] = y;
@@ -1278,7 +1623,7 @@ static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, f
         ds_canvas_polyline(c, buf, 2, &ls);
     }
     if (isfinite(p->cursor)) {
-        float x = (float)(p->cursor * t->sx + t->tx) + ox;
+        float x = (float)map_x(p, p->cursor) + ox;
         ds_line_style ls = ds_line_solid(1.25f * s, ds_rgb_hex(0x111111, 0.85f));
         ds_canvas_line(c, x, a.y, x, a.y + a.h, &ls);
         if (p->cursor_label) {
