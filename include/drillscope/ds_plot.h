@@ -235,13 +235,14 @@ void ds_panel_heatmap(ds_panel *p, const ds_field *field, const ds_colormap *map
 void ds_panel_heatmap_labels(ds_panel *p, const char *failed, const char *unsettled);
 
 typedef struct ds_contour_lines_style {
-    ds_rgba color;    /* lines and their labels */
+    ds_rgba color;    /* lines and their labels; opaque draws cleanest (the canvas
+                         darkens a translucent polyline at its vertices) */
     float width;      /* [px] at scale 1 */
     float bold_width; /* the bold level's [px] */
     int labels;       /* label the levels along the lines (1) or not (0) */
 } ds_contour_lines_style;
 
-/* Dark grey, 0.9 px, bold 2.2 px, labelled. */
+/* Opaque dark grey, 1 px, bold 2.2 px, labelled. */
 ds_contour_lines_style ds_contour_lines_style_default(void);
 
 /* Contour lines of the panel's heatmap field at the n given levels

@@ -424,6 +424,8 @@ struct ds_panel {
     int nle, cap_le;
     float left, right, top, bottom; /* margins [px] */
     float ytick_w, ctick_w;
+    int legend_row;     /* a heatmap's legend has a row of its own under the title */
+    float header_extra; /* how much higher than usual the title sits (row alignment) */
 };
 
 struct ds_figure {
@@ -692,7 +694,7 @@ void ds_panel_heatmap_labels(ds_panel *p, const char *failed, const char *unsett
 }
 
 ds_contour_lines_style ds_contour_lines_style_default(void) {
-    ds_contour_lines_style s = {ds_rgb_hex(0x1a1a1a, 0.9f), 0.9f, 2.2f, 1};
+    ds_contour_lines_style s = {ds_rgb_hex(0x262626, 1), 1.0f, 2.2f, 1};
     return s;
 }
 
@@ -981,7 +983,8 @@ static void place_legend(ds_panel *p, float s, float title_right) {
     const ds_plot_rect *a = &p->lay.plot;
     float row_w = legend_row_width(p, s);
     float row_h = LEGEND_FONT * s * 1.2f;
-    int above_ok = header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w;
+    int above_ok = p->legend_row ||
+                   (header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w);
     ds_plot_rect above = {a->x + a->w - row_w, a->y - GAP * s - row_h, row_w, row_h};
     float bw, bh;
     legend_box_size(p, s, &bw, &bh);
@@ -1089,6 +1092,7 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
             p->right = fmaxf(p->right, 0.5f * widest_tick_label(&xt, tick_f) + 3.0f * s);
         }
         memset(&p->lay.cticks, 0, sizeof p->lay.cticks);
+        p->legend_row = 0;
         if (has_field(p)) { /* the colour bar, its ticks and label take the right margin */
             const ds_colormap *m = &p->heat->map;
             axis_ticks(m->log, m->lo, m->hi, est_h, 2.6f * tick_f, &p->lay.cticks);
@@ -1096,6 +1100,18 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
             const float bar = (BAR_GAP + BAR_W + 0.8f * TICK_LEN + GAP + 4.0f) * s + p->ctick_w +
                               (p->heat->bar_label ? GAP * s + label_f * 1.15f : 0);
             p->right = fmaxf(p->right, bar);
+            /* a legend over the cells would hide data: if it cannot share
+             * the title's row, it gets a row of its own under it */
+            build_legend(p, LEGEND_FONT * s);
+            const float title_w = (p->letter ? text_w(p->letter, title_f) + 0.4f * title_f : 0) +
+                                  text_w(p->title, title_f);
+            const float est_w = cell_w - p->left - p->right;
+            if (p->nle > 0 && header_needed(p) &&
+                (p->legend == DS_LEGEND_AUTO || p->legend == DS_LEGEND_ABOVE) &&
+                title_w + 20.0f * s + legend_row_width(p, s) > est_w) {
+                p->legend_row = 1;
+                p->top += LEGEND_FONT * s * 1.2f + GAP * s;
+            }
         }
     }
     /* pass 2: align plot areas along rows and columns */
@@ -1114,6 +1130,8 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
                 bot = fmaxf(bot, q->bottom);
             }
         }
+        /* titles of a row line up at the top of its header */
+        p->header_extra = header_needed(p) ? top_m - (title_f * 1.35f + GAP * s) : 0;
         float cx = PAD * s + cell_w * (float)c, cy = top + cell_h * (float)r;
         ds_plot_rect *a = &p->lay.plot;
         a->x = floorf(cx + left);
@@ -1170,12 +1188,53 @@ static float snap_up(float y) { return ceilf(y / BLOCK) * BLOCK; }
  * per pixel), the bench figure took ~0.5 ms (7 %) longer. */
 enum { PIECE = 1024 };
 
+/* Images (heatmap cells, colour bars) go through a few textures in turn,
+ * so uploading one never waits for a draw still reading another. */
+enum { IMAGE_TEXTURES = 4 };
+
 struct ds_plot_gpu {
     GLuint program, vao, vbo, ubo;
     GLint u_target, u_x0, u_height, u_hw, u_color;
     float quads[12 * (PIECE / CHUNK)]; /* one piece's: 12 floats (two triangles) per chunk */
     float spans[4 * PIECE];            /* one piece's columns, as the buffer holds them */
+    GLuint image_program, image_vao, image_vbo, tex[IMAGE_TEXTURES];
+    GLint iu_target, iu_origin, iu_height, iu_image;
+    int next_tex;
+    unsigned char *scratch; /* CPU images and their tables, grown and reused */
+    size_t cap_scratch;
 };
+
+/* The image program, its quad's buffers and textures. */
+static int image_gpu_create(ds_plot_gpu *g, ds_error *err) {
+    int rc = ds_shader_program("plot_image.vert", "plot_image.frag", &g->image_program, err);
+    if (rc != DS_OK) return rc;
+    const GLuint pr = g->image_program;
+    g->iu_target = glGetUniformLocation(pr, "u_target");
+    g->iu_origin = glGetUniformLocation(pr, "u_origin");
+    g->iu_height = glGetUniformLocation(pr, "u_height");
+    g->iu_image = glGetUniformLocation(pr, "u_image");
+    glGenVertexArrays(1, &g->image_vao);
+    glGenBuffers(1, &g->image_vbo);
+    glBindVertexArray(g->image_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), (const void *)0);
+    glBindVertexArray(0);
+    glGenTextures(IMAGE_TEXTURES, g->tex);
+    for (int k = 0; k < IMAGE_TEXTURES; k++) {
+        glBindTexture(GL_TEXTURE_2D, g->tex[k]);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR || g->iu_origin < 0 || g->iu_image < 0)
+        return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the image program: %s",
+                            e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
+    return DS_OK;
+}
 
 int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
     *out = NULL;
@@ -1208,6 +1267,11 @@ int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
         return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the series program: %s",
                             e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
     }
+    rc = image_gpu_create(g, err);
+    if (rc != DS_OK) {
+        ds_plot_gpu_free(g);
+        return rc;
+    }
     *out = g;
     return DS_OK;
 }
@@ -1218,7 +1282,49 @@ void ds_plot_gpu_free(ds_plot_gpu *g) {
     if (g->vbo) glDeleteBuffers(1, &g->vbo);
     if (g->ubo) glDeleteBuffers(1, &g->ubo);
     ds_shader_delete(g->program);
+    if (g->image_vao) glDeleteVertexArrays(1, &g->image_vao);
+    if (g->image_vbo) glDeleteBuffers(1, &g->image_vbo);
+    if (g->tex[0]) glDeleteTextures(IMAGE_TEXTURES, g->tex);
+    ds_shader_delete(g->image_program);
+    free(g->scratch);
     free(g);
+}
+
+/* At least `bytes` of scratch memory (its contents are not kept). */
+static void *scratch(ds_plot_gpu *g, size_t bytes) {
+    if (bytes <= g->cap_scratch) return g->scratch;
+    free(g->scratch);
+    g->scratch = malloc(bytes);
+    g->cap_scratch = g->scratch ? bytes : 0;
+    return g->scratch;
+}
+
+/* Draws a premultiplied RGBA image (rows top-down) with its top-left
+ * corner on pixel (x, y) of the bound target, one texel per pixel. */
+static void draw_image(ds_plot_gpu *g, const unsigned char *rgba, int w, int h, int x, int y,
+                       int target_w, int target_h) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, g->tex[g->next_tex]);
+    g->next_tex = (g->next_tex + 1) % IMAGE_TEXTURES;
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    glUseProgram(g->image_program);
+    glUniform2f(g->iu_target, (float)target_w, (float)target_h);
+    glUniform2f(g->iu_origin, (float)x, (float)y);
+    glUniform1f(g->iu_height, (float)target_h);
+    glUniform1i(g->iu_image, 0);
+    const float x0 = (float)x, y0 = (float)y, x1 = (float)(x + w), y1 = (float)(y + h);
+    const float v[12] = {x0, y0, x1, y0, x0, y1, x0, y1, x1, y0, x1, y1};
+    glBindVertexArray(g->image_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)sizeof v, v, GL_STREAM_DRAW);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 /* An empty span: its distance to any pixel is huge, with no test in the
@@ -1444,9 +1550,458 @@ static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, flo
     }
 }
 
+/* ---- heatmaps ------------------------------------------------------------ */
+
+/* Hatching of failed cells: lines at 45 degrees ("/"), HATCH px apart and
+ * HATCH_W px wide at scale 1, continuous across neighbouring cells. */
+static const float HATCH = 6.0f, HATCH_W = 1.0f;
+#define HATCH_INK 0x505050u
+#define UNSETTLED_INK 0x1a1a1au
+static const float CONTOUR_FONT = 11.0f;
+
+static unsigned char byte_of(float x) {
+    if (!(x > 0.0f)) return 0;
+    if (x >= 1.0f) return 255;
+    return (unsigned char)(x * 255.0f + 0.5f);
+}
+
+/* A colour as premultiplied RGBA8 bytes. */
+static void pack_rgba(ds_rgba c, unsigned char *out) {
+    const float a = c.a < 0 ? 0 : c.a > 1 ? 1 : c.a;
+    out[0] = byte_of(c.r * a);
+    out[1] = byte_of(c.g * a);
+    out[2] = byte_of(c.b * a);
+    out[3] = byte_of(a);
+}
+
+/* The cell holding axis coordinate u between monotone edges e[0..n], or -1. */
+static int cell_of(const double *e, int n, double u) {
+    const int up = e[n] > e[0];
+    if (!(up ? u >= e[0] && u < e[n] : u <= e[0] && u > e[n])) return -1; /* NaN: outside */
+    int lo = 0, hi = n; /* e[lo] <= u < e[hi], or the mirror image */
+    while (hi - lo > 1) {
+        const int mid = (lo + hi) / 2;
+        if (up ? e[mid] <= u : e[mid] >= u)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Coverage of the hatch lines at pixel centre (x, y) (figure pixels). */
+static float hatch_cover(float x, float y, float spacing, float half_width) {
+    const float period = spacing * 1.41421356f; /* along x + y */
+    const float q = fmodf(x + y, period);
+    const float d = fminf(q, period - q) * 0.70710678f;
+    const float cov = half_width + 0.5f - d;
+    return cov < 0 ? 0 : cov > 1 ? 1 : cov;
+}
+
+/* The cells as an image of the plot area, failed ones hatched, and the
+ * colour bar's gradient; both drawn as textures, one texel a pixel. */
+static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float ox, float oy,
+                        int tw, int th, ds_error *err) {
+    const heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    const ds_plot_rect *a = &p->lay.plot, *bar = &p->lay.colorbar;
+    const ds_transform *t = &p->lay.to_px;
+    const float s = p->fig->scale;
+    const int w = (int)a->w, hh = (int)a->h, nx = f->nx, ny = f->ny;
+    const int bw = (int)bar->w, bh = (int)bar->h;
+    const size_t n_cells = (size_t)nx * (size_t)ny;
+    const size_t img_bytes = 4 * (size_t)w * (size_t)hh, bar_bytes = 4 * (size_t)bw * (size_t)bh;
+    unsigned char *img = scratch(g, img_bytes + bar_bytes + sizeof(int) * (size_t)(w + hh) +
+                                        4 * n_cells);
+    if (!img) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a heatmap");
+    unsigned char *bar_img = img + img_bytes;
+    int *col = (int *)(void *)(bar_img + bar_bytes), *row = col + w;
+    unsigned char *cell = (unsigned char *)(row + hh);
+    for (int k = 0; k < w; k++)
+        col[k] = cell_of(h->ex, nx, ((double)a->x + k + 0.5 - t->tx) / t->sx);
+    for (int k = 0; k < hh; k++)
+        row[k] = cell_of(h->ey, ny, ((double)a->y + k + 0.5 - t->ty) / t->sy);
+    for (size_t k = 0; k < n_cells; k++) pack_rgba(ds_colormap_color(&h->map, f->z[k]), cell + 4 * k);
+    unsigned char ink[4];
+    pack_rgba(ds_rgb_hex(HATCH_INK, 1), ink);
+    const float spacing = HATCH * s, half_width = 0.5f * HATCH_W * s;
+    for (int r = 0; r < hh; r++) {
+        unsigned char *dst = img + 4 * (size_t)r * (size_t)w;
+        const int j = row[r];
+        if (j < 0) {
+            memset(dst, 0, 4 * (size_t)w);
+            continue;
+        }
+        const unsigned char *crow = cell + 4 * (size_t)j * (size_t)nx;
+        const unsigned char *srow = f->status ? f->status + (size_t)j * (size_t)nx : NULL;
+        for (int k = 0; k < w; k++) {
+            const int i = col[k];
+            unsigned char *px = dst + 4 * k;
+            if (i < 0) {
+                memset(px, 0, 4);
+                continue;
+            }
+            memcpy(px, crow + 4 * i, 4);
+            if (!srow || srow[i] != DS_CELL_FAILED) continue;
+            const float cov = hatch_cover(a->x + (float)k + 0.5f, a->y + (float)r + 0.5f, spacing,
+                                          half_width);
+            for (int ch = 0; ch < 4; ch++)
+                px[ch] = (unsigned char)((float)ink[ch] * cov + (float)px[ch] * (1 - cov) + 0.5f);
+        }
+    }
+    /* the bar, top row the high end */
+    for (int r = 0; r < bh; r++) {
+        const double q = 1.0 - ((double)r + 0.5) / bh;
+        unsigned char rgba[4];
+        pack_rgba(ds_colormap_color(&h->map, ds_colormap_bar_value(&h->map, q)), rgba);
+        for (int k = 0; k < bw; k++) memcpy(bar_img + 4 * ((size_t)r * (size_t)bw + (size_t)k), rgba, 4);
+    }
+    int rc = ds_canvas_flush(c, err);
+    if (rc != DS_OK) return rc;
+    draw_image(g, img, w, hh, (int)lroundf(a->x + ox), (int)lroundf(a->y + oy), tw, th);
+    if (bw > 0 && bh > 0)
+        draw_image(g, bar_img, bw, bh, (int)lroundf(bar->x + ox), (int)lroundf(bar->y + oy), tw, th);
+    return DS_OK;
+}
+
+/* A not-settled mark: a dark dot on a white rim, sized to its cell. */
+static void unsettled_dot(ds_canvas *c, float x, float y, float r, float s) {
+    ds_canvas_fill_circle(c, x, y, r + 0.9f * s, ds_rgb_hex(0xffffff, 1));
+    ds_canvas_fill_circle(c, x, y, r, ds_rgb_hex(UNSETTLED_INK, 1));
+}
+
+static void draw_unsettled(ds_canvas *c, const ds_panel *p, const double *xs, const double *ys) {
+    const heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    if (!h->has_unsettled) return;
+    const float s = p->fig->scale;
+    const double kx = fabs(p->lay.to_px.sx), ky = fabs(p->lay.to_px.sy);
+    for (int j = 0; j < f->ny; j++)
+        for (int i = 0; i < f->nx; i++) {
+            if (f->status[(size_t)j * (size_t)f->nx + (size_t)i] != DS_CELL_UNSETTLED) continue;
+            const double cw = fabs(h->ex[i + 1] - h->ex[i]) * kx;
+            const double ch = fabs(h->ey[j + 1] - h->ey[j]) * ky;
+            float r = (float)(0.2 * fmin(cw, ch));
+            r = fminf(fmaxf(r, 1.2f * s), 2.6f * s);
+            unsettled_dot(c, (float)xs[i], (float)ys[j], r, s);
+        }
+}
+
+/* A level's label: the shortest exact decimal, or m\times10^{e}. */
+static void level_label(double v, char *buf, size_t size) {
+    const double a = fabs(v);
+    if (v == 0) {
+        snprintf(buf, size, "0");
+        return;
+    }
+    if (a >= 1e5 || a < 1e-3) {
+        const int e = (int)floor(log10(a) + 1e-12);
+        const double m = v / pow10i(e);
+        int d = 0;
+        while (d < 4 && fabs(strtod((snprintf(buf, size, "%.*f", d, m), buf), NULL) - m) > 1e-9 * fabs(m)) d++;
+        char mant[16];
+        snprintf(mant, sizeof mant, "%.*f", d, m);
+        if (strcmp(mant, "1") == 0)
+            snprintf(buf, size, "10^{%d}", e);
+        else
+            snprintf(buf, size, "%.15s\\times10^{%d}", mant, e);
+        return;
+    }
+    for (int d = 0; d <= 6; d++) {
+        snprintf(buf, size, "%.*f", d, v);
+        if (fabs(strtod(buf, NULL) - v) <= 1e-9 * a) return;
+    }
+}
+
+/* An oriented box (a label or an obstacle), for keeping labels apart. */
+typedef struct obox {
+    double x, y, ux, uy, hl, hh; /* centre, unit axis, half length along it, half height */
+} obox;
+
+static int boxes_overlap(const obox *a, const obox *b) {
+    const double dx = b->x - a->x, dy = b->y - a->y;
+    const double axes[4][2] = {{a->ux, a->uy}, {-a->uy, a->ux}, {b->ux, b->uy}, {-b->uy, b->ux}};
+    for (int k = 0; k < 4; k++) {
+        const double kx = axes[k][0], ky = axes[k][1];
+        const double ra = a->hl * fabs(a->ux * kx + a->uy * ky) + a->hh * fabs(-a->uy * kx + a->ux * ky);
+        const double rb = b->hl * fabs(b->ux * kx + b->uy * ky) + b->hh * fabs(-b->uy * kx + b->ux * ky);
+        if (fabs(dx * kx + dy * ky) > ra + rb) return 0;
+    }
+    return 1;
+}
+
+enum { MAX_BOXES = 320, MAX_LABELS = 64, LABELS_PER_LINE = 3 };
+
+typedef struct pending_label {
+    float x, y, angle;
+    char text[40];
+} pending_label;
+
+static int in_gap(const double (*gap)[2], int n, double s) {
+    for (int k = 0; k < n; k++)
+        if (s > gap[k][0] && s < gap[k][1]) return 1;
+    return 0;
+}
+
+/* A polyline drawn except over the arc-length intervals `gap` (where its
+ * labels sit); buf holds cap points. */
+static void stroke_with_gaps(ds_canvas *c, const double *p, int n, const double (*gap)[2], int ng,
+                             const ds_line_style *ls, float *buf, int cap) {
+    int m = 0;
+    double s = 0;
+    for (int k = 0; k + 1 < n; k++) {
+        const double *a = p + 2 * k, *b = a + 2;
+        const double len = hypot(b[0] - a[0], b[1] - a[1]);
+        double cuts[2 + 2 * 2 * LABELS_PER_LINE];
+        int nc = 0;
+        cuts[nc++] = 0;
+        for (int q = 0; q < ng; q++)
+            for (int e = 0; e < 2; e++)
+                if (gap[q][e] > s && gap[q][e] < s + len) cuts[nc++] = (gap[q][e] - s) / len;
+        cuts[nc++] = 1;
+        for (int i = 1; i < nc; i++) /* insertion sort: a handful */
+            for (int j = i; j > 0 && cuts[j] < cuts[j - 1]; j--) {
+                const double tmp = cuts[j];
+                cuts[j] = cuts[j - 1];
+                cuts[j - 1] = tmp;
+            }
+        for (int q = 0; q + 1 < nc; q++) {
+            const double t0 = cuts[q], t1 = cuts[q + 1];
+            if (t1 < t0 || (t1 == t0 && len > 0)) continue;
+            if (in_gap(gap, ng, s + 0.5 * (t0 + t1) * len)) {
+                if (m >= 2) ds_canvas_polyline(c, buf, m, ls);
+                m = 0;
+                continue;
+            }
+            if (m + 2 > cap) { /* full: draw, keep the last point */
+                ds_canvas_polyline(c, buf, m, ls);
+                buf[0] = buf[2 * m - 2];
+                buf[1] = buf[2 * m - 1];
+                m = 1;
+            }
+            if (m == 0) {
+                buf[0] = (float)(a[0] + t0 * (b[0] - a[0]));
+                buf[1] = (float)(a[1] + t0 * (b[1] - a[1]));
+                m = 1;
+            }
+            buf[2 * m] = (float)(a[0] + t1 * (b[0] - a[0]));
+            buf[2 * m + 1] = (float)(a[1] + t1 * (b[1] - a[1]));
+            m++;
+        }
+        s += len;
+    }
+    if (m >= 2) ds_canvas_polyline(c, buf, m, ls);
+}
+
+/* A legend inside the plot, markers of marker-only series and not-settled
+ * dots: labels keep clear of them (as many as fit in max). */
+static int obstacles(const ds_panel *p, float ox, float oy, obox *box, int max) {
+    const float s = p->fig->scale;
+    int n = 0;
+    const ds_plot_rect *l = &p->lay.legend;
+    if (l->w > 0 && p->legend_used != DS_LEGEND_ABOVE && n < max)
+        box[n++] = (obox){(double)(l->x + 0.5f * l->w + ox), (double)(l->y + 0.5f * l->h + oy), 1,
+                          0, (double)(0.5f * l->w + 2 * s), (double)(0.5f * l->h + 2 * s)};
+    for (int k = 0; k < p->ns; k++) {
+        const series *se = &p->s[k];
+        if (se->st.line != DS_PLOT_NO_LINE || se->st.marker < 0) continue;
+        const char *px = (const char *)se->d.x, *py = (const char *)se->d.y;
+        for (size_t i = 0; i < se->d.n && n < max; i++) {
+            double x, y;
+            memcpy(&x, px + i * se->d.stride, sizeof x);
+            memcpy(&y, py + i * se->d.stride, sizeof y);
+            const double X = map_x(p, x * se->d.x_scale) + (double)ox;
+            const double Y = map_y(p, y * se->d.y_scale) + (double)oy;
+            if (!isfinite(X) || !isfinite(Y)) continue;
+            const double r = (double)((0.5f * (se->st.marker_size + 4.0f) + 2.0f) * s);
+            box[n++] = (obox){X, Y, 1, 0, r, r};
+        }
+    }
+    const heatmap *h = p->heat;
+    for (int j = 0; h->has_unsettled && j < h->f.ny; j++)
+        for (int i = 0; i < h->f.nx && n < max; i++)
+            if (h->f.status[(size_t)j * (size_t)h->f.nx + (size_t)i] == DS_CELL_UNSETTLED) {
+                const double X = map_x(p, h->f.x[i]) + (double)ox;
+                const double Y = map_y(p, h->f.y[j]) + (double)oy;
+                const double r = (double)(3.5f * s);
+                box[n++] = (obox){X, Y, 1, 0, r, r};
+            }
+    return n;
+}
+
+/* Contour lines (with gaps for their labels), not-settled dots, then the
+ * labels on their halos.  ct: the tracing workspace; buf: cap points. */
+static int draw_heat_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy,
+                              ds_contour *ct, float *buf, int cap, ds_error *err) {
+    const heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    const float s = p->fig->scale;
+    const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
+    double *xs = malloc(sizeof(double) * (size_t)(f->nx + f->ny));
+    obox *box = malloc(sizeof(obox) * MAX_BOXES);
+    pending_label *lab = malloc(sizeof(pending_label) * MAX_LABELS);
+    if (!xs || !box || !lab) {
+        free(xs);
+        free(box);
+        free(lab);
+        return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for contour lines");
+    }
+    double *ys = xs + f->nx;
+    for (int i = 0; i < f->nx; i++) xs[i] = map_x(p, f->x[i]) + (double)ox;
+    for (int j = 0; j < f->ny; j++) ys[j] = map_y(p, f->y[j]) + (double)oy;
+    int nb = obstacles(p, ox, oy, box, MAX_BOXES / 2), nl = 0, rc = DS_OK;
+    ds_canvas_push_clip(c, a.x, a.y, a.w, a.h);
+    /* the levels: the bold one first, so its label has the first pick */
+    const ds_ticks *bt = &p->lay.cticks;
+    int bold_extra = 0;
+    const double bold = h->bold;
+    const int own = h->n_levels > 0;
+    const int n_given = own ? h->n_levels : bt->count;
+    if (isfinite(bold)) {
+        bold_extra = 1;
+        for (int k = 0; k < n_given; k++) {
+            const double v = own ? h->levels[k] : ds_plot_tick_value(bt, k);
+            if (fabs(v - bold) <= 1e-12 * fmax(1, fabs(bold))) bold_extra = 0;
+        }
+    }
+    if (h->contours && f->nx >= 2 && f->ny >= 2) {
+        const double *given = own ? h->levels : NULL;
+        const int total = n_given + (isfinite(bold) ? 1 : 0);
+        for (int pass = 0; pass < total && rc == DS_OK; pass++) {
+            double level;
+            char text[40];
+            int is_bold;
+            if (pass == 0 && isfinite(bold)) {
+                level = bold;
+                is_bold = 1;
+                level_label(level, text, sizeof text);
+                for (int k = 0; !own && !bold_extra && k < bt->count; k++)
+                    if (fabs(ds_plot_tick_value(bt, k) - bold) <= 1e-12 * fmax(1, fabs(bold)))
+                        ds_plot_tick_label(bt, k, text, sizeof text);
+            } else {
+                const int k = pass - (isfinite(bold) ? 1 : 0);
+                level = given ? given[k] : ds_plot_tick_value(bt, k);
+                if (isfinite(bold) && fabs(level - bold) <= 1e-12 * fmax(1, fabs(bold))) continue;
+                is_bold = 0;
+                if (given)
+                    level_label(level, text, sizeof text);
+                else
+                    ds_plot_tick_label(bt, k, text, sizeof text);
+            }
+            rc = ds_contour_trace(ct, xs, f->nx, ys, f->ny, f->z, level, err);
+            if (rc != DS_OK) break;
+            const ds_contour_lines_style *cs = &h->cst;
+            const ds_line_style ls =
+                ds_line_solid((is_bold ? cs->bold_width : cs->width) * s, cs->color);
+            const float font = CONTOUR_FONT * s, pad = 3.0f * s;
+            const double len = (double)(text_w(text, font) + 2 * pad);
+            const double half_h = (double)(0.35f * font + pad), inset = half_h + (double)(2.0f * s);
+            const double keep[4] = {(double)a.x + inset, (double)a.y + inset,
+                                    (double)(a.x + a.w) - inset, (double)(a.y + a.h) - inset};
+            for (int l = 0; l < ct->n_lines; l++) {
+                const double *pts;
+                const int n = ds_contour_line(ct, l, &pts);
+                double gap[2 * LABELS_PER_LINE][2];
+                int ng = 0;
+                double loop = 0; /* a closed line's length: gaps may wrap past its start */
+                for (int v = 0; ct->closed[l] && v + 1 < n; v++)
+                    loop += hypot(pts[2 * v + 2] - pts[2 * v], pts[2 * v + 3] - pts[2 * v + 1]);
+                if (cs->labels && nl < MAX_LABELS) {
+                    ds_contour_label cand[LABELS_PER_LINE];
+                    const double spacing = fmax(6 * len, 0.6 * (double)fmax(a.w, a.h));
+                    const int nc = ds_contour_label_anchors(ct, l, len, (double)(0.22f * font), keep, spacing,
+                                                            cand, LABELS_PER_LINE);
+                    for (int k = 0; k < nc && nl < MAX_LABELS && nb < MAX_BOXES; k++) {
+                        const obox q = {cand[k].x, cand[k].y, cand[k].ux, cand[k].uy, 0.5 * len, half_h};
+                        int clash = 0;
+                        for (int b = 0; b < nb && !clash; b++) clash = boxes_overlap(&q, &box[b]);
+                        if (clash) continue;
+                        box[nb++] = q;
+                        /* upright, and a steep line's label reads upward, as
+                         * a y label does ("6" and "9" stay apart) */
+                        float angle = (float)atan2(-cand[k].uy, cand[k].ux);
+                        if (angle > 1.5707964f + 0.35f) angle -= 3.1415927f;
+                        if (angle <= -1.5707964f + 0.35f) angle += 3.1415927f;
+                        lab[nl] = (pending_label){(float)cand[k].x, (float)cand[k].y, angle, {0}};
+                        memcpy(lab[nl].text, text, sizeof text);
+                        nl++;
+                        /* the line stops a little inside the label's box */
+                        const double g0 = cand[k].s0 + (double)(0.3f * pad);
+                        const double g1 = cand[k].s1 - (double)(0.3f * pad);
+                        if (ct->closed[l] && g1 > loop) { /* wraps past the first vertex */
+                            gap[ng][0] = g0;
+                            gap[ng++][1] = loop + 1;
+                            gap[ng][0] = -1;
+                            gap[ng++][1] = g1 - loop;
+                        } else {
+                            gap[ng][0] = g0;
+                            gap[ng++][1] = g1;
+                        }
+                    }
+                }
+                stroke_with_gaps(c, pts, n, (const double(*)[2])gap, ng, &ls, buf, cap);
+            }
+        }
+    }
+    draw_unsettled(c, p, xs, ys);
+    ds_canvas_pop_clip(c);
+    for (int k = 0; k < nl; k++) {
+        const ds_text_style ts = {CONTOUR_FONT * s, DS_ALIGN_CENTER, DS_VALIGN_MIDDLE, lab[k].angle};
+        ds_canvas_text_halo(c, lab[k].text, lab[k].x, lab[k].y, &ts, h->cst.color,
+                            ds_rgb_hex(0xffffff, 0.8f), 1.6f * s);
+    }
+    free(xs);
+    free(box);
+    free(lab);
+    return rc;
+}
+
+/* The colour bar's frame, ticks, tick labels and label. */
+static void draw_colorbar_axes(ds_canvas *c, const ds_panel *p, float ox, float oy) {
+    const ds_plot_rect b = {p->lay.colorbar.x + ox, p->lay.colorbar.y + oy, p->lay.colorbar.w,
+                            p->lay.colorbar.h};
+    if (!(b.w > 0)) return;
+    const float s = p->fig->scale, tick_f = TICK_FONT * s, tl = 0.8f * TICK_LEN * s;
+    const float gw = fmaxf(1.0f, roundf(s));
+    const ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1);
+    const ds_colormap *m = &p->heat->map;
+    ds_canvas_stroke_rect(c, b.x, b.y, b.w, b.h, gw, frame);
+    const ds_text_style ts = {tick_f, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0};
+    char buf[64];
+    for (int i = 0; i < p->lay.cticks.count; i++) {
+        const double q = ds_colormap_bar_position(m, ds_plot_tick_value(&p->lay.cticks, i));
+        if (!isfinite(q)) continue;
+        const float y = floorf(b.y + 0.5f + (float)(1 - q) * (b.h - 1));
+        ds_canvas_fill_rect(c, b.x + b.w, y, tl, gw, frame);
+        ds_plot_tick_label(&p->lay.cticks, i, buf, sizeof buf);
+        ds_canvas_text(c, buf, b.x + b.w + tl + GAP * s, y + 0.5f * gw, &ts, ink);
+    }
+    if (p->heat->bar_label) {
+        const ds_text_style ls = {LABEL_FONT * s, DS_ALIGN_CENTER, DS_VALIGN_TOP, 1.5707963f};
+        const float x = b.x + b.w + tl + GAP * s + p->ctick_w + GAP * s;
+        ds_canvas_text(c, p->heat->bar_label, x, b.y + 0.5f * b.h, &ls, ink);
+    }
+}
+
 static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e, float x,
                           float y, float s) {
     float len = LEGEND_SAMPLE * s;
+    if (e->kind == LEGEND_FAILED) { /* a hatched swatch, as on the map */
+        const float hh = 0.45f * LEGEND_FONT * s, x1 = x + len, y0 = y - hh, y1 = y + hh;
+        ds_canvas_fill_rect(c, x, y0, len, 2 * hh, p->heat->map.nodata);
+        ds_canvas_push_clip(c, x, y0, len, 2 * hh);
+        const ds_line_style ls = ds_line_solid(HATCH_W * s, ds_rgb_hex(HATCH_INK, 1));
+        const float step = HATCH * s * 1.41421356f;
+        for (float k = floorf((x + y0) / step) * step; k < x1 + y1 + step; k += step)
+            ds_canvas_line(c, k - y1 - 1, y1 + 1, k - y0 + 1, y0 - 1, &ls);
+        ds_canvas_pop_clip(c);
+        ds_canvas_stroke_rect(c, x, y0, len, 2 * hh, 1.0f, ds_rgb_hex(LEGEND_EDGE, 1));
+        return;
+    }
+    if (e->kind == LEGEND_UNSETTLED) {
+        unsettled_dot(c, x + 0.5f * len, y, 2.4f * s, s);
+        return;
+    }
     if (e->kind == 2) {
         float hh = 0.45f * LEGEND_FONT * s;
         ds_rgba col = p->sh[e->index].color;
@@ -1464,8 +2019,13 @@ static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e
 }
 
 static const char *entry_label(const ds_panel *p, const legend_entry *e) {
-    return e->kind == 0 ? p->s[e->index].label : e->kind == 1 ? p->h[e->index].label
-                                                              : p->sh[e->index].label;
+    switch (e->kind) {
+    case LEGEND_SERIES: return p->s[e->index].label;
+    case LEGEND_HLINE: return p->h[e->index].label;
+    case LEGEND_SHADE: return p->sh[e->index].label;
+    case LEGEND_FAILED: return failed_label(p->heat);
+    default: return unsettled_label(p->heat);
+    }
 }
 
 static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
@@ -1601,7 +2161,7 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
     }
     float title_f = TITLE_FONT * s, x = a.x;
     ds_text_style hs = {title_f, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0};
-    float base = a.y - GAP * s - 0.3f * title_f;
+    float base = a.y - GAP * s - 0.3f * title_f - p->header_extra;
     if (p->letter) {
         ds_canvas_text(c, p->letter, x, base, &hs, ink);
         x += text_w(p->letter, title_f) + 0.4f * title_f;
@@ -1656,10 +2216,16 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     float *intervals = buf + 2 * SPARSE_BUF, *cov = intervals + 2 * most_shades;
     ds_canvas_set_transform(c, ds_transform_identity());
     rc = ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
+    ds_contour ct;
+    ds_contour_init(&ct);
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
         ds_panel *p = &f->p[i];
         draw_shades(c, p, ox, oy, intervals, cov);
         draw_axes(c, p, ox, oy, 1);
+        if (has_field(p)) { /* under the series: operating points stay on top */
+            rc = draw_heatmap(g, c, p, ox, oy, tw, th, err);
+            if (rc == DS_OK) rc = draw_heat_overlays(c, p, ox, oy, &ct, buf, SPARSE_BUF, err);
+        }
         const ds_plot_rect *a = &p->lay.plot;
         for (int k = 0; k < p->ns && rc == DS_OK; k++) {
             const series *s = &p->s[k];
@@ -1676,9 +2242,11 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
             }
         }
     }
+    ds_contour_free(&ct);
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
         draw_overlays(c, &f->p[i], ox, oy, buf);
         draw_axes(c, &f->p[i], ox, oy, 0);
+        if (has_field(&f->p[i])) draw_colorbar_axes(c, &f->p[i], ox, oy);
         draw_legend(c, &f->p[i], ox, oy);
     }
     if (rc == DS_OK && f->title) {
