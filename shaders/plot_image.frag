@@ -1,13 +1,12 @@
 #version 330 core
-// ds_plot images: texel (x, y) of a premultiplied RGBA image, rows top-down,
-// lands on pixel (origin.x + x, origin.y + y) exactly (no filtering).
+// ds_plot images: a premultiplied RGBA texture, rows bottom-up, sampled at
+// texel centres (nearest): the plainest textured quad, which llvmpipe
+// draws on its fast path for copies.
 uniform sampler2D u_image;
-uniform vec2 u_origin;   // the image's top-left pixel, top-down [px]
-uniform float u_height;  // framebuffer height [px]
 
+in vec2 v_uv;
 out vec4 o_color;  // premultiplied
 
 void main() {
-    ivec2 p = ivec2(int(gl_FragCoord.x - u_origin.x), int(u_height - gl_FragCoord.y - u_origin.y));
-    o_color = texelFetch(u_image, p, 0);
+    o_color = texture(u_image, v_uv);
 }

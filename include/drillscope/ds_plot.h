@@ -330,6 +330,12 @@ int ds_plot_renderer_write_png(ds_plot_renderer *r, ds_figure *f, const char *pa
  * readback, PNG write and total per figure, and PNG encode alone.  Keeps
  * the last figure as $TMPDIR/drillscope-bench-plot.png (or /tmp). */
 int ds_bench_plot(FILE *out, ds_error *err);
+/* `drillscope bench`: a 1280x720 figure of two 100 x 50 heatmaps (failed
+ * and not-settled cells, colour bars, markers) drawn with axes only, with
+ * the heatmaps and with labelled contours too; prints the medians of
+ * layout + render + readback and the cost per panel of cells and of
+ * contours. */
+int ds_bench_heatmap(FILE *out, ds_error *err);
 
 #ifdef __cplusplus
 }

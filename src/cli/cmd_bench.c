@@ -47,7 +47,8 @@ static void help(void) {
            "limit cycles and on their nominal solutions (where no switch occurs), the wall\n"
            "time of every scenario in CONFIG (default configs/paper.ini), how far the\n"
            "averages of ast_50 move when the step is halved, and the rendering figures (PNG\n"
-           "encode, canvas figure).  Timings are the best of several runs on one core.\n");
+           "encode, canvas figure, heatmaps with contours).  Timings are the best of several\n"
+           "runs on one core.\n");
 }
 
 int ds_cmd_bench(int argc, char **argv) {
@@ -117,7 +118,7 @@ int ds_cmd_bench(int argc, char **argv) {
     if (render) {
         printf("rendering\n");
         if (ds_bench_render_base(stdout, &err) != DS_OK || ds_bench_plot(stdout, &err) != DS_OK ||
-            ds_bench_animation(stdout, &err) != DS_OK) {
+            ds_bench_heatmap(stdout, &err) != DS_OK || ds_bench_animation(stdout, &err) != DS_OK) {
             fprintf(stderr, "bench: %s\n", err.message);
             return ds_cli_exit_code(err.code);
         }

@@ -15,6 +15,7 @@ void ds_contour_free(ds_contour *c) {
     free(c->closed);
     free(c->next);
     free(c->mark);
+    free(c->touched);
     ds_contour_init(c);
 }
 
@@ -161,16 +162,20 @@ int ds_contour_trace(ds_contour *c, const double *x, int nx, const double *y, in
     if (!isfinite(level)) return DS_OK;
     const grid g = {x, y, z, nx, ny, (nx - 1) * ny, level};
     const size_t edges = (size_t)g.nh + (size_t)nx * (size_t)(ny - 1);
+    /* next[] is -1 and mark[] 0 on every edge between calls: a call clears
+     * only the edges it touched, so its cost follows the lines, not the grid */
     if (edges > c->cap_edges) {
-        int *n = realloc(c->next, sizeof(int) * edges);
-        if (n) c->next = n;
-        unsigned char *m = n ? realloc(c->mark, edges) : NULL;
-        if (m) c->mark = m;
-        if (!n || !m) return fail_nomem(c, err);
-        c->cap_edges = edges;
+        free(c->next);
+        free(c->mark);
+        free(c->touched);
+        c->next = malloc(sizeof(int) * edges);
+        c->mark = calloc(edges, 1); /* bit 0: has a predecessor; bit 1: visited */
+        c->touched = malloc(sizeof(int) * edges);
+        c->cap_edges = c->next && c->mark && c->touched ? edges : 0;
+        if (!c->cap_edges) return fail_nomem(c, err);
+        for (size_t e = 0; e < edges; e++) c->next[e] = -1;
     }
-    for (size_t e = 0; e < edges; e++) c->next[e] = -1;
-    memset(c->mark, 0, edges); /* bit 0: has a predecessor; bit 1: visited */
+    size_t n_touched = 0; /* edges a segment leaves from, in the order of the cells */
     /* the segments of every cell, each from the edge where the boundary,
      * walked counter-clockwise, goes from above to below ("falling") to one
      * where it goes from below to above ("rising"): above stays on the left */
@@ -197,17 +202,27 @@ int ds_contour_trace(ds_contour *c, const double *x, int nx, const double *y, in
                     for (r = 0; !((!above[r]) && above[(r + 1) & 3]); r++) {}
                 c->next[e[k]] = e[r];
                 c->mark[e[r]] |= 1;
+                c->touched[n_touched++] = e[k];
             }
         }
     }
     /* open lines start where nothing leads in; what is left are loops */
-    for (size_t e = 0; e < edges; e++)
-        if (c->next[e] >= 0 && !(c->mark[e] & 1) && !follow(c, &g, (int)e, 0))
-            return fail_nomem(c, err);
-    for (size_t e = 0; e < edges; e++)
-        if (c->next[e] >= 0 && !(c->mark[e] & 2) && !follow(c, &g, (int)e, 1))
-            return fail_nomem(c, err);
-    return DS_OK;
+    int ok = 1;
+    for (size_t k = 0; k < n_touched && ok; k++) {
+        const int e = c->touched[k];
+        if (!(c->mark[e] & 1)) ok = follow(c, &g, e, 0);
+    }
+    for (size_t k = 0; k < n_touched && ok; k++) {
+        const int e = c->touched[k];
+        if (!(c->mark[e] & 2)) ok = follow(c, &g, e, 1);
+    }
+    for (size_t k = 0; k < n_touched; k++) {
+        const int e = c->touched[k];
+        c->mark[c->next[e]] = 0;
+        c->mark[e] = 0;
+    }
+    for (size_t k = 0; k < n_touched; k++) c->next[c->touched[k]] = -1;
+    return ok ? DS_OK : fail_nomem(c, err);
 }
 
 /* ---- label stretches ------------------------------------------------------- */
@@ -224,7 +239,8 @@ typedef struct walk {
 
 static double seg_len(const walk *w, int k) {
     const double *a = w->p + 2 * (k % w->m), *b = a + 2;
-    return hypot(b[0] - a[0], b[1] - a[1]);
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    return sqrt(dx * dx + dy * dy); /* coordinates are moderate: no need for hypot's care */
 }
 
 /* The point at arc length s >= w->s (moves forward only). */
@@ -255,7 +271,7 @@ static int stretch(walk *w, double a, double length, double tol, const double bo
     walk wb = *w;
     walk_to(&wb, a + length, &bx, &by);
     if (!inside(box, ax, ay) || !inside(box, bx, by)) return 0;
-    const double dx = bx - ax, dy = by - ay, chord = hypot(dx, dy);
+    const double dx = bx - ax, dy = by - ay, chord = sqrt(dx * dx + dy * dy);
     if (!(chord >= 0.8 * length)) return 0;
     const double ux = dx / chord, uy = dy / chord;
     double dev = 0;
@@ -296,8 +312,6 @@ int ds_contour_label_anchors(const ds_contour *c, int l, double length, double t
         double best_score = HUGE_VAL;
         walk w = w0;
         for (double a = 0; a <= last; a += step) {
-            ds_contour_label cand;
-            if (!stretch(&w, a, length, tol, box, &cand)) continue;
             const double mid = a + 0.5 * length;
             int clash = 0;
             for (int k = 0; k < found && !clash; k++) {
@@ -305,7 +319,8 @@ int ds_contour_label_anchors(const ds_contour *c, int l, double length, double t
                 if (closed) d = fmin(d, total - d);
                 clash = d < spacing;
             }
-            if (clash) continue;
+            ds_contour_label cand;
+            if (clash || !stretch(&w, a, length, tol, box, &cand)) continue;
             /* an open line's label reads best near its middle */
             double score = cand.deviation;
             if (!closed) score += 0.3 * tol * fabs(mid - 0.5 * total) / (0.5 * total);

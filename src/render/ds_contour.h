@@ -46,6 +46,7 @@ typedef struct ds_contour {
     int cap_points, cap_lines;
     int *next;     /* per grid edge: the edge the line goes on to, or -1 */
     unsigned char *mark;
+    int *touched;  /* the edges a segment leaves from */
     size_t cap_edges;
 } ds_contour;
 

@@ -1197,8 +1197,9 @@ struct ds_plot_gpu {
     GLint u_target, u_x0, u_height, u_hw, u_color;
     float quads[12 * (PIECE / CHUNK)]; /* one piece's: 12 floats (two triangles) per chunk */
     float spans[4 * PIECE];            /* one piece's columns, as the buffer holds them */
-    GLuint image_program, image_vao, image_vbo, tex[IMAGE_TEXTURES];
-    GLint iu_target, iu_origin, iu_height, iu_image;
+    GLuint image_program, image_vao, image_vbo, tex[IMAGE_TEXTURES], fbo[IMAGE_TEXTURES];
+    int tex_w[IMAGE_TEXTURES], tex_h[IMAGE_TEXTURES]; /* their storage, kept while the size fits */
+    GLint iu_target, iu_image;
     int next_tex;
     unsigned char *scratch; /* CPU images and their tables, grown and reused */
     size_t cap_scratch;
@@ -1210,15 +1211,16 @@ static int image_gpu_create(ds_plot_gpu *g, ds_error *err) {
     if (rc != DS_OK) return rc;
     const GLuint pr = g->image_program;
     g->iu_target = glGetUniformLocation(pr, "u_target");
-    g->iu_origin = glGetUniformLocation(pr, "u_origin");
-    g->iu_height = glGetUniformLocation(pr, "u_height");
     g->iu_image = glGetUniformLocation(pr, "u_image");
     glGenVertexArrays(1, &g->image_vao);
     glGenBuffers(1, &g->image_vbo);
     glBindVertexArray(g->image_vao);
     glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
     glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), (const void *)0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), (const void *)0);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
+                          (const void *)(2 * sizeof(float)));
     glBindVertexArray(0);
     glGenTextures(IMAGE_TEXTURES, g->tex);
     for (int k = 0; k < IMAGE_TEXTURES; k++) {
@@ -1229,8 +1231,9 @@ static int image_gpu_create(ds_plot_gpu *g, ds_error *err) {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     }
     glBindTexture(GL_TEXTURE_2D, 0);
+    glGenFramebuffers(IMAGE_TEXTURES, g->fbo);
     GLenum e = glGetError();
-    if (e != GL_NO_ERROR || g->iu_origin < 0 || g->iu_image < 0)
+    if (e != GL_NO_ERROR || g->iu_target < 0 || g->iu_image < 0)
         return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the image program: %s",
                             e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
     return DS_OK;
@@ -1285,6 +1288,7 @@ void ds_plot_gpu_free(ds_plot_gpu *g) {
     if (g->image_vao) glDeleteVertexArrays(1, &g->image_vao);
     if (g->image_vbo) glDeleteBuffers(1, &g->image_vbo);
     if (g->tex[0]) glDeleteTextures(IMAGE_TEXTURES, g->tex);
+    if (g->fbo[0]) glDeleteFramebuffers(IMAGE_TEXTURES, g->fbo);
     ds_shader_delete(g->image_program);
     free(g->scratch);
     free(g);
@@ -1299,22 +1303,47 @@ static void *scratch(ds_plot_gpu *g, size_t bytes) {
     return g->scratch;
 }
 
-/* Draws a premultiplied RGBA image (rows top-down) with its top-left
- * corner on pixel (x, y) of the bound target, one texel per pixel. */
+/* Draws a premultiplied RGBA image (rows BOTTOM-UP, as GL keeps them) with
+ * its top-left corner on pixel (x, y) of the bound target, one texel per
+ * pixel.  An opaque image on a single-sampled target is copied by a blit,
+ * which llvmpipe does as a memory copy; otherwise a textured quad blends it
+ * in. */
 static void draw_image(ds_plot_gpu *g, const unsigned char *rgba, int w, int h, int x, int y,
-                       int target_w, int target_h) {
+                       int opaque, int target_w, int target_h) {
+    const int k = g->next_tex;
+    g->next_tex = (k + 1) % IMAGE_TEXTURES;
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, g->tex[g->next_tex]);
-    g->next_tex = (g->next_tex + 1) % IMAGE_TEXTURES;
+    glBindTexture(GL_TEXTURE_2D, g->tex[k]);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    if (g->tex_w[k] == w && g->tex_h[k] == h) { /* fresh storage would be fresh pages */
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    } else {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+        g->tex_w[k] = w;
+        g->tex_h[k] = h;
+    }
+    GLint samples = 0, read_fbo = 0;
+    glGetIntegerv(GL_SAMPLE_BUFFERS, &samples);
+    if (opaque && samples == 0) {
+        glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo[k]);
+        glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g->tex[k], 0);
+        if (glCheckFramebufferStatus(GL_READ_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) {
+            glDisable(GL_SCISSOR_TEST);
+            glBlitFramebuffer(0, 0, w, h, x, target_h - y - h, x + w, target_h - y,
+                              GL_COLOR_BUFFER_BIT, GL_NEAREST);
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)read_fbo);
+            glBindTexture(GL_TEXTURE_2D, 0);
+            return;
+        }
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)read_fbo);
+    }
     glUseProgram(g->image_program);
     glUniform2f(g->iu_target, (float)target_w, (float)target_h);
-    glUniform2f(g->iu_origin, (float)x, (float)y);
-    glUniform1f(g->iu_height, (float)target_h);
     glUniform1i(g->iu_image, 0);
     const float x0 = (float)x, y0 = (float)y, x1 = (float)(x + w), y1 = (float)(y + h);
-    const float v[12] = {x0, y0, x1, y0, x0, y1, x0, y1, x1, y0, x1, y1};
+    const float v[24] = {x0, y0, 0, 1, x1, y0, 1, 1, x0, y1, 0, 0,
+                         x0, y1, 0, 0, x1, y0, 1, 1, x1, y1, 1, 0};
     glBindVertexArray(g->image_vao);
     glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
     glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)sizeof v, v, GL_STREAM_DRAW);
@@ -1598,8 +1627,19 @@ static float hatch_cover(float x, float y, float spacing, float half_width) {
     return cov < 0 ? 0 : cov > 1 ? 1 : cov;
 }
 
-/* The cells as an image of the plot area, failed ones hatched, and the
- * colour bar's gradient; both drawn as textures, one texel a pixel. */
+/* The first and last of n indices that are >= 0 (they are contiguous:
+ * the cells of a rectilinear grid form one block); 0 if there are none. */
+static int covered(const int *idx, int n, int *first, int *last) {
+    *first = 0;
+    while (*first < n && idx[*first] < 0) ++*first;
+    *last = n - 1;
+    while (*last >= *first && idx[*last] < 0) --*last;
+    return *first <= *last;
+}
+
+/* The cells as an image of the block of plot pixels they cover (a pixel
+ * belongs to the cell its centre lies in), failed ones hatched, and the
+ * colour bar's gradient; both drawn as images, one texel a pixel. */
 static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float ox, float oy,
                         int tw, int th, ds_error *err) {
     const heatmap *h = p->heat;
@@ -1607,60 +1647,69 @@ static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float o
     const ds_plot_rect *a = &p->lay.plot, *bar = &p->lay.colorbar;
     const ds_transform *t = &p->lay.to_px;
     const float s = p->fig->scale;
-    const int w = (int)a->w, hh = (int)a->h, nx = f->nx, ny = f->ny;
+    const int pw = (int)a->w, ph = (int)a->h, nx = f->nx, ny = f->ny;
     const int bw = (int)bar->w, bh = (int)bar->h;
     const size_t n_cells = (size_t)nx * (size_t)ny;
-    const size_t img_bytes = 4 * (size_t)w * (size_t)hh, bar_bytes = 4 * (size_t)bw * (size_t)bh;
-    unsigned char *img = scratch(g, img_bytes + bar_bytes + sizeof(int) * (size_t)(w + hh) +
+    const size_t img_bytes = 4 * (size_t)pw * (size_t)ph, bar_bytes = 4 * (size_t)bw * (size_t)bh;
+    unsigned char *img = scratch(g, img_bytes + bar_bytes + sizeof(int) * (size_t)(pw + ph) +
                                         4 * n_cells);
     if (!img) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a heatmap");
     unsigned char *bar_img = img + img_bytes;
-    int *col = (int *)(void *)(bar_img + bar_bytes), *row = col + w;
-    unsigned char *cell = (unsigned char *)(row + hh);
-    for (int k = 0; k < w; k++)
+    int *col = (int *)(void *)(bar_img + bar_bytes), *row = col + pw;
+    unsigned char *cell = (unsigned char *)(row + ph);
+    for (int k = 0; k < pw; k++)
         col[k] = cell_of(h->ex, nx, ((double)a->x + k + 0.5 - t->tx) / t->sx);
-    for (int k = 0; k < hh; k++)
+    for (int k = 0; k < ph; k++)
         row[k] = cell_of(h->ey, ny, ((double)a->y + k + 0.5 - t->ty) / t->sy);
-    for (size_t k = 0; k < n_cells; k++) pack_rgba(ds_colormap_color(&h->map, f->z[k]), cell + 4 * k);
+    int c0, c1, r0, r1;
+    const int any = covered(col, pw, &c0, &c1) && covered(row, ph, &r0, &r1);
+    const int w = any ? c1 - c0 + 1 : 0, hh = any ? r1 - r0 + 1 : 0;
+    int opaque = 1;
+    for (size_t k = 0; k < n_cells && any; k++) {
+        pack_rgba(ds_colormap_color(&h->map, f->z[k]), cell + 4 * k);
+        opaque &= cell[4 * k + 3] == 255;
+    }
     unsigned char ink[4];
     pack_rgba(ds_rgb_hex(HATCH_INK, 1), ink);
     const float spacing = HATCH * s, half_width = 0.5f * HATCH_W * s;
+    const size_t stride = 4 * (size_t)w;
     for (int r = 0; r < hh; r++) {
-        unsigned char *dst = img + 4 * (size_t)r * (size_t)w;
-        const int j = row[r];
-        if (j < 0) {
-            memset(dst, 0, 4 * (size_t)w);
+        unsigned char *dst = img + stride * (size_t)(hh - 1 - r); /* GL's rows run bottom-up */
+        const int j = row[r0 + r];
+        const unsigned char *srow = f->status ? f->status + (size_t)j * (size_t)nx : NULL;
+        int hatched = 0;
+        for (int i = 0; srow && i < nx && !hatched; i++) hatched = srow[i] == DS_CELL_FAILED;
+        if (r > 0 && row[r0 + r - 1] == j && !hatched) { /* the same cells as the row above */
+            memcpy(dst, dst + stride, stride);
             continue;
         }
         const unsigned char *crow = cell + 4 * (size_t)j * (size_t)nx;
-        const unsigned char *srow = f->status ? f->status + (size_t)j * (size_t)nx : NULL;
         for (int k = 0; k < w; k++) {
-            const int i = col[k];
+            const int i = col[c0 + k];
             unsigned char *px = dst + 4 * k;
-            if (i < 0) {
-                memset(px, 0, 4);
-                continue;
-            }
             memcpy(px, crow + 4 * i, 4);
             if (!srow || srow[i] != DS_CELL_FAILED) continue;
-            const float cov = hatch_cover(a->x + (float)k + 0.5f, a->y + (float)r + 0.5f, spacing,
-                                          half_width);
+            const float cov = hatch_cover(a->x + (float)(c0 + k) + 0.5f,
+                                          a->y + (float)(r0 + r) + 0.5f, spacing, half_width);
             for (int ch = 0; ch < 4; ch++)
                 px[ch] = (unsigned char)((float)ink[ch] * cov + (float)px[ch] * (1 - cov) + 0.5f);
         }
     }
-    /* the bar, top row the high end */
+    /* the bar, from the low end at the bottom (GL's first row) up */
     for (int r = 0; r < bh; r++) {
-        const double q = 1.0 - ((double)r + 0.5) / bh;
+        const double q = ((double)r + 0.5) / bh;
         unsigned char rgba[4];
         pack_rgba(ds_colormap_color(&h->map, ds_colormap_bar_value(&h->map, q)), rgba);
         for (int k = 0; k < bw; k++) memcpy(bar_img + 4 * ((size_t)r * (size_t)bw + (size_t)k), rgba, 4);
     }
     int rc = ds_canvas_flush(c, err);
     if (rc != DS_OK) return rc;
-    draw_image(g, img, w, hh, (int)lroundf(a->x + ox), (int)lroundf(a->y + oy), tw, th);
+    if (any)
+        draw_image(g, img, w, hh, (int)lroundf(a->x + ox) + c0, (int)lroundf(a->y + oy) + r0,
+                   opaque, tw, th);
     if (bw > 0 && bh > 0)
-        draw_image(g, bar_img, bw, bh, (int)lroundf(bar->x + ox), (int)lroundf(bar->y + oy), tw, th);
+        draw_image(g, bar_img, bw, bh, (int)lroundf(bar->x + ox), (int)lroundf(bar->y + oy), 1, tw,
+                   th);
     return DS_OK;
 }
 
@@ -1737,6 +1786,12 @@ typedef struct pending_label {
     char text[40];
 } pending_label;
 
+/* Arc length as ds_contour measures it. */
+static double distance(const double *a, const double *b) {
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    return sqrt(dx * dx + dy * dy);
+}
+
 static int in_gap(const double (*gap)[2], int n, double s) {
     for (int k = 0; k < n; k++)
         if (s > gap[k][0] && s < gap[k][1]) return 1;
@@ -1751,7 +1806,7 @@ static void stroke_with_gaps(ds_canvas *c, const double *p, int n, const double 
     double s = 0;
     for (int k = 0; k + 1 < n; k++) {
         const double *a = p + 2 * k, *b = a + 2;
-        const double len = hypot(b[0] - a[0], b[1] - a[1]);
+        const double len = distance(a, b);
         double cuts[2 + 2 * 2 * LABELS_PER_LINE];
         int nc = 0;
         cuts[nc++] = 0;
@@ -1905,7 +1960,7 @@ static int draw_heat_overlays(ds_canvas *c, const ds_panel *p, float ox, float o
                 int ng = 0;
                 double loop = 0; /* a closed line's length: gaps may wrap past its start */
                 for (int v = 0; ct->closed[l] && v + 1 < n; v++)
-                    loop += hypot(pts[2 * v + 2] - pts[2 * v], pts[2 * v + 3] - pts[2 * v + 1]);
+                    loop += distance(pts + 2 * v, pts + 2 * v + 2);
                 if (cs->labels && nl < MAX_LABELS) {
                     ds_contour_label cand[LABELS_PER_LINE];
                     const double spacing = fmax(6 * len, 0.6 * (double)fmax(a.w, a.h));

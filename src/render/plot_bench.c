@@ -1,5 +1,6 @@
 /* ds_bench_plot: the plot engine's speed on a figure like the time-series
- * figure of a run: four panels of 22,000-point series at 1280x720. */
+ * figure of a run: four panels of 22,000-point series at 1280x720.
+ * ds_bench_heatmap: two 100 x 50 heatmaps with contours, as a map draws. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
@@ -7,6 +8,7 @@
 
 #include "render/bench_util.h"
 #include "drillscope/ds_plot.h"
+#include "ds_colormap.h"
 
 enum { W = 1280, H = 720, PANELS = 4, N = 22000, WARMUP = 3, FRAMES = 25 };
 
@@ -89,5 +91,99 @@ int ds_bench_plot(FILE *out, ds_error *err) {
     ds_plot_renderer_free(r);
     free(t);
     free(y);
+    return rc;
+}
+
+/* ---- heatmaps ------------------------------------------------------------ */
+
+enum { HX = 100, HY = 50, HPANELS = 2 };
+
+typedef struct heat_data {
+    double x[HX], y[HY], z[HPANELS][HX * HY];
+    unsigned char st[HX * HY];
+    double px[2], py[2];
+} heat_data;
+
+/* A wavy field with a ridge, failed cells in a corner, a few not settled. */
+static void heat_fill(heat_data *d) {
+    for (int i = 0; i < HX; i++) d->x[i] = 30 + 120.0 * i / (HX - 1);
+    for (int j = 0; j < HY; j++) d->y[j] = 5 + 35.0 * j / (HY - 1);
+    for (int j = 0; j < HY; j++)
+        for (int i = 0; i < HX; i++) {
+            const int k = j * HX + i;
+            const double u = (double)i / (HX - 1), v = (double)j / (HY - 1);
+            d->z[0][k] = exp(-2 * u) * (0.6 + 0.5 * v) + 0.1 * sin(9 * u + 5 * v);
+            d->z[1][k] = exp(0.4 * sin(4 * u) * cos(3 * v) - 0.2 * (u - 0.5));
+            d->st[k] = u < 0.12 && v > 0.8 ? DS_CELL_FAILED : k % 97 == 0 ? DS_CELL_UNSETTLED : DS_CELL_OK;
+            if (d->st[k] == 1) d->z[0][k] = d->z[1][k] = (double)NAN;
+        }
+    d->px[0] = 50;
+    d->px[1] = 120;
+    d->py[0] = d->py[1] = 20;
+}
+
+/* level 0: axes and markers only; 1: heatmaps; 2: heatmaps and contours. */
+static int heat_build(ds_figure **out, const heat_data *d, const ds_colormap maps[HPANELS],
+                      int level, ds_error *err) {
+    int rc = ds_figure_create(W, H, 1, HPANELS, out, err);
+    if (rc != DS_OK) return rc;
+    ds_figure *f = *out;
+    ds_figure_title(f, "Operating envelope: 100 x 50 cells per panel");
+    for (int k = 0; k < HPANELS; k++) {
+        ds_panel *p = ds_figure_panel(f, k);
+        ds_panel_title(p, k ? "efficiency gain" : "stick/slip severity");
+        ds_panel_xlabel(p, "\\Omega_0 [rev/min]");
+        ds_panel_ylabel(p, "V_0 [ft/hr]");
+        ds_panel_xrange(p, 29.4, 150.6);
+        ds_panel_yrange(p, 4.64, 40.36);
+        ds_series_style st = ds_series_style_default(1);
+        st.line = DS_PLOT_NO_LINE;
+        st.marker = DS_MARKER_DIAMOND;
+        st.marker_size = 10;
+        ds_panel_series(p, "paper", ds_xy_arrays(d->px, d->py, 2), &st);
+        if (level >= 1) {
+            const ds_field fl = {d->x, d->y, HX, HY, d->z[k], d->st};
+            ds_panel_heatmap(p, &fl, &maps[k], k ? "gain" : "severity");
+        }
+        if (level >= 2) ds_panel_contours(p, NULL, 0, k ? 1.0 : (double)NAN, NULL);
+    }
+    return DS_OK;
+}
+
+int ds_bench_heatmap(FILE *out, ds_error *err) {
+    heat_data *d = malloc(sizeof *d);
+    ds_plot_renderer *r = NULL;
+    int rc = d ? DS_OK : ds_error_set(err, DS_ERR_NOMEM, "bench: out of memory");
+    ds_colormap maps[HPANELS];
+    if (rc == DS_OK) rc = ds_colormap_sequential(0, 1.2, 0, &maps[0], err);
+    if (rc == DS_OK) rc = ds_colormap_diverging(0.6, 1, 1.6, 1, &maps[1], err);
+    if (rc == DS_OK) rc = ds_plot_renderer_create(W, H, 0, &r, err);
+    if (rc == DS_OK) heat_fill(d);
+    double med[3] = {0, 0, 0};
+    for (int level = 0; level < 3 && rc == DS_OK; level++) {
+        double tr[FRAMES];
+        for (int i = 0; i < WARMUP + FRAMES && rc == DS_OK; i++) {
+            ds_figure *f = NULL;
+            const unsigned char *rgb = NULL;
+            rc = heat_build(&f, d, maps, level, err);
+            const double t0 = ds_bench_now_ms();
+            if (rc == DS_OK) rc = ds_plot_renderer_render(r, f, &rgb, err);
+            const double t1 = ds_bench_now_ms();
+            ds_figure_free(f);
+            if (i >= WARMUP) tr[i - WARMUP] = t1 - t0;
+        }
+        if (rc == DS_OK) med[level] = ds_bench_median(tr, FRAMES);
+    }
+    if (rc == DS_OK) {
+        fprintf(out, "heatmap: figure %dx%d, %d panels of %dx%d cells, no MSAA (medians of %d)\n",
+                W, H, HPANELS, HX, HY, FRAMES);
+        fprintf(out, "heatmap:   layout + render + readback: axes only %.2f ms, with heatmaps %.2f ms, "
+                     "with heatmaps and labelled contours %.2f ms\n",
+                med[0], med[1], med[2]);
+        fprintf(out, "heatmap:   per panel: cells and colour bar %.2f ms, contours %.2f ms\n",
+                (med[1] - med[0]) / HPANELS, (med[2] - med[1]) / HPANELS);
+    }
+    ds_plot_renderer_free(r);
+    free(d);
     return rc;
 }
