@@ -190,9 +190,50 @@ static void check_cells(int xlog) {
     ds_figure_free(f);
 }
 
+/* A translucent no-data colour is blended over the background. */
+static void check_translucent_nodata(void) {
+    double x[2] = {0, 1}, y[2] = {0, 1}, z[4] = {0.2, (double)NAN, 0.4, 0.6};
+    ds_panel *p = NULL;
+    ds_figure *f = one_panel(640, 400, &p);
+    if (!f) return;
+    ds_colormap m;
+    ds_error err;
+    CHECK(ds_colormap_sequential(0, 1, 0, &m, &err) == DS_OK);
+    m.nodata = ds_rgb_hex(0xff0000, 0.5f);
+    const ds_field fl = {x, y, 2, 2, z, NULL};
+    ds_panel_heatmap(p, &fl, &m, NULL);
+    int w = 0;
+    const unsigned char *img = render(f, &w);
+    ds_panel_layout L;
+    CHECK(ds_figure_panel_layout(f, 0, &L) == 0);
+    if (img) {
+        double cx, cy;
+        ds_panel_layout_point(&L, 1, 0, &cx, &cy);
+        const int want[3] = {255, 128, 128}; /* half red over white */
+        CHECK(close_to(pix(img, w, (int)cx, (int)cy), want, 1));
+        int other[3];
+        expected(&m, 0.6, other);
+        ds_panel_layout_point(&L, 1, 1, &cx, &cy);
+        CHECK(close_to(pix(img, w, (int)cx, (int)cy), other, 1));
+    }
+    ds_figure_free(f);
+}
+
 static void test_cells(void) {
-    check_cells(0);
+    check_cells(0); /* opaque cells on a single-sampled target: copied by a blit */
     check_cells(1);
+    check_translucent_nodata(); /* blended by a textured quad */
+    ds_plot_renderer *single = R, *msaa = NULL;
+    ds_error err;
+    if (ds_plot_renderer_create(640, 400, 4, &msaa, &err) == DS_OK) {
+        R = msaa; /* a multisampled target takes the quad too */
+        check_cells(0);
+        check_cells(1);
+        ds_plot_renderer_free(msaa);
+        R = single;
+    } else {
+        fprintf(stderr, "no multisampled renderer (%s): quad path on MSAA untested\n", err.message);
+    }
 }
 
 /* ---- failed and not-settled cells, legend entries -------------------------- */

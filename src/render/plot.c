@@ -679,6 +679,10 @@ void ds_panel_heatmap(ds_panel *p, const ds_field *field, const ds_colormap *map
                       const char *bar_label) {
     heatmap *h = heat_of(p);
     if (!h) return;
+    if (!field || !map) { /* nothing to draw: no heatmap */
+        memset(&h->f, 0, sizeof h->f);
+        return;
+    }
     h->f = *field;
     h->map = *map;
     set_str(p->fig, &h->bar_label, bar_label);
@@ -1746,10 +1750,11 @@ static void level_label(double v, char *buf, size_t size) {
     if (a >= 1e5 || a < 1e-3) {
         const int e = (int)floor(log10(a) + 1e-12);
         const double m = v / pow10i(e);
-        int d = 0;
-        while (d < 4 && fabs(strtod((snprintf(buf, size, "%.*f", d, m), buf), NULL) - m) > 1e-9 * fabs(m)) d++;
         char mant[16];
-        snprintf(mant, sizeof mant, "%.*f", d, m);
+        for (int d = 0; d <= 4; d++) { /* the fewest digits that give m back */
+            snprintf(mant, sizeof mant, "%.*f", d, m);
+            if (fabs(strtod(mant, NULL) - m) <= 1e-9 * fabs(m)) break;
+        }
         if (strcmp(mant, "1") == 0)
             snprintf(buf, size, "10^{%d}", e);
         else
@@ -1884,130 +1889,154 @@ static int obstacles(const ds_panel *p, float ox, float oy, obox *box, int max) 
     return n;
 }
 
+/* A contour level, its label and whether it is the bold one. */
+typedef struct level_item {
+    double v;
+    int bold;
+    char text[40];
+} level_item;
+
+static int same_level(double a, double b) { return fabs(a - b) <= 1e-12 * fmax(1, fabs(b)); }
+
+/* The levels to draw (the caller's, or the colour bar's ticks labelled as
+ * the bar labels them), the bold one first so its label has the first
+ * pick.  Returns how many, or -1 when out of memory; *out is the caller's
+ * to free. */
+static int contour_levels(const heatmap *h, const ds_ticks *bar, level_item **out) {
+    const int own = h->n_levels > 0, n = own ? h->n_levels : bar->count;
+    level_item *l = malloc(sizeof *l * (size_t)(n + 1));
+    *out = l;
+    if (!l) return -1;
+    int m = 0;
+    if (isfinite(h->bold)) {
+        l[m] = (level_item){h->bold, 1, {0}};
+        level_label(h->bold, l[m].text, sizeof l[m].text);
+        for (int k = 0; !own && k < n; k++) /* as the bar writes it, if it is a tick */
+            if (same_level(ds_plot_tick_value(bar, k), h->bold))
+                ds_plot_tick_label(bar, k, l[m].text, sizeof l[m].text);
+        m++;
+    }
+    for (int k = 0; k < n; k++) {
+        const double v = own ? h->levels[k] : ds_plot_tick_value(bar, k);
+        if (isfinite(h->bold) && same_level(v, h->bold)) continue;
+        l[m] = (level_item){v, 0, {0}};
+        if (own)
+            level_label(v, l[m].text, sizeof l[m].text);
+        else
+            ds_plot_tick_label(bar, k, l[m].text, sizeof l[m].text);
+        m++;
+    }
+    return m;
+}
+
+/* Labels, and the obstacles they keep clear of, placed so far in a panel. */
+typedef struct label_set {
+    obox *box;
+    int nb;
+    pending_label *lab;
+    int nl;
+} label_set;
+
+/* Places up to LABELS_PER_LINE labels of `text` along line l of ct where
+ * they clash with nothing placed, and returns the arc-length gaps the line
+ * leaves for them (ng of them). */
+static int place_labels(const ds_contour *ct, int l, const char *text, const ds_plot_rect *a,
+                        float s, label_set *ls, double (*gap)[2]) {
+    const float font = CONTOUR_FONT * s, pad = 3.0f * s;
+    const double len = (double)(text_w(text, font) + 2 * pad);
+    const double half_h = (double)(0.35f * font + pad), inset = half_h + (double)(2.0f * s);
+    const double keep[4] = {(double)a->x + inset, (double)a->y + inset,
+                            (double)(a->x + a->w) - inset, (double)(a->y + a->h) - inset};
+    const double spacing = fmax(6 * len, 0.6 * (double)fmax(a->w, a->h));
+    ds_contour_label cand[LABELS_PER_LINE];
+    const int nc = ds_contour_label_anchors(ct, l, len, (double)(0.22f * font), keep, spacing,
+                                            cand, LABELS_PER_LINE);
+    const double *pts;
+    const int n = ds_contour_line(ct, l, &pts);
+    double loop = 0; /* a closed line's length: a gap may wrap past its start */
+    for (int v = 0; ct->closed[l] && v + 1 < n; v++) loop += distance(pts + 2 * v, pts + 2 * v + 2);
+    int ng = 0;
+    for (int k = 0; k < nc && ls->nl < MAX_LABELS && ls->nb < MAX_BOXES; k++) {
+        const obox q = {cand[k].x, cand[k].y, cand[k].ux, cand[k].uy, 0.5 * len, half_h};
+        int clash = 0;
+        for (int b = 0; b < ls->nb && !clash; b++) clash = boxes_overlap(&q, &ls->box[b]);
+        if (clash) continue;
+        ls->box[ls->nb++] = q;
+        /* upright, and a steep line's label reads upward, as a y label
+         * does ("6" and "9" stay apart) */
+        float angle = (float)atan2(-cand[k].uy, cand[k].ux);
+        if (angle > 1.5707964f + 0.35f) angle -= 3.1415927f;
+        if (angle <= -1.5707964f + 0.35f) angle += 3.1415927f;
+        pending_label *pl = &ls->lab[ls->nl++];
+        *pl = (pending_label){(float)cand[k].x, (float)cand[k].y, angle, {0}};
+        snprintf(pl->text, sizeof pl->text, "%s", text);
+        /* the line stops a little inside the label's box */
+        const double g0 = cand[k].s0 + (double)(0.3f * pad), g1 = cand[k].s1 - (double)(0.3f * pad);
+        if (ct->closed[l] && g1 > loop) {
+            gap[ng][0] = g0;
+            gap[ng++][1] = loop + 1;
+            gap[ng][0] = -1;
+            gap[ng++][1] = g1 - loop;
+        } else {
+            gap[ng][0] = g0;
+            gap[ng++][1] = g1;
+        }
+    }
+    return ng;
+}
+
 /* Contour lines (with gaps for their labels), not-settled dots, then the
  * labels on their halos.  ct: the tracing workspace; buf: cap points. */
 static int draw_heat_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy,
                               ds_contour *ct, float *buf, int cap, ds_error *err) {
     const heatmap *h = p->heat;
     const ds_field *f = &h->f;
+    const ds_contour_lines_style *cs = &h->cst;
     const float s = p->fig->scale;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
     double *xs = malloc(sizeof(double) * (size_t)(f->nx + f->ny));
-    obox *box = malloc(sizeof(obox) * MAX_BOXES);
-    pending_label *lab = malloc(sizeof(pending_label) * MAX_LABELS);
-    if (!xs || !box || !lab) {
+    label_set ls = {malloc(sizeof(obox) * MAX_BOXES), 0,
+                    malloc(sizeof(pending_label) * MAX_LABELS), 0};
+    level_item *levels = NULL;
+    const int n_levels = h->contours ? contour_levels(h, &p->lay.cticks, &levels) : 0;
+    if (!xs || !ls.box || !ls.lab || n_levels < 0) {
         free(xs);
-        free(box);
-        free(lab);
+        free(ls.box);
+        free(ls.lab);
+        free(levels);
         return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for contour lines");
     }
     double *ys = xs + f->nx;
     for (int i = 0; i < f->nx; i++) xs[i] = map_x(p, f->x[i]) + (double)ox;
     for (int j = 0; j < f->ny; j++) ys[j] = map_y(p, f->y[j]) + (double)oy;
-    int nb = obstacles(p, ox, oy, box, MAX_BOXES / 2), nl = 0, rc = DS_OK;
+    ls.nb = obstacles(p, ox, oy, ls.box, MAX_BOXES / 2);
+    int rc = DS_OK;
     ds_canvas_push_clip(c, a.x, a.y, a.w, a.h);
-    /* the levels: the bold one first, so its label has the first pick */
-    const ds_ticks *bt = &p->lay.cticks;
-    int bold_extra = 0;
-    const double bold = h->bold;
-    const int own = h->n_levels > 0;
-    const int n_given = own ? h->n_levels : bt->count;
-    if (isfinite(bold)) {
-        bold_extra = 1;
-        for (int k = 0; k < n_given; k++) {
-            const double v = own ? h->levels[k] : ds_plot_tick_value(bt, k);
-            if (fabs(v - bold) <= 1e-12 * fmax(1, fabs(bold))) bold_extra = 0;
-        }
-    }
-    if (h->contours && f->nx >= 2 && f->ny >= 2) {
-        const double *given = own ? h->levels : NULL;
-        const int total = n_given + (isfinite(bold) ? 1 : 0);
-        for (int pass = 0; pass < total && rc == DS_OK; pass++) {
-            double level;
-            char text[40];
-            int is_bold;
-            if (pass == 0 && isfinite(bold)) {
-                level = bold;
-                is_bold = 1;
-                level_label(level, text, sizeof text);
-                for (int k = 0; !own && !bold_extra && k < bt->count; k++)
-                    if (fabs(ds_plot_tick_value(bt, k) - bold) <= 1e-12 * fmax(1, fabs(bold)))
-                        ds_plot_tick_label(bt, k, text, sizeof text);
-            } else {
-                const int k = pass - (isfinite(bold) ? 1 : 0);
-                level = given ? given[k] : ds_plot_tick_value(bt, k);
-                if (isfinite(bold) && fabs(level - bold) <= 1e-12 * fmax(1, fabs(bold))) continue;
-                is_bold = 0;
-                if (given)
-                    level_label(level, text, sizeof text);
-                else
-                    ds_plot_tick_label(bt, k, text, sizeof text);
-            }
-            rc = ds_contour_trace(ct, xs, f->nx, ys, f->ny, f->z, level, err);
-            if (rc != DS_OK) break;
-            const ds_contour_lines_style *cs = &h->cst;
-            const ds_line_style ls =
-                ds_line_solid((is_bold ? cs->bold_width : cs->width) * s, cs->color);
-            const float font = CONTOUR_FONT * s, pad = 3.0f * s;
-            const double len = (double)(text_w(text, font) + 2 * pad);
-            const double half_h = (double)(0.35f * font + pad), inset = half_h + (double)(2.0f * s);
-            const double keep[4] = {(double)a.x + inset, (double)a.y + inset,
-                                    (double)(a.x + a.w) - inset, (double)(a.y + a.h) - inset};
-            for (int l = 0; l < ct->n_lines; l++) {
-                const double *pts;
-                const int n = ds_contour_line(ct, l, &pts);
-                double gap[2 * LABELS_PER_LINE][2];
-                int ng = 0;
-                double loop = 0; /* a closed line's length: gaps may wrap past its start */
-                for (int v = 0; ct->closed[l] && v + 1 < n; v++)
-                    loop += distance(pts + 2 * v, pts + 2 * v + 2);
-                if (cs->labels && nl < MAX_LABELS) {
-                    ds_contour_label cand[LABELS_PER_LINE];
-                    const double spacing = fmax(6 * len, 0.6 * (double)fmax(a.w, a.h));
-                    const int nc = ds_contour_label_anchors(ct, l, len, (double)(0.22f * font), keep, spacing,
-                                                            cand, LABELS_PER_LINE);
-                    for (int k = 0; k < nc && nl < MAX_LABELS && nb < MAX_BOXES; k++) {
-                        const obox q = {cand[k].x, cand[k].y, cand[k].ux, cand[k].uy, 0.5 * len, half_h};
-                        int clash = 0;
-                        for (int b = 0; b < nb && !clash; b++) clash = boxes_overlap(&q, &box[b]);
-                        if (clash) continue;
-                        box[nb++] = q;
-                        /* upright, and a steep line's label reads upward, as
-                         * a y label does ("6" and "9" stay apart) */
-                        float angle = (float)atan2(-cand[k].uy, cand[k].ux);
-                        if (angle > 1.5707964f + 0.35f) angle -= 3.1415927f;
-                        if (angle <= -1.5707964f + 0.35f) angle += 3.1415927f;
-                        lab[nl] = (pending_label){(float)cand[k].x, (float)cand[k].y, angle, {0}};
-                        memcpy(lab[nl].text, text, sizeof text);
-                        nl++;
-                        /* the line stops a little inside the label's box */
-                        const double g0 = cand[k].s0 + (double)(0.3f * pad);
-                        const double g1 = cand[k].s1 - (double)(0.3f * pad);
-                        if (ct->closed[l] && g1 > loop) { /* wraps past the first vertex */
-                            gap[ng][0] = g0;
-                            gap[ng++][1] = loop + 1;
-                            gap[ng][0] = -1;
-                            gap[ng++][1] = g1 - loop;
-                        } else {
-                            gap[ng][0] = g0;
-                            gap[ng++][1] = g1;
-                        }
-                    }
-                }
-                stroke_with_gaps(c, pts, n, (const double(*)[2])gap, ng, &ls, buf, cap);
-            }
+    for (int k = 0; k < n_levels && f->nx >= 2 && f->ny >= 2; k++) {
+        rc = ds_contour_trace(ct, xs, f->nx, ys, f->ny, f->z, levels[k].v, err);
+        if (rc != DS_OK) break;
+        const ds_line_style line =
+            ds_line_solid((levels[k].bold ? cs->bold_width : cs->width) * s, cs->color);
+        for (int l = 0; l < ct->n_lines; l++) {
+            double gap[2 * LABELS_PER_LINE][2];
+            const int ng = cs->labels ? place_labels(ct, l, levels[k].text, &a, s, &ls, gap) : 0;
+            const double *pts;
+            const int n = ds_contour_line(ct, l, &pts);
+            stroke_with_gaps(c, pts, n, (const double(*)[2])gap, ng, &line, buf, cap);
         }
     }
     draw_unsettled(c, p, xs, ys);
     ds_canvas_pop_clip(c);
-    for (int k = 0; k < nl; k++) {
-        const ds_text_style ts = {CONTOUR_FONT * s, DS_ALIGN_CENTER, DS_VALIGN_MIDDLE, lab[k].angle};
-        ds_canvas_text_halo(c, lab[k].text, lab[k].x, lab[k].y, &ts, h->cst.color,
-                            ds_rgb_hex(0xffffff, 0.8f), 1.6f * s);
+    for (int k = 0; k < ls.nl; k++) {
+        const pending_label *pl = &ls.lab[k];
+        const ds_text_style ts = {CONTOUR_FONT * s, DS_ALIGN_CENTER, DS_VALIGN_MIDDLE, pl->angle};
+        ds_canvas_text_halo(c, pl->text, pl->x, pl->y, &ts, cs->color, ds_rgb_hex(0xffffff, 0.8f),
+                            1.6f * s);
     }
     free(xs);
-    free(box);
-    free(lab);
+    free(ls.box);
+    free(ls.lab);
+    free(levels);
     return rc;
 }
 
