@@ -10,7 +10,7 @@
 
 /* L* of an sRGB colour (IEC 61966-2-1 linearisation, D65 luminance). */
 static double lightness(ds_rgba c) {
-    const double ch[3] = {c.r, c.g, c.b};
+    const double ch[3] = {(double)c.r, (double)c.g, (double)c.b};
     double lin[3];
     for (int k = 0; k < 3; k++)
         lin[k] = ch[k] <= 0.04045 ? ch[k] / 12.92 : pow((ch[k] + 0.055) / 1.055, 2.4);
@@ -73,7 +73,7 @@ static void test_coolwarm(void) {
     CHECK(near_rgb(lo, 59 / 255.0, 76 / 255.0, 192 / 255.0, 1e-6));
     CHECK(near_rgb(hi, 180 / 255.0, 4 / 255.0, 38 / 255.0, 1e-6));
     CHECK_NEAR(lightness(mid), 88.0, 1e-4); /* ds_rgba holds floats */
-    CHECK(near_rgb(mid, mid.r, mid.r, mid.r, 1e-6)); /* a grey: r = g = b */
+    CHECK(near_rgb(mid, (double)mid.r, (double)mid.r, (double)mid.r, 1e-6)); /* a grey: r = g = b */
     CHECK(lo.b > lo.r + 0.4f && hi.r > hi.b + 0.4f);  /* low blue, high red */
     CHECK_NEAR(lightness(lo), lightness(hi), 0.5);    /* equal ends */
     CHECK(lightness(lo) < 40);
@@ -92,8 +92,8 @@ static void test_coolwarm(void) {
     CHECK(worst_up > 0 && worst_down > 0);
     /* values: the centre is neutral, the ends clamp */
     CHECK_NEAR(ds_colormap_position(&m, 0), 0.5, 1e-15);
-    CHECK(near_rgb(ds_colormap_color(&m, 0), mid.r, mid.g, mid.b, 1e-7));
-    CHECK(near_rgb(ds_colormap_color(&m, 5), hi.r, hi.g, hi.b, 1e-7));
+    CHECK(near_rgb(ds_colormap_color(&m, 0), (double)mid.r, (double)mid.g, (double)mid.b, 1e-7));
+    CHECK(near_rgb(ds_colormap_color(&m, 5), (double)hi.r, (double)hi.g, (double)hi.b, 1e-7));
     /* an asymmetric range: symmetric colours, the nearer end lighter */
     CHECK(ds_colormap_diverging(0, 1, 4, 0, &m, &err) == DS_OK);
     CHECK_NEAR(ds_colormap_position(&m, 4), 1.0, 1e-15);

@@ -292,8 +292,9 @@ static void test_flags(void) {
                         if (k == failed) {
                             hatch_dark += lum(q) < 140;
                             hatch_white += lum(q) == 255;
-                        } else if (px > L.plot.x + 1 && py > L.plot.y + 1 &&
-                                   px < L.plot.x + L.plot.w - 2 && py < L.plot.y + L.plot.h - 2) {
+                        } else if ((float)px > L.plot.x + 1 && (float)py > L.plot.y + 1 &&
+                                   (float)px < L.plot.x + L.plot.w - 2 &&
+                                   (float)py < L.plot.y + L.plot.h - 2) {
                             other_seen++;
                             other_bad += !close_to(q, want, 1); /* no hatching elsewhere */
                         }

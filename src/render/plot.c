@@ -1947,7 +1947,7 @@ static int place_labels(const ds_contour *ct, int l, const char *text, const ds_
     const double half_h = (double)(0.35f * font + pad), inset = half_h + (double)(2.0f * s);
     const double keep[4] = {(double)a->x + inset, (double)a->y + inset,
                             (double)(a->x + a->w) - inset, (double)(a->y + a->h) - inset};
-    const double spacing = fmax(6 * len, 0.6 * (double)fmax(a->w, a->h));
+    const double spacing = fmax(6 * len, 0.6 * (double)fmaxf(a->w, a->h));
     ds_contour_label cand[LABELS_PER_LINE];
     const int nc = ds_contour_label_anchors(ct, l, len, (double)(0.22f * font), keep, spacing,
                                             cand, LABELS_PER_LINE);
