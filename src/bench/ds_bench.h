@@ -40,6 +40,12 @@ int ds_bench_render_base(FILE *out, ds_error *err);
  * $TMPDIR/drillscope-bench-plot.png (or /tmp). */
 int ds_bench_plot(FILE *out, ds_error *err);
 
+/* A 1280x720 figure of two 100 x 50 heatmaps (failed and not-settled
+ * cells, colour bars, markers) drawn with axes only, with the heatmaps and
+ * with labelled contours too; prints the medians of layout + render +
+ * readback and the cost per panel of cells and of contours. */
+int ds_bench_heatmap(FILE *out, ds_error *err);
+
 /* Composite 1280x720 frames per second with PNG writing (Appendix B tool
  * model at 50 rev/min, into a temporary directory), for 100 and 300 frames,
  * and the peak RSS growth between the two runs. */

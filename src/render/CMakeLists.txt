@@ -13,5 +13,5 @@ add_custom_command(
   COMMENT "Embedding shaders")
 ds_layer(render DEPENDS base core
   SOURCES font.c gl_backend.c shader.c polyline.c canvas.c scene.c profile_view.c frame.c
-          plot.c esdiagram.c ${DS_SHADER_C}
+          plot.c esdiagram.c colormap.c contour.c ${DS_SHADER_C}
   PRIVATE_LIBS PkgConfig::OSMESA)

@@ -12,6 +12,8 @@
 #include "ds_gl.h"
 #include "ds_shader.h"
 #include "gl_impl.h"
+#include "ds_colormap.h"
+#include "ds_contour.h"
 
 /* ---- style (pixels at scale 1) ------------------------------------------- */
 
@@ -85,15 +87,90 @@ int ds_plot_ticks(double lo, double hi, int target, ds_ticks *out) {
     return DS_OK;
 }
 
+/* The k-th value of ..., 0.5, 1, 2, 5, 10, ... (k = 0: 1). */
+static const double M125[3] = {1, 2, 5};
+static double value_125(long k) {
+    long e = k >= 0 ? k / 3 : -((-k + 2) / 3);
+    return M125[k - 3 * e] * pow10i((int)e);
+}
+
+int ds_plot_log_ticks(double lo, double hi, int target, ds_ticks *out) {
+    memset(out, 0, sizeof *out);
+    if (lo > hi) {
+        double t = lo;
+        lo = hi;
+        hi = t;
+    }
+    if (!(lo > 0) || !isfinite(hi) || !(hi > lo * (1 + 1e-12))) return DS_ERR_RANGE;
+    if (target < 2) target = 2;
+    if (target > DS_TICKS_MAX / 2) target = DS_TICKS_MAX / 2;
+    const double l0 = log10(lo), l1 = log10(hi), tol = 1e-9;
+    /* 1-2-5 x 10^k inside [lo, hi] */
+    long k0 = 3 * (long)floor(l0) - 3, k1;
+    while (value_125(k0) < lo * (1 - tol)) k0++;
+    for (k1 = k0; value_125(k1 + 1) <= hi * (1 + tol) && k1 - k0 < 3 * DS_TICKS_MAX; k1++) {}
+    const long n125 = value_125(k1) <= hi * (1 + tol) ? k1 - k0 + 1 : 0;
+    const double d0 = ceil(l0 - tol), d1 = floor(l1 + tol);
+    const double decades = d1 - d0 + 1;
+    double top = hi, bottom = lo;
+    if (n125 >= 3 && n125 <= target + 2) {
+        out->log = 2;
+        out->first = (double)k0;
+        out->step = 1;
+        out->count = (int)n125;
+        top = value_125(k1);
+        bottom = value_125(k0);
+    } else if (decades >= 2) {
+        static const double steps[] = {1, 2, 3, 5, 10, 20, 30, 50, 100};
+        double st = 1;
+        for (size_t k = 0; k < sizeof steps / sizeof steps[0]; k++) {
+            st = steps[k];
+            if (floor(d1 / st) - ceil(d0 / st) + 1 <= target + 1) break;
+        }
+        const double a = ceil(d0 / st) * st, b = floor(d1 / st) * st;
+        out->log = 1;
+        out->first = a;
+        out->step = st;
+        out->count = (int)((b - a) / st + 0.5) + 1;
+        top = pow10i((int)b);
+        bottom = pow10i((int)a);
+    } else {
+        return ds_plot_ticks(lo, hi, target, out);
+    }
+    out->sci = top >= 1e5 || bottom < 1e-3;
+    return DS_OK;
+}
+
 double ds_plot_tick_value(const ds_ticks *t, int i) {
+    if (t->log == 1) return pow10i((int)(t->first + i * t->step));
+    if (t->log == 2) return value_125((long)t->first + i);
     double k = floor(t->first / t->step + 0.5) + i;
     double v = k * t->step;
     return k == 0 ? 0.0 : v;
 }
 
+/* A log tick's label: m\times10^{e} with m = 1, 2 or 5 (10^{e} for 1), or
+ * the plain number. */
+static void log_tick_label(const ds_ticks *t, double v, char *buf, size_t size) {
+    const int e = (int)floor(log10(v) + 1e-9);
+    const int m = (int)(v / pow10i(e) + 0.5);
+    if (t->sci) {
+        if (m == 1)
+            snprintf(buf, size, "10^{%d}", e);
+        else
+            snprintf(buf, size, "%d\\times10^{%d}", m, e);
+        return;
+    }
+    snprintf(buf, size, "%.*f", e < 0 ? -e : 0, v);
+}
+
 void ds_plot_tick_label(const ds_ticks *t, int i, char *buf, size_t size) {
     if (size == 0) return;
     double v = ds_plot_tick_value(t, i);
+    if (t->log) {
+        log_tick_label(t, v, buf, size);
+        return;
+    }
     if (v == 0.0) {
         snprintf(buf, size, "0");
         return;
@@ -171,10 +248,19 @@ static void span_segment(float *lo, float *hi, int cols, double u0, double v0, d
     }
 }
 
-/* Columns from u = (x*xs - ua) * ku, values v = y*ys*kv + bv.  Returns 1 if
- * the x values never decrease. */
-static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double bv, int cols,
-                         float *lo, float *hi) {
+/* An axis coordinate: the value, or on a log axis its log10 (NaN for a
+ * value <= 0, which then drops out like any non-finite point). */
+static double axis_u(int log, double v) {
+    if (!log) return v;
+    return v > 0 ? log10(v) : (double)NAN;
+}
+static double axis_v(int log, double u) { return log ? pow(10.0, u) : u; }
+
+/* Columns from u = (X - ua) * ku, values v = Y*kv + bv, where X and Y are
+ * the axis coordinates of x*xs and y*ys.  Returns 1 if the x values never
+ * decrease. */
+static int column_ranges(const ds_xy *d, int xlog, int ylog, double ua, double ku, double kv,
+                         double bv, int cols, float *lo, float *hi) {
     for (int c = 0; c < cols; c++) {
         lo[c] = INFINITY;
         hi[c] = -INFINITY;
@@ -194,6 +280,8 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
         memcpy(&y, py + i * stride, sizeof y);
         x *= d->x_scale;
         y *= d->y_scale;
+        if (xlog) x = axis_u(1, x);
+        if (ylog) y = axis_u(1, y);
         if (!isfinite(x) || !isfinite(y)) {
             if (alone && pu >= 0 && pu < cols) extend(lo, hi, (int)pu, pv);
             have = alone = 0;
@@ -222,6 +310,8 @@ static int column_ranges(const ds_xy *d, double ua, double ku, double kv, double
                 memcpy(&y1, py + (i + 1) * stride, sizeof y1);
                 x1 *= d->x_scale;
                 y1 *= d->y_scale;
+                if (xlog) x1 = axis_u(1, x1);
+                if (ylog) y1 = axis_u(1, y1);
                 const double u1 = (x1 - ua) * ku;
                 if (!(u1 >= ulo && u1 < uhi) || !isfinite(y1) || x1 < last_x) break;
                 const double v1 = y1 * kv + bv;
@@ -253,7 +343,7 @@ void ds_plot_column_ranges(const double *x, const double *y, size_t n, size_t st
     if (cols < 1) return;
     ds_xy d = ds_xy_strided(x, y, n, stride, 1, 1);
     double ku = x1 != x0 ? cols / (x1 - x0) : 0;
-    column_ranges(&d, x0, ku, 1, 0, cols, lo, hi);
+    column_ranges(&d, 0, 0, x0, ku, 1, 0, cols, lo, hi);
 }
 
 /* ---- figure model -------------------------------------------------------- */
@@ -288,8 +378,25 @@ typedef struct annot {
     int arrow;
 } annot;
 
+/* The panel's field, its colours and its contour lines. */
+typedef struct heatmap {
+    ds_field f;
+    ds_colormap map;
+    char *bar_label, *failed_label, *unsettled_label;
+    int failed_default, unsettled_default; /* labels not set: use the defaults */
+    double *levels;
+    int n_levels, contours;
+    double bold;
+    ds_contour_lines_style cst;
+    /* layout */
+    double *ex, *ey; /* cell edges in axis coordinates, nx + 1 and ny + 1 */
+    int has_failed, has_unsettled;
+} heatmap;
+
+enum { LEGEND_SERIES, LEGEND_HLINE, LEGEND_SHADE, LEGEND_FAILED, LEGEND_UNSETTLED };
+
 typedef struct legend_entry {
-    int kind;  /* 0 series, 1 hline, 2 shade */
+    int kind;  /* LEGEND_* */
     int index;
     float label_w;
 } legend_entry;
@@ -309,13 +416,17 @@ struct ds_panel {
     annot *a;
     int na, cap_a;
     double cursor;
+    int xlog, ylog;
+    heatmap *heat; /* NULL: none */
     /* layout */
     ds_panel_layout lay;
     ds_legend_pos legend_used;
     legend_entry *le;
     int nle, cap_le;
     float left, right, top, bottom; /* margins [px] */
-    float ytick_w;
+    float ytick_w, ctick_w;
+    int legend_row;     /* a heatmap's legend has a row of its own under the title */
+    float header_extra; /* how much higher than usual the title sits (row alignment) */
 };
 
 struct ds_figure {
@@ -431,6 +542,15 @@ static void panel_free(ds_panel *p) {
     for (int i = 0; i < p->nsh; i++)
         if (p->sh[i].owns_label) free(p->sh[i].label);
     for (int i = 0; i < p->na; i++) free(p->a[i].text);
+    if (p->heat) {
+        free(p->heat->bar_label);
+        free(p->heat->failed_label);
+        free(p->heat->unsettled_label);
+        free(p->heat->levels);
+        free(p->heat->ex);
+        free(p->heat->ey);
+        free(p->heat);
+    }
     free(p->s);
     free(p->h);
     free(p->sh);
@@ -544,11 +664,168 @@ void ds_panel_cursor(ds_panel *p, double x, const char *label) {
     set_str(p->fig, &p->cursor_label, label);
 }
 
+void ds_panel_xlog(ds_panel *p, int on) { p->xlog = on != 0; }
+void ds_panel_ylog(ds_panel *p, int on) { p->ylog = on != 0; }
+
+/* The panel's heatmap record, created on first use (NULL: out of memory). */
+static heatmap *heat_of(ds_panel *p) {
+    if (p->heat) return p->heat;
+    p->heat = calloc(1, sizeof *p->heat);
+    if (!p->heat) {
+        fig_fail(p->fig, "for a heatmap");
+        return NULL;
+    }
+    p->heat->failed_default = p->heat->unsettled_default = 1;
+    p->heat->bold = (double)NAN;
+    return p->heat;
+}
+
+void ds_panel_heatmap(ds_panel *p, const ds_field *field, const ds_colormap *map,
+                      const char *bar_label) {
+    heatmap *h = heat_of(p);
+    if (!h) return;
+    if (!field || !map) { /* nothing to draw: no heatmap */
+        memset(&h->f, 0, sizeof h->f);
+        return;
+    }
+    h->f = *field;
+    h->map = *map;
+    set_str(p->fig, &h->bar_label, bar_label);
+}
+
+void ds_panel_heatmap_labels(ds_panel *p, const char *failed, const char *unsettled) {
+    heatmap *h = heat_of(p);
+    if (!h) return;
+    h->failed_default = failed == NULL;
+    h->unsettled_default = unsettled == NULL;
+    set_str(p->fig, &h->failed_label, failed);
+    set_str(p->fig, &h->unsettled_label, unsettled);
+}
+
+ds_contour_lines_style ds_contour_lines_style_default(void) {
+    ds_contour_lines_style s = {ds_rgb_hex(0x262626, 1), 1.0f, 2.2f, 1};
+    return s;
+}
+
+void ds_panel_contours(ds_panel *p, const double *levels, int n, double bold,
+                       const ds_contour_lines_style *style) {
+    heatmap *h = heat_of(p);
+    if (!h) return;
+    free(h->levels);
+    h->levels = NULL;
+    h->n_levels = 0;
+    if (levels && n > 0) {
+        h->levels = malloc(sizeof(double) * (size_t)n);
+        if (!h->levels) {
+            fig_fail(p->fig, "for contour levels");
+            return;
+        }
+        memcpy(h->levels, levels, sizeof(double) * (size_t)n);
+        h->n_levels = n;
+    }
+    h->contours = 1;
+    h->bold = bold;
+    h->cst = style ? *style : ds_contour_lines_style_default();
+}
+
 /* ---- layout -------------------------------------------------------------- */
+
+/* The colour bar: gap from the plot area and width [px at scale 1]. */
+static const float BAR_GAP = 12.0f, BAR_W = 14.0f;
 
 static float text_w(const char *m, float size) { return m ? ds_font_measure(m, size).width : 0; }
 
-/* Data extent of the panel's series (and reference lines for y). */
+static int has_field(const ds_panel *p) {
+    return p->heat && p->heat->f.z && p->heat->f.x && p->heat->f.y;
+}
+
+/* Data -> pixel on the panel's laid-out axes (NaN for <= 0 on a log axis). */
+static double map_x(const ds_panel *p, double x) {
+    return axis_u(p->xlog, x) * p->lay.to_px.sx + p->lay.to_px.tx;
+}
+static double map_y(const ds_panel *p, double y) {
+    return axis_u(p->ylog, y) * p->lay.to_px.sy + p->lay.to_px.ty;
+}
+
+void ds_panel_layout_point(const ds_panel_layout *L, double x, double y, double *px, double *py) {
+    *px = axis_u(L->xlog, x) * L->to_px.sx + L->to_px.tx;
+    *py = axis_u(L->ylog, y) * L->to_px.sy + L->to_px.ty;
+}
+
+/* The n + 1 edges of the cells around n grid coordinates, in axis
+ * coordinates: halfway between neighbours, the outer ones mirrored. */
+static void cell_edges(const double *v, int n, int log, double *e) {
+    const double u0 = axis_u(log, v[0]);
+    if (n == 1) {
+        e[0] = u0 - 0.5;
+        e[1] = u0 + 0.5;
+        return;
+    }
+    for (int i = 1; i < n; i++) e[i] = 0.5 * (axis_u(log, v[i - 1]) + axis_u(log, v[i]));
+    const double un = axis_u(log, v[n - 1]);
+    e[0] = u0 - (e[1] - u0);
+    e[n] = un + (un - e[n - 1]);
+}
+
+/* Why grid coordinates v cannot be a heatmap axis, or NULL. */
+static const char *bad_axis(const double *v, int n, int log, int *where) {
+    int dir = 0;
+    for (int i = 0; i < n; i++) {
+        *where = i;
+        if (!isfinite(axis_u(log, v[i])))
+            return log ? "is not positive and finite (a log axis)" : "is not finite";
+        if (i == 0) continue;
+        const int d = v[i] > v[i - 1] ? 1 : v[i] < v[i - 1] ? -1 : 0;
+        if (d == 0 || (dir && d != dir)) return "breaks the strictly monotone grid";
+        dir = d;
+    }
+    return NULL;
+}
+
+/* Checks the heatmap's grid and lays out its cells. */
+static int heat_prepare(ds_panel *p, int index, ds_error *err) {
+    heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    if (f->nx < 1 || f->ny < 1 || (double)f->nx * (double)f->ny > (double)(1 << 28))
+        return ds_error_set(err, DS_ERR_RANGE, "plot: panel %d: a heatmap of %d x %d points",
+                            index + 1, f->nx, f->ny);
+    int where = 0;
+    const char *why = bad_axis(f->x, f->nx, p->xlog, &where);
+    if (why)
+        return ds_error_set(err, DS_ERR_RANGE, "plot: panel %d: heatmap x[%d] = %g %s", index + 1,
+                            where, f->x[where], why);
+    why = bad_axis(f->y, f->ny, p->ylog, &where);
+    if (why)
+        return ds_error_set(err, DS_ERR_RANGE, "plot: panel %d: heatmap y[%d] = %g %s", index + 1,
+                            where, f->y[where], why);
+    double *ex = realloc(h->ex, sizeof(double) * (size_t)(f->nx + 1));
+    if (ex) h->ex = ex;
+    double *ey = ex ? realloc(h->ey, sizeof(double) * (size_t)(f->ny + 1)) : NULL;
+    if (ey) h->ey = ey;
+    if (!ex || !ey) {
+        fig_fail(p->fig, "for heatmap cells");
+        return ds_error_set(err, DS_ERR_NOMEM, "%s", p->fig->error.message);
+    }
+    cell_edges(f->x, f->nx, p->xlog, h->ex);
+    cell_edges(f->y, f->ny, p->ylog, h->ey);
+    h->has_failed = h->has_unsettled = 0;
+    const size_t n = (size_t)f->nx * (size_t)f->ny;
+    for (size_t k = 0; f->status && k < n; k++) {
+        h->has_failed |= f->status[k] == DS_CELL_FAILED;
+        h->has_unsettled |= f->status[k] == DS_CELL_UNSETTLED;
+    }
+    return DS_OK;
+}
+
+static const char *failed_label(const heatmap *h) {
+    return h->failed_default ? "failed" : h->failed_label;
+}
+static const char *unsettled_label(const heatmap *h) {
+    return h->unsettled_default ? "not settled" : h->unsettled_label;
+}
+
+/* Extent of the panel's series, reference lines (y) and heatmap cells, in
+ * axis coordinates. */
 static void data_extent(const ds_panel *p, double *x0, double *x1, double *y0, double *y1) {
     *x0 = *y0 = HUGE_VAL;
     *x1 = *y1 = -HUGE_VAL;
@@ -559,8 +836,8 @@ static void data_extent(const ds_panel *p, double *x0, double *x1, double *y0, d
             double x, y;
             memcpy(&x, px + i * s->d.stride, sizeof x);
             memcpy(&y, py + i * s->d.stride, sizeof y);
-            x *= s->d.x_scale;
-            y *= s->d.y_scale;
+            x = axis_u(p->xlog, x * s->d.x_scale);
+            y = axis_u(p->ylog, y * s->d.y_scale);
             if (!isfinite(x) || !isfinite(y)) continue;
             if (x < *x0) *x0 = x;
             if (x > *x1) *x1 = x;
@@ -568,11 +845,20 @@ static void data_extent(const ds_panel *p, double *x0, double *x1, double *y0, d
             if (y > *y1) *y1 = y;
         }
     }
-    for (int k = 0; k < p->nh; k++)
-        if (isfinite(p->h[k].y)) {
-            *y0 = fmin(*y0, p->h[k].y);
-            *y1 = fmax(*y1, p->h[k].y);
+    for (int k = 0; k < p->nh; k++) {
+        const double y = axis_u(p->ylog, p->h[k].y);
+        if (isfinite(y)) {
+            *y0 = fmin(*y0, y);
+            *y1 = fmax(*y1, y);
         }
+    }
+    if (has_field(p)) {
+        const heatmap *h = p->heat;
+        *x0 = fmin(*x0, fmin(h->ex[0], h->ex[h->f.nx]));
+        *x1 = fmax(*x1, fmax(h->ex[0], h->ex[h->f.nx]));
+        *y0 = fmin(*y0, fmin(h->ey[0], h->ey[h->f.ny]));
+        *y1 = fmax(*y1, fmax(h->ey[0], h->ey[h->f.ny]));
+    }
 }
 
 /* Turns a data extent and the user's fixed ends into a drawable range. */
@@ -609,23 +895,35 @@ static float widest_tick_label(const ds_ticks *t, float size) {
     return w;
 }
 
-/* Ticks for an axis `len` px long, whose labels need `room_px` each. */
-static void axis_ticks(double lo, double hi, float len, float per_tick, ds_ticks *t) {
+/* Ticks for a linear or log axis `len` px long, whose labels need
+ * `per_tick` px each. */
+static void axis_ticks(int log, double lo, double hi, float len, float per_tick, ds_ticks *t) {
     int target = (int)(len / per_tick);
     if (target < 2) target = 2;
     if (target > 10) target = 10;
-    if (ds_plot_ticks(lo, hi, target, t) != DS_OK) memset(t, 0, sizeof *t);
+    int rc = log ? ds_plot_log_ticks(lo, hi, target, t) : ds_plot_ticks(lo, hi, target, t);
+    if (rc != DS_OK) memset(t, 0, sizeof *t);
+}
+
+/* The least distance between neighbouring ticks on an axis len px long. */
+static float tick_spacing(const ds_ticks *t, int log, double lo, double hi, float len) {
+    if (!log) return len * (float)(t->step / (hi - lo));
+    const double u0 = axis_u(1, lo), k = (double)len / (axis_u(1, hi) - u0);
+    double least = HUGE_VAL;
+    for (int i = 1; i < t->count; i++)
+        least = fmin(least, k * (axis_u(1, ds_plot_tick_value(t, i)) -
+                                 axis_u(1, ds_plot_tick_value(t, i - 1))));
+    return (float)least;
 }
 
 /* x ticks whose labels do not collide: fewer ticks until they fit. */
-static void x_axis_ticks(double lo, double hi, float len, float font, ds_ticks *t) {
+static void x_axis_ticks(int log, double lo, double hi, float len, float font, ds_ticks *t) {
     float per = 7.0f * font;
     for (int iter = 0; iter < 8; iter++) {
-        axis_ticks(lo, hi, len, per, t);
+        axis_ticks(log, lo, hi, len, per, t);
         if (t->count < 2) return;
         float w = widest_tick_label(t, font);
-        float spacing = len * (float)(t->step / (hi - lo));
-        if (w + 1.5f * font <= spacing) return;
+        if (w + 1.5f * font <= tick_spacing(t, log, lo, hi, len)) return;
         per *= 1.4f;
     }
 }
@@ -643,6 +941,14 @@ static void build_legend(ds_panel *p, float font) {
     for (int i = 0; i < p->nsh; i++)
         if (p->sh[i].legend && room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
             p->le[p->nle++] = (legend_entry){2, i, text_w(p->sh[i].label, font)};
+    if (!has_field(p)) return;
+    const heatmap *h = p->heat;
+    const char *fl = failed_label(h), *ul = unsettled_label(h);
+    if (h->has_failed && fl && room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
+        p->le[p->nle++] = (legend_entry){LEGEND_FAILED, 0, text_w(fl, font)};
+    if (h->has_unsettled && ul &&
+        room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
+        p->le[p->nle++] = (legend_entry){LEGEND_UNSETTLED, 0, text_w(ul, font)};
 }
 
 /* Size of the boxed (vertical) legend. */
@@ -673,7 +979,7 @@ static int busy(const ds_panel *p, const ds_plot_rect *r) {
             if (s->lo[c] <= r->y + r->h + 2 && s->hi[c] >= r->y - 2) n++;
     }
     for (int k = 0; k < p->nh; k++) {
-        double y = p->h[k].y * p->lay.to_px.sy + p->lay.to_px.ty;
+        double y = map_y(p, p->h[k].y);
         if (y >= (double)r->y - 2 && y <= (double)(r->y + r->h) + 2) n += (int)r->w;
     }
     return n;
@@ -686,7 +992,8 @@ static void place_legend(ds_panel *p, float s, float title_right) {
     const ds_plot_rect *a = &p->lay.plot;
     float row_w = legend_row_width(p, s);
     float row_h = LEGEND_FONT * s * 1.2f;
-    int above_ok = header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w;
+    int above_ok = p->legend_row ||
+                   (header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w);
     ds_plot_rect above = {a->x + a->w - row_w, a->y - GAP * s - row_h, row_w, row_h};
     float bw, bh;
     legend_box_size(p, s, &bw, &bh);
@@ -700,6 +1007,9 @@ static void place_legend(ds_panel *p, float s, float title_right) {
         {a->x + m, a->y + 0.5f * (a->h - bh), bw, bh}};
     ds_legend_pos want = p->legend;
     if (want == DS_LEGEND_ABOVE && !above_ok) want = DS_LEGEND_AUTO;
+    /* over a heatmap every corner hides data: above if there is room */
+    if (want == DS_LEGEND_AUTO && has_field(p))
+        want = above_ok ? DS_LEGEND_ABOVE : DS_LEGEND_UPPER_RIGHT;
     if (want == DS_LEGEND_AUTO) {
         int best = 0, best_n = busy(p, &corner[0]);
         for (int k = 1; k < 4; k++) {
@@ -741,7 +1051,8 @@ static int panel_columns(ds_panel *p) {
         }
         /* column c covers pixels [a->x + c, a->x + c + 1] */
         double ua = ((double)a->x - t->tx) / t->sx;
-        int monotonic = column_ranges(&s->d, ua, t->sx, t->sy, t->ty, cols, s->lo, s->hi);
+        int monotonic = column_ranges(&s->d, p->xlog, p->ylog, ua, t->sx, t->sy, t->ty, cols,
+                                      s->lo, s->hi);
         /* the column shader reaches one column either side: lines up to
          * DENSE_MAX_WIDTH px; wider ones are drawn as strokes */
         s->dense = monotonic && s->st.line == DS_PLOT_SOLID && s->d.n >= (size_t)cols / 2 &&
@@ -762,26 +1073,56 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
     /* pass 1: ranges, ticks and the margins they need */
     for (int i = 0; i < f->np; i++) {
         ds_panel *p = &f->p[i];
+        if (has_field(p)) {
+            int rc = heat_prepare(p, i, err);
+            if (rc != DS_OK) return rc;
+        }
         double x0, x1, y0, y1;
         data_extent(p, &x0, &x1, &y0, &y1);
-        settle_range(&x0, &x1, p->xr, 0.0);
-        settle_range(&y0, &y1, p->yr, 0.05);
-        p->lay.x0 = x0;
-        p->lay.x1 = x1;
-        p->lay.y0 = y0;
-        p->lay.y1 = y1;
+        const double fx[2] = {axis_u(p->xlog, p->xr[0]), axis_u(p->xlog, p->xr[1])};
+        const double fy[2] = {axis_u(p->ylog, p->yr[0]), axis_u(p->ylog, p->yr[1])};
+        settle_range(&x0, &x1, fx, 0.0);
+        settle_range(&y0, &y1, fy, has_field(p) ? 0.0 : 0.05); /* cells fill the plot */
+        p->lay.x0 = axis_v(p->xlog, x0);
+        p->lay.x1 = axis_v(p->xlog, x1);
+        p->lay.y0 = axis_v(p->ylog, y0);
+        p->lay.y1 = axis_v(p->ylog, y1);
+        p->lay.xlog = p->xlog;
+        p->lay.ylog = p->ylog;
         p->top = header_needed(p) ? title_f * 1.35f + GAP * s : 0.6f * tick_f;
         p->bottom = TICK_LEN * s + GAP * s + (p->xtick_labels ? tick_f * 0.95f : 0) +
                     (p->xlabel ? GAP * s + label_f * 1.1f : 0) + 2.0f * s;
         float est_h = cell_h - p->top - p->bottom - 6.0f * s;
-        axis_ticks(y0, y1, est_h, 2.6f * tick_f, &p->lay.yticks);
+        axis_ticks(p->ylog, p->lay.y0, p->lay.y1, est_h, 2.6f * tick_f, &p->lay.yticks);
         p->ytick_w = widest_tick_label(&p->lay.yticks, tick_f);
         p->left = (p->ylabel ? label_f * 1.15f + GAP * s : 0) + p->ytick_w + GAP * s + TICK_LEN * s;
         p->right = 8.0f * s;
         if (p->xtick_labels) { /* the last x label is centred on the right edge */
             ds_ticks xt;
-            x_axis_ticks(x0, x1, cell_w - p->left - 20.0f * s, tick_f, &xt);
+            x_axis_ticks(p->xlog, p->lay.x0, p->lay.x1, cell_w - p->left - 20.0f * s, tick_f, &xt);
             p->right = fmaxf(p->right, 0.5f * widest_tick_label(&xt, tick_f) + 3.0f * s);
+        }
+        memset(&p->lay.cticks, 0, sizeof p->lay.cticks);
+        p->legend_row = 0;
+        if (has_field(p)) { /* the colour bar, its ticks and label take the right margin */
+            const ds_colormap *m = &p->heat->map;
+            axis_ticks(m->log, m->lo, m->hi, est_h, 2.6f * tick_f, &p->lay.cticks);
+            p->ctick_w = widest_tick_label(&p->lay.cticks, tick_f);
+            const float bar = (BAR_GAP + BAR_W + 0.8f * TICK_LEN + GAP + 4.0f) * s + p->ctick_w +
+                              (p->heat->bar_label ? GAP * s + label_f * 1.15f : 0);
+            p->right = fmaxf(p->right, bar);
+            /* a legend over the cells would hide data: if it cannot share
+             * the title's row, it gets a row of its own under it */
+            build_legend(p, LEGEND_FONT * s);
+            const float title_w = (p->letter ? text_w(p->letter, title_f) + 0.4f * title_f : 0) +
+                                  text_w(p->title, title_f);
+            const float est_w = cell_w - p->left - p->right;
+            if (p->nle > 0 && header_needed(p) &&
+                (p->legend == DS_LEGEND_AUTO || p->legend == DS_LEGEND_ABOVE) &&
+                title_w + 20.0f * s + legend_row_width(p, s) > est_w) {
+                p->legend_row = 1;
+                p->top += LEGEND_FONT * s * 1.2f + GAP * s;
+            }
         }
     }
     /* pass 2: align plot areas along rows and columns */
@@ -800,6 +1141,8 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
                 bot = fmaxf(bot, q->bottom);
             }
         }
+        /* titles of a row line up at the top of its header */
+        p->header_extra = header_needed(p) ? top_m - (title_f * 1.35f + GAP * s) : 0;
         float cx = PAD * s + cell_w * (float)c, cy = top + cell_h * (float)r;
         ds_plot_rect *a = &p->lay.plot;
         a->x = floorf(cx + left);
@@ -811,13 +1154,19 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
             return ds_error_set(err, DS_ERR_RANGE,
                                 "plot: a %dx%d px figure with %dx%d panels is too small for its "
                                 "labels", f->w, f->h, f->rows, f->cols);
-        x_axis_ticks(p->lay.x0, p->lay.x1, a->w, tick_f, &p->lay.xticks);
+        x_axis_ticks(p->xlog, p->lay.x0, p->lay.x1, a->w, tick_f, &p->lay.xticks);
         /* the frame's border pixels hold the axis ends */
-        p->lay.to_px = ds_transform_data_to_rect(p->lay.x0, p->lay.x1, p->lay.y0, p->lay.y1,
-                                                 (double)a->x + 0.5, (double)a->y + 0.5,
-                                                 (double)a->w - 1, (double)a->h - 1);
+        p->lay.to_px = ds_transform_data_to_rect(
+            axis_u(p->xlog, p->lay.x0), axis_u(p->xlog, p->lay.x1), axis_u(p->ylog, p->lay.y0),
+            axis_u(p->ylog, p->lay.y1), (double)a->x + 0.5, (double)a->y + 0.5, (double)a->w - 1,
+            (double)a->h - 1);
+        p->lay.colorbar = (ds_plot_rect){0, 0, 0, 0};
+        if (has_field(p))
+            p->lay.colorbar =
+                (ds_plot_rect){floorf(a->x + a->w + BAR_GAP * s), a->y, roundf(BAR_W * s), a->h};
         if (!panel_columns(p)) break;
         build_legend(p, LEGEND_FONT * s);
+        p->lay.legend_entries = p->nle;
         float title_right = a->x;
         if (p->letter) title_right += text_w(p->letter, title_f) + 0.4f * title_f;
         if (p->title) title_right += text_w(p->title, title_f);
@@ -850,12 +1199,56 @@ static float snap_up(float y) { return ceilf(y / BLOCK) * BLOCK; }
  * texture fetch per pixel it replaced. */
 enum { PIECE = 1024 };
 
+/* Images (heatmap cells, colour bars) go through a few textures in turn,
+ * so uploading one never waits for a draw still reading another. */
+enum { IMAGE_TEXTURES = 4 };
+
 struct ds_plot_gpu {
     GLuint program, vao, vbo, ubo;
     GLint u_target, u_x0, u_height, u_hw, u_color;
     float quads[12 * (PIECE / CHUNK)]; /* one piece's: 12 floats (two triangles) per chunk */
     float spans[4 * PIECE];            /* one piece's columns, as the buffer holds them */
+    GLuint image_program, image_vao, image_vbo, tex[IMAGE_TEXTURES], fbo[IMAGE_TEXTURES];
+    int tex_w[IMAGE_TEXTURES], tex_h[IMAGE_TEXTURES]; /* their storage, kept while the size fits */
+    GLint iu_target, iu_image;
+    int next_tex;
+    unsigned char *scratch; /* CPU images and their tables, grown and reused */
+    size_t cap_scratch;
 };
+
+/* The image program, its quad's buffers and textures. */
+static int image_gpu_create(ds_plot_gpu *g, ds_error *err) {
+    int rc = ds_shader_program("plot_image.vert", "plot_image.frag", &g->image_program, err);
+    if (rc != DS_OK) return rc;
+    const GLuint pr = g->image_program;
+    g->iu_target = glGetUniformLocation(pr, "u_target");
+    g->iu_image = glGetUniformLocation(pr, "u_image");
+    glGenVertexArrays(1, &g->image_vao);
+    glGenBuffers(1, &g->image_vbo);
+    glBindVertexArray(g->image_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), (const void *)0);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
+                          (const void *)(2 * sizeof(float)));
+    glBindVertexArray(0);
+    glGenTextures(IMAGE_TEXTURES, g->tex);
+    for (int k = 0; k < IMAGE_TEXTURES; k++) {
+        glBindTexture(GL_TEXTURE_2D, g->tex[k]);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glGenFramebuffers(IMAGE_TEXTURES, g->fbo);
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR || g->iu_target < 0 || g->iu_image < 0)
+        return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the image program: %s",
+                            e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
+    return DS_OK;
+}
 
 int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
     *out = NULL;
@@ -888,6 +1281,11 @@ int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
         return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the series program: %s",
                             e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
     }
+    rc = image_gpu_create(g, err);
+    if (rc != DS_OK) {
+        ds_plot_gpu_free(g);
+        return rc;
+    }
     *out = g;
     return DS_OK;
 }
@@ -898,7 +1296,75 @@ void ds_plot_gpu_free(ds_plot_gpu *g) {
     if (g->vbo) glDeleteBuffers(1, &g->vbo);
     if (g->ubo) glDeleteBuffers(1, &g->ubo);
     ds_shader_delete(g->program);
+    if (g->image_vao) glDeleteVertexArrays(1, &g->image_vao);
+    if (g->image_vbo) glDeleteBuffers(1, &g->image_vbo);
+    if (g->tex[0]) glDeleteTextures(IMAGE_TEXTURES, g->tex);
+    if (g->fbo[0]) glDeleteFramebuffers(IMAGE_TEXTURES, g->fbo);
+    ds_shader_delete(g->image_program);
+    free(g->scratch);
     free(g);
+}
+
+/* At least `bytes` of scratch memory (its contents are not kept). */
+static void *scratch(ds_plot_gpu *g, size_t bytes) {
+    if (bytes <= g->cap_scratch) return g->scratch;
+    free(g->scratch);
+    g->scratch = malloc(bytes);
+    g->cap_scratch = g->scratch ? bytes : 0;
+    return g->scratch;
+}
+
+/* Draws a premultiplied RGBA image (rows BOTTOM-UP, as GL keeps them) with
+ * its top-left corner on pixel (x, y) of the bound target, one texel per
+ * pixel.  An opaque image on a single-sampled target is copied by a blit,
+ * which llvmpipe does as a memory copy; otherwise a textured quad blends it
+ * in. */
+static void draw_image(ds_plot_gpu *g, const unsigned char *rgba, int w, int h, int x, int y,
+                       int opaque, int target_w, int target_h) {
+    const int k = g->next_tex;
+    g->next_tex = (k + 1) % IMAGE_TEXTURES;
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, g->tex[k]);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    if (g->tex_w[k] == w && g->tex_h[k] == h) { /* fresh storage would be fresh pages */
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    } else {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+        g->tex_w[k] = w;
+        g->tex_h[k] = h;
+    }
+    GLint samples = 0, read_fbo = 0;
+    glGetIntegerv(GL_SAMPLE_BUFFERS, &samples);
+    if (opaque && samples == 0) {
+        glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo[k]);
+        glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g->tex[k], 0);
+        if (glCheckFramebufferStatus(GL_READ_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) {
+            glDisable(GL_SCISSOR_TEST);
+            glBlitFramebuffer(0, 0, w, h, x, target_h - y - h, x + w, target_h - y,
+                              GL_COLOR_BUFFER_BIT, GL_NEAREST);
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)read_fbo);
+            glBindTexture(GL_TEXTURE_2D, 0);
+            return;
+        }
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)read_fbo);
+    }
+    glUseProgram(g->image_program);
+    glUniform2f(g->iu_target, (float)target_w, (float)target_h);
+    glUniform1i(g->iu_image, 0);
+    const float x0 = (float)x, y0 = (float)y, x1 = (float)(x + w), y1 = (float)(y + h);
+    const float v[24] = {x0, y0, 0, 1, x1, y0, 1, 1, x0, y1, 0, 0,
+                         x0, y1, 0, 0, x1, y0, 1, 1, x1, y1, 1, 0};
+    glBindVertexArray(g->image_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)sizeof v, v, GL_STREAM_DRAW);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 /* An empty span: its distance to any pixel is huge, with no test in the
@@ -1023,7 +1489,6 @@ static void draw_marker(ds_canvas *c, const ds_series_style *st, float x, float 
 static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float ox, float oy,
                         float *buf, int cap) {
     float sc = p->fig->scale;
-    const ds_transform *t = &p->lay.to_px;
     ds_line_style ls = line_style(&s->st, sc);
     const char *px = (const char *)s->d.x, *py = (const char *)s->d.y;
     int n = 0;
@@ -1032,18 +1497,21 @@ static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float 
         double x, y;
         memcpy(&x, px + i * s->d.stride, sizeof x);
         memcpy(&y, py + i * s->d.stride, sizeof y);
-        float X = (float)(x * s->d.x_scale * t->sx + t->tx) + ox;
-        float Y = (float)(y * s->d.y_scale * t->sy + t->ty) + oy;
+        float X = (float)map_x(p, x * s->d.x_scale) + ox;
+        float Y = (float)map_y(p, y * s->d.y_scale) + oy;
         int finite = isfinite(X) && isfinite(Y);
         if (s->yerr && finite) {
             double e;
             memcpy(&e, (const char *)s->yerr + i * s->d.stride, sizeof e);
-            const float E = (float)fabs(e * s->d.y_scale * t->sy), tick = 3.0f * sc;
-            if (E > 0.5f) {
+            /* through the axis' mapping, so log axes get their bars right */
+            const float top = (float)map_y(p, (y + e) * s->d.y_scale) + oy;
+            const float bot = (float)map_y(p, (y - e) * s->d.y_scale) + oy;
+            const float tick = 3.0f * sc;
+            if (isfinite(top) && isfinite(bot) && fabsf(bot - top) > 1.0f) {
                 ds_line_style bar = ds_line_solid(1.2f * sc, s->st.color);
-                ds_canvas_line(c, X, Y - E, X, Y + E, &bar);
-                ds_canvas_line(c, X - tick, Y - E, X + tick, Y - E, &bar);
-                ds_canvas_line(c, X - tick, Y + E, X + tick, Y + E, &bar);
+                ds_canvas_line(c, X, top, X, bot, &bar);
+                ds_canvas_line(c, X - tick, top, X + tick, top, &bar);
+                ds_canvas_line(c, X - tick, bot, X + tick, bot, &bar);
             }
         }
         if (s->st.marker >= 0 && finite) {
@@ -1089,7 +1557,6 @@ static int compare_intervals(const void *a, const void *b) {
 static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, float *iv,
                         float *cov) {
     const ds_plot_rect *a = &p->lay.plot;
-    const ds_transform *t = &p->lay.to_px;
     const int cols = (int)a->w;
     const float top = a->y + oy, bottom = a->y + a->h + oy;
     for (int g0 = 0; g0 < p->nsh;) {
@@ -1098,8 +1565,8 @@ static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, flo
             g1++;
         int n = 0, sorted = 1;
         for (int i = g0; i < g1; i++) {
-            double u0 = p->sh[i].x0 * t->sx + t->tx - (double)a->x;
-            double u1 = p->sh[i].x1 * t->sx + t->tx - (double)a->x;
+            double u0 = map_x(p, p->sh[i].x0) - (double)a->x;
+            double u1 = map_x(p, p->sh[i].x1) - (double)a->x;
             if (u1 < u0) {
                 double tmp = u0;
                 u0 = u1;
@@ -1142,9 +1609,509 @@ static void draw_shades(ds_canvas *c, const ds_panel *p, float ox, float oy, flo
     }
 }
 
+/* ---- heatmaps ------------------------------------------------------------ */
+
+/* Hatching of failed cells: lines at 45 degrees ("/"), HATCH px apart and
+ * HATCH_W px wide at scale 1, continuous across neighbouring cells. */
+static const float HATCH = 6.0f, HATCH_W = 1.0f;
+#define HATCH_INK 0x505050u
+#define UNSETTLED_INK 0x1a1a1au
+static const float CONTOUR_FONT = 11.0f;
+
+static unsigned char byte_of(float x) {
+    if (!(x > 0.0f)) return 0;
+    if (x >= 1.0f) return 255;
+    return (unsigned char)(x * 255.0f + 0.5f);
+}
+
+/* A colour as premultiplied RGBA8 bytes. */
+static void pack_rgba(ds_rgba c, unsigned char *out) {
+    const float a = c.a < 0 ? 0 : c.a > 1 ? 1 : c.a;
+    out[0] = byte_of(c.r * a);
+    out[1] = byte_of(c.g * a);
+    out[2] = byte_of(c.b * a);
+    out[3] = byte_of(a);
+}
+
+/* The cell holding axis coordinate u between monotone edges e[0..n], or -1. */
+static int cell_of(const double *e, int n, double u) {
+    const int up = e[n] > e[0];
+    if (!(up ? u >= e[0] && u < e[n] : u <= e[0] && u > e[n])) return -1; /* NaN: outside */
+    int lo = 0, hi = n; /* e[lo] <= u < e[hi], or the mirror image */
+    while (hi - lo > 1) {
+        const int mid = (lo + hi) / 2;
+        if (up ? e[mid] <= u : e[mid] >= u)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Coverage of the hatch lines at pixel centre (x, y) (figure pixels). */
+static float hatch_cover(float x, float y, float spacing, float half_width) {
+    const float period = spacing * 1.41421356f; /* along x + y */
+    const float q = fmodf(x + y, period);
+    const float d = fminf(q, period - q) * 0.70710678f;
+    const float cov = half_width + 0.5f - d;
+    return cov < 0 ? 0 : cov > 1 ? 1 : cov;
+}
+
+/* The first and last of n indices that are >= 0 (they are contiguous:
+ * the cells of a rectilinear grid form one block); 0 if there are none. */
+static int covered(const int *idx, int n, int *first, int *last) {
+    *first = 0;
+    while (*first < n && idx[*first] < 0) ++*first;
+    *last = n - 1;
+    while (*last >= *first && idx[*last] < 0) --*last;
+    return *first <= *last;
+}
+
+/* The cells as an image of the block of plot pixels they cover (a pixel
+ * belongs to the cell its centre lies in), failed ones hatched, and the
+ * colour bar's gradient; both drawn as images, one texel a pixel. */
+static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float ox, float oy,
+                        int tw, int th, ds_error *err) {
+    const heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    const ds_plot_rect *a = &p->lay.plot, *bar = &p->lay.colorbar;
+    const ds_transform *t = &p->lay.to_px;
+    const float s = p->fig->scale;
+    const int pw = (int)a->w, ph = (int)a->h, nx = f->nx, ny = f->ny;
+    const int bw = (int)bar->w, bh = (int)bar->h;
+    const size_t n_cells = (size_t)nx * (size_t)ny;
+    const size_t img_bytes = 4 * (size_t)pw * (size_t)ph, bar_bytes = 4 * (size_t)bw * (size_t)bh;
+    unsigned char *img = scratch(g, img_bytes + bar_bytes + sizeof(int) * (size_t)(pw + ph) +
+                                        4 * n_cells);
+    if (!img) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a heatmap");
+    unsigned char *bar_img = img + img_bytes;
+    int *col = (int *)(void *)(bar_img + bar_bytes), *row = col + pw;
+    unsigned char *cell = (unsigned char *)(row + ph);
+    for (int k = 0; k < pw; k++)
+        col[k] = cell_of(h->ex, nx, ((double)a->x + k + 0.5 - t->tx) / t->sx);
+    for (int k = 0; k < ph; k++)
+        row[k] = cell_of(h->ey, ny, ((double)a->y + k + 0.5 - t->ty) / t->sy);
+    int c0, c1, r0, r1;
+    const int any = covered(col, pw, &c0, &c1) && covered(row, ph, &r0, &r1);
+    const int w = any ? c1 - c0 + 1 : 0, hh = any ? r1 - r0 + 1 : 0;
+    int opaque = 1;
+    for (size_t k = 0; k < n_cells && any; k++) {
+        pack_rgba(ds_colormap_color(&h->map, f->z[k]), cell + 4 * k);
+        opaque &= cell[4 * k + 3] == 255;
+    }
+    unsigned char ink[4];
+    pack_rgba(ds_rgb_hex(HATCH_INK, 1), ink);
+    const float spacing = HATCH * s, half_width = 0.5f * HATCH_W * s;
+    const size_t stride = 4 * (size_t)w;
+    for (int r = 0; r < hh; r++) {
+        unsigned char *dst = img + stride * (size_t)(hh - 1 - r); /* GL's rows run bottom-up */
+        const int j = row[r0 + r];
+        const unsigned char *srow = f->status ? f->status + (size_t)j * (size_t)nx : NULL;
+        int hatched = 0;
+        for (int i = 0; srow && i < nx && !hatched; i++) hatched = srow[i] == DS_CELL_FAILED;
+        if (r > 0 && row[r0 + r - 1] == j && !hatched) { /* the same cells as the row above */
+            memcpy(dst, dst + stride, stride);
+            continue;
+        }
+        const unsigned char *crow = cell + 4 * (size_t)j * (size_t)nx;
+        for (int k = 0; k < w; k++) {
+            const int i = col[c0 + k];
+            unsigned char *px = dst + 4 * k;
+            memcpy(px, crow + 4 * i, 4);
+            if (!srow || srow[i] != DS_CELL_FAILED) continue;
+            const float cov = hatch_cover(a->x + (float)(c0 + k) + 0.5f,
+                                          a->y + (float)(r0 + r) + 0.5f, spacing, half_width);
+            for (int ch = 0; ch < 4; ch++)
+                px[ch] = (unsigned char)((float)ink[ch] * cov + (float)px[ch] * (1 - cov) + 0.5f);
+        }
+    }
+    /* the bar, from the low end at the bottom (GL's first row) up */
+    for (int r = 0; r < bh; r++) {
+        const double q = ((double)r + 0.5) / bh;
+        unsigned char rgba[4];
+        pack_rgba(ds_colormap_color(&h->map, ds_colormap_bar_value(&h->map, q)), rgba);
+        for (int k = 0; k < bw; k++) memcpy(bar_img + 4 * ((size_t)r * (size_t)bw + (size_t)k), rgba, 4);
+    }
+    int rc = ds_canvas_flush(c, err);
+    if (rc != DS_OK) return rc;
+    if (any)
+        draw_image(g, img, w, hh, (int)lroundf(a->x + ox) + c0, (int)lroundf(a->y + oy) + r0,
+                   opaque, tw, th);
+    if (bw > 0 && bh > 0)
+        draw_image(g, bar_img, bw, bh, (int)lroundf(bar->x + ox), (int)lroundf(bar->y + oy), 1, tw,
+                   th);
+    return DS_OK;
+}
+
+/* A not-settled mark: a dark dot on a white rim, sized to its cell. */
+static void unsettled_dot(ds_canvas *c, float x, float y, float r, float s) {
+    ds_canvas_fill_circle(c, x, y, r + 0.9f * s, ds_rgb_hex(0xffffff, 1));
+    ds_canvas_fill_circle(c, x, y, r, ds_rgb_hex(UNSETTLED_INK, 1));
+}
+
+static void draw_unsettled(ds_canvas *c, const ds_panel *p, const double *xs, const double *ys) {
+    const heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    if (!h->has_unsettled) return;
+    const float s = p->fig->scale;
+    const double kx = fabs(p->lay.to_px.sx), ky = fabs(p->lay.to_px.sy);
+    for (int j = 0; j < f->ny; j++)
+        for (int i = 0; i < f->nx; i++) {
+            if (f->status[(size_t)j * (size_t)f->nx + (size_t)i] != DS_CELL_UNSETTLED) continue;
+            const double cw = fabs(h->ex[i + 1] - h->ex[i]) * kx;
+            const double ch = fabs(h->ey[j + 1] - h->ey[j]) * ky;
+            float r = (float)(0.2 * fmin(cw, ch));
+            r = fminf(fmaxf(r, 1.2f * s), 2.6f * s);
+            unsettled_dot(c, (float)xs[i], (float)ys[j], r, s);
+        }
+}
+
+/* A level's label: the shortest exact decimal, or m\times10^{e}. */
+static void level_label(double v, char *buf, size_t size) {
+    const double a = fabs(v);
+    if (v == 0) {
+        snprintf(buf, size, "0");
+        return;
+    }
+    if (a >= 1e5 || a < 1e-3) {
+        const int e = (int)floor(log10(a) + 1e-12);
+        const double m = v / pow10i(e);
+        char mant[16];
+        for (int d = 0; d <= 4; d++) { /* the fewest digits that give m back */
+            snprintf(mant, sizeof mant, "%.*f", d, m);
+            if (fabs(strtod(mant, NULL) - m) <= 1e-9 * fabs(m)) break;
+        }
+        if (strcmp(mant, "1") == 0)
+            snprintf(buf, size, "10^{%d}", e);
+        else
+            snprintf(buf, size, "%.15s\\times10^{%d}", mant, e);
+        return;
+    }
+    for (int d = 0; d <= 6; d++) {
+        snprintf(buf, size, "%.*f", d, v);
+        if (fabs(strtod(buf, NULL) - v) <= 1e-9 * a) return;
+    }
+}
+
+/* An oriented box (a label or an obstacle), for keeping labels apart. */
+typedef struct obox {
+    double x, y, ux, uy, hl, hh; /* centre, unit axis, half length along it, half height */
+} obox;
+
+static int boxes_overlap(const obox *a, const obox *b) {
+    const double dx = b->x - a->x, dy = b->y - a->y;
+    const double axes[4][2] = {{a->ux, a->uy}, {-a->uy, a->ux}, {b->ux, b->uy}, {-b->uy, b->ux}};
+    for (int k = 0; k < 4; k++) {
+        const double kx = axes[k][0], ky = axes[k][1];
+        const double ra = a->hl * fabs(a->ux * kx + a->uy * ky) + a->hh * fabs(-a->uy * kx + a->ux * ky);
+        const double rb = b->hl * fabs(b->ux * kx + b->uy * ky) + b->hh * fabs(-b->uy * kx + b->ux * ky);
+        if (fabs(dx * kx + dy * ky) > ra + rb) return 0;
+    }
+    return 1;
+}
+
+enum { MAX_BOXES = 320, MAX_LABELS = 64, LABELS_PER_LINE = 3 };
+
+typedef struct pending_label {
+    float x, y, angle;
+    char text[40];
+} pending_label;
+
+/* Arc length as ds_contour measures it. */
+static double distance(const double *a, const double *b) {
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    return sqrt(dx * dx + dy * dy);
+}
+
+static int in_gap(const double (*gap)[2], int n, double s) {
+    for (int k = 0; k < n; k++)
+        if (s > gap[k][0] && s < gap[k][1]) return 1;
+    return 0;
+}
+
+/* A polyline drawn except over the arc-length intervals `gap` (where its
+ * labels sit); buf holds cap points. */
+static void stroke_with_gaps(ds_canvas *c, const double *p, int n, const double (*gap)[2], int ng,
+                             const ds_line_style *ls, float *buf, int cap) {
+    int m = 0;
+    double s = 0;
+    for (int k = 0; k + 1 < n; k++) {
+        const double *a = p + 2 * k, *b = a + 2;
+        const double len = distance(a, b);
+        double cuts[2 + 2 * 2 * LABELS_PER_LINE];
+        int nc = 0;
+        cuts[nc++] = 0;
+        for (int q = 0; q < ng; q++)
+            for (int e = 0; e < 2; e++)
+                if (gap[q][e] > s && gap[q][e] < s + len) cuts[nc++] = (gap[q][e] - s) / len;
+        cuts[nc++] = 1;
+        for (int i = 1; i < nc; i++) /* insertion sort: a handful */
+            for (int j = i; j > 0 && cuts[j] < cuts[j - 1]; j--) {
+                const double tmp = cuts[j];
+                cuts[j] = cuts[j - 1];
+                cuts[j - 1] = tmp;
+            }
+        for (int q = 0; q + 1 < nc; q++) {
+            const double t0 = cuts[q], t1 = cuts[q + 1];
+            if (t1 < t0 || (t1 == t0 && len > 0)) continue;
+            if (in_gap(gap, ng, s + 0.5 * (t0 + t1) * len)) {
+                if (m >= 2) ds_canvas_polyline(c, buf, m, ls);
+                m = 0;
+                continue;
+            }
+            if (m + 2 > cap) { /* full: draw, keep the last point */
+                ds_canvas_polyline(c, buf, m, ls);
+                buf[0] = buf[2 * m - 2];
+                buf[1] = buf[2 * m - 1];
+                m = 1;
+            }
+            if (m == 0) {
+                buf[0] = (float)(a[0] + t0 * (b[0] - a[0]));
+                buf[1] = (float)(a[1] + t0 * (b[1] - a[1]));
+                m = 1;
+            }
+            buf[2 * m] = (float)(a[0] + t1 * (b[0] - a[0]));
+            buf[2 * m + 1] = (float)(a[1] + t1 * (b[1] - a[1]));
+            m++;
+        }
+        s += len;
+    }
+    if (m >= 2) ds_canvas_polyline(c, buf, m, ls);
+}
+
+/* A legend inside the plot, markers of marker-only series and not-settled
+ * dots: labels keep clear of them (as many as fit in max). */
+static int obstacles(const ds_panel *p, float ox, float oy, obox *box, int max) {
+    const float s = p->fig->scale;
+    int n = 0;
+    const ds_plot_rect *l = &p->lay.legend;
+    if (l->w > 0 && p->legend_used != DS_LEGEND_ABOVE && n < max)
+        box[n++] = (obox){(double)(l->x + 0.5f * l->w + ox), (double)(l->y + 0.5f * l->h + oy), 1,
+                          0, (double)(0.5f * l->w + 2 * s), (double)(0.5f * l->h + 2 * s)};
+    for (int k = 0; k < p->ns; k++) {
+        const series *se = &p->s[k];
+        if (se->st.line != DS_PLOT_NO_LINE || se->st.marker < 0) continue;
+        const char *px = (const char *)se->d.x, *py = (const char *)se->d.y;
+        for (size_t i = 0; i < se->d.n && n < max; i++) {
+            double x, y;
+            memcpy(&x, px + i * se->d.stride, sizeof x);
+            memcpy(&y, py + i * se->d.stride, sizeof y);
+            const double X = map_x(p, x * se->d.x_scale) + (double)ox;
+            const double Y = map_y(p, y * se->d.y_scale) + (double)oy;
+            if (!isfinite(X) || !isfinite(Y)) continue;
+            const double r = (double)((0.5f * (se->st.marker_size + 4.0f) + 2.0f) * s);
+            box[n++] = (obox){X, Y, 1, 0, r, r};
+        }
+    }
+    const heatmap *h = p->heat;
+    for (int j = 0; h->has_unsettled && j < h->f.ny; j++)
+        for (int i = 0; i < h->f.nx && n < max; i++)
+            if (h->f.status[(size_t)j * (size_t)h->f.nx + (size_t)i] == DS_CELL_UNSETTLED) {
+                const double X = map_x(p, h->f.x[i]) + (double)ox;
+                const double Y = map_y(p, h->f.y[j]) + (double)oy;
+                const double r = (double)(3.5f * s);
+                box[n++] = (obox){X, Y, 1, 0, r, r};
+            }
+    return n;
+}
+
+/* A contour level, its label and whether it is the bold one. */
+typedef struct level_item {
+    double v;
+    int bold;
+    char text[40];
+} level_item;
+
+static int same_level(double a, double b) { return fabs(a - b) <= 1e-12 * fmax(1, fabs(b)); }
+
+/* The levels to draw (the caller's, or the colour bar's ticks labelled as
+ * the bar labels them), the bold one first so its label has the first
+ * pick.  Returns how many, or -1 when out of memory; *out is the caller's
+ * to free. */
+static int contour_levels(const heatmap *h, const ds_ticks *bar, level_item **out) {
+    const int own = h->n_levels > 0, n = own ? h->n_levels : bar->count;
+    level_item *l = malloc(sizeof *l * (size_t)(n + 1));
+    *out = l;
+    if (!l) return -1;
+    int m = 0;
+    if (isfinite(h->bold)) {
+        l[m] = (level_item){h->bold, 1, {0}};
+        level_label(h->bold, l[m].text, sizeof l[m].text);
+        for (int k = 0; !own && k < n; k++) /* as the bar writes it, if it is a tick */
+            if (same_level(ds_plot_tick_value(bar, k), h->bold))
+                ds_plot_tick_label(bar, k, l[m].text, sizeof l[m].text);
+        m++;
+    }
+    for (int k = 0; k < n; k++) {
+        const double v = own ? h->levels[k] : ds_plot_tick_value(bar, k);
+        if (isfinite(h->bold) && same_level(v, h->bold)) continue;
+        l[m] = (level_item){v, 0, {0}};
+        if (own)
+            level_label(v, l[m].text, sizeof l[m].text);
+        else
+            ds_plot_tick_label(bar, k, l[m].text, sizeof l[m].text);
+        m++;
+    }
+    return m;
+}
+
+/* Labels, and the obstacles they keep clear of, placed so far in a panel. */
+typedef struct label_set {
+    obox *box;
+    int nb;
+    pending_label *lab;
+    int nl;
+} label_set;
+
+/* Places up to LABELS_PER_LINE labels of `text` along line l of ct where
+ * they clash with nothing placed, and returns the arc-length gaps the line
+ * leaves for them (ng of them). */
+static int place_labels(const ds_contour *ct, int l, const char *text, const ds_plot_rect *a,
+                        float s, label_set *ls, double (*gap)[2]) {
+    const float font = CONTOUR_FONT * s, pad = 3.0f * s;
+    const double len = (double)(text_w(text, font) + 2 * pad);
+    const double half_h = (double)(0.35f * font + pad), inset = half_h + (double)(2.0f * s);
+    const double keep[4] = {(double)a->x + inset, (double)a->y + inset,
+                            (double)(a->x + a->w) - inset, (double)(a->y + a->h) - inset};
+    const double spacing = fmax(6 * len, 0.6 * (double)fmaxf(a->w, a->h));
+    ds_contour_label cand[LABELS_PER_LINE];
+    const int nc = ds_contour_label_anchors(ct, l, len, (double)(0.22f * font), keep, spacing,
+                                            cand, LABELS_PER_LINE);
+    const double *pts;
+    const int n = ds_contour_line(ct, l, &pts);
+    double loop = 0; /* a closed line's length: a gap may wrap past its start */
+    for (int v = 0; ct->closed[l] && v + 1 < n; v++) loop += distance(pts + 2 * v, pts + 2 * v + 2);
+    int ng = 0;
+    for (int k = 0; k < nc && ls->nl < MAX_LABELS && ls->nb < MAX_BOXES; k++) {
+        const obox q = {cand[k].x, cand[k].y, cand[k].ux, cand[k].uy, 0.5 * len, half_h};
+        int clash = 0;
+        for (int b = 0; b < ls->nb && !clash; b++) clash = boxes_overlap(&q, &ls->box[b]);
+        if (clash) continue;
+        ls->box[ls->nb++] = q;
+        /* upright, and a steep line's label reads upward, as a y label
+         * does ("6" and "9" stay apart) */
+        float angle = (float)atan2(-cand[k].uy, cand[k].ux);
+        if (angle > 1.5707964f + 0.35f) angle -= 3.1415927f;
+        if (angle <= -1.5707964f + 0.35f) angle += 3.1415927f;
+        pending_label *pl = &ls->lab[ls->nl++];
+        *pl = (pending_label){(float)cand[k].x, (float)cand[k].y, angle, {0}};
+        snprintf(pl->text, sizeof pl->text, "%s", text);
+        /* the line stops a little inside the label's box */
+        const double g0 = cand[k].s0 + (double)(0.3f * pad), g1 = cand[k].s1 - (double)(0.3f * pad);
+        if (ct->closed[l] && g1 > loop) {
+            gap[ng][0] = g0;
+            gap[ng++][1] = loop + 1;
+            gap[ng][0] = -1;
+            gap[ng++][1] = g1 - loop;
+        } else {
+            gap[ng][0] = g0;
+            gap[ng++][1] = g1;
+        }
+    }
+    return ng;
+}
+
+/* Contour lines (with gaps for their labels), not-settled dots, then the
+ * labels on their halos.  ct: the tracing workspace; buf: cap points. */
+static int draw_heat_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy,
+                              ds_contour *ct, float *buf, int cap, ds_error *err) {
+    const heatmap *h = p->heat;
+    const ds_field *f = &h->f;
+    const ds_contour_lines_style *cs = &h->cst;
+    const float s = p->fig->scale;
+    const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
+    double *xs = malloc(sizeof(double) * (size_t)(f->nx + f->ny));
+    label_set ls = {malloc(sizeof(obox) * MAX_BOXES), 0,
+                    malloc(sizeof(pending_label) * MAX_LABELS), 0};
+    level_item *levels = NULL;
+    const int n_levels = h->contours ? contour_levels(h, &p->lay.cticks, &levels) : 0;
+    if (!xs || !ls.box || !ls.lab || n_levels < 0) {
+        free(xs);
+        free(ls.box);
+        free(ls.lab);
+        free(levels);
+        return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for contour lines");
+    }
+    double *ys = xs + f->nx;
+    for (int i = 0; i < f->nx; i++) xs[i] = map_x(p, f->x[i]) + (double)ox;
+    for (int j = 0; j < f->ny; j++) ys[j] = map_y(p, f->y[j]) + (double)oy;
+    ls.nb = obstacles(p, ox, oy, ls.box, MAX_BOXES / 2);
+    int rc = DS_OK;
+    ds_canvas_push_clip(c, a.x, a.y, a.w, a.h);
+    for (int k = 0; k < n_levels && f->nx >= 2 && f->ny >= 2; k++) {
+        rc = ds_contour_trace(ct, xs, f->nx, ys, f->ny, f->z, levels[k].v, err);
+        if (rc != DS_OK) break;
+        const ds_line_style line =
+            ds_line_solid((levels[k].bold ? cs->bold_width : cs->width) * s, cs->color);
+        for (int l = 0; l < ct->n_lines; l++) {
+            double gap[2 * LABELS_PER_LINE][2];
+            const int ng = cs->labels ? place_labels(ct, l, levels[k].text, &a, s, &ls, gap) : 0;
+            const double *pts;
+            const int n = ds_contour_line(ct, l, &pts);
+            stroke_with_gaps(c, pts, n, (const double(*)[2])gap, ng, &line, buf, cap);
+        }
+    }
+    draw_unsettled(c, p, xs, ys);
+    ds_canvas_pop_clip(c);
+    for (int k = 0; k < ls.nl; k++) {
+        const pending_label *pl = &ls.lab[k];
+        const ds_text_style ts = {CONTOUR_FONT * s, DS_ALIGN_CENTER, DS_VALIGN_MIDDLE, pl->angle};
+        ds_canvas_text_halo(c, pl->text, pl->x, pl->y, &ts, cs->color, ds_rgb_hex(0xffffff, 0.8f),
+                            1.6f * s);
+    }
+    free(xs);
+    free(ls.box);
+    free(ls.lab);
+    free(levels);
+    return rc;
+}
+
+/* The colour bar's frame, ticks, tick labels and label. */
+static void draw_colorbar_axes(ds_canvas *c, const ds_panel *p, float ox, float oy) {
+    const ds_plot_rect b = {p->lay.colorbar.x + ox, p->lay.colorbar.y + oy, p->lay.colorbar.w,
+                            p->lay.colorbar.h};
+    if (!(b.w > 0)) return;
+    const float s = p->fig->scale, tick_f = TICK_FONT * s, tl = 0.8f * TICK_LEN * s;
+    const float gw = fmaxf(1.0f, roundf(s));
+    const ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1);
+    const ds_colormap *m = &p->heat->map;
+    ds_canvas_stroke_rect(c, b.x, b.y, b.w, b.h, gw, frame);
+    const ds_text_style ts = {tick_f, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0};
+    char buf[64];
+    for (int i = 0; i < p->lay.cticks.count; i++) {
+        const double q = ds_colormap_bar_position(m, ds_plot_tick_value(&p->lay.cticks, i));
+        if (!isfinite(q)) continue;
+        const float y = floorf(b.y + 0.5f + (float)(1 - q) * (b.h - 1));
+        ds_canvas_fill_rect(c, b.x + b.w, y, tl, gw, frame);
+        ds_plot_tick_label(&p->lay.cticks, i, buf, sizeof buf);
+        ds_canvas_text(c, buf, b.x + b.w + tl + GAP * s, y + 0.5f * gw, &ts, ink);
+    }
+    if (p->heat->bar_label) {
+        const ds_text_style ls = {LABEL_FONT * s, DS_ALIGN_CENTER, DS_VALIGN_TOP, 1.5707963f};
+        const float x = b.x + b.w + tl + GAP * s + p->ctick_w + GAP * s;
+        ds_canvas_text(c, p->heat->bar_label, x, b.y + 0.5f * b.h, &ls, ink);
+    }
+}
+
 static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e, float x,
                           float y, float s) {
     float len = LEGEND_SAMPLE * s;
+    if (e->kind == LEGEND_FAILED) { /* a hatched swatch, as on the map */
+        const float hh = 0.45f * LEGEND_FONT * s, x1 = x + len, y0 = y - hh, y1 = y + hh;
+        ds_canvas_fill_rect(c, x, y0, len, 2 * hh, p->heat->map.nodata);
+        ds_canvas_push_clip(c, x, y0, len, 2 * hh);
+        const ds_line_style ls = ds_line_solid(HATCH_W * s, ds_rgb_hex(HATCH_INK, 1));
+        const float step = HATCH * s * 1.41421356f;
+        for (float k = floorf((x + y0) / step) * step; k < x1 + y1 + step; k += step)
+            ds_canvas_line(c, k - y1 - 1, y1 + 1, k - y0 + 1, y0 - 1, &ls);
+        ds_canvas_pop_clip(c);
+        ds_canvas_stroke_rect(c, x, y0, len, 2 * hh, 1.0f, ds_rgb_hex(LEGEND_EDGE, 1));
+        return;
+    }
+    if (e->kind == LEGEND_UNSETTLED) {
+        unsettled_dot(c, x + 0.5f * len, y, 2.4f * s, s);
+        return;
+    }
     if (e->kind == 2) {
         float hh = 0.45f * LEGEND_FONT * s;
         ds_rgba col = p->sh[e->index].color;
@@ -1160,8 +2127,13 @@ static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e
 }
 
 static const char *entry_label(const ds_panel *p, const legend_entry *e) {
-    return e->kind == 0 ? p->s[e->index].label : e->kind == 1 ? p->h[e->index].label
-                                                              : p->sh[e->index].label;
+    switch (e->kind) {
+    case LEGEND_SERIES: return p->s[e->index].label;
+    case LEGEND_HLINE: return p->h[e->index].label;
+    case LEGEND_SHADE: return p->sh[e->index].label;
+    case LEGEND_FAILED: return failed_label(p->heat);
+    default: return unsettled_label(p->heat);
+    }
 }
 
 static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
@@ -1196,9 +2168,8 @@ static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
 static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, float ox,
                             float oy) {
     float s = p->fig->scale, font = LEGEND_FONT * s;
-    const ds_transform *t = &p->lay.to_px;
-    float tx = (float)(an->tx * t->sx + t->tx) + ox, ty = (float)(an->ty * t->sy + t->ty) + oy;
-    float x = (float)(an->x * t->sx + t->tx) + ox, y = (float)(an->y * t->sy + t->ty) + oy;
+    float tx = (float)map_x(p, an->tx) + ox, ty = (float)map_y(p, an->ty) + oy;
+    float x = (float)map_x(p, an->x) + ox, y = (float)map_y(p, an->y) + oy;
     if (!isfinite(tx) || !isfinite(ty)) return;
     ds_text_metrics m = ds_font_measure(an->text, font);
     float bw = 0.5f * m.width + 3.0f * s, bh = 0.5f * 0.7f * font + 4.0f * s;
@@ -1227,21 +2198,34 @@ static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, fl
     ds_canvas_text(c, an->text, tx, ty, &ts, ink);
 }
 
+/* The minor ticks of a log axis labelled at every decade: 2..9 x 10^k
+ * inside [lo, hi]; calls back with each value. */
+static int minor_ticks(const ds_ticks *t, double lo, double hi, double *out, int max) {
+    if (t->log != 1 || t->step != 1) return 0;
+    int n = 0;
+    for (int e = (int)floor(log10(lo)); e <= (int)ceil(log10(hi)) && n < max; e++)
+        for (int m = 2; m <= 9 && n < max; m++) {
+            const double v = m * pow10i(e);
+            if (v >= lo && v <= hi) out[n++] = v;
+        }
+    return n;
+}
+
 /* Grid, frame, ticks, labels, letter and title of one panel. */
 static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int grid_only) {
     const float s = p->fig->scale, tick_f = TICK_FONT * s, label_f = LABEL_FONT * s;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
-    const ds_transform *t = &p->lay.to_px;
     ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1), grid = ds_rgb_hex(GRID, 1);
     char buf[64];
     float gw = fmaxf(1.0f, roundf(s));
     if (grid_only) {
+        if (has_field(p)) return; /* the cells would cover it */
         for (int i = 0; i < p->lay.xticks.count; i++) {
-            float x = floorf((float)(ds_plot_tick_value(&p->lay.xticks, i) * t->sx + t->tx)) + ox;
+            float x = floorf((float)map_x(p, ds_plot_tick_value(&p->lay.xticks, i))) + ox;
             if (x > a.x && x < a.x + a.w - 1) ds_canvas_fill_rect(c, x, a.y, gw, a.h, grid);
         }
         for (int i = 0; i < p->lay.yticks.count; i++) {
-            float y = floorf((float)(ds_plot_tick_value(&p->lay.yticks, i) * t->sy + t->ty)) + oy;
+            float y = floorf((float)map_y(p, ds_plot_tick_value(&p->lay.yticks, i))) + oy;
             if (y > a.y && y < a.y + a.h - 1) ds_canvas_fill_rect(c, a.x, y, a.w, gw, grid);
         }
         return;
@@ -1251,7 +2235,7 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
     ds_text_style yt = {tick_f, DS_ALIGN_RIGHT, DS_VALIGN_MIDDLE, 0};
     float tl = TICK_LEN * s;
     for (int i = 0; i < p->lay.xticks.count; i++) {
-        float x = floorf((float)(ds_plot_tick_value(&p->lay.xticks, i) * t->sx + t->tx)) + ox;
+        float x = floorf((float)map_x(p, ds_plot_tick_value(&p->lay.xticks, i))) + ox;
         ds_canvas_fill_rect(c, x, a.y + a.h, gw, tl, frame);
         if (p->xtick_labels) {
             ds_plot_tick_label(&p->lay.xticks, i, buf, sizeof buf);
@@ -1259,11 +2243,20 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
         }
     }
     for (int i = 0; i < p->lay.yticks.count; i++) {
-        float y = floorf((float)(ds_plot_tick_value(&p->lay.yticks, i) * t->sy + t->ty)) + oy;
+        float y = floorf((float)map_y(p, ds_plot_tick_value(&p->lay.yticks, i))) + oy;
         ds_canvas_fill_rect(c, a.x - tl, y, tl, gw, frame);
         ds_plot_tick_label(&p->lay.yticks, i, buf, sizeof buf);
         ds_canvas_text(c, buf, a.x - tl - GAP * s, y + 0.5f * gw, &yt, ink);
     }
+    double minor[8 * DS_TICKS_MAX];
+    int nm = p->xlog ? minor_ticks(&p->lay.xticks, p->lay.x0, p->lay.x1, minor, 8 * DS_TICKS_MAX) : 0;
+    for (int i = 0; i < nm; i++)
+        ds_canvas_fill_rect(c, floorf((float)map_x(p, minor[i])) + ox, a.y + a.h, gw, 0.55f * tl,
+                            frame);
+    nm = p->ylog ? minor_ticks(&p->lay.yticks, p->lay.y0, p->lay.y1, minor, 8 * DS_TICKS_MAX) : 0;
+    for (int i = 0; i < nm; i++)
+        ds_canvas_fill_rect(c, a.x - 0.55f * tl, floorf((float)map_y(p, minor[i])) + oy,
+                            0.55f * tl, gw, frame);
     if (p->xlabel) {
         ds_text_style ls = {label_f, DS_ALIGN_CENTER, DS_VALIGN_TOP, 0};
         float y = a.y + a.h + tl + GAP * s + (p->xtick_labels ? tick_f * 0.95f + GAP * s : 0);
@@ -1276,7 +2269,7 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
     }
     float title_f = TITLE_FONT * s, x = a.x;
     ds_text_style hs = {title_f, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0};
-    float base = a.y - GAP * s - 0.3f * title_f;
+    float base = a.y - GAP * s - 0.3f * title_f - p->header_extra;
     if (p->letter) {
         ds_canvas_text(c, p->letter, x, base, &hs, ink);
         x += text_w(p->letter, title_f) + 0.4f * title_f;
@@ -1287,10 +2280,9 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
 static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, float *buf) {
     const float s = p->fig->scale;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
-    const ds_transform *t = &p->lay.to_px;
     ds_canvas_push_clip(c, a.x, a.y, a.w, a.h);
     for (int i = 0; i < p->nh; i++) {
-        float y = (float)(p->h[i].y * t->sy + t->ty) + oy;
+        float y = (float)map_y(p, p->h[i].y) + oy;
         ds_line_style ls = line_style(&p->h[i].st, s);
         buf[0] = a.x;
         buf[1] = y;
@@ -1299,7 +2291,7 @@ static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, f
         ds_canvas_polyline(c, buf, 2, &ls);
     }
     if (isfinite(p->cursor)) {
-        float x = (float)(p->cursor * t->sx + t->tx) + ox;
+        float x = (float)map_x(p, p->cursor) + ox;
         ds_line_style ls = ds_line_solid(1.25f * s, ds_rgb_hex(0x111111, 0.85f));
         ds_canvas_line(c, x, a.y, x, a.y + a.h, &ls);
         if (p->cursor_label) {
@@ -1332,10 +2324,16 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     float *intervals = buf + 2 * SPARSE_BUF, *cov = intervals + 2 * most_shades;
     ds_canvas_set_transform(c, ds_transform_identity());
     rc = ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
+    ds_contour ct;
+    ds_contour_init(&ct);
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
         ds_panel *p = &f->p[i];
         draw_shades(c, p, ox, oy, intervals, cov);
         draw_axes(c, p, ox, oy, 1);
+        if (has_field(p)) { /* under the series: operating points stay on top */
+            rc = draw_heatmap(g, c, p, ox, oy, tw, th, err);
+            if (rc == DS_OK) rc = draw_heat_overlays(c, p, ox, oy, &ct, buf, SPARSE_BUF, err);
+        }
         const ds_plot_rect *a = &p->lay.plot;
         for (int k = 0; k < p->ns && rc == DS_OK; k++) {
             const series *s = &p->s[k];
@@ -1352,9 +2350,11 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
             }
         }
     }
+    ds_contour_free(&ct);
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
         draw_overlays(c, &f->p[i], ox, oy, buf);
         draw_axes(c, &f->p[i], ox, oy, 0);
+        if (has_field(&f->p[i])) draw_colorbar_axes(c, &f->p[i], ox, oy);
         draw_legend(c, &f->p[i], ox, oy);
     }
     if (rc == DS_OK && f->title) {
