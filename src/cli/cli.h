@@ -71,5 +71,6 @@ int ds_cmd_merge(int argc, char **argv);
 int ds_cmd_plot(int argc, char **argv);
 int ds_cmd_compare(int argc, char **argv);
 int ds_cmd_stability(int argc, char **argv);
+int ds_cmd_map(int argc, char **argv);
 
 #endif

@@ -24,6 +24,7 @@ static const command COMMANDS[] = {
     {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
     {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
     {"compare", ds_cmd_compare, "compare a report with a baseline (or hash file); diff page, JUnit"},
+    {"map", ds_cmd_map, "map metrics over two configuration keys: heatmaps, CSV, JSON"},
     {"stability", ds_cmd_stability, "characteristic roots of nominal drilling: growth, frequency, mode"},
 };
 static const int N_COMMANDS = (int)(sizeof COMMANDS / sizeof COMMANDS[0]);

@@ -67,6 +67,10 @@ double ds_map_y(const ds_map_result *r, int j);
 double ds_map_value(const ds_map_result *r, ds_map_metric m, ds_model_kind model, int i, int j,
                     double *ci, ds_map_status *status, const char **reason);
 
+/* Whether the map solved model's characteristic roots in every cell (the
+ * growth = 0 boundary can be drawn). */
+int ds_map_has_stability(const ds_map_result *r, ds_model_kind model);
+
 /* The base scenario of mark k of the spec, resolved (for drawing the
  * paper's operating points on the map): its values of the two axes in SI
  * (NaN when the scenario does not set the key). */

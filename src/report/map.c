@@ -544,6 +544,10 @@ double ds_map_value(const ds_map_result *r, ds_map_metric m, ds_model_kind model
     return g;
 }
 
+int ds_map_has_stability(const ds_map_result *r, ds_model_kind model) {
+    return r->need_stab && r->model_on[model];
+}
+
 int ds_map_mark(const ds_map_result *r, int k, double *x, double *y, const char **name) {
     if (k < 0 || k >= r->spec.n_marks) return -1;
     *x = r->mark_x[k];

@@ -1,0 +1,34 @@
+/* ds_map_output: what a map writes (ds_map): DIR/NAME.png, one heatmap panel
+ * per metric and model (labelled contours, gain = 1 bold, failed cells
+ * hatched, not-settled ones dotted, the growth = 0 boundary of nominal
+ * drilling dashed, the marked scenarios as diamonds), DIR/NAME.csv (tidy:
+ * one row per cell and model, every metric with its interval and status)
+ * and DIR/NAME.json (the axes and every cell). */
+#ifndef DS_MAP_OUTPUT_H
+#define DS_MAP_OUTPUT_H
+
+#include "ds_map.h"
+#include "ds_plot.h"
+
+/* Panels the map's figure needs. */
+int ds_map_panel_count(const ds_map_result *r);
+
+/* Fills panels first_panel .. first_panel + ds_map_panel_count - 1 of fig
+ * (the first gets `letter` when not NULL).  The figure reads arrays held by
+ * *out: free it (ds_map_plot_free) after the figure is drawn. */
+typedef struct ds_map_plot ds_map_plot;
+int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, const char *letter,
+                       ds_map_plot **out, ds_error *err);
+void ds_map_plot_free(ds_map_plot *p);
+
+/* DIR/NAME.csv, DIR/NAME.json and DIR/NAME.png (renderer NULL: one is made
+ * for the call). */
+int ds_map_write(const ds_map_result *r, const char *config_name, const char *dir,
+                 ds_plot_renderer *renderer, ds_error *err);
+int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer *renderer,
+                     ds_error *err);
+int ds_map_write_csv(const ds_map_result *r, const char *path, ds_error *err);
+int ds_map_write_json(const ds_map_result *r, const char *config_name, const char *path,
+                      ds_error *err);
+
+#endif
