@@ -10,7 +10,7 @@ if(DS_FUZZ)
     message(FATAL_ERROR "DS_FUZZ needs clang (-DCMAKE_C_COMPILER=clang)")
   endif()
   add_executable(fuzz_config ${CMAKE_CURRENT_LIST_DIR}/fuzz_config.c
-    ${PROJECT_SOURCE_DIR}/src/io/units.c ${PROJECT_SOURCE_DIR}/src/io/ini.c
+    ${PROJECT_SOURCE_DIR}/src/io/units.c ${PROJECT_SOURCE_DIR}/src/io/ini.c ${PROJECT_SOURCE_DIR}/src/io/file.c
     ${PROJECT_SOURCE_DIR}/src/io/config.c ${PROJECT_SOURCE_DIR}/src/core/params.c
     ${PROJECT_SOURCE_DIR}/src/core/error.c)
   target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/include)

@@ -319,7 +319,7 @@ static void test_blame(void) {
                                "run.model = benchmark\n");
     if (!cfg) return;
     check_resolve_fails(cfg, "short", NULL, 0, DS_ERR_RANGE,
-                        "mem.ini:6: run.average_from (100 s) must be before the end of the run "
+                        "mem.ini:6: scenario short: run.average_from (100 s) must be before the end of the run "
                         "(run.duration = 60 s)");
     check_resolve_fails(cfg, "nope", NULL, 0, DS_ERR_CONFIG,
                         "mem.ini: unknown scenario 'nope'; the file defines: short, quiet");
@@ -431,7 +431,7 @@ static void test_limits(const char *binary_dir) {
 
     CHECK(ds_config_load("/nonexistent/drillscope.ini", &cfg, &err) == DS_ERR_IO);
     CHECK(contains(err.message,
-                   "/nonexistent/drillscope.ini: cannot open: No such file or directory"));
+                   "/nonexistent/drillscope.ini: cannot read: No such file or directory"));
     CHECK(cfg == NULL);
     CHECK(ds_config_load(binary_dir, &cfg, &err) == DS_ERR_IO);
     CHECK(contains(err.message, "cannot read: Is a directory"));

@@ -367,7 +367,7 @@ static void remove_all(void) {
     const char *names[] = {"a.png", "b.png", "c.png", "text.png", "full.png", "cut.png",
                            "plainfile", "keep.png", "gray.png", "rgba.png", "pal.png", "e.png", "t.png"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) remove(at(names[i]));
-    ds_remove_temporaries(dir);
+    ds_remove_temporaries(dir, DS_TEMP_DIR_ONLY);
     CHECK(rmdir(dir) == 0); /* fails if anything unexpected was left behind */
 }
 

@@ -65,6 +65,19 @@ int ds_animate_frame_count(double from, double to, double fps, double speed);
 /* Simulated time of frame k (1-based). */
 double ds_animate_frame_time(double from, double fps, double speed, int k);
 
+/* Checks the options against the scenario without writing anything (what
+ * ds_animate_run checks first, out_dir aside): the ranges of fps, speed,
+ * exaggerations, window, trail, size and encoders, 0 <= from <= to, the
+ * frame limit, and the step limit of the run extended to `to`
+ * (DS_CONFIG_MAX_STEPS).  DS_ERR_RANGE saying which. */
+int ds_animate_check(const ds_scenario *s, const ds_animate_options *o, ds_error *err);
+
+/* Removes the frames an earlier, longer sequence left in dir: every
+ * frame_NNNNN.png with NNNNN > last that is a complete PNG written by
+ * drillscope (its Software text chunk says so; anything else is left
+ * alone).  Returns the count removed. */
+int ds_animate_remove_frames_after(const char *dir, int last);
+
 /* Renders the frames.  The scenario must be resolved.  Returns DS_OK (see
  * result->status for a simulation that left the model's domain),
  * DS_ERR_RANGE for bad options, DS_ERR_GL, DS_ERR_IO, DS_ERR_NOMEM, or

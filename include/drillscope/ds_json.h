@@ -1,5 +1,8 @@
 /* ds_json: a small streaming JSON writer (objects, arrays, numbers that
- * round-trip with %.17g, escaped strings; non-finite numbers become null). */
+ * round-trip with %.17g, escaped strings).  The output is always valid
+ * JSON: non-finite numbers become null, and a byte that is not part of
+ * valid UTF-8 (a stray 0xFF, a truncated or overlong sequence, a UTF-16
+ * surrogate) becomes U+FFFD, written \ufffd, one per invalid byte. */
 #ifndef DS_JSON_H
 #define DS_JSON_H
 
@@ -29,6 +32,9 @@ void ds_json_string(ds_json *j, const char *key, const char *s);
 void ds_json_bool(ds_json *j, const char *key, int v);
 /* Writes s as a JSON string literal (quotes included) to fp. */
 void ds_json_write_string(FILE *fp, const char *s);
+/* Writes v with `decimals` digits after the point ("%.*f"), or null when v
+ * is not finite: for hand-laid members such as one-line objects. */
+void ds_json_write_fixed(FILE *fp, double v, int decimals);
 
 #ifdef __cplusplus
 }

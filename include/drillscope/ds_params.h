@@ -120,8 +120,10 @@ void ds_run_defaults(ds_run_settings *r);
 /* Computes the NaN (derived) properties from the geometry. */
 void ds_params_resolve(ds_physical_params *p);
 
-/* Checks physical ranges of a resolved parameter set; DS_ERR_RANGE with a
- * message naming the parameter otherwise. */
+/* Checks physical ranges of a resolved parameter set and what the
+ * integrator needs of the run (a step of at most an eighth of the nominal
+ * blade-to-blade delay, a bit turning forward at t = 0); DS_ERR_RANGE with
+ * a message that starts with the parameter's key otherwise. */
 int ds_params_check(const ds_physical_params *p, const ds_run_settings *r, ds_error *err);
 
 /* Derives Table 1 groups and scales from resolved parameters. */

@@ -68,6 +68,13 @@ int ds_png_read(const char *path, unsigned char **rgb, int *width, int *height, 
  * caller (free()), or NULL when the file has no such key (still DS_OK). */
 int ds_png_read_text(const char *path, const char *key, char **value, ds_error *err);
 
+/* Checks a PNG file without decoding it: 1 if path is a regular file (not a
+ * symbolic link) that starts with the PNG signature and ends with an IEND
+ * chunk, else 0 (missing, truncated, or something else).  *size (may be
+ * NULL) gets its size, -1 when not complete; *ours (may be NULL) is 1 when a
+ * tEXt chunk before the image data says Software "drillscope ...". */
+int ds_png_check_file(const char *path, long long *size, int *ours);
+
 #ifdef __cplusplus
 }
 #endif

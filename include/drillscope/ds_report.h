@@ -13,7 +13,13 @@
  *  - an interrupted report keeps its finished parts and a rerun only does
  *    what is missing;
  * and, since every task is deterministic, the result is byte for byte the
- * same however the work was split (timings aside). */
+ * same however the work was split (timings aside).
+ *
+ * Parts are read strictly: a part that does not parse, or whose outputs
+ * (frame PNGs, chunk rows) are missing or differ from what it records, is
+ * in doubt: a rerun computes it again, merge does not use it (each with a
+ * warning).  Everything (every scenario, every animation and report
+ * setting) is checked before the first byte is written. */
 #ifndef DS_REPORT_H
 #define DS_REPORT_H
 
@@ -35,6 +41,11 @@ typedef struct ds_report_timings {
 /* Progress of a stage: done of total units ("sweep", 12, 76). */
 typedef void (*ds_report_progress_fn)(const char *stage, int done, int total, void *user);
 
+/* A doubt the report resolved itself, one line: a part file that does not
+ * parse or whose outputs changed (recomputed, or not used by merge), a
+ * timings file left out, a shard without animations. */
+typedef void (*ds_report_warn_fn)(const char *message, void *user);
+
 typedef struct ds_report_options {
     const char *config_path;
     const char *const *sets;  /* "section.key=value" overrides */
@@ -45,6 +56,8 @@ typedef struct ds_report_options {
     int animations;               /* 0: skip the frame sequences */
     ds_report_progress_fn progress;
     void *progress_user;
+    ds_report_warn_fn warn;       /* may be NULL: warnings are dropped */
+    void *warn_user;
     const volatile int *cancel;   /* nonzero: stop soon (DS_STOP_INTERRUPTED) */
     ds_report_timings *timings;   /* if not NULL, filled when the report is assembled */
 } ds_report_options;
@@ -56,9 +69,14 @@ typedef struct ds_report_options {
  * it (may be NULL). */
 int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error *err);
 
-/* Assembles the report in out_dir from the parts in dirs (out_dir may be one
- * of them).  DS_ERR_CONFIG if the parts come from different configurations
- * or some are missing (the message says which). */
+/* Assembles the report in out_dir from the parts in dirs (any number; out_dir
+ * may be one of them).  The order of dirs does not change the result: every
+ * directory must hold the parts of one configuration (the same
+ * parts/config.ini and overrides), else DS_ERR_CONFIG naming two that
+ * differ; the report has frame sequences only if every directory was run
+ * with animations (a shard run with --no-animations makes the merged report
+ * one without them, with a warning).  DS_ERR_CONFIG also when results are
+ * missing (the message says which). */
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                     const ds_report_options *opt, int *failed_scenarios, ds_error *err);
 

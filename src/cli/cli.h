@@ -13,7 +13,7 @@ enum {
     DS_EXIT_USAGE = 2,       /* bad command line or configuration */
     DS_EXIT_IO = 3,          /* an output could not be written */
     DS_EXIT_GL = 4,          /* no OpenGL/OSMesa context */
-    DS_EXIT_INTERRUPTED = 130 /* SIGINT/SIGTERM */
+    DS_EXIT_INTERRUPTED = 130 /* SIGINT/SIGTERM/SIGHUP */
 };
 
 /* Maps a ds_status to an exit code. */
@@ -45,12 +45,19 @@ void ds_cli_error(const char *command, const char *fmt, ...)
 #endif
     ;
 
-/* Installs SIGINT/SIGTERM handlers; the flag turns nonzero on either (pass
- * it as the cancel pointer of long work). */
+/* Installs SIGINT/SIGTERM/SIGHUP handlers; the flag turns nonzero on any
+ * (pass it as the cancel pointer of long work). */
 const volatile int *ds_cli_interrupt_flag(void);
 
 /* The value after an option, or NULL (message printed) if missing. */
 const char *ds_cli_value(int argc, char **argv, int *i, const char *command);
+/* The same for a path: NULL (message printed) also when it is empty or only
+ * white space, which names no file (and "" would make DIR/parts /parts). */
+const char *ds_cli_path(int argc, char **argv, int *i, const char *command);
+
+/* A ds_report_warn_fn: "drillscope: warning: MESSAGE" on stderr (user is the
+ * command's name). */
+void ds_cli_warn(const char *message, void *user);
 
 /* Subcommands: each takes argv from its own name on. */
 int ds_cmd_params(int argc, char **argv);

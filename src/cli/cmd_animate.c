@@ -72,8 +72,10 @@ static void on_progress(int frame, int total, double t, void *user) {
 int ds_cmd_animate(int argc, char **argv) {
     ds_cli_common c = {0};
     const char *dir = NULL, *size = NULL;
-    double from = -1, to = -1, fps = -1, speed = -1, xa = -1, xt = -1, enc = 1;
-    int has_from = 0, has_to = 0;
+    /* each option overrides its [animation] key only when given: no value
+     * of its own stands for "not given" */
+    double from = 0, to = 0, fps = 0, speed = 0, xa = 0, xt = 0, enc = 1;
+    int has_from = 0, has_to = 0, has_fps = 0, has_speed = 0, has_xa = 0, has_xt = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int ok = 1;
@@ -81,7 +83,7 @@ int ds_cmd_animate(int argc, char **argv) {
             help();
             return DS_EXIT_OK;
         } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            ok = (dir = ds_cli_value(argc, argv, &i, "animate")) != NULL;
+            ok = (dir = ds_cli_path(argc, argv, &i, "animate")) != NULL;
         } else if (strcmp(a, "--size") == 0) {
             ok = (size = ds_cli_value(argc, argv, &i, "animate")) != NULL;
         } else if (strcmp(a, "--from") == 0) {
@@ -92,12 +94,16 @@ int ds_cmd_animate(int argc, char **argv) {
             has_to = 1;
         } else if (strcmp(a, "--fps") == 0) {
             ok = number(argc, argv, &i, &fps);
+            has_fps = 1;
         } else if (strcmp(a, "--speed") == 0) {
             ok = number(argc, argv, &i, &speed);
+            has_speed = 1;
         } else if (strcmp(a, "--exaggeration") == 0) {
             ok = number(argc, argv, &i, &xa);
+            has_xa = 1;
         } else if (strcmp(a, "--tool-exaggeration") == 0) {
             ok = number(argc, argv, &i, &xt);
+            has_xt = 1;
         } else if (strcmp(a, "--encoders") == 0) {
             ok = number(argc, argv, &i, &enc);
         } else {
@@ -122,10 +128,10 @@ int ds_cmd_animate(int argc, char **argv) {
     o.out_dir = dir;
     if (has_from) o.from = from;
     if (has_to) o.to = to;
-    if (fps != -1) o.fps = fps;
-    if (speed != -1) o.speed = speed;
-    if (xa != -1) o.axial_exaggeration = xa;
-    if (xt != -1) o.tool_exaggeration = xt;
+    if (has_fps) o.fps = fps;
+    if (has_speed) o.speed = speed;
+    if (has_xa) o.axial_exaggeration = xa;
+    if (has_xt) o.tool_exaggeration = xt;
     if (size && !parse_size(size, &o.width, &o.height)) {
         ds_cli_error("animate", "--size expects WxH (480x270 to 8192x8192), 720p or 1080p, got "
                                 "'%s'",
@@ -143,17 +149,27 @@ int ds_cmd_animate(int argc, char **argv) {
     o.cancel = ds_cli_interrupt_flag();
     ds_animate_result res;
     ds_error err;
+    /* every option is checked before the first byte; then the leftovers of
+     * killed runs go */
+    if ((rc = ds_animate_check(&s, &o, &err)) != DS_OK) {
+        fprintf(stderr, "%s: scenario %s: %s\n", c.config, s.name, err.message);
+        return ds_cli_exit_code(rc);
+    }
+    ds_remove_temporaries(dir, DS_TEMP_DIR_ONLY);
     rc = ds_animate_run(&s, &o, &res, &err);
     if (rc == DS_STOP_INTERRUPTED) {
-        ds_remove_temporaries(dir);
+        ds_remove_temporaries(dir, DS_TEMP_DIR_ONLY);
         fprintf(stderr, "drillscope animate: interrupted after %d frames (kept in %s)\n",
                 res.frames, dir);
         return DS_EXIT_INTERRUPTED;
     }
     if (rc != DS_OK) {
+        ds_remove_temporaries(dir, DS_TEMP_DIR_ONLY);
         fprintf(stderr, "%s: scenario %s: %s\n", c.config, s.name, err.message);
         return ds_cli_exit_code(rc);
     }
+    /* a longer sequence written here before must not mix into this one */
+    ds_animate_remove_frames_after(dir, res.frames);
     if (res.status != DS_OK) {
         fprintf(stderr, "%s: scenario %s stopped outside the model after %d of %d frames: %s\n",
                 c.config, s.name, res.frames, res.total, res.message);

@@ -4,6 +4,7 @@
 
 #include "cli/cli.h"
 #include "drillscope/ds_figures.h"
+#include "drillscope/ds_file.h"
 #include "drillscope/ds_record.h"
 
 static void help(void) {
@@ -37,7 +38,7 @@ int ds_cmd_plot(int argc, char **argv) {
             return DS_EXIT_OK;
         }
         if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
-            if (!(dir = ds_cli_value(argc, argv, &i, "plot"))) return DS_EXIT_USAGE;
+            if (!(dir = ds_cli_path(argc, argv, &i, "plot"))) return DS_EXIT_USAGE;
             continue;
         }
         if (strcmp(argv[i], "--size") == 0) {
@@ -77,6 +78,7 @@ int ds_cmd_plot(int argc, char **argv) {
         ds_record_free(&rec);
         return ds_cli_exit_code(rc);
     }
+    ds_remove_temporaries(dir, DS_TEMP_DIR_ONLY); /* the leftovers of killed runs */
     int wes = (int)(0.7 * w), hes = (int)(0.75 * h);
     rc = ds_figures_write_run(NULL, &rec, &s, dir, w, h, wes, hes, &err);
     int status = rec.status;

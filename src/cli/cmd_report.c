@@ -10,17 +10,19 @@
 #include "drillscope/ds_report.h"
 
 
+/* Temporaries left behind are removed: ours (a write cut short) and those of
+ * runs that were killed; another live run's in the same DIR stay. */
 static int finish(int rc, const ds_error *err, int failed, const char *dir, const char *what,
                   const volatile int *interrupted) {
     if (rc == DS_STOP_INTERRUPTED || *interrupted) {
-        ds_remove_temporaries(dir);
+        ds_remove_temporaries(dir, DS_TEMP_TREE);
         fprintf(stderr, "drillscope %s: interrupted; finished results are kept in %s/parts; run "
                         "the same command again to finish the job\n",
                 what, dir);
         return DS_EXIT_INTERRUPTED;
     }
     if (rc != DS_OK) {
-        ds_remove_temporaries(dir);
+        ds_remove_temporaries(dir, DS_TEMP_TREE);
         fprintf(stderr, "%s\n", err->message);
         return ds_cli_exit_code(rc);
     }
@@ -48,8 +50,9 @@ static void report_help(void) {
            "--shard K/N runs only tasks K, K+N, ... and writes partial results to DIR/parts;\n"
            "'drillscope merge DIR... -o OUT' then assembles the report.  Without --shard the\n"
            "variables SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT choose the shard when set.\n"
-           "An interrupted report (SIGINT, SIGTERM) keeps what it finished; running it again\n"
-           "does the rest.  Results do not depend on --threads or on the sharding.\n");
+           "An interrupted report (SIGINT, SIGTERM, SIGHUP) keeps what it finished; running it\n"
+           "again does the rest (and redoes any part whose outputs were deleted or changed).\n"
+           "Results do not depend on --threads or on the sharding.\n");
 }
 
 int ds_cmd_report(int argc, char **argv) {
@@ -62,7 +65,7 @@ int ds_cmd_report(int argc, char **argv) {
             report_help();
             return DS_EXIT_OK;
         } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
-            if (!(opt.out_dir = ds_cli_value(argc, argv, &i, "report"))) return DS_EXIT_USAGE;
+            if (!(opt.out_dir = ds_cli_path(argc, argv, &i, "report"))) return DS_EXIT_USAGE;
         } else if (strcmp(argv[i], "--shard") == 0) {
             const char *v = ds_cli_value(argc, argv, &i, "report");
             if (!v) return DS_EXIT_USAGE;
@@ -115,6 +118,8 @@ int ds_cmd_report(int argc, char **argv) {
     ds_progress_init(&prog, c.quiet);
     opt.progress = ds_progress_update;
     opt.progress_user = &prog;
+    opt.warn = ds_cli_warn;
+    opt.warn_user = (void *)"report";
     opt.cancel = ds_cli_interrupt_flag();
     int failed = 0;
     ds_report_timings t;
@@ -132,42 +137,57 @@ int ds_cmd_report(int argc, char **argv) {
 }
 
 int ds_cmd_merge(int argc, char **argv) {
-    const char *dirs[1024];
-    int n = 0, quiet = 0;
+    /* at most argc directories: no limit of its own */
+    const char **dirs = calloc((size_t)argc + 1, sizeof *dirs);
+    if (!dirs) {
+        ds_cli_error("merge", "out of memory");
+        return DS_EXIT_FAILED;
+    }
+    int n = 0, quiet = 0, rc = DS_EXIT_USAGE;
     const char *out = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
             printf("usage: drillscope merge DIR... -o OUT [--quiet]\n\n"
                    "Assembles the report from the partial results of 'drillscope report --shard'\n"
-                   "in each DIR (OUT may be one of them).  Fails, naming what is missing, unless\n"
-                   "every task of the same configuration is there.\n");
+                   "in each DIR (any number of them; OUT may be one of them).  Every DIR must hold\n"
+                   "parts of the same configuration; the order they are given in does not\n"
+                   "matter.  If any DIR was run with --no-animations, the report has no frame\n"
+                   "sequences.  Fails, naming what is missing, unless every task is there.\n");
+            free(dirs);
             return DS_EXIT_OK;
         } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
-            if (!(out = ds_cli_value(argc, argv, &i, "merge"))) return DS_EXIT_USAGE;
+            if (!(out = ds_cli_path(argc, argv, &i, "merge"))) goto done;
         } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
             quiet = 1;
         } else if (argv[i][0] == '-') {
             ds_cli_error("merge", "unknown option '%s' (see --help)", argv[i]);
-            return DS_EXIT_USAGE;
-        } else if (n < 1024) {
+            goto done;
+        } else if (ds_path_blank(argv[i])) {
+            ds_cli_error("merge", "directory argument '%s' is empty", argv[i]);
+            goto done;
+        } else {
             dirs[n++] = argv[i];
         }
     }
     if (n == 0 || !out) {
         ds_cli_error("merge", "needs at least one DIR and -o OUT (see --help)");
-        return DS_EXIT_USAGE;
+        goto done;
     }
     ds_progress prog;
     ds_progress_init(&prog, quiet);
     ds_report_options opt = {.shard_count = 1, .threads = -1, .animations = 1,
                              .progress = ds_progress_update, .progress_user = &prog,
+                             .warn = ds_cli_warn, .warn_user = (void *)"merge",
                              .cancel = ds_cli_interrupt_flag()};
     ds_error err;
     int failed = 0;
     ds_report_timings t;
     opt.timings = &t;
-    int rc = ds_report_merge(dirs, n, out, &opt, &failed, &err);
+    int status = ds_report_merge(dirs, n, out, &opt, &failed, &err);
     ds_progress_finish(&prog);
-    if (rc == DS_OK && !quiet) print_timings(&t, out);
-    return finish(rc, &err, failed, out, "merge", opt.cancel);
+    if (status == DS_OK && !quiet) print_timings(&t, out);
+    rc = finish(status, &err, failed, out, "merge", opt.cancel);
+done:
+    free(dirs);
+    return rc;
 }

@@ -4,6 +4,7 @@
 
 #include "cli/cli.h"
 #include "drillscope/ds_file.h"
+#include "drillscope/ds_json.h"
 #include "drillscope/ds_results.h"
 #include "drillscope/ds_sim.h"
 
@@ -27,25 +28,30 @@ static void on_sample(const ds_sample *s, void *user) {
     ds_results_csv_row(&k->csv, s, k->model);
 }
 
-static int write_json(const char *path, const ds_scenario *s, const ds_sim_stats *st,
-                      ds_error *err) {
-    if (strcmp(path, "-") == 0) {
-        ds_json j;
-        ds_json_init(&j, stdout);
-        ds_json_begin_object(&j, NULL);
-        ds_results_json_members(&j, s, st);
-        ds_json_end_object(&j);
-        return DS_OK;
-    }
-    ds_afile f;
-    int rc = ds_afile_open(&f, path, err);
-    if (rc != DS_OK) return rc;
+/* Writes the averages into an output opened before the run ("-" is stdout,
+ * through ds_afile as any other output: a failed write, say a full disk
+ * behind the redirection, is exit 3, not a silent 0). */
+static int write_json(ds_afile *f, const ds_scenario *s, const ds_sim_stats *st, ds_error *err) {
     ds_json j;
-    ds_json_init(&j, f.fp);
+    ds_json_init(&j, f->fp);
     ds_json_begin_object(&j, NULL);
     ds_results_json_members(&j, s, st);
     ds_json_end_object(&j);
-    return ds_afile_commit(&f, err);
+    return ds_afile_commit(f, err);
+}
+
+/* The leftovers of killed runs beside an output file go; a live run's stay. */
+static void clean_beside(const char *path) {
+    if (!path || strcmp(path, "-") == 0) return;
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else if (snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path) >= (int)sizeof dir)
+        return;
+    ds_remove_temporaries(dir, DS_TEMP_DIR_ONLY);
 }
 
 int ds_cmd_simulate(int argc, char **argv) {
@@ -57,11 +63,11 @@ int ds_cmd_simulate(int argc, char **argv) {
             return DS_EXIT_OK;
         }
         if (strcmp(argv[i], "--csv") == 0) {
-            if (!(csv_path = ds_cli_value(argc, argv, &i, "simulate"))) return DS_EXIT_USAGE;
+            if (!(csv_path = ds_cli_path(argc, argv, &i, "simulate"))) return DS_EXIT_USAGE;
             continue;
         }
         if (strcmp(argv[i], "--json") == 0) {
-            if (!(json_path = ds_cli_value(argc, argv, &i, "simulate"))) return DS_EXIT_USAGE;
+            if (!(json_path = ds_cli_path(argc, argv, &i, "simulate"))) return DS_EXIT_USAGE;
             continue;
         }
         int r = ds_cli_common_arg(&c, argc, argv, &i, "simulate");
@@ -79,13 +85,22 @@ int ds_cmd_simulate(int argc, char **argv) {
     int rc = ds_cli_load_scenario(&c, &s);
     if (rc) return rc;
 
+    clean_beside(csv_path);
+    clean_beside(json_path);
     ds_error err;
     csv_sink sink = {.model = s.run.model};
     ds_sim_options opt = {0};
     opt.cancel = ds_cli_interrupt_flag();
+    /* both outputs are opened before the run: a bad path fails at once */
+    ds_afile json;
+    if (json_path && (rc = ds_afile_open(&json, json_path, &err)) != DS_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return ds_cli_exit_code(rc);
+    }
     if (csv_path) {
         if ((rc = ds_results_csv_open(&sink.csv, csv_path, &err)) != DS_OK) {
             fprintf(stderr, "%s\n", err.message);
+            if (json_path) ds_afile_abort(&json);
             return ds_cli_exit_code(rc);
         }
         opt.on_sample = on_sample;
@@ -94,26 +109,26 @@ int ds_cmd_simulate(int argc, char **argv) {
     ds_sim *sim = NULL;
     rc = ds_sim_create(&s.phys, &s.run, &opt, &sim, &err);
     if (rc == DS_OK) rc = ds_sim_run(sim, &err);
-    if (rc < 0) {
-        fprintf(stderr, "%s: scenario %s: %s\n", c.config, s.name, err.message);
-        if (csv_path) ds_csv_abort(&sink.csv);
-        ds_sim_free(sim);
-        return ds_cli_exit_code(rc);
-    }
     ds_sim_stats st;
-    ds_sim_get_stats(sim, &st);
+    if (rc >= 0) ds_sim_get_stats(sim, &st);
     ds_sim_free(sim);
-    if (st.status == DS_STOP_INTERRUPTED) {
+    if (rc < 0 || st.status == DS_STOP_INTERRUPTED) {
         /* a run cut short is no result: no CSV or JSON under the final names */
         if (csv_path) ds_csv_abort(&sink.csv);
+        if (json_path) ds_afile_abort(&json);
+        if (rc < 0) {
+            fprintf(stderr, "%s: scenario %s: %s\n", c.config, s.name, err.message);
+            return ds_cli_exit_code(rc);
+        }
         fprintf(stderr, "%s: scenario %s: %s; nothing written\n", c.config, s.name, st.message);
         return DS_EXIT_INTERRUPTED;
     }
     if (csv_path && (rc = ds_csv_close(&sink.csv, &err)) != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
+        if (json_path) ds_afile_abort(&json);
         return ds_cli_exit_code(rc);
     }
-    if (json_path && (rc = write_json(json_path, &s, &st, &err)) != DS_OK) {
+    if (json_path && (rc = write_json(&json, &s, &st, &err)) != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
         return ds_cli_exit_code(rc);
     }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "drillscope/ds_file.h"
 
 int ds_cli_exit_code(int status) {
     switch (status) {
@@ -40,6 +41,19 @@ const char *ds_cli_value(int argc, char **argv, int *i, const char *command) {
     return argv[++*i];
 }
 
+const char *ds_cli_path(int argc, char **argv, int *i, const char *command) {
+    const char *v = ds_cli_value(argc, argv, i, command);
+    if (v && ds_path_blank(v)) {
+        ds_cli_error(command, "%s needs a path, got '%s'", argv[*i - 1], v);
+        return NULL;
+    }
+    return v;
+}
+
+void ds_cli_warn(const char *message, void *user) {
+    fprintf(stderr, "drillscope %s: warning: %s\n", user ? (const char *)user : "", message);
+}
+
 int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const char *command) {
     const char *a = argv[*i];
     if (strcmp(a, "--scenario") == 0) {
@@ -61,6 +75,10 @@ int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const cha
         return 1;
     }
     if (a[0] != '-' || strcmp(a, "-") == 0) {
+        if (ds_path_blank(a)) {
+            ds_cli_error(command, "the configuration path '%s' is empty", a);
+            return -1;
+        }
         if (c->config) {
             ds_cli_error(command, "unexpected argument '%s' (the config is '%s')", a, c->config);
             return -1;
@@ -100,5 +118,7 @@ const volatile int *ds_cli_interrupt_flag(void) {
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* a closed terminal or ssh session: stop as cleanly as on ^C */
+    sigaction(SIGHUP, &sa, NULL);
     return (const volatile int *)&interrupted;
 }

@@ -1,5 +1,6 @@
 /* drillscope: command-line program; one subcommand per job. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <malloc.h>
 #include <signal.h>
 #include <stdio.h>
@@ -41,7 +42,19 @@ static void usage(FILE *out) {
             "\n"
             "exit status: 0 success; 1 a simulation left the model's domain or a scenario\n"
             "failed; 2 bad command line or configuration; 3 an output could not be written;\n"
-            "4 no OpenGL/OSMesa context; 130 interrupted.\n");
+            "4 no OpenGL/OSMesa context; 130 interrupted (SIGINT, SIGTERM, SIGHUP).\n");
+}
+
+/* What a command printed must have arrived (`params --json > /dev/full`):
+ * a failed flush or close of stdout is a failed output, exit 3. */
+static int close_stdout(int rc) {
+    errno = 0;
+    int failed = fflush(stdout) != 0 || ferror(stdout);
+    int e = errno;
+    if (fclose(stdout) != 0 && !failed) failed = 1, e = errno;
+    if (!failed) return rc;
+    fprintf(stderr, "drillscope: stdout: write failed: %s\n", strerror(e ? e : EIO));
+    return rc == DS_EXIT_OK || rc == DS_EXIT_FAILED ? DS_EXIT_IO : rc;
 }
 
 int main(int argc, char **argv) {
@@ -61,15 +74,16 @@ int main(int argc, char **argv) {
     }
     if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
         printf("drillscope %s\n", DS_VERSION);
-        return DS_EXIT_OK;
+        return close_stdout(DS_EXIT_OK);
     }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
         usage(stdout);
-        return DS_EXIT_OK;
+        return close_stdout(DS_EXIT_OK);
     }
     for (int i = 0; i < N_COMMANDS; i++)
-        if (strcmp(argv[1], COMMANDS[i].name) == 0) return COMMANDS[i].run(argc - 1, argv + 1);
+        if (strcmp(argv[1], COMMANDS[i].name) == 0)
+            return close_stdout(COMMANDS[i].run(argc - 1, argv + 1));
     fprintf(stderr, "drillscope: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return DS_EXIT_USAGE;

@@ -145,6 +145,22 @@ int ds_params_check(const ds_physical_params *p, const ds_run_settings *r, ds_er
         return ds_error_set(err, DS_ERR_RANGE,
                             "run.average_from (%g s) must lie inside the run [0, %g s)",
                             r->average_from, r->duration);
+    /* the delay is solved from the history: a blade passage must span
+     * several steps (at most an eighth of the nominal delay 2 pi/(n Omega_0)) */
+    const double delay = 2.0 * PI / ((double)b->blades * p->drive.rotary_speed);
+    if (r->step > delay / 8.0)
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "run.step = %.4g ms is too long for the blade-to-blade delay "
+                            "(%.4g ms at %.4g rev/min with %d blades); use at most %.4g ms",
+                            r->step * 1e3, delay * 1e3, p->drive.rotary_speed * 60.0 / (2.0 * PI),
+                            b->blades, delay / 8.0 * 1e3);
+    if (!(p->drive.rotary_speed + r->initial.bit_speed > 0.0))
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "initial.bit_speed (%.4g rev/min) makes the bit start at rest or "
+                            "backwards (drive.rotary_speed is %.4g rev/min); the model needs a "
+                            "forward-turning bit at t = 0",
+                            r->initial.bit_speed * 60.0 / (2.0 * PI),
+                            p->drive.rotary_speed * 60.0 / (2.0 * PI));
     return DS_OK;
 }
 

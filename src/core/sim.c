@@ -417,9 +417,6 @@ delayed_input(ds_sim *s, double theta, double *zhat, double *zslope, double *tau
 static double bit_theta(const ds_sim *s, double tau, const double *X) {
     return s->model.g.omega0 * tau + X[s->model.it];
 }
-static double bit_dtheta(const ds_sim *s, const double *X) {
-    return s->model.g.omega0 + X[bit_rot(s->model.kind)];
-}
 
 /* ---- dense output over one step ----------------------------------------- */
 
@@ -905,16 +902,8 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
         free(s);
         return rc;
     }
-    s->h = r->step / g.t_star;
+    s->h = r->step / g.t_star; /* ds_params_check bounded it by the delay */
     s->blade = TWO_PI / (double)g.n;
-    if (s->h > g.tau_n0 / 8.0) {
-        double limit = g.tau_n0 / 8.0 * g.t_star;
-        free(s);
-        return ds_error_set(err, DS_ERR_RANGE,
-                            "run.step = %.4g ms is too long for the blade-to-blade delay "
-                            "(%.4g ms at this rotary speed); use at most %.4g ms",
-                            r->step * 1e3, g.tau_n0 * g.t_star * 1e3, limit * 1e3);
-    }
     s->tau_end = r->duration / g.t_star;
     s->tau_avg = r->average_from / g.t_star;
     s->sample_dt = 1.0 / (r->sample_rate * g.t_star);
@@ -924,13 +913,7 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
             s->events[k][j] = make_event_form(&s->model, (ds_regime)k, REGIME_EVENTS[k][j]);
     }
 
-    initial_state(&s->model, &r->initial, s->X);
-    if (!(bit_dtheta(s, s->X) > 0.0)) {
-        free(s);
-        return ds_error_set(err, DS_ERR_RANGE,
-                            "initial.bit_speed makes the bit start at rest or backwards; "
-                            "the model needs a forward-turning bit at t = 0");
-    }
+    initial_state(&s->model, &r->initial, s->X); /* turning forward: ds_params_check */
     ds_hist_sample start;
     hist_sample(s->model.kind, 0.0, s->X, &start);
     double keep = fmax(s->opt.history_angle, s->blade) + 0.25 * s->blade;

@@ -771,12 +771,15 @@ int ds_config_apply(const ds_config *cfg, const char *scenario, const char *cons
     return rc;
 }
 
-/* Location of the most recent of the given keys that the user set, else the
- * scenario header (or the file). */
-static void blame(const state *st, const char *a, const char *b, char *loc, size_t size) {
+/* Location of the most recent of the given keys (up to three, NULL ends the
+ * list early) that the user set, else the scenario header (or the file);
+ * then the scenario's name, since a base line or --set applies to every
+ * scenario: "paper.ini:12: scenario bm_120". */
+static void blame(const state *st, const char *a, const char *b, const char *c, char *loc,
+                  size_t size) {
     const origin *best = NULL;
-    const char *names[2] = {a, b};
-    for (int i = 0; i < 2; i++) {
+    const char *names[3] = {a, b, c};
+    for (int i = 0; i < 3; i++) {
         const ds_config_key *k = names[i] ? ds_config_find_key(names[i]) : NULL;
         const origin *o = k ? &st->set[k - KEYS] : NULL;
         if (o && o->file && (!best || o->seq > best->seq)) best = o;
@@ -785,6 +788,9 @@ static void blame(const state *st, const char *a, const char *b, char *loc, size
         format_where(loc, size, best->file, best->line);
     else
         format_where(loc, size, st->fallback_file, st->fallback_line);
+    size_t used = strlen(loc);
+    if (st->s.name[0] && used + 1 < size)
+        snprintf(loc + used, size - used, ": scenario %s", st->s.name);
 }
 
 static double get_double(const state *st, const char *name) {
@@ -797,7 +803,7 @@ static int check_radii(const state *st, const char *inner, const char *outer, ds
     double ri = get_double(st, inner), ro = get_double(st, outer);
     if (ri < ro) return DS_OK;
     char loc[LOC_MAX], a[64], b[64];
-    blame(st, inner, outer, loc, sizeof loc);
+    blame(st, inner, outer, NULL, loc, sizeof loc);
     format_value(ds_config_find_key(inner), ri, a, sizeof a);
     format_value(ds_config_find_key(outer), ro, b, sizeof b);
     return ds_error_set(err, DS_ERR_RANGE, "%s: %s (%s) must be smaller than %s (%s)", loc, inner,
@@ -815,7 +821,7 @@ static int check_cross(const state *st, ds_error *err) {
     if (rc != DS_OK) return rc;
     char loc[LOC_MAX];
     if (!(r->average_from < r->duration)) {
-        blame(st, "run.average_from", "run.duration", loc, sizeof loc);
+        blame(st, "run.average_from", "run.duration", NULL, loc, sizeof loc);
         return ds_error_set(err, DS_ERR_RANGE,
                             "%s: run.average_from (%g s) must be before the end of the run "
                             "(run.duration = %g s)",
@@ -823,7 +829,7 @@ static int check_cross(const state *st, ds_error *err) {
     }
     double steps = r->duration / r->step;
     if (steps > DS_CONFIG_MAX_STEPS) {
-        blame(st, "run.step", "run.duration", loc, sizeof loc);
+        blame(st, "run.step", "run.duration", NULL, loc, sizeof loc);
         return ds_error_set(err, DS_ERR_RANGE,
                             "%s: run.duration / run.step is %.3g integration steps, above the "
                             "limit of %g: use a larger run.step or a shorter run.duration",
@@ -831,11 +837,30 @@ static int check_cross(const state *st, ds_error *err) {
     }
     double samples = r->sample_rate * r->duration;
     if (samples > DS_CONFIG_MAX_SAMPLES) {
-        blame(st, "run.sample_rate", "run.duration", loc, sizeof loc);
+        blame(st, "run.sample_rate", "run.duration", NULL, loc, sizeof loc);
         return ds_error_set(err, DS_ERR_RANGE,
                             "%s: run.sample_rate * run.duration is %.3g samples, above the limit "
                             "of %g: lower run.sample_rate",
                             loc, samples, DS_CONFIG_MAX_SAMPLES);
+    }
+    const ds_report_settings *rs = &st->s.report;
+    if (!(rs->sweep_to > rs->sweep_from)) {
+        char a[64], b[64];
+        blame(st, "report.sweep_from", "report.sweep_to", NULL, loc, sizeof loc);
+        format_value(ds_config_find_key("report.sweep_from"), rs->sweep_from, a, sizeof a);
+        format_value(ds_config_find_key("report.sweep_to"), rs->sweep_to, b, sizeof b);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "%s: report.sweep_to (%s) must be above report.sweep_from (%s)", loc,
+                            b, a);
+    }
+    const ds_animation_settings *an = &st->s.animation;
+    const double to = an->to < 0 ? r->duration : an->to;
+    if (!(an->from <= to)) {
+        blame(st, "animation.from", "animation.to", an->to < 0 ? "run.duration" : NULL, loc,
+              sizeof loc);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "%s: animation.from (%g s) must not be after animation.to (%g s%s)",
+                            loc, an->from, to, an->to < 0 ? ", the end of the run" : "");
     }
     return DS_OK;
 }
@@ -851,11 +876,17 @@ int ds_config_resolve(const ds_config *cfg, const char *scenario, const char *co
     }
     ds_error e;
     if (rc == DS_OK && (rc = ds_params_check(&st->s.phys, &st->s.run, &e)) != DS_OK) {
-        /* ds_params_check names the key first: blame the line that set it */
+        /* ds_params_check names the key first: blame the line that set it,
+         * or the last of the keys its check also depends on */
         char name[KEY_MAX], loc[LOC_MAX];
         size_t n = strspn(e.message, "abcdefghijklmnopqrstuvwxyz_.");
         snprintf(name, sizeof name, "%.*s", (int)(n < KEY_MAX ? n : KEY_MAX - 1), e.message);
-        blame(st, name, NULL, loc, sizeof loc);
+        if (strcmp(name, "run.step") == 0)
+            blame(st, name, "drive.rotary_speed", "bit.blades", loc, sizeof loc);
+        else if (strcmp(name, "initial.bit_speed") == 0)
+            blame(st, name, "drive.rotary_speed", NULL, loc, sizeof loc);
+        else
+            blame(st, name, NULL, NULL, loc, sizeof loc);
         ds_error_set(err, rc, "%s: %s", loc, e.message);
     }
     if (rc == DS_OK) *out = st->s;

@@ -4,6 +4,8 @@
  * (unescaping only ever shortens a value), so an ds_ini is three blocks. */
 #include "drillscope/ds_ini.h"
 
+#include "drillscope/ds_file.h"
+
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -383,36 +385,20 @@ int ds_ini_parse(const char *text, size_t len, const char *name, size_t max_byte
 
 int ds_ini_load(const char *path, size_t max_bytes, ds_ini **out, ds_error *err) {
     *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return ds_error_set(err, DS_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    /* read one byte past the limit to tell "at the limit" from "above it" */
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    int rc = buf ? DS_OK : ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
-    while (rc == DS_OK && len <= max_bytes) {
-        if (len == cap) {
-            size_t cap2 = cap * 2;
-            char *b = realloc(buf, cap2);
-            if (!b) {
-                rc = ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
-                break;
-            }
-            buf = b;
-            cap = cap2;
-        }
-        size_t want = cap - len;
-        if (want > max_bytes + 1 - len) want = max_bytes + 1 - len;
-        size_t got = fread(buf + len, 1, want, fp);
-        len += got;
-        if (got < want) {
-            if (ferror(fp))
-                rc = ds_error_set(err, DS_ERR_IO, "%s: cannot read: %s", path,
-                                  strerror(errno ? errno : EIO));
-            break;
-        }
+    /* one byte past the limit: ds_ini_parse words "larger than" itself */
+    char *buf = NULL;
+    size_t len = 0;
+    int rc = ds_file_read(path, max_bytes + 1, &buf, &len, err);
+    if (rc == DS_ERR_RANGE) {
+        char limit[32];
+        format_limit(max_bytes, limit, sizeof limit);
+        return ds_error_set(err, DS_ERR_CONFIG,
+                            "%s: more than %zu bytes is larger than the %s limit for a "
+                            "configuration file",
+                            path, max_bytes + 1, limit);
     }
-    fclose(fp);
-    if (rc == DS_OK) rc = ds_ini_parse(buf, len, path, max_bytes, out, err);
+    if (rc != DS_OK) return rc;
+    rc = ds_ini_parse(buf, len, path, max_bytes, out, err);
     free(buf);
     return rc;
 }

@@ -67,9 +67,36 @@ void ds_json_bool(ds_json *j, const char *key, int v) {
     fputs(v ? "true" : "false", j->fp);
 }
 
+/* Length of the valid UTF-8 sequence at p (1 to 4), or 0 if the byte at p
+ * does not start one (RFC 3629: no overlong forms, no surrogates, nothing
+ * above U+10FFFF). */
+static int utf8_length(const unsigned char *p) {
+    const unsigned c = p[0];
+    if (c < 0x80) return 1;
+    int n;
+    unsigned lo = 0x80, hi = 0xBF; /* allowed range of the second byte */
+    if (c >= 0xC2 && c <= 0xDF) {
+        n = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+        n = 3;
+        if (c == 0xE0) lo = 0xA0;
+        if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+        n = 4;
+        if (c == 0xF0) lo = 0x90;
+        if (c == 0xF4) hi = 0x8F;
+    } else {
+        return 0;
+    }
+    if (p[1] < lo || p[1] > hi) return 0;
+    for (int k = 2; k < n; k++)
+        if (p[k] < 0x80 || p[k] > 0xBF) return 0;
+    return n;
+}
+
 void ds_json_write_string(FILE *fp, const char *s) {
     fputc('"', fp);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
         switch (*p) {
         case '"': fputs("\\\"", fp); break;
         case '\\': fputs("\\\\", fp); break;
@@ -77,11 +104,28 @@ void ds_json_write_string(FILE *fp, const char *s) {
         case '\t': fputs("\\t", fp); break;
         case '\r': fputs("\\r", fp); break;
         default:
-            if (*p < 0x20)
+            if (*p < 0x20) {
                 fprintf(fp, "\\u%04x", *p);
-            else
-                fputc(*p, fp);
+            } else {
+                int n = utf8_length(p);
+                if (n == 0) {
+                    fputs("\\ufffd", fp);
+                    n = 1;
+                } else {
+                    fwrite(p, 1, (size_t)n, fp);
+                }
+                p += n;
+                continue;
+            }
         }
+        p++;
     }
     fputc('"', fp);
+}
+
+void ds_json_write_fixed(FILE *fp, double v, int decimals) {
+    if (isfinite(v))
+        fprintf(fp, "%.*f", decimals, v);
+    else
+        fputs("null", fp);
 }

@@ -15,11 +15,13 @@
 #include "drillscope/ds_png.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <png.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -252,4 +254,40 @@ int ds_png_read(const char *path, unsigned char **rgb, int *width, int *height, 
 int ds_png_read_text(const char *path, const char *key, char **value, ds_error *err) {
     *value = NULL;
     return decode(path, NULL, NULL, NULL, key, value, err);
+}
+
+static unsigned long be32(const unsigned char *b) {
+    return (unsigned long)b[0] << 24 | (unsigned long)b[1] << 16 | (unsigned long)b[2] << 8 | b[3];
+}
+
+int ds_png_check_file(const char *path, long long *size, int *ours) {
+    static const unsigned char SIGNATURE[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    static const unsigned char IEND[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+    static const char SOFTWARE[] = "Software\0drillscope";
+    if (size) *size = -1;
+    if (ours) *ours = 0;
+    /* a link planted in place of a frame is not a frame */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) return 0;
+    struct stat st;
+    unsigned char head[8], tail[12];
+    int complete = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 8 + 25 + 12 &&
+                   pread(fd, head, 8, 0) == 8 && memcmp(head, SIGNATURE, 8) == 0 &&
+                   pread(fd, tail, 12, st.st_size - 12) == 12 && memcmp(tail, IEND, 12) == 0;
+    if (complete && size) *size = (long long)st.st_size;
+    /* the text chunks come before the image data: walk the chunk headers */
+    off_t at = 8;
+    for (int k = 0; complete && ours && k < 64 && at + 8 <= st.st_size; k++) {
+        unsigned char h[8 + sizeof SOFTWARE];
+        if (pread(fd, h, 8, at) != 8) break;
+        const unsigned long len = be32(h);
+        if (memcmp(h + 4, "IDAT", 4) == 0 || memcmp(h + 4, "IEND", 4) == 0) break;
+        if (memcmp(h + 4, "tEXt", 4) == 0 && len >= sizeof SOFTWARE - 1 &&
+            pread(fd, h + 8, sizeof SOFTWARE - 1, at + 8) == (ssize_t)(sizeof SOFTWARE - 1) &&
+            memcmp(h + 8, SOFTWARE, sizeof SOFTWARE - 1) == 0)
+            *ours = 1;
+        at += 12 + (off_t)len;
+    }
+    close(fd);
+    return complete;
 }

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +16,8 @@
 #include "drillscope/ds_animate.h"
 #include "drillscope/ds_clock.h"
 #include "drillscope/ds_file.h"
+#include "drillscope/ds_ini.h"
+#include "drillscope/ds_png.h"
 #include "io/report_impl.h"
 
 const char *const ds_report_scenario_names[DS_REPORT_SCENARIOS] = {"bm_50", "ast_50", "bm_120",
@@ -51,10 +54,27 @@ static void config_hash(const char *text, size_t len, const char *const *sets, i
     snprintf(out, 17, "%016llx", h);
 }
 
-/* Parts, configurations and chunk rows are small; 256 MiB bounds a
- * corrupted or hostile directory. */
+/* Parts and chunk rows are small; 256 MiB bounds a corrupted or hostile
+ * directory (a configuration is bounded by DS_INI_MAX_BYTES). */
 static int read_file(const char *path, char **text, size_t *len, ds_error *err) {
     return ds_file_read(path, (size_t)256 << 20, text, len, err);
+}
+
+/* A doubt about an input that the report resolves itself (a part it
+ * recomputes, a timing it ignores): said through opt->warn. */
+static void warn(const ds_report_options *opt, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void warn(const ds_report_options *opt, const char *fmt, ...) {
+    if (!opt->warn) return;
+    char msg[DS_ERROR_MESSAGE_MAX + 512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    opt->warn(msg, opt->warn_user);
 }
 
 static int write_text(const char *path, const char *text, size_t len, ds_error *err) {
@@ -188,49 +208,147 @@ static int write_part(const char *path, const char *hash, const ds_batch_result 
     return ds_afile_commit(&f, err);
 }
 
-/* Reads a part; 1 if it exists, is complete and belongs to hash, else 0. */
-static int read_part(const char *path, const char *hash, ds_batch_result *r) {
-    FILE *fp = fopen(path, "r");
-    if (!fp) return 0;
-    char line[2048];
-    int ok = 0, fields = 0;
-    memset(r, 0, sizeof *r);
-    if (fgets(line, sizeof line, fp) && strcmp(line, "drillscope-part 2\n") == 0) ok = 1;
-    while (ok && fgets(line, sizeof line, fp)) {
-        line[strcspn(line, "\n")] = '\0';
-        char *sp = strchr(line, ' ');
-        const char *value = sp ? sp + 1 : "";
-        if (sp) *sp = '\0';
-        if (strcmp(line, "config") == 0) {
-            ok = strcmp(value, hash) == 0;
-        } else if (strcmp(line, "rc") == 0) {
-            r->rc = atoi(value);
-        } else if (strcmp(line, "status") == 0) {
-            r->stats.status = atoi(value);
-        } else if (strcmp(line, "steps") == 0) {
-            r->stats.steps = atoll(value);
-        } else if (strcmp(line, "events") == 0) {
-            r->stats.events = atoll(value);
-        } else if (strcmp(line, "impulsive") == 0) {
-            r->stats.impulsive_entries = atoll(value);
-        } else if (strcmp(line, "history") == 0) {
-            r->stats.history_bytes = atoll(value);
-        } else if (strcmp(line, "message") == 0) {
-            snprintf(r->stats.message, sizeof r->stats.message, "%s", value);
-        } else if (strcmp(line, "error") == 0) {
-            snprintf(r->error, sizeof r->error, "%s", value);
-            fields++; /* the last line: the part is complete */
-        } else {
-            for (int i = 0; i < N_STAT_DOUBLES; i++)
-                if (strcmp(line, STAT_DOUBLES[i].name) == 0) {
-                    double v = strtod(value, NULL);
-                    memcpy((char *)&r->stats + STAT_DOUBLES[i].offset, &v, sizeof v);
-                    fields++;
-                }
-        }
+/* ---- strict reading of "key value" lines ------------------------------------ */
+
+/* A cursor over a part's lines; the first failure is kept in why. */
+typedef struct lines {
+    char *p;
+    int line;
+    int bad;
+    char why[160];
+} lines;
+
+static void bad_line(lines *c, const char *what) {
+    if (!c->bad) snprintf(c->why, sizeof c->why, "line %d: %s", c->line, what);
+    c->bad = 1;
+}
+
+/* The value of the next line, which must be "key value" (or just "key"
+ * when the value is empty); NULL (and bad) otherwise. */
+static const char *next_value(lines *c, const char *key) {
+    if (c->bad) return NULL;
+    c->line++;
+    char *nl = c->p ? strchr(c->p, '\n') : NULL;
+    if (!nl) {
+        bad_line(c, "the file ends early");
+        return NULL;
     }
-    fclose(fp);
-    return ok && fields == N_STAT_DOUBLES + 1;
+    *nl = '\0';
+    char *line = c->p;
+    c->p = nl + 1;
+    size_t k = strlen(key);
+    if (strncmp(line, key, k) != 0 || (line[k] != ' ' && line[k] != '\0')) {
+        char what[96];
+        snprintf(what, sizeof what, "expected '%s'", key);
+        bad_line(c, what);
+        return NULL;
+    }
+    for (const char *q = line; *q; q++)
+        if ((unsigned char)*q < 0x20 && *q != '\t') {
+            bad_line(c, "control character");
+            return NULL;
+        }
+    return line[k] ? line + k + 1 : line + k;
+}
+
+static long long int_value(lines *c, const char *key, long long lo, long long hi) {
+    const char *v = next_value(c, key);
+    if (!v) return lo;
+    char *end;
+    errno = 0;
+    long long x = strtoll(v, &end, 10);
+    if (end == v || *end || errno || x < lo || x > hi) {
+        char what[128];
+        snprintf(what, sizeof what, "%s: '%.40s' is not a whole number from %lld to %lld", key, v,
+                 lo, hi);
+        bad_line(c, what);
+        return lo;
+    }
+    return x;
+}
+
+/* NaN is a legal value (a failed run's averages); text that is not a
+ * number is not. */
+static double double_value(lines *c, const char *key) {
+    const char *v = next_value(c, key);
+    if (!v) return (double)NAN;
+    char *end;
+    double x = strtod(v, &end);
+    if (end == v || *end) {
+        char what[128];
+        snprintf(what, sizeof what, "%s: '%.40s' is not a number", key, v);
+        bad_line(c, what);
+    }
+    return x;
+}
+
+static void text_value(lines *c, const char *key, char *out, size_t size) {
+    const char *v = next_value(c, key);
+    if (!v) return;
+    if (strlen(v) >= size) {
+        bad_line(c, "text too long");
+        return;
+    }
+    memcpy(out, v, strlen(v) + 1);
+}
+
+static void end_of_part(lines *c) {
+    if (!c->bad && c->p && *c->p) bad_line(c, "unexpected text after the last line");
+}
+
+/* Part outcomes: the part is there and sound, absent (or of another
+ * configuration: silently redone), or in doubt (why says why). */
+enum { PART_ABSENT = 0, PART_OK = 1, PART_DOUBT = -1 };
+
+static int open_part(const char *path, const char *header, const char *hash, char **text,
+                     lines *c) {
+    size_t len = 0;
+    memset(c, 0, sizeof *c);
+    struct stat st;
+    if (lstat(path, &st) != 0) return PART_ABSENT;
+    ds_error e;
+    if (read_file(path, text, &len, &e) != DS_OK) {
+        snprintf(c->why, sizeof c->why, "%.150s", e.message);
+        return PART_DOUBT;
+    }
+    c->p = *text;
+    next_value(c, header);
+    const char *h = next_value(c, "config");
+    if (c->bad) return PART_DOUBT;
+    return strcmp(h, hash) == 0 ? PART_OK : PART_ABSENT;
+}
+
+/* Reads a part strictly: every line in the order write_part writes it,
+ * every number whole and in range. */
+static int read_part(const char *path, const char *hash, ds_batch_result *r, char *why,
+                     size_t why_size) {
+    char *text = NULL;
+    lines c;
+    memset(r, 0, sizeof *r);
+    int state = open_part(path, "drillscope-part 2", hash, &text, &c);
+    if (state == PART_OK) {
+        r->rc = (int)int_value(&c, "rc", DS_ERR_INTERNAL, DS_STOP_INTERRUPTED);
+        r->stats.status = (int)int_value(&c, "status", DS_OK, DS_STOP_INTERRUPTED);
+        r->stats.steps = int_value(&c, "steps", 0, (long long)4e18);
+        r->stats.events = int_value(&c, "events", 0, (long long)4e18);
+        r->stats.impulsive_entries = int_value(&c, "impulsive", 0, (long long)4e18);
+        r->stats.history_bytes = int_value(&c, "history", 0, (long long)4e18);
+        for (int i = 0; i < N_STAT_DOUBLES; i++) {
+            double v = double_value(&c, STAT_DOUBLES[i].name);
+            memcpy((char *)&r->stats + STAT_DOUBLES[i].offset, &v, sizeof v);
+        }
+        text_value(&c, "message", r->stats.message, sizeof r->stats.message);
+        text_value(&c, "error", r->error, sizeof r->error);
+        end_of_part(&c);
+        /* an interrupted run leaves no part: one that says so was edited */
+        if (!c.bad && (r->rc == DS_STOP_INTERRUPTED || r->stats.status == DS_STOP_INTERRUPTED))
+            bad_line(&c, "an interrupted run's part");
+        if (c.bad) state = PART_DOUBT;
+    }
+    if (state == PART_DOUBT) snprintf(why, why_size, "%s", c.why);
+    if (state != PART_OK) memset(r, 0, sizeof *r);
+    free(text);
+    return state;
 }
 
 /* ---- running a shard -------------------------------------------------------- */
@@ -267,46 +385,53 @@ static void on_job_done(int index, int done, int total, void *user) {
 /* 4 runs of 1e6 samples: about 0.5 GB at most */
 #define MAX_RECORDED_SAMPLES 1e6
 
-static int load_common(const ds_report_options *opt, const char *config_name, const char *text,
-                       size_t len, ds_report_data *d, ds_error *err) {
+/* Resolves and checks everything the report will do, before anything is
+ * written: the four scenarios (ds_config_resolve: every key, the cross-key
+ * and step checks), the animations and the memory the figures need.
+ * display names the configuration on the report's pages, source in the
+ * messages (the file that holds the text). */
+static int load_common(const ds_report_options *opt, const char *display, const char *source,
+                       const char *text, size_t len, ds_report_data *d, ds_error *err) {
     memset(d, 0, sizeof *d);
-    snprintf(d->config_name, sizeof d->config_name, "%s", config_name);
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) ds_record_init(&d->rec[s]);
+    snprintf(d->config_name, sizeof d->config_name, "%s", display);
     d->animations = opt->animations;
     config_hash(text, len, opt->sets, opt->n_sets, d->config_hash);
-    int rc = resolve_scenarios(config_name, text, len, opt->sets, opt->n_sets, d, err);
+    int rc = resolve_scenarios(source, text, len, opt->sets, opt->n_sets, d, err);
     if (rc != DS_OK) return rc;
     const ds_report_settings *rs = &d->scen[DS_BM_50].report;
-    if (!(rs->sweep_to > rs->sweep_from))
-        return ds_error_set(err, DS_ERR_CONFIG,
-                            "%s: report.sweep_to must be above report.sweep_from", config_name);
     d->points = rs->sweep_points;
     d->sweep_rop = calloc((size_t)d->points, sizeof *d->sweep_rop);
     int ok = d->sweep_rop != NULL;
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         d->sweep[s] = calloc((size_t)d->points, sizeof *d->sweep[s]);
         ok = ok && d->sweep[s];
-        ds_record_init(&d->rec[s]);
     }
     if (!ok) return ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
     for (int p = 0; p < d->points; p++)
         d->sweep_rop[p] =
             rs->sweep_from + (rs->sweep_to - rs->sweep_from) * p / (double)(d->points - 1);
     for (int s = 0; opt->animations && s < DS_REPORT_SCENARIOS; s++) {
-        const ds_animation_settings *a = &d->scen[s].animation;
-        double to = a->to < 0 ? d->scen[s].run.duration : a->to;
+        const ds_scenario *sc = &d->scen[s];
+        const ds_animation_settings *a = &sc->animation;
+        double to = a->to < 0 ? sc->run.duration : a->to;
         double frames = (to - a->from) * a->fps / a->speed + 1.0;
         if (frames > DS_ANIMATE_MAX_FRAMES)
             return ds_error_set(err, DS_ERR_RANGE,
                                 "%s: scenario %s: %.3g animation frames requested; the limit is "
                                 "%d (raise animation.speed, lower animation.fps or narrow "
                                 "animation.from/to)",
-                                config_name, d->scen[s].name, frames, DS_ANIMATE_MAX_FRAMES);
-        if (a->from > d->scen[s].run.duration || to > d->scen[s].run.duration)
+                                source, sc->name, frames, DS_ANIMATE_MAX_FRAMES);
+        if (a->from > sc->run.duration || to > sc->run.duration)
             return ds_error_set(err, DS_ERR_RANGE,
                                 "%s: scenario %s: the animation (%g to %g s) must lie inside the "
                                 "run (0 to %g s)",
-                                config_name, d->scen[s].name, a->from, to,
-                                d->scen[s].run.duration);
+                                source, sc->name, a->from, to, sc->run.duration);
+        ds_animate_options ao;
+        ds_animate_options_from(a, &ao);
+        ds_error e;
+        if ((rc = ds_animate_check(sc, &ao, &e)) != DS_OK)
+            return ds_error_set(err, rc, "%s: scenario %s: %s", source, sc->name, e.message);
     }
     /* the figures keep every sample of the four runs in memory */
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
@@ -316,7 +441,7 @@ static int load_common(const ds_report_options *opt, const char *config_name, co
                                 "%s: scenario %s: run.duration x run.sample_rate = %.3g samples; "
                                 "the report keeps every sample for its figures and allows at "
                                 "most %.0g (about %.0f MB): lower run.sample_rate",
-                                config_name, d->scen[s].name, n, MAX_RECORDED_SAMPLES,
+                                source, d->scen[s].name, n, MAX_RECORDED_SAMPLES,
                                 MAX_RECORDED_SAMPLES * (double)sizeof(ds_sample) / 1e6);
     }
     return DS_OK;
@@ -347,10 +472,12 @@ static int run_stage(ds_report_data *d, const ds_report_options *opt, const task
     const int count = opt->shard_count > 0 ? opt->shard_count : 1;
     for (int i = 0; rc == DS_OK && i < n_tasks; i++) {
         if (tasks[i].kind != kind || i % count != opt->shard_index) continue;
-        char name[64], path[4096];
+        char name[64], path[4096], why[256];
         part_name(&tasks[i], name, sizeof name);
         path_join(path, sizeof path, parts, name);
-        if (read_part(path, d->config_hash, task_result(d, &tasks[i]))) continue;
+        int state = read_part(path, d->config_hash, task_result(d, &tasks[i]), why, sizeof why);
+        if (state == PART_OK) continue;
+        if (state == PART_DOUBT) warn(opt, "%s: %s; computing it again", path, why);
         task_job(d, &tasks[i], &jobs[n_jobs]);
         task_of_job[n_jobs++] = i;
     }
@@ -372,29 +499,123 @@ static int run_stage(ds_report_data *d, const ds_report_options *opt, const task
 
 /* ---- frame chunks ---------------------------------------------------------- */
 
-static int write_frames_part(const char *path, const char *hash, const ds_animate_result *r,
-                             ds_error *err) {
+static void frames_dir(const char *dir, int s, char *out, size_t size) {
+    ds_path_printf(out, size, NULL, "%s/frames/%s", dir, ds_report_scenario_names[s]);
+}
+
+static void chunk_csv(const char *dir, const task *t, char *out, size_t size) {
+    ds_path_printf(out, size, NULL, "%s/parts/frames_%s_%03d.csv", dir,
+                   ds_report_scenario_names[t->scen], t->point);
+}
+
+/* Frames first..last of a chunk (1-based, last clipped to the sequence). */
+static void chunk_range(const ds_report_data *d, const task *t, int *first, int *last) {
+    const int chunk = d->scen[DS_BM_50].report.frame_chunk;
+    const int total = frame_total(&d->scen[t->scen]);
+    *first = t->point * chunk + 1;
+    *last = *first + chunk - 1 < total ? *first + chunk - 1 : total;
+}
+
+static long long file_size(const char *path) {
+    struct stat st;
+    return lstat(path, &st) == 0 && S_ISREG(st.st_mode) ? (long long)st.st_size : -1;
+}
+
+/* The chunk's part names every frame it wrote with its size, and the size
+ * of its CSV rows, so a rerun (or merge) can tell a deleted, truncated or
+ * replaced output from a finished one. */
+static int write_frames_part(const char *dir, const ds_report_data *d, const task *t,
+                             const ds_animate_result *r, ds_error *err) {
+    char path[4096], name[64], fdir[4096], csv[4096];
+    part_name(t, name, sizeof name);
+    ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dir, name);
+    frames_dir(dir, t->scen, fdir, sizeof fdir);
+    chunk_csv(dir, t, csv, sizeof csv);
+    int first, last;
+    chunk_range(d, t, &first, &last);
+    char message[sizeof r->message];
+    snprintf(message, sizeof message, "%s", r->message);
+    for (char *c = message; *c; c++)
+        if ((unsigned char)*c < 0x20) *c = ' '; /* one line */
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
     if (rc != DS_OK) return rc;
-    fprintf(f.fp, "drillscope-frames 1\nconfig %s\nframes %d\nstatus %d\nmessage %s\n", hash,
-            r->frames, r->status, r->message);
+    fprintf(f.fp, "drillscope-frames 2\nconfig %s\nfirst %d\nframes %d\nstatus %d\nmessage %s\n"
+                  "csv %lld\n",
+            d->config_hash, first, r->frames, r->status, message, file_size(csv));
+    for (int k = first; k < first + r->frames; k++) {
+        char frame[4096];
+        long long size = -1;
+        ds_path_printf(frame, sizeof frame, NULL, "%s/frame_%05d.png", fdir, k);
+        if (!ds_png_check_file(frame, &size, NULL)) {
+            ds_afile_abort(&f);
+            return ds_error_set(err, DS_ERR_IO, "%s: incomplete right after it was written",
+                                frame);
+        }
+        fprintf(f.fp, "frame %d %lld\n", k, size);
+    }
+    fputs("end\n", f.fp);
     return ds_afile_commit(&f, err);
 }
 
-/* 1 if the chunk's part exists for this configuration; *frames written. */
-static int read_frames_part(const char *path, const char *hash, int *frames) {
-    FILE *fp = fopen(path, "r");
-    if (!fp) return 0;
-    char line[1024], h[64] = "";
-    int ok = fgets(line, sizeof line, fp) && strcmp(line, "drillscope-frames 1\n") == 0 &&
-             fscanf(fp, "config %63s frames %d", h, frames) == 2 && strcmp(h, hash) == 0;
-    fclose(fp);
-    return ok;
-}
-
-static void frames_dir(const char *dir, int s, char *out, size_t size) {
-    ds_path_printf(out, size, NULL, "%s/frames/%s", dir, ds_report_scenario_names[s]);
+/* Reads a chunk's part in dir strictly and checks the outputs it names:
+ * every frame a complete PNG of the recorded size, the CSV rows of the
+ * recorded size.  PART_OK with *frames, PART_ABSENT, or PART_DOUBT (why). */
+static int read_frames_part(const char *dir, const ds_report_data *d, const task *t, int *frames,
+                            char *why, size_t why_size) {
+    char path[4096], name[64], fdir[4096], csv[4096];
+    part_name(t, name, sizeof name);
+    ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dir, name);
+    frames_dir(dir, t->scen, fdir, sizeof fdir);
+    chunk_csv(dir, t, csv, sizeof csv);
+    int first, last;
+    chunk_range(d, t, &first, &last);
+    const int expected = last - first + 1;
+    char *text = NULL, message[512];
+    lines c;
+    *frames = 0;
+    int state = open_part(path, "drillscope-frames 2", d->config_hash, &text, &c);
+    if (state == PART_OK) {
+        int_value(&c, "first", first, first);
+        const int n = (int)int_value(&c, "frames", 0, expected);
+        const int status = (int)int_value(&c, "status", DS_OK, DS_STOP_NONFINITE);
+        if (!c.bad && status == DS_OK && n != expected) {
+            char what[96];
+            snprintf(what, sizeof what, "frames: %d, the chunk has %d", n, expected);
+            bad_line(&c, what);
+        }
+        text_value(&c, "message", message, sizeof message);
+        const long long csv_size = int_value(&c, "csv", 0, (long long)1 << 40);
+        if (!c.bad && file_size(csv) != csv_size) bad_line(&c, "the chunk's CSV rows changed");
+        for (int k = 0; k < n && !c.bad; k++) {
+            const char *v = next_value(&c, "frame");
+            char *end = NULL;
+            long long idx = v ? strtoll(v, &end, 10) : -1, size = -1;
+            if (v && end != v && *end == ' ') size = strtoll(end + 1, &end, 10);
+            if (!v || *end || idx != first + k || size <= 0) {
+                bad_line(&c, "expected 'frame K SIZE' for the next frame");
+                break;
+            }
+            char frame[4096];
+            long long got = -1;
+            ds_path_printf(frame, sizeof frame, NULL, "%s/frame_%05d.png", fdir, first + k);
+            if (!ds_png_check_file(frame, &got, NULL) || got != size) {
+                char what[128];
+                snprintf(what, sizeof what, "frames/%s/frame_%05d.png is missing or incomplete",
+                         ds_report_scenario_names[t->scen], first + k);
+                bad_line(&c, what);
+            }
+        }
+        next_value(&c, "end");
+        end_of_part(&c);
+        if (c.bad)
+            state = PART_DOUBT;
+        else
+            *frames = n;
+    }
+    if (state == PART_DOUBT) snprintf(why, why_size, "%s", c.why);
+    free(text);
+    return state;
 }
 
 typedef struct frame_progress {
@@ -411,32 +632,36 @@ static void on_frame(int frame, int total, double t, void *user) {
     if (p->opt->progress) p->opt->progress("frames", p->done, p->total, p->opt->progress_user);
 }
 
-/* Renders this shard's frame chunks that are not done yet. */
+/* Renders this shard's frame chunks that are not done yet (or whose
+ * outputs are no longer what their part says). */
 static int run_frames(ds_report_data *d, const ds_report_options *opt, const task *tasks,
-                      int n_tasks, const char *parts, ds_error *err) {
+                      int n_tasks, ds_error *err) {
     const int count = opt->shard_count > 0 ? opt->shard_count : 1;
     frame_progress prog = {.opt = opt};
     for (int pass = 0; pass < 2; pass++) /* count, then render */
         for (int i = 0; i < n_tasks; i++) {
             const task *t = &tasks[i];
             if (t->kind != TASK_FRAMES || i % count != opt->shard_index) continue;
-            char name[64], path[4096];
-            part_name(t, name, sizeof name);
-            path_join(path, sizeof path, parts, name);
             int done;
-            if (read_frames_part(path, d->config_hash, &done)) continue;
+            char why[256];
+            int state = read_frames_part(opt->out_dir, d, t, &done, why, sizeof why);
+            if (state == PART_OK) continue;
             const ds_scenario *sc = &d->scen[t->scen];
-            const int chunk = d->scen[DS_BM_50].report.frame_chunk;
-            const int total = frame_total(sc), first = t->point * chunk + 1;
-            const int last = first + chunk - 1 < total ? first + chunk - 1 : total;
+            int first, last;
+            chunk_range(d, t, &first, &last);
             if (pass == 0) {
+                if (state == PART_DOUBT)
+                    warn(opt, "%s/parts/frames_%s_%03d.part: %s; rendering frames %d to %d again",
+                         opt->out_dir, sc->name, t->point, why, first, last);
                 prog.total += last - first + 1;
                 continue;
             }
-            char out[4096], csv[4096];
+            char out[4096], csv[4096], sub[128];
+            snprintf(sub, sizeof sub, "frames/%s", ds_report_scenario_names[t->scen]);
+            int rc = ds_mkdir_below(opt->out_dir, sub, err);
+            if (rc != DS_OK) return rc;
             frames_dir(opt->out_dir, t->scen, out, sizeof out);
-            ds_path_printf(csv, sizeof csv, NULL, "%s/frames_%s_%03d.csv", parts,
-                           ds_report_scenario_names[t->scen], t->point);
+            chunk_csv(opt->out_dir, t, csv, sizeof csv);
             ds_animate_options ao;
             ds_animate_options_from(&sc->animation, &ao);
             ao.out_dir = out;
@@ -447,9 +672,9 @@ static int run_frames(ds_report_data *d, const ds_report_options *opt, const tas
             ao.progress = on_frame;
             ao.progress_user = &prog;
             ds_animate_result res;
-            int rc = ds_animate_run(sc, &ao, &res, err);
+            rc = ds_animate_run(sc, &ao, &res, err);
             if (rc != DS_OK) return rc;
-            if ((rc = write_frames_part(path, d->config_hash, &res, err)) != DS_OK) return rc;
+            if ((rc = write_frames_part(opt->out_dir, d, t, &res, err)) != DS_OK) return rc;
         }
     return DS_OK;
 }
@@ -469,49 +694,61 @@ static int write_timings(const char *parts, const ds_report_options *opt,
  * checking the directory once keeps them all far below PATH_BUFFER. */
 enum { MAX_DIR = 3000 };
 static int check_dir(const char *dir, ds_error *err) {
+    if (ds_path_blank(dir))
+        return ds_error_set(err, DS_ERR_USAGE, "output directory '%s' is empty", dir ? dir : "");
     if (strlen(dir) > MAX_DIR)
         return ds_error_set(err, DS_ERR_RANGE, "output directory path longer than %d bytes",
                             MAX_DIR);
     return DS_OK;
 }
 
+/* DIR/parts/{config.ini, sets.txt, config_name.txt, animations.txt}: what
+ * merge needs to plan the same tasks.  The configuration travels with the
+ * parts. */
+static int write_meta(const char *dir, const char *text, size_t len, const char *const *sets,
+                      int n_sets, const char *name, int animations, ds_error *err) {
+    char path[4096];
+    int rc = ds_mkdir_below(dir, "parts", err);
+    path_join(path, sizeof path, dir, "parts/config.ini");
+    if (rc == DS_OK) rc = write_text(path, text, len, err);
+    size_t n = 1;
+    for (int k = 0; k < n_sets; k++) n += strlen(sets[k]) + 1;
+    char *all = malloc(n);
+    if (!all && rc == DS_OK) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    size_t at = 0;
+    for (int k = 0; all && k < n_sets; k++)
+        at += (size_t)snprintf(all + at, n - at, "%s\n", sets[k]);
+    path_join(path, sizeof path, dir, "parts/sets.txt");
+    if (rc == DS_OK) rc = write_text(path, all, at, err);
+    free(all);
+    /* the name the user gave, for the report's pages */
+    path_join(path, sizeof path, dir, "parts/config_name.txt");
+    if (rc == DS_OK) rc = write_text(path, name, strlen(name), err);
+    /* whether the shards render frames: merge must expect them */
+    path_join(path, sizeof path, dir, "parts/animations.txt");
+    if (rc == DS_OK) rc = write_text(path, animations ? "1\n" : "0\n", 2, err);
+    return rc;
+}
+
 int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error *err) {
     if (failed_scenarios) *failed_scenarios = 0;
-    int rc0 = check_dir(opt->out_dir, err);
-    if (rc0 != DS_OK) return rc0;
+    int rc = check_dir(opt->out_dir, err);
+    if (rc != DS_OK) return rc;
     char *text = NULL;
     size_t len = 0;
-    int rc = read_file(opt->config_path, &text, &len, err);
+    /* one byte past the limit: the INI reader words "larger than" itself */
+    rc = ds_file_read(opt->config_path, (size_t)DS_INI_MAX_BYTES + 1, &text, &len, err);
     if (rc != DS_OK) return err->code = DS_ERR_CONFIG; /* a missing config is bad input */
     ds_report_data d;
-    rc = load_common(opt, opt->config_path, text, len, &d, err);
+    rc = load_common(opt, opt->config_path, opt->config_path, text, len, &d, err);
     char parts[4096];
     path_join(parts, sizeof parts, opt->out_dir, "parts");
-    if (rc == DS_OK) rc = ds_mkdir_p(parts, err);
-    if (rc == DS_OK) {
-        /* the configuration travels with the parts, for merge */
-        char path[4096];
-        path_join(path, sizeof path, parts, "config.ini");
-        rc = write_text(path, text, len, err);
-        if (rc == DS_OK) {
-            size_t n = 1;
-            for (int k = 0; k < opt->n_sets; k++) n += strlen(opt->sets[k]) + 1;
-            char *sets = malloc(n);
-            if (!sets) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
-            size_t at = 0;
-            for (int k = 0; sets && k < opt->n_sets; k++)
-                at += (size_t)snprintf(sets + at, n - at, "%s\n", opt->sets[k]);
-            path_join(path, sizeof path, parts, "sets.txt");
-            if (sets) rc = write_text(path, sets, at, err);
-            free(sets);
-            /* the name the user gave, for the report's pages */
-            path_join(path, sizeof path, parts, "config_name.txt");
-            if (rc == DS_OK) rc = write_text(path, opt->config_path, strlen(opt->config_path), err);
-            /* whether the shards render frames: merge must expect them */
-            path_join(path, sizeof path, parts, "animations.txt");
-            if (rc == DS_OK) rc = write_text(path, opt->animations ? "1\n" : "0\n", 2, err);
-        }
-    }
+    /* everything is checked: now the first byte; first the leftovers of
+     * runs that were killed */
+    if (rc == DS_OK) ds_remove_temporaries(opt->out_dir, DS_TEMP_TREE);
+    if (rc == DS_OK)
+        rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, opt->config_path,
+                        opt->animations, err);
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
@@ -522,7 +759,7 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_SWEEP, parts, "sweeps", err);
     d.timings.sweep += ds_clock_seconds() - t0;
     t0 = ds_clock_seconds();
-    if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, parts, err);
+    if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, err);
     d.timings.render += ds_clock_seconds() - t0;
     if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
     free(tasks);
@@ -537,38 +774,70 @@ int ds_report_run(const ds_report_options *opt, int *failed_scenarios, ds_error 
 
 /* ---- merge ------------------------------------------------------------------- */
 
-static int load_parts_config(const char *dir, char **text, size_t *len, char ***sets,
-                             int *n_sets, ds_error *err) {
+/* What a directory's parts/ says about the report its parts belong to. */
+typedef struct parts_meta {
+    char *text;                /* config.ini */
+    size_t len;
+    char **sets;               /* sets.txt, one override a line */
+    int n_sets;
+    char name[256];            /* config_name.txt */
+    int animations;            /* animations.txt */
+    char hash[17];
+    char source[4096];         /* DIR/parts/config.ini, for messages */
+} parts_meta;
+
+static void free_meta(parts_meta *m) {
+    free(m->text);
+    for (int i = 0; i < m->n_sets; i++) free(m->sets[i]);
+    free(m->sets);
+    memset(m, 0, sizeof *m);
+}
+
+static int no_parts(const char *dir, const char *file, const char *why, ds_error *err) {
+    return ds_error_set(err, DS_ERR_CONFIG,
+                        "%s: no report parts here (%s/parts/%s %s); give the directories that "
+                        "'drillscope report ... -o DIR' wrote",
+                        dir, dir, file, why);
+}
+
+static int load_meta(const char *dir, parts_meta *m, ds_error *err) {
+    memset(m, 0, sizeof *m);
     char path[4096];
-    ds_path_printf(path, sizeof path, NULL, "%s/parts/config.ini", dir);
-    int rc = read_file(path, text, len, err);
-    if (rc != DS_OK)
-        return ds_error_set(err, DS_ERR_CONFIG, "%s: no report parts here (%s is missing)", dir,
-                            path);
-    ds_path_printf(path, sizeof path, NULL, "%s/parts/sets.txt", dir);
+    ds_error e;
+    ds_path_printf(m->source, sizeof m->source, NULL, "%s/parts/config.ini", dir);
+    if (ds_file_read(m->source, (size_t)DS_INI_MAX_BYTES + 1, &m->text, &m->len, &e) != DS_OK)
+        return no_parts(dir, "config.ini", "cannot be read", err);
     char *st = NULL;
     size_t sl = 0;
-    *sets = NULL;
-    *n_sets = 0;
-    if (read_file(path, &st, &sl, err) != DS_OK) return DS_OK; /* no overrides */
-    int lines = 0;
-    for (size_t i = 0; i < sl; i++) lines += st[i] == '\n';
-    *sets = calloc((size_t)lines + 1, sizeof **sets);
+    path_join(path, sizeof path, dir, "parts/sets.txt");
+    if (read_file(path, &st, &sl, &e) != DS_OK) return no_parts(dir, "sets.txt", "is missing", err);
+    int n_lines = 0;
+    for (size_t i = 0; i < sl; i++) n_lines += st[i] == '\n';
+    m->sets = calloc((size_t)n_lines + 1, sizeof *m->sets);
     char *save = NULL;
-    for (char *tok = strtok_r(st, "\n", &save); tok && *sets; tok = strtok_r(NULL, "\n", &save)) {
+    for (char *tok = strtok_r(st, "\n", &save); tok && m->sets; tok = strtok_r(NULL, "\n", &save)) {
         size_t n = strlen(tok) + 1;
         char *copy = malloc(n);
         if (!copy) break;
         memcpy(copy, tok, n);
-        (*sets)[(*n_sets)++] = copy;
+        m->sets[m->n_sets++] = copy;
     }
     free(st);
+    if (!m->sets) return ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+    path_join(path, sizeof path, dir, "parts/config_name.txt");
+    if (read_file(path, &st, &sl, &e) != DS_OK)
+        return no_parts(dir, "config_name.txt", "is missing", err);
+    snprintf(m->name, sizeof m->name, "%.*s", (int)strcspn(st, "\n"), st);
+    free(st);
+    path_join(path, sizeof path, dir, "parts/animations.txt");
+    if (read_file(path, &st, &sl, &e) != DS_OK)
+        return no_parts(dir, "animations.txt", "is missing", err);
+    int flag = strcmp(st, "1\n") == 0 ? 1 : strcmp(st, "0\n") == 0 ? 0 : -1;
+    free(st);
+    if (flag < 0) return no_parts(dir, "animations.txt", "holds neither 0 nor 1", err);
+    m->animations = flag;
+    config_hash(m->text, m->len, (const char *const *)m->sets, m->n_sets, m->hash);
     return DS_OK;
-}
-
-static void free_sets(char **sets, int n) {
-    for (int i = 0; i < n; i++) free(sets[i]);
-    free(sets);
 }
 
 /* The length of the limit cycle's transient: the first time after which the
@@ -646,28 +915,31 @@ static int copy_file(const char *from, const char *to, ds_error *err) {
     return rc;
 }
 
-/* Frames of shards into out_dir, and one frames.csv per scenario from the
- * chunks' rows, in frame order. */
+/* Frames of shards into out_dir, one frames.csv per scenario from the
+ * chunks' rows, in frame order; then the frames an earlier, longer sequence
+ * left in out_dir go. */
 static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
                            const char *const *dirs, const int *home, const int *count,
                            const char *out_dir, ds_error *err) {
     int rc = DS_OK;
     for (int s = 0; rc == DS_OK && s < DS_REPORT_SCENARIOS; s++) {
         if (!frame_chunks(d, s)) continue;
-        char out[4096], path[4096];
+        char out[4096], path[4096], sub[128];
+        snprintf(sub, sizeof sub, "frames/%s", ds_report_scenario_names[s]);
+        if ((rc = ds_mkdir_below(out_dir, sub, err)) != DS_OK) break;
         frames_dir(out_dir, s, out, sizeof out);
-        if ((rc = ds_mkdir_p(out, err)) != DS_OK) break;
         ds_afile csv;
         path_join(path, sizeof path, out, "frames.csv");
         if ((rc = ds_afile_open(&csv, path, err)) != DS_OK) break;
-        int header_done = 0;
+        int header_done = 0, last_frame = 0;
         d->frames[s] = 0;
         d->frame_fps[s] = d->scen[s].animation.fps;
         for (int i = 0; rc == DS_OK && i < n_tasks; i++) {
             const task *t = &tasks[i];
             if (t->kind != TASK_FRAMES || t->scen != s) continue;
             const char *src = dirs[home[i]];
-            const int first = t->point * d->scen[DS_BM_50].report.frame_chunk + 1;
+            int first, last;
+            chunk_range(d, t, &first, &last);
             if (strcmp(src, out_dir) != 0) {
                 char sdir[4096];
                 frames_dir(src, s, sdir, sizeof sdir);
@@ -679,12 +951,14 @@ static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
                 }
             }
             d->frames[s] += count[i];
+            if (count[i] > 0) last_frame = first + count[i] - 1;
             char chunk[4096];
-            ds_path_printf(chunk, sizeof chunk, NULL, "%s/parts/frames_%s_%03d.csv", src,
-                           ds_report_scenario_names[s], t->point);
+            chunk_csv(src, t, chunk, sizeof chunk);
             char *rows = NULL;
             size_t len = 0;
-            if (rc == DS_OK && read_file(chunk, &rows, &len, err) == DS_OK) {
+            /* read_frames_part checked the rows' size: failing now is an error */
+            if (rc == DS_OK) rc = read_file(chunk, &rows, &len, err);
+            if (rc == DS_OK) {
                 /* the header line once, then every chunk's rows */
                 const char *body = strchr(rows, '\n');
                 body = body ? body + 1 : rows + len;
@@ -698,13 +972,17 @@ static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
             rc = ds_afile_commit(&csv, err);
         else
             ds_afile_abort(&csv);
+        if (rc == DS_OK) ds_animate_remove_frames_after(out, last_frame);
     }
     return rc;
 }
 
 /* Adds the seconds the shards recorded in dir (timings_K_of_N.txt); returns
- * their sum. */
-static double add_shard_timings(const char *dir, ds_report_timings *t) {
+ * their sum.  A file that is not four finite, non-negative timings is
+ * ignored, with a warning. */
+static double add_shard_timings(const char *dir, const ds_report_options *opt,
+                                ds_report_timings *t) {
+    static const char *const KEYS[4] = {"simulate", "sweep", "render", "encode"};
     double sum = 0.0;
     char parts[4096];
     ds_path_printf(parts, sizeof parts, NULL, "%s/parts", dir);
@@ -713,21 +991,32 @@ static double add_shard_timings(const char *dir, ds_report_timings *t) {
     struct dirent *e;
     while ((e = readdir(dp)) != NULL) {
         if (strncmp(e->d_name, "timings_", 8) != 0 || strstr(e->d_name, ".tmp-")) continue;
-        char path[8192];
+        char path[8192], *text = NULL;
+        size_t len = 0;
+        ds_error er;
         ds_path_printf(path, sizeof path, NULL, "%s/%s", parts, e->d_name);
-        FILE *fp = fopen(path, "r");
-        if (!fp) continue;
-        char key[32];
-        double v;
-        while (fscanf(fp, "%31s %lf", key, &v) == 2) {
-            if (strcmp(key, "simulate") == 0) t->simulate += v;
-            else if (strcmp(key, "sweep") == 0) t->sweep += v;
-            else if (strcmp(key, "render") == 0) t->render += v;
-            else if (strcmp(key, "encode") == 0) t->encode += v;
-            else continue;
-            sum += v;
+        if (read_file(path, &text, &len, &er) != DS_OK) {
+            warn(opt, "%s; its timings are left out", er.message);
+            continue;
         }
-        fclose(fp);
+        lines c = {.p = text};
+        double v[4];
+        for (int k = 0; k < 4; k++) {
+            v[k] = double_value(&c, KEYS[k]);
+            if (!c.bad && !(isfinite(v[k]) && v[k] >= 0.0))
+                bad_line(&c, "a timing must be a finite number of seconds");
+        }
+        end_of_part(&c);
+        free(text);
+        if (c.bad) {
+            warn(opt, "%s: %s; its timings are left out", path, c.why);
+            continue;
+        }
+        t->simulate += v[0];
+        t->sweep += v[1];
+        t->render += v[2];
+        t->encode += v[3];
+        sum += v[0] + v[1] + v[2] + v[3];
     }
     closedir(dp);
     return sum;
@@ -741,30 +1030,43 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     for (int k = 0; k < n_dirs; k++)
         if (check_dir(dirs[k], err) != DS_OK) return err->code;
     if (check_dir(out_dir, err) != DS_OK) return err->code;
-    char *text = NULL, **sets = NULL;
-    size_t len = 0;
-    int n_sets = 0;
-    int rc = load_parts_config(dirs[0], &text, &len, &sets, &n_sets, err);
-    if (rc != DS_OK) return rc;
-    ds_report_options o = *opt;
-    o.sets = (const char *const *)sets;
-    o.n_sets = n_sets;
-    char config_name[256] = "config.ini", name_path[4096];
-    char *stored = NULL;
-    size_t stored_len = 0;
-    ds_path_printf(name_path, sizeof name_path, NULL, "%s/parts/config_name.txt", dirs[0]);
-    if (read_file(name_path, &stored, &stored_len, err) == DS_OK)
-        snprintf(config_name, sizeof config_name, "%s", stored);
-    free(stored);
-    ds_path_printf(name_path, sizeof name_path, NULL, "%s/parts/animations.txt", dirs[0]);
-    if (read_file(name_path, &stored, &stored_len, err) == DS_OK) {
-        o.animations = stored[0] == '1';
-        free(stored);
+    parts_meta *meta = calloc((size_t)n_dirs, sizeof *meta);
+    if (!meta) return ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+    int rc = DS_OK;
+    for (int k = 0; rc == DS_OK && k < n_dirs; k++) rc = load_meta(dirs[k], &meta[k], err);
+    /* every directory must hold parts of one configuration, whatever the
+     * order they are given in */
+    for (int k = 1; rc == DS_OK && k < n_dirs; k++)
+        if (strcmp(meta[k].hash, meta[0].hash) != 0)
+            rc = ds_error_set(err, DS_ERR_CONFIG,
+                              "merge: %s and %s hold parts of different configurations (their "
+                              "parts/config.ini or parts/sets.txt differ); merge the shards of "
+                              "one report",
+                              dirs[0], dirs[k]);
+    /* frame sequences only if every shard rendered its chunks; the
+     * configuration's name on the pages: the first in byte order */
+    int animations = opt->animations, name_at = 0;
+    for (int k = 0; rc == DS_OK && k < n_dirs; k++) {
+        if (!meta[k].animations && opt->animations)
+            warn(opt, "merge: %s was run with --no-animations: the merged report has no frame "
+                      "sequences",
+                 dirs[k]);
+        animations = animations && meta[k].animations;
+        if (strcmp(meta[k].name, meta[name_at].name) < 0) name_at = k;
     }
+    ds_report_options o = *opt;
+    o.animations = animations;
     ds_report_data d;
-    rc = load_common(&o, config_name, text, len, &d, err);
+    memset(&d, 0, sizeof d);
+    if (rc == DS_OK) {
+        o.sets = (const char *const *)meta[0].sets;
+        o.n_sets = meta[0].n_sets;
+        rc = load_common(&o, meta[name_at].name, meta[0].source, meta[0].text, meta[0].len, &d,
+                         err);
+    }
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
+    if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
     int missing = 0;
     char first_missing[64] = "";
     int *frame_home = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_home);
@@ -776,18 +1078,22 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
         part_name(&tasks[i], name, sizeof name);
         int found = 0;
         for (int k = 0; k < n_dirs && !found; k++) {
-            char path[4096];
+            char path[4096], why[256];
             ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dirs[k], name);
+            int state;
             if (tasks[i].kind == TASK_FRAMES) {
                 int frames = 0;
-                found = read_frames_part(path, d.config_hash, &frames);
-                if (found) {
+                state = read_frames_part(dirs[k], &d, &tasks[i], &frames, why, sizeof why);
+                if (state == PART_OK) {
                     frame_home[i] = k;
                     frame_count[i] = frames;
                 }
             } else {
-                found = read_part(path, d.config_hash, task_result(&d, &tasks[i]));
+                state = read_part(path, d.config_hash, task_result(&d, &tasks[i]), why,
+                                  sizeof why);
             }
+            if (state == PART_DOUBT) warn(opt, "%s: %s; not used", path, why);
+            found = state == PART_OK;
         }
         if (!found && missing++ == 0) snprintf(first_missing, sizeof first_missing, "%s", name);
     }
@@ -796,28 +1102,30 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                           "merge: %d of %d results are missing (first: %s); run the missing "
                           "shards, with the same configuration, first",
                           missing, n_tasks, first_missing);
-    if (rc == DS_OK) rc = ds_mkdir_p(out_dir, err);
-    if (rc == DS_OK && strcmp(out_dir, dirs[0]) != 0) {
-        /* the merged directory carries the configuration too */
-        char path[4096], partsdir[4096];
-        path_join(partsdir, sizeof partsdir, out_dir, "parts");
-        rc = ds_mkdir_p(partsdir, err);
-        path_join(path, sizeof path, partsdir, "config.ini");
-        if (rc == DS_OK) rc = write_text(path, text, len, err);
+    /* everything is checked: the first byte */
+    if (rc == DS_OK) {
+        ds_remove_temporaries(out_dir, DS_TEMP_TREE);
+        rc = write_meta(out_dir, meta[0].text, meta[0].len, o.sets, o.n_sets,
+                        meta[name_at].name, animations, err);
     }
     if (rc == DS_OK) {
-        for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
-            double rop[4096], wob[4096];
-            int n = d.points < 4096 ? d.points : 4096;
-            for (int p = 0; p < n; p++) {
+        double *rop = malloc((size_t)d.points * sizeof *rop);
+        double *wob = malloc((size_t)d.points * sizeof *wob);
+        if (!rop || !wob) rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+        for (int s = 0; rc == DS_OK && s < DS_REPORT_SCENARIOS; s++) {
+            for (int p = 0; p < d.points; p++) {
                 rop[p] = d.sweep_rop[p];
                 wob[p] = d.sweep[s][p].stats.status == DS_OK ? d.sweep[s][p].stats.wob_mean
                                                              : (double)NAN;
             }
             d.rop_at_target[s] =
-                ds_batch_rop_at_wob(rop, wob, n, d.scen[s].report.target_wob);
+                ds_batch_rop_at_wob(rop, wob, d.points, d.scen[s].report.target_wob);
             if (d.run[s].stats.status != DS_OK && failed_scenarios) (*failed_scenarios)++;
         }
+        free(rop);
+        free(wob);
+    }
+    if (rc == DS_OK) {
         double t0 = ds_clock_seconds();
         rc = record_all(&d, opt->cancel, err);
         d.timings.simulate += ds_clock_seconds() - t0;
@@ -825,7 +1133,7 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     }
     double shard_seconds = 0.0;
     for (int k = 0; rc == DS_OK && k < n_dirs; k++)
-        shard_seconds += add_shard_timings(dirs[k], &d.timings);
+        shard_seconds += add_shard_timings(dirs[k], opt, &d.timings);
     if (rc == DS_OK)
         rc = assemble_frames(&d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
     if (rc == DS_OK) rc = ds_report_figures(&d, out_dir, err);
@@ -836,8 +1144,8 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     free(frame_home);
     free(frame_count);
     free(tasks);
-    free(text);
-    free_sets(sets, n_sets);
+    for (int k = 0; k < n_dirs; k++) free_meta(&meta[k]);
+    free(meta);
     free_data(&d);
     return rc;
 }

@@ -312,10 +312,15 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_end_array(&j);
     /* measurements: the only member that differs between identical runs;
      * kept last and on one line so comparisons can drop it */
-    fprintf(f.fp, ",\n  \"timings_s\": {\"simulate\": %.3f, \"sweep\": %.3f, \"render\": %.3f, "
-                  "\"encode\": %.3f, \"total\": %.3f}",
-            d->timings.simulate, d->timings.sweep, d->timings.render, d->timings.encode,
-            d->timings.total);
+    const char *const timing_names[5] = {"simulate", "sweep", "render", "encode", "total"};
+    const double timing[5] = {d->timings.simulate, d->timings.sweep, d->timings.render,
+                              d->timings.encode, d->timings.total};
+    fputs(",\n  \"timings_s\": {", f.fp);
+    for (int k = 0; k < 5; k++) {
+        fprintf(f.fp, "%s\"%s\": ", k ? ", " : "", timing_names[k]);
+        ds_json_write_fixed(f.fp, timing[k], 3);
+    }
+    fputc('}', f.fp);
     j.count[j.depth]++;
     ds_json_end_object(&j);
     return ds_afile_commit(&f, err);

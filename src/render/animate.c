@@ -202,21 +202,25 @@ static void csv_frame(ds_csv *csv, int k, const ds_sample *s) {
 
 /* ---- the loop --------------------------------------------------------- */
 
-static int check_options(const ds_animate_options *o, double to, ds_error *err) {
-    if (!o->out_dir || !*o->out_dir)
-        return ds_error_set(err, DS_ERR_RANGE, "animate: no output directory");
+static int check_options(const ds_scenario *sc, const ds_animate_options *o, double to,
+                         ds_error *err) {
     if (!(o->fps > 0 && o->fps <= 1000) || !(o->speed > 0 && o->speed <= 1e6))
         return ds_error_set(err, DS_ERR_RANGE,
                             "animate: fps must be in (0, 1000] and speed in (0, 1e6] (got %g, %g)",
                             o->fps, o->speed);
-    if (!(o->from >= 0) || !(to >= o->from))
+    if (!(o->from >= 0) || !(to >= o->from) || !isfinite(to))
         return ds_error_set(err, DS_ERR_RANGE,
                             "animate: need 0 <= from <= to (got from %g s, to %g s)", o->from, to);
     if (!(o->axial_exaggeration > 0 && o->axial_exaggeration <= 1e5) ||
         !(o->tool_exaggeration > 0 && o->tool_exaggeration <= 1e4))
-        return ds_error_set(err, DS_ERR_RANGE, "animate: exaggerations must be positive");
-    if (!(o->window > 0 && o->window <= 3600) || !(o->trail > 0))
-        return ds_error_set(err, DS_ERR_RANGE, "animate: window and trail must be positive");
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "animate: the exaggerations must be in (0, 1e5] (axial) and (0, 1e4] "
+                            "(tool); got %g and %g",
+                            o->axial_exaggeration, o->tool_exaggeration);
+    if (!(o->window > 0 && o->window <= 3600) || !(o->trail > 0 && o->trail <= 3600))
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "animate: window and trail must be in (0, 3600] s (got %g, %g)",
+                            o->window, o->trail);
     const double frames = (to - o->from) * o->fps / o->speed + 1.0;
     if (frames > DS_ANIMATE_MAX_FRAMES)
         return ds_error_set(err, DS_ERR_RANGE,
@@ -224,9 +228,48 @@ static int check_options(const ds_animate_options *o, double to, ds_error *err) 
                             "speed %g); the limit is %d: raise the speed, lower fps or shorten "
                             "the interval",
                             frames, o->from, to, o->fps, o->speed, DS_ANIMATE_MAX_FRAMES);
+    /* the run is extended to the last frame: the configuration's limit on
+     * run.duration / run.step holds for it too */
+    const double steps = to / sc->run.step;
+    if (steps > DS_CONFIG_MAX_STEPS)
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "animate: frames up to %g s need %.3g integration steps at run.step = "
+                            "%g ms, above the limit of %g: animate an earlier interval or use a "
+                            "larger run.step",
+                            to, steps, sc->run.step * 1e3, DS_CONFIG_MAX_STEPS);
+    if (o->width < 1 || o->height < 1 || o->width > 8192 || o->height > 8192)
+        return ds_error_set(err, DS_ERR_RANGE, "animate: frame size %dx%d outside 1x1..8192x8192",
+                            o->width, o->height);
     if (o->encoders < 1 || o->encoders > MAX_ENCODERS)
         return ds_error_set(err, DS_ERR_RANGE, "animate: 1 to %d encoder threads", MAX_ENCODERS);
     return DS_OK;
+}
+
+int ds_animate_check(const ds_scenario *s, const ds_animate_options *o, ds_error *err) {
+    return check_options(s, o, o->to < 0 ? s->run.duration : o->to, err);
+}
+
+int ds_animate_remove_frames_after(const char *dir, int last) {
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int count = 0;
+    struct dirent *e;
+    char path[4096];
+    while ((e = readdir(d)) != NULL) {
+        /* exactly the names this module writes: frame_ and five or more digits */
+        const char *n = e->d_name;
+        size_t digits = strspn(n + (strncmp(n, "frame_", 6) == 0 ? 6 : 0), "0123456789");
+        if (strncmp(n, "frame_", 6) != 0 || digits < 5 || strcmp(n + 6 + digits, ".png") != 0)
+            continue;
+        long k = strtol(n + 6, NULL, 10);
+        if (k <= last) continue;
+        int ours = 0;
+        if (snprintf(path, sizeof path, "%s/%s", dir, n) >= (int)sizeof path) continue;
+        /* only a complete PNG that drillscope wrote: never someone else's file */
+        if (ds_png_check_file(path, NULL, &ours) && ours && unlink(path) == 0) count++;
+    }
+    closedir(d);
+    return count;
 }
 
 int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animate_result *res,
@@ -234,7 +277,9 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
     memset(res, 0, sizeof *res);
     double t_start = ds_clock_seconds();
     double to = o->to < 0 ? sc->run.duration : o->to;
-    int rc = check_options(o, to, err);
+    if (ds_path_blank(o->out_dir))
+        return ds_error_set(err, DS_ERR_USAGE, "animate: no output directory");
+    int rc = check_options(sc, o, to, err);
     if (rc != DS_OK) return rc;
     int total = ds_animate_frame_count(o->from, to, o->fps, o->speed);
     res->total = total;

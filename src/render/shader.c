@@ -31,7 +31,12 @@ int ds_shader_source(const char *name, char **source, char **origin, ds_error *e
         char *path = malloc(n);
         if (!path) return ds_error_set(err, DS_ERR_NOMEM, "shader: out of memory");
         snprintf(path, n, "%s/%s", dir, name);
-        int rc = read_text(path, source, err);
+        ds_error e;
+        int rc = read_text(path, source, &e);
+        /* a shader that cannot be read is bad input (the environment), not
+         * an output that failed: exit 2 */
+        if (rc != DS_OK)
+            rc = ds_error_set(err, DS_ERR_CONFIG, "DRILLSCOPE_SHADER_DIR: %s", e.message);
         if (rc == DS_OK && origin)
             *origin = path;
         else
