@@ -10,6 +10,6 @@ function(ds_add_test name)
 endfunction()
 
 # Each area keeps its own list so parallel work does not collide.
-foreach(area core config font render plot cli animate)
+foreach(area core config font render plot cli animate reliability)
   include(${CMAKE_CURRENT_LIST_DIR}/${area}_tests.cmake OPTIONAL)
 endforeach()

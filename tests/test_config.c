@@ -423,7 +423,8 @@ static void test_limits(const char *binary_dir) {
         for (int i = 0; i < 3; i++) fwrite(big, 1, n, fp);
         fclose(fp);
         CHECK(ds_config_load(path, &cfg, &err) == DS_ERR_CONFIG);
-        CHECK(contains(err.message, "test_config_big.ini: 1048577 bytes is larger than the 1 MiB"));
+        CHECK(contains(err.message, "test_config_big.ini: more than 1048576 bytes, larger than "
+                                    "the 1 MiB limit"));
         CHECK(cfg == NULL);
         remove(path);
     }
@@ -434,7 +435,7 @@ static void test_limits(const char *binary_dir) {
                    "/nonexistent/drillscope.ini: cannot read: No such file or directory"));
     CHECK(cfg == NULL);
     CHECK(ds_config_load(binary_dir, &cfg, &err) == DS_ERR_IO);
-    CHECK(contains(err.message, "cannot read: Is a directory"));
+    CHECK(contains(err.message, "is a directory, not a regular file"));
 
     /* a byte-order mark is text; so are UTF-8 descriptions */
     /* names are ASCII: 'é' is not a name character */

@@ -131,8 +131,10 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     CHECK(prog == 0 && strstr(err.message, "bad.frag") != NULL &&
           strstr(err.message, "compile error") != NULL);
     printf("expected shader error: %s\n", err.message);
-    CHECK(ds_shader_program("t.vert", "nonexistent.frag", &prog, &err) == DS_ERR_IO);
-    CHECK(strstr(err.message, "nonexistent.frag") != NULL);
+    /* a shader file that cannot be read is bad input (exit 2), named */
+    CHECK(ds_shader_program("t.vert", "nonexistent.frag", &prog, &err) == DS_ERR_CONFIG);
+    CHECK(strstr(err.message, "nonexistent.frag") != NULL &&
+          strstr(err.message, "DRILLSCOPE_SHADER_DIR") != NULL);
     CHECK(ds_shader_program("t.vert", "t.frag", &prog, &err) == DS_OK);
     CHECK(prog != 0);
 

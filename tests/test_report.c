@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include "drillscope/ds_png.h"
+#include "ds_json_check.h"
 #include "ds_test.h"
 
 static char *slurp(const char *path, size_t *len) {
@@ -36,86 +37,6 @@ static int run(const char *cmd) {
     int rc = system(cmd);
     if (rc != 0) fprintf(stderr, "command failed (%d): %s\n", rc, cmd);
     return rc;
-}
-
-/* ---- a strict JSON syntax check ------------------------------------------- */
-
-static const char *ws(const char *p) {
-    while (*p == ' ' || *p == '\n' || *p == '\r' || *p == '\t') p++;
-    return p;
-}
-
-static const char *json_value(const char *p, int depth);
-
-static const char *json_string(const char *p) {
-    if (*p != '"') return NULL;
-    for (p++; *p && *p != '"'; p++) {
-        if ((unsigned char)*p < 0x20) return NULL;
-        if (*p == '\\') {
-            p++;
-            if (*p == 'u') {
-                for (int i = 1; i <= 4; i++)
-                    if (!isxdigit((unsigned char)p[i])) return NULL;
-                p += 4;
-            } else if (!strchr("\"\\/bfnrt", *p)) {
-                return NULL;
-            }
-        }
-    }
-    return *p == '"' ? p + 1 : NULL;
-}
-
-static const char *json_number(const char *p) {
-    const char *s = p;
-    if (*p == '-') p++;
-    if (!isdigit((unsigned char)*p)) return NULL;
-    while (isdigit((unsigned char)*p)) p++;
-    if (*p == '.') {
-        p++;
-        if (!isdigit((unsigned char)*p)) return NULL;
-        while (isdigit((unsigned char)*p)) p++;
-    }
-    if (*p == 'e' || *p == 'E') {
-        p++;
-        if (*p == '+' || *p == '-') p++;
-        if (!isdigit((unsigned char)*p)) return NULL;
-        while (isdigit((unsigned char)*p)) p++;
-    }
-    return p > s ? p : NULL;
-}
-
-static const char *json_value(const char *p, int depth) {
-    if (depth > 64) return NULL;
-    p = ws(p);
-    if (*p == '{' || *p == '[') {
-        const char close = *p == '{' ? '}' : ']';
-        const int object = *p == '{';
-        p = ws(p + 1);
-        if (*p == close) return p + 1;
-        for (;;) {
-            if (object) {
-                p = json_string(ws(p));
-                if (!p) return NULL;
-                p = ws(p);
-                if (*p++ != ':') return NULL;
-            }
-            p = json_value(p, depth + 1);
-            if (!p) return NULL;
-            p = ws(p);
-            if (*p == close) return p + 1;
-            if (*p++ != ',') return NULL;
-        }
-    }
-    if (*p == '"') return json_string(p);
-    if (strncmp(p, "true", 4) == 0) return p + 4;
-    if (strncmp(p, "false", 5) == 0) return p + 5;
-    if (strncmp(p, "null", 4) == 0) return p + 4;
-    return json_number(p);
-}
-
-static int json_valid(const char *text) {
-    const char *end = json_value(text, 0);
-    return end && *ws(end) == '\0';
 }
 
 /* ---- CSV: every row has the header's number of fields, numbers parse ---- */

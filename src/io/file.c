@@ -156,13 +156,27 @@ static const char *kind_name(mode_t m) {
     return "special file";
 }
 
-/* A character device or FIFO: written where it is (a FIFO's open waits for
- * its reader, as a shell redirection does). */
+/* How long a FIFO output waits for its reader: long enough for a reader
+ * started beside the program, short of hanging when there is none. */
+enum { FIFO_WAIT_MS = 5000, FIFO_POLL_MS = 10 };
+
+/* A character device or FIFO: written where it is.  Opened without
+ * blocking: a FIFO without a reader is polled for one, then refused. */
 static int open_device(ds_afile *f, const char *path, ds_error *err) {
-    int fd = open(path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    int fd = -1;
+    for (int waited = 0;; waited += FIFO_POLL_MS) {
+        fd = open(path, O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+        if (fd >= 0 || errno != ENXIO || waited >= FIFO_WAIT_MS) break;
+        nanosleep(&(struct timespec){0, FIFO_POLL_MS * 1000000L}, NULL);
+    }
+    if (fd < 0 && errno == ENXIO)
+        return ds_error_set(err, DS_ERR_IO, "%s: a FIFO without a reader (waited %d s)", path,
+                            FIFO_WAIT_MS / 1000);
     if (fd < 0) return ds_error_set(err, DS_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
     struct stat st;
-    if (fstat(fd, &st) != 0 || !(S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))) {
+    int flags = fcntl(fd, F_GETFL);
+    if (fstat(fd, &st) != 0 || !(S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) || flags < 0 ||
+        fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
         close(fd);
         return ds_error_set(err, DS_ERR_IO, "%s: changed while being opened", path);
     }

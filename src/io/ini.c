@@ -393,9 +393,9 @@ int ds_ini_load(const char *path, size_t max_bytes, ds_ini **out, ds_error *err)
         char limit[32];
         format_limit(max_bytes, limit, sizeof limit);
         return ds_error_set(err, DS_ERR_CONFIG,
-                            "%s: more than %zu bytes is larger than the %s limit for a "
+                            "%s: more than %zu bytes, larger than the %s limit for a "
                             "configuration file",
-                            path, max_bytes + 1, limit);
+                            path, max_bytes, limit);
     }
     if (rc != DS_OK) return rc;
     rc = ds_ini_parse(buf, len, path, max_bytes, out, err);

@@ -708,7 +708,15 @@ static int check_dir(const char *dir, ds_error *err) {
 static int write_meta(const char *dir, const char *text, size_t len, const char *const *sets,
                       int n_sets, const char *name, int animations, ds_error *err) {
     char path[4096];
+    /* the report's own subdirectories first: a link planted in their place
+     * fails the run now, before anything is written through it */
     int rc = ds_mkdir_below(dir, "parts", err);
+    if (rc == DS_OK) rc = ds_mkdir_below(dir, "thumbs", err);
+    for (int s = 0; rc == DS_OK && animations && s < DS_REPORT_SCENARIOS; s++) {
+        char sub[128];
+        snprintf(sub, sizeof sub, "frames/%s", ds_report_scenario_names[s]);
+        rc = ds_mkdir_below(dir, sub, err);
+    }
     path_join(path, sizeof path, dir, "parts/config.ini");
     if (rc == DS_OK) rc = write_text(path, text, len, err);
     size_t n = 1;
