@@ -185,22 +185,44 @@ static long dead_pid(void) {
 
 /* ---- running ---------------------------------------------------------------- */
 
+/* A command still running after this long hangs: its process group is
+ * killed and the case fails (exit -1), so a broken program cannot stall the
+ * table. */
+enum { DEADLINE_MS = 60000 };
+
 /* Runs a shell command in `dir` with $B (the program), $SRC, $W (the work
- * directory), $C (the attack config) and $D (dir); stderr into err.  Every
- * command runs under a timeout: a hang is a failed case, not a stuck test. */
+ * directory), $C (the attack config) and $D (dir); stderr into err. */
 static int sh(const char *dir, const char *cmd, char *err, size_t size) {
-    char full[1 << 16], errfile[8192];
+    static char full[1 << 16];
+    char errfile[8192];
     snprintf(errfile, sizeof errfile, "%s/stderr.txt", work);
     setenv("D", dir, 1);
     snprintf(full, sizeof full, "cd '%s' && ( %s ) 2>'%s'", dir, cmd, errfile);
-    int rc = system(full);
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid == 0) {
+        setpgid(0, 0);
+        execl("/bin/sh", "sh", "-c", full, (char *)NULL);
+        _exit(127);
+    }
+    int status = 0, waited = 0;
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+        if (waited >= DEADLINE_MS) {
+            kill(-pid, SIGKILL);
+            waitpid(pid, &status, 0);
+            status = -1;
+            break;
+        }
+        nanosleep(&(struct timespec){0, 10 * 1000000L}, NULL);
+        waited += 10;
+    }
     if (err) {
         err[0] = '\0';
         char *text = slurp(errfile, NULL);
         if (text) snprintf(err, size, "%s", text);
         free(text);
     }
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 /* Starts the program with argv (NULL-terminated), stderr to /dev/null. */
