@@ -257,7 +257,13 @@ typedef struct attack {
     int (*run)(const char *dir, char *err, size_t size);
     int expect;          /* exit status */
     void (*check)(const char *dir, const char *err); /* CHECKs on what is left */
+    int needs;           /* fixtures: NEED_* */
 } attack;
+
+/* Fixtures in $W, made once, only for the rows that use them: the two
+ * shards of the attack config, shard 0 without animations, shard 0 of
+ * another configuration. */
+enum { NEED_SHARDS = 1, NEED_NOANIM = 2, NEED_OTHER = 4 };
 
 static char path_buf[16][8192];
 static int path_next;
@@ -351,7 +357,7 @@ static void check_victim(const char *dir, const char *err) {
     char *v = slurp(at(dir, "victim"), NULL);
     CHECK(v && strcmp(v, "precious\n") == 0);
     free(v);
-    CHECK(json_file_valid(at(dir, "r/summary.json")));
+    CHECK(kind(at(dir, "r/parts/timings_0_of_2.txt")) == 'f');
 }
 
 static char live_tmp[256], dead_tmp[256], old_tmp[256], reused_tmp[256], foreign_tmp[256];
@@ -399,7 +405,7 @@ static void check_stale_cleaned(const char *dir, const char *err) {
     CHECK(!exists_in_r(dir, dead_tmp));
     CHECK(!exists_in_r(dir, old_tmp));
     CHECK(!exists_in_r(dir, reused_tmp));
-    CHECK(json_file_valid(at(dir, "r/summary.json")));
+    CHECK(kind(at(dir, "r/parts/timings_0_of_2.txt")) == 'f');
 }
 
 /* A shard renders frames into D while twenty failing runs into D come and
@@ -546,10 +552,10 @@ static void check_shader(const char *dir, const char *err) {
 /* ---- class: reruns verify what they rely on (issues 7, 12, 13) ----------------- */
 
 static void check_frame_redone(const char *dir, const char *err) {
-    CHECK(png_complete(at(dir, "r/frames/bm_50/frame_00001.png")));
-    CHECK(png_complete(at(dir, "r/frames/bm_50/frame_00002.png")));
+    CHECK(png_complete(at(dir, "a/frames/bm_50/frame_00001.png")));
+    CHECK(png_complete(at(dir, "a/frames/bm_50/frame_00002.png")));
     CHECK(has(err, "frames_bm_50_000.part") && has(err, "missing or incomplete"));
-    CHECK(lines_in(at(dir, "r/frames/bm_50/frames.csv")) == 4);
+    CHECK(lines_in(at(dir, "a/parts/frames_bm_50_000.csv")) == 3);
 }
 
 static void check_fewer_frames(const char *dir, const char *err) {
@@ -575,26 +581,23 @@ static void check_animate_fewer(const char *dir, const char *err) {
 
 static void check_wob_recomputed(const char *dir, const char *err) {
     CHECK(has(err, "run_bm_50.part") && has(err, "wob_mean"));
-    char a[4096], b[4096];
-    member_text(at(work, "base/summary.json"), "\"wob_mean_kN\"", a, sizeof a);
-    member_text(at(dir, "r/summary.json"), "\"wob_mean_kN\"", b, sizeof b);
-    CHECK(a[0] && strcmp(a, b) == 0);
+    char *a = slurp(at(work, "shardA/parts/run_bm_50.part"), NULL);
+    char *b = slurp(at(dir, "a/parts/run_bm_50.part"), NULL);
+    CHECK(a && b && strcmp(a, b) == 0); /* computed again, to the byte */
+    free(a);
+    free(b);
 }
 
 static void check_frames_count(const char *dir, const char *err) {
     CHECK(has(err, "frames_bm_50_000.part"));
-    char *html = slurp(at(dir, "r/index.html"), NULL);
-    CHECK(html && has(html, "<b>bm_50</b>: 3 frames") && !has(html, "1000001") &&
-          !has(html, "-97 frames"));
-    free(html);
-    char *part = slurp(at(dir, "r/parts/frames_bm_50_000.part"), NULL);
+    char *part = slurp(at(dir, "a/parts/frames_bm_50_000.part"), NULL);
     CHECK(part && has(part, "\nframes 2\n"));
     free(part);
 }
 
 static void check_chunk_rows(const char *dir, const char *err) {
-    (void)err;
-    CHECK(lines_in(at(dir, "r/frames/bm_50/frames.csv")) == 4);
+    CHECK(has(err, "frames_bm_50_000.part"));
+    CHECK(lines_in(at(dir, "a/parts/frames_bm_50_000.csv")) == 3);
 }
 
 /* ---- class: JSON (issue 14) ------------------------------------------------------- */
@@ -734,181 +737,185 @@ static void check_no_escape(const char *dir, const char *err) {
 
 /* ---- the attacks -------------------------------------------------------------- */
 
-/* $C: the attack config (3 frames per scenario in chunks of 2); $W/base a
- * complete report of it, $W/shardA and $W/shardB its two shards. */
+/* $C: the attack config (3 frames per scenario in chunks of 2); $W/shardA
+ * and $W/shardB its two shards (shard 0 has frames 1-2 of every scenario,
+ * shard 1 frame 3).  A shard rerun does what a report rerun does, without
+ * the figures. */
 #define SIM "\"$B\" simulate \"$C\" --scenario bm_50 --quiet"
-#define COPY_BASE "cp -a \"$W/base\" r"
 #define COPY_SHARDS "cp -a \"$W/shardA\" a && cp -a \"$W/shardB\" b"
+#define RERUN_A "\"$B\" report \"$C\" -o a --shard 0/2 --quiet"
 
 static const attack ATTACKS[] = {
     /* outputs that are not regular files */
     {"non-regular output", "json-to-own-dev-null", "1", NULL, make_devices,
-     SIM " --json null", NULL, 0, check_null_kept},
+     SIM " --json null", NULL, 0, check_null_kept, 0},
     {"non-regular output", "csv-to-fifo", "1", "mkfifo fifo", NULL,
      "timeout 20 cat fifo > got.csv & " SIM " --csv fifo; rc=$?; wait; exit $rc", NULL, 0,
-     check_fifo},
+     check_fifo, 0},
     {"non-regular output", "json-to-link-to-stdout-pipe", "1",
      "ln -s /proc/self/fd/1 out.json", NULL, SIM " --json out.json | cat > piped.json", NULL, 0,
-     check_link_to_stdout},
+     check_link_to_stdout, 0},
     {"non-regular output", "json-to-directory", "1", "mkdir sub", NULL, SIM " --json sub", NULL,
-     2, check_refused_dir},
+     2, check_refused_dir, 0},
     {"non-regular output", "json-to-socket", "1", NULL, make_socket, SIM " --json sock", NULL, 2,
-     check_socket_kept},
+     check_socket_kept, 0},
     {"non-regular output", "json-to-block-device", "1", NULL, make_devices,
-     "if [ -b blk ]; then " SIM " --json blk; else exit 2; fi", NULL, 2, check_block_kept},
+     "if [ -b blk ]; then " SIM " --json blk; else exit 2; fi", NULL, 2, check_block_kept, 0},
     {"non-regular output", "simulate-json-stdout-full", "8", NULL, NULL,
-     SIM " --json - > /dev/full", NULL, 3, check_full},
+     SIM " --json - > /dev/full", NULL, 3, check_full, 0},
     {"non-regular output", "params-json-stdout-full", "8", NULL, NULL,
-     "\"$B\" params \"$C\" --json > /dev/full", NULL, 3, check_full},
+     "\"$B\" params \"$C\" --json > /dev/full", NULL, 3, check_full, 0},
     {"non-regular output", "keys-stdout-full", "8", NULL, NULL, "\"$B\" keys > /dev/full", NULL, 3,
-     check_full},
+     check_full, 0},
     {"non-regular output", "json-to-link-to-full", "8", "ln -s full to_full", make_devices,
-     "if [ -c full ]; then " SIM " --json to_full; else exit 3; fi", NULL, 3, check_full_link},
+     "if [ -c full ]; then " SIM " --json to_full; else exit 3; fi", NULL, 3, check_full_link, 0},
     {"non-regular output", "link-to-outside-file (held before)", "1",
      "echo keep > outside.json && mkdir out && ln -s ../outside.json out/link.json", NULL,
-     SIM " --json out/link.json", NULL, 0, check_outside_untouched},
+     SIM " --json out/link.json", NULL, 0, check_outside_untouched, 0},
 
     /* temporaries */
     {"temporaries", "planted-links-at-predictable-names", "2",
-     COPY_BASE " && echo precious > victim", NULL,
-     "sh -c 'for f in summary.json index.html parts/config.ini parts/sets.txt "
-     "parts/timings_0_of_1.txt fig05.png; do ln -s \"$D/victim\" \"r/$f.tmp-drillscope-$$\"; "
-     "done; exec \"$B\" report \"$C\" -o r --quiet'",
-     NULL, 0, check_victim},
+     "cp -a \"$W/shardA\" r && echo precious > victim", NULL,
+     "sh -c 'for f in config.ini sets.txt config_name.txt animations.txt timings_0_of_2.txt "
+     "run_bm_50.part; do ln -s \"$D/victim\" \"r/parts/$f.tmp-drillscope-$$\"; done; "
+     "rm r/parts/run_bm_50.part; exec \"$B\" report \"$C\" -o r --shard 0/2 --quiet'",
+     NULL, 0, check_victim, NEED_SHARDS},
     {"temporaries", "failing-run-keeps-live-runs-temporaries", "3", NULL, plant_temporaries,
-     "\"$B\" report \"$D/nonexistent.ini\" -o r --quiet", NULL, 2, check_live_kept},
-    {"temporaries", "stale-temporaries-cleaned-on-next-run", "3, 17", COPY_BASE,
-     plant_temporaries, "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_stale_cleaned},
+     "\"$B\" report \"$D/nonexistent.ini\" -o r --quiet", NULL, 2, check_live_kept, 0},
+    {"temporaries", "stale-temporaries-cleaned-on-next-run", "3, 17", "cp -a \"$W/shardA\" r",
+     plant_temporaries, "\"$B\" report \"$C\" -o r --shard 0/2 --quiet", NULL, 0,
+     check_stale_cleaned, NEED_SHARDS},
     {"temporaries", "shard-survives-failing-runs-in-its-dir", "3", NULL, NULL, NULL,
-     run_concurrent, 0, check_concurrent},
+     run_concurrent, 0, check_concurrent, 0},
     {"temporaries", "sighup-stops-cleanly", "17", NULL, NULL, NULL, run_sighup, 130,
-     check_sighup},
+     check_sighup, 0},
 
     /* blank paths */
     {"blank path", "report-o-empty", "4", NULL, note_root, "\"$B\" report \"$C\" -o '' --quiet",
-     NULL, 2, check_nothing_at_root},
+     NULL, 2, check_nothing_at_root, 0},
     {"blank path", "report-o-spaces", "4", NULL, NULL, "\"$B\" report \"$C\" -o '   ' --quiet",
-     NULL, 2, check_nothing_written},
+     NULL, 2, check_nothing_written, 0},
     {"blank path", "simulate-csv-empty", "4", NULL, NULL, SIM " --csv ''", NULL, 2,
-     check_nothing_written},
+     check_nothing_written, 0},
     {"blank path", "simulate-json-space", "4", NULL, NULL, SIM " --json ' '", NULL, 2,
-     check_nothing_written},
+     check_nothing_written, 0},
     {"blank path", "animate-o-tab", "4", NULL, NULL,
      "\"$B\" animate \"$C\" --scenario bm_50 -o \"$(printf '\\t')\" --quiet", NULL, 2,
-     check_nothing_written},
+     check_nothing_written, 0},
     {"blank path", "plot-o-empty", "4", NULL, NULL,
-     "\"$B\" plot \"$C\" --scenario bm_50 -o '' --quiet", NULL, 2, check_nothing_written},
+     "\"$B\" plot \"$C\" --scenario bm_50 -o '' --quiet", NULL, 2, check_nothing_written, 0},
     {"blank path", "merge-dir-empty", "4", NULL, NULL,
-     "\"$B\" merge \"$W/shardA\" \"$W/shardB\" '' -o m", NULL, 2, check_nothing_written},
+     "\"$B\" merge \"$W/shardA\" \"$W/shardB\" '' -o m", NULL, 2, check_nothing_written,
+     NEED_SHARDS},
     {"blank path", "merge-o-space", "4", NULL, NULL,
-     "\"$B\" merge \"$W/shardA\" \"$W/shardB\" -o ' '", NULL, 2, check_nothing_written},
+     "\"$B\" merge \"$W/shardA\" \"$W/shardB\" -o ' '", NULL, 2, check_nothing_written,
+     NEED_SHARDS},
     {"blank path", "config-named-space", "4", "cp \"$C\" ' '", NULL, "\"$B\" params ' '", NULL,
-     2, check_blank_config},
+     2, check_blank_config, 0},
 
     /* checked before the first byte */
     {"checked first", "report-step-20ms", "6", NULL, NULL,
-     "\"$B\" report \"$C\" -o r --set run.step=20ms", NULL, 2, check_step_set},
+     "\"$B\" report \"$C\" -o r --set run.step=20ms", NULL, 2, check_step_set, 0},
     {"checked first", "report-blades-64", "6", NULL, NULL,
-     "\"$B\" report \"$C\" -o r --set bit.blades=64", NULL, 2, check_blades_set},
+     "\"$B\" report \"$C\" -o r --set bit.blades=64", NULL, 2, check_blades_set, 0},
     {"checked first", "report-speed-step-file-line", "6", "cp \"$W/fast.ini\" .", NULL,
-     "\"$B\" report fast.ini -o r", NULL, 2, check_speed_line},
+     "\"$B\" report fast.ini -o r", NULL, 2, check_speed_line, 0},
     {"checked first", "params-applies-step-check", "also", "cp \"$W/fast.ini\" .", NULL,
-     "\"$B\" params fast.ini --scenario bm_120", NULL, 2, check_params_speed},
+     "\"$B\" params fast.ini --scenario bm_120", NULL, 2, check_params_speed, 0},
     {"checked first", "params-applies-bit-speed-check", "also", NULL, NULL,
      "\"$B\" params \"$C\" --scenario bm_50 --set initial.bit_speed=-60rpm", NULL, 2,
-     check_bit_speed},
+     check_bit_speed, 0},
     {"checked first", "report-animation-from-after-to", "11", NULL, NULL,
      "\"$B\" report \"$C\" -o r --set animation.from=5s --set animation.to=4s", NULL, 2,
-     check_from_to},
+     check_from_to, 0},
     {"checked first", "animate-fps-minus-1", "9", NULL, NULL,
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --fps -1", NULL, 2,
-     check_animate_refused},
+     check_animate_refused, 0},
     {"checked first", "animate-speed-minus-1", "9", NULL, NULL,
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --speed -1", NULL, 2,
-     check_animate_refused},
+     check_animate_refused, 0},
     {"checked first", "animate-exaggeration-minus-1", "9", NULL, NULL,
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --exaggeration -1", NULL, 2,
-     check_animate_refused},
+     check_animate_refused, 0},
     {"checked first", "animate-tool-exaggeration-minus-1", "9", NULL, NULL,
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --tool-exaggeration -1",
-     NULL, 2, check_animate_refused},
+     NULL, 2, check_animate_refused, 0},
     {"checked first", "animate-from-to-1e9", "10", NULL, NULL,
      "timeout 30 \"$B\" animate \"$C\" --scenario bm_50 -o r --from 1e9 --to 1e9", NULL, 2,
-     check_animate_steps},
+     check_animate_steps, 0},
     {"checked first", "report-sweep-points-10001 (held before)", "5", NULL, NULL,
-     "\"$B\" report \"$C\" -o r --set report.sweep_points=10001", NULL, 2, check_sweep_range},
+     "\"$B\" report \"$C\" -o r --set report.sweep_points=10001", NULL, 2, check_sweep_range, 0},
 
     /* inputs that are not regular files */
     {"non-regular input", "config-fifo", "also", "mkfifo cfg.ini", NULL,
-     "timeout 20 \"$B\" report cfg.ini -o r", NULL, 2, check_not_regular},
+     "timeout 20 \"$B\" report cfg.ini -o r", NULL, 2, check_not_regular, 0},
     {"non-regular input", "config-dev-zero", "also", NULL, NULL,
-     "timeout 20 \"$B\" report /dev/zero -o r", NULL, 2, check_not_regular},
+     "timeout 20 \"$B\" report /dev/zero -o r", NULL, 2, check_not_regular, 0},
     {"non-regular input", "part-fifo-in-merge", "also",
-     COPY_SHARDS " && rm a/parts/run_bm_50.part && mkfifo a/parts/run_bm_50.part && "
-                 "cp \"$W/base/parts/run_bm_50.part\" b/parts/",
-     NULL, "timeout 20 \"$B\" merge a b -o m --quiet", NULL, 0, check_fifo_part},
+     COPY_SHARDS " && mv a/parts/run_bm_50.part b/parts/ && mkfifo a/parts/run_bm_50.part",
+     NULL, "timeout 20 \"$B\" merge a b -o m --quiet", NULL, 0, check_fifo_part, NEED_SHARDS},
     {"non-regular input", "missing-shader-dir", "also", NULL, NULL,
      "DRILLSCOPE_SHADER_DIR=/nonexistent \"$B\" plot \"$C\" --scenario bm_50 -o r --quiet", NULL,
-     2, check_shader},
+     2, check_shader, 0},
 
     /* reruns verify what they rely on */
-    {"rerun", "deleted-frame-redone", "7", COPY_BASE " && rm r/frames/bm_50/frame_00001.png",
-     NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_frame_redone},
+    {"rerun", "deleted-frame-redone", "7", COPY_SHARDS " && rm a/frames/bm_50/frame_00001.png",
+     NULL, RERUN_A, NULL, 0, check_frame_redone, NEED_SHARDS},
     {"rerun", "truncated-frame-redone", "7",
-     COPY_BASE " && truncate -s 2000 r/frames/bm_50/frame_00002.png", NULL,
-     "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_frame_redone},
-    {"rerun", "deleted-chunk-rows-redone", "7", COPY_BASE " && rm r/parts/frames_bm_50_000.csv",
-     NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_chunk_rows},
+     COPY_SHARDS " && truncate -s 2000 a/frames/bm_50/frame_00002.png", NULL, RERUN_A, NULL, 0,
+     check_frame_redone, NEED_SHARDS},
+    {"rerun", "deleted-chunk-rows-redone", "7", COPY_SHARDS " && rm a/parts/frames_bm_50_000.csv",
+     NULL, RERUN_A, NULL, 0, check_chunk_rows, NEED_SHARDS},
     {"rerun", "report-fewer-frames-removes-old", "12",
-     COPY_BASE " && echo mine > r/frames/bm_50/frame_00009.png", NULL,
-     "\"$B\" report \"$C\" -o r --quiet --set animation.to=4.1s", NULL, 0, check_fewer_frames},
+     "\"$B\" report \"$C\" -o r --quiet && echo mine > r/frames/bm_50/frame_00009.png", NULL,
+     "\"$B\" report \"$C\" -o r --quiet --set animation.to=4.1s", NULL, 0, check_fewer_frames, 0},
     {"rerun", "animate-fewer-frames-removes-old", "12",
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --fps 10 --quiet && "
      "echo mine > r/frame_00004.png",
      NULL, "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.1 --fps 10 --quiet",
-     NULL, 0, check_animate_fewer},
+     NULL, 0, check_animate_fewer, 0},
     {"rerun", "part-wob-mean-xyz", "13",
-     COPY_BASE " && sed -i 's/^wob_mean .*/wob_mean xyz/' r/parts/run_bm_50.part", NULL,
-     "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_wob_recomputed},
+     COPY_SHARDS " && sed -i 's/^wob_mean .*/wob_mean xyz/' a/parts/run_bm_50.part", NULL,
+     RERUN_A, NULL, 0, check_wob_recomputed, NEED_SHARDS},
     {"rerun", "frames-part-999999", "13",
-     COPY_BASE " && sed -i 's/^frames .*/frames 999999/' r/parts/frames_bm_50_000.part", NULL,
-     "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_frames_count},
+     COPY_SHARDS " && sed -i 's/^frames .*/frames 999999/' a/parts/frames_bm_50_000.part", NULL,
+     RERUN_A, NULL, 0, check_frames_count, NEED_SHARDS},
     {"rerun", "frames-part-minus-100", "13",
-     COPY_BASE " && sed -i 's/^frames .*/frames -100/' r/parts/frames_bm_50_000.part", NULL,
-     "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_frames_count},
+     COPY_SHARDS " && sed -i 's/^frames .*/frames -100/' a/parts/frames_bm_50_000.part", NULL,
+     RERUN_A, NULL, 0, check_frames_count, NEED_SHARDS},
 
     /* JSON */
     {"json", "non-finite-timing", "14",
      COPY_SHARDS " && sed -i 's/^simulate .*/simulate nan/' a/parts/timings_0_of_2.txt && "
                  "sed -i 's/^render .*/render inf/' b/parts/timings_1_of_2.txt",
-     NULL, "\"$B\" merge a b -o m --quiet", NULL, 0, check_json_valid},
+     NULL, "\"$B\" merge a b -o m --quiet", NULL, 0, check_json_valid, NEED_SHARDS},
     {"json", "invalid-utf8-in-part-message", "14",
      COPY_SHARDS " && sed -i \"s/^message .*/message $(printf '\\377\\376') edited/\" "
                  "a/parts/run_bm_50.part",
-     NULL, "\"$B\" merge a b -o m --quiet", NULL, 0, check_json_replacement},
+     NULL, "\"$B\" merge a b -o m --quiet", NULL, 0, check_json_replacement, NEED_SHARDS},
 
     /* merge */
     {"merge", "more-than-1024-directories", "15", NULL, NULL, NULL, run_many_dirs, 0,
-     check_merged},
+     check_merged, NEED_SHARDS},
     {"merge", "syntax-error-in-shard-config", "16",
      COPY_SHARDS " && printf '[bogus\\n' >> a/parts/config.ini", NULL,
-     "\"$B\" merge a -o m --quiet", NULL, 2, check_names_shard_config},
+     "\"$B\" merge a -o m --quiet", NULL, 2, check_names_shard_config, NEED_SHARDS},
     {"merge", "no-animations-shard-either-order", "18",
      "cp -a \"$W/shardA_noanim\" a && cp -a \"$W/shardB\" b", NULL, NULL, run_both_orders, 0,
-     check_orders_agree},
+     check_orders_agree, NEED_SHARDS | NEED_NOANIM},
     {"merge", "other-configuration-either-order", "18",
      "cp -a \"$W/shardA_other\" a && cp -a \"$W/shardB\" b", NULL, NULL, run_both_orders, 2,
-     check_orders_refused},
+     check_orders_refused, NEED_SHARDS | NEED_OTHER},
     {"merge", "sweep-points-10000-read-off", "5", NULL, synthesize_sweep,
-     "\"$B\" merge r -o r --quiet", NULL, 0, check_sweep_bound},
+     "\"$B\" merge r -o r --quiet", NULL, 0, check_sweep_bound, 0},
 
     /* links inside -o */
     {"link inside -o", "frames-dir-is-link-outside", "title", "mkdir outside r && "
      "ln -s ../outside r/frames", NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3,
-     check_no_escape},
+     check_no_escape, 0},
     {"link inside -o", "parts-dir-is-link-outside", "title", "mkdir outside r && "
      "ln -s ../outside r/parts", NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3,
-     check_no_escape},
+     check_no_escape, 0},
 };
 enum { N_ATTACKS = sizeof ATTACKS / sizeof ATTACKS[0] };
 
@@ -925,7 +932,7 @@ static const char ATTACK_INI[] =
     "[scenario bm_120]\nrun.model = benchmark\ndrive.rotary_speed = 120 rpm\n"
     "[scenario ast_120]\nrun.model = tool\ndrive.rotary_speed = 120 rpm\n";
 
-static int fixtures(void) {
+static int fixtures(int needs) {
     char cmd[1 << 14];
     snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s/cases'", work, work);
     if (system(cmd) != 0) return 0;
@@ -948,7 +955,7 @@ static int fixtures(void) {
     char frames[sizeof ATTACK_INI + 64];
     snprintf(frames, sizeof frames, "%s", ATTACK_INI);
     char *to = strstr(frames, "to = 4.2 s\nfps = 10");
-    if (to) memcpy(to, "to = 5.0 s\nfps = 30", 19);
+    if (to) memcpy(to, "to = 4.5 s\nfps = 30", 19);
     char *chunk = strstr(frames, "frame_chunk = 2\n");
     if (chunk) memcpy(chunk, "frame_chunk = 8\n", 16);
     spit(at(work, "frames.ini"), frames);
@@ -956,13 +963,16 @@ static int fixtures(void) {
     setenv("SRC", src, 1);
     setenv("W", work, 1);
     setenv("C", at(work, "attack.ini"), 1);
-    snprintf(cmd, sizeof cmd,
-             "\"$B\" report \"$C\" -o base --quiet && "
-             "\"$B\" report \"$C\" -o shardA --shard 0/2 --quiet && "
-             "\"$B\" report \"$C\" -o shardB --shard 1/2 --quiet && "
-             "\"$B\" report \"$C\" -o shardA_noanim --shard 0/2 --no-animations --quiet && "
-             "\"$B\" report \"$C\" -o shardA_other --shard 0/2 --quiet "
-             "--set run.duration=7s");
+    snprintf(cmd, sizeof cmd, "true%s%s%s",
+             needs & NEED_SHARDS ? " && \"$B\" report \"$C\" -o shardA --shard 0/2 --quiet && "
+                                   "\"$B\" report \"$C\" -o shardB --shard 1/2 --quiet"
+                                 : "",
+             needs & NEED_NOANIM ? " && \"$B\" report \"$C\" -o shardA_noanim --shard 0/2 "
+                                   "--no-animations --quiet"
+                                 : "",
+             needs & NEED_OTHER ? " && \"$B\" report \"$C\" -o shardA_other --shard 0/2 --quiet "
+                                  "--set run.duration=7s"
+                                : "");
     return sh(work, cmd, NULL, 0) == 0;
 }
 
@@ -986,7 +996,10 @@ int main(int argc, char **argv) {
     root = geteuid() == 0;
     setenv("LC_ALL", "C", 1); /* sed and printf handle the raw bytes as bytes */
     signal(SIGPIPE, SIG_IGN);
-    CHECK(fixtures());
+    int needs = 0;
+    for (int i = 0; i < N_ATTACKS; i++)
+        if (selected(ATTACKS[i].klass, argc, argv)) needs |= ATTACKS[i].needs;
+    CHECK(fixtures(needs));
     int cases = 0, failed_cases = 0;
     char failed_names[8192] = "";
     static char err[1 << 16];
