@@ -188,6 +188,12 @@ static const struct {
 #undef STAT
 enum { N_STAT_DOUBLES = sizeof STAT_DOUBLES / sizeof STAT_DOUBLES[0] };
 
+/* Writes s and a newline, control characters as spaces. */
+static void put_line(FILE *fp, const char *s) {
+    for (; *s; s++) fputc((unsigned char)*s < 0x20 ? ' ' : *s, fp);
+    fputc('\n', fp);
+}
+
 static int write_part(const char *path, const char *hash, const ds_batch_result *r,
                       ds_error *err) {
     ds_afile f;
@@ -203,8 +209,11 @@ static int write_part(const char *path, const char *hash, const ds_batch_result 
         memcpy(&v, (const char *)&r->stats + STAT_DOUBLES[i].offset, sizeof v);
         fprintf(fp, "%s %.17g\n", STAT_DOUBLES[i].name, v);
     }
-    /* messages are one line by construction */
-    fprintf(fp, "message %s\nerror %s\n", r->stats.message, r->error);
+    /* one line each, as read_part reads them */
+    fputs("message ", fp);
+    put_line(fp, r->stats.message);
+    fputs("error ", fp);
+    put_line(fp, r->error);
     return ds_afile_commit(&f, err);
 }
 
@@ -533,16 +542,13 @@ static int write_frames_part(const char *dir, const ds_report_data *d, const tas
     chunk_csv(dir, t, csv, sizeof csv);
     int first, last;
     chunk_range(d, t, &first, &last);
-    char message[sizeof r->message];
-    snprintf(message, sizeof message, "%s", r->message);
-    for (char *c = message; *c; c++)
-        if ((unsigned char)*c < 0x20) *c = ' '; /* one line */
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
     if (rc != DS_OK) return rc;
-    fprintf(f.fp, "drillscope-frames 2\nconfig %s\nfirst %d\nframes %d\nstatus %d\nmessage %s\n"
-                  "csv %lld\n",
-            d->config_hash, first, r->frames, r->status, message, file_size(csv));
+    fprintf(f.fp, "drillscope-frames 2\nconfig %s\nfirst %d\nframes %d\nstatus %d\nmessage ",
+            d->config_hash, first, r->frames, r->status);
+    put_line(f.fp, r->message);
+    fprintf(f.fp, "csv %lld\n", file_size(csv));
     for (int k = first; k < first + r->frames; k++) {
         char frame[4096];
         long long size = -1;
