@@ -50,7 +50,7 @@ if(NOT unstable EQUAL 2)
   message(FATAL_ERROR "ast_120 --json -: unstable_count ${unstable}\n${out}")
 endif()
 # --set reaches it: the tool at 300 rev/min is stable
-expect_run(0 out ${config} --scenario ast_50 --set drive.rotary_speed=300rpm)
+expect_run(0 out ${config} --scenario ast_50 --set drive.rotary_speed=300rpm --set run.step=1ms)
 expect_text("${out}" "linearly stable")
 
 # bad input: exit 2 and a message; nothing written

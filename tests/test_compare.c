@@ -575,7 +575,7 @@ static void bad_input(void) {
         {"a b c -o nd", "unexpected argument 'c'"},
         {"a b -o nd --rtol x", "--rtol needs a number >= 0, found 'x'"},
         {"a b -o nd --bogus", "unknown option '--bogus'"},
-        {"a b -o nd --config nothere.ini", "nothere.ini: cannot open"},
+        {"a b -o nd --config nothere.ini", "nothere.ini: cannot read"},
         {"a b -o b/diff", "-o b/diff is inside b"},
         {"a b -o .", "-o . contains a"},
         {"a b -o a", "is the directory a itself"},

@@ -744,8 +744,8 @@ int main(void) {
         const char *p5[] = {"drive.rotary_speed=130rpm", "drive.rop=35ft/hr"};
         check_against_simulation("tool, 130 rev/min, 35 ft/hr", "ast_50", p5, 2);
         /* a stable point: the kick decays as the rightmost root says */
-        const char *p6[] = {"drive.rotary_speed=300rpm"};
-        check_against_simulation("tool, 300 rev/min, 20 ft/hr (stable)", "ast_50", p6, 1);
+        const char *p6[] = {"drive.rotary_speed=300rpm", "run.step=1ms"};
+        check_against_simulation("tool, 300 rev/min, 20 ft/hr (stable)", "ast_50", p6, 2);
     }
     check_transient("bm_50");
     check_transient("ast_50");

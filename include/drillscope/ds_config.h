@@ -41,6 +41,7 @@ typedef struct ds_report_settings {
      * from a displaced string and averaged from t = 0 */
     double transient_check_offset;   /* initial bit depth [m]; negative: compressed */
     double transient_check_duration; /* [s] */
+    int transient_check_points;      /* V_0 points over the sweep's range; 0: no check */
     char expected_deviations[512];   /* comparison ids, separated by spaces or commas */
 } ds_report_settings;
 

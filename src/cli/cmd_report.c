@@ -12,18 +12,20 @@
 
 /* Exit status of report and merge: 1 when a scenario failed; with
  * --strict also when a sweep point failed or a comparison with the paper
- * deviated unexpectedly (report.expected_deviations). */
+ * deviated unexpectedly (report.expected_deviations).  Temporaries left
+ * behind are removed: ours (a write cut short) and those of runs that were
+ * killed; another live run's in the same DIR stay. */
 static int finish(int rc, const ds_error *err, const ds_report_outcome *o, int strict,
                   const char *dir, const char *what, const volatile int *interrupted) {
     if (rc == DS_STOP_INTERRUPTED || *interrupted) {
-        ds_remove_temporaries(dir);
+        ds_remove_temporaries(dir, DS_TEMP_TREE);
         fprintf(stderr, "drillscope %s: interrupted; finished results are kept in %s/parts; run "
                         "the same command again to finish the job\n",
                 what, dir);
         return DS_EXIT_INTERRUPTED;
     }
     if (rc != DS_OK) {
-        ds_remove_temporaries(dir);
+        ds_remove_temporaries(dir, DS_TEMP_TREE);
         fprintf(stderr, "%s\n", err->message);
         return ds_cli_exit_code(rc);
     }
@@ -58,8 +60,9 @@ static void report_help(void) {
            "--shard K/N runs only tasks K, K+N, ... and writes partial results to DIR/parts;\n"
            "'drillscope merge DIR... -o OUT' then assembles the report.  Without --shard the\n"
            "variables SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT choose the shard when set.\n"
-           "An interrupted report (SIGINT, SIGTERM) keeps what it finished; running it again\n"
-           "does the rest.  Results do not depend on --threads or on the sharding.\n\n"
+           "An interrupted report (SIGINT, SIGTERM, SIGHUP) keeps what it finished; running it\n"
+           "again does the rest (and redoes any part whose outputs were deleted or changed).\n"
+           "Results do not depend on --threads or on the sharding.\n\n"
            "Every failed run prints a warning.  Exit status 1 when a scenario failed; with\n"
            "--strict (for CI) also when a V_0 sweep point failed, or a comparison with the\n"
            "paper deviates beyond its tolerance and is not listed in\n"
@@ -76,7 +79,7 @@ int ds_cmd_report(int argc, char **argv) {
             report_help();
             return DS_EXIT_OK;
         } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
-            if (!(opt.out_dir = ds_cli_value(argc, argv, &i, "report"))) return DS_EXIT_USAGE;
+            if (!(opt.out_dir = ds_cli_path(argc, argv, &i, "report"))) return DS_EXIT_USAGE;
         } else if (strcmp(argv[i], "--shard") == 0) {
             const char *v = ds_cli_value(argc, argv, &i, "report");
             if (!v) return DS_EXIT_USAGE;
@@ -152,32 +155,44 @@ int ds_cmd_report(int argc, char **argv) {
 }
 
 int ds_cmd_merge(int argc, char **argv) {
-    const char *dirs[1024];
-    int n = 0, quiet = 0, strict = 0;
+    /* at most argc directories: no limit of its own */
+    const char **dirs = calloc((size_t)argc + 1, sizeof *dirs);
+    if (!dirs) {
+        ds_cli_error("merge", "out of memory");
+        return DS_EXIT_FAILED;
+    }
+    int n = 0, quiet = 0, strict = 0, rc = DS_EXIT_USAGE;
     const char *out = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
             printf("usage: drillscope merge DIR... -o OUT [--strict] [--quiet]\n\n"
                    "Assembles the report from the partial results of 'drillscope report --shard'\n"
-                   "in each DIR (OUT may be one of them).  Fails, naming what is missing, unless\n"
-                   "every task of the same configuration is there.  --strict as for report.\n");
+                   "in each DIR (any number of them; OUT may be one of them).  Every DIR must hold\n"
+                   "parts of the same configuration; the order they are given in does not\n"
+                   "matter.  If any DIR was run with --no-animations, the report has no frame\n"
+                   "sequences.  Fails, naming what is missing, unless every task is there.\n"
+                   "--strict as for report.\n");
+            free(dirs);
             return DS_EXIT_OK;
         } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
-            if (!(out = ds_cli_value(argc, argv, &i, "merge"))) return DS_EXIT_USAGE;
+            if (!(out = ds_cli_path(argc, argv, &i, "merge"))) goto done;
         } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
             quiet = 1;
         } else if (strcmp(argv[i], "--strict") == 0) {
             strict = 1;
         } else if (argv[i][0] == '-') {
             ds_cli_error("merge", "unknown option '%s' (see --help)", argv[i]);
-            return DS_EXIT_USAGE;
-        } else if (n < 1024) {
+            goto done;
+        } else if (ds_path_blank(argv[i])) {
+            ds_cli_error("merge", "directory argument '%s' is empty", argv[i]);
+            goto done;
+        } else {
             dirs[n++] = argv[i];
         }
     }
     if (n == 0 || !out) {
         ds_cli_error("merge", "needs at least one DIR and -o OUT (see --help)");
-        return DS_EXIT_USAGE;
+        goto done;
     }
     ds_progress prog;
     ds_progress_init(&prog, quiet);
@@ -189,8 +204,11 @@ int ds_cmd_merge(int argc, char **argv) {
     ds_report_outcome outcome;
     ds_report_timings t;
     opt.timings = &t;
-    int rc = ds_report_merge(dirs, n, out, &opt, &outcome, &err);
+    int status = ds_report_merge(dirs, n, out, &opt, &outcome, &err);
     ds_progress_finish(&prog);
-    if (rc == DS_OK && !quiet) print_timings(&t, out);
-    return finish(rc, &err, &outcome, strict, out, "merge", opt.cancel);
+    if (status == DS_OK && !quiet) print_timings(&t, out);
+    rc = finish(status, &err, &outcome, strict, out, "merge", opt.cancel);
+done:
+    free(dirs);
+    return rc;
 }

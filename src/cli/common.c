@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "ds_file.h"
 
 int ds_cli_exit_code(int status) {
     switch (status) {
@@ -42,6 +43,15 @@ const char *ds_cli_value(int argc, char **argv, int *i, const char *command) {
     return argv[++*i];
 }
 
+const char *ds_cli_path(int argc, char **argv, int *i, const char *command) {
+    const char *v = ds_cli_value(argc, argv, i, command);
+    if (v && ds_path_blank(v)) {
+        ds_cli_error(command, "%s needs a path, got '%s'", argv[*i - 1], v);
+        return NULL;
+    }
+    return v;
+}
+
 int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const char *command) {
     const char *a = argv[*i];
     if (strcmp(a, "--scenario") == 0) {
@@ -63,6 +73,10 @@ int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const cha
         return 1;
     }
     if (a[0] != '-' || strcmp(a, "-") == 0) {
+        if (ds_path_blank(a)) {
+            ds_cli_error(command, "the configuration path '%s' is empty", a);
+            return -1;
+        }
         if (c->config) {
             ds_cli_error(command, "unexpected argument '%s' (the config is '%s')", a, c->config);
             return -1;
@@ -140,5 +154,7 @@ const volatile int *ds_cli_interrupt_flag(void) {
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* a closed terminal or ssh session: stop as cleanly as on ^C */
+    sigaction(SIGHUP, &sa, NULL);
     return (const volatile int *)&interrupted;
 }

@@ -162,6 +162,10 @@ int ds_stab_system_init(ds_stab_system *sys, const ds_physical_params *p, ds_mod
     ds_run_settings run;
     ds_run_defaults(&run);
     run.model = kind;
+    /* the parameters are checked, not a run: a step short enough for any
+     * delay, as the linear analysis integrates nothing */
+    if (p->drive.rotary_speed > 0.0 && p->bit.blades > 0)
+        run.step = DS_TWO_PI / ((double)p->bit.blades * p->drive.rotary_speed) / 16.0;
     int rc = ds_params_check(p, &run, err);
     if (rc != DS_OK)
         return rc;

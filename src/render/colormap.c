@@ -3,6 +3,7 @@
 #include "ds_colormap.h"
 
 #include <math.h>
+#include "ds_constants.h"
 
 /* viridis, 256 sRGB entries in 0..1, as published with matplotlib 1.5 by
  * Stéfan van der Walt, Nathaniel Smith and Eric Firing under CC0 1.0
@@ -142,7 +143,6 @@ static const float VIRIDIS[256][3] = {
 
 /* CIELAB with the D65 white, sRGB primaries (IEC 61966-2-1). */
 static const double XN = 0.95047, YN = 1.0, ZN = 1.08883;
-static const double PI = 3.14159265358979323846;
 
 static double srgb_to_linear(double c) {
     return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
@@ -201,7 +201,7 @@ static ds_rgba msh_to_rgba(msh c) {
 static double adjust_hue(msh c, double m_unsat) {
     if (c.m >= m_unsat) return c.h;
     const double spin = c.s * sqrt(m_unsat * m_unsat - c.m * c.m) / (c.m * sin(c.s));
-    return c.h > -PI / 3.0 ? c.h + spin : c.h - spin;
+    return c.h > -DS_PI / 3.0 ? c.h + spin : c.h - spin;
 }
 
 /* Moreland's interpolation between two saturated colours of distant hue

@@ -356,7 +356,7 @@ static void failed_markers(ds_panel *p, const ds_report_data *d, sweep_arrays *a
     if (a->n_fail[s] == 0) return;
     for (int k = 0; k < a->n_fail[s]; k++) a->fail_y[s][k] = y;
     char what[256], name[64], label[400];
-    ds_report_failures_text(d, d->sweep[s], what, sizeof what);
+    ds_report_failures_text(d->sweep_rop, d->points, d->sweep[s], what, sizeof what);
     /* the font's markup: underscores in the scenario's name are literal */
     size_t k = 0;
     for (const char *c = ds_report_scenario_names[s]; *c && k + 2 < sizeof name; c++) {
@@ -380,7 +380,7 @@ static void ran_text(const ds_report_data *d, char *buf, size_t size) {
         const int failed = ds_report_failed_points(d, s);
         if (!failed) continue;
         char what[256];
-        ds_report_failures_text(d, d->sweep[s], what, sizeof what);
+        ds_report_failures_text(d->sweep_rop, d->points, d->sweep[s], what, sizeof what);
         int w = snprintf(buf + at, size - at, "; %s: %d of %d ran (%s)", ds_report_scenario_names[s],
                          d->points - failed, d->points, what);
         if (w < 0) break;

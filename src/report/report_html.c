@@ -329,7 +329,7 @@ static void html_parameters(FILE *fp, const ds_report_data *d) {
 
 static void html_timings(FILE *fp, const ds_report_data *d) {
     int checks = 0;
-    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) checks += d->transient[s] ? d->points : 0;
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) checks += d->transient[s] ? d->transient_points : 0;
     fprintf(fp, "<h2>This run</h2>\n<table><tr><th>work</th><th>seconds</th></tr>"
                 "<tr><td>simulations (scenarios and recorded series)</td><td class=\"num\">%.2f</td></tr>"
                 "<tr><td>V<sub>0</sub> sweeps and start-up checks (%d simulations)</td>"

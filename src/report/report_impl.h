@@ -39,7 +39,9 @@ typedef struct ds_report_data {
     int rop_spans_failed[DS_REPORT_SCENARIOS];   /* the read-off interpolates across a failed point */
     /* the start-up check (ds_report_has_transient_check): the same sweep
      * started from a displaced string and averaged from t = 0 */
-    ds_batch_result *transient[DS_REPORT_SCENARIOS]; /* [points], NULL without the check */
+    int transient_points;      /* V_0 points of the check */
+    double *transient_rop;     /* [transient_points] [m/s] */
+    ds_batch_result *transient[DS_REPORT_SCENARIOS]; /* [transient_points], NULL without the check */
     double rop_at_target_transient[DS_REPORT_SCENARIOS];
     int rop_transient_spans_failed[DS_REPORT_SCENARIOS];
     ds_record rec[DS_REPORT_SCENARIOS];          /* time series for the figures */
@@ -58,7 +60,7 @@ const char *ds_report_stop_words(int status);
 /* Where a sweep's failed points stopped: "bit bounce at V_0 = 16 ft/hr", or
  * for many "backward rotation at 19 of 19 points, V_0 = 4 to 40 ft/hr";
  * "" when none failed. */
-void ds_report_failures_text(const ds_report_data *d, const ds_batch_result *r, char *buf,
+void ds_report_failures_text(const double *rop, int n, const ds_batch_result *r, char *buf,
                              size_t size);
 
 /* The number of V_0 sweep points of scenario s that failed. */

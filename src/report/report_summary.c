@@ -71,10 +71,10 @@ const char *ds_report_stop_words(int status) {
     }
 }
 
-void ds_report_failures_text(const ds_report_data *d, const ds_batch_result *r, char *buf,
+void ds_report_failures_text(const double *rop, int points, const ds_batch_result *r, char *buf,
                              size_t size) {
     int n = 0, first = -1, last = -1, same = 1;
-    for (int p = 0; p < d->points; p++) {
+    for (int p = 0; p < points; p++) {
         if (r[p].stats.status == DS_OK) continue;
         if (first < 0) first = p;
         same = same && r[p].stats.status == r[first].stats.status;
@@ -88,15 +88,15 @@ void ds_report_failures_text(const ds_report_data *d, const ds_batch_result *r, 
         for (int p = first; p <= last; p++) {
             if (r[p].stats.status == DS_OK) continue;
             int w = snprintf(buf + at, size - at, "%s%s at V_0 = %.4g ft/hr", at ? ", " : "",
-                             ds_report_stop_words(r[p].stats.status), d->sweep_rop[p] * DS_FT_HR_PER_M_S);
+                             ds_report_stop_words(r[p].stats.status), rop[p] * DS_FT_HR_PER_M_S);
             if (w < 0 || (size_t)w >= size - at) break;
             at += (size_t)w;
         }
         return;
     }
     snprintf(buf, size, "%s at %d of %d points, V_0 = %.4g to %.4g ft/hr",
-             same ? ds_report_stop_words(r[first].stats.status) : "failures", n, d->points,
-             d->sweep_rop[first] * DS_FT_HR_PER_M_S, d->sweep_rop[last] * DS_FT_HR_PER_M_S);
+             same ? ds_report_stop_words(r[first].stats.status) : "failures", n, points,
+             rop[first] * DS_FT_HR_PER_M_S, rop[last] * DS_FT_HR_PER_M_S);
 }
 
 static void relative(ds_comparison *c, double tolerance) {
@@ -176,7 +176,7 @@ static void cmp_rop(const ds_report_data *d, int s, ds_comparison *c) {
         snprintf(c->ours_text, sizeof c->ours_text, "%.1f \u00b1 %.2f ft/hr", c->ours, c->ours_ci95);
     relative(c, 0.05);
     char failures[256];
-    ds_report_failures_text(d, d->sweep[s], failures, sizeof failures);
+    ds_report_failures_text(d->sweep_rop, d->points, d->sweep[s], failures, sizeof failures);
     if (d->rop_spans_failed[s])
         add_reason(c, "The read-off interpolates across a failed point (%s).", failures);
     else if (failures[0])
@@ -186,11 +186,11 @@ static void cmp_rop(const ds_report_data *d, int s, ds_comparison *c) {
     const double steady = wob_at(d, d->sweep[s], c->paper * DS_M_S_PER_FT_HR);
     add_reason(c, "In steady state <W> at the paper's %.1f ft/hr is %.1f kN, not %.0f kN.",
                c->paper, steady / 1e3, target / 1e3);
-    if (ds_report_has_transient_check(s)) {
+    if (d->transient[s]) {
         const ds_report_settings *rs = &d->scen[s].report;
         const double tr = d->rop_at_target_transient[s] * DS_FT_HR_PER_M_S;
         char tf[256];
-        ds_report_failures_text(d, d->transient[s], tf, sizeof tf);
+        ds_report_failures_text(d->transient_rop, d->transient_points, d->transient[s], tf, sizeof tf);
         if (isfinite(tr))
             add_reason(c,
                        "Start-up check: started from a string %s by %.2f m and averaged from "
@@ -354,7 +354,7 @@ static double v_rop(const ds_report_data *d, int s) { return d->rop_at_target[s]
 
 /* One sweep's averages with their intervals, point by point (null where a
  * point failed: its status says why). */
-static void sweep_members(ds_json *j, const ds_report_data *d, const ds_batch_result *r) {
+static void sweep_members(ds_json *j, int points, const ds_batch_result *r) {
     static const struct {
         ds_average k;
         const char *key;
@@ -369,7 +369,7 @@ static void sweep_members(ds_json *j, const ds_report_data *d, const ds_batch_re
             char key[80];
             snprintf(key, sizeof key, "%s%s", COLUMNS[c].key, ci ? "_ci95" : "");
             ds_json_begin_array(j, key);
-            for (int p = 0; p < d->points; p++) {
+            for (int p = 0; p < points; p++) {
                 const ds_sim_stats *st = &r[p].stats;
                 const double v = ci ? st->ci95[COLUMNS[c].k] : ds_sim_average(st, COLUMNS[c].k);
                 ds_json_number(j, NULL, st->status == DS_OK ? v * COLUMNS[c].scale : (double)NAN);
@@ -377,7 +377,7 @@ static void sweep_members(ds_json *j, const ds_report_data *d, const ds_batch_re
             ds_json_end_array(j);
         }
     ds_json_begin_array(j, "status");
-    for (int p = 0; p < d->points; p++) ds_json_string(j, NULL, ds_results_status_name(r[p].stats.status));
+    for (int p = 0; p < points; p++) ds_json_string(j, NULL, ds_results_status_name(r[p].stats.status));
     ds_json_end_array(j);
 }
 
@@ -480,7 +480,7 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_end_array(&j);
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         ds_json_begin_object(&j, ds_report_scenario_names[s]);
-        sweep_members(&j, d, d->sweep[s]);
+        sweep_members(&j, d->points, d->sweep[s]);
         ds_json_end_object(&j);
     }
     ds_json_end_object(&j);
@@ -496,7 +496,11 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
         ds_json_begin_object(&j, ds_report_scenario_names[s]);
         ds_json_number(&j, "rop_at_target_ft_per_hr",
                        d->rop_at_target_transient[s] * DS_FT_HR_PER_M_S);
-        sweep_members(&j, d, d->transient[s]);
+        ds_json_begin_array(&j, "rop_ft_per_hr");
+        for (int p = 0; p < d->transient_points; p++)
+            ds_json_number_digits(&j, NULL, d->transient_rop[p] * DS_FT_HR_PER_M_S, 15);
+        ds_json_end_array(&j);
+        sweep_members(&j, d->transient_points, d->transient[s]);
         ds_json_end_object(&j);
     }
     ds_json_end_object(&j);
@@ -511,10 +515,15 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_end_array(&j);
     /* measurements: the only member that differs between identical runs;
      * kept last and on one line so comparisons can drop it */
-    fprintf(f.fp, ",\n  \"timings_s\": {\"simulate\": %.3f, \"sweep\": %.3f, \"render\": %.3f, "
-                  "\"encode\": %.3f, \"total\": %.3f}",
-            d->timings.simulate, d->timings.sweep, d->timings.render, d->timings.encode,
-            d->timings.total);
+    const char *const timing_names[5] = {"simulate", "sweep", "render", "encode", "total"};
+    const double timing[5] = {d->timings.simulate, d->timings.sweep, d->timings.render,
+                              d->timings.encode, d->timings.total};
+    fputs(",\n  \"timings_s\": {", f.fp);
+    for (int k = 0; k < 5; k++) {
+        fprintf(f.fp, "%s\"%s\": ", k ? ", " : "", timing_names[k]);
+        ds_json_write_fixed(f.fp, timing[k], 3);
+    }
+    fputc('}', f.fp);
     j.count[j.depth]++;
     ds_json_end_object(&j);
     return ds_afile_commit(&f, err);
