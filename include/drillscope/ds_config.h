@@ -43,6 +43,7 @@ typedef struct ds_report_settings {
     double transient_check_duration; /* [s] */
     int transient_check_points;      /* V_0 points over the sweep's range; 0: no check */
     char expected_deviations[512];   /* comparison ids, separated by spaces or commas */
+    char maps[256];                  /* [map NAME] sections the report computes */
 } ds_report_settings;
 
 /* Fills the [report] defaults: 4..40 ft/hr in 19 points, 75 kN, all cores,

@@ -32,7 +32,8 @@ extern "C" {
 /* Wall-clock seconds spent per kind of work (over all shards, after merge). */
 typedef struct ds_report_timings {
     double simulate; /* the scenario runs and the recorded series for the figures */
-    double sweep;    /* the V_0 sweeps */
+    double sweep;    /* the V_0 sweeps and start-up checks */
+    double maps;     /* the maps' runs (report.maps) and their roots */
     double render;   /* figures and animation frames (frame PNGs encode alongside) */
     double encode;   /* figure PNG encoding */
     double total;

@@ -47,8 +47,9 @@ static int finish(int rc, const ds_error *err, const ds_report_outcome *o, int s
 static void print_timings(const ds_report_timings *t, const char *dir) {
     fprintf(stderr,
             "report written: %s/index.html\n"
-            "time: simulate %.2f s, sweeps %.2f s, render %.2f s, encode %.2f s, total %.2f s\n",
-            dir, t->simulate, t->sweep, t->render, t->encode, t->total);
+            "time: simulate %.2f s, sweeps %.2f s, maps %.2f s, render %.2f s, encode %.2f s, "
+            "total %.2f s\n",
+            dir, t->simulate, t->sweep, t->maps, t->render, t->encode, t->total);
 }
 
 static void report_help(void) {

@@ -149,6 +149,9 @@ static const ds_config_key KEYS[] = {
         OPEN(0.0, 1e5), "length of the start-up check's runs, averaged from t = 0"),
     INT("report.transient_check_points", report.transient_check_points, CLOSED(0.0, 1000.0),
         "V_0 points of the start-up check, over the sweep's range (0: no check)"),
+    STR("report.maps", report.maps,
+        "the [map NAME] sections the report computes (space or comma separated); its figures "
+        "12-14 draw the maps envelope, envelope_wob, design_50, design_120, stability"),
     STR("report.expected_deviations", report.expected_deviations,
         "comparison ids known to deviate from the paper (explained in the report); --strict "
         "fails on any other deviation and on any of these that agrees again"),

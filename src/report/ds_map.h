@@ -24,7 +24,8 @@
 /* What a cell's value is worth. */
 typedef enum ds_map_status {
     DS_MAP_OK = 0,
-    DS_MAP_NOT_SETTLED = 1, /* the run's two window halves disagree (ds_sim_stats.settled) */
+    DS_MAP_NOT_SETTLED = 1, /* the metric's average differs between the run's two window
+                               halves (ds_sim_stats.unsettled; extremes: the stick share's) */
     DS_MAP_NOT_REACHED = 2, /* the sweep's <W> never reaches the target WOB */
     DS_MAP_FAILED = 3       /* the run left the model's domain, or no root could be resolved */
 } ds_map_status;
@@ -52,6 +53,17 @@ typedef struct ds_map_result ds_map_result;
  * (ds_map_free).  DS_STOP_INTERRUPTED when cancelled. */
 int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err);
 void ds_map_free(ds_map_result *r);
+
+/* ds_map_compute in its three steps, for a caller that runs the
+ * simulations itself (the report, in shardable tasks): plan (resolve the
+ * cells, list the runs), make every run k, its result in
+ * *ds_map_run_result(r, k), then finish (read-offs and roots). */
+int ds_map_plan(const ds_map_request *rq, ds_map_result **out, ds_error *err);
+int ds_map_run_count(const ds_map_result *r);
+const ds_batch_job *ds_map_run_job(const ds_map_result *r, int k);
+ds_batch_result *ds_map_run_result(ds_map_result *r, int k);
+/* rq may be NULL (no progress). */
+int ds_map_finish(ds_map_result *r, int threads, const ds_map_request *rq, ds_error *err);
 
 const ds_map_spec *ds_map_spec_of(const ds_map_result *r);
 /* Axis values in SI: x(i), i < spec.x.n; y(j), j < spec.y.n.  Cell (i, j)

@@ -13,11 +13,11 @@
 /* Panels the map's figure needs. */
 int ds_map_panel_count(const ds_map_result *r);
 
-/* Fills panels first_panel .. first_panel + ds_map_panel_count - 1 of fig
- * (the first gets `letter` when not NULL).  The figure reads arrays held by
- * *out: free it (ds_map_plot_free) after the figure is drawn. */
+/* Fills panels first_panel .. first_panel + ds_map_panel_count - 1 of fig,
+ * each title starting with prefix (may be NULL).  The figure reads arrays
+ * held by *out: free it (ds_map_plot_free) after the figure is drawn. */
 typedef struct ds_map_plot ds_map_plot;
-int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, const char *letter,
+int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, const char *prefix,
                        ds_map_plot **out, ds_error *err);
 void ds_map_plot_free(ds_map_plot *p);
 
@@ -30,5 +30,21 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
 int ds_map_write_csv(const ds_map_result *r, const char *path, ds_error *err);
 int ds_map_write_json(const ds_map_result *r, const char *config_name, const char *path,
                       ds_error *err);
+
+/* Several maps in one long CSV (a figure's data): one row per map, panel
+ * and cell: map, the axes' keys, values and units, model, metric, value,
+ * ci95, status, reason. */
+int ds_map_write_long_csv(const ds_map_result *const *maps, int n, const char *path,
+                          ds_error *err);
+
+/* What a map panel holds, for the words beside it: the range of a metric
+ * and where it is reached (axis display units), the cells with a value
+ * and those above threshold. */
+typedef struct ds_map_summary {
+    int cells, valued, failed, above;
+    double min, min_x, min_y, max, max_x, max_y;
+} ds_map_summary;
+void ds_map_summarize(const ds_map_result *r, ds_map_metric m, ds_model_kind model,
+                      double threshold, ds_map_summary *out);
 
 #endif

@@ -30,7 +30,10 @@ struct ds_map_result {
     double *rop[MODELS], *rop_ci[MODELS];     /* [ncell] ft/hr */
     ds_map_status *rop_status[MODELS];        /* [ncell] */
     ds_stab_cell *stability[MODELS];  /* [ncell] */
-    ds_batch_result *unique;          /* the runs actually made */
+    ds_scenario base;                 /* the base scenario, resolved with --set */
+    ds_batch_job *jobs;               /* [n_unique]: the runs to make */
+    int *unique_of;                   /* [n_jobs]: which of them each cell's run is */
+    ds_batch_result *unique;          /* [n_unique]: their results */
     int n_unique, n_jobs;
     double mark_x[DS_MAP_MAX_MARKS], mark_y[DS_MAP_MAX_MARKS];
     double seconds;
@@ -52,6 +55,8 @@ void ds_map_free(ds_map_result *r) {
     free(r->y);
     free(r->group_of_cell);
     free(r->unique);
+    free(r->jobs);
+    free(r->unique_of);
     for (int m = 0; m < MODELS; m++) {
         free(r->cell_job[m]);
         free(r->run_of_cell[m]);
@@ -166,7 +171,7 @@ static int cmp_keyed(const void *a, const void *b) {
  * memory. */
 static int share_jobs(const ds_batch_job *jobs, int n, int *unique_of, ds_batch_job *unique) {
     keyed *k = malloc(sizeof *k * (size_t)(n ? n : 1));
-    double *canon = malloc(sizeof(double) * CANON_MAX * (size_t)(n ? n : 1));
+    double *canon = calloc(CANON_MAX * (size_t)(n ? n : 1), sizeof(double));
     int *first = malloc(sizeof(int) * (size_t)(n ? n : 1));
     if (!k || !canon || !first) {
         free(k);
@@ -278,7 +283,7 @@ static void read_off(ds_map_result *r, int m, int cell, double target) {
     if (lo < 0 || hi < 0) return;
     const ds_sim_stats *a = &r->unique[r->sweep_run[m][g * np + lo]].stats;
     const ds_sim_stats *b = &r->unique[r->sweep_run[m][g * np + hi]].stats;
-    unsettled = !a->settled || !b->settled;
+    unsettled = ((a->unsettled | b->unsettled) & (1u << DS_AVG_WOB)) != 0;
     if (hi != lo) {
         const double slope = (b->wob_mean - a->wob_mean) / (rop[hi] - rop[lo]);
         const double hw = fmax(a->ci95[DS_AVG_WOB], b->ci95[DS_AVG_WOB]);
@@ -316,7 +321,7 @@ static int allocate(ds_map_result *r) {
     return ok;
 }
 
-int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
+int ds_map_plan(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
     *out = NULL;
     const double t0 = ds_clock_seconds();
     ds_map_result *r = calloc(1, sizeof *r);
@@ -333,11 +338,12 @@ int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err)
         const ds_map_metric m = s->metrics[k];
         if (m == DS_MAP_ROP_AT_WOB || m == DS_MAP_ROP_GAIN)
             r->need_rop = 1;
-        else if (ds_map_metric_linear(m))
-            r->need_stab = 1;
-        else
+        else if (!ds_map_metric_linear(m))
             r->need_runs = 1;
     }
+    /* the roots are cheap: every map that varies the cells' runs knows where
+     * nominal drilling turns unstable */
+    r->need_stab = r->target_axis == 0;
     r->npts = s->rop_sweep.n;
     r->ngroup = r->target_axis == 1 ? r->ny : (r->target_axis == 2 ? r->nx : r->ncell);
     if (!allocate(r)) {
@@ -348,9 +354,7 @@ int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err)
     for (int j = 0; j < r->ny; j++) r->y[j] = ds_map_axis_value(&s->y, j);
 
     /* every cell resolved before anything runs: bad cells are bad input */
-    int rc = DS_OK;
-    ds_scenario base;
-    rc = ds_config_resolve(rq->cfg, s->scenario, rq->sets, rq->n_sets, &base, err);
+    int rc = ds_config_resolve(rq->cfg, s->scenario, rq->sets, rq->n_sets, &r->base, err);
     for (int m = 0; m < MODELS && rc == DS_OK; m++) {
         if (!r->model_on[m]) continue;
         for (int j = 0; j < r->ny && rc == DS_OK; j++)
@@ -389,9 +393,9 @@ int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err)
         if (r->need_rop) n_jobs += r->ngroup * r->npts;
     }
     ds_batch_job *jobs = malloc(sizeof *jobs * (size_t)(n_jobs ? n_jobs : 1));
-    ds_batch_job *unique = malloc(sizeof *unique * (size_t)(n_jobs ? n_jobs : 1));
-    int *unique_of = malloc(sizeof(int) * (size_t)(n_jobs ? n_jobs : 1));
-    if (rc == DS_OK && (!jobs || !unique || !unique_of))
+    r->jobs = malloc(sizeof *r->jobs * (size_t)(n_jobs ? n_jobs : 1));
+    r->unique_of = malloc(sizeof(int) * (size_t)(n_jobs ? n_jobs : 1));
+    if (rc == DS_OK && (!jobs || !r->jobs || !r->unique_of))
         rc = ds_error_set(err, DS_ERR_NOMEM, "map: out of memory for %d runs", n_jobs);
     int k = 0;
     for (int m = 0; rc == DS_OK && m < MODELS; m++) {
@@ -408,44 +412,13 @@ int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err)
     }
     if (rc == DS_OK) {
         r->n_jobs = k;
-        r->n_unique = share_jobs(jobs, k, unique_of, unique);
+        r->n_unique = share_jobs(jobs, k, r->unique_of, r->jobs);
         if (r->n_unique < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "map: out of memory");
     }
+    free(jobs);
     if (rc == DS_OK) {
         r->unique = calloc((size_t)(r->n_unique ? r->n_unique : 1), sizeof *r->unique);
         if (!r->unique) rc = ds_error_set(err, DS_ERR_NOMEM, "map: out of memory for results");
-    }
-    if (rc == DS_OK && r->n_unique > 0) {
-        progress_sink ps = {rq};
-        rc = ds_batch_run(unique, r->n_unique, rq->threads, r->unique, rq->cancel, on_run, &ps,
-                          err);
-    }
-    /* which unique run each cell and sweep point reads */
-    k = 0;
-    for (int m = 0; rc == DS_OK && m < MODELS; m++) {
-        if (!r->model_on[m]) continue;
-        if (r->need_runs)
-            for (int c = 0; c < r->ncell; c++) r->run_of_cell[m][c] = unique_of[k++];
-        if (r->need_rop) {
-            for (int g = 0; g < r->ngroup; g++)
-                for (int p = 0; p < r->npts; p++) r->sweep_run[m][g * r->npts + p] = unique_of[k++];
-            for (int c = 0; c < r->ncell; c++)
-                read_off(r, m, c, target_of(r, &base, c % r->nx, c / r->nx));
-        }
-    }
-    free(jobs);
-    free(unique);
-    free(unique_of);
-    for (int m = 0; rc == DS_OK && r->need_stab && m < MODELS; m++) {
-        if (!r->model_on[m]) continue;
-        stab_points sp = {r, m};
-        int failed = 0;
-        ds_error se;
-        if (rq->progress) rq->progress("map roots", 0, r->ncell, rq->progress_user);
-        rc = ds_stab_grid(&base.phys, (ds_model_kind)m, r->ny, r->nx, stab_point, &sp,
-                          rq->threads, r->stability[m], &failed, &se);
-        if (rc != DS_OK) *err = se;
-        if (rq->progress) rq->progress("map roots", r->ncell, r->ncell, rq->progress_user);
     }
     if (rc != DS_OK) {
         ds_map_free(r);
@@ -456,11 +429,79 @@ int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err)
     return DS_OK;
 }
 
+int ds_map_run_count(const ds_map_result *r) { return r->n_unique; }
+const ds_batch_job *ds_map_run_job(const ds_map_result *r, int k) { return &r->jobs[k]; }
+ds_batch_result *ds_map_run_result(ds_map_result *r, int k) { return &r->unique[k]; }
+
+int ds_map_finish(ds_map_result *r, int threads, const ds_map_request *rq, ds_error *err) {
+    const double t0 = ds_clock_seconds();
+    /* which unique run each cell and sweep point reads */
+    int k = 0, rc = DS_OK;
+    for (int m = 0; m < MODELS; m++) {
+        if (!r->model_on[m]) continue;
+        if (r->need_runs)
+            for (int c = 0; c < r->ncell; c++) r->run_of_cell[m][c] = r->unique_of[k++];
+        if (r->need_rop) {
+            for (int g = 0; g < r->ngroup; g++)
+                for (int p = 0; p < r->npts; p++) r->sweep_run[m][g * r->npts + p] = r->unique_of[k++];
+            for (int c = 0; c < r->ncell; c++)
+                read_off(r, m, c, target_of(r, &r->base, c % r->nx, c / r->nx));
+        }
+    }
+    for (int m = 0; rc == DS_OK && r->need_stab && m < MODELS; m++) {
+        if (!r->model_on[m]) continue;
+        stab_points sp = {r, m};
+        int failed = 0;
+        ds_error se;
+        if (rq && rq->progress) rq->progress("map roots", 0, r->ncell, rq->progress_user);
+        rc = ds_stab_grid(&r->base.phys, (ds_model_kind)m, r->ny, r->nx, stab_point, &sp, threads,
+                          r->stability[m], &failed, &se);
+        if (rc != DS_OK) *err = se;
+        if (rq && rq->progress) rq->progress("map roots", r->ncell, r->ncell, rq->progress_user);
+    }
+    r->seconds += ds_clock_seconds() - t0;
+    return rc;
+}
+
+int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
+    int rc = ds_map_plan(rq, out, err);
+    if (rc != DS_OK) return rc;
+    ds_map_result *r = *out;
+    const double t0 = ds_clock_seconds();
+    if (r->n_unique > 0) {
+        progress_sink ps = {rq};
+        rc = ds_batch_run(r->jobs, r->n_unique, rq->threads, r->unique, rq->cancel, on_run, &ps, err);
+    }
+    r->seconds += ds_clock_seconds() - t0;
+    if (rc == DS_OK) rc = ds_map_finish(r, rq->threads, rq, err);
+    if (rc != DS_OK) {
+        ds_map_free(r);
+        *out = NULL;
+    }
+    return rc;
+}
+
 /* ---- metrics ------------------------------------------------------------------ */
 
-static ds_map_status run_status(const ds_sim_stats *st) {
+/* The average whose steady-state check a metric's status follows: its own,
+ * or for the extremes (which have none) the stick share they go with. */
+static ds_average settled_by(ds_map_metric m) {
+    switch (m) {
+    case DS_MAP_WOB: return DS_AVG_WOB;
+    case DS_MAP_EFFICIENCY: return DS_AVG_EFFICIENCY;
+    case DS_MAP_EFFICIENCY_TA: return DS_AVG_EFFICIENCY_TA;
+    case DS_MAP_MSE: return DS_AVG_MSE;
+    case DS_MAP_AXIAL_STICK:
+    case DS_MAP_VELOCITY_MAX: return DS_AVG_AXIAL_STICK;
+    case DS_MAP_TORSIONAL_STICK:
+    case DS_MAP_SEVERITY: return DS_AVG_TORSIONAL_STICK;
+    default: return DS_AVG_WOB; /* read-offs follow the WOB they are read off */
+    }
+}
+
+static ds_map_status run_status(const ds_sim_stats *st, ds_map_metric m) {
     if (st->status != DS_OK) return DS_MAP_FAILED;
-    return st->settled ? DS_MAP_OK : DS_MAP_NOT_SETTLED;
+    return st->unsettled & (1u << settled_by(m)) ? DS_MAP_NOT_SETTLED : DS_MAP_OK;
 }
 
 static ds_map_status worse(ds_map_status a, ds_map_status b) { return a > b ? a : b; }
@@ -490,7 +531,7 @@ static double model_value(const ds_map_result *r, ds_map_metric m, int model, in
     }
     const ds_batch_result *res = &r->unique[r->run_of_cell[model][cell]];
     const ds_sim_stats *st = &res->stats;
-    *status = run_status(st);
+    *status = run_status(st, m);
     if (*status == DS_MAP_FAILED) {
         if (reason) *reason = st->message[0] ? st->message : res->error;
         return nan;

@@ -149,7 +149,7 @@ static int colormap_for(ds_map_metric m, const double *z, int n, ds_colormap *ma
     return ds_colormap_sequential(lo, hi, 0, map, err);
 }
 
-int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, const char *letter,
+int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, const char *prefix,
                        ds_map_plot **out, ds_error *err) {
     *out = NULL;
     const ds_map_spec *s = ds_map_spec_of(r);
@@ -236,19 +236,18 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
         rc = colormap_for(m, p->z[k], nc, &map, err);
         if (rc != DS_OK) break;
         if (ds_map_metric_compares(m))
-            snprintf(title, sizeof title, "%s", metric_label(m));
+            snprintf(title, sizeof title, "%s%s", prefix ? prefix : "", metric_label(m));
         else
-            snprintf(title, sizeof title, "%s, %s", metric_label(m),
+            snprintf(title, sizeof title, "%s%s, %s", prefix ? prefix : "", metric_label(m),
                      refs[k].model == DS_MODEL_TOOL ? "with tool" : "benchmark");
         ds_panel_title(pn, title);
-        if (letter && k == 0) ds_panel_letter(pn, letter);
         ds_panel_xlabel(pn, xl);
         ds_panel_ylabel(pn, yl);
         if (s->x.log) ds_panel_xlog(pn, 1);
         if (s->y.log) ds_panel_ylog(pn, 1);
         const ds_field field = {p->x, p->y, nx, ny, p->z[k], p->st[k]};
         ds_panel_heatmap(pn, &field, &map, ds_map_metric_is_gain(m) ? "gain" : NULL);
-        ds_panel_heatmap_labels(pn, "failed run", "not settled");
+        ds_panel_heatmap_labels(pn, "no value", "not settled");
         const double bold = ds_map_metric_is_gain(m) ? 1.0 : (m == DS_MAP_GROWTH ? 0.0 : (double)NAN);
         ds_panel_contours(pn, NULL, 0, bold, NULL);
         /* nominal drilling's stability boundary of the panel's model (the
@@ -275,7 +274,7 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
             inner.marker_size = 6.0f;
             inner.color = ds_rgb_hex(0x000000, 1.0f);
             ds_panel_series(pn, NULL, ds_xy_arrays(p->mark_x, p->mark_y, (size_t)p->n_marks), &ms);
-            ds_panel_series(pn, "the paper's operating points",
+            ds_panel_series(pn, "paper's points",
                             ds_xy_arrays(p->mark_x, p->mark_y, (size_t)p->n_marks), &inner);
         }
         ds_panel_legend(pn, DS_LEGEND_ABOVE);
@@ -286,6 +285,40 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
     }
     *out = p;
     return DS_OK;
+}
+
+/* ---- summaries ------------------------------------------------------------------ */
+
+void ds_map_summarize(const ds_map_result *r, ds_map_metric m, ds_model_kind model,
+                      double threshold, ds_map_summary *out) {
+    const ds_map_spec *s = ds_map_spec_of(r);
+    memset(out, 0, sizeof *out);
+    out->min = HUGE_VAL;
+    out->max = -HUGE_VAL;
+    for (int j = 0; j < s->y.n; j++)
+        for (int i = 0; i < s->x.n; i++) {
+            double ci;
+            ds_map_status st;
+            const double v = ds_map_value(r, m, model, i, j, &ci, &st, NULL);
+            out->cells++;
+            if (!isfinite(v)) {
+                out->failed++;
+                continue;
+            }
+            out->valued++;
+            out->above += v > threshold;
+            if (v < out->min) {
+                out->min = v;
+                out->min_x = ds_map_axis_display(&s->x, ds_map_x(r, i));
+                out->min_y = ds_map_axis_display(&s->y, ds_map_y(r, j));
+            }
+            if (v > out->max) {
+                out->max = v;
+                out->max_x = ds_map_axis_display(&s->x, ds_map_x(r, i));
+                out->max_y = ds_map_axis_display(&s->y, ds_map_y(r, j));
+            }
+        }
+    if (!out->valued) out->min = out->max = (double)NAN;
 }
 
 /* ---- the map's own files ------------------------------------------------------- */
@@ -313,9 +346,9 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
         else
             snprintf(title, sizeof title, "map %s: base scenario %s", s->name, s->scenario);
         ds_figure_title(fig, title);
-        ds_figure_note(fig, "Hatched: failed runs (or <W> never reaches the target WOB); dots: "
-                            "averages not settled; dashed white: where nominal drilling turns "
-                            "unstable (growth = 0); diamonds: the paper's operating points.");
+        ds_figure_note(fig, "Hatched: no value; dots: not settled (the window's halves disagree); "
+                            "dashed white: growth = 0 of nominal drilling; diamonds: the paper's "
+                            "operating points.");
         /* empty panels of the last row: nothing in them */
         for (int k = ds_map_panel_count(r); k < rows * cols; k++)
             ds_panel_letter(ds_figure_panel(fig, k), NULL);
@@ -477,6 +510,44 @@ int ds_map_write_json(const ds_map_result *r, const char *config_name, const cha
     ds_json_number(&j, "total", counts.seconds);
     ds_json_end_object(&j);
     ds_json_end_object(&j);
+    return ds_afile_commit(&f, err);
+}
+
+int ds_map_write_long_csv(const ds_map_result *const *maps, int n, const char *path,
+                          ds_error *err) {
+    ds_afile f;
+    int rc = ds_afile_open(&f, path, err);
+    if (rc != DS_OK) return rc;
+    FILE *fp = f.fp;
+    fprintf(fp, "map,x_key,x,x_unit,y_key,y,y_unit,model,metric,value,ci95,status,reason\n");
+    static const char *const MODEL[2] = {"benchmark", "tool"};
+    for (int k = 0; k < n; k++) {
+        const ds_map_result *r = maps[k];
+        const ds_map_spec *s = ds_map_spec_of(r);
+        panel_ref refs[2 * DS_MAP_MAX_METRICS];
+        const int np = panels_of(r, refs);
+        for (int p = 0; p < np; p++)
+            for (int j = 0; j < s->y.n; j++)
+                for (int i = 0; i < s->x.n; i++) {
+                    double ci;
+                    ds_map_status st;
+                    const char *reason;
+                    const double v = ds_map_value(r, refs[p].metric, refs[p].model, i, j, &ci, &st,
+                                                  &reason);
+                    fprintf(fp, "%s,%s,%.10g,%s,%s,%.10g,%s,%s,%s,", s->name, s->x.key,
+                            ds_map_axis_display(&s->x, ds_map_x(r, i)), s->x.unit, s->y.key,
+                            ds_map_axis_display(&s->y, ds_map_y(r, j)), s->y.unit,
+                            ds_map_metric_compares(refs[p].metric) ? "tool/benchmark"
+                                                                   : MODEL[refs[p].model],
+                            ds_map_metric_name(refs[p].metric));
+                    csv_number(fp, v);
+                    fputc(',', fp);
+                    csv_number(fp, ci);
+                    fprintf(fp, ",%s,", ds_map_status_name(st));
+                    csv_text(fp, reason);
+                    fputc('\n', fp);
+                }
+    }
     return ds_afile_commit(&f, err);
 }
 

@@ -90,7 +90,39 @@ static void path_join(char *out, size_t size, const char *a, const char *b) {
     ds_path_printf(out, size, NULL, "%s/%s", a, b);
 }
 
-/* The four scenarios of the configuration text, with the overrides. */
+/* The maps of report.maps, planned: every cell resolved, the runs listed. */
+static int plan_maps(const ds_config *cfg, const char *name, const char *const *sets, int n_sets,
+                     ds_report_data *d, ds_error *err) {
+    const char *list = d->scen[DS_BM_50].report.maps;
+    int rc = DS_OK;
+    for (const char *p = list; *p && rc == DS_OK;) {
+        p += strspn(p, " ,\t");
+        const size_t w = strcspn(p, " ,\t");
+        if (w == 0) break;
+        char map[64];
+        snprintf(map, sizeof map, "%.*s", (int)(w < sizeof map ? w : sizeof map - 1), p);
+        p += w;
+        if (d->n_maps >= DS_REPORT_MAX_MAPS)
+            return ds_error_set(err, DS_ERR_CONFIG, "%s: report.maps: at most %d maps", name,
+                                DS_REPORT_MAX_MAPS);
+        ds_map_spec spec;
+        rc = ds_config_map(cfg, map, &spec, err);
+        ds_map_request rq = {.cfg = cfg, .config_name = name, .spec = &spec, .sets = sets,
+                             .n_sets = n_sets};
+        if (rc == DS_OK) rc = ds_map_plan(&rq, &d->maps[d->n_maps], err);
+        if (rc == DS_OK) d->n_maps++;
+    }
+    return rc;
+}
+
+const ds_map_result *ds_report_map(const ds_report_data *d, const char *name) {
+    for (int k = 0; k < d->n_maps; k++)
+        if (strcmp(ds_map_spec_of(d->maps[k])->name, name) == 0) return d->maps[k];
+    return NULL;
+}
+
+/* The four scenarios of the configuration text, with the overrides, and
+ * the maps the report computes. */
 static int resolve_scenarios(const char *name, const char *text, size_t len,
                              const char *const *sets, int n_sets, ds_report_data *d,
                              ds_error *err) {
@@ -110,13 +142,14 @@ static int resolve_scenarios(const char *name, const char *text, size_t len,
             rc = ds_config_resolve(cfg, ds_report_scenario_names[s], sets, n_sets, &d->scen[s],
                                    err);
     }
+    if (rc == DS_OK) rc = plan_maps(cfg, name, sets, n_sets, d, err);
     ds_config_free(cfg);
     return rc;
 }
 
 /* ---- tasks ------------------------------------------------------------------- */
 
-typedef enum task_kind { TASK_RUN, TASK_SWEEP, TASK_TRANSIENT, TASK_FRAMES } task_kind;
+typedef enum task_kind { TASK_RUN, TASK_SWEEP, TASK_TRANSIENT, TASK_MAP, TASK_FRAMES } task_kind;
 
 typedef struct task {
     task_kind kind;
@@ -140,6 +173,7 @@ static int plan_tasks(const ds_report_data *d, task **out) {
     int n = DS_REPORT_SCENARIOS * (1 + d->points);
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
         n += frame_chunks(d, s) + (d->transient[s] ? d->transient_points : 0);
+    for (int m = 0; m < d->n_maps; m++) n += ds_map_run_count(d->maps[m]);
     task *t = calloc((size_t)n, sizeof *t);
     if (!t) return -1;
     int k = 0;
@@ -149,6 +183,8 @@ static int plan_tasks(const ds_report_data *d, task **out) {
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
         for (int p = 0; d->transient[s] && p < d->transient_points; p++)
             t[k++] = (task){TASK_TRANSIENT, s, p};
+    for (int m = 0; m < d->n_maps; m++)
+        for (int p = 0; p < ds_map_run_count(d->maps[m]); p++) t[k++] = (task){TASK_MAP, m, p};
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
         for (int c = 0; c < frame_chunks(d, s); c++) t[k++] = (task){TASK_FRAMES, s, c};
     *out = t;
@@ -156,6 +192,10 @@ static int plan_tasks(const ds_report_data *d, task **out) {
 }
 
 static void task_job(const ds_report_data *d, const task *t, ds_batch_job *job) {
+    if (t->kind == TASK_MAP) {
+        *job = *ds_map_run_job(d->maps[t->scen], t->point);
+        return;
+    }
     job->phys = d->scen[t->scen].phys;
     job->run = d->scen[t->scen].run;
     if (t->kind == TASK_SWEEP) job->phys.drive.rop = d->sweep_rop[t->point];
@@ -169,7 +209,11 @@ static void task_job(const ds_report_data *d, const task *t, ds_batch_job *job) 
     }
 }
 
-static void part_name(const task *t, char *out, size_t size) {
+static void part_name(const ds_report_data *d, const task *t, char *out, size_t size) {
+    if (t->kind == TASK_MAP) {
+        snprintf(out, size, "map_%s_%05d.part", ds_map_spec_of(d->maps[t->scen])->name, t->point);
+        return;
+    }
     const char *name = ds_report_scenario_names[t->scen];
     if (t->kind == TASK_RUN)
         snprintf(out, size, "run_%s.part", name);
@@ -182,6 +226,7 @@ static void part_name(const task *t, char *out, size_t size) {
 }
 
 static ds_batch_result *task_result(ds_report_data *d, const task *t) {
+    if (t->kind == TASK_MAP) return ds_map_run_result(d->maps[t->scen], t->point);
     if (t->kind == TASK_TRANSIENT) return &d->transient[t->scen][t->point];
     return t->kind == TASK_RUN ? &d->run[t->scen] : &d->sweep[t->scen][t->point];
 }
@@ -410,8 +455,8 @@ static void on_job_done(int index, int done, int total, void *user) {
     const task *t = &k->tasks[k->task_of_job[index]];
     ds_batch_result *r = task_result(k->d, t);
     *r = k->results[index];
-    char name[64], path[4096];
-    part_name(t, name, sizeof name);
+    char name[128], path[4096];
+    part_name(k->d, t, name, sizeof name);
     path_join(path, sizeof path, k->parts_dir, name);
     /* an interrupted run's averages are incomplete: no part for it */
     if (r->rc != DS_STOP_INTERRUPTED && !k->write_failed &&
@@ -498,6 +543,8 @@ static int load_common(const ds_report_options *opt, const char *display, const 
 }
 
 static void free_data(ds_report_data *d) {
+    for (int m = 0; m < d->n_maps; m++) ds_map_free(d->maps[m]);
+    d->n_maps = 0;
     free(d->sweep_rop);
     free(d->transient_rop);
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
@@ -525,8 +572,8 @@ static int run_stage(ds_report_data *d, const ds_report_options *opt, const task
     const int count = opt->shard_count > 0 ? opt->shard_count : 1;
     for (int i = 0; rc == DS_OK && i < n_tasks; i++) {
         if (tasks[i].kind != kind || i % count != opt->shard_index) continue;
-        char name[64], path[4096], why[256];
-        part_name(&tasks[i], name, sizeof name);
+        char name[128], path[4096], why[256];
+        part_name(d, &tasks[i], name, sizeof name);
         path_join(path, sizeof path, parts, name);
         int state = read_part(path, d->config_hash, task_result(d, &tasks[i]), why, sizeof why);
         if (state == PART_OK) continue;
@@ -580,7 +627,7 @@ static long long file_size(const char *path) {
 static int write_frames_part(const char *dir, const ds_report_data *d, const task *t,
                              const ds_animate_result *r, ds_error *err) {
     char path[4096], name[64], fdir[4096], csv[4096];
-    part_name(t, name, sizeof name);
+    part_name(d, t, name, sizeof name);
     ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dir, name);
     frames_dir(dir, t->scen, fdir, sizeof fdir);
     chunk_csv(dir, t, csv, sizeof csv);
@@ -614,7 +661,7 @@ static int write_frames_part(const char *dir, const ds_report_data *d, const tas
 static int read_frames_part(const char *dir, const ds_report_data *d, const task *t, int *frames,
                             char *why, size_t why_size) {
     char path[4096], name[64], fdir[4096], csv[4096];
-    part_name(t, name, sizeof name);
+    part_name(d, t, name, sizeof name);
     ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dir, name);
     frames_dir(dir, t->scen, fdir, sizeof fdir);
     chunk_csv(dir, t, csv, sizeof csv);
@@ -735,8 +782,9 @@ static int write_timings(const char *parts, const ds_report_options *opt,
     char path[4096], text[256];
     ds_path_printf(path, sizeof path, NULL, "%s/timings_%d_of_%d.txt", parts, opt->shard_index,
              opt->shard_count > 0 ? opt->shard_count : 1);
-    int n = snprintf(text, sizeof text, "simulate %.6f\nsweep %.6f\nrender %.6f\nencode %.6f\n",
-                     t->simulate, t->sweep, t->render, t->encode);
+    int n = snprintf(text, sizeof text,
+                     "simulate %.6f\nsweep %.6f\nmaps %.6f\nrender %.6f\nencode %.6f\n",
+                     t->simulate, t->sweep, t->maps, t->render, t->encode);
     return write_text(path, text, (size_t)n, err);
 }
 
@@ -819,6 +867,9 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     if (rc == DS_OK)
         rc = run_stage(&d, opt, tasks, n_tasks, TASK_TRANSIENT, parts, "start-up checks", err);
     d.timings.sweep += ds_clock_seconds() - t0;
+    t0 = ds_clock_seconds();
+    if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_MAP, parts, "maps", err);
+    d.timings.maps += ds_clock_seconds() - t0;
     t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, err);
     d.timings.render += ds_clock_seconds() - t0;
@@ -1039,11 +1090,11 @@ static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
 }
 
 /* Adds the seconds the shards recorded in dir (timings_K_of_N.txt); returns
- * their sum.  A file that is not four finite, non-negative timings is
+ * their sum.  A file that is not five finite, non-negative timings is
  * ignored, with a warning. */
 static double add_shard_timings(const char *dir, const ds_report_options *opt,
                                 ds_report_timings *t) {
-    static const char *const KEYS[4] = {"simulate", "sweep", "render", "encode"};
+    static const char *const KEYS[5] = {"simulate", "sweep", "maps", "render", "encode"};
     double sum = 0.0;
     char parts[4096];
     ds_path_printf(parts, sizeof parts, NULL, "%s/parts", dir);
@@ -1061,8 +1112,8 @@ static double add_shard_timings(const char *dir, const ds_report_options *opt,
             continue;
         }
         lines c = {.p = text};
-        double v[4];
-        for (int k = 0; k < 4; k++) {
+        double v[5];
+        for (int k = 0; k < 5; k++) {
             v[k] = double_value(&c, KEYS[k]);
             if (!c.bad && !(isfinite(v[k]) && v[k] >= 0.0))
                 bad_line(&c, "a timing must be a finite number of seconds");
@@ -1075,9 +1126,10 @@ static double add_shard_timings(const char *dir, const ds_report_options *opt,
         }
         t->simulate += v[0];
         t->sweep += v[1];
-        t->render += v[2];
-        t->encode += v[3];
-        sum += v[0] + v[1] + v[2] + v[3];
+        t->maps += v[2];
+        t->render += v[3];
+        t->encode += v[4];
+        sum += v[0] + v[1] + v[2] + v[3] + v[4];
     }
     closedir(dp);
     return sum;
@@ -1189,14 +1241,14 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
     int missing = 0;
-    char first_missing[64] = "";
+    char first_missing[128] = "";
     int *frame_home = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_home);
     int *frame_count = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_count);
     if (rc == DS_OK && (!frame_home || !frame_count))
         rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
     for (int i = 0; rc == DS_OK && i < n_tasks; i++) {
-        char name[64];
-        part_name(&tasks[i], name, sizeof name);
+        char name[128];
+        part_name(&d, &tasks[i], name, sizeof name);
         int found = 0;
         for (int k = 0; k < n_dirs && !found; k++) {
             char path[4096], why[256];
@@ -1229,6 +1281,8 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
         rc = write_meta(out_dir, meta[0].text, meta[0].len, o.sets, o.n_sets,
                         meta[name_at].name, animations, err);
     }
+    for (int m = 0; rc == DS_OK && m < d.n_maps; m++)
+        rc = ds_map_finish(d.maps[m], threads_for(opt, &d), NULL, err);
     if (rc == DS_OK) {
         rc = read_offs(&d, err);
         warn_failures(&d, opt);

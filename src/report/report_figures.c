@@ -13,6 +13,7 @@
 #include "ds_figures.h"
 #include "ds_file.h"
 #include "ds_gl.h"
+#include "ds_map_output.h"
 #include "ds_plot.h"
 #include "ds_png.h"
 #include "report_impl.h"
@@ -750,6 +751,102 @@ static int table2(out *o, ds_error *err) {
     return rc;
 }
 
+/* ---- Beyond the paper: maps ------------------------------------------------------ */
+
+/* One figure of several maps' panels, in order, on a grid; its CSV holds
+ * every panel's cells (long form). */
+static int map_figure(out *o, const char *stem, const char *figno, const char *title,
+                      const ds_map_result *const *maps, const char *const *prefixes, int n,
+                      int rows, int cols, int w, int h, ds_error *err) {
+    ds_figure *fig = NULL;
+    ds_map_plot *plots[4] = {NULL, NULL, NULL, NULL};
+    int rc = ds_figure_create(w, h, rows, cols, &fig, err);
+    int panel = 0;
+    for (int k = 0; k < n && rc == DS_OK; k++) {
+        rc = ds_map_plot_create(maps[k], fig, panel, prefixes[k], &plots[k], err);
+        panel += ds_map_panel_count(maps[k]);
+    }
+    if (rc == DS_OK) {
+        char buf[512];
+        snprintf(buf, sizeof buf, "%s  %s", figno, title);
+        ds_figure_title(fig, buf);
+        ds_figure_note(fig, "Hatched: no value (run failed, or <W> never reaches the target); dots: "
+                            "not settled; dashed white: growth = 0 of nominal drilling; diamonds: "
+                            "the paper's operating points; bold: gain = 1.");
+        rc = emit(o, fig, w, h, stem, figno, err);
+    }
+    for (int k = 0; k < n; k++) ds_map_plot_free(plots[k]);
+    ds_figure_free(fig);
+    char path[4096];
+    ds_path_printf(path, sizeof path, NULL, "%s/%s.csv", o->dir, stem);
+    if (rc == DS_OK) rc = ds_map_write_long_csv(maps, n, path, err);
+    return rc;
+}
+
+static int beyond_the_paper(out *o, ds_error *err) {
+    ds_report_data *d = o->d;
+    const ds_map_result *env = ds_report_map(d, "envelope"), *wob = ds_report_map(d, "envelope_wob");
+    const ds_map_result *d50 = ds_report_map(d, "design_50"), *d120 = ds_report_map(d, "design_120");
+    const ds_map_result *stab = ds_report_map(d, "stability");
+    int rc = DS_OK;
+    char caption[2048];
+    if (env && wob && ds_map_panel_count(env) == 3 && ds_map_panel_count(wob) == 1) {
+        const ds_map_result *maps[2] = {env, wob};
+        const char *prefixes[2] = {NULL, NULL};
+        rc = map_figure(o, "fig12", "Fig. 12", "the operating envelope, with and without the tool",
+                        maps, prefixes, 2, 2, 2, 1280, 1000, err);
+        if (rc == DS_OK) {
+            ds_map_counts ce, cw;
+            ds_map_counts_of(env, &ce);
+            ds_map_counts_of(wob, &cw);
+            snprintf(caption, sizeof caption,
+                     "Rotary speed against V_0 (%ld cells, %ld runs) and against the target WOB "
+                     "(%ld cells, %ld runs): (a) efficiency gain of the tool (energy per rock "
+                     "volume, d = 2 pi V_0/Omega_0), (b, c) torsional stick/slip severity (max - "
+                     "min bit speed)/(2 Omega_0) without and with the tool, (d) ROP gain at equal "
+                     "WOB. Every cell is the run simulate gives with its values.",
+                     ce.cells, ce.simulations, cw.cells, cw.simulations);
+            add_figure(d, "fig12", "Fig. 12: the operating envelope", caption);
+        }
+    }
+    if (rc == DS_OK && d50 && d120 && ds_map_panel_count(d50) == 2 && ds_map_panel_count(d120) == 2) {
+        const ds_map_result *maps[2] = {d50, d120};
+        const char *prefixes[2] = {"50 rev/min: ", "120 rev/min: "};
+        rc = map_figure(o, "fig13", "Fig. 13", "the tool's design chart: spring stiffness K_b "
+                        "against the helix lead angle", maps, prefixes, 2, 2, 2, 1280, 1000, err);
+        if (rc == DS_OK) {
+            ds_map_counts c5, c12;
+            ds_map_counts_of(d50, &c5);
+            ds_map_counts_of(d120, &c12);
+            snprintf(caption, sizeof caption,
+                     "K_b over two decades against the lead angle at 50 (a, b) and 120 rev/min "
+                     "(c, d): the ROP gain at the target WOB and the efficiency gain, the "
+                     "paper's tool marked (%ld + %ld runs; benchmark runs do not depend on the "
+                     "tool and run once).",
+                     c5.simulations, c12.simulations);
+            add_figure(d, "fig13", "Fig. 13: the tool's design chart", caption);
+        }
+    }
+    if (rc == DS_OK && stab && ds_map_panel_count(stab) == 2) {
+        const ds_map_result *maps[1] = {stab};
+        const char *prefixes[1] = {NULL};
+        rc = map_figure(o, "fig14", "Fig. 14", "linear stability of nominal drilling", maps,
+                        prefixes, 1, 1, 2, 1280, 560, err);
+        if (rc == DS_OK) {
+            ds_map_counts c;
+            ds_map_counts_of(stab, &c);
+            snprintf(caption, sizeof caption,
+                     "Growth rate of the rightmost characteristic root of nominal drilling "
+                     "against rotary speed and V_0 (%ld cells per model, no simulation): red "
+                     "grows, blue decays; the bold contour is growth = 0, the boundary of "
+                     "stable drilling.",
+                     c.cells);
+            add_figure(d, "fig14", "Fig. 14: linear stability of nominal drilling", caption);
+        }
+    }
+    return rc;
+}
+
 int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
     out o = {.d = d, .dir = out_dir};
     int rc = ds_plot_renderer_create(1280, 960, 0, &o.renderer, err);
@@ -822,6 +919,7 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
     if (rc == DS_OK)
         add_figure(d, "table2", "Table 2: drilling efficiency",
                    "The efficiency eta = eps/E of the four runs beside the paper's Table 2.");
+    if (rc == DS_OK) rc = beyond_the_paper(&o, err);
     sweep_arrays_free(&a);
     ds_plot_renderer_free(o.renderer);
     return rc;

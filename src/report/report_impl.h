@@ -7,6 +7,7 @@
 #include "drillscope/ds_config.h"
 #include "drillscope/ds_record.h"
 #include "drillscope/ds_report.h"
+#include "ds_map.h"
 
 enum { DS_REPORT_SCENARIOS = 4 };
 
@@ -25,7 +26,7 @@ typedef struct ds_report_figure {
     char caption[2048];
 } ds_report_figure;
 
-enum { DS_REPORT_MAX_FIGURES = 16 };
+enum { DS_REPORT_MAX_FIGURES = 16, DS_REPORT_MAX_MAPS = 8 };
 
 typedef struct ds_report_data {
     char config_name[256];  /* the CONFIG argument as given */
@@ -52,7 +53,13 @@ typedef struct ds_report_data {
     int frames[DS_REPORT_SCENARIOS]; /* frames rendered per scenario (0: none) */
     double frame_fps[DS_REPORT_SCENARIOS];
     ds_report_timings timings;
+    /* the maps of report.maps, in its order (Beyond the paper) */
+    int n_maps;
+    ds_map_result *maps[DS_REPORT_MAX_MAPS];
 } ds_report_data;
+
+/* The map of that name among the report's, or NULL. */
+const ds_map_result *ds_report_map(const ds_report_data *d, const char *name);
 
 /* A run's stop in words: "bit bounce", "backward rotation". */
 const char *ds_report_stop_words(int status);

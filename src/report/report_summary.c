@@ -515,11 +515,11 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_end_array(&j);
     /* measurements: the only member that differs between identical runs;
      * kept last and on one line so comparisons can drop it */
-    const char *const timing_names[5] = {"simulate", "sweep", "render", "encode", "total"};
-    const double timing[5] = {d->timings.simulate, d->timings.sweep, d->timings.render,
-                              d->timings.encode, d->timings.total};
+    const char *const timing_names[6] = {"simulate", "sweep", "maps", "render", "encode", "total"};
+    const double timing[6] = {d->timings.simulate, d->timings.sweep, d->timings.maps,
+                              d->timings.render, d->timings.encode, d->timings.total};
     fputs(",\n  \"timings_s\": {", f.fp);
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < 6; k++) {
         fprintf(f.fp, "%s\"%s\": ", k ? ", " : "", timing_names[k]);
         ds_json_write_fixed(f.fp, timing[k], 3);
     }
