@@ -10,7 +10,12 @@ install(FILES ${DS_PUBLIC_HEADERS} ${PROJECT_BINARY_DIR}/include/drillscope/ds_v
 install(TARGETS drillscope EXPORT drillscope-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS drillscope_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES configs/paper.ini configs/teaching.ini DESTINATION ${CMAKE_INSTALL_DATADIR}/drillscope)
+set(DS_CONFIGS paper.ini teaching.ini)
+foreach(ini IN LISTS DS_CONFIGS)
+  # the build tree's copy, so `./build/drillscope report paper` works before installing
+  configure_file(configs/${ini} ${PROJECT_BINARY_DIR}/share/drillscope/${ini} COPYONLY)
+  install(FILES configs/${ini} DESTINATION ${CMAKE_INSTALL_DATADIR}/drillscope)
+endforeach()
 
 set(DS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/drillscope)
 install(EXPORT drillscope-targets NAMESPACE drillscope:: DESTINATION ${DS_CMAKE_DIR})

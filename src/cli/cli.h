@@ -37,7 +37,8 @@ int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const cha
 enum { DS_CLI_PATH_MAX = 4096 };
 
 /* The configuration file a CONFIG argument names: the path itself when it
- * exists or contains a '/', otherwise the installed share/drillscope/NAME.
+ * exists or contains a '/', otherwise share/drillscope/NAME (NAME.ini when NAME lacks
+ * the suffix) beside the program (build tree or install) or where it was installed.
  * Fills path (DS_CLI_PATH_MAX bytes) and returns 0; prints an error saying
  * where it looked and returns DS_EXIT_USAGE when it is nowhere. */
 int ds_cli_find_config(const char *name, char *path);

@@ -87,9 +87,12 @@ int ds_cli_common_arg(ds_cli_common *c, int argc, char **argv, int *i, const cha
     return 0;
 }
 
-/* The installed configurations: beside the program (PREFIX/bin/../share/drillscope,
+/* The configurations: in a build tree beside the program (EXE_DIR/share/drillscope,
+ * where CMake copies them), in an install beside it (PREFIX/bin/../share/drillscope,
  * so a relocated install finds its own), then where CMake installed them. */
-static int data_dirs(char dirs[2][DS_CLI_PATH_MAX]) {
+enum { DATA_DIRS = 3 };
+static int data_dirs(char dirs[DATA_DIRS][DS_CLI_PATH_MAX]) {
+    static const char *const beside[] = {"/share/drillscope", "/../share/drillscope"};
     int n = 0;
     char exe[DS_CLI_PATH_MAX];
     ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -98,8 +101,10 @@ static int data_dirs(char dirs[2][DS_CLI_PATH_MAX]) {
         char *slash = strrchr(exe, '/');
         if (slash) {
             *slash = '\0';
-            int w = snprintf(dirs[n], DS_CLI_PATH_MAX, "%s/../share/drillscope", exe);
-            if (w > 0 && w < DS_CLI_PATH_MAX) n++;
+            for (int i = 0; i < 2; i++) {
+                int w = snprintf(dirs[n], DS_CLI_PATH_MAX, "%s%s", exe, beside[i]);
+                if (w > 0 && w < DS_CLI_PATH_MAX) n++;
+            }
         }
     }
     snprintf(dirs[n++], DS_CLI_PATH_MAX, "%s", DS_INSTALL_DATADIR);
@@ -112,14 +117,17 @@ int ds_cli_find_config(const char *name, char *path) {
         snprintf(path, DS_CLI_PATH_MAX, "%s", name);
         return 0;
     }
-    char dirs[2][DS_CLI_PATH_MAX];
+    char dirs[DATA_DIRS][DS_CLI_PATH_MAX];
     int n = data_dirs(dirs);
+    size_t len = strlen(name);
+    const char *suffix = len > 4 && strcmp(name + len - 4, ".ini") == 0 ? "" : ".ini";
     for (int i = 0; i < n; i++) {
-        int w = snprintf(path, DS_CLI_PATH_MAX, "%s/%s", dirs[i], name);
+        int w = snprintf(path, DS_CLI_PATH_MAX, "%s/%s%s", dirs[i], name, suffix);
         if (w > 0 && w < DS_CLI_PATH_MAX && stat(path, &st) == 0) return 0;
     }
-    fprintf(stderr, "%s: no such file (looked in the current directory, %s%s%s)\n", name,
-            dirs[0], n > 1 ? " and " : "", n > 1 ? dirs[1] : "");
+    fprintf(stderr, "%s: no such file (looked in the current directory", name);
+    for (int i = 0; i < n; i++) fprintf(stderr, "%s%s", i + 1 < n ? ", " : " and ", dirs[i]);
+    fprintf(stderr, ")\n");
     return DS_EXIT_USAGE;
 }
 

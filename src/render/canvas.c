@@ -288,26 +288,51 @@ static void stroke(ds_canvas *c, const points *pts, int n, const ds_line_style *
         p.dash[2] = cc > 0.0f ? cc : 0.0f;
         p.dash[3] = d > 0.0f ? d : 0.0f;
     }
+    /* Collinear runs become one capsule: where two capsules meet, their
+     * antialiased edges blend twice and a straight line turns beaded. */
+    const float tol = 0.05f; /* px off the run's line */
     float s = st->dash_offset;
-    float x0 = 0, y0 = 0;
-    int have = 0;
+    float x0 = 0, y0 = 0, xe = 0, ye = 0, ux = 0, uy = 0, run = 0;
+    int have = 0, open = 0;
     for (int i = 0; i < n; i++) {
         float x1, y1;
         if (!get_point(c, pts, i, &x1, &y1)) {
-            have = 0;
+            if (open) capsule(c, x0, y0, xe, ye, hw, s, &p);
+            s += run;
+            have = open = 0;
+            run = 0;
             continue;
         }
-        if (have) {
-            float dx = x1 - x0, dy = y1 - y0;
-            float len = sqrtf(dx * dx + dy * dy);
-            if (!(len > 0.0f)) continue; /* repeated point: the caps cover it */
-            capsule(c, x0, y0, x1, y1, hw, s, &p);
-            s += len;
+        if (!have) {
+            x0 = xe = x1;
+            y0 = ye = y1;
+            have = 1;
+            continue;
         }
-        x0 = x1;
-        y0 = y1;
-        have = 1;
+        const float dx = x1 - xe, dy = y1 - ye, len = sqrtf(dx * dx + dy * dy);
+        if (!(len > 0.0f)) continue; /* repeated point: the caps cover it */
+        if (open) {
+            const float along = (x1 - x0) * ux + (y1 - y0) * uy;
+            const float off = fabsf((x1 - x0) * uy - (y1 - y0) * ux);
+            if (off <= tol && along > run) { /* onward along the run */
+                xe = x1;
+                ye = y1;
+                run = along;
+                continue;
+            }
+            capsule(c, x0, y0, xe, ye, hw, s, &p);
+            s += run;
+            x0 = xe;
+            y0 = ye;
+        }
+        ux = dx / len;
+        uy = dy / len;
+        xe = x1;
+        ye = y1;
+        run = len;
+        open = 1;
     }
+    if (open) capsule(c, x0, y0, xe, ye, hw, s, &p);
 }
 
 void ds_canvas_polyline(ds_canvas *c, const float *xy, int n, const ds_line_style *style) {

@@ -20,6 +20,9 @@ typedef struct ds_map_plot ds_map_plot;
 int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, const char *prefix,
                        ds_map_plot **out, ds_error *err);
 void ds_map_plot_free(ds_map_plot *p);
+/* The figure's note for what its n plots show (hatched, dotted, dashed,
+ * diamond and bold marks, only those present), as one sentence. */
+void ds_map_plot_note(const ds_map_plot *const *plots, int n, char *buf, size_t size);
 
 /* DIR/NAME.csv, DIR/NAME.json and DIR/NAME.png (renderer NULL: one is made
  * for the call). */

@@ -104,6 +104,8 @@ struct ds_map_plot {
     /* the growth = 0 boundaries, as polylines (x, y pairs in display units) */
     double *bxy[2][64];
     int bn[2][64], n_bound[2];
+    /* what the panels show, for the figure's note */
+    int has_failed, has_unsettled, has_readoff, has_boundary, has_gain, has_zero;
 };
 
 void ds_map_plot_free(ds_map_plot *p) {
@@ -126,25 +128,33 @@ static ds_cell_status cell_status(ds_map_status s) {
     return s == DS_MAP_NOT_SETTLED ? DS_CELL_UNSETTLED : DS_CELL_OK;
 }
 
-/* The colour map for a panel's values: diverging about 1 (in log) for the
- * gains, about 0 for the reductions and growth rates, viridis otherwise. */
-static int colormap_for(ds_map_metric m, const double *z, int n, ds_colormap *map, ds_error *err) {
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
+/* The range of a panel's values (gains: the positive ones), widened by
+ * every other panel of the same metric so that models compare by colour. */
+static void value_range(ds_map_metric m, const double *z, int n, double *lo, double *hi) {
     for (int k = 0; k < n; k++)
         if (isfinite(z[k]) && (!ds_map_metric_is_gain(m) || z[k] > 0)) {
-            lo = fmin(lo, z[k]);
-            hi = fmax(hi, z[k]);
+            *lo = fmin(*lo, z[k]);
+            *hi = fmax(*hi, z[k]);
         }
+}
+
+/* The colour map for a metric's range: diverging about 1 (in log) for the
+ * gains; diverging about 0 for the reductions and growth rates when their
+ * values take both signs, else sequential (growth rates in log when they span
+ * two decades, so a growth of 1e-3/s does not read as 0); viridis otherwise. */
+static int colormap_for(ds_map_metric m, double lo, double hi, ds_colormap *map, ds_error *err) {
     if (!(hi >= lo)) lo = 0.0, hi = 1.0; /* nothing ran: any range */
     if (ds_map_metric_is_gain(m)) {
         /* symmetric in log(gain) about 1, at least +-10 % */
         const double span = fmax(fmax(fabs(log(lo)), fabs(log(hi))), log(1.1));
         return ds_colormap_diverging(exp(-span), 1.0, exp(span), 1, map, err);
     }
-    if (m == DS_MAP_WOB_REDUCTION || m == DS_MAP_GROWTH) {
-        const double span = fmax(fmax(fabs(lo), fabs(hi)), 1e-12);
+    if ((m == DS_MAP_WOB_REDUCTION || m == DS_MAP_GROWTH) && lo < 0.0 && hi > 0.0) {
+        const double span = fmax(fabs(lo), fabs(hi));
         return ds_colormap_diverging(-span, 0.0, span, 0, map, err);
     }
+    if (m == DS_MAP_GROWTH && lo > 0.0 && hi >= 100.0 * lo)
+        return ds_colormap_sequential(lo, hi, 1, map, err);
     if (!(hi > lo)) hi = lo + (lo != 0.0 ? fabs(lo) * 0.01 : 1.0);
     return ds_colormap_sequential(lo, hi, 0, map, err);
 }
@@ -215,6 +225,16 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
     free(g);
     free(ax);
     free(ay);
+    for (int k = 0; k < np; k++)
+        for (int c = 0; c < nc; c++) {
+            double ci;
+            ds_map_status st;
+            p->z[k][c] = ds_map_value(r, refs[k].metric, refs[k].model, c % nx, c / nx, &ci, &st,
+                                      NULL);
+            p->st[k][c] = (unsigned char)cell_status(st);
+            p->has_failed |= p->st[k][c] == DS_CELL_FAILED;
+            p->has_unsettled |= p->st[k][c] == DS_CELL_UNSETTLED;
+        }
     char xl[192], yl[192], title[256];
     axis_label(&s->x, xl, sizeof xl);
     axis_label(&s->y, yl, sizeof yl);
@@ -226,14 +246,11 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
             break;
         }
         const ds_map_metric m = refs[k].metric;
-        for (int c = 0; c < nc; c++) {
-            double ci;
-            ds_map_status st;
-            p->z[k][c] = ds_map_value(r, m, refs[k].model, c % nx, c / nx, &ci, &st, NULL);
-            p->st[k][c] = (unsigned char)cell_status(st);
-        }
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (int q = 0; q < np; q++)
+            if (refs[q].metric == m) value_range(m, p->z[q], nc, &lo, &hi);
         ds_colormap map;
-        rc = colormap_for(m, p->z[k], nc, &map, err);
+        rc = colormap_for(m, lo, hi, &map, err);
         if (rc != DS_OK) break;
         if (ds_map_metric_compares(m))
             snprintf(title, sizeof title, "%s%s", prefix ? prefix : "", metric_label(m));
@@ -253,8 +270,12 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
         /* nominal drilling's stability boundary of the panel's model (the
          * tool's on a comparison) */
         const int bm = ds_map_metric_compares(m) ? (int)DS_MODEL_TOOL : (int)refs[k].model;
+        p->has_readoff |= m == DS_MAP_ROP_AT_WOB || m == DS_MAP_ROP_GAIN;
+        p->has_gain |= ds_map_metric_is_gain(m);
+        p->has_zero |= m == DS_MAP_GROWTH && map.kind == DS_COLORMAP_COOLWARM;
         if (m != DS_MAP_GROWTH && m != DS_MAP_UNSTABLE)
             for (int l = 0; l < p->n_bound[bm]; l++) {
+                p->has_boundary = 1;
                 ds_series_style bs = ds_series_style_default(6);
                 bs.line = DS_PLOT_DASHED;
                 bs.width = 1.6f;
@@ -285,6 +306,39 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
     }
     *out = p;
     return DS_OK;
+}
+
+void ds_map_plot_note(const ds_map_plot *const *plots, int n, char *buf, size_t size) {
+    ds_map_plot any = {0};
+    for (int k = 0; k < n; k++) {
+        any.has_failed |= plots[k]->has_failed;
+        any.has_unsettled |= plots[k]->has_unsettled;
+        any.has_readoff |= plots[k]->has_readoff;
+        any.has_boundary |= plots[k]->has_boundary;
+        any.has_gain |= plots[k]->has_gain;
+        any.has_zero |= plots[k]->has_zero;
+        any.n_marks += plots[k]->n_marks;
+    }
+    const char *part[6];
+    int np = 0;
+    if (any.has_failed)
+        part[np++] = any.has_readoff ? "hatched: no value (a run failed, or the V_0 sweep never "
+                                       "reaches the target WOB)"
+                                     : "hatched: no value (the run failed)";
+    if (any.has_unsettled) part[np++] = "dots: not settled (the averaging window's halves disagree)";
+    if (any.has_boundary) part[np++] = "dashed white: growth = 0 of nominal drilling";
+    if (any.n_marks) part[np++] = "diamonds: the paper's operating points";
+    if (any.has_gain) part[np++] = "bold: gain = 1";
+    if (any.has_zero) part[np++] = "bold: growth = 0";
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < np && used < size; k++) {
+        int w = snprintf(buf + used, size - used, "%s%s", k ? "; " : "", part[k]);
+        if (w < 0) break;
+        used += (size_t)w;
+    }
+    if (used && used < size) snprintf(buf + used, size - used, ".");
+    if (buf[0] >= 'a' && buf[0] <= 'z') buf[0] = (char)(buf[0] - 'a' + 'A');
 }
 
 /* ---- summaries ------------------------------------------------------------------ */
@@ -346,9 +400,10 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
         else
             snprintf(title, sizeof title, "map %s: base scenario %s", s->name, s->scenario);
         ds_figure_title(fig, title);
-        ds_figure_note(fig, "Hatched: no value; dots: not settled (the window's halves disagree); "
-                            "dashed white: growth = 0 of nominal drilling; diamonds: the paper's "
-                            "operating points.");
+        char note[512];
+        const ds_map_plot *const plots[1] = {mp};
+        ds_map_plot_note(plots, 1, note, sizeof note);
+        ds_figure_note(fig, note);
         /* empty panels of the last row: nothing in them */
         for (int k = ds_map_panel_count(r); k < rows * cols; k++)
             ds_panel_letter(ds_figure_panel(fig, k), NULL);

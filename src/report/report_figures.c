@@ -770,9 +770,9 @@ static int map_figure(out *o, const char *stem, const char *figno, const char *t
         char buf[512];
         snprintf(buf, sizeof buf, "%s  %s", figno, title);
         ds_figure_title(fig, buf);
-        ds_figure_note(fig, "Hatched: no value (run failed, or <W> never reaches the target); dots: "
-                            "not settled; dashed white: growth = 0 of nominal drilling; diamonds: "
-                            "the paper's operating points; bold: gain = 1.");
+        char note[512];
+        ds_map_plot_note((const ds_map_plot *const *)plots, n, note, sizeof note);
+        ds_figure_note(fig, note);
         rc = emit(o, fig, w, h, stem, figno, err);
     }
     for (int k = 0; k < n; k++) ds_map_plot_free(plots[k]);
