@@ -43,3 +43,12 @@ add_test(NAME test_strict
          COMMAND test_strict $<TARGET_FILE:drillscope_cli> ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/test_strict_work)
 set_tests_properties(test_strict PROPERTIES LABELS e2e)
+# Maps end to end: cells are simulate's runs, shared runs, failed cells, bad axes.
+add_executable(test_map ${CMAKE_CURRENT_LIST_DIR}/test_map.c)
+target_include_directories(test_map PRIVATE ${DS_LAYER_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(test_map PRIVATE ${DS_WARNINGS})
+target_link_libraries(test_map PRIVATE drillscope)
+add_test(NAME test_map
+         COMMAND test_map $<TARGET_FILE:drillscope_cli> ${CMAKE_CURRENT_LIST_DIR}/configs/map_small.ini
+                 ${PROJECT_BINARY_DIR}/test_map_work)
+set_tests_properties(test_map PROPERTIES LABELS e2e)

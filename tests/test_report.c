@@ -175,7 +175,8 @@ static const struct {
     int w, h;
 } FIGURES[] = {{"fig05", 1280, 960}, {"fig06", 1280, 960}, {"fig07", 1280, 600},
                {"fig08", 1280, 600}, {"fig09", 1280, 720}, {"fig10", 1280, 720},
-               {"fig11", 1280, 620}, {"table2", 1200, 430}};
+               {"fig11", 1280, 620}, {"fig12", 1280, 1000}, {"fig13", 1280, 1000},
+               {"fig14", 1280, 560},  {"table2", 1200, 430}};
 enum { N_FIGURES = sizeof FIGURES / sizeof FIGURES[0] };
 
 int main(int argc, char **argv) {

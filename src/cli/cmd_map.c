@@ -30,6 +30,35 @@ static void help(void) {
            "  --quiet.\n");
 }
 
+/* One warning per failed cell and model (the first few; the CSV has all),
+ * as the report warns of each failed run. */
+static void warn_failed(const ds_map_result *r) {
+    enum { SHOWN = 10 };
+    const ds_map_spec *s = ds_map_spec_of(r);
+    long failed = 0;
+    for (int j = 0; j < s->y.n; j++)
+        for (int i = 0; i < s->x.n; i++)
+            for (int m = 0; m < 2; m++) {
+                if (!(s->models & (m == 0 ? DS_MAP_BENCHMARK : DS_MAP_TOOL))) continue;
+                double ci;
+                ds_map_status st;
+                const char *reason = NULL;
+                ds_map_value(r, s->metrics[0], (ds_model_kind)m, i, j, &ci, &st, &reason);
+                if (st != DS_MAP_FAILED && st != DS_MAP_NOT_REACHED) continue;
+                if (++failed > SHOWN) continue;
+                fprintf(stderr,
+                        "drillscope: warning: map %s, %s = %.6g %s, %s = %.6g %s (%s): %s\n",
+                        s->name, s->x.key, ds_map_axis_display(&s->x, ds_map_x(r, i)), s->x.unit,
+                        s->y.key, ds_map_axis_display(&s->y, ds_map_y(r, j)), s->y.unit,
+                        m == 0 ? "benchmark" : "tool",
+                        st == DS_MAP_NOT_REACHED ? "the sweep never reaches the target WOB"
+                                                 : (reason && reason[0] ? reason : "failed"));
+            }
+    if (failed > SHOWN)
+        fprintf(stderr, "drillscope: warning: map %s: %ld more failed cells (%s.csv lists them)\n",
+                s->name, failed - SHOWN, s->name);
+}
+
 int ds_cmd_map(int argc, char **argv) {
     ds_cli_common c = {0};
     const char *map_name = NULL, *out = NULL, *name = "map";
@@ -160,8 +189,10 @@ int ds_cmd_map(int argc, char **argv) {
                     "%ld not settled) in %.2f s\n",
                     out, spec.name, n.cells, n.simulations, n.shared, n.failed, n.not_settled,
                     n.seconds);
+        warn_failed(res);
         if (n.failed && strict) {
-            fprintf(stderr, "drillscope map: --strict: %ld cell values failed\n", n.failed);
+            fprintf(stderr, "drillscope map: --strict: %ld cell value%s failed\n", n.failed,
+                    n.failed == 1 ? "" : "s");
             exit_code = DS_EXIT_FAILED;
         }
     }

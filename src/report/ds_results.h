@@ -18,6 +18,9 @@ const char *ds_results_status_name(int status);
 
 /* The JSON key of average k ("wob_mean_kN", "efficiency", ...). */
 const char *ds_results_average_key(ds_average k);
+/* Average k in the unit of its key, as the JSON gives it (kN, MPa, ...), and
+ * *ci95 (may be NULL) its 95 % half-width in the same unit. */
+double ds_results_average(const ds_sim_stats *st, ds_average k, double *ci95);
 
 /* Writes the members of a run's result object (the caller opens and
  * closes the object): model, rotary_speed_rpm, rop_ft_per_hr, duration_s,

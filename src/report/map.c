@@ -537,16 +537,12 @@ static double model_value(const ds_map_result *r, ds_map_metric m, int model, in
         return nan;
     }
     switch (m) {
-    case DS_MAP_WOB: *ci = st->ci95[DS_AVG_WOB] / 1e3; return st->wob_mean / 1e3;
-    case DS_MAP_EFFICIENCY: *ci = st->ci95[DS_AVG_EFFICIENCY]; return st->efficiency;
-    case DS_MAP_EFFICIENCY_TA:
-        *ci = st->ci95[DS_AVG_EFFICIENCY_TA];
-        return st->efficiency_time_averaged_doc;
-    case DS_MAP_MSE: *ci = st->ci95[DS_AVG_MSE] / 1e6; return st->mse / 1e6;
-    case DS_MAP_AXIAL_STICK: *ci = st->ci95[DS_AVG_AXIAL_STICK]; return st->axial_stick_fraction;
-    case DS_MAP_TORSIONAL_STICK:
-        *ci = st->ci95[DS_AVG_TORSIONAL_STICK];
-        return st->torsional_stick_fraction;
+    case DS_MAP_WOB: return ds_results_average(st, DS_AVG_WOB, ci);
+    case DS_MAP_EFFICIENCY: return ds_results_average(st, DS_AVG_EFFICIENCY, ci);
+    case DS_MAP_EFFICIENCY_TA: return ds_results_average(st, DS_AVG_EFFICIENCY_TA, ci);
+    case DS_MAP_MSE: return ds_results_average(st, DS_AVG_MSE, ci);
+    case DS_MAP_AXIAL_STICK: return ds_results_average(st, DS_AVG_AXIAL_STICK, ci);
+    case DS_MAP_TORSIONAL_STICK: return ds_results_average(st, DS_AVG_TORSIONAL_STICK, ci);
     case DS_MAP_VELOCITY_MAX: return st->bit_velocity_max * 1e3;
     case DS_MAP_SEVERITY: {
         const double omega0 = r->cell_job[model][cell].phys.drive.rotary_speed;

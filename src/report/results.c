@@ -54,6 +54,16 @@ const char *ds_results_average_key(ds_average k) {
     return "unknown";
 }
 
+double ds_results_average(const ds_sim_stats *st, ds_average k, double *ci95) {
+    for (int i = 0; i < N_AVERAGES; i++)
+        if (AVERAGES[i].k == k) {
+            if (ci95) *ci95 = st->ci95[k] * AVERAGES[i].scale;
+            return ds_sim_average(st, k) * AVERAGES[i].scale;
+        }
+    if (ci95) *ci95 = (double)NAN;
+    return (double)NAN;
+}
+
 void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stats *st) {
     const ds_run_settings *r = &s->run;
     ds_json_string(j, "scenario", s->name);
