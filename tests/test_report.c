@@ -214,7 +214,9 @@ int main(int argc, char **argv) {
                           "\"rop_at_75kN_ft_per_hr\"", "\"timings_s\"", "\"simulate\"",
                           "\"sweep\"", "\"render\"", "\"encode\"", "\"total\"",
                           "\"comparison\"", "\"item\"", "\"paper\"", "\"drillscope\"",
-                          "\"deviation\"", "\"bm_50\"", "\"ast_50\"", "\"bm_120\"", "\"ast_120\""};
+                          "\"deviation\"", "\"bm_50\"", "\"ast_50\"", "\"bm_120\"", "\"ast_120\"",
+                          "\"maps\"", "\"envelope\"", "\"panels\"", "\"stability\"",
+                          "\"unstable_count\"", "\"findings\""};
     for (size_t k = 0; summary && k < sizeof keys / sizeof keys[0]; k++)
         CHECK(strstr(summary, keys[k]) != NULL);
     free(summary);

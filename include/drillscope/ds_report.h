@@ -61,6 +61,7 @@ typedef void (*ds_report_warn_fn)(const char *message, void *user);
 
 typedef struct ds_report_options {
     const char *config_path;
+    const char *config_name;  /* as the user named it, for the pages (NULL: config_path) */
     const char *const *sets;  /* "section.key=value" overrides */
     int n_sets;
     const char *out_dir;

@@ -131,6 +131,7 @@ int ds_cmd_report(int argc, char **argv) {
     char config_path[DS_CLI_PATH_MAX];
     if (ds_cli_find_config(c.config, config_path) != 0) return DS_EXIT_USAGE;
     opt.config_path = config_path;
+    opt.config_name = c.config;
     opt.sets = c.sets;
     opt.n_sets = c.n_sets;
     ds_progress prog;

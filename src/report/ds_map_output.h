@@ -41,13 +41,19 @@ int ds_map_write_long_csv(const ds_map_result *const *maps, int n, const char *p
                           ds_error *err);
 
 /* What a map panel holds, for the words beside it: the range of a metric
- * and where it is reached (axis display units), the cells with a value
- * and those above threshold. */
+ * and where it is reached (axis display units), the cells with a value,
+ * the not-settled ones, those above threshold and the x range they span. */
 typedef struct ds_map_summary {
-    int cells, valued, failed, above;
+    int cells, valued, failed, not_settled, above;
     double min, min_x, min_y, max, max_x, max_y;
+    double above_x_lo, above_x_hi; /* NaN when no cell is above */
 } ds_map_summary;
 void ds_map_summarize(const ds_map_result *r, ds_map_metric m, ds_model_kind model,
                       double threshold, ds_map_summary *out);
+
+/* The value of the cell nearest to (x, y) in SI (nearest along each axis,
+ * in log10 on a log axis), as ds_map_value gives it. */
+double ds_map_value_near(const ds_map_result *r, ds_map_metric m, ds_model_kind model, double x,
+                         double y, ds_map_status *status);
 
 #endif

@@ -347,8 +347,8 @@ void ds_map_summarize(const ds_map_result *r, ds_map_metric m, ds_model_kind mod
                       double threshold, ds_map_summary *out) {
     const ds_map_spec *s = ds_map_spec_of(r);
     memset(out, 0, sizeof *out);
-    out->min = HUGE_VAL;
-    out->max = -HUGE_VAL;
+    out->min = out->above_x_lo = HUGE_VAL;
+    out->max = out->above_x_hi = -HUGE_VAL;
     for (int j = 0; j < s->y.n; j++)
         for (int i = 0; i < s->x.n; i++) {
             double ci;
@@ -360,19 +360,52 @@ void ds_map_summarize(const ds_map_result *r, ds_map_metric m, ds_model_kind mod
                 continue;
             }
             out->valued++;
-            out->above += v > threshold;
+            out->not_settled += st == DS_MAP_NOT_SETTLED;
+            const double x = ds_map_axis_display(&s->x, ds_map_x(r, i));
+            const double y = ds_map_axis_display(&s->y, ds_map_y(r, j));
+            if (v > threshold) {
+                out->above++;
+                out->above_x_lo = fmin(out->above_x_lo, x);
+                out->above_x_hi = fmax(out->above_x_hi, x);
+            }
             if (v < out->min) {
                 out->min = v;
-                out->min_x = ds_map_axis_display(&s->x, ds_map_x(r, i));
-                out->min_y = ds_map_axis_display(&s->y, ds_map_y(r, j));
+                out->min_x = x;
+                out->min_y = y;
             }
             if (v > out->max) {
                 out->max = v;
-                out->max_x = ds_map_axis_display(&s->x, ds_map_x(r, i));
-                out->max_y = ds_map_axis_display(&s->y, ds_map_y(r, j));
+                out->max_x = x;
+                out->max_y = y;
             }
         }
     if (!out->valued) out->min = out->max = (double)NAN;
+    if (!out->above) out->above_x_lo = out->above_x_hi = (double)NAN;
+}
+
+/* The index of the axis point nearest to v (SI). */
+static int nearest_point(const ds_map_axis *a, const double *values, int n, double v) {
+    int best = 0;
+    double gap = HUGE_VAL;
+    for (int k = 0; k < n; k++) {
+        const double d = a->log ? fabs(log10(values[k]) - log10(v)) : fabs(values[k] - v);
+        if (d < gap) {
+            gap = d;
+            best = k;
+        }
+    }
+    return best;
+}
+
+double ds_map_value_near(const ds_map_result *r, ds_map_metric m, ds_model_kind model, double x,
+                         double y, ds_map_status *status) {
+    const ds_map_spec *s = ds_map_spec_of(r);
+    double xs[DS_MAP_MAX_POINTS], ys[DS_MAP_MAX_POINTS];
+    for (int i = 0; i < s->x.n; i++) xs[i] = ds_map_x(r, i);
+    for (int j = 0; j < s->y.n; j++) ys[j] = ds_map_y(r, j);
+    double ci;
+    return ds_map_value(r, m, model, nearest_point(&s->x, xs, s->x.n, x),
+                        nearest_point(&s->y, ys, s->y.n, y), &ci, status, NULL);
 }
 
 /* ---- the map's own files ------------------------------------------------------- */

@@ -847,14 +847,15 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     rc = ds_file_read(opt->config_path, (size_t)DS_INI_MAX_BYTES + 1, &text, &len, err);
     if (rc != DS_OK) return err->code = DS_ERR_CONFIG; /* a missing config is bad input */
     ds_report_data d;
-    rc = load_common(opt, opt->config_path, opt->config_path, text, len, &d, err);
+    const char *display = opt->config_name ? opt->config_name : opt->config_path;
+    rc = load_common(opt, display, opt->config_path, text, len, &d, err);
     char parts[4096];
     path_join(parts, sizeof parts, opt->out_dir, "parts");
     /* everything is checked: now the first byte; first the leftovers of
      * runs that were killed */
     if (rc == DS_OK) ds_remove_temporaries(opt->out_dir, DS_TEMP_TREE);
     if (rc == DS_OK)
-        rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, opt->config_path,
+        rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, display,
                         opt->animations, err);
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
@@ -1283,6 +1284,7 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     }
     for (int m = 0; rc == DS_OK && m < d.n_maps; m++)
         rc = ds_map_finish(d.maps[m], threads_for(opt, &d), NULL, err);
+    if (rc == DS_OK) ds_report_stability(&d);
     if (rc == DS_OK) {
         rc = read_offs(&d, err);
         warn_failures(&d, opt);

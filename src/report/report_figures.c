@@ -36,6 +36,14 @@ static void add_figure(ds_report_data *d, const char *stem, const char *title,
     snprintf(f->caption, sizeof f->caption, "%s", caption);
 }
 
+/* A figure beyond the paper: its own section of the gallery. */
+static void add_beyond_figure(ds_report_data *d, const char *stem, const char *title,
+                              const char *caption) {
+    add_figure(d, stem, title, caption);
+    if (d->n_figures > 0 && strcmp(d->figures[d->n_figures - 1].stem, stem) == 0)
+        d->figures[d->n_figures - 1].beyond = 1;
+}
+
 /* A box-filtered copy THUMB_WIDTH wide, for the gallery. */
 static int write_thumbnail(const char *dir, const char *stem, const unsigned char *rgb, int w,
                            int h, ds_error *err) {
@@ -806,7 +814,7 @@ static int beyond_the_paper(out *o, ds_error *err) {
                      "min bit speed)/(2 Omega_0) without and with the tool, (d) ROP gain at equal "
                      "WOB. Every cell is the run simulate gives with its values.",
                      ce.cells, ce.simulations, cw.cells, cw.simulations);
-            add_figure(d, "fig12", "Fig. 12: the operating envelope", caption);
+            add_beyond_figure(d, "fig12", "Fig. 12: the operating envelope", caption);
         }
     }
     if (rc == DS_OK && d50 && d120 && ds_map_panel_count(d50) == 2 && ds_map_panel_count(d120) == 2) {
@@ -824,7 +832,7 @@ static int beyond_the_paper(out *o, ds_error *err) {
                      "paper's tool marked (%ld + %ld runs; benchmark runs do not depend on the "
                      "tool and run once).",
                      c5.simulations, c12.simulations);
-            add_figure(d, "fig13", "Fig. 13: the tool's design chart", caption);
+            add_beyond_figure(d, "fig13", "Fig. 13: the tool's design chart", caption);
         }
     }
     if (rc == DS_OK && stab && ds_map_panel_count(stab) == 2) {
@@ -837,11 +845,11 @@ static int beyond_the_paper(out *o, ds_error *err) {
             ds_map_counts_of(stab, &c);
             snprintf(caption, sizeof caption,
                      "Growth rate of the rightmost characteristic root of nominal drilling "
-                     "against rotary speed and V_0 (%ld cells per model, no simulation): red "
-                     "grows, blue decays; the bold contour is growth = 0, the boundary of "
-                     "stable drilling.",
+                     "against rotary speed and V_0 (%ld cells per model, no simulation); "
+                     "where it changes sign, the bold contour growth = 0 bounds stable "
+                     "drilling.",
                      c.cells);
-            add_figure(d, "fig14", "Fig. 14: linear stability of nominal drilling", caption);
+            add_beyond_figure(d, "fig14", "Fig. 14: linear stability of nominal drilling", caption);
         }
     }
     return rc;

@@ -39,6 +39,7 @@ static const char STYLE[] =
     ".good{background:#eef8ee}.failed{color:#b00;font-weight:bold}"
     ".gallery{display:flex;flex-wrap:wrap;gap:1.5em}.fig{width:360px}"
     ".fig img{width:360px;border:1px solid #ddd}.caption{font-size:0.85em}"
+    ".wide{max-width:1280px;margin:1.5em 0}.wide img{width:100%;border:1px solid #ddd}"
     "code,pre{background:#f6f6f6;padding:2px 4px;font-size:0.85em}pre{padding:0.6em;"
     "white-space:pre-wrap}";
 
@@ -235,6 +236,7 @@ static void html_figures(FILE *fp, const ds_report_data *d, const char *out_dir)
     fprintf(fp, "<h2>Figures</h2>\n<div class=\"gallery\">\n");
     for (int i = 0; i < d->n_figures; i++) {
         const ds_report_figure *fg = &d->figures[i];
+        if (fg->beyond) continue; /* in their own section */
         char png[64], csv[64], thumb[80];
         snprintf(png, sizeof png, "%s.png", fg->stem);
         snprintf(csv, sizeof csv, "%s.csv", fg->stem);
@@ -251,6 +253,78 @@ static void html_figures(FILE *fp, const ds_report_data *d, const char *out_dir)
         fprintf(fp, "</div></div>\n");
     }
     fprintf(fp, "</div>\n");
+}
+
+static void html_stability_table(FILE *fp, const ds_report_data *d) {
+    fprintf(fp, "<h3>The rightmost roots of the four scenarios</h3>\n<table><tr><th>scenario</th>"
+                "<th>unstable roots</th><th>rightmost root: growth [1/s]</th><th>f [Hz]</th>"
+                "<th>mode</th><th>ax/rot</th><th>torsional string's own mode: growth [1/s]</th>"
+                "<th>period [s]</th></tr>\n");
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        fprintf(fp, "<tr><td>%s</td>", ds_report_scenario_names[s]);
+        const ds_stab_result *r = &d->stab[s];
+        if (d->stab_rc[s] != DS_OK || r->n_roots < 1) {
+            fprintf(fp, "<td colspan=\"7\" class=\"failed\">not resolved</td></tr>\n");
+            continue;
+        }
+        const ds_stab_root *a = &r->roots[0];
+        fprintf(fp, "<td class=\"num\">%d</td><td class=\"num\">%+.4g</td><td class=\"num\">"
+                    "%.4g</td><td>%s</td><td class=\"num\">%.3g</td>",
+                r->unstable_count, a->growth_per_s, a->frequency_hz, ds_stab_mode_name(a->mode),
+                a->bit_axial_over_rotary);
+        const int k = ds_report_torsional_root(r);
+        if (k >= 0)
+            fprintf(fp, "<td class=\"num\">%+.3g</td><td class=\"num\">%.3g</td></tr>\n",
+                    r->roots[k].growth_per_s, r->roots[k].period_s);
+        else
+            fprintf(fp, "<td>&ndash;</td><td>&ndash;</td></tr>\n");
+    }
+    char words[2048];
+    ds_report_stability_findings(d, words, sizeof words);
+    fprintf(fp, "</table>\n<p>Roots of the linearised model about nominal drilling (docs/model.md, "
+                "section 7), counted by the argument principle, a complex pair as two. "
+                "<i>ax/rot</i>: the mode's swing of the bit's axial velocity relative to V<sub>0</sub> "
+                "over that of its rotary speed relative to &Omega;<sub>0</sub>; well above 1, the bit "
+                "stops axially first. ");
+    esc(fp, words);
+    fprintf(fp, "</p>\n");
+}
+
+static void html_beyond(FILE *fp, const ds_report_data *d, const char *out_dir) {
+    fprintf(fp, "<h2>Beyond the paper: where, and with which tool, does it help?</h2>\n<p>The "
+                "paper answers at four operating points for one tool. The maps below run the same "
+                "models over a grid of two configuration keys; each cell is exactly the run "
+                "<code>drillscope simulate --set</code> gives with the cell's values. The words "
+                "under each figure are read off its maps by this run.</p>\n");
+    for (int i = 0; i < d->n_figures; i++) {
+        const ds_report_figure *fg = &d->figures[i];
+        char png[64], csv[64], words[4096];
+        snprintf(png, sizeof png, "%s.png", fg->stem);
+        snprintf(csv, sizeof csv, "%s.csv", fg->stem);
+        if (!fg->beyond || !exists(out_dir, png)) continue;
+        fprintf(fp, "<div class=\"wide\"><h3>");
+        esc(fp, fg->title);
+        fprintf(fp, "</h3><a href=\"%s\"><img src=\"%s\" alt=\"", png, png);
+        esc(fp, fg->title);
+        fprintf(fp, "\"></a><p class=\"caption\">");
+        esc(fp, fg->caption);
+        if (exists(out_dir, csv)) fprintf(fp, " <a href=\"%s\">data (CSV)</a>", csv);
+        fprintf(fp, "</p><p><b>How to read it.</b> ");
+        esc(fp, ds_report_how_to_read(fg->stem));
+        ds_report_findings(d, fg->stem, words, sizeof words);
+        fprintf(fp, "</p><p><b>What it shows.</b> ");
+        esc(fp, words);
+        fprintf(fp, "</p><p>Each map alone:");
+        for (const char *m = ds_report_figure_maps(fg->stem); *m;) {
+            const size_t n = strcspn(m, " ");
+            fprintf(fp, " <code>drillscope map ");
+            esc(fp, d->config_name);
+            fprintf(fp, " --map %.*s -o DIR</code>", (int)n, m);
+            m += n + (m[n] == ' ');
+        }
+        fprintf(fp, "</p></div>\n");
+    }
+    html_stability_table(fp, d);
 }
 
 static void html_animations(FILE *fp, const ds_report_data *d, const char *out_dir) {
@@ -355,6 +429,7 @@ int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err) 
     html_readings(f.fp, d);
     html_failures(f.fp, d);
     html_figures(f.fp, d, out_dir);
+    html_beyond(f.fp, d, out_dir);
     html_animations(f.fp, d, out_dir);
     html_parameters(f.fp, d);
     html_timings(f.fp, d);

@@ -8,6 +8,7 @@
 #include "drillscope/ds_record.h"
 #include "drillscope/ds_report.h"
 #include "ds_map.h"
+#include "ds_stability.h"
 
 enum { DS_REPORT_SCENARIOS = 4 };
 
@@ -24,6 +25,7 @@ typedef struct ds_report_figure {
     char stem[32];          /* "fig05" -> fig05.png, fig05.csv */
     char title[128];
     char caption[2048];
+    int beyond;             /* 1: beyond the paper (a map), in its own gallery section */
 } ds_report_figure;
 
 enum { DS_REPORT_MAX_FIGURES = 16, DS_REPORT_MAX_MAPS = 8 };
@@ -56,6 +58,10 @@ typedef struct ds_report_data {
     /* the maps of report.maps, in its order (Beyond the paper) */
     int n_maps;
     ds_map_result *maps[DS_REPORT_MAX_MAPS];
+    /* the rightmost characteristic roots of each scenario's nominal drilling
+     * (no simulation: computed when the report is assembled) */
+    ds_stab_result stab[DS_REPORT_SCENARIOS];
+    int stab_rc[DS_REPORT_SCENARIOS];
 } ds_report_data;
 
 /* The map of that name among the report's, or NULL. */
@@ -76,6 +82,23 @@ int ds_report_failed_points(const ds_report_data *d, int s);
 /* Figures fig05..fig11 and table2 (PNG + CSV each) and their thumbnails;
  * fills d->figures.  Adds render/encode time to d->timings. */
 int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err);
+
+/* ---- beyond the paper (report_beyond.c) ---- */
+
+/* Solves d->stab for the four scenarios (d->stab_rc: DS_OK or why not). */
+void ds_report_stability(ds_report_data *d);
+/* The root of r that is the torsional string's own mode (the largest share
+ * of its energy in the string's rotation), -1 when none is listed. */
+int ds_report_torsional_root(const ds_stab_result *r);
+/* What a figure beyond the paper shows, in plain sentences read off its
+ * maps ("" for other stems or when its maps are missing). */
+void ds_report_findings(const ds_report_data *d, const char *stem, char *buf, size_t size);
+/* What the stability table of the four scenarios means, in sentences. */
+void ds_report_stability_findings(const ds_report_data *d, char *buf, size_t size);
+/* How to read a figure beyond the paper (fixed text per stem; "" otherwise). */
+const char *ds_report_how_to_read(const char *stem);
+/* The map names behind a figure beyond the paper ("envelope envelope_wob"). */
+const char *ds_report_figure_maps(const char *stem);
 
 /* summary.json. */
 int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *err);

@@ -7,6 +7,7 @@
 #include "ds_file.h"
 #include "ds_json.h"
 #include "ds_results.h"
+#include "ds_map_output.h"
 #include "report_impl.h"
 #include "ds_constants.h"
 #include "drillscope/ds_version.h"
@@ -381,6 +382,107 @@ static void sweep_members(ds_json *j, int points, const ds_batch_result *r) {
     ds_json_end_array(j);
 }
 
+static void axis_members(ds_json *j, const char *key, const ds_map_axis *a) {
+    ds_json_begin_object(j, key);
+    ds_json_string(j, "key", a->key);
+    ds_json_string(j, "unit", a->unit);
+    ds_json_number_digits(j, "from", ds_map_axis_display(a, a->lo), 15);
+    ds_json_number_digits(j, "to", ds_map_axis_display(a, a->hi), 15);
+    ds_json_integer(j, "points", a->n);
+    ds_json_bool(j, "log", a->log);
+    ds_json_end_object(j);
+}
+
+/* The report's maps: what they ran and, per panel, the range of the metric
+ * with where it is reached and how many cells lie above 1 (gains) or 0. */
+static void maps_members(ds_json *j, const ds_report_data *d) {
+    ds_json_begin_object(j, "maps");
+    for (int m = 0; m < d->n_maps; m++) {
+        const ds_map_result *r = d->maps[m];
+        const ds_map_spec *s = ds_map_spec_of(r);
+        ds_map_counts c;
+        ds_map_counts_of(r, &c);
+        ds_json_begin_object(j, s->name);
+        ds_json_string(j, "description", s->description);
+        ds_json_string(j, "scenario", s->scenario);
+        axis_members(j, "x", &s->x);
+        axis_members(j, "y", &s->y);
+        ds_json_integer(j, "cells", c.cells);
+        ds_json_integer(j, "simulations", c.simulations);
+        ds_json_integer(j, "shared_runs", c.shared);
+        ds_json_integer(j, "failed", c.failed);
+        ds_json_integer(j, "not_settled", c.not_settled);
+        ds_json_integer(j, "not_reached", c.not_reached);
+        ds_json_begin_array(j, "panels");
+        for (int k = 0; k < s->n_metrics; k++)
+            for (int model = 0; model < 2; model++) {
+                const ds_map_metric mt = s->metrics[k];
+                const int on = ds_map_metric_compares(mt)
+                                   ? model == DS_MODEL_TOOL
+                                   : (s->models & (model ? DS_MAP_TOOL : DS_MAP_BENCHMARK)) != 0;
+                if (!on) continue;
+                const double threshold = ds_map_metric_is_gain(mt) ? 1.0 : 0.0;
+                ds_map_summary g;
+                ds_map_summarize(r, mt, (ds_model_kind)model, threshold, &g);
+                ds_json_begin_object(j, NULL);
+                ds_json_string(j, "metric", ds_map_metric_name(mt));
+                if (!ds_map_metric_compares(mt))
+                    ds_json_string(j, "model", model ? "tool" : "benchmark");
+                ds_json_integer(j, "valued", g.valued);
+                ds_json_integer(j, "not_settled", g.not_settled);
+                ds_json_number(j, "min", g.min);
+                ds_json_begin_array(j, "min_at");
+                ds_json_number(j, NULL, g.valued ? g.min_x : (double)NAN);
+                ds_json_number(j, NULL, g.valued ? g.min_y : (double)NAN);
+                ds_json_end_array(j);
+                ds_json_number(j, "max", g.max);
+                ds_json_begin_array(j, "max_at");
+                ds_json_number(j, NULL, g.valued ? g.max_x : (double)NAN);
+                ds_json_number(j, NULL, g.valued ? g.max_y : (double)NAN);
+                ds_json_end_array(j);
+                ds_json_integer(j, threshold == 1.0 ? "above_1" : "above_0", g.above);
+                ds_json_end_object(j);
+            }
+        ds_json_end_array(j);
+        ds_json_end_object(j);
+    }
+    ds_json_end_object(j);
+}
+
+/* The rightmost roots of each scenario's nominal drilling. */
+static void stability_members(ds_json *j, const ds_report_data *d) {
+    ds_json_begin_object(j, "stability");
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
+        const ds_stab_result *r = &d->stab[s];
+        ds_json_begin_object(j, ds_report_scenario_names[s]);
+        ds_json_bool(j, "resolved", d->stab_rc[s] == DS_OK);
+        if (d->stab_rc[s] == DS_OK) {
+            ds_json_integer(j, "unstable_count", r->unstable_count);
+            ds_json_begin_array(j, "roots");
+            for (int k = 0; k < r->n_roots && k < DS_STAB_MIN_ROOTS; k++) {
+                const ds_stab_root *x = &r->roots[k];
+                ds_json_begin_object(j, NULL);
+                ds_json_number(j, "growth_per_s", x->growth_per_s);
+                ds_json_number(j, "frequency_rad_s", x->omega_rad_s);
+                ds_json_number(j, "frequency_hz", x->frequency_hz);
+                ds_json_number(j, "period_s", isfinite(x->period_s) ? x->period_s : (double)NAN);
+                ds_json_string(j, "mode", ds_stab_mode_name(x->mode));
+                ds_json_number(j, "bit_axial_over_rotary", x->bit_axial_over_rotary);
+                ds_json_end_object(j);
+            }
+            ds_json_end_array(j);
+            const int t = ds_report_torsional_root(r);
+            ds_json_number(j, "torsional_mode_growth_per_s",
+                           t >= 0 ? r->roots[t].growth_per_s : (double)NAN);
+        }
+        ds_json_end_object(j);
+    }
+    char words[2048];
+    ds_report_stability_findings(d, words, sizeof words);
+    ds_json_string(j, "findings", words);
+    ds_json_end_object(j);
+}
+
 int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *err) {
     char path[4096];
     ds_path_printf(path, sizeof path, NULL, "%s/summary.json", out_dir);
@@ -505,11 +607,19 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     }
     ds_json_end_object(&j);
 
+    maps_members(&j, d);
+    stability_members(&j, d);
+
     ds_json_begin_array(&j, "figures");
     for (int i = 0; i < d->n_figures; i++) {
         ds_json_begin_object(&j, NULL);
         ds_json_string(&j, "png", d->figures[i].stem);
         ds_json_string(&j, "title", d->figures[i].title);
+        if (d->figures[i].beyond) {
+            char words[4096];
+            ds_report_findings(d, d->figures[i].stem, words, sizeof words);
+            ds_json_string(&j, "findings", words);
+        }
         ds_json_end_object(&j);
     }
     ds_json_end_array(&j);
