@@ -66,6 +66,17 @@ static const char *metric_label(ds_map_metric m) {
     return "";
 }
 
+/* Plain text for the figure's text engine, where '_' would start a
+ * subscript and '^', '{', '}', '\\' are markup too. */
+static void literal(const char *text, char *buf, size_t size) {
+    size_t k = 0;
+    for (const char *c = text; *c && k + 2 < size; c++) {
+        if (strchr("\\_^{}", *c)) buf[k++] = '\\';
+        buf[k++] = *c;
+    }
+    buf[k] = '\0';
+}
+
 /* An axis label: the symbol of the keys a reader knows, else the key. */
 static void axis_label(const ds_map_axis *a, char *buf, size_t size) {
     static const struct {
@@ -80,12 +91,7 @@ static void axis_label(const ds_map_axis *a, char *buf, size_t size) {
         if (strcmp(KNOWN[i].key, a->key) == 0) label = KNOWN[i].label;
     char escaped[128];
     if (!label) {
-        size_t k = 0;
-        for (const char *c = a->key; *c && k + 2 < sizeof escaped; c++) {
-            if (*c == '_') escaped[k++] = '\\';
-            escaped[k++] = *c;
-        }
-        escaped[k] = '\0';
+        literal(a->key, escaped, sizeof escaped);
         label = escaped;
     }
     if (a->unit[0])
@@ -101,6 +107,7 @@ struct ds_map_plot {
     unsigned char *st[2 * DS_MAP_MAX_METRICS];
     double *mark_x, *mark_y;
     int n_marks;
+    char mark_label[DS_MAP_MAX_MARKS * 132]; /* the marked scenarios' names, literal */
     /* the growth = 0 boundaries, as polylines (x, y pairs in display units) */
     double *bxy[2][64];
     int bn[2][64], n_bound[2];
@@ -186,6 +193,10 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
     for (int i = 0; i < nx; i++) p->x[i] = ds_map_axis_display(&s->x, ds_map_x(r, i));
     for (int j = 0; j < ny; j++) p->y[j] = ds_map_axis_display(&s->y, ds_map_y(r, j));
     for (int k = 0; k < s->n_marks; k++) {
+        char name[2 * sizeof s->marks[k]];
+        literal(s->marks[k], name, sizeof name);
+        const size_t used = strlen(p->mark_label);
+        snprintf(p->mark_label + used, sizeof p->mark_label - used, "%s%s", k ? ", " : "", name);
         double mx, my;
         ds_map_mark(r, k, &mx, &my, NULL);
         p->mark_x[p->n_marks] = ds_map_axis_display(&s->x, mx);
@@ -295,7 +306,7 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
             inner.marker_size = 6.0f;
             inner.color = ds_rgb_hex(0x000000, 1.0f);
             ds_panel_series(pn, NULL, ds_xy_arrays(p->mark_x, p->mark_y, (size_t)p->n_marks), &ms);
-            ds_panel_series(pn, "paper's points",
+            ds_panel_series(pn, p->mark_label,
                             ds_xy_arrays(p->mark_x, p->mark_y, (size_t)p->n_marks), &inner);
         }
         ds_panel_legend(pn, DS_LEGEND_ABOVE);
@@ -327,7 +338,7 @@ void ds_map_plot_note(const ds_map_plot *const *plots, int n, char *buf, size_t 
                                      : "hatched: no value (the run failed)";
     if (any.has_unsettled) part[np++] = "dots: not settled (the averaging window's halves disagree)";
     if (any.has_boundary) part[np++] = "dashed white: growth = 0 of nominal drilling";
-    if (any.n_marks) part[np++] = "diamonds: the paper's operating points";
+    if (any.n_marks) part[np++] = "diamonds: the marked scenarios";
     if (any.has_gain) part[np++] = "bold: gain = 1";
     if (any.has_zero) part[np++] = "bold: growth = 0";
     size_t used = 0;
@@ -427,11 +438,12 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
     int rc = ds_figure_create(s->width, s->height, rows, cols, &fig, err);
     if (rc == DS_OK) rc = ds_map_plot_create(r, fig, 0, NULL, &mp, err);
     if (rc == DS_OK) {
-        char title[512];
+        char title[512], words[256];
         if (s->description[0])
-            snprintf(title, sizeof title, "%s", s->description);
+            snprintf(words, sizeof words, "%s", s->description);
         else
-            snprintf(title, sizeof title, "map %s: base scenario %s", s->name, s->scenario);
+            snprintf(words, sizeof words, "map %s: base scenario %s", s->name, s->scenario);
+        literal(words, title, sizeof title);
         ds_figure_title(fig, title);
         char note[512];
         const ds_map_plot *const plots[1] = {mp};
