@@ -18,7 +18,8 @@ target_include_directories(test_browser PRIVATE ${DS_LAYER_INCLUDE_DIRS} ${PROJE
 target_compile_options(test_browser PRIVATE ${DS_WARNINGS})
 target_link_libraries(test_browser PRIVATE drillscope)
 add_test(NAME test_browser
-         COMMAND test_browser $<TARGET_FILE:drillscope_cli> ${PROJECT_BINARY_DIR}/test_browser_work)
+         COMMAND test_browser $<TARGET_FILE:drillscope_cli> ${PROJECT_BINARY_DIR}/test_browser_work
+                 ${CMAKE_CURRENT_LIST_DIR}/configs/report_small.ini)
 set_tests_properties(test_browser PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 300)
 # The CI pipelines parse as YAML and run README's commands (python3 with
 # python3-yaml; a missing python3 fails with what to install).

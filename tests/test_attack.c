@@ -527,6 +527,16 @@ static void check_from_to(const char *dir, const char *err) {
     CHECK(has(err, "--set: scenario bm_50: animation.from (5 s) must not be after"));
 }
 
+static void check_odd_width(const char *dir, const char *err) {
+    CHECK(kind(at(dir, "r")) == 0);
+    CHECK(has(err, "animation.width must be even (is 641)") && has(err, "use 642"));
+}
+
+static void check_odd_size(const char *dir, const char *err) {
+    CHECK(kind(at(dir, "r")) == 0);
+    CHECK(has(err, "--size 1281x721: width and height must be even") && has(err, "1282x722"));
+}
+
 static void check_animate_refused(const char *dir, const char *err) {
     CHECK(kind(at(dir, "r")) == 0);
     CHECK(has(err, "animate: "));
@@ -838,6 +848,11 @@ static const attack ATTACKS[] = {
     {"checked first", "report-animation-from-after-to", "11", NULL, NULL,
      "\"$B\" report \"$C\" -o r --set animation.from=5s --set animation.to=4s", NULL, 2,
      check_from_to, 0},
+    {"checked first", "report-odd-frame-width", "17", NULL, NULL,
+     "\"$B\" report \"$C\" -o r --set animation.width=641", NULL, 2, check_odd_width, 0},
+    {"checked first", "animate-odd-size", "17", NULL, NULL,
+     "\"$B\" animate \"$C\" --scenario bm_50 -o r --size 1281x721", NULL, 2, check_odd_size,
+     0},
     {"checked first", "animate-fps-minus-1", "9", NULL, NULL,
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --fps -1", NULL, 2,
      check_animate_refused, 0},

@@ -1,14 +1,15 @@
 /* The pages in a real browser: headless Chromium opens (a) the DIFF page of
  * a comparison with one changed image and one changed number, and (b) a
- * page with two inline players over frames made here, and the DOM it
- * leaves (--dump-dom, after the pages' scripts ran in virtual time) must say
- * that every image loaded, that a player played frames forward, and that
- * the keys and the second player behave on their own.
+ * page with two inline players over frames made here, and (c) the gallery
+ * of a small report (index.html as written, plus a checking script); the
+ * DOM each leaves (--dump-dom, after the pages' scripts ran in virtual time)
+ * must say that every image loaded, that a player played frames forward,
+ * and that the keys and the second player behave on their own.
  *
  * Without Chromium the test prints how to install it and exits 77, which
  * CTest reports as skipped.
  *
- * usage: test_browser DRILLSCOPE WORKDIR */
+ * usage: test_browser DRILLSCOPE WORKDIR REPORT_CONFIG */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <fcntl.h>
@@ -249,9 +250,62 @@ static void player_page(const char *browser) {
     free(dom);
 }
 
+/* The gallery's own check: every image, the players, and one played. */
+static const char GALLERY_HARNESS[] =
+    "<script>\n"
+    "window.addEventListener('load', function () {\n"
+    "  var p = document.querySelectorAll('.dsp'), r = ['players=' + p.length];\n"
+    "  var a = p[0];\n"
+    "  if (a) { a.querySelector('.dsp-play').click(); r.push('start=' + a.dsPlayer.frame()); }\n"
+    "  setTimeout(function () {\n"
+    "    if (a) r.push('after=' + a.dsPlayer.frame());\n"
+    "    var bad = 0, imgs = document.images;\n"
+    "    for (var i = 0; i < imgs.length; i++)\n"
+    "      if (!(imgs[i].complete && imgs[i].naturalWidth > 0)) bad++;\n"
+    "    r.push('images=' + imgs.length, 'broken=' + bad);\n"
+    "    document.body.setAttribute('data-result', ' ' + r.join(' ') + ' ');\n"
+    "  }, 2500);\n"
+    "});\n"
+    "</script>\n";
+
+static void gallery_page(const char *prog, const char *config, const char *browser) {
+    CHECK(sh("'%s' report '%s' -o '%s/gallery' --quiet", prog, config, work) == 0);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/gallery/index.html", work);
+    char *html = NULL;
+    size_t len = 0;
+    CHECK(ds_file_read(path, 16 << 20, &html, &len, NULL) == DS_OK);
+    char *end = html ? strstr(html, "</body>") : NULL;
+    CHECK(end != NULL);
+    if (!end) {
+        free(html);
+        return;
+    }
+    snprintf(path, sizeof path, "%s/gallery/check.html", work);
+    FILE *fp = fopen(path, "w");
+    CHECK(fp != NULL);
+    if (fp) {
+        fwrite(html, 1, (size_t)(end - html), fp);
+        fputs(GALLERY_HARNESS, fp);
+        fputs(end, fp);
+        fclose(fp);
+    }
+    free(html);
+    char url[1200];
+    snprintf(url, sizeof url, "file://%s/gallery/check.html", work);
+    char *dom = dump_dom(browser, url, "gallery");
+    CHECK(has(dom, " players=4 ") && has(dom, " start=1 "));
+    /* 6 frames at 10 fps: played to its end within 2.5 s */
+    CHECK(has(dom, " after=6 "));
+    CHECK(has(dom, " broken=0 "));
+    const char *im = dom ? strstr(dom, " images=") : NULL;
+    CHECK(im && atoi(im + 8) >= 15); /* figures, maps and the players' posters */
+    free(dom);
+}
+
 int main(int argc, char **argv) {
-    if (argc != 3) {
-        fprintf(stderr, "usage: test_browser DRILLSCOPE WORKDIR\n");
+    if (argc != 4) {
+        fprintf(stderr, "usage: test_browser DRILLSCOPE WORKDIR REPORT_CONFIG\n");
         return 2;
     }
     work = argv[2];
@@ -264,5 +318,6 @@ int main(int argc, char **argv) {
     sh("rm -rf '%s' && mkdir -p '%s'", work, work);
     diff_page(argv[1], browser);
     player_page(browser);
+    gallery_page(argv[1], argv[3], browser);
     return ds_test_finish();
 }

@@ -116,15 +116,19 @@ static int png_ok(const char *path, int want_w, int want_h) {
     return ok;
 }
 
-/* ---- HTML: every local link exists, nothing external, no scripts ---------- */
+/* ---- HTML: every local link exists, nothing external, scripts only inline -- */
 
 static int html_links_ok(const char *dir) {
     char path[8192];
     snprintf(path, sizeof path, "%s/index.html", dir);
     char *html = slurp(path, NULL);
     if (!html) return 0;
-    int ok = strstr(html, "<script") == NULL && strstr(html, "http://") == NULL &&
-             strstr(html, "https://") == NULL;
+    int ok = strstr(html, "http://") == NULL && strstr(html, "https://") == NULL;
+    for (const char *p = strstr(html, "<script"); p; p = strstr(p + 1, "<script"))
+        if (p[strlen("<script")] != '>') {
+            fprintf(stderr, "index.html: a script that is not inline: %.60s\n", p);
+            ok = 0;
+        }
     int links = 0;
     const char *attrs[2] = {"href=\"", "src=\""};
     for (int a = 0; a < 2; a++)
@@ -136,7 +140,9 @@ static int html_links_ok(const char *dir) {
             snprintf(rel, sizeof rel, "%.*s", (int)(q - v), v);
             snprintf(path, sizeof path, "%s/%s", dir, rel);
             struct stat st;
-            if (stat(path, &st) != 0 || rel[0] == '/' || strstr(rel, "..")) {
+            /* parts/ is left out of an upload: nothing may point there */
+            if (stat(path, &st) != 0 || rel[0] == '/' || strstr(rel, "..") ||
+                strncmp(rel, "parts/", 6) == 0) {
                 fprintf(stderr, "index.html links to missing or outside file '%s'\n", rel);
                 ok = 0;
             }

@@ -138,6 +138,12 @@ int ds_cmd_animate(int argc, char **argv) {
                      size);
         return DS_EXIT_USAGE;
     }
+    if (size && (o.width % 2 || o.height % 2)) {
+        ds_cli_error("animate", "--size %dx%d: width and height must be even (video encoders, "
+                                "H.264 in yuv420p, need even frame sizes); use %dx%d",
+                     o.width, o.height, o.width + o.width % 2, o.height + o.height % 2);
+        return DS_EXIT_USAGE;
+    }
     if (!(enc >= 1 && enc <= 8 && enc == (int)enc)) {
         ds_cli_error("animate", "--encoders expects 1 to 8");
         return DS_EXIT_USAGE;

@@ -928,6 +928,18 @@ static int check_cross(const state *st, ds_error *err) {
                             "%s: animation.from (%g s) must not be after animation.to (%g s%s)",
                             loc, an->from, to, an->to < 0 ? ", the end of the run" : "");
     }
+    /* H.264 in yuv420p, what a browser and the printed ffmpeg command play,
+     * halves both sides: an odd one cannot be encoded */
+    static const char *const SIDES[2] = {"animation.width", "animation.height"};
+    const int side[2] = {an->width, an->height};
+    for (int k = 0; k < 2; k++)
+        if (side[k] % 2) {
+            blame(st, SIDES[k], NULL, NULL, loc, sizeof loc);
+            return ds_error_set(err, DS_ERR_RANGE,
+                                "%s: %s must be even (is %d): video encoders (H.264, yuv420p) "
+                                "need even frame sizes; use %d",
+                                loc, SIDES[k], side[k], side[k] + 1);
+        }
     return DS_OK;
 }
 

@@ -468,6 +468,27 @@ static void on_job_done(int index, int done, int total, void *user) {
 /* 4 runs of 1e6 samples: about 0.5 GB at most */
 #define MAX_RECORDED_SAMPLES 1e6
 
+/* The overrides as shell words for the commands the gallery prints:
+ * " --set 'k=v'" each, a quote inside written '\''. */
+static void shell_sets(const char *const *sets, int n, char *buf, size_t size) {
+    size_t k = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < n; i++) {
+        const char *head = " --set '";
+        for (const char *c = head; *c && k + 1 < size; c++) buf[k++] = *c;
+        for (const char *c = sets[i]; *c && k + 5 < size; c++) {
+            if (*c == '\'') {
+                memcpy(buf + k, "'\\''", 4);
+                k += 4;
+            } else {
+                buf[k++] = *c;
+            }
+        }
+        if (k + 1 < size) buf[k++] = '\'';
+        buf[k] = '\0';
+    }
+}
+
 /* Resolves and checks everything the report will do, before anything is
  * written: the four scenarios (ds_config_resolve: every key, the cross-key
  * and step checks), the animations and the memory the figures need.
@@ -478,6 +499,7 @@ static int load_common(const ds_report_options *opt, const char *display, const 
     memset(d, 0, sizeof *d);
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) ds_record_init(&d->rec[s]);
     snprintf(d->config_name, sizeof d->config_name, "%s", display);
+    shell_sets(opt->sets, opt->n_sets, d->set_args, sizeof d->set_args);
     d->animations = opt->animations;
     config_hash(text, len, opt->sets, opt->n_sets, d->config_hash);
     int rc = resolve_scenarios(source, text, len, opt->sets, opt->n_sets, d, err);

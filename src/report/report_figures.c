@@ -19,7 +19,8 @@
 #include "report_impl.h"
 #include "ds_constants.h"
 
-enum { THUMB_WIDTH = 360 };
+/* gallery thumbnails */
+enum { THUMB_WIDTH = 360, POSTER_WIDTH = DS_REPORT_POSTER_WIDTH };
 
 typedef struct out {
     ds_report_data *d;
@@ -44,10 +45,10 @@ static void add_beyond_figure(ds_report_data *d, const char *stem, const char *t
         d->figures[d->n_figures - 1].beyond = 1;
 }
 
-/* A box-filtered copy THUMB_WIDTH wide, for the gallery. */
+/* A box-filtered copy `width` wide (at most the image's), DIR/thumbs/STEM.png. */
 static int write_thumbnail(const char *dir, const char *stem, const unsigned char *rgb, int w,
-                           int h, ds_error *err) {
-    const int tw = THUMB_WIDTH < w ? THUMB_WIDTH : w;
+                           int h, int width, ds_error *err) {
+    const int tw = width < w ? width : w;
     const int th = (int)((long)h * tw / w);
     unsigned char *t = malloc((size_t)tw * (size_t)th * 3);
     if (!t) return ds_error_set(err, DS_ERR_NOMEM, "thumbnail: out of memory");
@@ -85,7 +86,7 @@ static int emit(out *o, ds_figure *fig, int w, int h, const char *stem, const ch
     po.title = title;
     po.config_name = o->d->config_name;
     rc = ds_png_write_rgb(path, rgb, w, h, 0, &po, err);
-    if (rc == DS_OK) rc = write_thumbnail(o->dir, stem, rgb, w, h, err);
+    if (rc == DS_OK) rc = write_thumbnail(o->dir, stem, rgb, w, h, THUMB_WIDTH, err);
     o->d->timings.encode += ds_clock_seconds() - t1;
     return rc;
 }
@@ -750,7 +751,7 @@ static int table2(out *o, ds_error *err) {
         po.title = "Table 2";
         po.config_name = d->config_name;
         rc = ds_png_write_rgb(path, rgb, W, H, 0, &po, err);
-        if (rc == DS_OK) rc = write_thumbnail(o->dir, "table2", rgb, W, H, err);
+        if (rc == DS_OK) rc = write_thumbnail(o->dir, "table2", rgb, W, H, THUMB_WIDTH, err);
     }
     d->timings.encode += ds_clock_seconds() - t1;
     free(rgb);
@@ -855,6 +856,24 @@ static int beyond_the_paper(out *o, ds_error *err) {
     return rc;
 }
 
+/* thumbs/anim_NAME.png: the first frame of each animation, for its player. */
+static int write_posters(const ds_report_data *d, const char *out_dir, ds_error *err) {
+    int rc = DS_OK;
+    for (int s = 0; s < DS_REPORT_SCENARIOS && rc == DS_OK; s++) {
+        if (d->frames[s] <= 0) continue;
+        char path[4096], stem[64];
+        ds_path_printf(path, sizeof path, NULL, "%s/frames/%s/frame_00001.png", out_dir,
+                       ds_report_scenario_names[s]);
+        unsigned char *rgb = NULL;
+        int w = 0, h = 0;
+        rc = ds_png_read(path, &rgb, &w, &h, err);
+        snprintf(stem, sizeof stem, "anim_%s", ds_report_scenario_names[s]);
+        if (rc == DS_OK) rc = write_thumbnail(out_dir, stem, rgb, w, h, POSTER_WIDTH, err);
+        free(rgb);
+    }
+    return rc;
+}
+
 int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
     out o = {.d = d, .dir = out_dir};
     int rc = ds_plot_renderer_create(1280, 960, 0, &o.renderer, err);
@@ -928,6 +947,11 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
         add_figure(d, "table2", "Table 2: drilling efficiency",
                    "The efficiency eta = eps/E of the four runs beside the paper's Table 2.");
     if (rc == DS_OK) rc = beyond_the_paper(&o, err);
+    if (rc == DS_OK) {
+        const double t0 = ds_clock_seconds();
+        rc = write_posters(d, out_dir, err);
+        d->timings.render += ds_clock_seconds() - t0;
+    }
     sweep_arrays_free(&a);
     ds_plot_renderer_free(o.renderer);
     return rc;

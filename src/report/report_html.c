@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 
 #include "ds_file.h"
+#include "ds_player.h"
 #include "report_impl.h"
 #include "ds_constants.h"
 #include "drillscope/ds_version.h"
@@ -232,6 +233,15 @@ static void html_comparison(FILE *fp, const ds_report_data *d) {
     fprintf(fp, "</table>\n");
 }
 
+/* "drillscope COMMAND CONFIG ARGS --set ..." as the reader would type it. */
+static void command(FILE *fp, const ds_report_data *d, const char *cmd, const char *args) {
+    fprintf(fp, "<code>drillscope %s ", cmd);
+    esc(fp, d->config_name);
+    esc(fp, args);
+    esc(fp, d->set_args);
+    fprintf(fp, "</code>");
+}
+
 static void html_figures(FILE *fp, const ds_report_data *d, const char *out_dir) {
     fprintf(fp, "<h2>Figures</h2>\n<div class=\"gallery\">\n");
     for (int i = 0; i < d->n_figures; i++) {
@@ -250,6 +260,10 @@ static void html_figures(FILE *fp, const ds_report_data *d, const char *out_dir)
         fprintf(fp, ".</b> ");
         esc(fp, fg->caption);
         if (exists(out_dir, csv)) fprintf(fp, " <a href=\"%s\">data (CSV)</a>", csv);
+        if (strcmp(fg->stem, "fig11") == 0 && exists(out_dir, "fig11_concept.csv"))
+            fprintf(fp, ", <a href=\"fig11_concept.csv\">panel (a) (CSV)</a>");
+        fprintf(fp, "<br>Made by ");
+        command(fp, d, "report", " -o DIR");
         fprintf(fp, "</div></div>\n");
     }
     fprintf(fp, "</div>\n");
@@ -314,12 +328,14 @@ static void html_beyond(FILE *fp, const ds_report_data *d, const char *out_dir) 
         ds_report_findings(d, fg->stem, words, sizeof words);
         fprintf(fp, "</p><p><b>What it shows.</b> ");
         esc(fp, words);
-        fprintf(fp, "</p><p>Each map alone:");
+        fprintf(fp, "</p><p>Made by ");
+        command(fp, d, "report", " -o DIR");
+        fprintf(fp, "; each map alone:");
         for (const char *m = ds_report_figure_maps(fg->stem); *m;) {
             const size_t n = strcspn(m, " ");
-            fprintf(fp, " <code>drillscope map ");
-            esc(fp, d->config_name);
-            fprintf(fp, " --map %.*s -o DIR</code>", (int)n, m);
+            char args[96];
+            snprintf(args, sizeof args, " --map %.*s -o DIR", (int)n, m);
+            command(fp, d, "map", args);
             m += n + (m[n] == ' ');
         }
         fprintf(fp, "</p></div>\n");
@@ -336,22 +352,50 @@ static void html_animations(FILE *fp, const ds_report_data *d, const char *out_d
         any |= shown[s];
     }
     if (!any) return; /* no empty section */
-    fprintf(fp, "<h2>Animations</h2>\n");
+    fprintf(fp, "<h2>Animations</h2>\n<p>Press play (or focus a player and press space); "
+                "&larr;/&rarr; step one frame, Home/End jump, &uarr;/&darr; change the speed. "
+                "The frames load as they play: nothing leaves this folder.</p>\n");
+    ds_player_page page = {0};
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         if (!shown[s]) continue;
         const char *name = ds_report_scenario_names[s];
-        const double speed = d->scen[s].animation.speed;
-        fprintf(fp, "<div class=\"fig\"><a href=\"frames/%s/frame_00001.png\"><img "
-                    "src=\"frames/%s/frame_00001.png\" alt=\"first frame of %s\"></a>"
-                    "<div class=\"caption\"><b>%s</b>: %d %s in frames/%s/ "
-                    "(<a href=\"frames/%s/frames.csv\">frame times and states</a>), "
-                    "t = %.2f to %.2f s at %.3g simulated %s per video second. To make a "
-                    "video:<pre>ffmpeg -framerate %g -i frames/%s/frame_%%05d.png -c:v libx264 "
-                    "-pix_fmt yuv420p %s.mp4</pre></div></div>\n",
-                name, name, name, name, d->frames[s], plural(d->frames[s], "frame", "frames"),
-                name, name, d->scen[s].animation.from,
-                d->scen[s].animation.from + (d->frames[s] - 1) * speed / d->frame_fps[s], speed,
-                plural(speed, "second", "seconds"), d->frame_fps[s], name, name);
+        const ds_animation_settings *an = &d->scen[s].animation;
+        const double speed = an->speed, fps = d->frame_fps[s];
+        const double t1 = an->from + (d->frames[s] - 1) * speed / fps;
+        /* shown at most as wide as the poster, its thumbnail */
+        const int shown_w = an->width < DS_REPORT_POSTER_WIDTH ? an->width : DS_REPORT_POSTER_WIDTH;
+        char pattern[96], poster[96], caption[512];
+        snprintf(pattern, sizeof pattern, "frames/%s/frame_%%05d.png", name);
+        snprintf(poster, sizeof poster, "thumbs/anim_%s.png", name);
+        snprintf(caption, sizeof caption, "%s: %d %s, t = %.2f to %.2f s, %.3g simulated %s per "
+                                          "second of video",
+                 d->scen[s].description[0] ? d->scen[s].description : name, d->frames[s],
+                 plural(d->frames[s], "frame", "frames"), an->from, t1, speed,
+                 plural(speed, "second", "seconds"));
+        const ds_player_spec spec = {.pattern = pattern,
+                                     .first = 1,
+                                     .count = d->frames[s],
+                                     .fps = fps,
+                                     .poster = exists(out_dir, poster) ? poster : NULL,
+                                     .caption = caption,
+                                     .width = shown_w,
+                                     .height = an->height * shown_w / an->width,
+                                     .t_start = an->from,
+                                     .t_step = speed / fps};
+        fprintf(fp, "<div class=\"wide\"><h3>%s</h3>\n", name);
+        ds_error err;
+        if (ds_player_write(fp, &page, &spec, &err) != DS_OK)
+            fprintf(fp, "<p><a href=\"frames/%s/frame_00001.png\">first frame</a></p>", name);
+        fprintf(fp, "<p class=\"caption\">The frames: frames/%s/ (<a href=\"frames/%s/frames.csv\">"
+                    "their times and states</a>). Made by ", name, name);
+        char args[96];
+        snprintf(args, sizeof args, " --scenario %s -o DIR", name);
+        command(fp, d, "animate", args);
+        fprintf(fp, " (the same frames). A video, run in this report's folder (from elsewhere, "
+                    "put the folder's path before <code>frames/</code>):<pre>ffmpeg -framerate "
+                    "%g -i frames/%s/frame_%%05d.png -c:v libx264 -pix_fmt yuv420p %s.mp4</pre>"
+                    "</p></div>\n",
+                fps, name, name);
     }
 }
 

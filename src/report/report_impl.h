@@ -30,8 +30,13 @@ typedef struct ds_report_figure {
 
 enum { DS_REPORT_MAX_FIGURES = 16, DS_REPORT_MAX_MAPS = 8 };
 
+/* The width [px] of the poster (thumbs/anim_NAME.png) that stands before
+ * each animation's player in the gallery, and of the player. */
+enum { DS_REPORT_POSTER_WIDTH = 960 };
+
 typedef struct ds_report_data {
     char config_name[256];  /* the CONFIG argument as given */
+    char set_args[1024];    /* its --set overrides as shell words (" --set 'k=v'"), or "" */
     char config_hash[17];
     ds_scenario scen[DS_REPORT_SCENARIOS];
     ds_batch_result run[DS_REPORT_SCENARIOS];
