@@ -442,7 +442,9 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
         if (s->description[0])
             snprintf(words, sizeof words, "%s", s->description);
         else
-            snprintf(words, sizeof words, "map %s: base scenario %s", s->name, s->scenario);
+            snprintf(words, sizeof words, "%s%s%s over %s and %s, from scenario %s",
+                     strcmp(s->name, "map") ? "map " : "", strcmp(s->name, "map") ? s->name : "",
+                     strcmp(s->name, "map") ? ":" : "the map", s->x.key, s->y.key, s->scenario);
         literal(words, title, sizeof title);
         ds_figure_title(fig, title);
         char note[512];
