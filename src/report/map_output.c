@@ -438,7 +438,7 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
     int rc = ds_figure_create(s->width, s->height, rows, cols, &fig, err);
     if (rc == DS_OK) rc = ds_map_plot_create(r, fig, 0, NULL, &mp, err);
     if (rc == DS_OK) {
-        char title[512], words[256];
+        char title[1024], words[512];
         if (s->description[0])
             snprintf(words, sizeof words, "%s", s->description);
         else
