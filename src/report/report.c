@@ -1218,6 +1218,107 @@ static void count_outcome(const ds_report_data *d, ds_report_outcome *o) {
     }
 }
 
+/* Reads every shard's parts/ metadata and checks that they hold one
+ * configuration; *animations: whether every shard rendered its frames
+ * (and opt asks for them); *name_at: the shard whose configuration name the
+ * pages show (the first in byte order, whatever the order given). */
+static int load_shards(const char *const *dirs, int n_dirs, const ds_report_options *opt,
+                       parts_meta *meta, int *animations, int *name_at, ds_error *err) {
+    int rc = DS_OK;
+    for (int k = 0; rc == DS_OK && k < n_dirs; k++) rc = load_meta(dirs[k], &meta[k], err);
+    for (int k = 1; rc == DS_OK && k < n_dirs; k++)
+        if (strcmp(meta[k].hash, meta[0].hash) != 0)
+            rc = ds_error_set(err, DS_ERR_CONFIG,
+                              "merge: %s and %s hold parts of different configurations (their "
+                              "parts/config.ini or parts/sets.txt differ); merge the shards of "
+                              "one report",
+                              dirs[0], dirs[k]);
+    *animations = opt->animations;
+    *name_at = 0;
+    for (int k = 0; rc == DS_OK && k < n_dirs; k++) {
+        if (!meta[k].animations && opt->animations)
+            warn(opt, "merge: %s was run with --no-animations: the merged report has no frame "
+                      "sequences",
+                 dirs[k]);
+        *animations = *animations && meta[k].animations;
+        if (strcmp(meta[k].name, meta[*name_at].name) < 0) *name_at = k;
+    }
+    return rc;
+}
+
+/* Finds every task's part among the shards (the first that holds a sound
+ * one), reads it into d, and for frame chunks records which shard holds the
+ * frames (frame_home) and how many (frame_count).  A part in doubt is
+ * warned about and not used; a task that no shard holds fails the merge. */
+static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks,
+                        const char *const *dirs, int n_dirs, const ds_report_options *opt,
+                        int *frame_home, int *frame_count, ds_error *err) {
+    int missing = 0;
+    char first_missing[128] = "";
+    for (int i = 0; i < n_tasks; i++) {
+        char name[128];
+        part_name(d, &tasks[i], name, sizeof name);
+        int found = 0;
+        for (int k = 0; k < n_dirs && !found; k++) {
+            char path[4096], why[256];
+            ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dirs[k], name);
+            int state;
+            if (tasks[i].kind == TASK_FRAMES) {
+                int frames = 0;
+                state = read_frames_part(dirs[k], d, &tasks[i], &frames, why, sizeof why);
+                if (state == PART_OK) {
+                    frame_home[i] = k;
+                    frame_count[i] = frames;
+                }
+            } else {
+                state = read_part(path, d->config_hash, task_result(d, &tasks[i]), why,
+                                  sizeof why);
+            }
+            if (state == PART_DOUBT) warn(opt, "%s: %s; not used", path, why);
+            found = state == PART_OK;
+        }
+        if (!found && missing++ == 0) snprintf(first_missing, sizeof first_missing, "%s", name);
+    }
+    if (missing)
+        return ds_error_set(err, DS_ERR_CONFIG,
+                            "merge: %d of %d results are missing (first: %s); run the missing "
+                            "shards, with the same configuration, first",
+                            missing, n_tasks, first_missing);
+    return DS_OK;
+}
+
+/* From the gathered results to the report: the maps' read-offs and roots,
+ * the scenarios' roots, the sweeps' read-offs, the recorded series, the
+ * frames, the figures, summary.json and index.html. */
+static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const char *const *dirs,
+                    int n_dirs, const int *frame_home, const int *frame_count, const char *out_dir,
+                    const ds_report_options *opt, double t_start, ds_error *err) {
+    int rc = DS_OK;
+    for (int m = 0; rc == DS_OK && m < d->n_maps; m++)
+        rc = ds_map_finish(d->maps[m], threads_for(opt, d), NULL, err);
+    if (rc == DS_OK) ds_report_stability(d);
+    if (rc == DS_OK) {
+        rc = read_offs(d, err);
+        warn_failures(d, opt);
+        double t0 = ds_clock_seconds();
+        if (rc == DS_OK) rc = record_all(d, opt->cancel, err);
+        d->timings.simulate += ds_clock_seconds() - t0;
+        d->transient_bm_50 =
+            transient_time(&d->rec[DS_BM_50], d->scen[DS_BM_50].run.average_from);
+    }
+    double shard_seconds = 0.0;
+    for (int k = 0; rc == DS_OK && k < n_dirs; k++)
+        shard_seconds += add_shard_timings(dirs[k], opt, &d->timings);
+    if (rc == DS_OK)
+        rc = assemble_frames(d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
+    if (rc == DS_OK) rc = ds_report_figures(d, out_dir, err);
+    d->timings.total = ds_clock_seconds() - t_start + shard_seconds;
+    if (opt->timings) *opt->timings = d->timings;
+    if (rc == DS_OK) rc = ds_report_summary(d, out_dir, err);
+    if (rc == DS_OK) rc = ds_report_html(d, out_dir, err);
+    return rc;
+}
+
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                     const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
     const double t_start = ds_clock_seconds();
@@ -1228,28 +1329,8 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     if (check_dir(out_dir, err) != DS_OK) return err->code;
     parts_meta *meta = calloc((size_t)n_dirs, sizeof *meta);
     if (!meta) return ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
-    int rc = DS_OK;
-    for (int k = 0; rc == DS_OK && k < n_dirs; k++) rc = load_meta(dirs[k], &meta[k], err);
-    /* every directory must hold parts of one configuration, whatever the
-     * order they are given in */
-    for (int k = 1; rc == DS_OK && k < n_dirs; k++)
-        if (strcmp(meta[k].hash, meta[0].hash) != 0)
-            rc = ds_error_set(err, DS_ERR_CONFIG,
-                              "merge: %s and %s hold parts of different configurations (their "
-                              "parts/config.ini or parts/sets.txt differ); merge the shards of "
-                              "one report",
-                              dirs[0], dirs[k]);
-    /* frame sequences only if every shard rendered its chunks; the
-     * configuration's name on the pages: the first in byte order */
-    int animations = opt->animations, name_at = 0;
-    for (int k = 0; rc == DS_OK && k < n_dirs; k++) {
-        if (!meta[k].animations && opt->animations)
-            warn(opt, "merge: %s was run with --no-animations: the merged report has no frame "
-                      "sequences",
-                 dirs[k]);
-        animations = animations && meta[k].animations;
-        if (strcmp(meta[k].name, meta[name_at].name) < 0) name_at = k;
-    }
+    int animations = 0, name_at = 0;
+    int rc = load_shards(dirs, n_dirs, opt, meta, &animations, &name_at, err);
     ds_report_options o = *opt;
     o.animations = animations;
     ds_report_data d;
@@ -1263,68 +1344,21 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
-    int missing = 0;
-    char first_missing[128] = "";
     int *frame_home = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_home);
     int *frame_count = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_count);
     if (rc == DS_OK && (!frame_home || !frame_count))
         rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
-    for (int i = 0; rc == DS_OK && i < n_tasks; i++) {
-        char name[128];
-        part_name(&d, &tasks[i], name, sizeof name);
-        int found = 0;
-        for (int k = 0; k < n_dirs && !found; k++) {
-            char path[4096], why[256];
-            ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dirs[k], name);
-            int state;
-            if (tasks[i].kind == TASK_FRAMES) {
-                int frames = 0;
-                state = read_frames_part(dirs[k], &d, &tasks[i], &frames, why, sizeof why);
-                if (state == PART_OK) {
-                    frame_home[i] = k;
-                    frame_count[i] = frames;
-                }
-            } else {
-                state = read_part(path, d.config_hash, task_result(&d, &tasks[i]), why,
-                                  sizeof why);
-            }
-            if (state == PART_DOUBT) warn(opt, "%s: %s; not used", path, why);
-            found = state == PART_OK;
-        }
-        if (!found && missing++ == 0) snprintf(first_missing, sizeof first_missing, "%s", name);
-    }
-    if (rc == DS_OK && missing)
-        rc = ds_error_set(err, DS_ERR_CONFIG,
-                          "merge: %d of %d results are missing (first: %s); run the missing "
-                          "shards, with the same configuration, first",
-                          missing, n_tasks, first_missing);
+    if (rc == DS_OK)
+        rc = gather_parts(&d, tasks, n_tasks, dirs, n_dirs, opt, frame_home, frame_count, err);
     /* everything is checked: the first byte */
     if (rc == DS_OK) {
         ds_remove_temporaries(out_dir, DS_TEMP_TREE);
         rc = write_meta(out_dir, meta[0].text, meta[0].len, o.sets, o.n_sets,
                         meta[name_at].name, animations, err);
     }
-    for (int m = 0; rc == DS_OK && m < d.n_maps; m++)
-        rc = ds_map_finish(d.maps[m], threads_for(opt, &d), NULL, err);
-    if (rc == DS_OK) ds_report_stability(&d);
-    if (rc == DS_OK) {
-        rc = read_offs(&d, err);
-        warn_failures(&d, opt);
-        double t0 = ds_clock_seconds();
-        rc = record_all(&d, opt->cancel, err);
-        d.timings.simulate += ds_clock_seconds() - t0;
-        d.transient_bm_50 = transient_time(&d.rec[DS_BM_50], d.scen[DS_BM_50].run.average_from);
-    }
-    double shard_seconds = 0.0;
-    for (int k = 0; rc == DS_OK && k < n_dirs; k++)
-        shard_seconds += add_shard_timings(dirs[k], opt, &d.timings);
     if (rc == DS_OK)
-        rc = assemble_frames(&d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
-    if (rc == DS_OK) rc = ds_report_figures(&d, out_dir, err);
-    d.timings.total = ds_clock_seconds() - t_start + shard_seconds;
-    if (opt->timings) *opt->timings = d.timings;
-    if (rc == DS_OK) rc = ds_report_summary(&d, out_dir, err);
-    if (rc == DS_OK) rc = ds_report_html(&d, out_dir, err);
+        rc = assemble(&d, tasks, n_tasks, dirs, n_dirs, frame_home, frame_count, out_dir, opt,
+                      t_start, err);
     if (rc == DS_OK && outcome) count_outcome(&d, outcome);
     free(frame_home);
     free(frame_count);
