@@ -1,5 +1,6 @@
 /* ds_json: indentation, commas and escaping for the JSON writer. */
 #include "ds_json.h"
+#include "ds_utf8.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -99,32 +100,6 @@ void ds_json_bool(ds_json *j, const char *key, int v) {
     fputs(v ? "true" : "false", j->fp);
 }
 
-/* Length of the valid UTF-8 sequence at p (1 to 4), or 0 if the byte at p
- * does not start one (RFC 3629: no overlong forms, no surrogates, nothing
- * above U+10FFFF). */
-static int utf8_length(const unsigned char *p) {
-    const unsigned c = p[0];
-    if (c < 0x80) return 1;
-    int n;
-    unsigned lo = 0x80, hi = 0xBF; /* allowed range of the second byte */
-    if (c >= 0xC2 && c <= 0xDF) {
-        n = 2;
-    } else if (c >= 0xE0 && c <= 0xEF) {
-        n = 3;
-        if (c == 0xE0) lo = 0xA0;
-        if (c == 0xED) hi = 0x9F;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-        n = 4;
-        if (c == 0xF0) lo = 0x90;
-        if (c == 0xF4) hi = 0x8F;
-    } else {
-        return 0;
-    }
-    if (p[1] < lo || p[1] > hi) return 0;
-    for (int k = 2; k < n; k++)
-        if (p[k] < 0x80 || p[k] > 0xBF) return 0;
-    return n;
-}
 
 void ds_json_write_string(FILE *fp, const char *s) {
     fputc('"', fp);
@@ -139,12 +114,12 @@ void ds_json_write_string(FILE *fp, const char *s) {
             if (*p < 0x20) {
                 fprintf(fp, "\\u%04x", *p);
             } else {
-                int n = utf8_length(p);
+                size_t n = ds_utf8_length(p, 4); /* NUL-terminated: 4 is safe */
                 if (n == 0) {
                     fputs("\\ufffd", fp);
                     n = 1;
                 } else {
-                    fwrite(p, 1, (size_t)n, fp);
+                    fwrite(p, 1, n, fp);
                 }
                 p += n;
                 continue;

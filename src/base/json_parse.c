@@ -5,6 +5,7 @@
  * into the arena as one block, so every container's items are contiguous
  * and the work is linear in the input.  Recursion is bounded by max_depth. */
 #include "ds_json_parse.h"
+#include "ds_utf8.h"
 
 #include <errno.h>
 #include <math.h>
@@ -169,29 +170,6 @@ static ds_jdoc_value *pop_block(parser *ps, size_t n) {
     return b;
 }
 
-/* Length of the UTF-8 sequence at s (RFC 3629: no overlongs, no surrogates,
- * nothing above U+10FFFF), 0 if invalid. */
-static size_t utf8_length(const unsigned char *s, size_t avail) {
-    unsigned char c = s[0];
-    size_t n;
-    unsigned lo = 0x80, hi = 0xBF;
-    if (c < 0x80) return 1;
-    if (c >= 0xC2 && c <= 0xDF) n = 2;
-    else if (c >= 0xE0 && c <= 0xEF) {
-        n = 3;
-        if (c == 0xE0) lo = 0xA0;
-        if (c == 0xED) hi = 0x9F;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-        n = 4;
-        if (c == 0xF0) lo = 0x90;
-        if (c == 0xF4) hi = 0x8F;
-    } else
-        return 0;
-    if (avail < n || s[1] < lo || s[1] > hi) return 0;
-    for (size_t k = 2; k < n; k++)
-        if (s[k] < 0x80 || s[k] > 0xBF) return 0;
-    return n;
-}
 
 static int hex4(const unsigned char *q, unsigned *out) {
     unsigned v = 0;
@@ -246,7 +224,7 @@ static int parse_string(parser *ps, ds_jdoc_value *v) {
             return fail_at(ps, q, "control character 0x%02X in a string: write it as \\u%04X",
                            (unsigned)c, (unsigned)c);
         if (c >= 0x80) {
-            size_t k = utf8_length(q, (size_t)(close - q));
+            size_t k = ds_utf8_length(q, (size_t)(close - q));
             if (k == 0) return fail_at(ps, q, "invalid UTF-8 (byte 0x%02X) in a string", (unsigned)c);
             memcpy(out + n, q, k);
             n += k;

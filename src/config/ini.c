@@ -3,6 +3,7 @@
  * The text is copied once; keys and values are cut out of the copy in place
  * (unescaping only ever shortens a value), so an ds_ini is three blocks. */
 #include "ds_ini.h"
+#include "ds_utf8.h"
 
 #include "ds_file.h"
 
@@ -42,29 +43,6 @@ static void format_limit(size_t bytes, char *buf, size_t size) {
         snprintf(buf, size, "%zu bytes", bytes);
 }
 
-/* Length of the UTF-8 sequence at s (RFC 3629: no overlongs, no surrogates,
- * nothing above U+10FFFF), 0 if invalid. */
-static size_t utf8_length(const unsigned char *s, size_t avail) {
-    unsigned char c = s[0];
-    size_t n;
-    unsigned lo = 0x80, hi = 0xBF;
-    if (c >= 0xC2 && c <= 0xDF) n = 2;
-    else if (c >= 0xE0 && c <= 0xEF) {
-        n = 3;
-        if (c == 0xE0) lo = 0xA0;
-        if (c == 0xED) hi = 0x9F;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-        n = 4;
-        if (c == 0xF0) lo = 0x90;
-        if (c == 0xF4) hi = 0x8F;
-    } else
-        return 0;
-    if (avail < n) return 0;
-    if (s[1] < lo || s[1] > hi) return 0;
-    for (size_t k = 2; k < n; k++)
-        if (s[k] < 0x80 || s[k] > 0xBF) return 0;
-    return n;
-}
 
 /* Rejects what is not text before anything is interpreted. */
 static int check_encoding(const char *file, const unsigned char *s, size_t len, ds_error *err) {
@@ -86,7 +64,7 @@ static int check_encoding(const char *file, const unsigned char *s, size_t len, 
                                 "%s:%d: control character 0x%02X: only text is allowed", file,
                                 line, (unsigned)c);
         } else if (c >= 0x80) {
-            size_t n = utf8_length(s + i, len - i);
+            size_t n = ds_utf8_length(s + i, len - i);
             if (n == 0)
                 return ds_error_set(err, DS_ERR_CONFIG,
                                     "%s:%d: invalid UTF-8 (byte 0x%02X): save the file as UTF-8",

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "ds_file.h"
+#include "ds_html.h"
 #include "ds_json.h"
 #include "ds_png.h"
 #include "ds_json_parse.h"
@@ -22,36 +23,6 @@ static const char TOOL[] = "drillscope compare";
 
 /* ---- text ---- */
 
-/* Writes s escaped for HTML or XML text and attributes.  Bytes that are not
- * valid UTF-8 and control characters (which XML 1.0 forbids) become '?'. */
-static void esc(FILE *fp, const char *s) {
-    const unsigned char *p = (const unsigned char *)(s ? s : "");
-    while (*p) {
-        unsigned char c = *p;
-        if (c >= 0x80) {
-            size_t n = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 0;
-            size_t k = 1;
-            while (n && k < n && (p[k] & 0xC0) == 0x80) k++;
-            if (n && k == n) {
-                fwrite(p, 1, n, fp);
-                p += n;
-            } else {
-                fputc('?', fp);
-                p++;
-            }
-            continue;
-        }
-        switch (c) {
-        case '<': fputs("&lt;", fp); break;
-        case '>': fputs("&gt;", fp); break;
-        case '&': fputs("&amp;", fp); break;
-        case '"': fputs("&quot;", fp); break;
-        case '\'': fputs("&#39;", fp); break;
-        default: fputc(c < 0x20 && c != '\t' && c != '\n' ? '?' : c, fp);
-        }
-        p++;
-    }
-}
 
 static const char *plural(size_t n, const char *one, const char *many) {
     return n == 1 ? one : many;
@@ -379,12 +350,12 @@ static int write_junit(const ds_compare_result *res, const char *diff_dir, ds_er
             if (it->kind == DS_COMPARE_VALUE && strlen(it->path) > strlen(it->file))
                 name = it->path + strlen(it->file) + 1;
             fputs("    <testcase classname=\"", fp);
-            if (it->kind == DS_COMPARE_VALUE) esc(fp, it->file);
+            if (it->kind == DS_COMPARE_VALUE) ds_html_text(fp, it->file);
             else fprintf(fp, "compare.%s", SUITES[k]);
             fputs("\" name=\"", fp);
-            esc(fp, name[0] ? name : "(root)");
+            ds_html_text(fp, name[0] ? name : "(root)");
             fputs("\" file=\"", fp);
-            esc(fp, it->file);
+            ds_html_text(fp, it->file);
             fputs("\" time=\"0\"", fp);
             if (it->status == DS_COMPARE_PASS) {
                 fputs("/>\n", fp);
@@ -393,25 +364,25 @@ static int write_junit(const ds_compare_result *res, const char *diff_dir, ds_er
             fputs(">\n      <", fp);
             fputs(it->status == DS_COMPARE_FAIL ? "failure" : "skipped", fp);
             fputs(" message=\"", fp);
-            esc(fp, it->message);
+            ds_html_text(fp, it->message);
             fputs("\"", fp);
             if (it->status == DS_COMPARE_SKIP) {
                 fputs("/>\n    </testcase>\n", fp);
                 continue;
             }
             fprintf(fp, " type=\"%s\">", kind_name(it->kind));
-            esc(fp, it->path);
+            ds_html_text(fp, it->path);
             fputs(": ", fp);
-            esc(fp, it->message);
+            ds_html_text(fp, it->message);
             if (it->text_a || it->text_b) {
                 fputs("\nbaseline: ", fp);
-                esc(fp, it->text_a ? it->text_a : "(absent)");
+                ds_html_text(fp, it->text_a ? it->text_a : "(absent)");
                 fputs("\nnew: ", fp);
-                esc(fp, it->text_b ? it->text_b : "(absent)");
+                ds_html_text(fp, it->text_b ? it->text_b : "(absent)");
             }
             if (it->kind == DS_COMPARE_IMAGE && shows_image(it)) {
                 fputs("\nsee diff/", fp);
-                esc(fp, it->file);
+                ds_html_text(fp, it->file);
                 fputs(" and index.html", fp);
             }
             fputs("</failure>\n    </testcase>\n", fp);
@@ -450,11 +421,11 @@ static const char STYLE[] =
 /* The side-by-side card of one image. */
 static void image_card(FILE *fp, const ds_compare_options *o, const ds_compare_item *it) {
     fprintf(fp, "<figure class=\"card%s\" id=\"", it->status == DS_COMPARE_FAIL ? "" : " within");
-    esc(fp, it->path);
+    ds_html_text(fp, it->path);
     fputs("\"><figcaption><b>", fp);
-    esc(fp, it->path);
+    ds_html_text(fp, it->path);
     fputs("</b>: ", fp);
-    esc(fp, it->message);
+    ds_html_text(fp, it->message);
     if (has_diff(o, it))
         fputs(". <small>Difference: changed pixels in red over a faded baseline, the changed "
               "region framed in blue.</small>", fp);
@@ -466,11 +437,11 @@ static void image_card(FILE *fp, const ds_compare_options *o, const ds_compare_i
         fprintf(fp, "<div><div class=\"label\">%s</div>", labels[k]);
         if (present[k]) {
             fprintf(fp, "<a href=\"%s/", subs[k]);
-            esc(fp, it->file);
+            ds_html_text(fp, it->file);
             fprintf(fp, "\"><img src=\"%s/", subs[k]);
-            esc(fp, it->file);
+            ds_html_text(fp, it->file);
             fputs("\" alt=\"", fp);
-            esc(fp, it->file);
+            ds_html_text(fp, it->file);
             fprintf(fp, ", %s\"", subs[k]);
             int w = k == 0 ? it->width_a : it->width_b, h = k == 0 ? it->height_a : it->height_b;
             if (w > 0 && h > 0) fprintf(fp, " width=\"%d\" height=\"%d\"", w, h);
@@ -489,9 +460,9 @@ static void image_card(FILE *fp, const ds_compare_options *o, const ds_compare_i
 
 static void table_card(FILE *fp, const ds_compare_item *it) {
     fprintf(fp, "<div class=\"card%s\"><b>", it->status == DS_COMPARE_FAIL ? "" : " within");
-    esc(fp, it->path);
+    ds_html_text(fp, it->path);
     fputs("</b>: ", fp);
-    esc(fp, it->message);
+    ds_html_text(fp, it->message);
     if (it->n_cell_diffs) {
         fprintf(fp, "<table><tr><th>line</th><th>column</th><th>baseline</th><th>new</th>"
                     "<th>delta</th></tr>\n");
@@ -499,9 +470,9 @@ static void table_card(FILE *fp, const ds_compare_item *it) {
             const ds_compare_cell_diff *d = &it->cell_diffs[k];
             fprintf(fp, "<tr><td class=\"num\">%d</td><td class=\"num\">%d</td><td class=\"num\">",
                     d->line, d->column + 1);
-            esc(fp, d->a);
+            ds_html_text(fp, d->a);
             fputs("</td><td class=\"num\">", fp);
-            esc(fp, d->b);
+            ds_html_text(fp, d->b);
             if (isnan(d->delta)) fputs("</td><td></td></tr>\n", fp);
             else fprintf(fp, "</td><td class=\"num\">%+.3g</td></tr>\n", d->delta);
         }
@@ -517,7 +488,7 @@ static void value_row(FILE *fp, const ds_compare_item *it) {
                       : it->message                 ? " class=\"within\""
                                                     : "";
     fprintf(fp, "<tr%s><td><code>", cls);
-    esc(fp, it->path);
+    ds_html_text(fp, it->path);
     fputs("</code></td>", fp);
     int numbers = it->type_a == DS_JDOC_NUMBER && it->type_b == DS_JDOC_NUMBER;
     for (int k = 0; k < 2; k++) {
@@ -526,7 +497,7 @@ static void value_row(FILE *fp, const ds_compare_item *it) {
         if (!t) fputs("<i>absent</i>", fp);
         else if (k == 0 ? it->type_a == DS_JDOC_NUMBER : it->type_b == DS_JDOC_NUMBER)
             fprintf(fp, "%.10g", k == 0 ? it->a : it->b);
-        else esc(fp, t);
+        else ds_html_text(fp, t);
         fputs("</td>", fp);
     }
     if (numbers) {
@@ -538,7 +509,7 @@ static void value_row(FILE *fp, const ds_compare_item *it) {
         fputs("<td></td><td></td>", fp);
     }
     fputs("<td>", fp);
-    if (it->status == DS_COMPARE_FAIL || it->message) esc(fp, it->message);
+    if (it->status == DS_COMPARE_FAIL || it->message) ds_html_text(fp, it->message);
     fputs("</td></tr>\n", fp);
 }
 
@@ -600,9 +571,9 @@ static void items_section(FILE *fp, const ds_compare_options *o, const ds_compar
             if (it->kind != DS_COMPARE_FILE || it->status != st || (within_only && !it->message))
                 continue;
             fputs("<li><code>", fp);
-            esc(fp, it->path);
+            ds_html_text(fp, it->path);
             fputs("</code>: ", fp);
-            esc(fp, it->message);
+            ds_html_text(fp, it->message);
             fputs("</li>\n", fp);
         }
         fputs("</ul>\n", fp);
@@ -673,20 +644,20 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
     fputs("</p>\n<p>", fp);
     if (o->baseline) {
         fputs("Baseline <code>", fp);
-        esc(fp, o->baseline);
+        ds_html_text(fp, o->baseline);
         fputs("</code>, ", fp);
     }
     if (o->hashes) {
         fputs("hash file <code>", fp);
-        esc(fp, o->hashes);
+        ds_html_text(fp, o->hashes);
         fputs("</code>, ", fp);
     }
     fputs("new <code>", fp);
-    esc(fp, o->new_dir);
+    ds_html_text(fp, o->new_dir);
     fputs("</code>.", fp);
     if (command) {
         fputs(" Command: <code>", fp);
-        esc(fp, command);
+        ds_html_text(fp, command);
         fputs("</code>", fp);
     }
     fputs("</p>\n<table><tr><th>checked</th><th>checks</th><th>failed</th><th>ignored</th></tr>\n",
@@ -714,9 +685,9 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
             ds_compare_tol t;
             ds_compare_rules_get(o->rules, i, &name, &value, &t);
             fputs("<tr><td>", fp);
-            esc(fp, name);
+            ds_html_text(fp, name);
             fputs("</td><td><code>", fp);
-            esc(fp, value);
+            ds_html_text(fp, value);
             fputs("</code></td></tr>\n", fp);
         }
         fputs("</table>\n", fp);
@@ -742,7 +713,7 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
                 const ds_compare_item *it = &res->items[i];
                 if (it->kind != KINDS[k] || it->status != DS_COMPARE_PASS) continue;
                 fputs("<li><code>", fp);
-                esc(fp, it->path);
+                ds_html_text(fp, it->path);
                 fputs("</code>", fp);
                 if (it->kind == DS_COMPARE_IMAGE && it->width_b)
                     fprintf(fp, " %dx%d%s", it->width_b, it->height_b,
@@ -770,9 +741,9 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
             const ds_compare_item *it = &res->items[i];
             if (it->status != DS_COMPARE_SKIP) continue;
             fputs("<li><code>", fp);
-            esc(fp, it->path);
+            ds_html_text(fp, it->path);
             fputs("</code>: ", fp);
-            esc(fp, it->tol.rule);
+            ds_html_text(fp, it->tol.rule);
             fputs("</li>\n", fp);
         }
         fputs("</ul>\n", fp);

@@ -5,19 +5,8 @@
 
 #include <math.h>
 #include <string.h>
+#include "ds_html.h"
 
-static void esc(FILE *fp, const char *s) {
-    for (; *s; s++) {
-        switch (*s) {
-        case '<': fputs("&lt;", fp); break;
-        case '>': fputs("&gt;", fp); break;
-        case '&': fputs("&amp;", fp); break;
-        case '"': fputs("&quot;", fp); break;
-        case '\'': fputs("&#39;", fp); break;
-        default: fputc(*s, fp);
-        }
-    }
-}
 
 /* Writes the n first bytes of s escaped. */
 static void esc_n(FILE *fp, const char *s, size_t n) {
@@ -26,7 +15,7 @@ static void esc_n(FILE *fp, const char *s, size_t n) {
         size_t k = n < sizeof buf - 1 ? n : sizeof buf - 1;
         memcpy(buf, s, k);
         buf[k] = '\0';
-        esc(fp, buf);
+        ds_html_text(fp, buf);
         s += k;
         n -= k;
     }
@@ -192,27 +181,27 @@ int ds_player_write(FILE *fp, ds_player_page *page, const ds_player_spec *spec, 
     fputs(" data-prefix=\"", fp);
     esc_n(fp, spec->pattern, prefix);
     fputs("\" data-suffix=\"", fp);
-    esc(fp, spec->pattern + suffix_at);
+    ds_html_text(fp, spec->pattern + suffix_at);
     fprintf(fp, "\" data-pad=\"%d\" data-first=\"%d\" data-count=\"%d\" data-fps=\"%.17g\" "
                 "data-t0=\"%.17g\" data-dt=\"%.17g\" data-frame=\"1\" data-playing=\"0\" "
                 "aria-label=\"animation",
             pad, spec->first, spec->count, spec->fps, spec->t_start, spec->t_step);
     if (spec->caption) {
         fputs(": ", fp);
-        esc(fp, spec->caption);
+        ds_html_text(fp, spec->caption);
     }
     fputs("\">\n<div class=\"dsp-view\"><img src=\"", fp);
     if (spec->poster) {
-        esc(fp, spec->poster);
+        ds_html_text(fp, spec->poster);
     } else {
         char first[64];
         snprintf(first, sizeof first, "%0*d", pad, spec->first);
         esc_n(fp, spec->pattern, prefix);
-        esc(fp, first);
-        esc(fp, spec->pattern + suffix_at);
+        ds_html_text(fp, first);
+        ds_html_text(fp, spec->pattern + suffix_at);
     }
     fputs("\" alt=\"", fp);
-    esc(fp, spec->caption ? spec->caption : "animation");
+    ds_html_text(fp, spec->caption ? spec->caption : "animation");
     fputs(" (press play)\"", fp);
     if (spec->width > 0 && spec->height > 0)
         fprintf(fp, " width=\"%d\" height=\"%d\"", spec->width, spec->height);
@@ -227,7 +216,7 @@ int ds_player_write(FILE *fp, ds_player_page *page, const ds_player_spec *spec, 
                 "</select><span class=\"dsp-counter\">%d frame%s</span></div>\n<figcaption>",
             spec->count, spec->count, spec->count == 1 ? "" : "s");
     if (spec->caption) {
-        esc(fp, spec->caption);
+        ds_html_text(fp, spec->caption);
         fputc(' ', fp);
     }
     fputs("<span class=\"dsp-keys\">(space: play/pause, &larr;/&rarr;: one frame, Home/End: "

@@ -6,23 +6,13 @@
 #include <sys/stat.h>
 
 #include "ds_file.h"
+#include "ds_html.h"
 #include "ds_player.h"
 #include "report_impl.h"
 #include "ds_constants.h"
 #include "drillscope/ds_version.h"
 
 
-static void esc(FILE *fp, const char *s) {
-    for (; *s; s++) {
-        switch (*s) {
-        case '<': fputs("&lt;", fp); break;
-        case '>': fputs("&gt;", fp); break;
-        case '&': fputs("&amp;", fp); break;
-        case '"': fputs("&quot;", fp); break;
-        default: fputc(*s, fp);
-        }
-    }
-}
 
 static int exists(const char *dir, const char *name) {
     char path[4096];
@@ -74,7 +64,7 @@ static void html_head(FILE *fp, const ds_report_data *d) {
                 "Systems With an Antistall Tool: Effect on Rate of Penetration and Mechanical "
                 "Specific Energy</i>, recomputed by drillscope %s from <code>",
             DRILLSCOPE_VERSION);
-    esc(fp, d->config_name);
+    ds_html_text(fp, d->config_name);
     fprintf(fp, "</code> (configuration hash %s). Every figure links to its PNG and to a CSV "
                 "of exactly the data it plots; <a href=\"summary.json\">summary.json</a> holds "
                 "every number on this page. What drillscope implements, and where it departs "
@@ -120,7 +110,7 @@ static void html_scenarios(FILE *fp, const ds_report_data *d) {
             }
         } else {
             fprintf(fp, "<td class=\"failed\" colspan=\"9\">failed: ");
-            esc(fp, st->message[0] ? st->message : d->run[s].error);
+            ds_html_text(fp, st->message[0] ? st->message : d->run[s].error);
             fprintf(fp, "</td>");
         }
         fprintf(fp, "<td class=\"num\">%.0f&nbsp;s, window from %.0f&nbsp;s</td></tr>\n",
@@ -190,7 +180,7 @@ static void html_failures(FILE *fp, const ds_report_data *d) {
             if (st->status == DS_OK) continue;
             fprintf(fp, "<tr><td>%s</td><td class=\"num\">%.4g</td><td>", ds_report_scenario_names[s],
                     d->sweep_rop[p] * DS_FT_HR_PER_M_S);
-            esc(fp, st->message);
+            ds_html_text(fp, st->message);
             fprintf(fp, "</td></tr>\n");
         }
     fprintf(fp, "</table>\n");
@@ -217,14 +207,14 @@ static void html_comparison(FILE *fp, const ds_report_data *d) {
                 "<th>beyond scatter</th><th>reason (measured in this run)</th></tr>\n");
     for (int i = 0; i < n; i++) {
         fprintf(fp, "<tr class=\"%s\" id=\"%s\"><td>", rows[i].agrees ? "good" : "bad", rows[i].id);
-        esc(fp, rows[i].item);
+        ds_html_text(fp, rows[i].item);
         fprintf(fp, "</td><td class=\"num\">");
-        esc(fp, rows[i].paper_text);
+        ds_html_text(fp, rows[i].paper_text);
         fprintf(fp, "</td><td class=\"num\">");
-        esc(fp, rows[i].ours_text);
+        ds_html_text(fp, rows[i].ours_text);
         fprintf(fp, "</td><td class=\"num\">%s</td><td>%s</td><td>", rows[i].deviation,
                 isfinite(rows[i].ours_ci95) ? (rows[i].beyond_scatter ? "yes" : "no") : "no interval");
-        esc(fp, rows[i].reason);
+        ds_html_text(fp, rows[i].reason);
         if (!rows[i].agrees)
             fprintf(fp, "%s<code>%s</code>%s", rows[i].reason[0] ? " " : "", rows[i].id,
                     rows[i].expected ? " (expected)" : "");
@@ -236,9 +226,9 @@ static void html_comparison(FILE *fp, const ds_report_data *d) {
 /* "drillscope COMMAND CONFIG ARGS --set ..." as the reader would type it. */
 static void command(FILE *fp, const ds_report_data *d, const char *cmd, const char *args) {
     fprintf(fp, "<code>drillscope %s ", cmd);
-    esc(fp, d->config_name);
-    esc(fp, args);
-    esc(fp, d->set_args);
+    ds_html_text(fp, d->config_name);
+    ds_html_text(fp, args);
+    ds_html_text(fp, d->set_args);
     fprintf(fp, "</code>");
 }
 
@@ -254,11 +244,11 @@ static void html_figures(FILE *fp, const ds_report_data *d, const char *out_dir)
         if (!exists(out_dir, png)) continue;
         fprintf(fp, "<div class=\"fig\"><a href=\"%s\"><img src=\"%s\" alt=\"", png,
                 exists(out_dir, thumb) ? thumb : png);
-        esc(fp, fg->title);
+        ds_html_text(fp, fg->title);
         fprintf(fp, "\"></a><div class=\"caption\"><b>");
-        esc(fp, fg->title);
+        ds_html_text(fp, fg->title);
         fprintf(fp, ".</b> ");
-        esc(fp, fg->caption);
+        ds_html_text(fp, fg->caption);
         if (exists(out_dir, csv)) fprintf(fp, " <a href=\"%s\">data (CSV)</a>", csv);
         if (strcmp(fg->stem, "fig11") == 0 && exists(out_dir, "fig11_concept.csv"))
             fprintf(fp, ", <a href=\"fig11_concept.csv\">panel (a) (CSV)</a>");
@@ -300,7 +290,7 @@ static void html_stability_table(FILE *fp, const ds_report_data *d) {
                 "<i>ax/rot</i>: the mode's swing of the bit's axial velocity relative to V<sub>0</sub> "
                 "over that of its rotary speed relative to &Omega;<sub>0</sub>; well above 1, the bit "
                 "stops axially first. ");
-    esc(fp, words);
+    ds_html_text(fp, words);
     fprintf(fp, "</p>\n");
 }
 
@@ -317,17 +307,17 @@ static void html_beyond(FILE *fp, const ds_report_data *d, const char *out_dir) 
         snprintf(csv, sizeof csv, "%s.csv", fg->stem);
         if (!fg->beyond || !exists(out_dir, png)) continue;
         fprintf(fp, "<div class=\"wide\"><h3>");
-        esc(fp, fg->title);
+        ds_html_text(fp, fg->title);
         fprintf(fp, "</h3><a href=\"%s\"><img src=\"%s\" alt=\"", png, png);
-        esc(fp, fg->title);
+        ds_html_text(fp, fg->title);
         fprintf(fp, "\"></a><p class=\"caption\">");
-        esc(fp, fg->caption);
+        ds_html_text(fp, fg->caption);
         if (exists(out_dir, csv)) fprintf(fp, " <a href=\"%s\">data (CSV)</a>", csv);
         fprintf(fp, "</p><p><b>How to read it.</b> ");
-        esc(fp, ds_report_how_to_read(fg->stem));
+        ds_html_text(fp, ds_report_how_to_read(fg->stem));
         ds_report_findings(d, fg->stem, words, sizeof words);
         fprintf(fp, "</p><p><b>What it shows.</b> ");
-        esc(fp, words);
+        ds_html_text(fp, words);
         fprintf(fp, "</p><p>Made by ");
         command(fp, d, "report", " -o DIR");
         fprintf(fp, "; each map alone:");
