@@ -29,34 +29,11 @@
 
 #include "ds_json_check.h"
 #include "ds_test.h"
+#include "ds_test_files.h"
 
 static const char *bin, *src, *work;
 
 /* ---- small helpers ---------------------------------------------------------- */
-
-static char *slurp(const char *path, size_t *len) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap + 1);
-    while (buf) {
-        size_t got = fread(buf + n, 1, cap - n, fp);
-        n += got;
-        if (n < cap) break;
-        char *nb = realloc(buf, cap * 2 + 1);
-        if (!nb) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    fclose(fp);
-    if (buf) buf[n] = '\0';
-    if (len) *len = n;
-    return buf;
-}
 
 static void spit(const char *path, const char *text) {
     FILE *fp = fopen(path, "wb");
@@ -102,7 +79,7 @@ static int temporaries(const char *dir) {
 /* A complete PNG: the signature, and an IEND chunk at the very end. */
 static int png_complete(const char *path) {
     size_t n = 0;
-    char *data = slurp(path, &n);
+    char *data = ds_test_slurp(path, &n);
     static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
     int ok = data && kind(path) == 'f' && n > 20 && memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0 &&
              memcmp(data + n - 12, iend, 12) == 0;
@@ -111,14 +88,14 @@ static int png_complete(const char *path) {
 }
 
 static int json_file_valid(const char *path) {
-    char *text = slurp(path, NULL);
+    char *text = ds_test_slurp(path, NULL);
     int ok = text && json_valid(text);
     free(text);
     return ok;
 }
 
 static int lines_in(const char *path) {
-    char *text = slurp(path, NULL);
+    char *text = ds_test_slurp(path, NULL);
     int n = 0;
     for (const char *p = text; p && *p; p++) n += *p == '\n';
     free(text);
@@ -127,7 +104,7 @@ static int lines_in(const char *path) {
 
 /* The text of member `key` of summary.json up to its closing brace. */
 static void member_text(const char *path, const char *key, char *out, size_t size) {
-    char *text = slurp(path, NULL);
+    char *text = ds_test_slurp(path, NULL);
     out[0] = '\0';
     const char *p = text ? strstr(text, key) : NULL;
     const char *q = p ? strchr(p, '}') : NULL;
@@ -218,7 +195,7 @@ static int sh(const char *dir, const char *cmd, char *err, size_t size) {
     }
     if (err) {
         err[0] = '\0';
-        char *text = slurp(errfile, NULL);
+        char *text = ds_test_slurp(errfile, NULL);
         if (text) snprintf(err, size, "%s", text);
         free(text);
     }
@@ -294,7 +271,7 @@ static void check_null_kept(const char *dir, const char *err) {
 static void check_fifo(const char *dir, const char *err) {
     (void)err;
     CHECK(kind(at(dir, "fifo")) == 'p');
-    char *got = slurp(at(dir, "got.csv"), NULL);
+    char *got = ds_test_slurp(at(dir, "got.csv"), NULL);
     CHECK(got && strncmp(got, "t [s]", 5) == 0 && lines_in(at(dir, "got.csv")) > 10);
     free(got);
     CHECK(temporaries(dir) == 0);
@@ -344,7 +321,7 @@ static void check_full_link(const char *dir, const char *err) {
 
 static void check_outside_untouched(const char *dir, const char *err) {
     (void)err;
-    char *v = slurp(at(dir, "outside.json"), NULL);
+    char *v = ds_test_slurp(at(dir, "outside.json"), NULL);
     CHECK(v && strcmp(v, "keep\n") == 0); /* the link's target is never written */
     free(v);
     CHECK(kind(at(dir, "out/link.json")) == 'f' && json_file_valid(at(dir, "out/link.json")));
@@ -354,7 +331,7 @@ static void check_outside_untouched(const char *dir, const char *err) {
 
 static void check_victim(const char *dir, const char *err) {
     (void)err;
-    char *v = slurp(at(dir, "victim"), NULL);
+    char *v = ds_test_slurp(at(dir, "victim"), NULL);
     CHECK(v && strcmp(v, "precious\n") == 0);
     free(v);
     CHECK(kind(at(dir, "r/parts/timings_0_of_2.txt")) == 'f');
@@ -591,8 +568,8 @@ static void check_animate_fewer(const char *dir, const char *err) {
 
 static void check_wob_recomputed(const char *dir, const char *err) {
     CHECK(has(err, "run_bm_50.part") && has(err, "wob_mean"));
-    char *a = slurp(at(work, "shardA/parts/run_bm_50.part"), NULL);
-    char *b = slurp(at(dir, "a/parts/run_bm_50.part"), NULL);
+    char *a = ds_test_slurp(at(work, "shardA/parts/run_bm_50.part"), NULL);
+    char *b = ds_test_slurp(at(dir, "a/parts/run_bm_50.part"), NULL);
     CHECK(a && b && strcmp(a, b) == 0); /* computed again, to the byte */
     free(a);
     free(b);
@@ -600,7 +577,7 @@ static void check_wob_recomputed(const char *dir, const char *err) {
 
 static void check_frames_count(const char *dir, const char *err) {
     CHECK(has(err, "frames_bm_50_000.part"));
-    char *part = slurp(at(dir, "a/parts/frames_bm_50_000.part"), NULL);
+    char *part = ds_test_slurp(at(dir, "a/parts/frames_bm_50_000.part"), NULL);
     CHECK(part && has(part, "\nframes 2\n"));
     free(part);
 }
@@ -620,7 +597,7 @@ static void check_json_valid(const char *dir, const char *err) {
 static void check_json_replacement(const char *dir, const char *err) {
     (void)err;
     CHECK(json_file_valid(at(dir, "m/summary.json")));
-    char *text = slurp(at(dir, "m/summary.json"), NULL);
+    char *text = ds_test_slurp(at(dir, "m/summary.json"), NULL);
     CHECK(has(text, "\\ufffd\\ufffd edited"));
     free(text);
 }
@@ -660,7 +637,7 @@ static int run_both_orders(const char *dir, char *err, size_t size) {
 
 static void check_orders_agree(const char *dir, const char *err) {
     (void)err;
-    char *x = slurp(at(dir, "ab/index.html"), NULL), *y = slurp(at(dir, "ba/index.html"), NULL);
+    char *x = ds_test_slurp(at(dir, "ab/index.html"), NULL), *y = ds_test_slurp(at(dir, "ba/index.html"), NULL);
     CHECK(x && y && !has(x, "<h2>Animations</h2>") && !has(y, "<h2>Animations</h2>"));
     free(x);
     free(y);
@@ -686,7 +663,7 @@ static void synthesize_sweep(const char *dir) {
              "--set report.sweep_points=10000 --set report.transient_check_points=0 "
              "--shard $k/40004 || exit 1; done");
     CHECK(sh(dir, cmd, NULL, 0) == 0);
-    char *run = slurp(at(dir, "r/parts/run_bm_50.part"), NULL);
+    char *run = ds_test_slurp(at(dir, "r/parts/run_bm_50.part"), NULL);
     const char *h = run ? strstr(run, "config ") : NULL;
     char hash[17] = "";
     if (h) snprintf(hash, sizeof hash, "%.16s", h + 7);

@@ -19,36 +19,13 @@
 
 #include "ds_png.h"
 #include "ds_test.h"
+#include "ds_test_files.h"
 
 static const char *bin, *cfg, *work;
 
-static char *slurp(const char *path, size_t *len) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, fp) != (size_t)n) {
-        free(buf);
-        buf = NULL;
-    }
-    fclose(fp);
-    if (buf) buf[n] = '\0';
-    if (len) *len = (size_t)n;
-    return buf;
-}
-
-static int run(const char *cmd) {
-    int rc = system(cmd);
-    if (rc != 0 && !strstr(cmd, "--strict") && !strstr(cmd, "bogus"))
-        fprintf(stderr, "command failed (%d): %s\n", rc, cmd);
-    return rc;
-}
-
 /* The file's text up to its timings (the one thing a rerun changes). */
 static char *without_timings(const char *path, size_t *len) {
-    char *s = slurp(path, len);
+    char *s = ds_test_slurp(path, len);
     char *t = s ? strstr(s, ",\n  \"timings_s\"") : NULL;
     if (t) {
         *t = '\0';
@@ -90,8 +67,8 @@ static int simulate(const char *scenario, const char *sets, const char *key, cha
     snprintf(json, sizeof json, "%s/sim.json", work);
     snprintf(cmd, sizeof cmd, "'%s' simulate '%s' --scenario %s %s --json '%s' --quiet", bin, cfg,
              scenario, sets, json);
-    if (run(cmd) != 0) return -1;
-    char *text = slurp(json, NULL);
+    if (ds_test_run(cmd) != 0) return -1;
+    char *text = ds_test_slurp(json, NULL);
     const char *pos = text;
     int rc = text && json_member(&pos, key, value, size) ? 0 : -1;
     free(text);
@@ -131,9 +108,9 @@ static void cells_are_simulate_runs(void) {
     char cmd[8192], path[4096];
     snprintf(cmd, sizeof cmd, "'%s' map '%s' --map speed -o '%s/t1' --threads 1 --quiet", bin, cfg,
              work);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     snprintf(path, sizeof path, "%s/t1/speed.json", work);
-    char *json = slurp(path, NULL);
+    char *json = ds_test_slurp(path, NULL);
     CHECK(json != NULL);
     if (!json) return;
     int cells = 0, matched = 0, gains = 0;
@@ -167,7 +144,7 @@ static void cells_are_simulate_runs(void) {
     /* the thread count changes nothing */
     snprintf(cmd, sizeof cmd, "'%s' map '%s' --map speed -o '%s/t2' --threads 2 --quiet", bin, cfg,
              work);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     static const char *const ext[] = {"csv", "json", "png"};
     for (int k = 0; k < 3; k++) {
         char a[4096], b[4096];
@@ -204,9 +181,9 @@ static double read_off(const double *v, const double *wob, int n, double target)
 static void benchmark_shared(void) {
     char cmd[8192], path[4096], buf[64];
     snprintf(cmd, sizeof cmd, "'%s' map '%s' --map design -o '%s/d' --quiet", bin, cfg, work);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     snprintf(path, sizeof path, "%s/d/design.json", work);
-    char *json = slurp(path, NULL);
+    char *json = ds_test_slurp(path, NULL);
     CHECK(json != NULL);
     if (!json) return;
     const char *pos = json;
@@ -253,19 +230,19 @@ static void failed_cells(void) {
     char cmd[8192], path[4096];
     snprintf(cmd, sizeof cmd, "'%s' map '%s' --map kick -o '%s/k' --quiet 2>'%s/k.err'", bin, cfg,
              work, work);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     snprintf(path, sizeof path, "%s/k.err", work);
-    char *err = slurp(path, NULL);
+    char *err = ds_test_slurp(path, NULL);
     CHECK(err && strstr(err, "drillscope: warning: map kick, drive.rop = 10 ft/hr, "
                              "initial.bit_velocity = 35 mm/s (benchmark): bit bounce"));
     free(err);
     snprintf(path, sizeof path, "%s/k/kick.csv", work);
-    char *csv = slurp(path, NULL);
+    char *csv = ds_test_slurp(path, NULL);
     CHECK(csv && strstr(csv, "\n10,35,benchmark,,,failed,\"bit bounce"));
     CHECK(csv && strstr(csv, "\n30,35,benchmark,8")); /* its neighbour ran */
     free(csv);
     snprintf(path, sizeof path, "%s/k/kick.json", work);
-    char *json = slurp(path, NULL);
+    char *json = ds_test_slurp(path, NULL);
     const char *pos = json;
     char buf[64];
     CHECK(json && json_member(&pos, "failed", buf, sizeof buf) && strcmp(buf, "1") == 0);
@@ -277,8 +254,8 @@ static void failed_cells(void) {
     CHECK(ds_png_check_file(path, &size, &ours) == 1 && ours);
     snprintf(cmd, sizeof cmd, "'%s' map '%s' --map kick -o '%s/k' --quiet --strict 2>/dev/null",
              bin, cfg, work);
-    const int rc = run(cmd);
-    CHECK(rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 1);
+    const int rc = ds_test_run(cmd);
+    CHECK(rc == 1);
 }
 
 /* ---- bad axes ---------------------------------------------------------------------- */
@@ -299,10 +276,10 @@ static void bad_axes(void) {
     for (size_t k = 0; k < sizeof BAD / sizeof BAD[0]; k++) {
         snprintf(cmd, sizeof cmd, "'%s' map '%s' %s -o '%s/bogus%zu' --quiet 2>'%s/bad.err'", bin,
                  cfg, BAD[k].args, work, k, work);
-        const int rc = run(cmd);
-        CHECK(rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+        const int rc = ds_test_run(cmd);
+        CHECK(rc == 2);
         snprintf(path, sizeof path, "%s/bad.err", work);
-        char *err = slurp(path, NULL);
+        char *err = ds_test_slurp(path, NULL);
         CHECK(err && strstr(err, BAD[k].message));
         if (err && !strstr(err, BAD[k].message))
             fprintf(stderr, "expected '%s' in: %s", BAD[k].message, err);
@@ -323,7 +300,7 @@ int main(int argc, char **argv) {
     work = argv[3];
     char cmd[8192];
     snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     DS_RUN(cells_are_simulate_runs);
     DS_RUN(benchmark_shared);
     DS_RUN(failed_cells);

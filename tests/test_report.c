@@ -15,29 +15,7 @@
 #include "ds_png.h"
 #include "ds_json_check.h"
 #include "ds_test.h"
-
-static char *slurp(const char *path, size_t *len) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, fp) != (size_t)n) {
-        free(buf);
-        buf = NULL;
-    }
-    fclose(fp);
-    if (buf) buf[n] = '\0';
-    if (len) *len = (size_t)n;
-    return buf;
-}
-
-static int run(const char *cmd) {
-    int rc = system(cmd);
-    if (rc != 0) fprintf(stderr, "command failed (%d): %s\n", rc, cmd);
-    return rc;
-}
+#include "ds_test_files.h"
 
 /* ---- CSV: every row has the header's number of fields, numbers parse ---- */
 
@@ -69,7 +47,7 @@ static int csv_fields(const char *line, const char *end, int *numeric_ok) {
 }
 
 static int csv_valid(const char *path, int *rows_out) {
-    char *text = slurp(path, NULL);
+    char *text = ds_test_slurp(path, NULL);
     if (!text) return 0;
     int columns = -1, rows = 0, ok = 1;
     for (char *line = text; *line;) {
@@ -121,7 +99,7 @@ static int png_ok(const char *path, int want_w, int want_h) {
 static int html_links_ok(const char *dir) {
     char path[8192];
     snprintf(path, sizeof path, "%s/index.html", dir);
-    char *html = slurp(path, NULL);
+    char *html = ds_test_slurp(path, NULL);
     if (!html) return 0;
     int ok = strstr(html, "http://") == NULL && strstr(html, "https://") == NULL;
     for (const char *p = strstr(html, "<script"); p; p = strstr(p + 1, "<script"))
@@ -156,7 +134,7 @@ static int html_links_ok(const char *dir) {
 static char *summary_without_timings(const char *dir) {
     char path[4096];
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    char *s = slurp(path, NULL);
+    char *s = ds_test_slurp(path, NULL);
     if (!s) return NULL;
     char *t = strstr(s, ",\n  \"timings_s\"");
     if (t) {
@@ -164,16 +142,6 @@ static char *summary_without_timings(const char *dir) {
         memmove(t, end ? end : t + strlen(t), strlen(end ? end : t + strlen(t)) + 1);
     }
     return s;
-}
-
-static int same_file(const char *a, const char *b) {
-    size_t la, lb;
-    char *x = slurp(a, &la), *y = slurp(b, &lb);
-    int same = x && y && la == lb && memcmp(x, y, la) == 0;
-    if (!same) fprintf(stderr, "differ: %s %s\n", a, b);
-    free(x);
-    free(y);
-    return same;
 }
 
 static const struct {
@@ -197,11 +165,11 @@ int main(int argc, char **argv) {
     snprintf(s1, sizeof s1, "%s/shard1", work);
     snprintf(merged, sizeof merged, "%s/merged", work);
     snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
 
     /* 1. one process */
     snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --quiet", bin, cfg, single);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     for (int i = 0; i < N_FIGURES; i++) {
         snprintf(path, sizeof path, "%s/%s.png", single, FIGURES[i].stem);
         CHECK(png_ok(path, FIGURES[i].w, FIGURES[i].h));
@@ -213,7 +181,7 @@ int main(int argc, char **argv) {
         CHECK(rows >= 3);
     }
     snprintf(path, sizeof path, "%s/summary.json", single);
-    char *summary = slurp(path, NULL);
+    char *summary = ds_test_slurp(path, NULL);
     CHECK(summary && json_valid(summary));
     /* the keys the report promises */
     const char *keys[] = {"\"efficiency\"", "\"wob_mean_kN\"", "\"wf_mean_kN\"",
@@ -238,10 +206,10 @@ int main(int argc, char **argv) {
         snprintf(sim_json, sizeof sim_json, "%s/%s.json", work, names[s]);
         snprintf(cmd, sizeof cmd, "'%s' simulate '%s' --scenario %s --json '%s' --quiet", bin, cfg,
                  names[s], sim_json);
-        CHECK(run(cmd) == 0);
-        char *direct = slurp(sim_json, NULL);
+        CHECK(ds_test_run(cmd) == 0);
+        char *direct = ds_test_slurp(sim_json, NULL);
         snprintf(path, sizeof path, "%s/summary.json", single);
-        char *report = slurp(path, NULL);
+        char *report = ds_test_slurp(path, NULL);
         int lines = 0, found = 0;
         for (char *line = direct ? strtok(direct, "\n") : NULL; line && report;
              line = strtok(NULL, "\n")) {
@@ -263,17 +231,17 @@ int main(int argc, char **argv) {
     /* 2. two shards, separate processes, different thread counts, merged */
     snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --shard 0/2 --threads 1 --quiet", bin, cfg,
              s0);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     snprintf(cmd, sizeof cmd,
              "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 '%s' report '%s' -o '%s' --threads 2 "
              "--quiet",
              bin, cfg, s1);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     /* one shard alone cannot be merged: the message names what is missing */
     snprintf(cmd, sizeof cmd, "'%s' merge '%s' -o '%s/partial' --quiet 2>/dev/null", bin, s0, work);
-    CHECK(run(cmd) != 0);
+    CHECK(ds_test_run(cmd) != 0);
     snprintf(cmd, sizeof cmd, "'%s' merge '%s' '%s' -o '%s' --quiet", bin, s0, s1, merged);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     char *a = summary_without_timings(single), *b = summary_without_timings(merged);
     CHECK(a && b && strcmp(a, b) == 0);
     free(a);
@@ -282,7 +250,7 @@ int main(int argc, char **argv) {
         char pa[8192], pb[8192];
         snprintf(pa, sizeof pa, "%s/%s.csv", single, FIGURES[i].stem);
         snprintf(pb, sizeof pb, "%s/%s.csv", merged, FIGURES[i].stem);
-        CHECK(same_file(pa, pb));
+        CHECK(ds_test_same_file(pa, pb));
     }
 
     /* the frame sequences: 6 frames per scenario in chunks of 4, so each
@@ -294,7 +262,7 @@ int main(int argc, char **argv) {
             snprintf(pa, sizeof pa, "%s/frames/%s/frame_%05d.png", single, scen[s], k);
             CHECK(png_ok(pa, 640, 360));
             snprintf(pb, sizeof pb, "%s/frames/%s/frame_%05d.png", merged, scen[s], k);
-            CHECK(same_file(pa, pb));
+            CHECK(ds_test_same_file(pa, pb));
         }
         snprintf(pa, sizeof pa, "%s/frames/%s/frame_%05d.png", single, scen[s], 7);
         CHECK(png_ok(pa, 0, 0) == 0); /* exactly 6: no seventh frame */
@@ -302,12 +270,12 @@ int main(int argc, char **argv) {
         snprintf(pb, sizeof pb, "%s/frames/%s/frames.csv", merged, scen[s]);
         int rows = 0;
         CHECK(csv_valid(pa, &rows) && rows == 6);
-        CHECK(same_file(pa, pb));
+        CHECK(ds_test_same_file(pa, pb));
     }
 
     /* 3. running again reuses every finished part and gives the same files */
     snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --quiet", bin, cfg, single);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     a = summary_without_timings(single);
     b = summary_without_timings(merged);
     CHECK(a && b && strcmp(a, b) == 0);

@@ -10,34 +10,9 @@
 #include <sys/wait.h>
 
 #include "ds_test.h"
-
-static char *slurp(const char *path) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    char *buf = NULL;
-    size_t len = 0, cap = 0, n;
-    char chunk[65536];
-    while ((n = fread(chunk, 1, sizeof chunk, fp)) > 0) {
-        if (len + n + 1 > cap) {
-            cap = 2 * (len + n + 1);
-            char *b = realloc(buf, cap);
-            if (!b) break;
-            buf = b;
-        }
-        memcpy(buf + len, chunk, n);
-        len += n;
-    }
-    fclose(fp);
-    if (buf) buf[len] = '\0';
-    return buf;
-}
+#include "ds_test_files.h"
 
 /* Exit status of a shell command (-1 if it did not exit normally). */
-static int run(const char *cmd) {
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 static int count(const char *text, const char *what) {
     int n = 0;
     for (const char *p = text; p && (p = strstr(p, what)) != NULL; p += strlen(what)) n++;
@@ -52,7 +27,7 @@ int main(int argc, char **argv) {
     const char *bin = argv[1], *src = argv[2], *work = argv[3];
     char cmd[16384], dir[4096], path[8192], log[4096];
     snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     snprintf(log, sizeof log, "%s/stderr.txt", work);
 
     DS_CASE("a sweep with bounced points: shown everywhere, exit 0 without --strict");
@@ -61,13 +36,13 @@ int main(int argc, char **argv) {
              "'%s' report '%s/tests/configs/report_bounce.ini' -o '%s' --no-animations --quiet "
              "2> '%s'",
              bin, src, dir, log);
-    CHECK(run(cmd) == 0);
-    char *err = slurp(log);
+    CHECK(ds_test_run(cmd) == 0);
+    char *err = ds_test_slurp(log, NULL);
     CHECK(err && count(err, "drillscope: warning: sweep bm_50, V_0 = ") == 2);
     CHECK(err && count(err, "failed: bit bounce") == 2);
     free(err);
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    char *summary = slurp(path);
+    char *summary = ds_test_slurp(path, NULL);
     CHECK(summary != NULL);
     const char *failed = summary ? strstr(summary, "\"failed_points\": [") : NULL;
     CHECK(failed != NULL);
@@ -83,13 +58,13 @@ int main(int argc, char **argv) {
     }
     free(summary);
     snprintf(path, sizeof path, "%s/fig07.csv", dir);
-    char *csv = slurp(path);
+    char *csv = ds_test_slurp(path, NULL);
     CHECK(csv && count(csv, "bm_50: bit bounce at t = ") == 2);
     /* the failed points carry no averages: empty cells, not numbers */
     CHECK(csv && strstr(csv, "\n10,,,") != NULL && strstr(csv, "\n20,,,") != NULL);
     free(csv);
     snprintf(path, sizeof path, "%s/index.html", dir);
-    char *html = slurp(path);
+    char *html = ds_test_slurp(path, NULL);
     CHECK(html && strstr(html, "<h2>Failed runs</h2>") != NULL);
     CHECK(html && strstr(html, "bm_50: 1 of 3 ran (bit bounce at V_0 = 10 ft/hr, bit bounce "
                                "at V_0 = 20 ft/hr)") != NULL);
@@ -98,8 +73,8 @@ int main(int argc, char **argv) {
     DS_CASE("--strict fails on failed sweep points, whatever deviations are expected");
     snprintf(cmd, sizeof cmd, "'%s' merge '%s' -o '%s' --strict --quiet 2> '%s'", bin, dir, dir,
              log);
-    CHECK(run(cmd) == 1);
-    err = slurp(log);
+    CHECK(ds_test_run(cmd) == 1);
+    err = ds_test_slurp(log, NULL);
     CHECK(err && strstr(err, "--strict: 2 sweep point(s) failed") != NULL);
     free(err);
 
@@ -108,9 +83,9 @@ int main(int argc, char **argv) {
     snprintf(cmd, sizeof cmd,
              "'%s' report '%s/tests/configs/report_small.ini' -o '%s' --no-animations --quiet",
              bin, src, dir);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    summary = slurp(path);
+    summary = ds_test_slurp(path, NULL);
     /* the ids of the comparisons that disagree, from summary.json */
     char expected[2048] = "";
     size_t at = 0;
@@ -133,20 +108,20 @@ int main(int argc, char **argv) {
              "'%s' report '%s/tests/configs/report_small.ini' -o '%s/strict' --no-animations "
              "--quiet --strict 2>/dev/null",
              bin, src, work);
-    CHECK(run(cmd) == 1); /* unexpected deviations */
+    CHECK(ds_test_run(cmd) == 1); /* unexpected deviations */
     snprintf(cmd, sizeof cmd,
              "'%s' report '%s/tests/configs/report_small.ini' -o '%s/expected' --no-animations "
              "--quiet --strict --set 'report.expected_deviations=\"%s\"'",
              bin, src, work, expected);
-    CHECK(run(cmd) == 0);
+    CHECK(ds_test_run(cmd) == 0);
 
     DS_CASE("--strict fails on an expected deviation that agrees");
     snprintf(cmd, sizeof cmd,
              "'%s' report '%s/tests/configs/report_small.ini' -o '%s/xpass' --no-animations "
              "--quiet --strict --set 'report.expected_deviations=\"%s,wf_max\"' 2> '%s'",
              bin, src, work, expected, log);
-    CHECK(run(cmd) == 1);
-    err = slurp(log);
+    CHECK(ds_test_run(cmd) == 1);
+    err = ds_test_slurp(log, NULL);
     CHECK(err && strstr(err, "1 of 15 comparisons with the paper deviate unexpectedly") != NULL);
     free(err);
     return ds_test_finish();
