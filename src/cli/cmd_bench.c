@@ -13,10 +13,11 @@ static void help(void) {
            "Prints nanoseconds per integrator step for both models, in their stick/slip\n"
            "limit cycles and on their nominal solutions (where no switch occurs), the wall\n"
            "time of every scenario in CONFIG (default: configs/paper.ini here, else the\n"
-           "installed paper.ini), how far the\n"
-           "averages of ast_50 move when the step is halved, and the rendering figures (PNG\n"
-           "encode, canvas figure, heatmaps with contours).  Timings are the best of several\n"
-           "runs on one core.\n");
+           "installed paper.ini), how far the averages of ast_50 move when the step is\n"
+           "halved, map runs per second (a 10 x 10 grid of both models around ast_50, on one\n"
+           "thread and on all cores, with the projected time of a 10^4-run map), and the\n"
+           "rendering figures (PNG encode, canvas figure, heatmaps with contours).  Timings\n"
+           "are the best of several runs.\n");
 }
 
 int ds_cmd_bench(int argc, char **argv) {
@@ -45,6 +46,7 @@ int ds_cmd_bench(int argc, char **argv) {
         return DS_EXIT_USAGE;
     }
     int rc = ds_bench_simulation(cfg, config_path, stdout, &err);
+    if (rc == DS_OK) rc = ds_bench_map(cfg, "ast_50", stdout, &err);
     /* linear stability: a map around the tool's 50 rev/min scenario */
     ds_scenario ast;
     if (rc == DS_OK) rc = ds_config_resolve(cfg, "ast_50", NULL, 0, &ast, &err);
