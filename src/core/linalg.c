@@ -38,13 +38,23 @@ int ds_la_solve(int n, double *A, int k, double *B) {
     return 0;
 }
 
+/* Row i of C is the sum over l of A(i, l) times row l of B, added in the
+ * order of l: every entry gets the sum of the inner-product form, 0 + a_i0
+ * b_0j + a_i1 b_1j + ..., to the bit, but the inner loop runs along rows
+ * (it vectorises).  A zero A(i, l) is skipped: with finite B its products
+ * are zeros, and adding a zero to a sum that started at +0 leaves it as it
+ * is (the augmented matrices of the propagators are mostly zeros). */
 void ds_la_matmul(int n, const double *A, const double *B, double *C) {
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) {
-            double s = 0.0;
-            for (int l = 0; l < n; l++) s += A[i * n + l] * B[l * n + j];
-            C[i * n + j] = s;
+    for (int i = 0; i < n; i++) {
+        double *c = C + i * n;
+        for (int j = 0; j < n; j++) c[j] = 0.0;
+        for (int l = 0; l < n; l++) {
+            const double a = A[i * n + l];
+            if (a == 0.0) continue;
+            const double *b = B + l * n;
+            for (int j = 0; j < n; j++) c[j] += a * b[j];
         }
+    }
 }
 
 void ds_la_expm(int n, const double *A, double *E) {

@@ -133,7 +133,8 @@ struct ds_sim {
     ds_propagator prop[DS_REGIME_COUNT]; /* at the regular step */
     event_form events[DS_REGIME_COUNT][MAX_EVENTS]; /* REGIME_EVENTS as forms */
     ds_history hist;
-    int (*step)(ds_sim *, const ds_propagator *, ds_error *); /* take_step_k's instance */
+    /* the instance of the step loop (DEFINE_STEP) */
+    int (*step)(ds_sim *, const ds_propagator *, double, double, unsigned *, ds_error *);
 
     double h;           /* regular step */
     double blade;       /* 2 pi / n, the angle between blades */
@@ -854,26 +855,71 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     return switch_regime(s, first, err);
 }
 
-/* One instance of the step per model and regime, compiled twice: for any
- * x86-64 and with AVX2 limited to 128-bit vectors (three-operand forms,
- * fewer instructions; 256-bit vectors were slower, as the CPU lowers its
- * clock for them).  Both
- * round identically: the same operations in the same order, no
- * contraction into fused multiply-adds (AVX2 does not imply FMA, and sim.c
- * is built with -ffp-contract=off); test_step_isa compares them bit for
- * bit. */
-#define DEFINE_STEP(NAME, K, ATTR)                                                         \
-    static ATTR int NAME(ds_sim *s, const ds_propagator *P, ds_error *err) {               \
-        switch (s->regime) {                                                               \
-        case DS_REGIME_DRILLING: return take_step_k(s, P, err, K, DS_REGIME_DRILLING);     \
-        case DS_REGIME_AXIAL_STICK: return take_step_k(s, P, err, K, DS_REGIME_AXIAL_STICK); \
-        case DS_REGIME_LIFT_OFF: return take_step_k(s, P, err, K, DS_REGIME_LIFT_OFF);     \
-        case DS_REGIME_TORSIONAL_STICK:                                                    \
-            return take_step_k(s, P, err, K, DS_REGIME_TORSIONAL_STICK);                   \
-        }                                                                                  \
-        return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");                  \
+/* Steps until the run must leave regime r's loop: the regime changed, a
+ * step ended the run, the next regular step would pass `target` (the
+ * caller cuts the last one), or every 1024 steps for a look at the cancel
+ * flag.  Inline per model and regime: consecutive steps of one regime (two
+ * dozen on average in a stick/slip cycle, all of them on the nominal
+ * solution) then pay neither a call nor the dispatch on the regime. */
+static inline __attribute__((always_inline)) int
+run_regime_k(ds_sim *s, double target, double eps, unsigned *polls, ds_error *err,
+             const ds_model_kind k, const ds_regime r) {
+    const ds_propagator *P = &s->prop[r];
+    const double full = s->h * (1.0 + 1e-9);
+    while (s->regime == r && s->tau < target - eps && !(target - s->tau < full)) {
+        const int rc = take_step_k(s, P, err, k, r);
+        if (rc != DS_OK) return rc;
+        if ((++*polls & 1023u) == 0) return DS_OK;
     }
+    return DS_OK;
+}
 
+/* One instance of the step loop per model and regime, compiled twice: for
+ * any x86-64 and with AVX2 limited to 128-bit vectors (three-operand
+ * forms, fewer instructions; 256-bit vectors were slower).  Both round
+ * identically: the same operations in the same order, no contraction into
+ * fused multiply-adds (AVX2 does not imply FMA, and sim.c is built with
+ * -ffp-contract=off); test_step_isa compares them bit for bit.  With last
+ * != NULL the instance takes the one step with that propagator (the last
+ * of a piece, cut to land on its end); else it runs regular steps until
+ * run_regime_k returns for anything but a change of regime. */
+#define DEFINE_STEP(NAME, K, ATTR)                                                         \
+    static ATTR int NAME(ds_sim *s, const ds_propagator *last, double target, double eps,  \
+                         unsigned *polls, ds_error *err) {                                 \
+        if (last) {                                                                        \
+            switch (s->regime) {                                                           \
+            case DS_REGIME_DRILLING: return take_step_k(s, last, err, K, DS_REGIME_DRILLING); \
+            case DS_REGIME_AXIAL_STICK:                                                    \
+                return take_step_k(s, last, err, K, DS_REGIME_AXIAL_STICK);                \
+            case DS_REGIME_LIFT_OFF: return take_step_k(s, last, err, K, DS_REGIME_LIFT_OFF); \
+            case DS_REGIME_TORSIONAL_STICK:                                                \
+                return take_step_k(s, last, err, K, DS_REGIME_TORSIONAL_STICK);            \
+            }                                                                              \
+            return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");              \
+        }                                                                                  \
+        for (;;) {                                                                         \
+            const ds_regime before = s->regime;                                            \
+            const unsigned polled = *polls;                                                \
+            int rc = DS_OK;                                                                \
+            switch (before) {                                                              \
+            case DS_REGIME_DRILLING:                                                       \
+                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_DRILLING);      \
+                break;                                                                     \
+            case DS_REGIME_AXIAL_STICK:                                                    \
+                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_AXIAL_STICK);   \
+                break;                                                                     \
+            case DS_REGIME_LIFT_OFF:                                                       \
+                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_LIFT_OFF);      \
+                break;                                                                     \
+            case DS_REGIME_TORSIONAL_STICK:                                                \
+                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_TORSIONAL_STICK); \
+                break;                                                                     \
+            default: return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");     \
+            }                                                                              \
+            /* anything but a change of regime after a step goes back */                  \
+            if (rc != DS_OK || s->regime == before || *polls == polled) return rc;         \
+        }                                                                                  \
+    }
 DEFINE_STEP(step_tool, DS_MODEL_TOOL, )
 DEFINE_STEP(step_benchmark, DS_MODEL_BENCHMARK, )
 #if DS_HAVE_AVX2_STEP
@@ -1001,20 +1047,24 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
     unsigned polls = 0;
     while (s->tau < target - eps) {
         const double remaining = target - s->tau;
-        const ds_propagator *P = &s->prop[s->regime];
-        ds_propagator last;
+        const unsigned polled = polls;
+        int rc;
         if (remaining < s->h * (1.0 + 1e-9)) {
             /* the last step is cut to end exactly on the target, so a caller
              * advancing frame by frame sees the state at the frame's time */
+            ds_propagator last;
             ds_propagator_compute(&s->model, s->regime, remaining, &last);
-            P = &last;
+            rc = s->step(s, &last, target, eps, &polls, err);
+            polls++;
+        } else {
+            rc = s->step(s, NULL, target, eps, &polls, err);
         }
-        int rc = s->step(s, P, err);
         if (rc != DS_OK) {
             if (rc < 0) s->done = 1;
             return rc;
         }
-        if ((++polls & 1023u) == 0 && s->opt.cancel && *s->opt.cancel) {
+        /* every 1024 steps (the loop returns when a count is a multiple) */
+        if ((polls & 1023u) == 0 && polls != polled && s->opt.cancel && *s->opt.cancel) {
             s->stats.status = DS_STOP_INTERRUPTED;
             snprintf(s->stats.message, sizeof s->stats.message, "interrupted at t = %.6f s",
                      s->tau * s->model.g.t_star);
