@@ -21,6 +21,8 @@ typedef struct ds_batch_result {
     int rc;              /* ds_sim_run's code: DS_OK, DS_STOP_* (> 0) or an error (< 0) */
     ds_sim_stats stats;
     char error[DS_ERROR_MESSAGE_MAX]; /* the message when rc < 0 */
+    int warm;            /* ds_batch_run_chains: 1 when the run started where the one
+                            before it ended (with the shortened transient) */
 } ds_batch_result;
 
 /* Called from worker threads, one call at a time, after job `index`
@@ -33,6 +35,21 @@ typedef void (*ds_batch_progress_fn)(int index, int done, int total, void *user)
 int ds_batch_run(const ds_batch_job *jobs, int n, int threads, ds_batch_result *results,
                  const volatile int *cancel, ds_batch_progress_fn progress, void *user,
                  ds_error *err);
+
+/* ds_batch_run for chains of runs (a map's warm start).  Job i with
+ * after[i] = k >= 0 runs after job k, on the same thread, and starts where
+ * k ended (ds_sim_perturbation) instead of at its own initial state, with
+ * its transient cut to `transient` seconds: its averaging window keeps its
+ * length (duration - average_from) and starts at `transient` (when that is
+ * earlier than its own average_from).  Each job follows at most one other,
+ * and an earlier one (after[i] < i); after[i] = -1 starts a chain.  A job
+ * whose predecessor failed or was not run, or whose warm start fails (the
+ * state lies outside its own model's domain, or the run stops), runs as
+ * given: results[i].warm says which.  Chains run in parallel; the results do
+ * not depend on the thread count.  Returns as ds_batch_run. */
+int ds_batch_run_chains(const ds_batch_job *jobs, const int *after, int n, double transient,
+                        int threads, ds_batch_result *results, const volatile int *cancel,
+                        ds_batch_progress_fn progress, void *user, ds_error *err);
 
 /* Number of online cores (at least 1). */
 int ds_batch_default_threads(void);

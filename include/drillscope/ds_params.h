@@ -92,6 +92,17 @@ typedef struct ds_run_settings {
     double sample_rate;    /* output samples per second [Hz] */
     int bit_rock;          /* 0: no bit/rock interaction (free linear string) */
     ds_initial_state initial;
+    /* Early stop, an approximation (off while early_stop_tolerance is 0;
+     * a map's early_stop option sets it): the run ends at the first check,
+     * every 1/16 of the averaging window, after early_stop_min_window
+     * seconds of the window at which every average of early_stop_averages
+     * (bits 1u << DS_AVG_*, ds_sim.h) has a 95 % half-width of at most
+     * early_stop_tolerance times its magnitude (the stick fractions: times
+     * 1, the whole window) and agrees between the two halves of the window
+     * so far. */
+    double early_stop_tolerance;
+    double early_stop_min_window; /* [s] */
+    unsigned early_stop_averages;
 } ds_run_settings;
 
 /* Dimensionless groups (Table 1) and scales, derived by ds_groups_compute. */

@@ -119,6 +119,8 @@ typedef struct ds_sim_stats {
     unsigned unsettled;      /* bit k: average k differs between the window's two
                                 halves by more than their intervals allow */
     int settled;             /* no average is unsettled */
+    int stopped_early;       /* 1: the run's early stop ended it at t_end, before its
+                                duration (ds_run_settings.early_stop_tolerance) */
 } ds_sim_stats;
 
 /* Average k of st, in its SI unit (the field ds_average names). */
@@ -146,6 +148,12 @@ int ds_sim_run(ds_sim *sim, ds_error *err);
 double ds_sim_time(const ds_sim *sim);
 /* The state at the current time (the end of the last step). */
 void ds_sim_current(const ds_sim *sim, ds_sample *out);
+/* The current state as a perturbation of the nominal solution, what
+ * ds_run_settings.initial takes: another run, of the same model with other
+ * parameters, can start where this one is (a map's warm start).  The
+ * history before that start is then the nominal motion, as for any
+ * initial perturbation. */
+void ds_sim_perturbation(const ds_sim *sim, ds_initial_state *out);
 /* Statistics so far (averages over the part of the window already run). */
 void ds_sim_get_stats(const ds_sim *sim, ds_sim_stats *out);
 const ds_groups *ds_sim_groups(const ds_sim *sim);

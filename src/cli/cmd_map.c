@@ -27,7 +27,19 @@ static void help(void) {
            "  efficiency_gain, efficiency_gain_time_averaged_doc, wob_reduction_kN, rop_gain\n\n"
            "options: --size WxH, --rop-sweep LO..HI:N (the V_0 sweep of read-offs),\n"
            "  --threads T, --set section.key=value, --strict (exit 1 when a cell failed),\n"
-           "  --quiet.\n");
+           "  --quiet.\n\n"
+           "approximations (off by default; they change the numbers, and the PNG, CSV and\n"
+           "JSON name them; the [map NAME] keys of the same names set them too):\n"
+           "  --early-stop               a run ends once each average its metrics read has a\n"
+           "                             95 %% half-width within the tolerance of it (stick\n"
+           "                             shares: of the window), checked every 1/16 of the\n"
+           "                             window after the minimum window\n"
+           "  --early-stop-tolerance F   that tolerance, a fraction (default 0.01)\n"
+           "  --early-stop-min-window T  averaging before the first check (default 40 s)\n"
+           "  --warm-start               a cell starts from the final state of the cell before\n"
+           "                             it along x (V_0 sweeps: the point before), rows in\n"
+           "                             parallel, and averages after the transient below\n"
+           "  --warm-start-transient T   that transient (default 50 s)\n");
 }
 
 /* One warning per failed cell and model (the first few; the CSV has all),
@@ -65,6 +77,11 @@ int ds_cmd_map(int argc, char **argv) {
     const char *x = NULL, *y = NULL, *models = NULL, *target = NULL, *size = NULL, *sweep = NULL;
     const char *metrics[DS_MAP_MAX_METRICS];
     int n_metrics = 0, threads = 0, strict = 0;
+    /* approximation options, applied over the spec's own keys */
+    struct {
+        const char *key, *value;
+    } approx[16];
+    int n_approx = 0;
     ds_error err;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -84,6 +101,28 @@ int ds_cmd_map(int argc, char **argv) {
         else if (strcmp(a, "--rop-sweep") == 0) slot = &sweep;
         if (slot) {
             if (!(*slot = ds_cli_value(argc, argv, &i, "map"))) return DS_EXIT_USAGE;
+            continue;
+        }
+        static const struct {
+            const char *flag, *key;
+            int takes_value;
+        } APPROX[] = {{"--early-stop", "early_stop", 0},
+                      {"--early-stop-tolerance", "early_stop_tolerance", 1},
+                      {"--early-stop-min-window", "early_stop_min_window", 1},
+                      {"--warm-start", "warm_start", 0},
+                      {"--warm-start-transient", "warm_start_transient", 1}};
+        int known = -1;
+        for (int k = 0; k < (int)(sizeof APPROX / sizeof APPROX[0]); k++)
+            if (strcmp(a, APPROX[k].flag) == 0) known = k;
+        if (known >= 0) {
+            const char *v = APPROX[known].takes_value ? ds_cli_value(argc, argv, &i, "map") : "yes";
+            if (!v) return DS_EXIT_USAGE;
+            if (n_approx >= (int)(sizeof approx / sizeof approx[0])) {
+                ds_cli_error("map", "too many approximation options");
+                return DS_EXIT_USAGE;
+            }
+            approx[n_approx].key = APPROX[known].key;
+            approx[n_approx++].value = v;
             continue;
         }
         if (strcmp(a, "--metric") == 0) {
@@ -153,6 +192,13 @@ int ds_cmd_map(int argc, char **argv) {
         char axis[160];
         snprintf(axis, sizeof axis, "drive.rop=%s", sweep);
         rc = ds_map_parse_axis(axis, "--rop-sweep", &spec.rop_sweep, &err);
+    }
+    for (int k = 0; rc == DS_OK && k < n_approx; k++) {
+        char flag[64];
+        snprintf(flag, sizeof flag, "--%s", approx[k].key);
+        for (char *p = flag; *p; p++)
+            if (*p == '_') *p = '-';
+        ds_map_parse_approximation(approx[k].key, approx[k].value, flag, &spec, &rc, &err);
     }
     if (rc == DS_OK && size) {
         char extra;

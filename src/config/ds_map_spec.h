@@ -14,6 +14,11 @@
  *   set = run.duration=600 s; run.average_from=300 s   # overrides for every cell
  *   marks = ast_50, ast_120                    # scenarios drawn as points
  *   size = 1280x720
+ *   early_stop = yes                           # approximations, off by default:
+ *   early_stop_tolerance = 0.01                #   a run ends once each metric's 95 %
+ *   early_stop_min_window = 40 s               #   half-width is below 1 % of it;
+ *   warm_start = yes                           #   a cell starts where its x-neighbour
+ *   warm_start_transient = 50 s                #   ended and averages after 50 s
  *
  * Any number or integer key of the configuration can be an axis, in any unit
  * of its dimension; `target_wob` is a pseudo-key (the WOB at which
@@ -95,6 +100,13 @@ typedef struct ds_map_spec {
     int n_marks;
     char marks[DS_MAP_MAX_MARKS][64]; /* scenario names */
     int width, height;          /* [px] */
+    /* Approximations, off by default (a cell is then the run simulate
+     * gives); each changes the numbers, and the outputs name it when on. */
+    int early_stop;               /* a run ends once its averages have settled */
+    double early_stop_tolerance;  /* ... to this 95 % half-width relative to each (0.01) */
+    double early_stop_min_window; /* ... after at least this much averaging [s] (40 s) */
+    int warm_start;               /* cells start from their neighbour's final state */
+    double warm_start_transient;  /* ... and average after this [s] (50 s) */
 } ds_map_spec;
 
 /* Defaults: both models, efficiency_gain, a V_0 sweep of 4..60 ft/hr in 15
@@ -109,6 +121,13 @@ int ds_map_parse_axis(const char *text, const char *where, ds_map_axis *out, ds_
 int ds_map_parse_metric(const char *name, const char *where, ds_map_metric *out, ds_error *err);
 /* "benchmark", "tool" or both, separated by commas or spaces. */
 int ds_map_parse_models(const char *text, const char *where, int *out, ds_error *err);
+
+/* The approximation keys (early_stop, early_stop_tolerance,
+ * early_stop_min_window, warm_start, warm_start_transient), as a [map NAME]
+ * line or a command-line option gives them: 1 when key is one of them (the
+ * value parsed into s, or an error returned through *rc), 0 otherwise. */
+int ds_map_parse_approximation(const char *key, const char *value, const char *where,
+                               ds_map_spec *s, int *rc, ds_error *err);
 
 /* Checks a spec against a configuration: the scenario and the marks exist,
  * the axes differ, rop_at_wob metrics have a sweep, the cells are not too

@@ -64,6 +64,58 @@ void ds_map_spec_defaults(ds_map_spec *s) {
     ds_map_parse_axis("drive.rop=4..60 ft/hr:15", "default", &s->rop_sweep, NULL);
     s->width = 1280;
     s->height = 720;
+    s->early_stop_tolerance = 0.01;
+    s->early_stop_min_window = 40.0;
+    s->warm_start_transient = 50.0;
+}
+
+/* yes/no, on/off, true/false, 1/0 */
+static int parse_yes_no(const char *v, int *out) {
+    static const char *const YES[] = {"yes", "on", "true", "1"}, *const NO[] = {"no", "off", "false", "0"};
+    for (int i = 0; i < 4; i++) {
+        if (strcmp(v, YES[i]) == 0) return *out = 1, 1;
+        if (strcmp(v, NO[i]) == 0) return *out = 0, 1;
+    }
+    return 0;
+}
+
+int ds_map_parse_approximation(const char *key, const char *value, const char *where,
+                               ds_map_spec *s, int *rc, ds_error *err) {
+    int *flag = strcmp(key, "early_stop") == 0 ? &s->early_stop
+                : strcmp(key, "warm_start") == 0 ? &s->warm_start : NULL;
+    double *seconds = strcmp(key, "early_stop_min_window") == 0 ? &s->early_stop_min_window
+                      : strcmp(key, "warm_start_transient") == 0 ? &s->warm_start_transient
+                                                                 : NULL;
+    const int tolerance = strcmp(key, "early_stop_tolerance") == 0;
+    if (!flag && !seconds && !tolerance) return 0;
+    *rc = DS_OK;
+    if (flag) {
+        if (!parse_yes_no(value, flag))
+            *rc = ds_error_set(err, DS_ERR_CONFIG, "%s: %s expects yes or no, got '%.40s'", where,
+                               key, value);
+        return 1;
+    }
+    ds_quantity q;
+    ds_error qe;
+    if (ds_quantity_parse(value, &q, &qe) != DS_OK) {
+        *rc = ds_error_set(err, DS_ERR_CONFIG, "%s: %s: %s", where, key, qe.message);
+        return 1;
+    }
+    if (tolerance) {
+        if (q.has_unit || !(q.value > 0.0 && q.value < 1.0))
+            *rc = ds_error_set(err, DS_ERR_RANGE,
+                               "%s: early_stop_tolerance is a fraction between 0 and 1 without "
+                               "a unit (0.01 for 1 %%), got '%.40s'", where, value);
+        else
+            s->early_stop_tolerance = q.value;
+        return 1;
+    }
+    if (!q.has_unit || !ds_dim_equal(q.dim, (ds_dim)DS_DIM_TIME) || !(q.value >= 0.0))
+        *rc = ds_error_set(err, DS_ERR_RANGE, "%s: %s is a time, at least 0 s (e.g. 40 s), got '%.40s'",
+                           where, key, value);
+    else
+        *seconds = q.value;
+    return 1;
 }
 
 /* Splits a list at any of seps into at most max words of size bytes each,
@@ -336,6 +388,8 @@ static int parse_entry(ds_map_spec *s, const ds_ini_entry *e, const char *loc, d
                                 DS_MAP_MAX_MARKS);
         return DS_OK;
     }
+    int rc;
+    if (ds_map_parse_approximation(k, v, loc, s, &rc, err)) return rc;
     if (strcmp(k, "size") == 0) {
         int w, h;
         char extra;
@@ -349,7 +403,9 @@ static int parse_entry(ds_map_spec *s, const ds_ini_entry *e, const char *loc, d
     }
     return ds_error_set(err, DS_ERR_CONFIG,
                         "%s: unknown key '%.60s' in a map; the keys are description, scenario, "
-                        "x, y, models, metrics, target_wob, rop_sweep, set, marks, size",
+                        "x, y, models, metrics, target_wob, rop_sweep, set, marks, size, early_stop, "
+                        "early_stop_tolerance, early_stop_min_window, warm_start, "
+                        "warm_start_transient",
                         loc, k);
 }
 

@@ -152,6 +152,12 @@ int ds_params_check(const ds_physical_params *p, const ds_run_settings *r, ds_er
                             "(%.4g ms at %.4g rev/min with %d blades); use at most %.4g ms",
                             r->step * 1e3, delay * 1e3, p->drive.rotary_speed * DS_RPM_PER_RAD_S,
                             b->blades, delay / 8.0 * 1e3);
+    if (r->early_stop_tolerance != 0.0) {
+        REQUIRE_POSITIVE(r->early_stop_tolerance, "the early stop's tolerance");
+        REQUIRE_NONNEGATIVE(r->early_stop_min_window, "the early stop's minimum window");
+        if (r->early_stop_averages == 0)
+            return ds_error_set(err, DS_ERR_RANGE, "the early stop judges no average");
+    }
     if (!(p->drive.rotary_speed + r->initial.bit_speed > 0.0))
         return ds_error_set(err, DS_ERR_RANGE,
                             "initial.bit_speed (%.4g rev/min) makes the bit start at rest or "

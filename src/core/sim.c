@@ -134,7 +134,7 @@ struct ds_sim {
     event_form events[DS_REGIME_COUNT][MAX_EVENTS]; /* REGIME_EVENTS as forms */
     ds_history hist;
     /* the instance of the step loop (DEFINE_STEP) */
-    int (*step)(ds_sim *, const ds_propagator *, double, double, unsigned *, ds_error *);
+    int (*step)(ds_sim *, const ds_propagator *, double, unsigned *, ds_error *);
 
     double h;           /* regular step */
     double blade;       /* 2 pi / n, the angle between blades */
@@ -153,6 +153,8 @@ struct ds_sim {
     unsigned armed;     /* bit j: REGIME_EVENTS[regime][j] has been above EVENT_TOL */
     int held_samples;   /* history samples pushed during this torsional stick */
     int done;           /* the run ended (duration reached or stopped) */
+    double target;      /* where the current ds_sim_advance ends [tau]; an early stop
+                           moves it to the step that stops */
 
     /* integrals over the averaging window */
     /* trapezoid integrals of the state and of zhat per regime: every
@@ -171,6 +173,7 @@ struct ds_sim {
      * each boundary */
     int n_batches, batches_done;
     double batch_len, next_batch; /* [tau] */
+    int check_every;              /* batches between the early stop's checks */
     window_sums batch_end[DS_BM_MAX_BATCHES];
     ds_sim_stats stats;
 };
@@ -312,6 +315,7 @@ static void describe_state(const ds_sim *s, double tau, const double *X, double 
 /* ---- statistics ---------------------------------------------------------- */
 
 static void end_batch(ds_sim *s, double tau);
+static int early_stop_now(const ds_sim *s);
 
 /* Adds the step [tau0, tau1] of regime r to the integrals (inline: every
  * step of the averaging window passes here). */
@@ -401,11 +405,21 @@ static observation mean_observation(const ds_sim *s, double *total_time) {
  * the batches it spans empty, which the estimator skips). */
 static __attribute__((noinline)) void end_batch(ds_sim *s, double tau) {
     const window_sums w = sums_now(s);
+    const int before = s->batches_done;
     while (s->batches_done < s->n_batches && tau >= s->next_batch) {
         s->batch_end[s->batches_done++] = w;
         s->next_batch = s->tau_avg + s->batch_len * (double)(s->batches_done + 1);
     }
     if (s->batches_done >= s->n_batches) s->next_batch = HUGE_VAL;
+    /* the early stop looks at every check_every-th boundary crossed */
+    if (s->run.early_stop_tolerance > 0.0 &&
+        s->batches_done / s->check_every > before / s->check_every &&
+        s->batch_len * s->batches_done * s->model.g.t_star >= s->run.early_stop_min_window &&
+        s->batches_done < s->n_batches && early_stop_now(s)) {
+        s->stats.stopped_early = 1;
+        s->next_batch = HUGE_VAL;
+        s->target = tau; /* the step loops end with this step */
+    }
 }
 
 /* ---- history interface ---------------------------------------------------- */
@@ -862,11 +876,11 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
  * dozen on average in a stick/slip cycle, all of them on the nominal
  * solution) then pay neither a call nor the dispatch on the regime. */
 static inline __attribute__((always_inline)) int
-run_regime_k(ds_sim *s, double target, double eps, unsigned *polls, ds_error *err,
-             const ds_model_kind k, const ds_regime r) {
+run_regime_k(ds_sim *s, double eps, unsigned *polls, ds_error *err, const ds_model_kind k,
+             const ds_regime r) {
     const ds_propagator *P = &s->prop[r];
     const double full = s->h * (1.0 + 1e-9);
-    while (s->regime == r && s->tau < target - eps && !(target - s->tau < full)) {
+    while (s->regime == r && s->tau < s->target - eps && !(s->target - s->tau < full)) {
         const int rc = take_step_k(s, P, err, k, r);
         if (rc != DS_OK) return rc;
         if ((++*polls & 1023u) == 0) return DS_OK;
@@ -884,8 +898,8 @@ run_regime_k(ds_sim *s, double target, double eps, unsigned *polls, ds_error *er
  * of a piece, cut to land on its end); else it runs regular steps until
  * run_regime_k returns for anything but a change of regime. */
 #define DEFINE_STEP(NAME, K, ATTR)                                                         \
-    static ATTR int NAME(ds_sim *s, const ds_propagator *last, double target, double eps,  \
-                         unsigned *polls, ds_error *err) {                                 \
+    static ATTR int NAME(ds_sim *s, const ds_propagator *last, double eps, unsigned *polls, \
+                         ds_error *err) {                                                  \
         if (last) {                                                                        \
             switch (s->regime) {                                                           \
             case DS_REGIME_DRILLING: return take_step_k(s, last, err, K, DS_REGIME_DRILLING); \
@@ -903,16 +917,16 @@ run_regime_k(ds_sim *s, double target, double eps, unsigned *polls, ds_error *er
             int rc = DS_OK;                                                                \
             switch (before) {                                                              \
             case DS_REGIME_DRILLING:                                                       \
-                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_DRILLING);      \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_DRILLING);      \
                 break;                                                                     \
             case DS_REGIME_AXIAL_STICK:                                                    \
-                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_AXIAL_STICK);   \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_AXIAL_STICK);   \
                 break;                                                                     \
             case DS_REGIME_LIFT_OFF:                                                       \
-                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_LIFT_OFF);      \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_LIFT_OFF);      \
                 break;                                                                     \
             case DS_REGIME_TORSIONAL_STICK:                                                \
-                rc = run_regime_k(s, target, eps, polls, err, K, DS_REGIME_TORSIONAL_STICK); \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_TORSIONAL_STICK); \
                 break;                                                                     \
             default: return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");     \
             }                                                                              \
@@ -996,6 +1010,7 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
     s->n_batches = DS_BM_MAX_BATCHES;
     while (s->n_batches > 1 && 4.0 * s->n_batches > window_steps) s->n_batches /= 2;
     s->batch_len = (s->tau_end - s->tau_avg) / s->n_batches;
+    s->check_every = s->n_batches >= 16 ? s->n_batches / 16 : 1;
     s->next_batch = s->tau_avg + s->batch_len;
     for (int k = 0; k < DS_REGIME_COUNT; k++) {
         ds_propagator_compute(&s->model, (ds_regime)k, s->h, &s->prop[k]);
@@ -1036,7 +1051,7 @@ void ds_sim_free(ds_sim *s) {
 
 int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
     if (s->done) return s->stats.status;
-    const double target = fmin(t_end / s->model.g.t_star, s->tau_end);
+    s->target = fmin(t_end / s->model.g.t_star, s->tau_end);
     if (s->next_sample == 0 && s->opt.on_sample) {
         ds_sample o;
         make_sample(s, 0.0, s->X, s->zhat, s->tau_d, s->regime, &o);
@@ -1045,8 +1060,8 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
     }
     const double eps = 1e-12 * (1.0 + s->tau_end);
     unsigned polls = 0;
-    while (s->tau < target - eps) {
-        const double remaining = target - s->tau;
+    while (s->tau < s->target - eps) {
+        const double remaining = s->target - s->tau;
         const unsigned polled = polls;
         int rc;
         if (remaining < s->h * (1.0 + 1e-9)) {
@@ -1054,10 +1069,10 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
              * advancing frame by frame sees the state at the frame's time */
             ds_propagator last;
             ds_propagator_compute(&s->model, s->regime, remaining, &last);
-            rc = s->step(s, &last, target, eps, &polls, err);
+            rc = s->step(s, &last, eps, &polls, err);
             polls++;
         } else {
-            rc = s->step(s, NULL, target, eps, &polls, err);
+            rc = s->step(s, NULL, eps, &polls, err);
         }
         if (rc != DS_OK) {
             if (rc < 0) s->done = 1;
@@ -1072,7 +1087,7 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
             return DS_STOP_INTERRUPTED;
         }
     }
-    if (s->tau >= s->tau_end - eps) s->done = 1;
+    if (s->tau >= s->tau_end - eps || s->stats.stopped_early) s->done = 1;
     return DS_OK;
 }
 
@@ -1086,6 +1101,22 @@ const ds_groups *ds_sim_groups(const ds_sim *s) { return &s->model.g; }
 
 void ds_sim_current(const ds_sim *s, ds_sample *out) {
     make_sample(s, s->tau, s->X, s->zhat, s->tau_d, s->regime, out);
+}
+
+void ds_sim_perturbation(const ds_sim *s, ds_initial_state *out) {
+    /* the inverse of initial_state */
+    const ds_model *m = &s->model;
+    const double Ls = m->g.L_star, ts = m->g.t_star;
+    const int nq = m->nq;
+    memset(out, 0, sizeof *out);
+    out->bit_depth = s->X[m->ia] * Ls;
+    out->bit_velocity = s->X[nq + m->ia] * Ls / ts;
+    out->bit_angle = s->X[m->it];
+    out->bit_speed = s->X[nq + m->it] / ts;
+    if (m->kind == DS_MODEL_TOOL) {
+        out->tool_contraction = (s->X[0] - s->X[1]) * Ls;
+        out->tool_contraction_rate = (s->X[nq] - s->X[nq + 1]) * Ls / ts;
+    }
 }
 
 /* Per batch, the integral over it of every averaged quantity (physical
@@ -1123,37 +1154,40 @@ static int batch_integrals(const ds_sim *s, double I[I_COUNT][DS_BM_MAX_BATCHES]
     return nb;
 }
 
-/* Confidence half-widths of every average, and the steady-state check:
- * each average's intervals over the window's two halves must overlap. */
-static void intervals(const ds_sim *s, ds_sim_stats *o) {
-    double I[I_COUNT][DS_BM_MAX_BATCHES];
-    const int nb = batch_integrals(s, I);
+/* Every average is scale * sum(num) / sum(den) over the batches. */
+static const struct {
+    int num, den;
+} RATIO[DS_AVG_COUNT] = {
+    [DS_AVG_WOB] = {I_WOB, I_TIME},    [DS_AVG_WC] = {I_WC, I_TIME},
+    [DS_AVG_WF] = {I_WF, I_TIME},      [DS_AVG_W_HOLD] = {I_WHOLD, I_TIME},
+    [DS_AVG_TOB] = {I_TOB, I_TIME},    [DS_AVG_TC] = {I_TC, I_TIME},
+    [DS_AVG_TF] = {I_TF, I_TIME},      [DS_AVG_DOC] = {I_DOC, I_TIME},
+    [DS_AVG_MSE] = {I_TOB, I_TIME},    [DS_AVG_DRILLING_STRENGTH] = {I_WOB, I_TIME},
+    [DS_AVG_EFFICIENCY] = {I_TIME, I_TOB},
+    [DS_AVG_MSE_TA] = {I_TOB, I_DOC},  [DS_AVG_DRILLING_STRENGTH_TA] = {I_WOB, I_DOC},
+    [DS_AVG_EFFICIENCY_TA] = {I_DOC, I_TOB},
+    [DS_AVG_AXIAL_STICK] = {I_AXIAL, I_TIME}, [DS_AVG_TORSIONAL_STICK] = {I_TORSIONAL, I_TIME},
+};
+
+static void average_scales(const ds_sim *s, double scale[DS_AVG_COUNT]) {
     const ds_bit_params *b = &s->phys.bit;
     const double n = (double)b->blades, a = b->radius, eps = b->specific_energy;
     const double d_rev = DS_TWO_PI * s->phys.drive.rop / s->phys.drive.rotary_speed;
-    /* every average is c * sum(num) / sum(den) */
-    static const struct {
-        int num, den;
-    } RATIO[DS_AVG_COUNT] = {
-        [DS_AVG_WOB] = {I_WOB, I_TIME},    [DS_AVG_WC] = {I_WC, I_TIME},
-        [DS_AVG_WF] = {I_WF, I_TIME},      [DS_AVG_W_HOLD] = {I_WHOLD, I_TIME},
-        [DS_AVG_TOB] = {I_TOB, I_TIME},    [DS_AVG_TC] = {I_TC, I_TIME},
-        [DS_AVG_TF] = {I_TF, I_TIME},      [DS_AVG_DOC] = {I_DOC, I_TIME},
-        [DS_AVG_MSE] = {I_TOB, I_TIME},    [DS_AVG_DRILLING_STRENGTH] = {I_WOB, I_TIME},
-        [DS_AVG_EFFICIENCY] = {I_TIME, I_TOB},
-        [DS_AVG_MSE_TA] = {I_TOB, I_DOC},  [DS_AVG_DRILLING_STRENGTH_TA] = {I_WOB, I_DOC},
-        [DS_AVG_EFFICIENCY_TA] = {I_DOC, I_TOB},
-        [DS_AVG_AXIAL_STICK] = {I_AXIAL, I_TIME}, [DS_AVG_TORSIONAL_STICK] = {I_TORSIONAL, I_TIME},
-    };
-    const double scale[DS_AVG_COUNT] = {
-        [DS_AVG_WOB] = 1, [DS_AVG_WC] = 1, [DS_AVG_WF] = 1, [DS_AVG_W_HOLD] = 1,
-        [DS_AVG_TOB] = 1, [DS_AVG_TC] = 1, [DS_AVG_TF] = 1, [DS_AVG_DOC] = 1,
-        [DS_AVG_MSE] = 2.0 / (a * a * d_rev), [DS_AVG_DRILLING_STRENGTH] = 1.0 / (a * d_rev),
-        [DS_AVG_EFFICIENCY] = eps * a * a * d_rev / 2.0,
-        [DS_AVG_MSE_TA] = 2.0 / (a * a * n), [DS_AVG_DRILLING_STRENGTH_TA] = 1.0 / (a * n),
-        [DS_AVG_EFFICIENCY_TA] = eps * a * a * n / 2.0,
-        [DS_AVG_AXIAL_STICK] = 1, [DS_AVG_TORSIONAL_STICK] = 1,
-    };
+    for (int k = 0; k < DS_AVG_COUNT; k++) scale[k] = 1.0;
+    scale[DS_AVG_MSE] = 2.0 / (a * a * d_rev);
+    scale[DS_AVG_DRILLING_STRENGTH] = 1.0 / (a * d_rev);
+    scale[DS_AVG_EFFICIENCY] = eps * a * a * d_rev / 2.0;
+    scale[DS_AVG_MSE_TA] = 2.0 / (a * a * n);
+    scale[DS_AVG_DRILLING_STRENGTH_TA] = 1.0 / (a * n);
+    scale[DS_AVG_EFFICIENCY_TA] = eps * a * a * n / 2.0;
+}
+
+/* Confidence half-widths of every average, and the steady-state check:
+ * each average's intervals over the window's two halves must overlap. */
+static void intervals(const ds_sim *s, ds_sim_stats *o) {
+    double I[I_COUNT][DS_BM_MAX_BATCHES], scale[DS_AVG_COUNT];
+    const int nb = batch_integrals(s, I);
+    average_scales(s, scale);
     o->unsettled = 0;
     o->ci_batches = 0;
     o->ci_batch_length = (double)NAN;
@@ -1172,6 +1206,27 @@ static void intervals(const ds_sim *s, ds_sim_stats *o) {
         }
     }
     o->settled = o->unsettled == 0;
+}
+
+/* The early stop's test on the batches so far (ds_run_settings): the
+ * same intervals and halves as the statistics, for the judged averages. */
+static int early_stop_now(const ds_sim *s) {
+    double I[I_COUNT][DS_BM_MAX_BATCHES], scale[DS_AVG_COUNT];
+    const int nb = batch_integrals(s, I);
+    if (nb < 2 * DS_BM_MIN_BATCHES) return 0;
+    average_scales(s, scale);
+    for (int k = 0; k < DS_AVG_COUNT; k++) {
+        if (!((s->run.early_stop_averages >> k) & 1u)) continue;
+        const double *x = I[RATIO[k].num], *y = I[RATIO[k].den];
+        const ds_bm_interval all = ds_bm_ratio(x, y, nb);
+        const int fraction = k == DS_AVG_AXIAL_STICK || k == DS_AVG_TORSIONAL_STICK;
+        const double size = fraction ? 1.0 : fabs(scale[k] * all.estimate);
+        if (!(fabs(scale[k]) * all.half_width <= s->run.early_stop_tolerance * size)) return 0;
+        const ds_bm_interval first = ds_bm_ratio(x, y, nb / 2);
+        const ds_bm_interval second = ds_bm_ratio(x + nb / 2, y + nb / 2, nb - nb / 2);
+        if (!ds_bm_halves_agree(first, second)) return 0;
+    }
+    return 1;
 }
 
 void ds_sim_get_stats(const ds_sim *s, ds_sim_stats *o) {

@@ -49,7 +49,8 @@ typedef struct ds_map_result ds_map_result;
 
 /* Resolves every cell (a cell the configuration rejects fails the call
  * with its message before anything runs: DS_ERR_CONFIG/DS_ERR_RANGE), runs
- * what the metrics need and keeps it.  *out owned by the caller
+ * what the metrics need and keeps it (with the spec's approximations:
+ * early stop in every run, warm start along rows and V_0 sweeps).  *out owned by the caller
  * (ds_map_free).  DS_STOP_INTERRUPTED when cancelled. */
 int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err);
 void ds_map_free(ds_map_result *r);
@@ -57,7 +58,9 @@ void ds_map_free(ds_map_result *r);
 /* ds_map_compute in its three steps, for a caller that runs the
  * simulations itself (the report, in shardable tasks): plan (resolve the
  * cells, list the runs), make every run k, its result in
- * *ds_map_run_result(r, k), then finish (read-offs and roots). */
+ * *ds_map_run_result(r, k), then finish (read-offs and roots).  The runs
+ * of a warm start depend on each other: plan refuses it (DS_ERR_CONFIG);
+ * an early stop is part of each run's settings. */
 int ds_map_plan(const ds_map_request *rq, ds_map_result **out, ds_error *err);
 int ds_map_run_count(const ds_map_result *r);
 const ds_batch_job *ds_map_run_job(const ds_map_result *r, int k);
@@ -87,6 +90,16 @@ int ds_map_has_stability(const ds_map_result *r, ds_model_kind model);
  * paper's operating points on the map): its values of the two axes in SI
  * (NaN when the scenario does not set the key). */
 int ds_map_mark(const ds_map_result *r, int k, double *x, double *y, const char **name);
+
+/* The approximations the map's spec switched on (early stop, warm start),
+ * as a sentence for a figure's note and the JSON, with how many runs each
+ * changed; "" when every cell is exactly the run simulate gives. */
+void ds_map_approximations(const ds_map_result *r, char *buf, size_t size);
+/* What changed the run(s) behind model's value in cell (i, j): "early
+ * stop at 262.5 s", "warm start", both ("; "), counts for the runs of a
+ * V_0 sweep, or "". */
+void ds_map_cell_approximation(const ds_map_result *r, ds_model_kind model, int i, int j,
+                               char *buf, size_t size);
 
 /* Runs the map needed, runs it ran once for cells that share it. */
 typedef struct ds_map_counts {

@@ -141,7 +141,9 @@ static void canonical(const ds_batch_job *j, double *out, int *n) {
                           r->duration, r->average_from, r->step, r->sample_rate,
                           (double)r->bit_rock, r->initial.bit_depth, r->initial.bit_velocity,
                           r->initial.bit_angle, r->initial.bit_speed,
-                          r->initial.tool_contraction, r->initial.tool_contraction_rate};
+                          r->initial.tool_contraction, r->initial.tool_contraction_rate,
+                          r->early_stop_tolerance, r->early_stop_min_window,
+                          (double)r->early_stop_averages};
     for (size_t i = 0; i < sizeof run / sizeof run[0]; i++) out[k++] = run[i];
     *n = k;
 }
@@ -321,8 +323,31 @@ static int allocate(ds_map_result *r) {
     return ok;
 }
 
-int ds_map_plan(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
+static ds_average settled_by(ds_map_metric m);
+
+/* The averages an early stop judges: those the metrics read (a
+ * comparison's on both models, the WOB behind a read-off; extremes follow
+ * their stick share, as their status does). */
+static unsigned judged_averages(const ds_map_spec *s) {
+    unsigned bits = 0;
+    for (int k = 0; k < s->n_metrics; k++) {
+        ds_map_metric m = s->metrics[k];
+        if (ds_map_metric_linear(m)) continue;
+        if (m == DS_MAP_EFFICIENCY_GAIN) m = DS_MAP_EFFICIENCY;
+        else if (m == DS_MAP_EFFICIENCY_GAIN_TA) m = DS_MAP_EFFICIENCY_TA;
+        else if (m == DS_MAP_WOB_REDUCTION || m == DS_MAP_ROP_GAIN) m = DS_MAP_WOB;
+        bits |= 1u << settled_by(m);
+    }
+    return bits;
+}
+
+static int plan(const ds_map_request *rq, int allow_warm, ds_map_result **out, ds_error *err) {
     *out = NULL;
+    if (rq->spec->warm_start && !allow_warm)
+        return ds_error_set(err, DS_ERR_CONFIG,
+                            "map %s: warm_start chains the cells' runs, so only `drillscope map` "
+                            "runs it (a report runs every cell on its own, in any shard)",
+                            rq->spec->name);
     const double t0 = ds_clock_seconds();
     ds_map_result *r = calloc(1, sizeof *r);
     if (!r) return ds_error_set(err, DS_ERR_NOMEM, "map: out of memory");
@@ -361,6 +386,16 @@ int ds_map_plan(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
             for (int i = 0; i < r->nx && rc == DS_OK; i++) {
                 if (rq->cancel && *rq->cancel) rc = DS_STOP_INTERRUPTED;
                 else rc = resolve_cell(rq, r, m, i, j, &r->cell_job[m][i + r->nx * j], NULL, err);
+            }
+    }
+    if (s->early_stop) {
+        const unsigned judged = judged_averages(s);
+        for (int m = 0; m < MODELS && judged; m++)
+            for (int c = 0; r->model_on[m] && c < r->ncell; c++) {
+                ds_run_settings *run = &r->cell_job[m][c].run;
+                run->early_stop_tolerance = s->early_stop_tolerance;
+                run->early_stop_min_window = s->early_stop_min_window;
+                run->early_stop_averages = judged;
             }
     }
     for (int c = 0; c < r->ncell; c++) {
@@ -429,6 +464,10 @@ int ds_map_plan(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
     return DS_OK;
 }
 
+int ds_map_plan(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
+    return plan(rq, 0, out, err);
+}
+
 int ds_map_run_count(const ds_map_result *r) { return r->n_unique; }
 const ds_batch_job *ds_map_run_job(const ds_map_result *r, int k) { return &r->jobs[k]; }
 ds_batch_result *ds_map_run_result(ds_map_result *r, int k) { return &r->unique[k]; }
@@ -463,14 +502,53 @@ int ds_map_finish(ds_map_result *r, int threads, const ds_map_request *rq, ds_er
     return rc;
 }
 
+/* Warm start: each unique run follows the one before it along a row of
+ * cells (x) or along a V_0 sweep, in the order the plan lists the jobs; a
+ * run shared with an earlier row or sweep stays where it first ran. */
+static int *warm_chains(const ds_map_result *r) {
+    int *after = malloc(sizeof(int) * (size_t)(r->n_unique ? r->n_unique : 1));
+    char *followed = calloc((size_t)(r->n_unique ? r->n_unique : 1), 1);
+    if (!after || !followed) {
+        free(after);
+        free(followed);
+        return NULL;
+    }
+    for (int u = 0; u < r->n_unique; u++) after[u] = -1;
+    int k = 0;
+    for (int m = 0; m < MODELS; m++) {
+        if (!r->model_on[m]) continue;
+        const int rows = r->need_runs ? r->ny : 0, sweeps = r->need_rop ? r->ngroup : 0;
+        for (int c = 0; c < rows + sweeps; c++) {
+            const int len = c < rows ? r->nx : r->npts;
+            int prev = -1;
+            for (int p = 0; p < len; p++) {
+                const int u = r->unique_of[k++];
+                if (prev >= 0 && u > prev && after[u] < 0 && !followed[prev]) {
+                    after[u] = prev;
+                    followed[prev] = 1;
+                }
+                prev = u;
+            }
+        }
+    }
+    free(followed);
+    return after;
+}
+
 int ds_map_compute(const ds_map_request *rq, ds_map_result **out, ds_error *err) {
-    int rc = ds_map_plan(rq, out, err);
+    int rc = plan(rq, 1, out, err);
     if (rc != DS_OK) return rc;
     ds_map_result *r = *out;
     const double t0 = ds_clock_seconds();
     if (r->n_unique > 0) {
         progress_sink ps = {rq};
-        rc = ds_batch_run(r->jobs, r->n_unique, rq->threads, r->unique, rq->cancel, on_run, &ps, err);
+        int *after = r->spec.warm_start ? warm_chains(r) : NULL;
+        if (r->spec.warm_start && !after)
+            rc = ds_error_set(err, DS_ERR_NOMEM, "map: out of memory");
+        else
+            rc = ds_batch_run_chains(r->jobs, after, r->n_unique, r->spec.warm_start_transient,
+                                     rq->threads, r->unique, rq->cancel, on_run, &ps, err);
+        free(after);
     }
     r->seconds += ds_clock_seconds() - t0;
     if (rc == DS_OK) rc = ds_map_finish(r, rq->threads, rq, err);
@@ -616,4 +694,74 @@ void ds_map_counts_of(const ds_map_result *r, ds_map_counts *o) {
         }
     }
     o->seconds = r->seconds;
+}
+
+/* ---- approximations ----------------------------------------------------------- */
+
+/* Whether run u ended early: the flag, or (a report's merged parts keep
+ * only the numbers) a cold run that ended before its duration. */
+static int stopped_early(const ds_map_result *r, int u) {
+    const ds_sim_stats *st = &r->unique[u].stats;
+    const double end = r->jobs[u].run.duration;
+    return st->status == DS_OK &&
+           (st->stopped_early || (!r->unique[u].warm && st->t_end < end * (1.0 - 1e-12)));
+}
+
+void ds_map_approximations(const ds_map_result *r, char *buf, size_t size) {
+    const ds_map_spec *s = &r->spec;
+    buf[0] = '\0';
+    const int early = s->early_stop && r->n_unique > 0, warm = s->warm_start && r->n_unique > 0;
+    if (!early && !warm) return;
+    int n_early = 0, n_warm = 0;
+    for (int u = 0; u < r->n_unique; u++) {
+        n_early += stopped_early(r, u);
+        n_warm += r->unique[u].warm;
+    }
+    size_t at = (size_t)snprintf(buf, size, "Approximations:");
+    if (early && at < size)
+        at += (size_t)snprintf(buf + at, size - at,
+                               " early stop (averages within %.3g %% at 95 %%, after %.3g s: "
+                               "%d of %d runs)%s",
+                               100.0 * s->early_stop_tolerance, s->early_stop_min_window, n_early,
+                               r->n_unique, warm ? ";" : ".");
+    if (warm && at < size)
+        snprintf(buf + at, size - at,
+                 " warm start (from the end of the run before along %s, averaged after %.3g s: "
+                 "%d of %d runs).",
+                 r->need_rop && !r->need_runs ? "V_0" : "x", s->warm_start_transient, n_warm,
+                 r->n_unique);
+}
+
+void ds_map_cell_approximation(const ds_map_result *r, ds_model_kind model, int i, int j,
+                               char *buf, size_t size) {
+    buf[0] = '\0';
+    if (!(r->spec.early_stop || r->spec.warm_start) || !r->model_on[model] || r->n_unique == 0)
+        return;
+    const int cell = i + r->nx * j;
+    int runs = 0, n_early = 0, n_warm = 0, last = -1;
+    if (r->need_runs) {
+        last = r->run_of_cell[model][cell];
+        runs++;
+        n_early += stopped_early(r, last);
+        n_warm += r->unique[last].warm;
+    }
+    if (r->need_rop) {
+        const int g = r->group_of_cell[cell];
+        for (int p = 0; p < r->npts; p++) {
+            last = r->sweep_run[model][g * r->npts + p];
+            runs++;
+            n_early += stopped_early(r, last);
+            n_warm += r->unique[last].warm;
+        }
+    }
+    size_t at = 0;
+    if (runs == 1) {
+        if (n_early)
+            at = (size_t)snprintf(buf, size, "early stop at %.1f s", r->unique[last].stats.t_end);
+        if (n_warm && at < size) snprintf(buf + at, size - at, "%swarm start", at ? "; " : "");
+        return;
+    }
+    if (n_early) at = (size_t)snprintf(buf, size, "early stop in %d of %d runs", n_early, runs);
+    if (n_warm && at < size)
+        snprintf(buf + at, size - at, "%swarm start in %d of %d runs", at ? "; " : "", n_warm, runs);
 }

@@ -95,6 +95,7 @@ static void axis_label(const ds_map_axis *a, char *buf, size_t size) {
 }
 
 struct ds_map_plot {
+    const ds_map_result *map;
     int n_panels;
     double *x, *y;                     /* axis values in display units */
     double *z[2 * DS_MAP_MAX_METRICS]; /* per panel, nx * ny */
@@ -167,6 +168,7 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
     panel_ref refs[2 * DS_MAP_MAX_METRICS];
     const int np = panels_of(r, refs);
     ds_map_plot *p = calloc(1, sizeof *p);
+    if (p) p->map = r;
     if (!p) return ds_error_set(err, DS_ERR_NOMEM, "map: out of memory");
     p->n_panels = np;
     p->x = malloc(sizeof(double) * (size_t)nx);
@@ -337,8 +339,16 @@ void ds_map_plot_note(const ds_map_plot *const *plots, int n, char *buf, size_t 
         if (w < 0) break;
         used += (size_t)w;
     }
-    if (used && used < size) snprintf(buf + used, size - used, ".");
+    if (used && used < size) used += (size_t)snprintf(buf + used, size - used, ".");
     if (buf[0] >= 'a' && buf[0] <= 'z') buf[0] = (char)(buf[0] - 'a' + 'A');
+    /* the approximations that changed the numbers, each once */
+    char approx[2][320] = {"", ""};
+    for (int k = 0; k < n && used < size; k++) {
+        ds_map_approximations(plots[k]->map, approx[k % 2], sizeof approx[0]);
+        if (!approx[k % 2][0] || (k && strcmp(approx[0], approx[1]) == 0)) continue;
+        int w = snprintf(buf + used, size - used, "%s%s", used ? " " : "", approx[k % 2]);
+        if (w > 0) used += (size_t)w;
+    }
 }
 
 /* ---- summaries ------------------------------------------------------------------ */
@@ -400,7 +410,7 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
         else
             snprintf(title, sizeof title, "map %s: base scenario %s", s->name, s->scenario);
         ds_figure_title(fig, title);
-        char note[512];
+        char note[1024];
         const ds_map_plot *const plots[1] = {mp};
         ds_map_plot_note(plots, 1, note, sizeof note);
         ds_figure_note(fig, note);
@@ -447,7 +457,9 @@ int ds_map_write_csv(const ds_map_result *r, const char *path, ds_error *err) {
         const char *n = ds_map_metric_name(s->metrics[k]);
         fprintf(fp, ",%s,%s_ci95,%s_status", n, n, n);
     }
-    fprintf(fp, ",reason\n");
+    char approx[320];
+    ds_map_approximations(r, approx, sizeof approx);
+    fprintf(fp, ",reason%s\n", approx[0] ? ",approximation" : "");
     /* one row per cell and model; the comparisons on the tool's rows */
     static const char *const MODEL[2] = {"benchmark", "tool"};
     for (int j = 0; j < s->y.n; j++)
@@ -476,6 +488,12 @@ int ds_map_write_csv(const ds_map_result *r, const char *path, ds_error *err) {
                 }
                 fputc(',', fp);
                 csv_text(fp, why);
+                if (approx[0]) {
+                    char cell[128];
+                    ds_map_cell_approximation(r, (ds_model_kind)m, i, j, cell, sizeof cell);
+                    fputc(',', fp);
+                    csv_text(fp, cell);
+                }
                 fputc('\n', fp);
             }
     return ds_afile_commit(&f, err);
@@ -527,6 +545,24 @@ int ds_map_write_json(const ds_map_result *r, const char *config_name, const cha
     ds_json_integer(&j, "failed", counts.failed);
     ds_json_integer(&j, "not_settled", counts.not_settled);
     ds_json_integer(&j, "not_reached", counts.not_reached);
+    char approx[320];
+    ds_map_approximations(r, approx, sizeof approx);
+    if (approx[0]) {
+        ds_json_begin_object(&j, "approximations");
+        ds_json_string(&j, "note", approx);
+        if (s->early_stop) {
+            ds_json_begin_object(&j, "early_stop");
+            ds_json_number(&j, "tolerance", s->early_stop_tolerance);
+            ds_json_number(&j, "min_window_s", s->early_stop_min_window);
+            ds_json_end_object(&j);
+        }
+        if (s->warm_start) {
+            ds_json_begin_object(&j, "warm_start");
+            ds_json_number(&j, "transient_s", s->warm_start_transient);
+            ds_json_end_object(&j);
+        }
+        ds_json_end_object(&j);
+    }
     ds_json_begin_array(&j, "cells");
     static const char *const MODEL[2] = {"benchmark", "tool"};
     for (int jy = 0; jy < s->y.n; jy++)
@@ -557,6 +593,11 @@ int ds_map_write_json(const ds_map_result *r, const char *config_name, const cha
                 }
                 ds_json_string(&j, "status", ds_map_status_name(worst));
                 ds_json_string(&j, "reason", why);
+                if (approx[0]) {
+                    char cell[128];
+                    ds_map_cell_approximation(r, (ds_model_kind)m, i, jy, cell, sizeof cell);
+                    ds_json_string(&j, "approximation", cell);
+                }
                 ds_json_end_object(&j);
             }
     ds_json_end_array(&j);
