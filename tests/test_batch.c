@@ -1,5 +1,7 @@
 /* Parallel batches give the same results whatever the thread count; the
- * ROP read-off interpolates the sweep. */
+ * ROP read-off interpolates the sweep; the approximations a map can ask
+ * for: an early stop ends a run once its averages have settled, a chain
+ * starts each run where the one before it ended. */
 #include <math.h>
 #include <string.h>
 
@@ -40,6 +42,105 @@ int main(void) {
     DS_CASE("a cancelled batch stops and says so");
     volatile int cancel = 1;
     CHECK(ds_batch_run(jobs, N, 2, two, &cancel, NULL, NULL, &err) == DS_STOP_INTERRUPTED);
+
+    DS_CASE("an early stop ends a run once its averages have settled");
+    {
+        ds_batch_job e; /* the tool at 50 rev/min and 20 ft/hr, 400 s averaged after 200 s */
+        ds_params_defaults(&e.phys);
+        ds_run_defaults(&e.run);
+        e.run.initial.bit_velocity = 1e-3;
+        ds_params_resolve(&e.phys);
+        ds_batch_job f = e;
+        f.run.early_stop_tolerance = 0.01;
+        f.run.early_stop_min_window = 20.0;
+        f.run.early_stop_averages = 1u << DS_AVG_WOB | 1u << DS_AVG_EFFICIENCY;
+        ds_batch_result full, early;
+        CHECK(ds_batch_run(&e, 1, 1, &full, NULL, NULL, NULL, &err) == DS_OK);
+        CHECK(ds_batch_run(&f, 1, 1, &early, NULL, NULL, NULL, &err) == DS_OK);
+        CHECK(full.rc == DS_OK && !full.stats.stopped_early && full.stats.t_end == 400.0);
+        CHECK(early.rc == DS_OK && early.stats.status == DS_OK && early.stats.stopped_early);
+        /* at a check, after the minimum window, before the end */
+        CHECK(early.stats.t_end >= 220.0 && early.stats.t_end < 400.0);
+        CHECK_NEAR(early.stats.window, early.stats.t_end - 200.0, 1e-9);
+        CHECK(early.stats.steps < full.stats.steps);
+        /* the judged averages are as settled as asked, and near the full run's */
+        CHECK(early.stats.ci95[DS_AVG_WOB] <= 0.01 * early.stats.wob_mean);
+        CHECK(early.stats.ci95[DS_AVG_EFFICIENCY] <= 0.01 * early.stats.efficiency);
+        CHECK(fabs(early.stats.wob_mean / full.stats.wob_mean - 1.0) <= 0.01);
+        CHECK(fabs(early.stats.efficiency / full.stats.efficiency - 1.0) <= 0.01);
+        /* an impossible tolerance never stops it: the full run to the bit */
+        f.run.early_stop_tolerance = 1e-12;
+        CHECK(ds_batch_run(&f, 1, 1, &early, NULL, NULL, NULL, &err) == DS_OK);
+        CHECK(!early.stats.stopped_early && early.stats.wob_mean == full.stats.wob_mean);
+        /* and a tolerance that judges nothing is refused */
+        f.run.early_stop_averages = 0;
+        CHECK(ds_batch_run(&f, 1, 1, &early, NULL, NULL, NULL, &err) == DS_OK);
+        CHECK(early.rc == DS_ERR_RANGE && strstr(early.error, "judges no average"));
+    }
+
+    DS_CASE("a perturbation reads back as the initial state");
+    for (int m = 0; m < 2; m++) {
+        ds_batch_job a = jobs[m];
+        a.run.duration = 35.0;
+        ds_sim *sim = NULL, *again = NULL;
+        CHECK(ds_sim_create(&a.phys, &a.run, NULL, &sim, &err) == DS_OK);
+        CHECK(sim && ds_sim_run(sim, &err) == DS_OK);
+        ds_batch_job b = a;
+        if (sim) ds_sim_perturbation(sim, &b.run.initial);
+        CHECK(ds_sim_create(&b.phys, &b.run, NULL, &again, &err) == DS_OK);
+        ds_sample end, start;
+        if (sim && again) {
+            ds_sim_current(sim, &end);
+            ds_sim_current(again, &start);
+            /* the same velocities, contraction and depth perturbation */
+            CHECK_NEAR(start.bit_velocity, end.bit_velocity, 1e-12);
+            CHECK_NEAR(start.bit_speed, end.bit_speed, 1e-12);
+            CHECK_NEAR(start.tool_contraction, end.tool_contraction, 1e-15);
+            CHECK_NEAR(start.bit_depth, end.bit_depth, 1e-15);
+            CHECK(m == 0 || fabs(end.tool_contraction) > 1e-6); /* not a trivial one */
+        }
+        ds_sim_free(sim);
+        ds_sim_free(again);
+    }
+
+    DS_CASE("chains: warm starts, cold restarts after a failure, any thread count");
+    {
+        enum { C = 5 };
+        ds_batch_job ch[C];
+        for (int i = 0; i < C; i++) {
+            ch[i] = jobs[1];
+            ch[i].phys.drive.rotary_speed = (50.0 + 5.0 * i) * 0.10471975511965977; /* rpm */
+            ch[i].run.duration = 60.0;
+            ch[i].run.average_from = 30.0;
+        }
+        /* job 2 cannot run (its step is too long for the delay), so job 3
+         * after it starts cold */
+        ch[2].run.step = 0.5;
+        const int after[C] = {-1, 0, 1, 2, -1};
+        ds_batch_result a[C], b[C], alone[C];
+        CHECK(ds_batch_run_chains(ch, after, C, 10.0, 1, a, NULL, NULL, NULL, &err) == DS_OK);
+        CHECK(ds_batch_run_chains(ch, after, C, 10.0, 3, b, NULL, NULL, NULL, &err) == DS_OK);
+        CHECK(ds_batch_run(ch, C, 2, alone, NULL, NULL, NULL, &err) == DS_OK);
+        for (int i = 0; i < C; i++)
+            CHECK(memcmp(&a[i].stats, &b[i].stats, sizeof a[i].stats) == 0 && a[i].warm == b[i].warm);
+        CHECK(!a[0].warm && a[1].warm && a[2].rc == DS_ERR_RANGE && !a[2].warm);
+        CHECK(!a[3].warm && !a[4].warm);
+        /* a warm run averages after the transient, over the window it had */
+        CHECK_NEAR(a[1].stats.t_end, 40.0, 1e-9);
+        CHECK_NEAR(a[1].stats.window, 30.0, 1e-9);
+        CHECK(a[1].stats.wob_mean != alone[1].stats.wob_mean);
+        /* the cold ones are the runs alone, to the bit */
+        CHECK(memcmp(&a[0].stats, &alone[0].stats, sizeof a[0].stats) == 0);
+        CHECK(memcmp(&a[3].stats, &alone[3].stats, sizeof a[3].stats) == 0);
+        CHECK(memcmp(&a[4].stats, &alone[4].stats, sizeof a[4].stats) == 0);
+        /* a job cannot follow a later one, nor two jobs the same one */
+        const int backwards[C] = {1, -1, -1, -1, -1}, twice[C] = {-1, 0, 0, -1, -1};
+        CHECK(ds_batch_run_chains(ch, backwards, C, 10.0, 1, a, NULL, NULL, NULL, &err) ==
+              DS_ERR_INTERNAL);
+        CHECK(ds_batch_run_chains(ch, twice, C, 10.0, 1, a, NULL, NULL, NULL, &err) ==
+              DS_ERR_INTERNAL);
+        CHECK(ds_batch_run_chains(ch, after, C, -1.0, 1, a, NULL, NULL, NULL, &err) == DS_ERR_RANGE);
+    }
 
     DS_CASE("read-off at a target WOB");
     const double rop[] = {4, 8, 12, 16}, wob[] = {70, 72, 76, 80};

@@ -7,7 +7,11 @@
  *    sweeps' read-offs, interpolated here independently;
  *  - a cell whose run fails is reported as failed (CSV, JSON, warning,
  *    exit status under --strict), the others still run;
- *  - bad axes are "file:line" or "--x:" errors with nothing written.
+ *  - bad axes are "file:line" or "--x:" errors with nothing written;
+ *  - the approximations (early stop, warm start) are named in the CSV, JSON
+ *    and figure note, and keep <W> within their tolerance (1 %) of the exact
+ *    cells where those have settled (the gains, ratios of two averages,
+ *    within 2 %); a report refuses a warm start (its runs are independent).
  *
  * usage: test_map DRILLSCOPE CONFIG WORK_DIR */
 #define _POSIX_C_SOURCE 200809L
@@ -313,6 +317,130 @@ static void bad_axes(void) {
     }
 }
 
+/* ---- approximations ------------------------------------------------------------- */
+
+/* The column's values of the map CSV at path, row by row (n at most max). */
+static int csv_column(const char *path, const char *name, double *v, char (*text)[96], int max) {
+    char *csv = slurp(path, NULL);
+    if (!csv) return -1;
+    int col = -1, n = 0, k = 0;
+    char *line = strtok(csv, "\n");
+    for (char *f = line; line && f; k++) {
+        const size_t w = strcspn(f, ",");
+        if (strlen(name) == w && strncmp(f, name, w) == 0) col = k;
+        f = f[w] ? f + w + 1 : NULL;
+    }
+    while (col >= 0 && (line = strtok(NULL, "\n")) && n < max) {
+        char *f = line;
+        for (k = 0; k < col && f; k++) {
+            if (*f == '"') f = strchr(f + 1, '"'); /* quoted texts hold no commas here */
+            f = f ? strchr(f, ',') : NULL;
+            if (f) f++;
+        }
+        if (!f) break;
+        v[n] = *f == ',' || !*f ? (double)NAN : strtod(f, NULL);
+        if (text) snprintf(text[n], sizeof text[n], "%.*s", (int)strcspn(f, ","), f);
+        n++;
+    }
+    free(csv);
+    return col < 0 ? -1 : n;
+}
+
+static void approximations(void) {
+    /* long enough for the exact cells to reach their limit cycles */
+    static const char LONG[] = "--set 'run.duration=300 s' --set 'run.average_from=150 s'";
+    static const struct {
+        const char *dir, *flags, *names[2];
+    } RUNS[] = {
+        {"ax", "", {NULL, NULL}},
+        {"ae", "--early-stop", {"early_stop", NULL}},
+        {"aw", "--warm-start", {"warm_start", NULL}},
+        {"ab", "--early-stop --warm-start", {"early_stop", "warm_start"}},
+    };
+    enum { ROWS = 12 };
+    double wob[4][ROWS], gain[4][ROWS];
+    char how[4][ROWS][96];
+    for (int k = 0; k < 4; k++) {
+        char cmd[8192], path[4096];
+        snprintf(cmd, sizeof cmd, "'%s' map '%s' --map speed %s %s -o '%s/%s' --quiet", bin, cfg,
+                 LONG, RUNS[k].flags, work, RUNS[k].dir);
+        CHECK(run(cmd) == 0);
+        snprintf(path, sizeof path, "%s/%s/speed.csv", work, RUNS[k].dir);
+        CHECK(csv_column(path, "wob_mean_kN", wob[k], NULL, ROWS) == ROWS);
+        CHECK(csv_column(path, "efficiency_gain", gain[k], NULL, ROWS) == ROWS);
+        double dummy[ROWS];
+        const int named = csv_column(path, "approximation", dummy, how[k], ROWS);
+        snprintf(path, sizeof path, "%s/%s/speed.json", work, RUNS[k].dir);
+        char *json = slurp(path, NULL);
+        CHECK(json != NULL);
+        if (k == 0) {
+            /* exact: no column, no note */
+            CHECK(named < 0 && json && !strstr(json, "approximation"));
+        } else {
+            CHECK(named == ROWS && json && strstr(json, "\"approximations\": {") &&
+                  strstr(json, "\"note\": \"Approximations:"));
+            for (int m = 0; m < 2; m++) {
+                if (!RUNS[k].names[m]) continue;
+                char key[64];
+                snprintf(key, sizeof key, "\"%s\": {", RUNS[k].names[m]);
+                CHECK(json && strstr(json, key));
+            }
+            /* the cells say which runs were changed, and some were */
+            int early = 0, warm = 0;
+            for (int r = 0; r < ROWS; r++) {
+                early += strstr(how[k][r], "early stop at") != NULL;
+                warm += strstr(how[k][r], "warm start") != NULL;
+            }
+            CHECK((early > 0) == (strstr(RUNS[k].flags, "early") != NULL));
+            CHECK((warm > 0) == (strstr(RUNS[k].flags, "warm") != NULL));
+            /* within the tolerance of the exact cells */
+            for (int r = 0; r < ROWS; r++) {
+                CHECK(fabs(wob[k][r] / wob[0][r] - 1.0) <= 0.01);
+                if (isfinite(gain[0][r])) CHECK(fabs(gain[k][r] / gain[0][r] - 1.0) <= 0.02);
+            }
+        }
+        free(json);
+    }
+    /* an option's bad value is the option's error, nothing written */
+    char cmd[8192], path[4096];
+    snprintf(cmd, sizeof cmd,
+             "'%s' map '%s' --map speed --early-stop-tolerance 2 -o '%s/bogus_a' --quiet 2>'%s/a.err'",
+             bin, cfg, work, work);
+    int rc = run(cmd);
+    CHECK(rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+    snprintf(path, sizeof path, "%s/a.err", work);
+    char *err = slurp(path, NULL);
+    CHECK(err && strstr(err, "--early-stop-tolerance: early_stop_tolerance is a fraction"));
+    free(err);
+    /* a report's runs are independent tasks: it refuses a warm start */
+    char tiny[4096], own[4096];
+    snprintf(tiny, sizeof tiny, "%s", cfg);
+    char *slash = strrchr(tiny, '/');
+    snprintf(slash ? slash + 1 : tiny, sizeof tiny - (size_t)(slash ? slash + 1 - tiny : 0),
+             "report_tiny.ini");
+    char *text = slurp(tiny, NULL);
+    CHECK(text && strstr(text, "[report]\n"));
+    snprintf(own, sizeof own, "%s/warm_report.ini", work);
+    FILE *fp = text ? fopen(own, "w") : NULL;
+    if (fp) {
+        char *at = strstr(text, "[report]\n") + strlen("[report]\n");
+        fprintf(fp, "%.*smaps = warm\n%s\n[map warm]\nscenario = ast_50\n"
+                    "x = drive.rotary_speed=40..60 rpm:2\ny = drive.rop=10..20 ft/hr:2\n"
+                    "metrics = wob_mean_kN\nwarm_start = yes\n",
+                (int)(at - text), text, at);
+        fclose(fp);
+    }
+    free(text);
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/bogus_w' --no-animations --quiet 2>'%s/w.err'",
+             bin, own, work, work);
+    rc = run(cmd);
+    CHECK(rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+    snprintf(path, sizeof path, "%s/w.err", work);
+    err = slurp(path, NULL);
+    CHECK(err && strstr(err, "map warm: warm_start chains the cells' runs"));
+    free(err);
+}
+
 int main(int argc, char **argv) {
     if (argc != 4) {
         fprintf(stderr, "usage: test_map DRILLSCOPE CONFIG WORKDIR\n");
@@ -328,5 +456,6 @@ int main(int argc, char **argv) {
     DS_RUN(benchmark_shared);
     DS_RUN(failed_cells);
     DS_RUN(bad_axes);
+    DS_RUN(approximations);
     return ds_test_finish();
 }
