@@ -145,16 +145,6 @@ int ds_sim_advance(ds_sim *sim, double t_end, ds_error *err);
 /* ds_sim_advance to the run's duration. */
 int ds_sim_run(ds_sim *sim, ds_error *err);
 
-/* ds_sim_run on two simulations at once, on one thread: while both take
- * regular steps, each double of one goes in one lane of 2-wide vectors
- * (one instruction does the work of both; the chain of dependent operations
- * that bounds a step serves both).  Each run comes out exactly as ds_sim_run
- * alone makes it, to the bit.  rc[0] and rc[1] receive the two runs'
- * codes, as ds_sim_run returns them; err_a and err_b their errors.  Runs of
- * different models, or with sample or event callbacks, simply run one
- * after the other. */
-void ds_sim_run_pair(ds_sim *a, ds_sim *b, int *rc, ds_error *err_a, ds_error *err_b);
-
 double ds_sim_time(const ds_sim *sim);
 /* The state at the current time (the end of the last step). */
 void ds_sim_current(const ds_sim *sim, ds_sample *out);

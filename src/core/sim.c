@@ -135,8 +135,6 @@ struct ds_sim {
     ds_history hist;
     /* the instance of the step loop (DEFINE_STEP) */
     int (*step)(ds_sim *, const ds_propagator *, double, unsigned *, ds_error *);
-    /* the instance of the paired step loop (DEFINE_PAIR), the same ISA */
-    int (*pair)(ds_sim *, ds_sim *, const double *, unsigned *, int *, ds_error *const *);
 
     double h;           /* regular step */
     double blade;       /* 2 pi / n, the angle between blades */
@@ -944,248 +942,12 @@ DEFINE_STEP(step_benchmark_avx2, DS_MODEL_BENCHMARK, DS_AVX2_128)
 #endif
 #undef DEFINE_STEP
 
-/* ---- two runs stepped together ---------------------------------------------
- * Two simulations of one model take their regular steps side by side, the
- * values of one in one lane of 2-wide vectors: the step's chain of
- * dependent operations (predicted angle, delay lookup, corrector, next
- * step) then serves both, and one instruction does the work of two.  Each
- * lane performs exactly the scalar step's operations, in its order
- * (take_step_k, ds_history_first_step, ds_history_eval), so both runs come
- * out as they would alone, to the bit (test_pair checks it).  Only the
- * common case goes through the lanes: the delayed point strictly inside an
- * interval near the cursor, found by the first Newton step, no switching
- * function at or below zero (all armed), no sample due; a lane that leaves
- * it takes the scalar step instead, from the same state. */
-
-typedef double v2d __attribute__((vector_size(16)));
-typedef long long v2l __attribute__((vector_size(16)));
-
-/* The propagators of the two runs' regimes, interleaved (lane 0 the
- * first run), rebuilt when either regime changes. */
-typedef struct pair_prop {
-    v2d Phi[DS_MAX_X * DS_MAX_X]; /* as ds_propagator.Phi_col */
-    v2d gc[DS_MAX_X], g0[DS_MAX_X], g1[DS_MAX_X], g2[DS_MAX_X];
-    v2d h;
-    int ra, rb; /* the regimes held; -1 before the first */
-} pair_prop;
-
-static inline __attribute__((always_inline)) v2d v2(double a, double b) { return (v2d){a, b}; }
-static inline __attribute__((always_inline)) v2d v2_fabs(v2d x) {
-    return (v2d)((v2l)x & (v2l){0x7fffffffffffffffLL, 0x7fffffffffffffffLL});
-}
-/* c ? x : y lane by lane, c a comparison's mask */
-static inline __attribute__((always_inline)) v2d v2_select(v2l c, v2d x, v2d y) {
-    return (v2d)(((v2l)x & c) | ((v2l)y & ~c));
-}
-
-static void pair_prop_load(pair_prop *pp, const ds_sim *a, const ds_sim *b, int nx) {
-    const ds_propagator *A = &a->prop[a->regime], *B = &b->prop[b->regime];
-    for (int j = 0; j < nx; j++)
-        for (int i = 0; i < nx; i++)
-            pp->Phi[j * DS_MAX_X + i] = v2(A->Phi_col[j * DS_MAX_X + i], B->Phi_col[j * DS_MAX_X + i]);
-    for (int i = 0; i < nx; i++) {
-        pp->gc[i] = v2(A->gc[i], B->gc[i]);
-        pp->g0[i] = v2(A->g0[i], B->g0[i]);
-        pp->g1[i] = v2(A->g1[i], B->g1[i]);
-        pp->g2[i] = v2(A->g2_h2[i], B->g2_h2[i]);
-    }
-    pp->h = v2(A->h, B->h);
-    pp->ra = (int)a->regime;
-    pp->rb = (int)b->regime;
-}
-
-/* ds_history_delay's common case without moving the cursor: the node
- * whose interval holds target strictly inside, or NULL. */
-static inline __attribute__((always_inline)) const ds_hist_node *
-pair_walk(const ds_history *h, double target) {
-    const ds_hist_node *a = &h->buf[h->cursor];
-    while (a[1].p[DS_TH] < target) a++;
-    while (a > h->buf + h->first && a->p[DS_TH] > target) a--;
-    return (a->p[DS_TH] < target && target < a[1].p[DS_TH] && a->dt > 0.0) ? a : NULL;
-}
-
-/* The end of a lane's step, from take_step_k's tail: 1 when it is
- * committed, 0 when the lane must take the scalar step (a switching
- * function fired or is not armed, or a sample is due), or an error < 0. */
-static inline __attribute__((always_inline)) int
-pair_commit_k(ds_sim *s, const ds_model_kind k, const ds_regime r, const ds_hist_node *at,
-              const double *X1, double z1, double slope1, double tau_d1, ds_error *err) {
-    const ds_model *m = &s->model;
-    const int nx = ds_model_nx(k);
-    const double h = s->prop[r].h, tau0 = s->tau, z0 = s->zhat;
-    if (s->opt.on_sample && (double)s->next_sample * s->sample_dt <= tau0 + h) return 0;
-    if (m->bit_rock) {
-        double lowest = 1.0;
-        unsigned all = 0;
-#pragma GCC unroll 4
-        for (int j = 0; j < MAX_EVENTS; j++) {
-            if (REGIME_EVENTS[r][j] == EV_NONE) continue;
-            const double v = event_value_k(m, k, r, REGIME_EVENTS[r][j], X1, z1);
-            lowest = v < lowest ? v : lowest;
-            all |= 1u << j;
-        }
-        if (s->armed != all || !(lowest > 0.0)) return 0;
-    }
-    s->stats.steps++;
-    s->hist.cursor = (size_t)(at - s->hist.buf);
-    accumulate_k(s, k, r, tau0, s->X, z0, tau0 + h, X1, z1);
-    s->tau = tau0 + h;
-    memcpy(s->X, X1, sizeof(double) * (size_t)nx);
-    s->zhat = z1;
-    s->zslope = slope1;
-    s->tau_d = tau_d1;
-    if (push_history_k(s, k, s->tau, s->X) != 0)
-        return ds_error_set(err, DS_ERR_NOMEM, "sim: out of memory for the history");
-    return 1;
-}
-
-static inline __attribute__((always_inline)) int
-pair_commit_any_k(ds_sim *s, const ds_model_kind k, const ds_hist_node *at, const double *X1,
-                  double z1, double slope1, double tau_d1, ds_error *err) {
-    switch (s->regime) {
-    case DS_REGIME_DRILLING:
-        return pair_commit_k(s, k, DS_REGIME_DRILLING, at, X1, z1, slope1, tau_d1, err);
-    case DS_REGIME_AXIAL_STICK:
-        return pair_commit_k(s, k, DS_REGIME_AXIAL_STICK, at, X1, z1, slope1, tau_d1, err);
-    case DS_REGIME_LIFT_OFF:
-        return pair_commit_k(s, k, DS_REGIME_LIFT_OFF, at, X1, z1, slope1, tau_d1, err);
-    case DS_REGIME_TORSIONAL_STICK:
-        return pair_commit_k(s, k, DS_REGIME_TORSIONAL_STICK, at, X1, z1, slope1, tau_d1, err);
-    }
-    return 0;
-}
-
-/* Whether a regular step is due: what the step loops test. */
-static inline __attribute__((always_inline)) int regular_step_due(const ds_sim *s, double eps) {
-    return s->tau < s->target - eps && !(s->target - s->tau < s->h * (1.0 + 1e-9));
-}
-
-/* One step of both runs.  Returns DS_OK, or with rc[l] the code of the
- * lane that stopped or failed (its scalar step's). */
-static inline __attribute__((always_inline)) int
-pair_step_k(ds_sim *const sim[2], pair_prop *pp, const double *eps, unsigned *polls, int *rc,
-            ds_error *const *err, const ds_model_kind k) {
-    const int nx = ds_model_nx(k), it = ds_model_it(k), rot = bit_rot(k);
-    ds_sim *a = sim[0], *b = sim[1];
-    if ((int)a->regime != pp->ra || (int)b->regime != pp->rb) pair_prop_load(pp, a, b, nx);
-    const v2d h = pp->h, tau0 = v2(a->tau, b->tau), z0 = v2(a->zhat, b->zhat);
-    const v2d omega0 = v2(a->model.g.omega0, b->model.g.omega0);
-    const v2d dz0 = v2(a->zslope, b->zslope) * (omega0 + v2(a->X[rot], b->X[rot]));
-    v2d X[DS_MAX_X], X1[DS_MAX_X];
-    for (int j = 0; j < nx; j++) X[j] = v2(a->X[j], b->X[j]);
-    /* the predictor, the predicted angle and the angle one blade back */
-    for (int i = 0; i < nx; i++) X1[i] = pp->gc[i] + pp->g0[i] * z0 + pp->g1[i] * dz0;
-    for (int j = 0; j < nx; j++)
-        for (int i = 0; i < nx; i++) X1[i] += pp->Phi[j * DS_MAX_X + i] * X[j];
-    v2d part[DS_MAX_X / 2 + 1];
-    for (int j = 0; j < nx / 2; j++)
-        part[j] = pp->Phi[2 * j * DS_MAX_X + it] * X[2 * j] +
-                  pp->Phi[(2 * j + 1) * DS_MAX_X + it] * X[2 * j + 1];
-    part[nx / 2] = pp->g0[it] * z0 + pp->g1[it] * dz0;
-    const v2d dtheta1 =
-        nx == 6 ? (part[0] + part[1]) + (part[2] + part[3]) : (part[0] + part[1]) + part[2];
-    const v2d theta_d =
-        (omega0 * (tau0 + h) - v2(a->blade, b->blade)) + (dtheta1 + pp->gc[it]);
-    /* the lookup: each lane's interval, then the first step in both lanes */
-    const ds_hist_node *na = pair_walk(&a->hist, theta_d[0]), *nb = pair_walk(&b->hist, theta_d[1]);
-    int lane_ok[2] = {na != NULL, nb != NULL};
-    v2d u = {0.0, 0.0}, z1 = u, slope1 = u, tau_d1 = u;
-    if (lane_ok[0] | lane_ok[1]) {
-        const ds_hist_node *n0 = na ? na : nb, *n1 = nb ? nb : na; /* a lane off the common case reads the other's */
-        const v2d target = theta_d;
-        const v2d p_th = v2(n0->p[DS_TH], n1->p[DS_TH]), inv = v2(n0->inv_dtheta, n1->inv_dtheta);
-        const v2d gs0 = v2(n0->guess[0], n1->guess[0]), gs1 = v2(n0->guess[1], n1->guess[1]);
-        const v2d gs2 = v2(n0->guess[2], n1->guess[2]);
-        const v2d c1 = v2(n0->c1[DS_TH], n1->c1[DS_TH]), c2 = v2(n0->c2[DS_TH], n1->c2[DS_TH]);
-        const v2d c3 = v2(n0->c3[DS_TH], n1->c3[DS_TH]);
-        const v2d two = {2.0, 2.0}, three = {3.0, 3.0}, one = {1.0, 1.0}, zero = {0.0, 0.0};
-        const v2d sv = (target - p_th) * inv, s2 = sv * sv;
-        const v2d g = gs0 * sv + s2 * (gs1 + gs2 * sv);
-        const v2d rate = ((gs0 + two * gs1 * sv) + three * gs2 * s2) * inv;
-        const v2d g2 = g * g;
-        const v2d f = ((p_th - target) + c1 * g) + g2 * (c2 + c3 * g);
-        const v2l below = f < zero;
-        const v2d lo = v2_select(below, g, zero), hi = v2_select(below, one, g);
-        const v2d step = f * rate, next = g - step;
-        const v2d df = c1 + g * (two * c2 + three * c3 * g);
-        const v2d ftol = (v2d){8.0 * 2.2e-16, 8.0 * 2.2e-16} * (v2_fabs(target) + one);
-        const v2l at_root = v2_fabs(f) <= ftol;
-        const v2l stepped = (rate > zero) & (next >= lo) & (next <= hi);
-        const v2l settled = (v2_fabs(step) < (v2d){1e-5, 1e-5}) &
-                            (v2_fabs(step * (one - df * rate)) < (v2d){1e-14, 1e-14});
-        u = v2_select(stepped & ~at_root, next, g);
-        const v2l done = at_root | (stepped & settled);
-        lane_ok[0] &= done[0] != 0;
-        lane_ok[1] &= done[1] != 0;
-        /* the delayed point at u (ds_history_eval) */
-        const v2d u2 = u * u;
-        tau_d1 = v2(n0->t, n1->t) + u * v2(n0->dt, n1->dt);
-        const v2d zc1 = v2(n0->c1[DS_Z], n1->c1[DS_Z]), zc2 = v2(n0->c2[DS_Z], n1->c2[DS_Z]);
-        const v2d zc3 = v2(n0->c3[DS_Z], n1->c3[DS_Z]);
-        z1 = (v2(n0->p[DS_Z], n1->p[DS_Z]) + zc1 * u) + u2 * (zc2 + zc3 * u);
-        const v2d d_th = (c1 + two * c2 * u) + three * c3 * u2;
-        const v2d d_z = (zc1 + two * zc2 * u) + three * zc3 * u2;
-        const v2d limit = (v2d){1e-12, 1e-12} * omega0 * v2(n0->dt, n1->dt);
-        slope1 = v2_select(d_th > limit, d_z / d_th,
-                           -v2(a->hist.v_over_w, b->hist.v_over_w));
-    }
-    /* the corrector */
-    const v2d e = z1 - (z0 + dz0 * h);
-    for (int i = 0; i < nx; i++) X1[i] += pp->g2[i] * e;
-    z1 += slope1 * (pp->g2[it] * e);
-    v2d sum = {0.0, 0.0};
-    for (int i = 0; i < nx; i++) sum += X1[i];
-    const ds_hist_node *at[2] = {na, nb};
-    for (int l = 0; l < 2; l++) {
-        ds_sim *s = sim[l];
-        int r = 0;
-        if (lane_ok[l] && isfinite(sum[l]) && isfinite(z1[l])) {
-            double x1[DS_MAX_X];
-            for (int i = 0; i < nx; i++) x1[i] = X1[i][l];
-            r = pair_commit_any_k(s, k, at[l], x1, z1[l], slope1[l], tau_d1[l], err[l]);
-        }
-        if (r == 0) r = s->step(s, &s->prop[s->regime], eps[l], polls, err[l]) == DS_OK ? 1 : -1;
-        if (r < 0) {
-            /* the lane's own code: a stop or an error */
-            rc[l] = s->stats.status != DS_OK ? s->stats.status : err[l]->code;
-            return rc[l];
-        }
-    }
-    return DS_OK;
-}
-
-/* Pairs of regular steps while both runs have one due, every 1024 a
- * return for the cancel flags; the caller finishes each run alone. */
-#define DEFINE_PAIR(NAME, K, ATTR)                                                         \
-    static ATTR int NAME(ds_sim *a, ds_sim *b, const double *eps, unsigned *polls, int *rc, \
-                         ds_error *const *err) {                                           \
-        pair_prop pp;                                                                      \
-        pp.ra = pp.rb = -1;                                                                \
-        ds_sim *const sim[2] = {a, b};                                                     \
-        while (regular_step_due(a, eps[0]) && regular_step_due(b, eps[1])) {               \
-            const int r = pair_step_k(sim, &pp, eps, polls, rc, err, K);                   \
-            if (r != DS_OK) return r;                                                      \
-            if ((++*polls & 1023u) == 0) return DS_OK;                                     \
-        }                                                                                  \
-        return DS_OK;                                                                      \
-    }
-
-DEFINE_PAIR(pair_tool, DS_MODEL_TOOL, )
-DEFINE_PAIR(pair_benchmark, DS_MODEL_BENCHMARK, )
-#if DS_HAVE_AVX2_STEP
-DEFINE_PAIR(pair_tool_avx2, DS_MODEL_TOOL, DS_AVX2_128)
-DEFINE_PAIR(pair_benchmark_avx2, DS_MODEL_BENCHMARK, DS_AVX2_128)
-#endif
-#undef DEFINE_PAIR
-
 int ds_sim_use_avx2(ds_sim *s, int on) {
     const int tool = s->model.kind == DS_MODEL_TOOL;
     s->step = tool ? step_tool : step_benchmark;
-    s->pair = tool ? pair_tool : pair_benchmark;
 #if DS_HAVE_AVX2_STEP
     if (on && __builtin_cpu_supports("avx2")) {
         s->step = tool ? step_tool_avx2 : step_benchmark_avx2;
-        s->pair = tool ? pair_tool_avx2 : pair_benchmark_avx2;
         return 1;
     }
 #else
@@ -1288,7 +1050,6 @@ void ds_sim_free(ds_sim *s) {
 }
 
 int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
-    if (s->stats.stopped_early) s->done = 1; /* a paired run can end so */
     if (s->done) return s->stats.status;
     s->target = fmin(t_end / s->model.g.t_star, s->tau_end);
     if (s->next_sample == 0 && s->opt.on_sample) {
@@ -1332,34 +1093,6 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
 
 int ds_sim_run(ds_sim *s, ds_error *err) {
     return ds_sim_advance(s, s->run.duration, err);
-}
-
-void ds_sim_run_pair(ds_sim *a, ds_sim *b, int *rc, ds_error *err_a, ds_error *err_b) {
-    ds_sim *const sim[2] = {a, b};
-    ds_error *const err[2] = {err_a, err_b};
-    rc[0] = rc[1] = DS_OK;
-    /* the lanes need one model and one ISA instance, and no callbacks */
-    int together = a->model.kind == b->model.kind && a->pair == b->pair && !a->done &&
-                   !b->done && !a->opt.on_sample && !b->opt.on_sample && !a->opt.on_event &&
-                   !b->opt.on_event;
-    double eps[2];
-    for (int l = 0; l < 2; l++) {
-        eps[l] = 1e-12 * (1.0 + sim[l]->tau_end);
-        sim[l]->target = sim[l]->tau_end;
-    }
-    unsigned polls = 0;
-    while (together) {
-        const int r = a->pair(a, b, eps, &polls, rc, err);
-        for (int l = 0; l < 2; l++)
-            if (rc[l] < 0) sim[l]->done = 1;
-        if (r != DS_OK) break;
-        if (!regular_step_due(a, eps[0]) || !regular_step_due(b, eps[1])) break;
-        for (int l = 0; l < 2; l++)
-            if (sim[l]->opt.cancel && *sim[l]->opt.cancel) together = 0;
-    }
-    /* each finishes alone: its last steps, the one cut to end on time */
-    for (int l = 0; l < 2; l++)
-        if (rc[l] == DS_OK) rc[l] = ds_sim_run(sim[l], err[l]);
 }
 
 double ds_sim_time(const ds_sim *s) { return s->tau * s->model.g.t_star; }
