@@ -202,7 +202,7 @@ static double read_off(const double *v, const double *wob, int n, double target)
     for (int k = 0; k + 1 < n; k++)
         if ((wob[k] - target) * (wob[k + 1] - target) <= 0 && wob[k] != wob[k + 1])
             return v[k] + (target - wob[k]) * (v[k + 1] - v[k]) / (wob[k + 1] - wob[k]);
-    return NAN;
+    return (double)NAN;
 }
 
 static void benchmark_shared(void) {

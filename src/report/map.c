@@ -635,7 +635,7 @@ double ds_map_value(const ds_map_result *r, ds_map_metric m, ds_model_kind model
                     double *ci, ds_map_status *status, const char **reason) {
     const int cell = i + r->nx * j;
     if (!ds_map_metric_compares(m))
-        return model_value(r, m, model, cell, ci, status, reason);
+        return model_value(r, m, (int)model, cell, ci, status, reason);
     /* the tool against the benchmark in the same cell */
     static const ds_map_metric BASE[DS_MAP_METRIC_COUNT] = {
         [DS_MAP_EFFICIENCY_GAIN] = DS_MAP_EFFICIENCY,
