@@ -19,10 +19,14 @@ int ds_bench_simulation(const ds_config *cfg, const char *config_name, FILE *out
 
 /* Times the runs of a map: a 10 x 10 grid of base (a scenario of cfg) over
  * 30-150 rev/min and 5-40 ft/hr, both models, through ds_batch_run on one
- * thread and on every core, best of 3 rounds that alternate the two; prints
- * runs per second and milliseconds per run of both models together and of
- * each, and the projected wall time of a 10^4-run map (100 x 50 cells x 2
- * models) over the same envelope.  DS_OK or the first error. */
+ * thread and on every core, and with the map's approximations (early stop,
+ * warm start along the rows, both; the map options' defaults) on every
+ * core, best of 3 rounds that alternate them all.  Prints runs per second
+ * and milliseconds per run (of both models together and of each, for the
+ * exact runs), the projected wall time of a 10^4-run map (100 x 50 cells x 2
+ * models) over the same envelope, and for each approximation the time it
+ * simulated per run and the median and largest relative change of <W> and
+ * of the efficiency against the exact runs.  DS_OK or the first error. */
 int ds_bench_map(const ds_config *cfg, const char *base, FILE *out, ds_error *err);
 
 /* Times a 100 x 100 stability map of `kind` over rotary speed 30-150 rev/min

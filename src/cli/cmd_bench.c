@@ -15,9 +15,10 @@ static void help(void) {
            "time of every scenario in CONFIG (default: configs/paper.ini here, else the\n"
            "installed paper.ini), how far the averages of ast_50 move when the step is\n"
            "halved, map runs per second (a 10 x 10 grid of both models around ast_50, on one\n"
-           "thread and on all cores, with the projected time of a 10^4-run map), and the\n"
-           "rendering figures (PNG encode, canvas figure, heatmaps with contours).  Timings\n"
-           "are the best of several runs.\n");
+           "thread and on all cores, with the projected time of a 10^4-run map; then with\n"
+           "the map's approximations, early stop and warm start, and how far they move the\n"
+           "averages), and the rendering figures (PNG encode, canvas figure, heatmaps with\n"
+           "contours).  Timings are the best of several runs.\n");
 }
 
 int ds_cmd_bench(int argc, char **argv) {
