@@ -917,23 +917,27 @@ run_regime_k(ds_sim *s, double eps, unsigned *polls, ds_error *err, const ds_mod
             int rc = DS_OK;                                                                \
             switch (before) {                                                              \
             case DS_REGIME_DRILLING:                                                       \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_DRILLING);      \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_DRILLING);              \
                 break;                                                                     \
             case DS_REGIME_AXIAL_STICK:                                                    \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_AXIAL_STICK);   \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_AXIAL_STICK);           \
                 break;                                                                     \
             case DS_REGIME_LIFT_OFF:                                                       \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_LIFT_OFF);      \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_LIFT_OFF);              \
                 break;                                                                     \
             case DS_REGIME_TORSIONAL_STICK:                                                \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_TORSIONAL_STICK); \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_TORSIONAL_STICK);       \
                 break;                                                                     \
             default: return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");     \
             }                                                                              \
-            /* anything but a change of regime after a step goes back */                  \
-            if (rc != DS_OK || s->regime == before || *polls == polled) return rc;         \
+            /* back to the caller for anything but a change of regime, and at              \
+             * every 1024th step (the cancel flag) */                                      \
+            if (rc != DS_OK || s->regime == before || *polls == polled ||                  \
+                (*polls & 1023u) == 0)                                                     \
+                return rc;                                                                 \
         }                                                                                  \
     }
+
 DEFINE_STEP(step_tool, DS_MODEL_TOOL, )
 DEFINE_STEP(step_benchmark, DS_MODEL_BENCHMARK, )
 #if DS_HAVE_AVX2_STEP
