@@ -298,7 +298,7 @@ static void bad_axes(void) {
 
 /* The column's values of the map CSV at path, row by row (n at most max). */
 static int csv_column(const char *path, const char *name, double *v, char (*text)[96], int max) {
-    char *csv = slurp(path, NULL);
+    char *csv = ds_test_slurp(path, NULL);
     if (!csv) return -1;
     int col = -1, n = 0, k = 0;
     char *line = strtok(csv, "\n");
@@ -341,14 +341,14 @@ static void approximations(void) {
         char cmd[8192], path[4096];
         snprintf(cmd, sizeof cmd, "'%s' map '%s' --map speed %s %s -o '%s/%s' --quiet", bin, cfg,
                  LONG, RUNS[k].flags, work, RUNS[k].dir);
-        CHECK(run(cmd) == 0);
+        CHECK(ds_test_run(cmd) == 0);
         snprintf(path, sizeof path, "%s/%s/speed.csv", work, RUNS[k].dir);
         CHECK(csv_column(path, "wob_mean_kN", wob[k], NULL, ROWS) == ROWS);
         CHECK(csv_column(path, "efficiency_gain", gain[k], NULL, ROWS) == ROWS);
         double dummy[ROWS];
         const int named = csv_column(path, "approximation", dummy, how[k], ROWS);
         snprintf(path, sizeof path, "%s/%s/speed.json", work, RUNS[k].dir);
-        char *json = slurp(path, NULL);
+        char *json = ds_test_slurp(path, NULL);
         CHECK(json != NULL);
         if (k == 0) {
             /* exact: no column, no note */
@@ -383,10 +383,10 @@ static void approximations(void) {
     snprintf(cmd, sizeof cmd,
              "'%s' map '%s' --map speed --early-stop-tolerance 2 -o '%s/bogus_a' --quiet 2>'%s/a.err'",
              bin, cfg, work, work);
-    int rc = run(cmd);
-    CHECK(rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+    int rc = ds_test_run(cmd);
+    CHECK(rc == 2);
     snprintf(path, sizeof path, "%s/a.err", work);
-    char *err = slurp(path, NULL);
+    char *err = ds_test_slurp(path, NULL);
     CHECK(err && strstr(err, "--early-stop-tolerance: early_stop_tolerance is a fraction"));
     free(err);
     /* a report's runs are independent tasks: it refuses a warm start */
@@ -395,7 +395,7 @@ static void approximations(void) {
     char *slash = strrchr(tiny, '/');
     snprintf(slash ? slash + 1 : tiny, sizeof tiny - (size_t)(slash ? slash + 1 - tiny : 0),
              "report_tiny.ini");
-    char *text = slurp(tiny, NULL);
+    char *text = ds_test_slurp(tiny, NULL);
     CHECK(text && strstr(text, "[report]\n"));
     snprintf(own, sizeof own, "%s/warm_report.ini", work);
     FILE *fp = text ? fopen(own, "w") : NULL;
@@ -410,10 +410,10 @@ static void approximations(void) {
     free(text);
     snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/bogus_w' --no-animations --quiet 2>'%s/w.err'",
              bin, own, work, work);
-    rc = run(cmd);
-    CHECK(rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+    rc = ds_test_run(cmd);
+    CHECK(rc == 2);
     snprintf(path, sizeof path, "%s/w.err", work);
-    err = slurp(path, NULL);
+    err = ds_test_slurp(path, NULL);
     CHECK(err && strstr(err, "map warm: warm_start chains the cells' runs"));
     free(err);
 }
