@@ -152,7 +152,14 @@ static void design(text *t, const ds_map_result *r, const char *speed) {
         say(t, ") reads %.2f and %.3f in the nearest cell. ", vr, ve);
     }
     if (rg.not_settled || eg.not_settled)
-        say(t, "%d ROP and %d efficiency values are not settled. ", rg.not_settled, eg.not_settled);
+        say(t, "%d ROP and %d efficiency values are not settled", rg.not_settled, eg.not_settled);
+    ds_map_summary bm;
+    ds_map_summarize(r, DS_MAP_ROP_AT_WOB, DS_MODEL_BENCHMARK, 0.0, &bm);
+    if (rg.not_settled && rg.not_settled == rg.valued && bm.not_settled == bm.valued)
+        say(t, ": the benchmark's read-off, one run for the whole chart since the benchmark "
+               "has no tool, is itself not settled (the WOB of a bracketing V_0 point still "
+               "drifts within its window)");
+    if (rg.not_settled || eg.not_settled) say(t, ". ");
 }
 
 static void fig13(const ds_report_data *d, text *t) {
