@@ -32,7 +32,8 @@ set_tests_properties(test_pipelines PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 if(DS_FUZZ)
   add_executable(fuzz_readers ${CMAKE_CURRENT_LIST_DIR}/fuzz_readers.c
     ${PROJECT_SOURCE_DIR}/src/base/json_parse.c ${PROJECT_SOURCE_DIR}/src/base/csv_read.c
-    ${PROJECT_SOURCE_DIR}/src/base/file.c ${PROJECT_SOURCE_DIR}/src/base/error.c)
+    ${PROJECT_SOURCE_DIR}/src/base/file.c ${PROJECT_SOURCE_DIR}/src/base/utf8.c
+    ${PROJECT_SOURCE_DIR}/src/base/error.c)
   target_include_directories(fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR}/include
     ${DS_LAYER_INCLUDE_DIRS})
   target_compile_options(fuzz_readers PRIVATE ${DS_WARNINGS} -fsanitize=fuzzer,address,undefined

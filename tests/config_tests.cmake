@@ -11,7 +11,7 @@ if(DS_FUZZ)
   endif()
   add_executable(fuzz_config ${CMAKE_CURRENT_LIST_DIR}/fuzz_config.c
     ${PROJECT_SOURCE_DIR}/src/config/units.c ${PROJECT_SOURCE_DIR}/src/config/ini.c
-    ${PROJECT_SOURCE_DIR}/src/base/file.c
+    ${PROJECT_SOURCE_DIR}/src/base/file.c ${PROJECT_SOURCE_DIR}/src/base/utf8.c
     ${PROJECT_SOURCE_DIR}/src/config/config.c ${PROJECT_SOURCE_DIR}/src/config/map_spec.c
     ${PROJECT_SOURCE_DIR}/src/core/params.c ${PROJECT_SOURCE_DIR}/src/base/error.c)
   target_include_directories(fuzz_config PRIVATE ${DS_LAYER_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/include)

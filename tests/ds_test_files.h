@@ -10,6 +10,7 @@
 /* The whole file, NUL-terminated (the caller frees), or NULL; *len (may be
  * NULL) its size.  Plain stdio: the black-box tests link no drillscope code. */
 static inline char *ds_test_slurp(const char *path, size_t *len) {
+    if (len) *len = 0;
     FILE *fp = fopen(path, "rb");
     if (!fp) return NULL;
     size_t cap = 1 << 16, n = 0;

@@ -15,11 +15,17 @@ cd "$(dirname "$0")/.."
 stage() { printf '\n==== %s\n' "$*"; }
 
 stage "1/4 strict build, all tests"
-cmake --preset strict && cmake --build --preset strict && ctest --preset strict
+cmake --preset strict
+cmake --build --preset strict
+ctest --preset strict
 stage "2/4 sanitizers (address, undefined) with clang"
-cmake --preset asan && cmake --build --preset asan && ctest --preset asan
+cmake --preset asan
+cmake --build --preset asan
+ctest --preset asan
 stage "3/4 fuzzing the configuration parser for 60 s"
-cmake --preset fuzz && cmake --build --preset fuzz && ctest --preset fuzz
+cmake --preset fuzz
+cmake --build --preset fuzz
+ctest --preset fuzz
 stage "4/4 an end-to-end report under valgrind memcheck"
 ctest --preset valgrind
 

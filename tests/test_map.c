@@ -39,7 +39,7 @@ static char *without_timings(const char *path, size_t *len) {
 }
 
 static int same_file(const char *a, const char *b) {
-    size_t la, lb;
+    size_t la = 0, lb = 0;
     char *x = without_timings(a, &la), *y = without_timings(b, &lb);
     int same = x && y && la == lb && memcmp(x, y, la) == 0;
     if (!same) fprintf(stderr, "differ: %s %s\n", a, b);
