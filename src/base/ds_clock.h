@@ -8,6 +8,11 @@ extern "C" {
 #endif
 
 double ds_clock_seconds(void);
+/* CPU seconds of the whole process (every thread, user and system): what
+ * a stage costs on a shared machine, where wall time also counts waiting. */
+double ds_clock_cpu_seconds(void);
+/* CPU seconds of the calling thread. */
+double ds_clock_thread_cpu_seconds(void);
 
 #ifdef __cplusplus
 }

@@ -30,6 +30,40 @@ static void remove_frames(const char *dir) {
     rmdir(dir);
 }
 
+/* One run of PROFILED frames with every stage waited for (ds_frame_set_profile):
+ * milliseconds per frame of each stage, wall and CPU (all threads). */
+enum { PROFILED = 60 };
+static int profile_frames(const ds_scenario *s, const char *dir, FILE *out, ds_error *err) {
+    ds_animate_options o;
+    ds_animate_options_from(&s->animation, &o);
+    o.out_dir = dir;
+    o.from = 150.0;
+    o.to = o.from + (PROFILED - 1) / o.fps;
+    ds_animate_profile p;
+    memset(&p, 0, sizeof p);
+    o.profile = &p;
+    ds_animate_result res;
+    int rc = ds_animate_run(s, &o, &res, err);
+    if (rc != DS_OK) return rc;
+    const double n = p.frame.frames > 0 ? p.frame.frames : 1;
+    fprintf(out, "animate: %d frames 1280x720 stage by stage, each waited for (ms per frame, "
+                 "wall / CPU of all threads):\n", p.frame.frames);
+    double wall = 0, cpu = 0;
+    for (int k = 0; k < DS_FRAME_STAGES; k++) {
+        fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", ds_frame_stage_name((ds_frame_stage)k),
+                1e3 * p.frame.wall[k] / n, 1e3 * p.frame.cpu[k] / n);
+        wall += p.frame.wall[k];
+        cpu += p.frame.cpu[k];
+    }
+    fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", "drawing", 1e3 * wall / n, 1e3 * cpu / n);
+    fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", "readback", 1e3 * p.readback_wall / n,
+            1e3 * p.readback_cpu / n);
+    fprintf(out, "animate:   %-14s %6.2f / %6.2f (encoder thread)\n", "PNG",
+            1e3 * p.png_wall / n, 1e3 * p.png_cpu / n);
+    fprintf(out, "animate:   %-14s %6.2f wall\n", "simulation", 1e3 * p.simulate_wall / n);
+    return DS_OK;
+}
+
 int ds_bench_animation(FILE *out, ds_error *err) {
     ds_scenario s;
     memset(&s, 0, sizeof s);
@@ -72,6 +106,7 @@ int ds_bench_animation(FILE *out, ds_error *err) {
                          "%+ld KiB)\n",
                     rss[1], rss[2], rss[2] - rss[1]);
     }
+    if (rc == DS_OK) rc = profile_frames(&s, dir, out, err);
     remove_frames(dir);
     return rc;
 }

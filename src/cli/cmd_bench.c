@@ -9,25 +9,28 @@
 #include "ds_bench.h"
 
 static void help(void) {
-    printf("usage: drillscope bench [CONFIG] [--no-render]\n\n"
+    printf("usage: drillscope bench [CONFIG] [--no-render | --render-only]\n\n"
            "Prints nanoseconds per integrator step for both models, in their stick/slip\n"
            "limit cycles and on their nominal solutions (where no switch occurs), the wall\n"
            "time of every scenario in CONFIG (default: configs/paper.ini here, else the\n"
            "installed paper.ini), how far the\n"
            "averages of ast_50 move when the step is halved, and the rendering figures (PNG\n"
-           "encode, canvas figure).  Timings are the best of several runs on one core.\n");
+           "encode, canvas figure, composite frames stage by stage).  Timings are the best\n"
+           "of several runs on one core.  --render-only: the rendering figures alone.\n");
 }
 
 int ds_cmd_bench(int argc, char **argv) {
     /* a source checkout's configuration, else the installed one */
     const char *config = access("configs/paper.ini", R_OK) == 0 ? "configs/paper.ini" : "paper.ini";
-    int render = 1;
+    int render = 1, simulation = 1;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
             help();
             return DS_EXIT_OK;
         } else if (strcmp(argv[i], "--no-render") == 0) {
             render = 0;
+        } else if (strcmp(argv[i], "--render-only") == 0) {
+            simulation = 0;
         } else if (argv[i][0] != '-') {
             config = argv[i];
         } else {
@@ -43,11 +46,11 @@ int ds_cmd_bench(int argc, char **argv) {
         fprintf(stderr, "%s\n", err.message);
         return DS_EXIT_USAGE;
     }
-    int rc = ds_bench_simulation(cfg, config_path, stdout, &err);
+    int rc = simulation ? ds_bench_simulation(cfg, config_path, stdout, &err) : DS_OK;
     /* linear stability: a map around the tool's 50 rev/min scenario */
     ds_scenario ast;
-    if (rc == DS_OK) rc = ds_config_resolve(cfg, "ast_50", NULL, 0, &ast, &err);
-    if (rc == DS_OK) {
+    if (rc == DS_OK && simulation) rc = ds_config_resolve(cfg, "ast_50", NULL, 0, &ast, &err);
+    if (rc == DS_OK && simulation) {
         printf("linear stability (no simulation)\n");
         rc = ds_bench_stability(&ast.phys, DS_MODEL_TOOL, stdout, &err);
     }

@@ -58,6 +58,31 @@ void ds_frame_free(ds_frame *f);
 /* Draws the whole frame into the bound framebuffer (width x height). */
 int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err);
 
+/* Where a frame's time goes, for benchmarks.  With a profile set, every
+ * stage of ds_frame_draw ends with ds_gl_finish, so the work llvmpipe's
+ * rasteriser threads do for a stage is counted in it, and adds its wall
+ * seconds and the process's CPU seconds (all threads).  The waits slow
+ * drawing down: nothing but a benchmark should set one. */
+typedef enum ds_frame_stage {
+    DS_FRAME_STAGE_SCENE = 0, /* the 3-D view: drawn, resolved, annotated */
+    DS_FRAME_STAGE_TEXT,      /* title bar and captions */
+    DS_FRAME_STAGE_PROFILE,   /* the unrolled blade profile */
+    DS_FRAME_STAGE_STRIPS,    /* the four strip charts */
+    DS_FRAME_STAGE_ES,        /* the E-S diagram */
+    DS_FRAME_STAGES
+} ds_frame_stage;
+
+typedef struct ds_frame_profile {
+    double wall[DS_FRAME_STAGES], cpu[DS_FRAME_STAGES]; /* [s], summed over frames */
+    int frames;
+} ds_frame_profile;
+
+/* Profiles the following draws into *p (not reset here; NULL: off).  *p
+ * stays the caller's and must outlive its use. */
+void ds_frame_set_profile(ds_frame *f, ds_frame_profile *p);
+/* The stage's name ("scene", "text", "profile view", "strips", "E-S"). */
+const char *ds_frame_stage_name(ds_frame_stage s);
+
 
 #ifdef __cplusplus
 }

@@ -45,6 +45,10 @@ void ds_gl_bind(ds_gl *gl);
  * since the last call (the message names the GL error). */
 int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb_top_down, ds_error *err);
 
+/* Waits until everything queued in gl's context is drawn (glFinish): for
+ * timing a stage of drawing; nothing else needs it. */
+void ds_gl_finish(ds_gl *gl);
+
 int ds_gl_width(const ds_gl *gl);
 int ds_gl_height(const ds_gl *gl);
 int ds_gl_samples(const ds_gl *gl); /* samples actually in use (0 = none) */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "ds_canvas.h"
+#include "ds_clock.h"
 #include "ds_esdiagram.h"
 #include "ds_plot.h"
 #include "ds_profile_view.h"
@@ -28,6 +29,8 @@ struct ds_frame {
     ds_gl_layer *view_layer; /* the 3-D view, multisampled; the rest is not */
     ds_canvas *canvas;
     ds_plot_gpu *gpu;
+    ds_frame_profile *prof; /* NULL: not profiled */
+    double mark_wall, mark_cpu;  /* when the current stage began */
     float u;  /* size unit: 1 at 720 px high */
     rect title, view, profile, strips, es;
 };
@@ -98,6 +101,35 @@ void ds_frame_free(ds_frame *f) {
     ds_canvas_free(f->canvas);
     ds_plot_gpu_free(f->gpu);
     free(f);
+}
+
+void ds_frame_set_profile(ds_frame *f, ds_frame_profile *p) { f->prof = p; }
+
+const char *ds_frame_stage_name(ds_frame_stage s) {
+    static const char *const names[DS_FRAME_STAGES] = {"scene", "text", "profile view",
+                                                       "strips", "E-S"};
+    return s >= 0 && s < DS_FRAME_STAGES ? names[s] : "?";
+}
+
+/* Profiling: the stage that began at the last mark ends here. */
+static void stage_mark(ds_frame *f) {
+    if (!f->prof) return;
+    f->mark_wall = ds_clock_seconds();
+    f->mark_cpu = ds_clock_cpu_seconds();
+}
+
+static int stage_end(ds_frame *f, ds_frame_stage s, int rc, ds_error *err) {
+    if (!f->prof || rc != DS_OK) return rc;
+    /* what the stage queued on the canvas is drawn in the stage */
+    rc = ds_canvas_flush(f->canvas, err);
+    if (rc != DS_OK) return rc;
+    ds_gl_finish(f->setup.gl);
+    const double w = ds_clock_seconds(), c = ds_clock_cpu_seconds();
+    f->prof->wall[s] += w - f->mark_wall;
+    f->prof->cpu[s] += c - f->mark_cpu;
+    f->mark_wall = w;
+    f->mark_cpu = c;
+    return rc;
 }
 
 /* [lo, hi] widened to whole ticks, so the axis jumps in steps instead of
@@ -329,6 +361,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     int W = f->setup.width, H = f->setup.height;
     float u = f->u;
     ds_canvas *c = f->canvas;
+    stage_mark(f);
     ds_canvas_begin(c, W, H);
     ds_canvas_clear(c, ds_rgb_hex(0xffffff, 1));
 
@@ -357,6 +390,8 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     ds_canvas_set_transform(c, at_view);
     ds_scene_annotate(f->scene, &st, c, f->setup.captions ? caption_clearance(f) : 0.0f);
     ds_canvas_set_transform(c, ds_transform_identity());
+    rc = stage_end(f, DS_FRAME_STAGE_SCENE, rc, err);
+    if (rc != DS_OK) return rc;
     if (f->setup.captions) draw_caption(f, in);
 
     /* title */
@@ -379,13 +414,19 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
              now->bit_speed * DS_RPM_PER_RAD_S);
     ts.halign = DS_ALIGN_RIGHT;
     ds_canvas_text(c, tt, (float)W - 14 * u, 0.5f * f->title.h, &ts, ds_rgb_hex(0xffffff, 1));
+    rc = stage_end(f, DS_FRAME_STAGE_TEXT, rc, err);
+    if (rc != DS_OK) return rc;
 
     ds_profile_view_data pd = {in->revolution, in->n_revolution, now->bit_angle,
                                f->phys.bit.blades, now->doc, now->regime};
     ds_profile_view_draw(c, f->profile.x, f->profile.y, f->profile.w, f->profile.h, &pd,
                          1.5 * f->groups.delta0 * f->groups.L_star, 13 * u);
     rc = ds_canvas_flush(c, err);
+    rc = stage_end(f, DS_FRAME_STAGE_PROFILE, rc, err);
     if (rc == DS_OK) rc = draw_strips(f, in, err);
+    rc = stage_end(f, DS_FRAME_STAGE_STRIPS, rc, err);
     if (rc == DS_OK) rc = draw_es(f, in, err);
+    rc = stage_end(f, DS_FRAME_STAGE_ES, rc, err);
+    if (rc == DS_OK && f->prof) f->prof->frames++;
     return rc;
 }

@@ -402,6 +402,11 @@ void ds_gl_layer_free(ds_gl_layer *l) {
     free(l);
 }
 
+void ds_gl_finish(ds_gl *gl) {
+    make_current(gl);
+    glFinish();
+}
+
 int ds_gl_width(const ds_gl *gl) { return gl->width; }
 int ds_gl_height(const ds_gl *gl) { return gl->height; }
 int ds_gl_samples(const ds_gl *gl) { return gl->samples; }

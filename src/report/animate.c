@@ -103,6 +103,7 @@ typedef struct queue {
     const char *dir;
     int width, height;
     ds_png_options png;
+    double png_wall, png_cpu; /* summed over the encoders, under mu */
 } queue;
 
 static void *encoder_main(void *arg) {
@@ -122,11 +123,15 @@ static void *encoder_main(void *arg) {
         pthread_mutex_unlock(&q->mu);
         ds_error e;
         int rc = DS_OK;
+        const double w0 = ds_clock_seconds(), c0 = ds_clock_thread_cpu_seconds();
         if (!failed) {
             snprintf(path, sizeof path, "%s/frame_%05d.png", q->dir, frame);
             rc = ds_png_write_rgb(path, q->slots[i].rgb, q->width, q->height, 0, &q->png, &e);
         }
+        const double w1 = ds_clock_seconds(), c1 = ds_clock_thread_cpu_seconds();
         pthread_mutex_lock(&q->mu);
+        q->png_wall += w1 - w0;
+        q->png_cpu += c1 - c0;
         if (rc != DS_OK && !q->failed) {
             q->failed = 1;
             q->error = e;
@@ -162,6 +167,19 @@ static void queue_push(queue *q, int i, int frame) {
     q->order[(q->head + q->count) % q->n_slots] = i;
     q->count++;
     pthread_cond_broadcast(&q->changed);
+    pthread_mutex_unlock(&q->mu);
+}
+
+/* Waits until the encoders have written every queued image (profiling:
+ * their work then never overlaps a stage being timed). */
+static void queue_drain(queue *q) {
+    pthread_mutex_lock(&q->mu);
+    for (;;) {
+        int busy = 0;
+        for (int i = 0; i < q->n_slots; i++) busy |= q->slots[i].frame != 0;
+        if (!busy || q->failed) break;
+        pthread_cond_wait(&q->changed, &q->mu);
+    }
     pthread_mutex_unlock(&q->mu);
 }
 
@@ -281,6 +299,8 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
                              o->captions};
         rc = ds_frame_create(&fs, &frame, err);
     }
+    ds_animate_profile *prof = o->profile;
+    if (rc == DS_OK && prof) ds_frame_set_profile(frame, &prof->frame);
     char csv_path[4096];
     if (o->csv_path)
         snprintf(csv_path, sizeof csv_path, "%s", o->csv_path);
@@ -310,6 +330,7 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
             break;
         }
         double t = ds_animate_frame_time(o->from, o->fps, o->speed, k);
+        double w0 = ds_clock_seconds();
         int st = ds_sim_advance(sim, t, err);
         if (st < 0) {
             rc = st;
@@ -337,17 +358,26 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
         ds_frame_input in = {&now, h.s + first, h.n - first, sector, 0, rev, 0};
         in.n_sector = ds_sim_profile(sim, DS_TWO_PI / s.phys.bit.blades, SECTOR_POINTS, sector);
         in.n_revolution = ds_sim_profile(sim, DS_TWO_PI, REVOLUTION_POINTS, rev);
+        if (prof) prof->simulate_wall += ds_clock_seconds() - w0;
         ds_gl_bind(gl);
         rc = ds_frame_draw(frame, &in, err);
         if (rc != DS_OK) break;
+        w0 = ds_clock_seconds();
         int i = queue_acquire(&q);
         if (i < 0) break; /* the encoder's error is reported below */
+        const double w1 = ds_clock_seconds(), c1 = ds_clock_cpu_seconds();
         rc = ds_gl_read_rgb(gl, q.slots[i].rgb, err);
+        if (prof) {
+            prof->queue_wait_wall += w1 - w0;
+            prof->readback_wall += ds_clock_seconds() - w1;
+            prof->readback_cpu += ds_clock_cpu_seconds() - c1;
+        }
         if (rc != DS_OK) {
             queue_release(&q, i);
             break;
         }
         queue_push(&q, i, k);
+        if (prof) queue_drain(&q);
         csv_frame(&csv, k, &now);
         if (o->progress) o->progress(k, total, t, o->progress_user);
     }
@@ -363,6 +393,10 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
             if (err) *err = q.error;
         }
         res->frames = q.written;
+        if (prof) {
+            prof->png_wall += q.png_wall;
+            prof->png_cpu += q.png_cpu;
+        }
         pthread_cond_destroy(&q.changed);
         pthread_mutex_destroy(&q.mu);
     }

@@ -14,6 +14,7 @@
 
 #include "drillscope/ds_config.h"
 #include "drillscope/ds_error.h"
+#include "ds_frame.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -22,6 +23,16 @@ extern "C" {
 /* Requests for more frames than this are refused before anything is
  * written (at 1280x720 a frame is ~0.2 MB). */
 #define DS_ANIMATE_MAX_FRAMES 1000000
+
+/* Where the time of a run goes (benchmarks; see ds_frame_set_profile):
+ * seconds summed over the frames drawn. */
+typedef struct ds_animate_profile {
+    ds_frame_profile frame;       /* the drawing, stage by stage */
+    double simulate_wall;         /* advancing the simulation and sampling profiles */
+    double readback_wall, readback_cpu; /* the image read back from GL */
+    double queue_wait_wall;       /* the renderer waiting for a free image slot */
+    double png_wall, png_cpu;     /* encoding and writing, on the encoder threads */
+} ds_animate_profile;
 
 typedef struct ds_animate_options {
     const char *out_dir;        /* created if missing */
@@ -44,6 +55,7 @@ typedef struct ds_animate_options {
     /* called after each frame is queued (may be NULL) */
     void (*progress)(int frame, int total, double t, void *user);
     void *progress_user;
+    ds_animate_profile *profile; /* NULL, or summed into (slows drawing; benchmarks only) */
 } ds_animate_options;
 
 /* Options from a scenario's [animation] settings (out_dir NULL, no
