@@ -11,7 +11,7 @@
 static void help(void) {
     printf("usage: drillscope animate CONFIG --scenario NAME -o DIR [--from T0] [--to T1]\n"
            "                          [--fps F] [--speed S] [--size WxH] [--exaggeration X]\n"
-           "                          [--tool-exaggeration Y] [--encoders N]\n"
+           "                          [--tool-exaggeration Y] [--encoders N] [--processes P]\n"
            "                          [--set section.key=value]... [--quiet]\n\n"
            "Writes DIR/frame_00001.png, ... and DIR/frames.csv (each frame's time and state).\n"
            "Frame k shows simulated time T0 + (k - 1) S / F: F is the video frame rate, S the\n"
@@ -20,7 +20,10 @@ static void help(void) {
            "X scales the bit's axial motion and the rock relief, Y the tool contraction (both\n"
            "stated on every frame).  Defaults come from the [animation] keys (see\n"
            "'drillscope keys'); options given here override them.  Encode the frames with\n"
-           "  ffmpeg -framerate F -i DIR/frame_%%05d.png -pix_fmt yuv420p out.mp4\n");
+           "  ffmpeg -framerate F -i DIR/frame_%%05d.png -pix_fmt yuv420p out.mp4\n"
+           "P worker processes render chunks of frames side by side (default: one per core;\n"
+           "1: this process alone); N PNG encoder threads run beside each renderer.  The\n"
+           "frames are the same whatever P and N.\n");
 }
 
 /* A number option's value; 0 on a usage error (printed). */
@@ -72,7 +75,7 @@ static void on_progress(int frame, int total, double t, void *user) {
 int ds_cmd_animate(int argc, char **argv) {
     ds_cli_common c = {0};
     const char *dir = NULL, *size = NULL;
-    double from = -1, to = -1, fps = -1, speed = -1, xa = -1, xt = -1, enc = 1;
+    double from = -1, to = -1, fps = -1, speed = -1, xa = -1, xt = -1, enc = 1, procs = -1;
     int has_from = 0, has_to = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -100,6 +103,8 @@ int ds_cmd_animate(int argc, char **argv) {
             ok = number(argc, argv, &i, &xt);
         } else if (strcmp(a, "--encoders") == 0) {
             ok = number(argc, argv, &i, &enc);
+        } else if (strcmp(a, "--processes") == 0) {
+            ok = number(argc, argv, &i, &procs);
         } else {
             int r = ds_cli_common_arg(&c, argc, argv, &i, "animate");
             if (r < 0) return DS_EXIT_USAGE;
@@ -137,6 +142,15 @@ int ds_cmd_animate(int argc, char **argv) {
         return DS_EXIT_USAGE;
     }
     o.encoders = (int)enc;
+    if (procs == -1) {
+        long cores = sysconf(_SC_NPROCESSORS_ONLN);
+        procs = cores < 1 ? 1 : cores > 16 ? 16 : (double)cores;
+    }
+    if (!(procs >= 1 && procs <= 64 && procs == (int)procs)) {
+        ds_cli_error("animate", "--processes expects 1 to 64");
+        return DS_EXIT_USAGE;
+    }
+    o.processes = (int)procs;
     progress p = {c.quiet, isatty(2), -1};
     o.progress = on_progress;
     o.progress_user = &p;

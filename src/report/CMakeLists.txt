@@ -3,5 +3,5 @@
 # frame player and the comparison of two reports.
 ds_layer(report DEPENDS base core config image render
   SOURCES results.c figures.c animate.c report.c report_summary.c report_html.c
-          report_figures.c player.c compare_rules.c compare.c compare_report.c
+          report_figures.c player.c compare_rules.c compare.c compare_report.c workers.c
   PRIVATE_LIBS Threads::Threads)

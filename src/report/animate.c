@@ -3,6 +3,7 @@
  * image slots between them: the renderer waits for a free slot, so memory
  * never grows with the frame count). */
 #define _POSIX_C_SOURCE 200809L
+#include <time.h>
 #include "ds_animate.h"
 
 #include <math.h>
@@ -17,6 +18,7 @@
 #include "ds_frame.h"
 #include "ds_gl.h"
 #include "ds_png.h"
+#include "ds_workers.h"
 #include "drillscope/ds_sim.h"
 #include "ds_constants.h"
 
@@ -245,8 +247,91 @@ static int check_options(const ds_animate_options *o, double to, ds_error *err) 
     return DS_OK;
 }
 
+/* ---- the renderer kept between runs ------------------------------------ */
+
+struct ds_animator {
+    ds_gl *gl;
+    ds_frame *frame;
+    /* what frame was made for (ds_frame_setup's pointers point here) */
+    ds_frame_setup setup;
+    char name[64];
+    ds_physical_params phys;
+    ds_groups groups;
+};
+
+int ds_animator_create(ds_animator **out, ds_error *err) {
+    *out = calloc(1, sizeof **out);
+    return *out ? DS_OK : ds_error_set(err, DS_ERR_NOMEM, "animate: out of memory");
+}
+
+void ds_animator_free(ds_animator *a) {
+    if (!a) return;
+    if (a->gl) ds_gl_bind(a->gl);
+    ds_frame_free(a->frame);
+    ds_gl_free(a->gl);
+    free(a);
+}
+
+/* The frame draws only from its setup: the same setup, the same frame
+ * (groups follow from phys and the model). */
+static int same_setup(const ds_frame_setup *a, const ds_frame_setup *b) {
+    const ds_bit_params *x = &a->phys->bit, *y = &b->phys->bit;
+    return a->width == b->width && a->height == b->height && strcmp(a->name, b->name) == 0 &&
+           a->model == b->model && a->axial_exaggeration == b->axial_exaggeration &&
+           a->tool_exaggeration == b->tool_exaggeration && a->window == b->window &&
+           a->trail == b->trail && a->captions == b->captions && x->radius == y->radius &&
+           x->specific_energy == y->specific_energy && x->wearflat_length == y->wearflat_length &&
+           x->contact_strength == y->contact_strength && x->zeta == y->zeta && x->xi == y->xi &&
+           x->mu == y->mu && x->blades == y->blades &&
+           memcmp(&a->phys->string, &b->phys->string, sizeof a->phys->string) == 0 &&
+           memcmp(&a->phys->tool, &b->phys->tool, sizeof a->phys->tool) == 0 &&
+           memcmp(&a->phys->drive, &b->phys->drive, sizeof a->phys->drive) == 0;
+}
+
+/* The context and frame for setup fs (fs->gl is ignored): the ones of the
+ * last run when they fit, since a new context and frame compile their
+ * shaders again (a quarter of a second). */
+static int animator_frame(ds_animator *a, ds_frame_setup fs, ds_error *err) {
+    if (a->frame && same_setup(&a->setup, &fs)) {
+        ds_gl_bind(a->gl);
+        return DS_OK;
+    }
+    if (a->gl) ds_gl_bind(a->gl);
+    ds_frame_free(a->frame);
+    a->frame = NULL;
+    int rc = DS_OK;
+    if (a->gl && (ds_gl_width(a->gl) != fs.width || ds_gl_height(a->gl) != fs.height))
+        rc = ds_gl_resize(a->gl, fs.width, fs.height, err);
+    /* single-sampled: the frame multisamples its 3-D view in a layer */
+    if (rc == DS_OK && !a->gl) rc = ds_gl_create(fs.width, fs.height, 0, &a->gl, err);
+    if (rc != DS_OK) return rc;
+    snprintf(a->name, sizeof a->name, "%s", fs.name);
+    a->phys = *fs.phys;
+    a->groups = *fs.groups;
+    fs.gl = a->gl;
+    fs.name = a->name;
+    fs.phys = &a->phys;
+    fs.groups = &a->groups;
+    a->setup = fs;
+    return ds_frame_create(&a->setup, &a->frame, err);
+}
+
+static int animate_in_workers(const ds_scenario *sc, const ds_animate_options *o,
+                              ds_animate_result *res, ds_error *err);
+
 int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animate_result *res,
                    ds_error *err) {
+    memset(res, 0, sizeof *res);
+    if (o->processes > 1) return animate_in_workers(sc, o, res, err);
+    ds_animator *a = NULL;
+    int rc = ds_animator_create(&a, err);
+    if (rc == DS_OK) rc = ds_animator_run(a, sc, o, res, err);
+    ds_animator_free(a);
+    return rc;
+}
+
+int ds_animator_run(ds_animator *a, const ds_scenario *sc, const ds_animate_options *o,
+                    ds_animate_result *res, ds_error *err) {
     memset(res, 0, sizeof *res);
     double t_start = ds_clock_seconds();
     double to = o->to < 0 ? sc->run.duration : o->to;
@@ -275,7 +360,6 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
     int ok = h.s && q.slots && q.order && sector && rev;
     for (int i = 0; ok && i < q.n_slots; i++) ok = (q.slots[i].rgb = malloc(img)) != NULL;
     ds_sim *sim = NULL;
-    ds_gl *gl = NULL;
     ds_frame *frame = NULL;
     ds_csv csv;
     int csv_open = 0, threads = 0;
@@ -290,17 +374,16 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
         so.cancel = o->cancel;
         rc = ds_sim_create(&s.phys, &s.run, &so, &sim, err);
     }
-    /* single-sampled: the frame multisamples its 3-D view in a layer */
-    if (rc == DS_OK) rc = ds_gl_create(o->width, o->height, 0, &gl, err);
     if (rc == DS_OK) {
-        ds_frame_setup fs = {gl, o->width, o->height, s.name, s.run.model, &s.phys,
+        ds_frame_setup fs = {NULL, o->width, o->height, s.name, s.run.model, &s.phys,
                              ds_sim_groups(sim),
                              o->axial_exaggeration, o->tool_exaggeration, o->window, trail,
                              o->captions};
-        rc = ds_frame_create(&fs, &frame, err);
+        rc = animator_frame(a, fs, err);
+        frame = a->frame;
     }
     ds_animate_profile *prof = o->profile;
-    if (rc == DS_OK && prof) ds_frame_set_profile(frame, &prof->frame);
+    if (rc == DS_OK) ds_frame_set_profile(frame, prof ? &prof->frame : NULL);
     char csv_path[4096];
     if (o->csv_path)
         snprintf(csv_path, sizeof csv_path, "%s", o->csv_path);
@@ -359,14 +442,14 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
         in.n_sector = ds_sim_profile(sim, DS_TWO_PI / s.phys.bit.blades, SECTOR_POINTS, sector);
         in.n_revolution = ds_sim_profile(sim, DS_TWO_PI, REVOLUTION_POINTS, rev);
         if (prof) prof->simulate_wall += ds_clock_seconds() - w0;
-        ds_gl_bind(gl);
+        ds_gl_bind(a->gl);
         rc = ds_frame_draw(frame, &in, err);
         if (rc != DS_OK) break;
         w0 = ds_clock_seconds();
         int i = queue_acquire(&q);
         if (i < 0) break; /* the encoder's error is reported below */
         const double w1 = ds_clock_seconds(), c1 = ds_clock_cpu_seconds();
-        rc = ds_gl_read_rgb(gl, q.slots[i].rgb, err);
+        rc = ds_gl_read_rgb(a->gl, q.slots[i].rgb, err);
         if (prof) {
             prof->queue_wait_wall += w1 - w0;
             prof->readback_wall += ds_clock_seconds() - w1;
@@ -412,8 +495,7 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
             ds_csv_abort(&csv);
         }
     }
-    ds_frame_free(frame);
-    ds_gl_free(gl);
+    if (frame) ds_frame_set_profile(frame, NULL);
     ds_sim_free(sim);
     for (int i = 0; q.slots && i < q.n_slots; i++) free(q.slots[i].rgb);
     free(q.slots);
@@ -421,6 +503,207 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
     free(h.s);
     free(sector);
     free(rev);
+    res->seconds = ds_clock_seconds() - t_start;
+    return rc;
+}
+
+/* ---- frame jobs in worker processes ------------------------------------ */
+
+struct ds_animate_jobs {
+    ds_workers *workers;
+    const ds_animate_job *jobs;
+    int n, processes;
+    int (*on_done)(int job, const ds_animate_result *r, void *user, ds_error *err);
+    void *user;
+};
+
+/* llvmpipe's rasteriser threads per worker: with a core or less each, the
+ * worker rasterises on its own thread (0), which spends no time handing
+ * tiles over; a setting of the user's wins. */
+static void match_rasteriser_threads(int processes) {
+    if (getenv("LP_NUM_THREADS")) return;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    long per = cores > 0 && processes > 0 ? cores / processes : 1;
+    char value[24];
+    snprintf(value, sizeof value, "%ld", per <= 1 ? 0L : per);
+    setenv("LP_NUM_THREADS", value, 0);
+}
+
+static int job_init(void *user, int worker, void **state, ds_error *err) {
+    (void)worker;
+    const ds_animate_jobs *b = user;
+    match_rasteriser_threads(b->processes);
+    ds_animator *a = NULL;
+    int rc = ds_animator_create(&a, err);
+    *state = a;
+    return rc;
+}
+
+static void job_fini(void *user, void *state) {
+    (void)user;
+    ds_animator_free(state);
+}
+
+static void count_frame(int frame, int total, double t, void *user) {
+    (void)frame;
+    (void)total;
+    (void)t;
+    __atomic_add_fetch((volatile int *)user, 1, __ATOMIC_RELAXED);
+}
+
+static int job_run(void *user, void *state, int job, void *result, volatile int *units,
+                   const volatile int *cancel, ds_error *err) {
+    const ds_animate_jobs *b = user;
+    const ds_animate_job *j = &b->jobs[job];
+    ds_animate_options o = j->options;
+    o.cancel = cancel;
+    o.progress = count_frame;
+    o.progress_user = (void *)units;
+    o.processes = 0;
+    ds_animate_result *r = result;
+    int rc = ds_animator_run(state, j->scenario, &o, r, err);
+    if (rc == DS_OK && b->on_done) rc = b->on_done(job, r, b->user, err);
+    return rc;
+}
+
+int ds_animate_jobs_start(const ds_animate_job *jobs, int n, int processes,
+                          int (*on_done)(int job, const ds_animate_result *r, void *user,
+                                         ds_error *err),
+                          void *user, ds_animate_jobs **out, ds_error *err) {
+    *out = NULL;
+    ds_animate_jobs *b = calloc(1, sizeof *b);
+    if (!b) return ds_error_set(err, DS_ERR_NOMEM, "animate: out of memory");
+    b->jobs = jobs;
+    b->n = n;
+    b->processes = processes < 1 ? 1 : processes > DS_WORKERS_MAX ? DS_WORKERS_MAX : processes;
+    if (b->processes > n && n > 0) b->processes = n;
+    b->on_done = on_done;
+    b->user = user;
+    ds_workers_spec spec = {.jobs = n,
+                            .workers = b->processes,
+                            .result_size = sizeof(ds_animate_result),
+                            .user = b,
+                            .init = job_init,
+                            .run = job_run,
+                            .fini = job_fini};
+    int rc = ds_workers_start(&spec, &b->workers, err);
+    if (rc != DS_OK) {
+        free(b);
+        return rc;
+    }
+    *out = b;
+    return DS_OK;
+}
+
+int ds_animate_jobs_frames(const ds_animate_jobs *b) { return ds_workers_units(b->workers); }
+
+int ds_animate_jobs_wait(ds_animate_jobs *b, const volatile int *cancel,
+                         void (*progress)(int frames, void *user), void *user,
+                         ds_animate_result *results, ds_error *err) {
+    int last = -1;
+    while (!ds_workers_done(b->workers)) {
+        if (cancel && *cancel) ds_workers_cancel(b->workers);
+        const int frames = ds_workers_units(b->workers);
+        if (progress && frames != last) progress(frames, user);
+        last = frames;
+        struct timespec nap = {0, 50 * 1000 * 1000};
+        nanosleep(&nap, NULL);
+    }
+    if (progress) progress(ds_workers_units(b->workers), user);
+    int rc = ds_workers_finish(b->workers, NULL, results, err);
+    free(b);
+    return rc;
+}
+
+/* ---- one animation over worker processes -------------------------------- */
+
+typedef struct run_progress {
+    const ds_animate_options *o;
+    int first, total;
+} run_progress;
+
+static void run_progress_fn(int frames, void *user) {
+    const run_progress *p = user;
+    if (frames > 0 && p->o->progress)
+        p->o->progress(p->first + frames - 1, p->total,
+                       ds_animate_frame_time(p->o->from, p->o->fps, p->o->speed,
+                                             p->first + frames - 1),
+                       p->o->progress_user);
+}
+
+/* The chunks' CSV rows, in frame order, under one header: the file one
+ * process writes. */
+static int join_csv(const char *path, char (*parts)[4096], int n, ds_error *err) {
+    ds_afile f;
+    int rc = ds_afile_open(&f, path, err);
+    for (int i = 0; rc == DS_OK && i < n; i++) {
+        char *text = NULL;
+        size_t len = 0;
+        if (ds_file_read(parts[i], (size_t)1 << 30, &text, &len, NULL) != DS_OK) continue;
+        const char *body = memchr(text, '\n', len);
+        body = body ? body + 1 : text + len;
+        if (i == 0) fwrite(text, 1, (size_t)(body - text), f.fp);
+        fwrite(body, 1, len - (size_t)(body - text), f.fp);
+        free(text);
+    }
+    return rc == DS_OK ? ds_afile_commit(&f, err) : rc;
+}
+
+static int animate_in_workers(const ds_scenario *sc, const ds_animate_options *o,
+                              ds_animate_result *res, ds_error *err) {
+    const double t_start = ds_clock_seconds();
+    const double to = o->to < 0 ? sc->run.duration : o->to;
+    int rc = check_options(o, to, err);
+    if (rc != DS_OK) return rc;
+    const int total = ds_animate_frame_count(o->from, to, o->fps, o->speed);
+    const int first = o->first > 0 ? o->first : 1;
+    const int last = o->last > 0 && o->last < total ? o->last : total;
+    res->total = total;
+    if ((rc = ds_mkdir_p(o->out_dir, err)) != DS_OK) return rc;
+    char csv_path[4096];
+    ds_path_printf(csv_path, sizeof csv_path, NULL, "%s", o->csv_path ? o->csv_path : "");
+    if (!o->csv_path) ds_path_printf(csv_path, sizeof csv_path, NULL, "%s/frames.csv", o->out_dir);
+    /* a few chunks per worker: an uneven one (stick-slip draws more) delays
+     * no one for long; each pre-rolls the simulation to its first frame */
+    const int frames = last >= first ? last - first + 1 : 0;
+    int n = o->processes * 4 < frames ? o->processes * 4 : frames;
+    if (n < 1) n = 1;
+    ds_animate_job *jobs = calloc((size_t)n, sizeof *jobs);
+    char(*parts)[4096] = calloc((size_t)n, sizeof *parts);
+    ds_animate_result *results = calloc((size_t)n, sizeof *results);
+    if (!jobs || !parts || !results) rc = ds_error_set(err, DS_ERR_NOMEM, "animate: out of memory");
+    for (int i = 0; rc == DS_OK && i < n; i++) {
+        ds_path_printf(parts[i], sizeof parts[i], NULL, "%s.part%03d", csv_path, i);
+        jobs[i].scenario = sc;
+        jobs[i].options = *o;
+        jobs[i].options.first = first + (int)((long)frames * i / n);
+        jobs[i].options.last = first + (int)((long)frames * (i + 1) / n) - 1;
+        jobs[i].options.csv_path = parts[i];
+    }
+    ds_animate_jobs *b = NULL;
+    if (rc == DS_OK) rc = ds_animate_jobs_start(jobs, n, o->processes, NULL, NULL, &b, err);
+    run_progress p = {o, first, total};
+    if (rc == DS_OK) rc = ds_animate_jobs_wait(b, o->cancel, run_progress_fn, &p, results, err);
+    for (int i = 0; results && i < n; i++) {
+        res->frames += results[i].frames;
+        if (results[i].status != DS_OK && res->status == DS_OK) {
+            res->status = results[i].status;
+            snprintf(res->message, sizeof res->message, "%s", results[i].message);
+        }
+    }
+    /* as one process: the CSV when done or interrupted, none after an error */
+    if (jobs && (rc == DS_OK || rc == DS_STOP_INTERRUPTED)) {
+        ds_error ce;
+        int crc = join_csv(csv_path, parts, n, &ce);
+        if (crc != DS_OK && rc == DS_OK) {
+            rc = crc;
+            if (err) *err = ce;
+        }
+    }
+    for (int i = 0; parts && i < n; i++) remove(parts[i]);
+    free(jobs);
+    free(parts);
+    free(results);
     res->seconds = ds_clock_seconds() - t_start;
     return rc;
 }

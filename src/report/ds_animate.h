@@ -56,6 +56,9 @@ typedef struct ds_animate_options {
     void (*progress)(int frame, int total, double t, void *user);
     void *progress_user;
     ds_animate_profile *profile; /* NULL, or summed into (slows drawing; benchmarks only) */
+    int processes;              /* ds_animate_run only: 0 or 1 renders in this process; N > 1
+                                   in N worker processes, chunk by chunk (see
+                                   ds_animate_jobs_start for the precondition) */
 } ds_animate_options;
 
 /* Options from a scenario's [animation] settings (out_dir NULL, no
@@ -74,6 +77,54 @@ typedef struct ds_animate_result {
 int ds_animate_frame_count(double from, double to, double fps, double speed);
 /* Simulated time of frame k (1-based). */
 double ds_animate_frame_time(double from, double fps, double speed, int k);
+
+/* A renderer kept from one run to the next: its GL context, and its frame
+ * while the next run draws the same scenario at the same settings (a new
+ * context and frame compile their shaders again, about a quarter of a
+ * second).  One thread at a time; *out is the caller's (ds_animator_free).
+ * Output is the same as ds_animate_run's. */
+typedef struct ds_animator ds_animator;
+int ds_animator_create(ds_animator **out, ds_error *err);
+void ds_animator_free(ds_animator *a); /* NULL ok */
+int ds_animator_run(ds_animator *a, const ds_scenario *s, const ds_animate_options *o,
+                    ds_animate_result *result, ds_error *err);
+
+/* ---- frame jobs in worker processes ------------------------------------
+ *
+ * Ranges of frames (of one animation or of several) rendered by worker
+ * processes (ds_workers), each with one ds_animator, so a worker that draws
+ * consecutive chunks of a scenario builds its context and frame once; each
+ * process's llvmpipe rasterises on its own, without threads when there is
+ * one core per worker (LP_NUM_THREADS, unless set).  Precondition: no GL
+ * context was created in this process before, and no other thread runs.
+ * The frames written are the same as ds_animate_run's. */
+typedef struct ds_animate_job {
+    const ds_scenario *scenario; /* resolved */
+    ds_animate_options options;  /* with first/last and csv_path; progress, cancel and
+                                    processes are ignored (the jobs' own) */
+} ds_animate_job;
+
+typedef struct ds_animate_jobs ds_animate_jobs;
+
+/* Starts `processes` workers (capped at n) on jobs[0..n), which must stay
+ * unchanged until ds_animate_jobs_wait.  on_done (may be NULL) runs in the
+ * worker after each job that returned DS_OK, with its result (the report
+ * leaves a part file there); its error fails the job.  *out is the
+ * caller's (ds_animate_jobs_wait). */
+int ds_animate_jobs_start(const ds_animate_job *jobs, int n, int processes,
+                          int (*on_done)(int job, const ds_animate_result *r, void *user,
+                                         ds_error *err),
+                          void *user, ds_animate_jobs **out, ds_error *err);
+/* Frames written so far. */
+int ds_animate_jobs_frames(const ds_animate_jobs *b);
+/* Waits for the jobs, polling *cancel (may be NULL; nonzero stops the
+ * workers after their current frame) and calling progress (may be NULL)
+ * with the frames written, about 20 times a second; fills results[0..n)
+ * (may be NULL) and frees b.  Returns DS_OK, DS_STOP_INTERRUPTED, or the
+ * first failed job's error. */
+int ds_animate_jobs_wait(ds_animate_jobs *b, const volatile int *cancel,
+                         void (*progress)(int frames, void *user), void *user,
+                         ds_animate_result *results, ds_error *err);
 
 /* Renders the frames.  The scenario must be resolved.  Returns DS_OK (see
  * result->status for a simulation that left the model's domain),
