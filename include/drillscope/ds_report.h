@@ -28,8 +28,12 @@ typedef struct ds_report_timings {
     double simulate; /* the scenario runs and the recorded series for the figures */
     double sweep;    /* the V_0 sweeps */
     double render;   /* figures and animation frames (frame PNGs encode alongside) */
+    double frames;   /* of render, the animation frames: in worker processes they
+                        overlap the simulations, so the stages add up to more than total */
     double encode;   /* figure PNG encoding */
     double total;
+    double cpu;      /* CPU seconds of every process (workers too): cpu / total is how
+                        busy the cores were */
 } ds_report_timings;
 
 /* Progress of a stage: done of total units ("sweep", 12, 76). */
@@ -55,6 +59,10 @@ typedef struct ds_report_options {
     int shard_index, shard_count; /* 0 and 1: everything, then merge */
     int threads;                  /* < 0: from the config ([report] threads) */
     int animations;               /* 0: skip the frame sequences */
+    int frame_processes;          /* worker processes for the frames, forked before anything
+                                     else runs (no GL context or thread may exist in the
+                                     caller yet): 0 none, the frames render here after the
+                                     simulations; -1 as many as threads; N > 0 */
     ds_report_progress_fn progress;
     void *progress_user;
     ds_report_warning_fn warning; /* may be NULL */

@@ -11,6 +11,8 @@ double ds_clock_seconds(void);
 /* CPU seconds of the whole process (every thread, user and system): what
  * a stage costs on a shared machine, where wall time also counts waiting. */
 double ds_clock_cpu_seconds(void);
+/* CPU seconds of this process and of its ended (waited-for) children. */
+double ds_clock_cpu_seconds_with_children(void);
 /* CPU seconds of the calling thread. */
 double ds_clock_thread_cpu_seconds(void);
 

@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "ds_file.h"
+#include "drillscope/ds_batch.h"
 #include "ds_animate.h"
 
 static void help(void) {
@@ -143,8 +144,8 @@ int ds_cmd_animate(int argc, char **argv) {
     }
     o.encoders = (int)enc;
     if (procs == -1) {
-        long cores = sysconf(_SC_NPROCESSORS_ONLN);
-        procs = cores < 1 ? 1 : cores > 16 ? 16 : (double)cores;
+        const int cores = ds_batch_default_threads();
+        procs = cores > 16 ? 16 : cores;
     }
     if (!(procs >= 1 && procs <= 64 && procs == (int)procs)) {
         ds_cli_error("animate", "--processes expects 1 to 64");

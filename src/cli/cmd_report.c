@@ -45,8 +45,10 @@ static int finish(int rc, const ds_error *err, const ds_report_outcome *o, int s
 static void print_timings(const ds_report_timings *t, const char *dir) {
     fprintf(stderr,
             "report written: %s/index.html\n"
-            "time: simulate %.2f s, sweeps %.2f s, render %.2f s, encode %.2f s, total %.2f s\n",
-            dir, t->simulate, t->sweep, t->render, t->encode, t->total);
+            "time: simulate %.2f s, sweeps %.2f s, render %.2f s (frames %.2f s, figures "
+            "%.2f s), encode %.2f s, total %.2f s (CPU %.2f s, %.0f %%)\n",
+            dir, t->simulate, t->sweep, t->render, t->frames, t->render - t->frames, t->encode,
+            t->total, t->cpu, t->total > 0 ? 100.0 * t->cpu / t->total : 0.0);
 }
 
 static void report_help(void) {
@@ -68,7 +70,9 @@ static void report_help(void) {
 
 int ds_cmd_report(int argc, char **argv) {
     ds_cli_common c = {0};
-    ds_report_options opt = {.shard_index = 0, .shard_count = 1, .threads = -1, .animations = 1};
+    /* frames in worker processes: this program has made no GL context yet */
+    ds_report_options opt = {.shard_index = 0, .shard_count = 1, .threads = -1, .animations = 1,
+                             .frame_processes = -1};
     int sharded = 0, strict = 0;
     ds_error err;
     for (int i = 1; i < argc; i++) {

@@ -19,6 +19,7 @@
 #include "ds_gl.h"
 #include "ds_png.h"
 #include "ds_workers.h"
+#include "drillscope/ds_batch.h"
 #include "drillscope/ds_sim.h"
 #include "ds_constants.h"
 
@@ -522,8 +523,7 @@ struct ds_animate_jobs {
  * tiles over; a setting of the user's wins. */
 static void match_rasteriser_threads(int processes) {
     if (getenv("LP_NUM_THREADS")) return;
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    long per = cores > 0 && processes > 0 ? cores / processes : 1;
+    const long per = processes > 0 ? ds_batch_default_threads() / processes : 1;
     char value[24];
     snprintf(value, sizeof value, "%ld", per <= 1 ? 0L : per);
     setenv("LP_NUM_THREADS", value, 0);
@@ -596,6 +596,7 @@ int ds_animate_jobs_start(const ds_animate_job *jobs, int n, int processes,
 }
 
 int ds_animate_jobs_frames(const ds_animate_jobs *b) { return ds_workers_units(b->workers); }
+void ds_animate_jobs_cancel(ds_animate_jobs *b) { ds_workers_cancel(b->workers); }
 
 int ds_animate_jobs_wait(ds_animate_jobs *b, const volatile int *cancel,
                          void (*progress)(int frames, void *user), void *user,

@@ -117,6 +117,8 @@ int ds_animate_jobs_start(const ds_animate_job *jobs, int n, int processes,
                           void *user, ds_animate_jobs **out, ds_error *err);
 /* Frames written so far. */
 int ds_animate_jobs_frames(const ds_animate_jobs *b);
+/* Asks the workers to stop after their current frame. */
+void ds_animate_jobs_cancel(ds_animate_jobs *b);
 /* Waits for the jobs, polling *cancel (may be NULL; nonzero stops the
  * workers after their current frame) and calling progress (may be NULL)
  * with the frames written, about 20 times a second; fills results[0..n)

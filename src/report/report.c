@@ -447,47 +447,110 @@ static void on_frame(int frame, int total, double t, void *user) {
     if (p->opt->progress) p->opt->progress("frames", p->done, p->total, p->opt->progress_user);
 }
 
-/* Renders this shard's frame chunks that are not done yet. */
-static int run_frames(ds_report_data *d, const ds_report_options *opt, const task *tasks,
-                      int n_tasks, const char *parts, ds_error *err) {
+/* This shard's frame chunks that are not done yet, as animation jobs,
+ * rendered in worker processes that start before the simulations and
+ * overlap them, or in this process after them. */
+typedef struct frame_stage {
+    ds_animate_job *jobs;
+    char (*part)[4096]; /* each job's part file */
+    char (*csv)[4096];  /* each job's CSV rows */
+    char (*dir)[4096];  /* each job's frames directory */
+    int n, total;       /* jobs, frames */
+    const char *hash;
+    ds_animate_jobs *workers; /* NULL: render in this process */
+} frame_stage;
+
+/* In the worker, after a chunk: its part, so a rerun skips it. */
+static int frame_chunk_done(int job, const ds_animate_result *r, void *user, ds_error *err) {
+    const frame_stage *f = user;
+    return write_frames_part(f->part[job], f->hash, r, err);
+}
+
+static int frame_processes(const ds_report_options *opt, const ds_report_data *d) {
+    if (opt->frame_processes == 0) return 0;
+    int n = opt->frame_processes > 0 ? opt->frame_processes : threads_for(opt, d);
+    return n > 0 ? n : ds_batch_default_threads();
+}
+
+static int frames_start(ds_report_data *d, const ds_report_options *opt, const task *tasks,
+                        int n_tasks, const char *parts, frame_stage *f, ds_error *err) {
+    memset(f, 0, sizeof *f);
+    f->hash = d->config_hash;
     const int count = opt->shard_count > 0 ? opt->shard_count : 1;
-    frame_progress prog = {.opt = opt};
-    for (int pass = 0; pass < 2; pass++) /* count, then render */
-        for (int i = 0; i < n_tasks; i++) {
-            const task *t = &tasks[i];
-            if (t->kind != TASK_FRAMES || i % count != opt->shard_index) continue;
-            char name[64], path[4096];
-            part_name(t, name, sizeof name);
-            path_join(path, sizeof path, parts, name);
-            int done;
-            if (read_frames_part(path, d->config_hash, &done)) continue;
-            const ds_scenario *sc = &d->scen[t->scen];
-            const int chunk = d->scen[DS_BM_50].report.frame_chunk;
-            const int total = frame_total(sc), first = t->point * chunk + 1;
-            const int last = first + chunk - 1 < total ? first + chunk - 1 : total;
-            if (pass == 0) {
-                prog.total += last - first + 1;
-                continue;
-            }
-            char out[4096], csv[4096];
-            frames_dir(opt->out_dir, t->scen, out, sizeof out);
-            ds_path_printf(csv, sizeof csv, NULL, "%s/frames_%s_%03d.csv", parts,
-                           ds_report_scenario_names[t->scen], t->point);
-            ds_animate_options ao;
-            ds_animate_options_from(&sc->animation, &ao);
-            ao.out_dir = out;
-            ao.first = first;
-            ao.last = last;
-            ao.csv_path = csv;
-            ao.cancel = opt->cancel;
-            ao.progress = on_frame;
-            ao.progress_user = &prog;
+    int n = 0;
+    for (int i = 0; i < n_tasks; i++) n += tasks[i].kind == TASK_FRAMES && i % count == opt->shard_index;
+    if (n == 0) return DS_OK;
+    f->jobs = calloc((size_t)n, sizeof *f->jobs);
+    f->part = calloc((size_t)n, sizeof *f->part);
+    f->csv = calloc((size_t)n, sizeof *f->csv);
+    f->dir = calloc((size_t)n, sizeof *f->dir);
+    if (!f->jobs || !f->part || !f->csv || !f->dir)
+        return ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    for (int i = 0; i < n_tasks; i++) {
+        const task *t = &tasks[i];
+        if (t->kind != TASK_FRAMES || i % count != opt->shard_index) continue;
+        char name[64];
+        part_name(t, name, sizeof name);
+        path_join(f->part[f->n], sizeof f->part[f->n], parts, name);
+        int done;
+        if (read_frames_part(f->part[f->n], d->config_hash, &done)) continue;
+        const ds_scenario *sc = &d->scen[t->scen];
+        const int chunk = d->scen[DS_BM_50].report.frame_chunk;
+        const int total = frame_total(sc), first = t->point * chunk + 1;
+        const int last = first + chunk - 1 < total ? first + chunk - 1 : total;
+        frames_dir(opt->out_dir, t->scen, f->dir[f->n], sizeof f->dir[f->n]);
+        ds_path_printf(f->csv[f->n], sizeof f->csv[f->n], NULL, "%s/frames_%s_%03d.csv", parts,
+                       ds_report_scenario_names[t->scen], t->point);
+        ds_animate_job *j = &f->jobs[f->n];
+        j->scenario = sc;
+        ds_animate_options_from(&sc->animation, &j->options);
+        j->options.out_dir = f->dir[f->n];
+        j->options.first = first;
+        j->options.last = last;
+        j->options.csv_path = f->csv[f->n];
+        f->total += last - first + 1;
+        f->n++;
+    }
+    const int procs = frame_processes(opt, d);
+    if (f->n == 0 || procs == 0) return DS_OK;
+    return ds_animate_jobs_start(f->jobs, f->n, procs, frame_chunk_done, f, &f->workers, err);
+}
+
+static void on_frames(int frames, void *user) {
+    frame_progress *p = user;
+    p->done = frames;
+    if (p->opt->progress) p->opt->progress("frames", p->done, p->total, p->opt->progress_user);
+}
+
+/* Waits for the workers (stopping them first unless `go`), or renders the
+ * jobs here if `go`, with one renderer for all of them; frees what
+ * frames_start allocated. */
+static int frames_finish(const ds_report_options *opt, frame_stage *f, int go, ds_error *err) {
+    frame_progress prog = {.opt = opt, .total = f->total};
+    int rc = DS_OK;
+    if (f->workers) {
+        if (!go) ds_animate_jobs_cancel(f->workers);
+        rc = ds_animate_jobs_wait(f->workers, opt->cancel, on_frames, &prog, NULL, err);
+    } else if (f->n > 0 && go) {
+        ds_animator *a = NULL;
+        rc = ds_animator_create(&a, err);
+        for (int i = 0; rc == DS_OK && i < f->n; i++) {
+            ds_animate_options o = f->jobs[i].options;
+            o.cancel = opt->cancel;
+            o.progress = on_frame;
+            o.progress_user = &prog;
             ds_animate_result res;
-            int rc = ds_animate_run(sc, &ao, &res, err);
-            if (rc != DS_OK) return rc;
-            if ((rc = write_frames_part(path, d->config_hash, &res, err)) != DS_OK) return rc;
+            rc = ds_animator_run(a, f->jobs[i].scenario, &o, &res, err);
+            if (rc == DS_OK) rc = frame_chunk_done(i, &res, f, err);
         }
-    return DS_OK;
+        ds_animator_free(a);
+    }
+    free(f->jobs);
+    free(f->part);
+    free(f->csv);
+    free(f->dir);
+    memset(f, 0, sizeof *f);
+    return rc;
 }
 
 /* Seconds each shard spent, added up by merge. */
@@ -496,8 +559,10 @@ static int write_timings(const char *parts, const ds_report_options *opt,
     char path[4096], text[256];
     ds_path_printf(path, sizeof path, NULL, "%s/timings_%d_of_%d.txt", parts, opt->shard_index,
              opt->shard_count > 0 ? opt->shard_count : 1);
-    int n = snprintf(text, sizeof text, "simulate %.6f\nsweep %.6f\nrender %.6f\nencode %.6f\n",
-                     t->simulate, t->sweep, t->render, t->encode);
+    int n = snprintf(text, sizeof text,
+                     "simulate %.6f\nsweep %.6f\nrender %.6f\nencode %.6f\nframes %.6f\n"
+                     "wall %.6f\ncpu %.6f\n",
+                     t->simulate, t->sweep, t->render, t->encode, t->frames, t->total, t->cpu);
     return write_text(path, text, (size_t)n, err);
 }
 
@@ -513,6 +578,7 @@ static int check_dir(const char *dir, ds_error *err) {
 }
 
 int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
+    const double wall0 = ds_clock_seconds(), cpu0 = ds_clock_cpu_seconds_with_children();
     if (outcome) memset(outcome, 0, sizeof *outcome);
     int rc0 = check_dir(opt->out_dir, err);
     if (rc0 != DS_OK) return rc0;
@@ -552,6 +618,11 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    /* the frames first: in worker processes they render while this one
+     * simulates (forked before any thread or GL context exists here) */
+    frame_stage frames = {0};
+    const double frames_t0 = ds_clock_seconds();
+    if (rc == DS_OK) rc = frames_start(&d, opt, tasks, n_tasks, parts, &frames, err);
     double t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_RUN, parts, "scenarios", err);
     d.timings.simulate += ds_clock_seconds() - t0;
@@ -560,9 +631,18 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     if (rc == DS_OK)
         rc = run_stage(&d, opt, tasks, n_tasks, TASK_TRANSIENT, parts, "start-up checks", err);
     d.timings.sweep += ds_clock_seconds() - t0;
-    t0 = ds_clock_seconds();
-    if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, parts, err);
-    d.timings.render += ds_clock_seconds() - t0;
+    {
+        ds_error ferr;
+        const int frc = frames_finish(opt, &frames, rc == DS_OK, &ferr);
+        if (rc == DS_OK && frc != DS_OK) {
+            rc = frc;
+            if (err) *err = ferr;
+        }
+    }
+    d.timings.frames += ds_clock_seconds() - frames_t0;
+    d.timings.render += ds_clock_seconds() - frames_t0;
+    d.timings.total = ds_clock_seconds() - wall0;
+    d.timings.cpu = ds_clock_cpu_seconds_with_children() - cpu0;
     if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
     free(tasks);
     free(text);
@@ -742,9 +822,11 @@ static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
 }
 
 /* Adds the seconds the shards recorded in dir (timings_K_of_N.txt); returns
- * their sum. */
+ * their wall time (the sum of their stages when they did not record it:
+ * stages overlap now). */
 static double add_shard_timings(const char *dir, ds_report_timings *t) {
-    double sum = 0.0;
+    double sum = 0.0, wall = 0.0;
+    int has_wall = 0;
     char parts[4096];
     ds_path_printf(parts, sizeof parts, NULL, "%s/parts", dir);
     DIR *dp = opendir(parts);
@@ -759,6 +841,19 @@ static double add_shard_timings(const char *dir, ds_report_timings *t) {
         char key[32];
         double v;
         while (fscanf(fp, "%31s %lf", key, &v) == 2) {
+            if (strcmp(key, "wall") == 0) {
+                wall += v;
+                has_wall = 1;
+                continue;
+            }
+            if (strcmp(key, "frames") == 0) {
+                t->frames += v;
+                continue;
+            }
+            if (strcmp(key, "cpu") == 0) {
+                t->cpu += v;
+                continue;
+            }
             if (strcmp(key, "simulate") == 0) t->simulate += v;
             else if (strcmp(key, "sweep") == 0) t->sweep += v;
             else if (strcmp(key, "render") == 0) t->render += v;
@@ -769,7 +864,7 @@ static double add_shard_timings(const char *dir, ds_report_timings *t) {
         fclose(fp);
     }
     closedir(dp);
-    return sum;
+    return has_wall ? wall : sum;
 }
 
 /* The ROP at the target WOB of every sweep, and of every start-up check. */
@@ -838,7 +933,7 @@ static void count_outcome(const ds_report_data *d, ds_report_outcome *o) {
 
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                     const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
-    const double t_start = ds_clock_seconds();
+    const double t_start = ds_clock_seconds(), cpu_start = ds_clock_cpu_seconds_with_children();
     if (outcome) memset(outcome, 0, sizeof *outcome);
     if (n_dirs < 1) return ds_error_set(err, DS_ERR_USAGE, "merge: no directories given");
     for (int k = 0; k < n_dirs; k++)
@@ -923,6 +1018,7 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
         rc = assemble_frames(&d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
     if (rc == DS_OK) rc = ds_report_figures(&d, out_dir, err);
     d.timings.total = ds_clock_seconds() - t_start + shard_seconds;
+    d.timings.cpu += ds_clock_cpu_seconds_with_children() - cpu_start;
     if (opt->timings) *opt->timings = d.timings;
     if (rc == DS_OK) rc = ds_report_summary(&d, out_dir, err);
     if (rc == DS_OK) rc = ds_report_html(&d, out_dir, err);

@@ -512,9 +512,9 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     /* measurements: the only member that differs between identical runs;
      * kept last and on one line so comparisons can drop it */
     fprintf(f.fp, ",\n  \"timings_s\": {\"simulate\": %.3f, \"sweep\": %.3f, \"render\": %.3f, "
-                  "\"encode\": %.3f, \"total\": %.3f}",
-            d->timings.simulate, d->timings.sweep, d->timings.render, d->timings.encode,
-            d->timings.total);
+                  "\"frames\": %.3f, \"encode\": %.3f, \"total\": %.3f, \"cpu\": %.3f}",
+            d->timings.simulate, d->timings.sweep, d->timings.render, d->timings.frames,
+            d->timings.encode, d->timings.total, d->timings.cpu);
     j.count[j.depth]++;
     ds_json_end_object(&j);
     return ds_afile_commit(&f, err);
