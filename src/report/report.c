@@ -458,6 +458,7 @@ typedef struct frame_stage {
     int n, total;       /* jobs, frames */
     const char *hash;
     ds_animate_jobs *workers; /* NULL: render in this process */
+    double seconds;     /* wall time from the first frame job's start to the last's end */
 } frame_stage;
 
 /* In the worker, after a chunk: its part, so a rerun skips it. */
@@ -513,7 +514,11 @@ static int frames_start(ds_report_data *d, const ds_report_options *opt, const t
     }
     const int procs = frame_processes(opt, d);
     if (f->n == 0 || procs == 0) return DS_OK;
-    return ds_animate_jobs_start(f->jobs, f->n, procs, frame_chunk_done, f, &f->workers, err);
+    const double t0 = ds_clock_seconds();
+    const int rc = ds_animate_jobs_start(f->jobs, f->n, procs, frame_chunk_done, f, &f->workers,
+                                         err);
+    if (rc == DS_OK) f->seconds = -t0;
+    return rc;
 }
 
 static void on_frames(int frames, void *user) {
@@ -531,7 +536,9 @@ static int frames_finish(const ds_report_options *opt, frame_stage *f, int go, d
     if (f->workers) {
         if (!go) ds_animate_jobs_cancel(f->workers);
         rc = ds_animate_jobs_wait(f->workers, opt->cancel, on_frames, &prog, NULL, err);
+        f->seconds += ds_clock_seconds();
     } else if (f->n > 0 && go) {
+        f->seconds = -ds_clock_seconds();
         ds_animator *a = NULL;
         rc = ds_animator_create(&a, err);
         for (int i = 0; rc == DS_OK && i < f->n; i++) {
@@ -544,12 +551,15 @@ static int frames_finish(const ds_report_options *opt, frame_stage *f, int go, d
             if (rc == DS_OK) rc = frame_chunk_done(i, &res, f, err);
         }
         ds_animator_free(a);
+        f->seconds += ds_clock_seconds();
     }
     free(f->jobs);
     free(f->part);
     free(f->csv);
     free(f->dir);
+    const double seconds = f->seconds;
     memset(f, 0, sizeof *f);
+    f->seconds = seconds;
     return rc;
 }
 
@@ -621,7 +631,6 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     /* the frames first: in worker processes they render while this one
      * simulates (forked before any thread or GL context exists here) */
     frame_stage frames = {0};
-    const double frames_t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = frames_start(&d, opt, tasks, n_tasks, parts, &frames, err);
     double t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_RUN, parts, "scenarios", err);
@@ -639,8 +648,8 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
             if (err) *err = ferr;
         }
     }
-    d.timings.frames += ds_clock_seconds() - frames_t0;
-    d.timings.render += ds_clock_seconds() - frames_t0;
+    d.timings.frames += frames.seconds;
+    d.timings.render += frames.seconds;
     d.timings.total = ds_clock_seconds() - wall0;
     d.timings.cpu = ds_clock_cpu_seconds_with_children() - cpu0;
     if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
