@@ -61,6 +61,8 @@ typedef struct ds_animation_settings {
     double window;              /* strip charts' trailing window [s] */
     double trail;               /* E-S diagram trail [s] */
     int captions;               /* 1: teaching captions on every frame */
+    double text_scale;          /* every text of a frame this many times its size (1: as designed
+                                   for a screen; about 1.4 for a projector) */
 } ds_animation_settings;
 
 /* Fills the [animation] defaults: the whole run at 30 fps, speed 1,

@@ -170,6 +170,9 @@ static const ds_config_key KEYS[] = {
         "trail of the state in the E-S diagram"),
     BOOL("animation.captions", animation.captions,
          "on: captions explain on every frame what the bit, the tool and the weight do"),
+    NUM("animation.text_scale", animation.text_scale, DS_DIM_NONE, "", CLOSED(0.5, 3.0),
+        "size of every text in a frame (labels, ticks, legends, captions, title) relative to "
+        "the default; about 1.4 makes a 1280x720 frame readable on a projector"),
 
     STR("scenario.description", description,
         "one line describing the scenario (write `description = \"...\"`)"),
@@ -201,7 +204,8 @@ void ds_report_settings_defaults(ds_report_settings *r) {
 void ds_animation_settings_defaults(ds_animation_settings *a) {
     *a = (ds_animation_settings){.from = 0.0, .to = -1.0, .fps = 30.0, .speed = 1.0,
                                  .width = 1280, .height = 720, .exaggeration = 50.0,
-                                 .tool_exaggeration = 5.0, .window = 10.0, .trail = 3.0};
+                                 .tool_exaggeration = 5.0, .window = 10.0, .trail = 3.0,
+                                 .text_scale = 1.0};
 }
 
 static void scenario_defaults(ds_scenario *s) {

@@ -35,7 +35,9 @@ typedef struct ds_frame_setup {
     double tool_exaggeration;    /* tool contraction */
     double window;               /* strip charts' trailing window [s] */
     double trail;                /* E-S trail [s] (at most window) */
-    int captions;                /* 1: a caption box explains the current regime */
+    int captions;                /* 1: a caption box explains the current regime, in a band
+                                    above the 3-D view that the view keeps clear */
+    double text_scale;           /* every text this many times its designed size (0.5 to 3) */
 } ds_frame_setup;
 
 typedef struct ds_frame_input {
@@ -54,6 +56,16 @@ typedef struct ds_frame ds_frame;
  * DS_ERR_NOMEM. */
 int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err);
 void ds_frame_free(ds_frame *f);
+
+/* Where the parts of a frame go [px, origin top-left]: none overlaps
+ * another; caption has height 0 without captions. */
+typedef struct ds_frame_rect {
+    float x, y, w, h;
+} ds_frame_rect;
+typedef struct ds_frame_layout {
+    ds_frame_rect title, view, profile, strips, es, caption;
+} ds_frame_layout;
+void ds_frame_get_layout(const ds_frame *f, ds_frame_layout *out);
 
 /* Draws the whole frame into the bound framebuffer (width x height). */
 int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err);

@@ -136,6 +136,9 @@ void ds_figure_note(ds_figure *f, const char *markup);
 /* Size multiplier for fonts, line widths and margins (default: from the
  * image size, 1 at 1280x720). */
 void ds_figure_scale(ds_figure *f, float scale);
+/* A further multiplier for the fonts alone (default 1; 0.25 to 4, else
+ * ignored): larger text, same lines; the layout makes room for it. */
+void ds_figure_text_scale(ds_figure *f, float k);
 int ds_figure_panel_count(const ds_figure *f);
 /* Panel i (row-major), NULL if out of range. */
 ds_panel *ds_figure_panel(ds_figure *f, int i);

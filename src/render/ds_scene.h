@@ -34,6 +34,8 @@ typedef struct ds_scene_setup {
     double axial_exaggeration;  /* bit axial motion and rock relief drawn this many times */
     double tool_exaggeration;   /* tool contraction drawn this many times */
     int width, height;          /* viewport size [px]: chooses the level of detail */
+    float text_scale;           /* labels, badge and scale bars this many times the size the
+                                   viewport's height gives them (0 counts as 1) */
 } ds_scene_setup;
 
 /* What one frame shows (physical units, as ds_sample). */

@@ -32,8 +32,12 @@ struct ds_frame {
     ds_frame_profile *prof; /* NULL: not profiled */
     double mark_wall, mark_cpu;  /* when the current stage began */
     float u;  /* size unit: 1 at 720 px high */
+    float ts; /* text scale (setup.text_scale) */
+    rect caption;       /* the captions' band across the bottom (h 0: no captions) */
     rect title, view, profile, strips, es;
 };
+
+static float caption_band(const ds_frame *f, float width);
 
 static rect mk(float x, float y, float w, float h) {
     rect r = {x, y, w, h};
@@ -44,9 +48,11 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     *out = NULL;
     if (!setup || !setup->gl || !setup->phys || !setup->name || !setup->groups || setup->width < 480 ||
         setup->height < 270 || setup->width > 8192 || setup->height > 8192 ||
-        !(setup->window > 0) || !(setup->trail > 0))
+        !(setup->window > 0) || !(setup->trail > 0) ||
+        !(setup->text_scale >= 0.5 && setup->text_scale <= 3.0))
         return ds_error_set(err, DS_ERR_RANGE,
-                            "frame: size must be 480x270 to 8192x8192 px, window and trail > 0");
+                            "frame: size must be 480x270 to 8192x8192 px, window and trail > 0, "
+                            "text scale 0.5 to 3");
     ds_frame *f = calloc(1, sizeof *f);
     if (!f) return ds_error_set(err, DS_ERR_NOMEM, "frame: out of memory");
     f->setup = *setup;
@@ -58,18 +64,23 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     f->setup.groups = &f->groups;
     float W = (float)setup->width, H = (float)setup->height;
     f->u = H / 720.0f;
+    f->ts = (float)setup->text_scale;
     float u = f->u, gap = 8 * u;
-    float th = 40 * u;
+    float th = 40 * u * f->ts;
     f->title = mk(0, 0, W, th);
+    /* captions: a band across the bottom, like subtitles, over nothing */
+    const float band = setup->captions ? ceilf(caption_band(f, W)) : 0.0f;
+    const float Hc = H - band;
+    f->caption = mk(0, Hc, W, band);
     float vw = floorf(fminf(0.36f * W, 0.66f * H));
-    f->view = mk(0, th, vw, H - th);
+    f->view = mk(0, th, vw, Hc - th);
     float rx = vw + gap, rw = W - rx - gap;
-    float ph = floorf(0.27f * (H - th));
+    float ph = floorf(0.27f * (Hc - th));
     f->profile = mk(rx, th + 2 * u, rw, ph);
     float below = th + ph + gap;
-    float esw = floorf(fminf(0.42f * rw, H - below - gap));
-    f->strips = mk(rx, below, rw - esw - gap, H - below - gap);
-    f->es = mk(rx + rw - esw, below, esw, H - below - gap);
+    float esw = floorf(fminf(0.42f * rw, Hc - below - gap));
+    f->strips = mk(rx, below, rw - esw - gap, Hc - below - gap);
+    f->es = mk(rx + rw - esw, below, esw, Hc - below - gap);
 
     ds_scene_setup ss = {0};
     ss.model = f->setup.model;
@@ -81,6 +92,8 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     ss.tool_exaggeration = setup->tool_exaggeration;
     ss.width = (int)f->view.w;
     ss.height = (int)f->view.h;
+    /* the labels as large as in a view without the captions' band */
+    ss.text_scale = band > 0 ? (H - th) / (Hc - th) : 1.0f;
     int rc = ds_scene_create(&ss, &f->scene, err);
     if (rc == DS_OK)
         rc = ds_gl_layer_create(setup->gl, ss.width, ss.height, 4, &f->view_layer, err);
@@ -104,6 +117,17 @@ void ds_frame_free(ds_frame *f) {
 }
 
 void ds_frame_set_profile(ds_frame *f, ds_frame_profile *p) { f->prof = p; }
+
+static ds_frame_rect out_rect(rect r) { return (ds_frame_rect){r.x, r.y, r.w, r.h}; }
+
+void ds_frame_get_layout(const ds_frame *f, ds_frame_layout *out) {
+    out->title = out_rect(f->title);
+    out->view = out_rect(f->view);
+    out->profile = out_rect(f->profile);
+    out->strips = out_rect(f->strips);
+    out->es = out_rect(f->es);
+    out->caption = out_rect(f->caption);
+}
 
 const char *ds_frame_stage_name(ds_frame_stage s) {
     static const char *const names[DS_FRAME_STAGES] = {"scene", "text", "profile view",
@@ -212,12 +236,16 @@ static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     int rc = ds_figure_create((int)f->strips.w, (int)f->strips.h, 4, 1, &fig, err);
     if (rc != DS_OK) return rc;
     ds_figure_scale(fig, 0.8f * f->u);
+    ds_figure_text_scale(fig, f->ts);
     double t = in->now->t, x0 = t - f->setup.window * 0.92, x1 = t + f->setup.window * 0.08;
     for (int k = 0; k < 4; k++) {
         ds_panel *p = ds_figure_panel(fig, k);
         const strip *s = &strips[k];
         ds_panel_letter(p, NULL);
-        ds_panel_ylabel(p, s->ylabel);
+        /* the quantity as a title above its strip: a rotated label is taller
+         * than the strip, and the title row takes the legend beside it, off
+         * the data */
+        ds_panel_title(p, s->ylabel);
         ds_panel_xrange(p, x0, x1);
         ds_panel_xtick_labels(p, k == 3);
         if (k == 3) ds_panel_xlabel(p, "t [s]");
@@ -268,12 +296,16 @@ static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     if (rc == DS_OK) rc = ds_figure_create((int)f->es.w, (int)f->es.h, 1, 1, &fig, err);
     if (rc == DS_OK) {
         ds_figure_scale(fig, 0.8f * f->u);
+        ds_figure_text_scale(fig, f->ts);
         rc = ds_es_plot(es, fig, 0, err);
     }
     if (rc == DS_OK) {
         ds_panel *p = ds_figure_panel(fig, 0);
         ds_panel_letter(p, NULL);
         ds_panel_title(p, "E-S diagram: state now, trail");
+        /* the corner no state reaches (above the friction line, at small S):
+         * clear of the trail and of the cutting point's label */
+        ds_panel_legend(p, DS_LEGEND_UPPER_LEFT);
         /* axes in whole ticks from the trail, so they do not breathe */
         double smax = ph->bit.zeta * ph->bit.specific_energy, emax = ph->bit.specific_energy;
         for (size_t i = 0; i < in->n_history; i++) {
@@ -294,19 +326,112 @@ static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
 }
 
 /* Teaching captions: what the bit, the tool and the weight do right now,
- * in a few short lines (at most CAPTION_LINES) at the top of the 3-D view,
- * below the regime badge. */
-enum { CAPTION_LINES = 4 };
-static const float CAPTION_TOP = 44, CAPTION_PAD = 8, CAPTION_LINE = 19; /* [px at 720] */
+ * in a few sentences, wrapped across a band at the bottom of the frame
+ * (subtitles): the band is the frame's own, so the captions cover nothing
+ * of the 3-D view or the charts. */
+enum { CAPTION_SENTENCES = 4, CAPTION_LINES = 12, CAPTION_CHARS = 640 };
+static const float CAPTION_PAD = 8, CAPTION_LINE = 19, CAPTION_FONT = 14.5f; /* [px at 720] */
 
-/* Where the part labels must start to stay clear of the tallest caption. */
-static float caption_clearance(const ds_frame *f) {
-    return f->u * (CAPTION_TOP + CAPTION_LINES * CAPTION_LINE + 1.2f * CAPTION_PAD + 6);
+/* The sentences for a state, in ds_font markup; returns their count.
+ * dc: the tool's contraction over the last half second [m]. */
+static int caption_sentences(ds_regime regime, double wc, double wf, double wf_max, int tool,
+                             double dc, char out[CAPTION_SENTENCES][CAPTION_CHARS]) {
+    int n = 0;
+    const size_t z = CAPTION_CHARS;
+    switch (regime) {
+    case DS_REGIME_DRILLING:
+        snprintf(out[n++], z, "Drilling: the bit turns and moves down, cutting rock.");
+        snprintf(out[n++], z, "The wearflats carry all they can, W_f = W_{f,max} = %.0f kN;",
+                 wf_max / 1e3);
+        snprintf(out[n++], z, "the cutters take the rest, W_c = %.1f kN.", wc / 1e3);
+        break;
+    case DS_REGIME_AXIAL_STICK:
+        snprintf(out[n++], z, "Axial stick: the bit has stopped moving down, still turning.");
+        snprintf(out[n++], z, "The wearflats now carry less, W_f = %.1f kN < %.0f kN;",
+                 wf / 1e3, wf_max / 1e3);
+        snprintf(out[n++], z, "the cutters carry W_c = %.1f kN.", wc / 1e3);
+        break;
+    case DS_REGIME_TORSIONAL_STICK:
+        snprintf(out[n++], z, "Torsional stick: the bit stands still.");
+        snprintf(out[n++], z, "The string winds up until its torque beats the cutting");
+        snprintf(out[n++], z, "and wearflat resistance; then the bit slips.");
+        break;
+    case DS_REGIME_LIFT_OFF:
+        snprintf(out[n++], z, "Lift-off: the bit moves up, off the rock face;");
+        snprintf(out[n++], z, "no wearflat contact, W_f = 0.");
+        break;
+    }
+    if (tool && fabs(dc) > 0.2e-3)
+        snprintf(out[n++], z, "The tool %s along its helix (%+.1f mm in 0.5 s).",
+                 dc > 0 ? "contracts" : "extends again", dc * 1e3);
+    return n;
+}
+
+/* Breaks text into lines at most `width` px wide at font `size` (at
+ * spaces outside markup braces; a word wider than that gets a line of its
+ * own); returns the line count (at most CAPTION_LINES). */
+static int caption_wrap(const char *text, float size, float width,
+                        char out[CAPTION_LINES][CAPTION_CHARS]) {
+    int lines = 0;
+    {
+        const char *p = text;
+        while (*p && lines < CAPTION_LINES) {
+            /* the longest prefix of whole words that fits (at least one word) */
+            size_t best = 0, k = 0;
+            int depth = 0;
+            char buf[CAPTION_CHARS];
+            for (;; k++) {
+                const char ch = p[k];
+                if ((ch == ' ' && depth == 0) || ch == '\0') {
+                    memcpy(buf, p, k);
+                    buf[k] = '\0';
+                    if (best > 0 && ds_font_measure(buf, size).width > width) break;
+                    best = k;
+                    if (ch == '\0') break;
+                }
+                if (ch == '{') depth++;
+                if (ch == '}' && depth > 0) depth--;
+            }
+            memcpy(out[lines], p, best);
+            out[lines++][best] = '\0';
+            p += best;
+            while (*p == ' ') p++;
+        }
+    }
+    return lines;
+}
+
+static float caption_font(const ds_frame *f) { return CAPTION_FONT * f->u * f->ts; }
+static float caption_pad(const ds_frame *f) { return CAPTION_PAD * f->u * f->ts; }
+
+/* The sentences as one paragraph, wrapped to `width` px. */
+static int caption_lines(const ds_frame *f, char sent[CAPTION_SENTENCES][CAPTION_CHARS], int n,
+                         float width, char out[CAPTION_LINES][CAPTION_CHARS]) {
+    char para[CAPTION_CHARS];
+    size_t at = 0;
+    para[0] = '\0';
+    for (int i = 0; i < n && at < sizeof para; i++)
+        at += (size_t)snprintf(para + at, sizeof para - at, "%s%s", i ? " " : "", sent[i]);
+    return caption_wrap(para, caption_font(f), width, out);
+}
+
+/* The band's height [px] for a frame `width` px wide: room for the most
+ * lines any state's caption wraps to (numbers at their widest). */
+static float caption_band(const ds_frame *f, float width) {
+    const float u = f->u * f->ts, pad = caption_pad(f);
+    int most = 1;
+    for (int r = 0; r < DS_REGIME_COUNT; r++) {
+        char sent[CAPTION_SENTENCES][CAPTION_CHARS], lines[CAPTION_LINES][CAPTION_CHARS];
+        int n = caption_sentences((ds_regime)r, -888.8e3, -888.8e3, 888e3,
+                                  f->setup.model == DS_MODEL_TOOL, -88.8e-3, sent);
+        int k = caption_lines(f, sent, n, width - 4 * pad, lines);
+        if (k > most) most = k;
+    }
+    return (float)most * CAPTION_LINE * u + 2 * pad;
 }
 
 static void draw_caption(ds_frame *f, const ds_frame_input *in) {
     const ds_sample *now = in->now;
-    const int tool = f->setup.model == DS_MODEL_TOOL;
     /* how the tool moved over the last half second */
     double dc = 0.0;
     for (size_t i = 0; i < in->n_history; i++)
@@ -314,45 +439,17 @@ static void draw_caption(ds_frame *f, const ds_frame_input *in) {
             dc = now->tool_contraction - in->history[i].tool_contraction;
             break;
         }
-    char l[CAPTION_LINES][160];
-    int n = 0;
-    const double wf_max = f->groups.wf_max / 1e3;
-    switch (now->regime) {
-    case DS_REGIME_DRILLING:
-        snprintf(l[n++], sizeof l[0], "Drilling: the bit turns and moves down, cutting rock.");
-        snprintf(l[n++], sizeof l[0], "The wearflats carry all they can, W_f = W_{f,max} = %.0f kN;",
-                 wf_max);
-        snprintf(l[n++], sizeof l[0], "the cutters take the rest, W_c = %.1f kN.", now->wc / 1e3);
-        break;
-    case DS_REGIME_AXIAL_STICK:
-        snprintf(l[n++], sizeof l[0], "Axial stick: the bit has stopped moving down, still turning.");
-        snprintf(l[n++], sizeof l[0], "The wearflats now carry less, W_f = %.1f kN < %.0f kN;",
-                 now->wf / 1e3, wf_max);
-        snprintf(l[n++], sizeof l[0], "the cutters carry W_c = %.1f kN.", now->wc / 1e3);
-        break;
-    case DS_REGIME_TORSIONAL_STICK:
-        snprintf(l[n++], sizeof l[0], "Torsional stick: the bit stands still.");
-        snprintf(l[n++], sizeof l[0], "The string winds up until its torque beats the cutting");
-        snprintf(l[n++], sizeof l[0], "and wearflat resistance; then the bit slips.");
-        break;
-    case DS_REGIME_LIFT_OFF:
-        snprintf(l[n++], sizeof l[0], "Lift-off: the bit moves up, off the rock face;");
-        snprintf(l[n++], sizeof l[0], "no wearflat contact, W_f = 0.");
-        break;
-    }
-    if (tool && fabs(dc) > 0.2e-3)
-        snprintf(l[n++], sizeof l[0], "The tool %s along its helix (%+.1f mm in 0.5 s).",
-                 dc > 0 ? "contracts" : "extends again", dc * 1e3);
-    const float u = f->u, pad = CAPTION_PAD * u, line = CAPTION_LINE * u;
-    const float bw = f->view.w - 2 * pad, bh = (float)n * line + 1.2f * pad;
-    /* below the regime badge, over the top of the collar: the bit, the tool
-     * and the scale bars stay in view */
-    const float bx = f->view.x + pad, by = f->view.y + CAPTION_TOP * u;
+    char sent[CAPTION_SENTENCES][CAPTION_CHARS], l[CAPTION_LINES][CAPTION_CHARS];
+    const int ns = caption_sentences(now->regime, now->wc, now->wf, f->groups.wf_max,
+                                     f->setup.model == DS_MODEL_TOOL, dc, sent);
+    const rect *b = &f->caption;
+    const float u = f->u * f->ts, pad = caption_pad(f), line = CAPTION_LINE * u;
+    const int n = caption_lines(f, sent, ns, b->w - 4 * pad, l);
     ds_canvas *c = f->canvas;
-    ds_canvas_fill_rect(c, bx, by, bw, bh, ds_rgb_hex(0x1d2733, 0.86f));
-    ds_text_style ts = {14.5f * u, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_canvas_fill_rect(c, b->x, b->y, b->w, b->h, ds_rgb_hex(0x1d2733, 1));
+    ds_text_style ts = {caption_font(f), DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
     for (int i = 0; i < n; i++)
-        ds_canvas_text(c, l[i], bx + pad, by + 0.6f * pad + line * ((float)i + 0.5f), &ts,
+        ds_canvas_text(c, l[i], b->x + 2 * pad, b->y + pad + line * ((float)i + 0.5f), &ts,
                        ds_rgb_hex(0xffffff, 1));
 }
 
@@ -388,7 +485,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
      * the view to where the layer was resolved */
     ds_transform at_view = {1, 1, (double)f->view.x, (double)f->view.y};
     ds_canvas_set_transform(c, at_view);
-    ds_scene_annotate(f->scene, &st, c, f->setup.captions ? caption_clearance(f) : 0.0f);
+    ds_scene_annotate(f->scene, &st, c, 0.0f);
     ds_canvas_set_transform(c, ds_transform_identity());
     rc = stage_end(f, DS_FRAME_STAGE_SCENE, rc, err);
     if (rc != DS_OK) return rc;
@@ -407,7 +504,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     snprintf(title, sizeof title, "%s: %s,  %.0f rev/min,  ROP V_0 = %.3g ft/hr", name, model,
              f->phys.drive.rotary_speed * DS_RPM_PER_RAD_S, f->phys.drive.rop * DS_FT_HR_PER_M_S);
     ds_canvas_fill_rect(c, 0, 0, (float)W, f->title.h, ds_rgb_hex(0x1d2733, 1));
-    ds_text_style ts = {20 * u, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_text_style ts = {20 * u * f->ts, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
     ds_canvas_text(c, title, 14 * u, 0.5f * f->title.h, &ts, ds_rgb_hex(0xffffff, 1));
     char tt[96];
     snprintf(tt, sizeof tt, "t = %.2f s   bit speed %5.1f rev/min", now->t,
@@ -420,7 +517,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     ds_profile_view_data pd = {in->revolution, in->n_revolution, now->bit_angle,
                                f->phys.bit.blades, now->doc, now->regime};
     ds_profile_view_draw(c, f->profile.x, f->profile.y, f->profile.w, f->profile.h, &pd,
-                         1.5 * f->groups.delta0 * f->groups.L_star, 13 * u);
+                         1.5 * f->groups.delta0 * f->groups.L_star, 13 * u * f->ts);
     rc = ds_canvas_flush(c, err);
     rc = stage_end(f, DS_FRAME_STAGE_PROFILE, rc, err);
     if (rc == DS_OK) rc = draw_strips(f, in, err);

@@ -321,6 +321,7 @@ struct ds_panel {
 struct ds_figure {
     int w, h, rows, cols;
     float scale;
+    float text_scale; /* fonts only, on top of scale */
     char *title, *note;
     ds_panel *p;
     int np;
@@ -402,6 +403,7 @@ int ds_figure_create(int width, int height, int rows, int cols, ds_figure **out,
     f->np = rows * cols;
     float s = fminf((float)width / 1280.0f, (float)height / 720.0f);
     f->scale = fminf(fmaxf(s, 0.75f), 3.0f);
+    f->text_scale = 1.0f;
     for (int i = 0; i < f->np; i++) {
         ds_panel *p = &f->p[i];
         p->fig = f;
@@ -451,6 +453,9 @@ void ds_figure_title(ds_figure *f, const char *markup) { set_str(f, &f->title, m
 void ds_figure_note(ds_figure *f, const char *markup) { set_str(f, &f->note, markup); }
 void ds_figure_scale(ds_figure *f, float scale) {
     if (scale > 0.1f && scale < 10.0f) f->scale = scale;
+}
+void ds_figure_text_scale(ds_figure *f, float k) {
+    if (k >= 0.25f && k <= 4.0f) f->text_scale = k;
 }
 int ds_figure_panel_count(const ds_figure *f) { return f->np; }
 ds_panel *ds_figure_panel(ds_figure *f, int i) { return i >= 0 && i < f->np ? &f->p[i] : NULL; }
@@ -651,7 +656,7 @@ static void legend_box_size(const ds_panel *p, float s, float *w, float *h) {
     for (int i = 0; i < p->nle; i++) lw = fmaxf(lw, p->le[i].label_w);
     float pad = 6.0f * s;
     *w = 2 * pad + LEGEND_SAMPLE * s + 6.0f * s + lw;
-    *h = 2 * pad + (float)p->nle * LEGEND_FONT * s * 1.45f - 0.45f * LEGEND_FONT * s;
+    *h = 2 * pad + (float)p->nle * LEGEND_FONT * s * p->fig->text_scale * 1.45f - 0.45f * LEGEND_FONT * s * p->fig->text_scale;
 }
 
 /* Width of the one-row legend above the plot. */
@@ -685,7 +690,7 @@ static void place_legend(ds_panel *p, float s, float title_right) {
     if (p->nle == 0 || p->legend == DS_LEGEND_NONE) return;
     const ds_plot_rect *a = &p->lay.plot;
     float row_w = legend_row_width(p, s);
-    float row_h = LEGEND_FONT * s * 1.2f;
+    float row_h = LEGEND_FONT * s * p->fig->text_scale * 1.2f;
     int above_ok = header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w;
     ds_plot_rect above = {a->x + a->w - row_w, a->y - GAP * s - row_h, row_w, row_h};
     float bw, bh;
@@ -753,10 +758,10 @@ static int panel_columns(ds_panel *p) {
 int ds_figure_layout(ds_figure *f, ds_error *err) {
     if (f->error.code != DS_OK) return ds_error_set(err, f->error.code, "%s", f->error.message);
     const float s = f->scale;
-    const float tick_f = TICK_FONT * s, label_f = LABEL_FONT * s, title_f = TITLE_FONT * s;
+    const float tick_f = TICK_FONT * s * f->text_scale, label_f = LABEL_FONT * s * f->text_scale, title_f = TITLE_FONT * s * f->text_scale;
     float top = PAD * s, bottom = (float)f->h - PAD * s;
-    if (f->title) top += FIG_TITLE_FONT * s * 1.5f;
-    if (f->note) bottom -= NOTE_FONT * s * 1.6f;
+    if (f->title) top += FIG_TITLE_FONT * s * f->text_scale * 1.5f;
+    if (f->note) bottom -= NOTE_FONT * s * f->text_scale * 1.6f;
     float cell_w = ((float)f->w - 2 * PAD * s) / (float)f->cols;
     float cell_h = (bottom - top) / (float)f->rows;
     /* pass 1: ranges, ticks and the margins they need */
@@ -817,7 +822,7 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
                                                  (double)a->x + 0.5, (double)a->y + 0.5,
                                                  (double)a->w - 1, (double)a->h - 1);
         if (!panel_columns(p)) break;
-        build_legend(p, LEGEND_FONT * s);
+        build_legend(p, LEGEND_FONT * s * f->text_scale);
         float title_right = a->x;
         if (p->letter) title_right += text_w(p->letter, title_f) + 0.4f * title_f;
         if (p->title) title_right += text_w(p->title, title_f);
@@ -1146,7 +1151,7 @@ static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e
                           float y, float s) {
     float len = LEGEND_SAMPLE * s;
     if (e->kind == 2) {
-        float hh = 0.45f * LEGEND_FONT * s;
+        float hh = 0.45f * LEGEND_FONT * s * p->fig->text_scale;
         ds_rgba col = p->sh[e->index].color;
         ds_canvas_fill_rect(c, x, y - hh, len, 2 * hh, col);
         return;
@@ -1166,7 +1171,7 @@ static const char *entry_label(const ds_panel *p, const legend_entry *e) {
 
 static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
     if (p->legend_used == DS_LEGEND_NONE) return;
-    float s = p->fig->scale, font = LEGEND_FONT * s;
+    float s = p->fig->scale, font = LEGEND_FONT * s * p->fig->text_scale;
     ds_plot_rect r = p->lay.legend;
     r.x += ox;
     r.y += oy;
@@ -1195,7 +1200,7 @@ static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
 
 static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, float ox,
                             float oy) {
-    float s = p->fig->scale, font = LEGEND_FONT * s;
+    float s = p->fig->scale, font = LEGEND_FONT * s * p->fig->text_scale;
     const ds_transform *t = &p->lay.to_px;
     float tx = (float)(an->tx * t->sx + t->tx) + ox, ty = (float)(an->ty * t->sy + t->ty) + oy;
     float x = (float)(an->x * t->sx + t->tx) + ox, y = (float)(an->y * t->sy + t->ty) + oy;
@@ -1229,7 +1234,7 @@ static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, fl
 
 /* Grid, frame, ticks, labels, letter and title of one panel. */
 static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int grid_only) {
-    const float s = p->fig->scale, tick_f = TICK_FONT * s, label_f = LABEL_FONT * s;
+    const float s = p->fig->scale, tick_f = TICK_FONT * s * p->fig->text_scale, label_f = LABEL_FONT * s * p->fig->text_scale;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
     const ds_transform *t = &p->lay.to_px;
     ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1), grid = ds_rgb_hex(GRID, 1);
@@ -1274,7 +1279,7 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
         float x = a.x - tl - GAP * s - p->ytick_w - GAP * s;
         ds_canvas_text(c, p->ylabel, x, a.y + 0.5f * a.h, &ls, ink);
     }
-    float title_f = TITLE_FONT * s, x = a.x;
+    float title_f = TITLE_FONT * s * p->fig->text_scale, x = a.x;
     ds_text_style hs = {title_f, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0};
     float base = a.y - GAP * s - 0.3f * title_f;
     if (p->letter) {
@@ -1303,8 +1308,8 @@ static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, f
         ds_line_style ls = ds_line_solid(1.25f * s, ds_rgb_hex(0x111111, 0.85f));
         ds_canvas_line(c, x, a.y, x, a.y + a.h, &ls);
         if (p->cursor_label) {
-            ds_text_style ts = {LEGEND_FONT * s, DS_ALIGN_LEFT, DS_VALIGN_TOP, 0};
-            float w = text_w(p->cursor_label, LEGEND_FONT * s);
+            ds_text_style ts = {LEGEND_FONT * s * p->fig->text_scale, DS_ALIGN_LEFT, DS_VALIGN_TOP, 0};
+            float w = text_w(p->cursor_label, LEGEND_FONT * s * p->fig->text_scale);
             int left = x + 4 * s + w > a.x + a.w;
             if (left) ts.halign = DS_ALIGN_RIGHT;
             ds_canvas_text(c, p->cursor_label, left ? x - 4 * s : x + 4 * s, a.y + 4 * s, &ts,
@@ -1358,12 +1363,12 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
         draw_legend(c, &f->p[i], ox, oy);
     }
     if (rc == DS_OK && f->title) {
-        ds_text_style ts = {FIG_TITLE_FONT * f->scale, DS_ALIGN_CENTER, DS_VALIGN_TOP, 0};
+        ds_text_style ts = {FIG_TITLE_FONT * f->scale * f->text_scale, DS_ALIGN_CENTER, DS_VALIGN_TOP, 0};
         ds_canvas_text(c, f->title, ox + 0.5f * (float)f->w, oy + PAD * f->scale, &ts,
                        ds_rgb_hex(INK, 1));
     }
     if (rc == DS_OK && f->note) {
-        ds_text_style ts = {NOTE_FONT * f->scale, DS_ALIGN_LEFT, DS_VALIGN_BOTTOM, 0};
+        ds_text_style ts = {NOTE_FONT * f->scale * f->text_scale, DS_ALIGN_LEFT, DS_VALIGN_BOTTOM, 0};
         ds_canvas_text(c, f->note, ox + PAD * f->scale, oy + (float)f->h - PAD * f->scale, &ts,
                        ds_rgb_hex(NOTE_INK, 1));
     }

@@ -211,10 +211,16 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
                           const ds_profile_view_data *d, double depth_range, float fs) {
     ds_text_style title = {fs * 1.05f, DS_ALIGN_LEFT, DS_VALIGN_TOP, 0.0f};
     ds_canvas_fill_rect(c, x, y, w, h, ds_rgb_hex(0xffffff, 1));
-    ds_canvas_text(c,
-                   "Bottomhole profile unrolled: angle around the hole (rock frame) vs. depth; "
-                   "earlier passes faint",
-                   x + 8, y + 6, &title, ink());
+    /* the longest title that ends before "blades move" (large text, narrow frames) */
+    static const char *const titles[] = {
+        "Bottomhole profile unrolled: angle around the hole (rock frame) vs. depth; "
+        "earlier passes faint",
+        "Bottomhole profile unrolled (rock frame); earlier passes faint",
+        "Bottomhole profile unrolled"};
+    const float room = w - 8.6f * fs - 30; /* to the arrow's box, less a gap */
+    int t = 0;
+    while (t < 2 && ds_font_measure(titles[t], title.size).width > room) t++;
+    ds_canvas_text(c, titles[t], x + 8, y + 6, &title, ink());
     view v = {c, d, {0, 0, 0, 0}, x, y, x + 4.2f * fs, y + 2.3f * fs, w - 4.2f * fs - 10,
               h - 2.3f * fs - 2.2f * fs, fs};
     if (v.pw < 20 || v.ph < 20) return;

@@ -751,13 +751,15 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     if (!setup || setup->blades < 1 || setup->blades > 64 || !(setup->bit_radius > 0.05) ||
         !(setup->bit_radius < ROCK_R - 0.05) || !(setup->axial_exaggeration > 0) ||
         !(setup->tool_exaggeration > 0) ||
-        (setup->model == DS_MODEL_TOOL && !(setup->helix_lead > 0)) || setup->width < 16 || setup->height < 16)
+        (setup->model == DS_MODEL_TOOL && !(setup->helix_lead > 0)) || setup->width < 16 ||
+        setup->height < 16 || !(setup->text_scale >= 0.0f && setup->text_scale <= 4.0f))
         return ds_error_set(err, DS_ERR_RANGE,
                             "scene: bad setup (blades 1..64, bit radius 0.05..0.33 m, positive "
-                            "exaggerations, viewport at least 16x16 px)");
+                            "exaggerations, viewport at least 16x16 px, text scale 0..4)");
     ds_scene *s = calloc(1, sizeof *s);
     if (!s) return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory");
     s->setup = *setup;
+    if (s->setup.text_scale == 0.0f) s->setup.text_scale = 1.0f;
     int lod = setup->height < setup->width ? setup->height : setup->width;
     s->segs = (int)clampd(lod / 12, 20, 56);
     s->rim_per_sector = (int)clampd(2 * s->segs / setup->blades, 4, 32);
@@ -1017,7 +1019,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     ds_scene_layout_of(s, st, &L);
     /* in the coordinates of the drawn target, origin top-left */
     const float vw = (float)s->vp_w, vh = (float)s->vp_h;
-    float fs = (float)clampd((double)vh / 44.0, 11.0, 24.0);
+    float fs = (float)clampd((double)vh / 44.0, 11.0, 24.0) * s->setup.text_scale;
     /* the regime badge, top left: BADGE px in, bfs high text */
     const float BADGE = 8, bfs = fs * 1.15f, badge_h = 1.7f * bfs;
     const ds_rgba ink = ds_rgb_hex(0x1d2733, 1), lead = ds_rgb_hex(0x1d2733, 0.75f);

@@ -38,6 +38,7 @@ void ds_animate_options_from(const ds_animation_settings *a, ds_animate_options 
     o->window = a->window;
     o->trail = a->trail;
     o->captions = a->captions;
+    o->text_scale = a->text_scale;
     o->encoders = 1;
 }
 
@@ -243,6 +244,9 @@ static int check_options(const ds_animate_options *o, double to, ds_error *err) 
                             "speed %g); the limit is %d: raise the speed, lower fps or shorten "
                             "the interval",
                             frames, o->from, to, o->fps, o->speed, DS_ANIMATE_MAX_FRAMES);
+    if (!(o->text_scale >= 0.5 && o->text_scale <= 3.0))
+        return ds_error_set(err, DS_ERR_RANGE, "animate: text scale must be in [0.5, 3] (got %g)",
+                            o->text_scale);
     if (o->encoders < 1 || o->encoders > MAX_ENCODERS)
         return ds_error_set(err, DS_ERR_RANGE, "animate: 1 to %d encoder threads", MAX_ENCODERS);
     return DS_OK;
@@ -280,7 +284,8 @@ static int same_setup(const ds_frame_setup *a, const ds_frame_setup *b) {
     return a->width == b->width && a->height == b->height && strcmp(a->name, b->name) == 0 &&
            a->model == b->model && a->axial_exaggeration == b->axial_exaggeration &&
            a->tool_exaggeration == b->tool_exaggeration && a->window == b->window &&
-           a->trail == b->trail && a->captions == b->captions && x->radius == y->radius &&
+           a->trail == b->trail && a->captions == b->captions &&
+           a->text_scale == b->text_scale && x->radius == y->radius &&
            x->specific_energy == y->specific_energy && x->wearflat_length == y->wearflat_length &&
            x->contact_strength == y->contact_strength && x->zeta == y->zeta && x->xi == y->xi &&
            x->mu == y->mu && x->blades == y->blades &&
@@ -379,7 +384,7 @@ int ds_animator_run(ds_animator *a, const ds_scenario *sc, const ds_animate_opti
         ds_frame_setup fs = {NULL, o->width, o->height, s.name, s.run.model, &s.phys,
                              ds_sim_groups(sim),
                              o->axial_exaggeration, o->tool_exaggeration, o->window, trail,
-                             o->captions};
+                             o->captions, o->text_scale};
         rc = animator_frame(a, fs, err);
         frame = a->frame;
     }

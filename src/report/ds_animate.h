@@ -45,6 +45,7 @@ typedef struct ds_animate_options {
     double window;              /* strip charts' trailing window [s] */
     double trail;               /* E-S trail [s] */
     int captions;               /* 1: teaching captions (ds_frame_setup.captions) */
+    double text_scale;          /* ds_frame_setup.text_scale (0.5 to 3) */
     int encoders;               /* PNG encoder threads (>= 1) */
     int first, last;            /* write only frames first..last (1-based; 0: from the
                                    first / to the last); the frames before are still

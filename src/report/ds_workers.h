@@ -59,8 +59,8 @@ int ds_workers_start(const ds_workers_spec *spec, ds_workers **out, ds_error *er
 
 /* Units the jobs have counted so far (all workers). */
 int ds_workers_units(const ds_workers *w);
-/* 1 once every worker has ended. */
-int ds_workers_done(const ds_workers *w);
+/* 1 once every worker has ended (reaps those that have). */
+int ds_workers_done(ds_workers *w);
 /* Asks the workers to stop after what they are doing (their *cancel). */
 void ds_workers_cancel(ds_workers *w);
 

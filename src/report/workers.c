@@ -30,7 +30,6 @@ typedef struct job_slot {
 typedef struct shared {
     int units;     /* progress, atomic adds */
     int cancel;    /* set by the caller */
-    int ended;     /* workers that have ended, atomic */
     int init_rc[DS_WORKERS_MAX];
     ds_error init_err[DS_WORKERS_MAX];
 } shared;
@@ -43,6 +42,7 @@ struct ds_workers {
     job_slot *slots;
     unsigned char *results;
     pid_t pid[DS_WORKERS_MAX];
+    int reaped[DS_WORKERS_MAX], status[DS_WORKERS_MAX]; /* waitpid's */
     int n;
 };
 
@@ -101,7 +101,6 @@ static void worker_main(ds_workers *w, int id) {
         }
         if (sp->fini) sp->fini(sp->user, state);
     }
-    __atomic_add_fetch(&w->sh->ended, 1, __ATOMIC_ACQ_REL);
     _exit(0);
 }
 
@@ -157,8 +156,29 @@ int ds_workers_units(const ds_workers *w) {
     return __atomic_load_n(&w->sh->units, __ATOMIC_RELAXED);
 }
 
-int ds_workers_done(const ds_workers *w) {
-    return __atomic_load_n(&w->sh->ended, __ATOMIC_ACQUIRE) >= w->n;
+/* Reaps worker i if it has ended (or, wait: waits for it); 1 once reaped. */
+static int reap(ds_workers *w, int i, int wait) {
+    while (!w->reaped[i]) {
+        int status = 0;
+        const pid_t r = waitpid(w->pid[i], &status, wait ? 0 : WNOHANG);
+        if (r == w->pid[i]) {
+            w->reaped[i] = 1;
+            w->status[i] = status;
+        } else if (r == 0) {
+            return 0;
+        } else if (errno != EINTR) {
+            w->reaped[i] = 1; /* not our child any more: nothing to wait for */
+            w->status[i] = -1;
+        }
+    }
+    return 1;
+}
+
+int ds_workers_done(ds_workers *w) {
+    /* a worker killed by a signal never counts itself as ended */
+    int all = 1;
+    for (int i = 0; i < w->n; i++) all &= reap(w, i, 0);
+    return all;
 }
 
 void ds_workers_cancel(ds_workers *w) { __atomic_store_n(&w->sh->cancel, 1, __ATOMIC_RELAXED); }
@@ -167,14 +187,11 @@ int ds_workers_finish(ds_workers *w, int *job_rc, void *results, ds_error *err) 
     int rc = DS_OK;
     char died[256] = "";
     for (int i = 0; i < w->n; i++) {
-        int status = 0;
-        pid_t r;
-        do
-            r = waitpid(w->pid[i], &status, 0);
-        while (r < 0 && errno == EINTR);
-        const int clean = r == w->pid[i] && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        reap(w, i, 1);
+        const int status = w->status[i];
+        const int clean = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
         if (!clean && !died[0]) {
-            if (r == w->pid[i] && WIFSIGNALED(status))
+            if (status != -1 && WIFSIGNALED(status))
                 snprintf(died, sizeof died, "worker %d (pid %d) was killed by signal %d", i,
                          (int)w->pid[i], WTERMSIG(status));
             else
