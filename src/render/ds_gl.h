@@ -73,6 +73,12 @@ void ds_gl_layer_bind(ds_gl_layer *l);
 int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err);
 
 int ds_gl_layer_samples(const ds_gl_layer *l); /* samples in use (0 = none) */
+
+/* Copies src's colour, every sample, into dst (same size and samples, same
+ * context), then binds gl's render framebuffer.  On llvmpipe this is a
+ * copy of memory, far cheaper than drawing the same pixels again.
+ * DS_ERR_RANGE when the layers differ, DS_ERR_GL on a GL error. */
+int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_error *err);
 void ds_gl_layer_free(ds_gl_layer *l);
 
 /* Destroys the framebuffers and the context; NULL is allowed.  The context

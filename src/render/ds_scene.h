@@ -79,6 +79,11 @@ void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_la
  * depth test on while drawing.  Leaves the viewport on the target, the
  * depth test and the scissor off, as ds_canvas expects.  DS_ERR_GL. */
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
+/* The two halves of ds_scene_draw: the background alone (the same for
+ * every state: a frame draws it once and copies it), and the rest over
+ * whatever colour the target has (depth cleared). */
+void ds_scene_draw_background(ds_scene *s, int w, int h);
+int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
 
 /* Annotations drawn with the canvas over the last ds_scene_draw target (in
  * its pixels, origin top-left; a canvas transform places them elsewhere):

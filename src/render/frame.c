@@ -27,6 +27,7 @@ struct ds_frame {
     ds_groups groups;
     ds_scene *scene;
     ds_gl_layer *view_layer; /* the 3-D view, multisampled; the rest is not */
+    ds_gl_layer *background; /* the view's background, drawn once, copied every frame */
     ds_canvas *canvas;
     ds_plot_gpu *gpu;
     ds_frame_profile *prof; /* NULL: not profiled */
@@ -97,6 +98,14 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     int rc = ds_scene_create(&ss, &f->scene, err);
     if (rc == DS_OK)
         rc = ds_gl_layer_create(setup->gl, ss.width, ss.height, 4, &f->view_layer, err);
+    if (rc == DS_OK)
+        rc = ds_gl_layer_create(setup->gl, ss.width, ss.height, ds_gl_layer_samples(f->view_layer),
+                                &f->background, err);
+    if (rc == DS_OK) {
+        ds_gl_layer_bind(f->background);
+        ds_scene_draw_background(f->scene, ss.width, ss.height);
+        ds_gl_bind(setup->gl);
+    }
     if (rc == DS_OK) rc = ds_canvas_create(&f->canvas, err);
     if (rc == DS_OK) rc = ds_plot_gpu_create(&f->gpu, err);
     if (rc != DS_OK) {
@@ -111,6 +120,7 @@ void ds_frame_free(ds_frame *f) {
     if (!f) return;
     ds_scene_free(f->scene);
     ds_gl_layer_free(f->view_layer);
+    ds_gl_layer_free(f->background);
     ds_canvas_free(f->canvas);
     ds_plot_gpu_free(f->gpu);
     free(f);
@@ -477,8 +487,9 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     st.profile = in->sector;
     st.n_profile = in->n_sector;
     const int vw = (int)f->view.w, vh = (int)f->view.h;
+    int rc = ds_gl_layer_copy(f->view_layer, f->background, err);
     ds_gl_layer_bind(f->view_layer);
-    int rc = ds_scene_draw(f->scene, &st, vw, vh, err);
+    if (rc == DS_OK) rc = ds_scene_draw_objects(f->scene, &st, vw, vh, err);
     if (rc == DS_OK) rc = ds_gl_layer_resolve(f->view_layer, (int)f->view.x, (int)f->view.y, err);
     if (rc != DS_OK) return rc;
     /* the scene was drawn at the layer's origin: its annotations move with

@@ -394,6 +394,25 @@ int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err) {
 
 int ds_gl_layer_samples(const ds_gl_layer *l) { return l->samples; }
 
+int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_error *err) {
+    if (dst->gl != src->gl || dst->width != src->width || dst->height != src->height ||
+        dst->samples != src->samples)
+        return ds_error_set(err, DS_ERR_RANGE, "gl: layers of %dx%d (%d samples) and %dx%d (%d)",
+                            dst->width, dst->height, dst->samples, src->width, src->height,
+                            src->samples);
+    make_current(dst->gl);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, src->fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, dst->fbo);
+    glDisable(GL_SCISSOR_TEST);
+    glBlitFramebuffer(0, 0, src->width, src->height, 0, 0, dst->width, dst->height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    GLenum e = take_gl_error();
+    ds_gl_bind(dst->gl);
+    if (e != GL_NO_ERROR)
+        return ds_error_set(err, DS_ERR_GL, "gl: copying a layer failed: %s", ds_gl_error_name(e));
+    return DS_OK;
+}
+
 void ds_gl_layer_free(ds_gl_layer *l) {
     if (!l) return;
     make_current(l->gl);

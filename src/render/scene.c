@@ -882,7 +882,26 @@ static void set_material(const ds_scene *s, const material *m, const float *patt
     glUniform4fv(s->u_pattern, 1, pattern);
 }
 
+void ds_scene_draw_background(ds_scene *s, int w, int h) {
+    glViewport(0, 0, w, h);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(s->bg_prog);
+    glUniform3f(s->u_bg_top, 0.925f, 0.945f, 0.965f);
+    glUniform3f(s->u_bg_bottom, 0.80f, 0.835f, 0.87f);
+    glBindVertexArray(s->bg_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glBindVertexArray(0);
+}
+
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
+    ds_scene_draw_background(s, w, h);
+    return ds_scene_draw_objects(s, st, w, h, err);
+}
+
+int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
     s->vp_w = w;
@@ -892,16 +911,13 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error 
         return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory building the rock");
 
     glViewport(0, 0, w, h);
-    glDisable(GL_SCISSOR_TEST); /* a whole-target clear: llvmpipe's fast one */
-    glClear(GL_DEPTH_BUFFER_BIT);
+    /* a whole-target clear of depth and stencil together: llvmpipe's fast
+     * one; depth alone keeps the stencil bits of D24S8 and is a read and a
+     * write of every sample (the stencil is unused) */
+    glDisable(GL_SCISSOR_TEST);
+    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glDisable(GL_BLEND);
-    glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
-    glUseProgram(s->bg_prog);
-    glUniform3f(s->u_bg_top, 0.925f, 0.945f, 0.965f);
-    glUniform3f(s->u_bg_bottom, 0.80f, 0.835f, 0.87f);
-    glBindVertexArray(s->bg_vao);
-    glDrawArrays(GL_TRIANGLES, 0, 6);
 
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
