@@ -80,6 +80,7 @@ typedef struct part {
     xform xf;
     part_kind kind;
     material mat;
+    int closed; /* a closed surface: its back faces never show, so they are culled */
 } part;
 
 typedef struct mesh {
@@ -412,8 +413,18 @@ static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind 
         p->xf = xf;
         p->kind = kind;
         p->mat = mt;
+        p->closed = 0;
     }
     *mark = m->n;
+}
+
+/* The part just ended is closed (every open end hidden inside another
+ * part): at 4x MSAA on llvmpipe a back face costs nearly what a front face
+ * does even when the depth test rejects it, and a closed part's back faces
+ * only ever win a depth tie with a front face exactly on its silhouette
+ * (one sample in a few frames). */
+static void closed_part(ds_scene *s) {
+    if (s->n_parts > 0) s->parts[s->n_parts - 1].closed = 1;
 }
 
 static const unsigned int DARK_STEEL = 0x5d6b78, BIT_BODY = 0x5f7389, BLADE = 0x8297ad;
@@ -428,6 +439,7 @@ static void build_bit(ds_scene *s, mesh *m, int *mark) {
     add_frustum(m, crown, CROWN_Y1, SHANK_R, SHANK_Y0, segs);
     add_cylinder(m, SHANK_R, SHANK_Y0, SUB_Y0, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BIT_BODY, 0.35f, 24.0f, 0));
+    closed_part(s);
     for (int j = 0; j < n; j++) {
         double b = DS_TWO_PI * j / n;
         double er[3] = {cos(b), 0, sin(b)}, et[3] = {-sin(b), 0, cos(b)};
@@ -441,6 +453,7 @@ static void build_bit(ds_scene *s, mesh *m, int *mark) {
         add_box(m, o, e0, e1, e2);
     }
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BLADE, 0.35f, 24.0f, 0));
+    closed_part(s);
     /* a band on the crown in the colour of the regime */
     add_cylinder(m, crown + 0.002, CROWN_Y1 - 0.03, CROWN_Y1 - 0.012, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_REGIME, mat(0x2ca02c, 0.2f, 16.0f, 0));
@@ -468,6 +481,7 @@ static void build_cutters(ds_scene *s, mesh *m, int *mark) {
         }
     }
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(0x30353d, 0.3f, 20.0f, 0));
+    closed_part(s);
     for (int i = 0; i < faces.n && !faces.failed; i++) {
         double p[3], nn[3];
         for (int k = 0; k < 3; k++) {
@@ -479,6 +493,7 @@ static void build_cutters(ds_scene *s, mesh *m, int *mark) {
     if (faces.failed) m->failed = 1;
     free(faces.v);
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(0xe4e9f0, 0.9f, 64.0f, 0));
+    closed_part(s);
 }
 
 static void build_string(ds_scene *s, mesh *m, int *mark) {
@@ -499,6 +514,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, DS_TWO_PI, segs, -1);
     add_annulus(m, MANDREL_R, BHA_R, SUB_Y1, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_PLAIN, collar);
+    closed_part(s);
     /* lower tool body: the mandrel with the helical spline */
     add_cylinder(m, MANDREL_R, SUB_Y1, MANDREL_TOP, 0, DS_TWO_PI, segs, 1);
     add_annulus(m, 0, MANDREL_R, MANDREL_TOP, 0, DS_TWO_PI, segs, 1);
@@ -506,6 +522,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     spline.pattern[0] = (float)s->setup.helix_lead;
     spline.pattern[1] = SPLINE_STARTS;
     end_part(s, m, mark, XF_BIT, P_PLAIN, spline);
+    closed_part(s);
     /* upper tool body: the housing, cut away in front over the window */
     double w0 = s->wedge0 + 0.08, w1 = s->wedge1 - 0.08; /* narrower than the rock's */
     double rest0 = w1, rest1 = w0 + DS_TWO_PI;
@@ -950,7 +967,9 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
         glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[p->xf]);
         glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[p->xf]);
         set_material(s, &m, pattern);
+        if (p->closed) glEnable(GL_CULL_FACE);
         glDrawArrays(GL_TRIANGLES, p->first, p->count);
+        if (p->closed) glDisable(GL_CULL_FACE);
     }
 
     /* rock: one upload into a buffer that only ever grows */
