@@ -6,12 +6,13 @@
 
 #include "cli.h"
 #include "ds_file.h"
+#include "drillscope/ds_batch.h"
 #include "ds_animate.h"
 
 static void help(void) {
     printf("usage: drillscope animate CONFIG --scenario NAME -o DIR [--from T0] [--to T1]\n"
            "                          [--fps F] [--speed S] [--size WxH] [--exaggeration X]\n"
-           "                          [--tool-exaggeration Y] [--encoders N]\n"
+           "                          [--tool-exaggeration Y] [--encoders N] [--processes P]\n"
            "                          [--set section.key=value]... [--quiet]\n\n"
            "Writes DIR/frame_00001.png, ... and DIR/frames.csv (each frame's time and state).\n"
            "Frame k shows simulated time T0 + (k - 1) S / F: F is the video frame rate, S the\n"
@@ -20,7 +21,10 @@ static void help(void) {
            "X scales the bit's axial motion and the rock relief, Y the tool contraction (both\n"
            "stated on every frame).  Defaults come from the [animation] keys (see\n"
            "'drillscope keys'); options given here override them.  Encode the frames with\n"
-           "  ffmpeg -framerate F -i DIR/frame_%%05d.png -pix_fmt yuv420p out.mp4\n");
+           "  ffmpeg -framerate F -i DIR/frame_%%05d.png -pix_fmt yuv420p out.mp4\n"
+           "P worker processes render chunks of frames side by side (default: one per core;\n"
+           "1: this process alone); N PNG encoder threads run beside each renderer.  The\n"
+           "frames are the same whatever P and N.\n");
 }
 
 /* A number option's value; 0 on a usage error (printed). */
@@ -74,8 +78,9 @@ int ds_cmd_animate(int argc, char **argv) {
     const char *dir = NULL, *size = NULL;
     /* each option overrides its [animation] key only when given: no value
      * of its own stands for "not given" */
-    double from = 0, to = 0, fps = 0, speed = 0, xa = 0, xt = 0, enc = 1;
+    double from = 0, to = 0, fps = 0, speed = 0, xa = 0, xt = 0, enc = 1, procs = 0;
     int has_from = 0, has_to = 0, has_fps = 0, has_speed = 0, has_xa = 0, has_xt = 0;
+    int has_procs = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int ok = 1;
@@ -106,6 +111,9 @@ int ds_cmd_animate(int argc, char **argv) {
             has_xt = 1;
         } else if (strcmp(a, "--encoders") == 0) {
             ok = number(argc, argv, &i, &enc);
+        } else if (strcmp(a, "--processes") == 0) {
+            ok = number(argc, argv, &i, &procs);
+            has_procs = 1;
         } else {
             int r = ds_cli_common_arg(&c, argc, argv, &i, "animate");
             if (r < 0) return DS_EXIT_USAGE;
@@ -149,6 +157,15 @@ int ds_cmd_animate(int argc, char **argv) {
         return DS_EXIT_USAGE;
     }
     o.encoders = (int)enc;
+    if (!has_procs) {
+        const int cores = ds_batch_default_threads();
+        procs = cores > 16 ? 16 : cores;
+    }
+    if (!(procs >= 1 && procs <= 64 && procs == (int)procs)) {
+        ds_cli_error("animate", "--processes expects 1 to 64");
+        return DS_EXIT_USAGE;
+    }
+    o.processes = (int)procs;
     progress p = {c.quiet, isatty(2), -1};
     o.progress = on_progress;
     o.progress_user = &p;

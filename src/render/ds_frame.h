@@ -35,7 +35,9 @@ typedef struct ds_frame_setup {
     double tool_exaggeration;    /* tool contraction */
     double window;               /* strip charts' trailing window [s] */
     double trail;                /* E-S trail [s] (at most window) */
-    int captions;                /* 1: a caption box explains the current regime */
+    int captions;                /* 1: a caption box explains the current regime, in a band
+                                    above the 3-D view that the view keeps clear */
+    double text_scale;           /* every text this many times its designed size (0.5 to 3) */
 } ds_frame_setup;
 
 typedef struct ds_frame_input {
@@ -55,8 +57,43 @@ typedef struct ds_frame ds_frame;
 int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err);
 void ds_frame_free(ds_frame *f);
 
+/* Where the parts of a frame go [px, origin top-left]: none overlaps
+ * another; caption has height 0 without captions. */
+typedef struct ds_frame_rect {
+    float x, y, w, h;
+} ds_frame_rect;
+typedef struct ds_frame_layout {
+    ds_frame_rect title, view, profile, strips, es, caption;
+} ds_frame_layout;
+void ds_frame_get_layout(const ds_frame *f, ds_frame_layout *out);
+
 /* Draws the whole frame into the bound framebuffer (width x height). */
 int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err);
+
+/* Where a frame's time goes, for benchmarks.  With a profile set, every
+ * stage of ds_frame_draw ends with ds_gl_finish, so the work llvmpipe's
+ * rasteriser threads do for a stage is counted in it, and adds its wall
+ * seconds and the process's CPU seconds (all threads).  The waits slow
+ * drawing down: nothing but a benchmark should set one. */
+typedef enum ds_frame_stage {
+    DS_FRAME_STAGE_SCENE = 0, /* the 3-D view: drawn, resolved, annotated */
+    DS_FRAME_STAGE_TEXT,      /* title bar and captions */
+    DS_FRAME_STAGE_PROFILE,   /* the unrolled blade profile */
+    DS_FRAME_STAGE_STRIPS,    /* the four strip charts */
+    DS_FRAME_STAGE_ES,        /* the E-S diagram */
+    DS_FRAME_STAGES
+} ds_frame_stage;
+
+typedef struct ds_frame_profile {
+    double wall[DS_FRAME_STAGES], cpu[DS_FRAME_STAGES]; /* [s], summed over frames */
+    int frames;
+} ds_frame_profile;
+
+/* Profiles the following draws into *p (not reset here; NULL: off).  *p
+ * stays the caller's and must outlive its use. */
+void ds_frame_set_profile(ds_frame *f, ds_frame_profile *p);
+/* The stage's name ("scene", "text", "profile view", "strips", "E-S"). */
+const char *ds_frame_stage_name(ds_frame_stage s);
 
 
 #ifdef __cplusplus

@@ -45,6 +45,10 @@ void ds_gl_bind(ds_gl *gl);
  * since the last call (the message names the GL error). */
 int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb_top_down, ds_error *err);
 
+/* Waits until everything queued in gl's context is drawn (glFinish): for
+ * timing a stage of drawing; nothing else needs it. */
+void ds_gl_finish(ds_gl *gl);
+
 int ds_gl_width(const ds_gl *gl);
 int ds_gl_height(const ds_gl *gl);
 int ds_gl_samples(const ds_gl *gl); /* samples actually in use (0 = none) */
@@ -69,6 +73,12 @@ void ds_gl_layer_bind(ds_gl_layer *l);
 int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err);
 
 int ds_gl_layer_samples(const ds_gl_layer *l); /* samples in use (0 = none) */
+
+/* Copies src's colour, every sample, into dst (same size and samples, same
+ * context), then binds gl's render framebuffer.  On llvmpipe this is a
+ * copy of memory, far cheaper than drawing the same pixels again.
+ * DS_ERR_RANGE when the layers differ, DS_ERR_GL on a GL error. */
+int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_error *err);
 void ds_gl_layer_free(ds_gl_layer *l);
 
 /* Destroys the framebuffers and the context; NULL is allowed.  The context

@@ -34,6 +34,8 @@ typedef struct ds_scene_setup {
     double axial_exaggeration;  /* bit axial motion and rock relief drawn this many times */
     double tool_exaggeration;   /* tool contraction drawn this many times */
     int width, height;          /* viewport size [px]: chooses the level of detail */
+    float text_scale;           /* labels, badge and scale bars this many times the size the
+                                   viewport's height gives them (0 counts as 1) */
 } ds_scene_setup;
 
 /* What one frame shows (physical units, as ds_sample). */
@@ -77,6 +79,11 @@ void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_la
  * depth test on while drawing.  Leaves the viewport on the target, the
  * depth test and the scissor off, as ds_canvas expects.  DS_ERR_GL. */
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
+/* The two halves of ds_scene_draw: the background alone (the same for
+ * every state: a frame draws it once and copies it), and the rest over
+ * whatever colour the target has (depth cleared). */
+void ds_scene_draw_background(ds_scene *s, int w, int h);
+int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
 
 /* Annotations drawn with the canvas over the last ds_scene_draw target (in
  * its pixels, origin top-left; a canvas transform places them elsewhere):

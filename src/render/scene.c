@@ -80,6 +80,7 @@ typedef struct part {
     xform xf;
     part_kind kind;
     material mat;
+    int closed; /* a closed surface: its back faces never show, so they are culled */
 } part;
 
 typedef struct mesh {
@@ -412,8 +413,18 @@ static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind 
         p->xf = xf;
         p->kind = kind;
         p->mat = mt;
+        p->closed = 0;
     }
     *mark = m->n;
+}
+
+/* The part just ended is closed (every open end hidden inside another
+ * part): at 4x MSAA on llvmpipe a back face costs nearly what a front face
+ * does even when the depth test rejects it, and a closed part's back faces
+ * only ever win a depth tie with a front face exactly on its silhouette
+ * (one sample in a few frames). */
+static void closed_part(ds_scene *s) {
+    if (s->n_parts > 0) s->parts[s->n_parts - 1].closed = 1;
 }
 
 static const unsigned int DARK_STEEL = 0x5d6b78, BIT_BODY = 0x5f7389, BLADE = 0x8297ad;
@@ -428,6 +439,7 @@ static void build_bit(ds_scene *s, mesh *m, int *mark) {
     add_frustum(m, crown, CROWN_Y1, SHANK_R, SHANK_Y0, segs);
     add_cylinder(m, SHANK_R, SHANK_Y0, SUB_Y0, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BIT_BODY, 0.35f, 24.0f, 0));
+    closed_part(s);
     for (int j = 0; j < n; j++) {
         double b = DS_TWO_PI * j / n;
         double er[3] = {cos(b), 0, sin(b)}, et[3] = {-sin(b), 0, cos(b)};
@@ -441,6 +453,7 @@ static void build_bit(ds_scene *s, mesh *m, int *mark) {
         add_box(m, o, e0, e1, e2);
     }
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(BLADE, 0.35f, 24.0f, 0));
+    closed_part(s);
     /* a band on the crown in the colour of the regime */
     add_cylinder(m, crown + 0.002, CROWN_Y1 - 0.03, CROWN_Y1 - 0.012, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_REGIME, mat(0x2ca02c, 0.2f, 16.0f, 0));
@@ -468,6 +481,7 @@ static void build_cutters(ds_scene *s, mesh *m, int *mark) {
         }
     }
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(0x30353d, 0.3f, 20.0f, 0));
+    closed_part(s);
     for (int i = 0; i < faces.n && !faces.failed; i++) {
         double p[3], nn[3];
         for (int k = 0; k < 3; k++) {
@@ -479,6 +493,7 @@ static void build_cutters(ds_scene *s, mesh *m, int *mark) {
     if (faces.failed) m->failed = 1;
     free(faces.v);
     end_part(s, m, mark, XF_BIT, P_PLAIN, mat(0xe4e9f0, 0.9f, 64.0f, 0));
+    closed_part(s);
 }
 
 static void build_string(ds_scene *s, mesh *m, int *mark) {
@@ -499,6 +514,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, DS_TWO_PI, segs, -1);
     add_annulus(m, MANDREL_R, BHA_R, SUB_Y1, 0, DS_TWO_PI, segs, 1);
     end_part(s, m, mark, XF_BIT, P_PLAIN, collar);
+    closed_part(s);
     /* lower tool body: the mandrel with the helical spline */
     add_cylinder(m, MANDREL_R, SUB_Y1, MANDREL_TOP, 0, DS_TWO_PI, segs, 1);
     add_annulus(m, 0, MANDREL_R, MANDREL_TOP, 0, DS_TWO_PI, segs, 1);
@@ -506,6 +522,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     spline.pattern[0] = (float)s->setup.helix_lead;
     spline.pattern[1] = SPLINE_STARTS;
     end_part(s, m, mark, XF_BIT, P_PLAIN, spline);
+    closed_part(s);
     /* upper tool body: the housing, cut away in front over the window */
     double w0 = s->wedge0 + 0.08, w1 = s->wedge1 - 0.08; /* narrower than the rock's */
     double rest0 = w1, rest1 = w0 + DS_TWO_PI;
@@ -751,13 +768,15 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     if (!setup || setup->blades < 1 || setup->blades > 64 || !(setup->bit_radius > 0.05) ||
         !(setup->bit_radius < ROCK_R - 0.05) || !(setup->axial_exaggeration > 0) ||
         !(setup->tool_exaggeration > 0) ||
-        (setup->model == DS_MODEL_TOOL && !(setup->helix_lead > 0)) || setup->width < 16 || setup->height < 16)
+        (setup->model == DS_MODEL_TOOL && !(setup->helix_lead > 0)) || setup->width < 16 ||
+        setup->height < 16 || !(setup->text_scale >= 0.0f && setup->text_scale <= 4.0f))
         return ds_error_set(err, DS_ERR_RANGE,
                             "scene: bad setup (blades 1..64, bit radius 0.05..0.33 m, positive "
-                            "exaggerations, viewport at least 16x16 px)");
+                            "exaggerations, viewport at least 16x16 px, text scale 0..4)");
     ds_scene *s = calloc(1, sizeof *s);
     if (!s) return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory");
     s->setup = *setup;
+    if (s->setup.text_scale == 0.0f) s->setup.text_scale = 1.0f;
     int lod = setup->height < setup->width ? setup->height : setup->width;
     s->segs = (int)clampd(lod / 12, 20, 56);
     s->rim_per_sector = (int)clampd(2 * s->segs / setup->blades, 4, 32);
@@ -880,7 +899,26 @@ static void set_material(const ds_scene *s, const material *m, const float *patt
     glUniform4fv(s->u_pattern, 1, pattern);
 }
 
+void ds_scene_draw_background(ds_scene *s, int w, int h) {
+    glViewport(0, 0, w, h);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(s->bg_prog);
+    glUniform3f(s->u_bg_top, 0.925f, 0.945f, 0.965f);
+    glUniform3f(s->u_bg_bottom, 0.80f, 0.835f, 0.87f);
+    glBindVertexArray(s->bg_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glBindVertexArray(0);
+}
+
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
+    ds_scene_draw_background(s, w, h);
+    return ds_scene_draw_objects(s, st, w, h, err);
+}
+
+int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
     s->vp_w = w;
@@ -890,16 +928,13 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error 
         return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory building the rock");
 
     glViewport(0, 0, w, h);
-    glDisable(GL_SCISSOR_TEST); /* a whole-target clear: llvmpipe's fast one */
-    glClear(GL_DEPTH_BUFFER_BIT);
+    /* a whole-target clear of depth and stencil together: llvmpipe's fast
+     * one; depth alone keeps the stencil bits of D24S8 and is a read and a
+     * write of every sample (the stencil is unused) */
+    glDisable(GL_SCISSOR_TEST);
+    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glDisable(GL_BLEND);
-    glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
-    glUseProgram(s->bg_prog);
-    glUniform3f(s->u_bg_top, 0.925f, 0.945f, 0.965f);
-    glUniform3f(s->u_bg_bottom, 0.80f, 0.835f, 0.87f);
-    glBindVertexArray(s->bg_vao);
-    glDrawArrays(GL_TRIANGLES, 0, 6);
 
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
@@ -932,7 +967,9 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error 
         glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[p->xf]);
         glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[p->xf]);
         set_material(s, &m, pattern);
+        if (p->closed) glEnable(GL_CULL_FACE);
         glDrawArrays(GL_TRIANGLES, p->first, p->count);
+        if (p->closed) glDisable(GL_CULL_FACE);
     }
 
     /* rock: one upload into a buffer that only ever grows */
@@ -1017,7 +1054,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     ds_scene_layout_of(s, st, &L);
     /* in the coordinates of the drawn target, origin top-left */
     const float vw = (float)s->vp_w, vh = (float)s->vp_h;
-    float fs = (float)clampd((double)vh / 44.0, 11.0, 24.0);
+    float fs = (float)clampd((double)vh / 44.0, 11.0, 24.0) * s->setup.text_scale;
     /* the regime badge, top left: BADGE px in, bfs high text */
     const float BADGE = 8, bfs = fs * 1.15f, badge_h = 1.7f * bfs;
     const ds_rgba ink = ds_rgb_hex(0x1d2733, 1), lead = ds_rgb_hex(0x1d2733, 0.75f);

@@ -751,51 +751,125 @@ static void on_frame(int frame, int total, double t, void *user) {
     if (p->opt->progress) p->opt->progress("frames", p->done, p->total, p->opt->progress_user);
 }
 
-/* Renders this shard's frame chunks that are not done yet (or whose
- * outputs are no longer what their part says). */
-static int run_frames(ds_report_data *d, const ds_report_options *opt, const task *tasks,
-                      int n_tasks, ds_error *err) {
+/* This shard's frame chunks that are not done yet (or whose outputs are
+ * no longer what their part says), as animation jobs, rendered in worker
+ * processes that start before the simulations and overlap them, or in this
+ * process after them. */
+typedef struct frame_stage {
+    ds_animate_job *jobs;
+    const task **task;  /* each job's task */
+    char (*csv)[4096];  /* each job's CSV rows */
+    char (*dir)[4096];  /* each job's frames directory */
+    int n, total;       /* jobs, frames */
+    const char *out_dir;
+    const ds_report_data *data;
+    ds_animate_jobs *workers; /* NULL: render in this process */
+    double seconds;     /* wall time from the first frame job's start to the last's end */
+} frame_stage;
+
+/* In the worker, after a chunk: its part, so a rerun skips it. */
+static int frame_chunk_done(int job, const ds_animate_result *r, void *user, ds_error *err) {
+    const frame_stage *f = user;
+    return write_frames_part(f->out_dir, f->data, f->task[job], r, err);
+}
+
+static int frame_processes(const ds_report_options *opt, const ds_report_data *d) {
+    if (opt->frame_processes == 0) return 0;
+    int n = opt->frame_processes > 0 ? opt->frame_processes : threads_for(opt, d);
+    return n > 0 ? n : ds_batch_default_threads();
+}
+
+static int frames_start(const ds_report_data *d, const ds_report_options *opt, const task *tasks,
+                        int n_tasks, frame_stage *f, ds_error *err) {
+    memset(f, 0, sizeof *f);
+    f->out_dir = opt->out_dir;
+    f->data = d;
     const int count = opt->shard_count > 0 ? opt->shard_count : 1;
-    frame_progress prog = {.opt = opt};
-    for (int pass = 0; pass < 2; pass++) /* count, then render */
-        for (int i = 0; i < n_tasks; i++) {
-            const task *t = &tasks[i];
-            if (t->kind != TASK_FRAMES || i % count != opt->shard_index) continue;
-            int done;
-            char why[256];
-            int state = read_frames_part(opt->out_dir, d, t, &done, why, sizeof why);
-            if (state == PART_OK) continue;
-            const ds_scenario *sc = &d->scen[t->scen];
-            int first, last;
-            chunk_range(d, t, &first, &last);
-            if (pass == 0) {
-                if (state == PART_DOUBT)
-                    warn(opt, "%s/parts/frames_%s_%03d.part: %s; rendering frames %d to %d again",
-                         opt->out_dir, sc->name, t->point, why, first, last);
-                prog.total += last - first + 1;
-                continue;
-            }
-            char out[4096], csv[4096], sub[128];
-            snprintf(sub, sizeof sub, "frames/%s", ds_report_scenario_names[t->scen]);
-            int rc = ds_mkdir_below(opt->out_dir, sub, err);
-            if (rc != DS_OK) return rc;
-            frames_dir(opt->out_dir, t->scen, out, sizeof out);
-            chunk_csv(opt->out_dir, t, csv, sizeof csv);
-            ds_animate_options ao;
-            ds_animate_options_from(&sc->animation, &ao);
-            ao.out_dir = out;
-            ao.first = first;
-            ao.last = last;
-            ao.csv_path = csv;
-            ao.cancel = opt->cancel;
-            ao.progress = on_frame;
-            ao.progress_user = &prog;
+    int n = 0;
+    for (int i = 0; i < n_tasks; i++)
+        n += tasks[i].kind == TASK_FRAMES && i % count == opt->shard_index;
+    if (n == 0) return DS_OK;
+    f->jobs = calloc((size_t)n, sizeof *f->jobs);
+    f->task = calloc((size_t)n, sizeof *f->task);
+    f->csv = calloc((size_t)n, sizeof *f->csv);
+    f->dir = calloc((size_t)n, sizeof *f->dir);
+    if (!f->jobs || !f->task || !f->csv || !f->dir)
+        return ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    for (int i = 0; i < n_tasks; i++) {
+        const task *t = &tasks[i];
+        if (t->kind != TASK_FRAMES || i % count != opt->shard_index) continue;
+        int done;
+        char why[256];
+        const int state = read_frames_part(opt->out_dir, d, t, &done, why, sizeof why);
+        if (state == PART_OK) continue;
+        const ds_scenario *sc = &d->scen[t->scen];
+        int first, last;
+        chunk_range(d, t, &first, &last);
+        if (state == PART_DOUBT)
+            warn(opt, "%s/parts/frames_%s_%03d.part: %s; rendering frames %d to %d again",
+                 opt->out_dir, sc->name, t->point, why, first, last);
+        frames_dir(opt->out_dir, t->scen, f->dir[f->n], sizeof f->dir[f->n]);
+        chunk_csv(opt->out_dir, t, f->csv[f->n], sizeof f->csv[f->n]);
+        f->task[f->n] = t;
+        ds_animate_job *j = &f->jobs[f->n];
+        j->scenario = sc;
+        ds_animate_options_from(&sc->animation, &j->options);
+        j->options.out_dir = f->dir[f->n];
+        j->options.first = first;
+        j->options.last = last;
+        j->options.csv_path = f->csv[f->n];
+        f->total += last - first + 1;
+        f->n++;
+    }
+    const int procs = frame_processes(opt, d);
+    if (f->n == 0 || procs == 0) return DS_OK;
+    const double t0 = ds_clock_seconds();
+    const int rc =
+        ds_animate_jobs_start(f->jobs, f->n, procs, frame_chunk_done, f, &f->workers, err);
+    if (rc == DS_OK) f->seconds = -t0;
+    return rc;
+}
+
+static void on_frames(int frames, void *user) {
+    frame_progress *p = user;
+    p->done = frames;
+    if (p->opt->progress) p->opt->progress("frames", p->done, p->total, p->opt->progress_user);
+}
+
+/* Waits for the workers (stopping them first unless `go`), or renders the
+ * jobs here if `go`, with one renderer for all of them; frees what
+ * frames_start allocated. */
+static int frames_finish(const ds_report_options *opt, frame_stage *f, int go, ds_error *err) {
+    frame_progress prog = {.opt = opt, .total = f->total};
+    int rc = DS_OK;
+    if (f->workers) {
+        if (!go) ds_animate_jobs_cancel(f->workers);
+        rc = ds_animate_jobs_wait(f->workers, opt->cancel, on_frames, &prog, NULL, err);
+        f->seconds += ds_clock_seconds();
+    } else if (f->n > 0 && go) {
+        f->seconds = -ds_clock_seconds();
+        ds_animator *a = NULL;
+        rc = ds_animator_create(&a, err);
+        for (int i = 0; rc == DS_OK && i < f->n; i++) {
+            ds_animate_options o = f->jobs[i].options;
+            o.cancel = opt->cancel;
+            o.progress = on_frame;
+            o.progress_user = &prog;
             ds_animate_result res;
-            rc = ds_animate_run(sc, &ao, &res, err);
-            if (rc != DS_OK) return rc;
-            if ((rc = write_frames_part(opt->out_dir, d, t, &res, err)) != DS_OK) return rc;
+            rc = ds_animator_run(a, f->jobs[i].scenario, &o, &res, err);
+            if (rc == DS_OK) rc = frame_chunk_done(i, &res, f, err);
         }
-    return DS_OK;
+        ds_animator_free(a);
+        f->seconds += ds_clock_seconds();
+    }
+    free(f->jobs);
+    free(f->task);
+    free(f->csv);
+    free(f->dir);
+    const double seconds = f->seconds;
+    memset(f, 0, sizeof *f);
+    f->seconds = seconds;
+    return rc;
 }
 
 /* Seconds each shard spent, added up by merge. */
@@ -805,8 +879,10 @@ static int write_timings(const char *parts, const ds_report_options *opt,
     ds_path_printf(path, sizeof path, NULL, "%s/timings_%d_of_%d.txt", parts, opt->shard_index,
              opt->shard_count > 0 ? opt->shard_count : 1);
     int n = snprintf(text, sizeof text,
-                     "simulate %.6f\nsweep %.6f\nmaps %.6f\nrender %.6f\nencode %.6f\n",
-                     t->simulate, t->sweep, t->maps, t->render, t->encode);
+                     "simulate %.6f\nsweep %.6f\nmaps %.6f\nrender %.6f\nencode %.6f\n"
+                     "frames %.6f\nwall %.6f\ncpu %.6f\n",
+                     t->simulate, t->sweep, t->maps, t->render, t->encode, t->frames, t->total,
+                     t->cpu);
     return write_text(path, text, (size_t)n, err);
 }
 
@@ -860,6 +936,7 @@ static int write_meta(const char *dir, const char *text, size_t len, const char 
 }
 
 int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
+    const double wall0 = ds_clock_seconds(), cpu0 = ds_clock_cpu_seconds_with_children();
     if (outcome) memset(outcome, 0, sizeof *outcome);
     int rc = check_dir(opt->out_dir, err);
     if (rc != DS_OK) return rc;
@@ -882,6 +959,10 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    /* the frames first: in worker processes they render while this one
+     * simulates (forked before any thread or GL context exists here) */
+    frame_stage frames = {0};
+    if (rc == DS_OK) rc = frames_start(&d, opt, tasks, n_tasks, &frames, err);
     double t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_RUN, parts, "scenarios", err);
     d.timings.simulate += ds_clock_seconds() - t0;
@@ -893,9 +974,18 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     t0 = ds_clock_seconds();
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_MAP, parts, "maps", err);
     d.timings.maps += ds_clock_seconds() - t0;
-    t0 = ds_clock_seconds();
-    if (rc == DS_OK) rc = run_frames(&d, opt, tasks, n_tasks, err);
-    d.timings.render += ds_clock_seconds() - t0;
+    {
+        ds_error ferr;
+        const int frc = frames_finish(opt, &frames, rc == DS_OK, &ferr);
+        if (rc == DS_OK && frc != DS_OK) {
+            rc = frc;
+            if (err) *err = ferr;
+        }
+    }
+    d.timings.frames += frames.seconds;
+    d.timings.render += frames.seconds;
+    d.timings.total = ds_clock_seconds() - wall0;
+    d.timings.cpu = ds_clock_cpu_seconds_with_children() - cpu0;
     if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
     free(tasks);
     free(text);
@@ -1113,12 +1203,13 @@ static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
 }
 
 /* Adds the seconds the shards recorded in dir (timings_K_of_N.txt); returns
- * their sum.  A file that is not five finite, non-negative timings is
- * ignored, with a warning. */
+ * their wall time.  A file that is not eight finite, non-negative timings
+ * is ignored, with a warning. */
 static double add_shard_timings(const char *dir, const ds_report_options *opt,
                                 ds_report_timings *t) {
-    static const char *const KEYS[5] = {"simulate", "sweep", "maps", "render", "encode"};
-    double sum = 0.0;
+    static const char *const KEYS[8] = {"simulate", "sweep", "maps", "render",
+                                        "encode",   "frames", "wall", "cpu"};
+    double wall = 0.0;
     char parts[4096];
     ds_path_printf(parts, sizeof parts, NULL, "%s/parts", dir);
     DIR *dp = opendir(parts);
@@ -1135,8 +1226,8 @@ static double add_shard_timings(const char *dir, const ds_report_options *opt,
             continue;
         }
         lines c = {.p = text};
-        double v[5];
-        for (int k = 0; k < 5; k++) {
+        double v[8];
+        for (int k = 0; k < 8; k++) {
             v[k] = double_value(&c, KEYS[k]);
             if (!c.bad && !(isfinite(v[k]) && v[k] >= 0.0))
                 bad_line(&c, "a timing must be a finite number of seconds");
@@ -1152,10 +1243,12 @@ static double add_shard_timings(const char *dir, const ds_report_options *opt,
         t->maps += v[2];
         t->render += v[3];
         t->encode += v[4];
-        sum += v[0] + v[1] + v[2] + v[3] + v[4];
+        t->frames += v[5];
+        wall += v[6];
+        t->cpu += v[7];
     }
     closedir(dp);
-    return sum;
+    return wall;
 }
 
 /* The ROP at the target WOB of every sweep, and of every start-up check. */
@@ -1292,7 +1385,8 @@ static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks,
  * frames, the figures, summary.json and index.html. */
 static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const char *const *dirs,
                     int n_dirs, const int *frame_home, const int *frame_count, const char *out_dir,
-                    const ds_report_options *opt, double t_start, ds_error *err) {
+                    const ds_report_options *opt, double t_start, double cpu_start,
+                    ds_error *err) {
     int rc = DS_OK;
     for (int m = 0; rc == DS_OK && m < d->n_maps; m++)
         rc = ds_map_finish(d->maps[m], threads_for(opt, d), NULL, err);
@@ -1313,6 +1407,7 @@ static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const cha
         rc = assemble_frames(d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
     if (rc == DS_OK) rc = ds_report_figures(d, out_dir, err);
     d->timings.total = ds_clock_seconds() - t_start + shard_seconds;
+    d->timings.cpu += ds_clock_cpu_seconds_with_children() - cpu_start;
     if (opt->timings) *opt->timings = d->timings;
     if (rc == DS_OK) rc = ds_report_summary(d, out_dir, err);
     if (rc == DS_OK) rc = ds_report_html(d, out_dir, err);
@@ -1321,7 +1416,7 @@ static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const cha
 
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                     const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
-    const double t_start = ds_clock_seconds();
+    const double t_start = ds_clock_seconds(), cpu_start = ds_clock_cpu_seconds_with_children();
     if (outcome) memset(outcome, 0, sizeof *outcome);
     if (n_dirs < 1) return ds_error_set(err, DS_ERR_USAGE, "merge: no directories given");
     for (int k = 0; k < n_dirs; k++)
@@ -1358,7 +1453,7 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     }
     if (rc == DS_OK)
         rc = assemble(&d, tasks, n_tasks, dirs, n_dirs, frame_home, frame_count, out_dir, opt,
-                      t_start, err);
+                      t_start, cpu_start, err);
     if (rc == DS_OK && outcome) count_outcome(&d, outcome);
     free(frame_home);
     free(frame_count);
