@@ -380,181 +380,221 @@ int ds_animate_run(const ds_scenario *sc, const ds_animate_options *o, ds_animat
     return rc;
 }
 
-int ds_animator_run(ds_animator *a, const ds_scenario *sc, const ds_animate_options *o,
-                    ds_animate_result *res, ds_error *err) {
-    memset(res, 0, sizeof *res);
-    double t_start = ds_clock_seconds();
-    double to = o->to < 0 ? sc->run.duration : o->to;
-    if (ds_path_blank(o->out_dir))
-        return ds_error_set(err, DS_ERR_USAGE, "animate: no output directory");
-    int rc = check_options(sc, o, to, err);
-    if (rc != DS_OK) return rc;
-    int total = ds_animate_frame_count(o->from, to, o->fps, o->speed);
-    res->total = total;
-    if ((rc = ds_mkdir_p(o->out_dir, err)) != DS_OK) return rc;
-
-    ds_scenario s = *sc;
-    if (s.run.duration < to) s.run.duration = to;
-    if (s.run.average_from >= s.run.duration) s.run.average_from = 0;
-    double trail = o->trail < o->window ? o->trail : o->window;
-
-    history h = {0};
-    h.window = o->window;
-    h.cap = (size_t)(2.0 * o->window * s.run.sample_rate) + 64;
-    h.s = malloc(h.cap * sizeof *h.s);
-    queue q = {0};
-    q.n_slots = 2 * o->encoders + 1;
-    q.slots = calloc((size_t)q.n_slots, sizeof *q.slots);
-    q.order = calloc((size_t)q.n_slots, sizeof *q.order);
-    double *sector = malloc(SECTOR_POINTS * sizeof *sector);
-    double *rev = malloc(REVOLUTION_POINTS * sizeof *rev);
-    size_t img = (size_t)o->width * (size_t)o->height * 3;
-    int ok = h.s && q.slots && q.order && sector && rev;
-    for (int i = 0; ok && i < q.n_slots; i++) ok = (q.slots[i].rgb = malloc(img)) != NULL;
-    ds_sim *sim = NULL;
-    ds_frame *frame = NULL;
+/* One run's working state: the simulation feeding the frame, its sample
+ * window and profiles, the CSV of frame states, and the encoder threads
+ * with their image slots. */
+typedef struct animation_run {
+    ds_scenario s; /* the scenario, run extended to the last frame */
+    history h;
+    queue q;
+    double *sector, *rev;
+    ds_sim *sim;
+    ds_frame *frame;
     ds_csv csv;
-    int csv_open = 0, threads = 0;
+    int csv_open, threads;
     pthread_t tid[MAX_ENCODERS];
-    if (!ok) rc = ds_error_set(err, DS_ERR_NOMEM, "animate: out of memory");
+} animation_run;
 
-    if (rc == DS_OK) {
-        ds_sim_options so = {0};
-        so.on_sample = on_sample;
-        so.sample_user = &h;
-        so.history_angle = DS_TWO_PI;
-        so.cancel = o->cancel;
-        rc = ds_sim_create(&s.phys, &s.run, &so, &sim, err);
+static int run_alloc(animation_run *r, const ds_animate_options *o, ds_error *err) {
+    r->h.window = o->window;
+    r->h.cap = (size_t)(2.0 * o->window * r->s.run.sample_rate) + 64;
+    r->h.s = malloc(r->h.cap * sizeof *r->h.s);
+    r->q.n_slots = 2 * o->encoders + 1;
+    r->q.slots = calloc((size_t)r->q.n_slots, sizeof *r->q.slots);
+    r->q.order = calloc((size_t)r->q.n_slots, sizeof *r->q.order);
+    r->sector = malloc(SECTOR_POINTS * sizeof *r->sector);
+    r->rev = malloc(REVOLUTION_POINTS * sizeof *r->rev);
+    const size_t img = (size_t)o->width * (size_t)o->height * 3;
+    int ok = r->h.s && r->q.slots && r->q.order && r->sector && r->rev;
+    for (int i = 0; ok && i < r->q.n_slots; i++) ok = (r->q.slots[i].rgb = malloc(img)) != NULL;
+    return ok ? DS_OK : ds_error_set(err, DS_ERR_NOMEM, "animate: out of memory");
+}
+
+/* The simulation, the frame (the animator's), the CSV and the encoders. */
+static int run_open(animation_run *r, ds_animator *a, const ds_animate_options *o,
+                    const char *csv_path, ds_error *err) {
+    ds_sim_options so = {0};
+    so.on_sample = on_sample;
+    so.sample_user = &r->h;
+    so.history_angle = DS_TWO_PI;
+    so.cancel = o->cancel;
+    int rc = ds_sim_create(&r->s.phys, &r->s.run, &so, &r->sim, err);
+    if (rc != DS_OK) return rc;
+    const double trail = o->trail < o->window ? o->trail : o->window;
+    const ds_frame_setup fs = {NULL,
+                               o->width,
+                               o->height,
+                               r->s.name,
+                               r->s.run.model,
+                               &r->s.phys,
+                               ds_sim_groups(r->sim),
+                               o->axial_exaggeration,
+                               o->tool_exaggeration,
+                               o->window,
+                               trail,
+                               o->captions,
+                               o->text_scale};
+    if ((rc = animator_frame(a, fs, err)) != DS_OK) return rc;
+    r->frame = a->frame;
+    ds_frame_set_profile(r->frame, o->profile ? &o->profile->frame : NULL);
+    if ((rc = ds_csv_open(&r->csv, csv_path, CSV_HEADER, CSV_COLUMNS, err)) != DS_OK) return rc;
+    r->csv_open = 1;
+    queue *q = &r->q;
+    pthread_mutex_init(&q->mu, NULL);
+    pthread_cond_init(&q->changed, NULL);
+    q->dir = o->out_dir;
+    q->width = o->width;
+    q->height = o->height;
+    q->png = ds_png_options_default();
+    q->png.threads = 1; /* the encoder threads are the parallelism */
+    q->png.title = r->s.name;
+    for (; r->threads < o->encoders; r->threads++)
+        if (pthread_create(&r->tid[r->threads], NULL, encoder_main, q) != 0) break;
+    if (r->threads == 0) {
+        pthread_cond_destroy(&q->changed);
+        pthread_mutex_destroy(&q->mu);
+        return ds_error_set(err, DS_ERR_NOMEM, "animate: no encoder thread");
     }
-    if (rc == DS_OK) {
-        ds_frame_setup fs = {NULL, o->width, o->height, s.name, s.run.model, &s.phys,
-                             ds_sim_groups(sim),
-                             o->axial_exaggeration, o->tool_exaggeration, o->window, trail,
-                             o->captions, o->text_scale};
-        rc = animator_frame(a, fs, err);
-        frame = a->frame;
-    }
+    return DS_OK;
+}
+
+/* Advances the simulation to frame k's time and, from first_frame on,
+ * draws the frame, reads it back into a free slot for the encoders and
+ * writes its CSV row.  *stopped is set when the run left the model's domain
+ * (res says where). */
+static int run_frame(animation_run *r, ds_animator *a, const ds_animate_options *o, int k,
+                     int first_frame, int total, int *stopped, ds_animate_result *res,
+                     ds_error *err) {
     ds_animate_profile *prof = o->profile;
-    if (rc == DS_OK) ds_frame_set_profile(frame, prof ? &prof->frame : NULL);
-    char csv_path[4096];
-    if (o->csv_path)
-        snprintf(csv_path, sizeof csv_path, "%s", o->csv_path);
-    else
-        snprintf(csv_path, sizeof csv_path, "%s/frames.csv", o->out_dir);
-    const int first_frame = o->first > 0 ? o->first : 1;
-    const int last_frame = o->last > 0 && o->last < total ? o->last : total;
-    if (rc == DS_OK && (rc = ds_csv_open(&csv, csv_path, CSV_HEADER, CSV_COLUMNS, err)) == DS_OK)
-        csv_open = 1;
-    if (rc == DS_OK) {
-        pthread_mutex_init(&q.mu, NULL);
-        pthread_cond_init(&q.changed, NULL);
-        q.dir = o->out_dir;
-        q.width = o->width;
-        q.height = o->height;
-        q.png = ds_png_options_default();
-        q.png.threads = 1; /* the encoder threads are the parallelism */
-        q.png.title = s.name;
-        for (; threads < o->encoders; threads++)
-            if (pthread_create(&tid[threads], NULL, encoder_main, &q) != 0) break;
-        if (threads == 0) rc = ds_error_set(err, DS_ERR_NOMEM, "animate: no encoder thread");
+    if (o->cancel && *o->cancel)
+        return ds_error_set(err, DS_STOP_INTERRUPTED, "animate: interrupted at frame %d", k);
+    const double t = ds_animate_frame_time(o->from, o->fps, o->speed, k);
+    double w0 = ds_clock_seconds();
+    const int st = ds_sim_advance(r->sim, t, err);
+    if (st < 0) return st;
+    if (st == DS_STOP_INTERRUPTED)
+        return ds_error_set(err, DS_STOP_INTERRUPTED, "animate: interrupted at frame %d", k);
+    if (st != DS_OK) {
+        ds_sim_stats stats;
+        ds_sim_get_stats(r->sim, &stats);
+        res->status = st;
+        snprintf(res->message, sizeof res->message, "%s", stats.message);
+        *stopped = 1;
+        return DS_OK;
     }
+    if (r->h.failed) return ds_error_set(err, DS_ERR_INTERNAL, "animate: sample window overflow");
+    if (k < first_frame) return DS_OK; /* simulated at its time, not drawn */
+    ds_sample now;
+    ds_sim_current(r->sim, &now);
+    const size_t first = window_start(&r->h, t);
+    ds_frame_input in = {&now, r->h.s + first, r->h.n - first, r->sector, 0, r->rev, 0};
+    in.n_sector = ds_sim_profile(r->sim, DS_TWO_PI / r->s.phys.bit.blades, SECTOR_POINTS,
+                                 r->sector);
+    in.n_revolution = ds_sim_profile(r->sim, DS_TWO_PI, REVOLUTION_POINTS, r->rev);
+    if (prof) prof->simulate_wall += ds_clock_seconds() - w0;
+    ds_gl_bind(a->gl);
+    int rc = ds_frame_draw(r->frame, &in, err);
+    if (rc != DS_OK) return rc;
+    w0 = ds_clock_seconds();
+    const int i = queue_acquire(&r->q);
+    if (i < 0) {
+        *stopped = 1; /* an encoder failed: run_close reports its error */
+        return DS_OK;
+    }
+    const double w1 = ds_clock_seconds(), c1 = ds_clock_cpu_seconds();
+    rc = ds_gl_read_rgb(a->gl, r->q.slots[i].rgb, err);
+    if (prof) {
+        prof->queue_wait_wall += w1 - w0;
+        prof->readback_wall += ds_clock_seconds() - w1;
+        prof->readback_cpu += ds_clock_cpu_seconds() - c1;
+    }
+    if (rc != DS_OK) {
+        queue_release(&r->q, i);
+        return rc;
+    }
+    queue_push(&r->q, i, k);
+    if (prof) queue_drain(&r->q);
+    csv_frame(&r->csv, k, &now);
+    if (o->progress) o->progress(k, total, t, o->progress_user);
+    return DS_OK;
+}
 
-    for (int k = 1; rc == DS_OK && k <= last_frame; k++) {
-        if (o->cancel && *o->cancel) {
-            rc = ds_error_set(err, DS_STOP_INTERRUPTED, "animate: interrupted at frame %d", k);
-            break;
+/* Joins the encoders (their error wins over DS_OK), closes the CSV (kept
+ * when done or interrupted) and frees the run; returns the final code. */
+static int run_close(animation_run *r, const ds_animate_options *o, int rc,
+                     ds_animate_result *res, ds_error *err) {
+    queue *q = &r->q;
+    if (r->threads > 0) {
+        pthread_mutex_lock(&q->mu);
+        q->closing = 1;
+        pthread_cond_broadcast(&q->changed);
+        pthread_mutex_unlock(&q->mu);
+        for (int i = 0; i < r->threads; i++) pthread_join(r->tid[i], NULL);
+        if (q->failed && rc == DS_OK) {
+            rc = q->error.code;
+            if (err) *err = q->error;
         }
-        double t = ds_animate_frame_time(o->from, o->fps, o->speed, k);
-        double w0 = ds_clock_seconds();
-        int st = ds_sim_advance(sim, t, err);
-        if (st < 0) {
-            rc = st;
-            break;
+        res->frames = q->written;
+        if (o->profile) {
+            o->profile->png_wall += q->png_wall;
+            o->profile->png_cpu += q->png_cpu;
         }
-        if (st == DS_STOP_INTERRUPTED) {
-            rc = ds_error_set(err, DS_STOP_INTERRUPTED, "animate: interrupted at frame %d", k);
-            break;
-        }
-        if (st != DS_OK) {
-            ds_sim_stats stats;
-            ds_sim_get_stats(sim, &stats);
-            res->status = st;
-            snprintf(res->message, sizeof res->message, "%s", stats.message);
-            break;
-        }
-        if (h.failed) {
-            rc = ds_error_set(err, DS_ERR_INTERNAL, "animate: sample window overflow");
-            break;
-        }
-        if (k < first_frame) continue; /* simulated at its time, not drawn */
-        ds_sample now;
-        ds_sim_current(sim, &now);
-        size_t first = window_start(&h, t);
-        ds_frame_input in = {&now, h.s + first, h.n - first, sector, 0, rev, 0};
-        in.n_sector = ds_sim_profile(sim, DS_TWO_PI / s.phys.bit.blades, SECTOR_POINTS, sector);
-        in.n_revolution = ds_sim_profile(sim, DS_TWO_PI, REVOLUTION_POINTS, rev);
-        if (prof) prof->simulate_wall += ds_clock_seconds() - w0;
-        ds_gl_bind(a->gl);
-        rc = ds_frame_draw(frame, &in, err);
-        if (rc != DS_OK) break;
-        w0 = ds_clock_seconds();
-        int i = queue_acquire(&q);
-        if (i < 0) break; /* the encoder's error is reported below */
-        const double w1 = ds_clock_seconds(), c1 = ds_clock_cpu_seconds();
-        rc = ds_gl_read_rgb(a->gl, q.slots[i].rgb, err);
-        if (prof) {
-            prof->queue_wait_wall += w1 - w0;
-            prof->readback_wall += ds_clock_seconds() - w1;
-            prof->readback_cpu += ds_clock_cpu_seconds() - c1;
-        }
-        if (rc != DS_OK) {
-            queue_release(&q, i);
-            break;
-        }
-        queue_push(&q, i, k);
-        if (prof) queue_drain(&q);
-        csv_frame(&csv, k, &now);
-        if (o->progress) o->progress(k, total, t, o->progress_user);
+        pthread_cond_destroy(&q->changed);
+        pthread_mutex_destroy(&q->mu);
     }
-
-    if (threads > 0) {
-        pthread_mutex_lock(&q.mu);
-        q.closing = 1;
-        pthread_cond_broadcast(&q.changed);
-        pthread_mutex_unlock(&q.mu);
-        for (int i = 0; i < threads; i++) pthread_join(tid[i], NULL);
-        if (q.failed && rc == DS_OK) {
-            rc = q.error.code;
-            if (err) *err = q.error;
-        }
-        res->frames = q.written;
-        if (prof) {
-            prof->png_wall += q.png_wall;
-            prof->png_cpu += q.png_cpu;
-        }
-        pthread_cond_destroy(&q.changed);
-        pthread_mutex_destroy(&q.mu);
-    }
-    if (csv_open) {
+    if (r->csv_open) {
         if (rc == DS_OK || rc == DS_STOP_INTERRUPTED) {
             ds_error ce;
-            int crc = ds_csv_close(&csv, &ce);
+            const int crc = ds_csv_close(&r->csv, &ce);
             if (crc != DS_OK && rc == DS_OK) {
                 rc = crc;
                 if (err) *err = ce;
             }
         } else {
-            ds_csv_abort(&csv);
+            ds_csv_abort(&r->csv);
         }
     }
-    if (frame) ds_frame_set_profile(frame, NULL);
-    ds_sim_free(sim);
-    for (int i = 0; q.slots && i < q.n_slots; i++) free(q.slots[i].rgb);
-    free(q.slots);
-    free(q.order);
-    free(h.s);
-    free(sector);
-    free(rev);
+    if (r->frame) ds_frame_set_profile(r->frame, NULL);
+    ds_sim_free(r->sim);
+    for (int i = 0; q->slots && i < q->n_slots; i++) free(q->slots[i].rgb);
+    free(q->slots);
+    free(q->order);
+    free(r->h.s);
+    free(r->sector);
+    free(r->rev);
+    return rc;
+}
+
+int ds_animator_run(ds_animator *a, const ds_scenario *sc, const ds_animate_options *o,
+                    ds_animate_result *res, ds_error *err) {
+    memset(res, 0, sizeof *res);
+    const double t_start = ds_clock_seconds();
+    const double to = o->to < 0 ? sc->run.duration : o->to;
+    if (ds_path_blank(o->out_dir))
+        return ds_error_set(err, DS_ERR_USAGE, "animate: no output directory");
+    int rc = check_options(sc, o, to, err);
+    if (rc != DS_OK) return rc;
+    const int total = ds_animate_frame_count(o->from, to, o->fps, o->speed);
+    res->total = total;
+    if ((rc = ds_mkdir_p(o->out_dir, err)) != DS_OK) return rc;
+    animation_run r;
+    memset(&r, 0, sizeof r);
+    r.s = *sc;
+    if (r.s.run.duration < to) r.s.run.duration = to;
+    if (r.s.run.average_from >= r.s.run.duration) r.s.run.average_from = 0;
+    char csv_path[4096];
+    if (o->csv_path)
+        snprintf(csv_path, sizeof csv_path, "%s", o->csv_path);
+    else
+        snprintf(csv_path, sizeof csv_path, "%s/frames.csv", o->out_dir);
+    rc = run_alloc(&r, o, err);
+    if (rc == DS_OK) rc = run_open(&r, a, o, csv_path, err);
+    const int first_frame = o->first > 0 ? o->first : 1;
+    const int last_frame = o->last > 0 && o->last < total ? o->last : total;
+    int stopped = 0;
+    for (int k = 1; rc == DS_OK && !stopped && k <= last_frame; k++)
+        rc = run_frame(&r, a, o, k, first_frame, total, &stopped, res, err);
+    rc = run_close(&r, o, rc, res, err);
     res->seconds = ds_clock_seconds() - t_start;
     return rc;
 }
