@@ -21,7 +21,7 @@ test:
   stage: test
   image: debian:12
   script:
-    - apt-get update && apt-get install -y --no-install-recommends ca-certificates cmake make gcc libc6-dev pkg-config libosmesa6-dev libpng-dev clang libclang-rt-14-dev valgrind python3 python3-yaml chromium && bash tests/run_all.sh
+    - apt-get update && apt-get install -y --no-install-recommends ca-certificates cmake make gcc libc6-dev pkg-config libosmesa6-dev libpng-dev clang clang-format libclang-rt-14-dev valgrind python3 python3-yaml chromium && bash tests/run_all.sh
 
 gallery:
   stage: gallery

@@ -14,6 +14,11 @@ foreach(area core config font render plot cli animate compare reliability)
   include(${CMAKE_CURRENT_LIST_DIR}/${area}_tests.cmake OPTIONAL)
 endforeach()
 
+# The formatting: every C file against .clang-format (skipped without
+# clang-format).
+add_test(NAME check_format COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/check_format.sh)
+set_tests_properties(check_format PROPERTIES LABELS format SKIP_RETURN_CODE 77)
+
 # The layering: every include points down the layers' link graph, no cycle;
 # the two fixtures show that an upward include and a cycle are caught.
 add_test(NAME check_layers COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

@@ -12,15 +12,15 @@ if [ -z "$fmt" ]; then
   echo "check_format: SKIPPED: no clang-format (on Debian: apt-get install clang-format)"
   exit 77
 fi
-bad=0
-while IFS= read -r -d '' f; do
-  if ! "$fmt" --style=file --dry-run --Werror "$f" > /dev/null 2>&1; then
-    echo "not formatted: $f"
-    bad=$((bad + 1))
-  fi
-done < <(find src include tests -name '*.[ch]' -print0 | sort -z)
-if [ "$bad" -gt 0 ]; then
-  echo "check_format: $bad file(s) differ from .clang-format; fix with: $fmt -i --style=file FILE"
+# one run over every file: its warnings name the files that differ
+mapfile -d '' files < <(find src include tests -name '*.[ch]' -print0 | sort -z)
+bad=$("$fmt" --style=file --dry-run --Werror "${files[@]}" 2>&1 |
+      sed -n 's/^\([^:]*\.[ch]\):[0-9]*:[0-9]*: error: code should be clang-formatted.*/\1/p' |
+      sort -u || true)
+if [ -n "$bad" ]; then
+  printf 'not formatted: %s\n' $bad
+  echo "check_format: $(printf '%s\n' $bad | wc -l) file(s) differ from .clang-format;" \
+       "fix with: $fmt -i --style=file FILE"
   exit 1
 fi
-echo "check_format: every C file is formatted"
+echo "check_format: all ${#files[@]} C files are formatted"

@@ -24,37 +24,37 @@ static inline void ds_test_fail_case(void) {
 
 #define DS_CASE(name) (ds_test_case = (name))
 
-#define DS_RUN(fn)                                                                             \
-    do {                                                                                       \
-        ds_test_case = #fn;                                                                    \
-        fn();                                                                                  \
-        ds_test_case = "main";                                                                 \
+#define DS_RUN(fn)                                                                                 \
+    do {                                                                                           \
+        ds_test_case = #fn;                                                                        \
+        fn();                                                                                      \
+        ds_test_case = "main";                                                                     \
     } while (0)
 
-#define CHECK(cond)                                                                            \
-    do {                                                                                       \
-        if (cond) {                                                                            \
-            ds_test_passed++;                                                                  \
-        } else {                                                                               \
-            ds_test_failed++;                                                                  \
-            ds_test_fail_case();                                                               \
-            fprintf(stderr, "%s:%d: [%s] check failed: %s\n", __FILE__, __LINE__, ds_test_case, \
-                    #cond);                                                                    \
-        }                                                                                      \
+#define CHECK(cond)                                                                                \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            ds_test_passed++;                                                                      \
+        } else {                                                                                   \
+            ds_test_failed++;                                                                      \
+            ds_test_fail_case();                                                                   \
+            fprintf(stderr, "%s:%d: [%s] check failed: %s\n", __FILE__, __LINE__, ds_test_case,    \
+                    #cond);                                                                        \
+        }                                                                                          \
     } while (0)
 
 /* |a - b| <= tol, printing both values when it fails */
-#define CHECK_NEAR(a, b, tol)                                                                  \
-    do {                                                                                       \
-        double ds_a_ = (double)(a), ds_b_ = (double)(b), ds_t_ = (double)(tol);                \
-        if (fabs(ds_a_ - ds_b_) <= ds_t_) {                                                    \
-            ds_test_passed++;                                                                  \
-        } else {                                                                               \
-            ds_test_failed++;                                                                  \
-            ds_test_fail_case();                                                               \
-            fprintf(stderr, "%s:%d: [%s] check failed: %s = %.17g, %s = %.17g, tolerance %.3g\n", \
-                    __FILE__, __LINE__, ds_test_case, #a, ds_a_, #b, ds_b_, ds_t_);            \
-        }                                                                                      \
+#define CHECK_NEAR(a, b, tol)                                                                      \
+    do {                                                                                           \
+        double ds_a_ = (double)(a), ds_b_ = (double)(b), ds_t_ = (double)(tol);                    \
+        if (fabs(ds_a_ - ds_b_) <= ds_t_) {                                                        \
+            ds_test_passed++;                                                                      \
+        } else {                                                                                   \
+            ds_test_failed++;                                                                      \
+            ds_test_fail_case();                                                                   \
+            fprintf(stderr, "%s:%d: [%s] check failed: %s = %.17g, %s = %.17g, tolerance %.3g\n",  \
+                    __FILE__, __LINE__, ds_test_case, #a, ds_a_, #b, ds_b_, ds_t_);                \
+        }                                                                                          \
     } while (0)
 
 static inline int ds_test_finish(void) {

@@ -18,7 +18,7 @@
 
 typedef struct image {
     int w, h;
-    float *cov; /* ink coverage 0..1 */
+    float *cov;          /* ink coverage 0..1 */
     unsigned char *mark; /* 0 none, 1 red guide, 2 blue guide */
 } image;
 
@@ -89,8 +89,9 @@ static int write_png(const image *im, const char *path, int zoom) {
         return -1;
     }
     png_init_io(png, f);
-    png_set_IHDR(png, info, (png_uint_32)(im->w * zoom), (png_uint_32)(im->h * zoom), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, (png_uint_32)(im->w * zoom), (png_uint_32)(im->h * zoom), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
     for (int y = 0; y < im->h; y++) {
         for (int x = 0; x < im->w; x++) {
@@ -113,7 +114,8 @@ static int write_png(const image *im, const char *path, int zoom) {
 }
 
 static image make_image(int w, int h) {
-    image im = {w, h, calloc((size_t)w * (size_t)h, sizeof(float)), calloc((size_t)w * (size_t)h, 1)};
+    image im = {w, h, calloc((size_t)w * (size_t)h, sizeof(float)),
+                calloc((size_t)w * (size_t)h, 1)};
     if (!im.cov || !im.mark) {
         fprintf(stderr, "font_preview: out of memory\n");
         exit(1);
@@ -130,10 +132,10 @@ static void free_image(image *im) {
  * x-height and the cap height (red). */
 static int glyph_table(const char *dir, ds_strokes *s, int cols, int zoom, const char *name) {
     static const unsigned int extra[] = {
-        0x3B1, 0x3B2, 0x3B3, 0x3B4, 0x3B5, 0x3B6, 0x3B7, 0x3B8, 0x3BA, 0x3BB, 0x3BC,
-        0x3BD, 0x3BE, 0x3C0, 0x3C1, 0x3C3, 0x3C4, 0x3C6, 0x3C8, 0x3C9, 0x3A9, 0x3A6,
-        0x39B, 0x394, 0x3A3, 0x393, 0x3A8, 0x398, 0x3A0, 0x27E8, 0x27E9, 0xB0, 0xD7,
-        0xB7, 0xB1, 0x2212, 0x221E, 0x2248, 0x2264, 0x2265};
+        0x3B1,  0x3B2, 0x3B3, 0x3B4, 0x3B5, 0x3B6,  0x3B7,  0x3B8,  0x3BA,  0x3BB,
+        0x3BC,  0x3BD, 0x3BE, 0x3C0, 0x3C1, 0x3C3,  0x3C4,  0x3C6,  0x3C8,  0x3C9,
+        0x3A9,  0x3A6, 0x39B, 0x394, 0x3A3, 0x393,  0x3A8,  0x398,  0x3A0,  0x27E8,
+        0x27E9, 0xB0,  0xD7,  0xB7,  0xB1,  0x2212, 0x221E, 0x2248, 0x2264, 0x2265};
     const int cell = 44, size = 40;
     int n = 95 + (int)(sizeof extra / sizeof extra[0]);
     int rows = (n + cols - 1) / cols;
@@ -159,8 +161,10 @@ static int glyph_table(const char *dir, ds_strokes *s, int cols, int zoom, const
         float y = 10.0f + (float)(i / cols * 64) + 46.0f;
         int bx = (int)x - cell / 2 + 2, ex = (int)x + cell / 2 - 2;
         guide(&im, bx, (int)y, ex, (int)y, 2);
-        guide(&im, bx, (int)lroundf(y - 0.7f * (float)size), ex, (int)lroundf(y - 0.7f * (float)size), 1);
-        guide(&im, bx, (int)lroundf(y - 0.5f * (float)size), ex, (int)lroundf(y - 0.5f * (float)size), 1);
+        guide(&im, bx, (int)lroundf(y - 0.7f * (float)size), ex,
+              (int)lroundf(y - 0.7f * (float)size), 1);
+        guide(&im, bx, (int)lroundf(y - 0.5f * (float)size), ex,
+              (int)lroundf(y - 0.5f * (float)size), 1);
         text(&im, s, buf, x, y, (float)size, DS_ALIGN_CENTER, DS_VALIGN_BASELINE, 0.0f);
     }
     char path[512];
@@ -171,18 +175,32 @@ static int glyph_table(const char *dir, ds_strokes *s, int cols, int zoom, const
 }
 
 static const char *const LABELS[] = {
-    "\\langle W_f\\rangle [kN]", "\\Omega_0 = 50 rev/min", "E [MPa]", "T_c, T_f [kN m]",
-    "d_n [mm]", "\\eta = \\epsilon/E = 0.372", "V_0 = 20 ft/hr", "10^{-3}", "t [s]", "(a)",
-    "30\\deg", "2\\times10^5", "x_i^2 + y_{k+1}^{n-1} \\leq \\infty", "-0.5  0  0.5  1.0  1.5",
-    "\\alpha\\beta\\gamma\\delta\\epsilon\\zeta\\eta\\theta\\kappa\\lambda\\mu\\nu\\xi\\pi\\rho\\sigma\\tau\\phi\\psi\\omega",
-    "The quick brown fox jumps over the lazy dog.", "SPHINX OF BLACK QUARTZ, JUDGE MY VOW 0123456789",
+    "\\langle W_f\\rangle [kN]",
+    "\\Omega_0 = 50 rev/min",
+    "E [MPa]",
+    "T_c, T_f [kN m]",
+    "d_n [mm]",
+    "\\eta = \\epsilon/E = 0.372",
+    "V_0 = 20 ft/hr",
+    "10^{-3}",
+    "t [s]",
+    "(a)",
+    "30\\deg",
+    "2\\times10^5",
+    "x_i^2 + y_{k+1}^{n-1} \\leq \\infty",
+    "-0.5  0  0.5  1.0  1.5",
+    "\\alpha\\beta\\gamma\\delta\\epsilon\\zeta\\eta\\theta\\kappa\\lambda\\mu\\nu\\xi\\pi\\rho\\si"
+    "gma\\tau\\phi\\psi\\omega",
+    "The quick brown fox jumps over the lazy dog.",
+    "SPHINX OF BLACK QUARTZ, JUDGE MY VOW 0123456789",
 };
 
 /* Labels at 12, 14 and 16 px beside a plot-like frame with tick labels. */
 static int labels(const char *dir, ds_strokes *s, float size, const char *name) {
     int n = (int)(sizeof LABELS / sizeof LABELS[0]);
     float line = size * 1.6f;
-    image im = make_image(760, (int)((float)n * line + 40.0f) > 260 ? (int)((float)n * line + 40.0f) : 260);
+    image im = make_image(760, (int)((float)n * line + 40.0f) > 260 ? (int)((float)n * line + 40.0f)
+                                                                    : 260);
     for (int i = 0; i < n; i++)
         text(&im, s, LABELS[i], 20.0f, 10.0f + line * (float)(i + 1), size, DS_ALIGN_LEFT,
              DS_VALIGN_BASELINE, 0.0f);

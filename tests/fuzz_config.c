@@ -17,8 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     ds_scenario s;
     static const char *const overrides[] = {"run.duration=10 s", "bit.blades=3"};
-    if (ds_config_resolve(cfg, NULL, overrides, 2, &s, &err) != DS_OK &&
-        strchr(err.message, '\n'))
+    if (ds_config_resolve(cfg, NULL, overrides, 2, &s, &err) != DS_OK && strchr(err.message, '\n'))
         __builtin_trap();
     for (int i = 0; i < ds_config_scenario_count(cfg); i++)
         if (ds_config_resolve(cfg, ds_config_scenario_name(cfg, i), NULL, 0, &s, &err) != DS_OK &&

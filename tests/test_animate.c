@@ -49,7 +49,8 @@ static int check_csv(const char *dir, double from, double step, int n) {
     snprintf(p, sizeof p, "%s/frames.csv", dir);
     FILE *fp = fopen(p, "r");
     if (!fp) return 0;
-    int rows = 0, ok = fgets(line, sizeof line, fp) != NULL && strncmp(line, "frame,t [s]", 11) == 0;
+    int rows = 0,
+        ok = fgets(line, sizeof line, fp) != NULL && strncmp(line, "frame,t [s]", 11) == 0;
     while (fgets(line, sizeof line, fp)) {
         int k;
         double t;

@@ -69,8 +69,10 @@ static int temporaries(const char *dir) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
         char path[8192];
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        if (strstr(e->d_name, ".tmp-drillscope-")) n++;
-        else if (kind(path) == 'd') n += temporaries(path);
+        if (strstr(e->d_name, ".tmp-drillscope-"))
+            n++;
+        else if (kind(path) == 'd')
+            n += temporaries(path);
     }
     closedir(d);
     return n;
@@ -220,21 +222,23 @@ static int wait_status(pid_t pid) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-static void sleep_ms(long ms) { nanosleep(&(struct timespec){ms / 1000, ms % 1000 * 1000000L}, NULL); }
+static void sleep_ms(long ms) {
+    nanosleep(&(struct timespec){ms / 1000, ms % 1000 * 1000000L}, NULL);
+}
 
 /* ---- the table ------------------------------------------------------------- */
 
 typedef struct attack {
-    const char *klass;   /* what kind of attack */
+    const char *klass; /* what kind of attack */
     const char *name;
-    const char *issue;   /* item of issue #14 */
-    const char *setup;   /* shell, in the case's directory (may be NULL) */
-    void (*prepare)(const char *dir);      /* C set-up after `setup` (may be NULL) */
-    const char *command; /* shell; NULL: run() does it */
+    const char *issue;                /* item of issue #14 */
+    const char *setup;                /* shell, in the case's directory (may be NULL) */
+    void (*prepare)(const char *dir); /* C set-up after `setup` (may be NULL) */
+    const char *command;              /* shell; NULL: run() does it */
     int (*run)(const char *dir, char *err, size_t size);
-    int expect;          /* exit status */
+    int expect;                                      /* exit status */
     void (*check)(const char *dir, const char *err); /* CHECKs on what is left */
-    int needs;           /* fixtures: NEED_* */
+    int needs;                                       /* fixtures: NEED_* */
 } attack;
 
 /* Fixtures in $W, made once, only for the rows that use them: the two
@@ -344,15 +348,15 @@ static char live_tmp[256], dead_tmp[256], old_tmp[256], reused_tmp[256], foreign
 static void plant_temporaries(const char *dir) {
     const long self = (long)getpid(), dead = dead_pid();
     const unsigned host = host_hash();
-    snprintf(live_tmp, sizeof live_tmp, ".summary.json.tmp-drillscope-%ld-%llu-%08x-0badc0de",
-             self, start_of(self), host);
-    snprintf(dead_tmp, sizeof dead_tmp, ".index.html.tmp-drillscope-%ld-%llu-%08x-12345678",
-             dead, start_of(self), host);
+    snprintf(live_tmp, sizeof live_tmp, ".summary.json.tmp-drillscope-%ld-%llu-%08x-0badc0de", self,
+             start_of(self), host);
+    snprintf(dead_tmp, sizeof dead_tmp, ".index.html.tmp-drillscope-%ld-%llu-%08x-12345678", dead,
+             start_of(self), host);
     snprintf(old_tmp, sizeof old_tmp, "parts/config.ini.tmp-drillscope-%ld", dead);
     snprintf(reused_tmp, sizeof reused_tmp, "parts/.sets.txt.tmp-drillscope-%ld-1-%08x-00000001",
              self, host);
-    snprintf(foreign_tmp, sizeof foreign_tmp, ".fig05.png.tmp-drillscope-%ld-5-%08x-00000002",
-             dead, host ^ 1u);
+    snprintf(foreign_tmp, sizeof foreign_tmp, ".fig05.png.tmp-drillscope-%ld-5-%08x-00000002", dead,
+             host ^ 1u);
     mkdir(at(dir, "r"), 0777);
     mkdir(at(dir, "r/parts"), 0777);
     const char *names[] = {live_tmp, dead_tmp, old_tmp, reused_tmp, foreign_tmp};
@@ -637,7 +641,8 @@ static int run_both_orders(const char *dir, char *err, size_t size) {
 
 static void check_orders_agree(const char *dir, const char *err) {
     (void)err;
-    char *x = ds_test_slurp(at(dir, "ab/index.html"), NULL), *y = ds_test_slurp(at(dir, "ba/index.html"), NULL);
+    char *x = ds_test_slurp(at(dir, "ab/index.html"), NULL),
+         *y = ds_test_slurp(at(dir, "ba/index.html"), NULL);
     CHECK(x && y && !has(x, "<h2>Animations</h2>") && !has(y, "<h2>Animations</h2>"));
     free(x);
     free(y);
@@ -670,32 +675,60 @@ static void synthesize_sweep(const char *dir) {
     free(run);
     CHECK(strlen(hash) == 16);
     static const char *const names[4] = {"bm_50", "ast_50", "bm_120", "ast_120"};
-    static const char *const stats[] = {"t_end", "window", "wob_mean", "wc_mean", "wf_mean",
-                                        "w_hold_mean", "tob_mean", "tc_mean", "tf_mean",
-                                        "doc_mean", "bit_velocity_min", "bit_velocity_max",
-                                        "bit_speed_min", "bit_speed_max", "contraction_min",
-                                        "contraction_max", "regime_fraction[0]",
-                                        "regime_fraction[1]", "regime_fraction[2]",
-                                        "regime_fraction[3]", "axial_stick_fraction",
-                                        "torsional_stick_fraction", "mse", "drilling_strength",
-                                        "efficiency", "mse_time_averaged_doc",
+    static const char *const stats[] = {"t_end",
+                                        "window",
+                                        "wob_mean",
+                                        "wc_mean",
+                                        "wf_mean",
+                                        "w_hold_mean",
+                                        "tob_mean",
+                                        "tc_mean",
+                                        "tf_mean",
+                                        "doc_mean",
+                                        "bit_velocity_min",
+                                        "bit_velocity_max",
+                                        "bit_speed_min",
+                                        "bit_speed_max",
+                                        "contraction_min",
+                                        "contraction_max",
+                                        "regime_fraction[0]",
+                                        "regime_fraction[1]",
+                                        "regime_fraction[2]",
+                                        "regime_fraction[3]",
+                                        "axial_stick_fraction",
+                                        "torsional_stick_fraction",
+                                        "mse",
+                                        "drilling_strength",
+                                        "efficiency",
+                                        "mse_time_averaged_doc",
                                         "drilling_strength_time_averaged_doc",
-                                        "efficiency_time_averaged_doc", "ci95[DS_AVG_WOB]",
-                                        "ci95[DS_AVG_WC]", "ci95[DS_AVG_WF]", "ci95[DS_AVG_W_HOLD]",
-                                        "ci95[DS_AVG_TOB]", "ci95[DS_AVG_TC]", "ci95[DS_AVG_TF]",
-                                        "ci95[DS_AVG_DOC]", "ci95[DS_AVG_MSE]",
-                                        "ci95[DS_AVG_DRILLING_STRENGTH]", "ci95[DS_AVG_EFFICIENCY]",
-                                        "ci95[DS_AVG_MSE_TA]", "ci95[DS_AVG_DRILLING_STRENGTH_TA]",
-                                        "ci95[DS_AVG_EFFICIENCY_TA]", "ci95[DS_AVG_AXIAL_STICK]",
-                                        "ci95[DS_AVG_TORSIONAL_STICK]", "ci_batch_length"};
+                                        "efficiency_time_averaged_doc",
+                                        "ci95[DS_AVG_WOB]",
+                                        "ci95[DS_AVG_WC]",
+                                        "ci95[DS_AVG_WF]",
+                                        "ci95[DS_AVG_W_HOLD]",
+                                        "ci95[DS_AVG_TOB]",
+                                        "ci95[DS_AVG_TC]",
+                                        "ci95[DS_AVG_TF]",
+                                        "ci95[DS_AVG_DOC]",
+                                        "ci95[DS_AVG_MSE]",
+                                        "ci95[DS_AVG_DRILLING_STRENGTH]",
+                                        "ci95[DS_AVG_EFFICIENCY]",
+                                        "ci95[DS_AVG_MSE_TA]",
+                                        "ci95[DS_AVG_DRILLING_STRENGTH_TA]",
+                                        "ci95[DS_AVG_EFFICIENCY_TA]",
+                                        "ci95[DS_AVG_AXIAL_STICK]",
+                                        "ci95[DS_AVG_TORSIONAL_STICK]",
+                                        "ci_batch_length"};
     for (int s = 0; s < 4; s++)
         for (int p = 0; p < 10000; p++) {
             char name[128];
             snprintf(name, sizeof name, "r/parts/sweep_%s_%03d.part", names[s], p);
             FILE *fp = fopen(at(dir, name), "w");
             if (!fp) continue;
-            fprintf(fp, "drillscope-part 3\nconfig %s\nrc 0\nstatus 0\nsteps 600\nevents 0\n"
-                        "impulsive 0\nhistory 0\nci_batches 0\nunsettled 0\n",
+            fprintf(fp,
+                    "drillscope-part 3\nconfig %s\nrc 0\nstatus 0\nsteps 600\nevents 0\n"
+                    "impulsive 0\nhistory 0\nci_batches 0\nunsettled 0\n",
                     hash);
             for (size_t k = 0; k < sizeof stats / sizeof stats[0]; k++)
                 fprintf(fp, "%s %.17g\n", stats[k],
@@ -744,16 +777,15 @@ static void check_no_escape(const char *dir, const char *err) {
 
 static const attack ATTACKS[] = {
     /* outputs that are not regular files */
-    {"non-regular output", "json-to-own-dev-null", "1", NULL, make_devices,
-     SIM " --json null", NULL, 0, check_null_kept, 0},
+    {"non-regular output", "json-to-own-dev-null", "1", NULL, make_devices, SIM " --json null",
+     NULL, 0, check_null_kept, 0},
     {"non-regular output", "csv-to-fifo", "1", "mkfifo fifo", NULL,
      "timeout 20 cat fifo > got.csv & " SIM " --csv fifo; rc=$?; wait; exit $rc", NULL, 0,
      check_fifo, 0},
-    {"non-regular output", "json-to-link-to-stdout-pipe", "1",
-     "ln -s /proc/self/fd/1 out.json", NULL, SIM " --json out.json | cat > piped.json", NULL, 0,
-     check_link_to_stdout, 0},
-    {"non-regular output", "json-to-directory", "1", "mkdir sub", NULL, SIM " --json sub", NULL,
-     2, check_refused_dir, 0},
+    {"non-regular output", "json-to-link-to-stdout-pipe", "1", "ln -s /proc/self/fd/1 out.json",
+     NULL, SIM " --json out.json | cat > piped.json", NULL, 0, check_link_to_stdout, 0},
+    {"non-regular output", "json-to-directory", "1", "mkdir sub", NULL, SIM " --json sub", NULL, 2,
+     check_refused_dir, 0},
     {"non-regular output", "json-to-socket", "1", NULL, make_socket, SIM " --json sock", NULL, 2,
      check_socket_kept, 0},
     {"non-regular output", "json-to-block-device", "1", NULL, make_devices,
@@ -782,10 +814,10 @@ static const attack ATTACKS[] = {
     {"temporaries", "stale-temporaries-cleaned-on-next-run", "3, 17", "cp -a \"$W/shardA\" r",
      plant_temporaries, "\"$B\" report \"$C\" -o r --shard 0/2 --quiet", NULL, 0,
      check_stale_cleaned, NEED_SHARDS},
-    {"temporaries", "shard-survives-failing-runs-in-its-dir", "3", NULL, NULL, NULL,
-     run_concurrent, 0, check_concurrent, 0},
-    {"temporaries", "sighup-stops-cleanly", "17", NULL, NULL, NULL, run_sighup, 130,
-     check_sighup, 0},
+    {"temporaries", "shard-survives-failing-runs-in-its-dir", "3", NULL, NULL, NULL, run_concurrent,
+     0, check_concurrent, 0},
+    {"temporaries", "sighup-stops-cleanly", "17", NULL, NULL, NULL, run_sighup, 130, check_sighup,
+     0},
 
     /* blank paths */
     {"blank path", "report-o-empty", "4", NULL, note_root, "\"$B\" report \"$C\" -o '' --quiet",
@@ -807,8 +839,8 @@ static const attack ATTACKS[] = {
     {"blank path", "merge-o-space", "4", NULL, NULL,
      "\"$B\" merge \"$W/shardA\" \"$W/shardB\" -o ' '", NULL, 2, check_nothing_written,
      NEED_SHARDS},
-    {"blank path", "config-named-space", "4", "cp \"$C\" ' '", NULL, "\"$B\" params ' '", NULL,
-     2, check_blank_config, 0},
+    {"blank path", "config-named-space", "4", "cp \"$C\" ' '", NULL, "\"$B\" params ' '", NULL, 2,
+     check_blank_config, 0},
 
     /* checked before the first byte */
     {"checked first", "report-step-20ms", "6", NULL, NULL,
@@ -828,8 +860,7 @@ static const attack ATTACKS[] = {
     {"checked first", "report-odd-frame-width", "17", NULL, NULL,
      "\"$B\" report \"$C\" -o r --set animation.width=641", NULL, 2, check_odd_width, 0},
     {"checked first", "animate-odd-size", "17", NULL, NULL,
-     "\"$B\" animate \"$C\" --scenario bm_50 -o r --size 1281x721", NULL, 2, check_odd_size,
-     0},
+     "\"$B\" animate \"$C\" --scenario bm_50 -o r --size 1281x721", NULL, 2, check_odd_size, 0},
     {"checked first", "animate-fps-minus-1", "9", NULL, NULL,
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --fps -1", NULL, 2,
      check_animate_refused, 0},
@@ -840,8 +871,8 @@ static const attack ATTACKS[] = {
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --exaggeration -1", NULL, 2,
      check_animate_refused, 0},
     {"checked first", "animate-tool-exaggeration-minus-1", "9", NULL, NULL,
-     "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --tool-exaggeration -1",
-     NULL, 2, check_animate_refused, 0},
+     "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --tool-exaggeration -1", NULL,
+     2, check_animate_refused, 0},
     {"checked first", "animate-from-to-1e9", "10", NULL, NULL,
      "timeout 30 \"$B\" animate \"$C\" --scenario bm_50 -o r --from 1e9 --to 1e9", NULL, 2,
      check_animate_steps, 0},
@@ -854,11 +885,11 @@ static const attack ATTACKS[] = {
     {"non-regular input", "config-dev-zero", "also", NULL, NULL,
      "timeout 20 \"$B\" report /dev/zero -o r", NULL, 2, check_not_regular, 0},
     {"non-regular input", "part-fifo-in-merge", "also",
-     COPY_SHARDS " && mv a/parts/run_bm_50.part b/parts/ && mkfifo a/parts/run_bm_50.part",
-     NULL, "timeout 20 \"$B\" merge a b -o m --quiet", NULL, 0, check_fifo_part, NEED_SHARDS},
+     COPY_SHARDS " && mv a/parts/run_bm_50.part b/parts/ && mkfifo a/parts/run_bm_50.part", NULL,
+     "timeout 20 \"$B\" merge a b -o m --quiet", NULL, 0, check_fifo_part, NEED_SHARDS},
     {"non-regular input", "missing-shader-dir", "also", NULL, NULL,
-     "DRILLSCOPE_SHADER_DIR=/nonexistent \"$B\" plot \"$C\" --scenario bm_50 -o r --quiet", NULL,
-     2, check_shader, 0},
+     "DRILLSCOPE_SHADER_DIR=/nonexistent \"$B\" plot \"$C\" --scenario bm_50 -o r --quiet", NULL, 2,
+     check_shader, 0},
 
     /* reruns verify what they rely on */
     {"rerun", "deleted-frame-redone", "7", COPY_SHARDS " && rm a/frames/bm_50/frame_00001.png",
@@ -874,11 +905,11 @@ static const attack ATTACKS[] = {
     {"rerun", "animate-fewer-frames-removes-old", "12",
      "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.2 --fps 10 --quiet && "
      "echo mine > r/frame_00004.png",
-     NULL, "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.1 --fps 10 --quiet",
-     NULL, 0, check_animate_fewer, 0},
+     NULL, "\"$B\" animate \"$C\" --scenario bm_50 -o r --from 4 --to 4.1 --fps 10 --quiet", NULL,
+     0, check_animate_fewer, 0},
     {"rerun", "part-wob-mean-xyz", "13",
-     COPY_SHARDS " && sed -i 's/^wob_mean .*/wob_mean xyz/' a/parts/run_bm_50.part", NULL,
-     RERUN_A, NULL, 0, check_wob_recomputed, NEED_SHARDS},
+     COPY_SHARDS " && sed -i 's/^wob_mean .*/wob_mean xyz/' a/parts/run_bm_50.part", NULL, RERUN_A,
+     NULL, 0, check_wob_recomputed, NEED_SHARDS},
     {"rerun", "frames-part-999999", "13",
      COPY_SHARDS " && sed -i 's/^frames .*/frames 999999/' a/parts/frames_bm_50_000.part", NULL,
      RERUN_A, NULL, 0, check_frames_count, NEED_SHARDS},
@@ -897,8 +928,8 @@ static const attack ATTACKS[] = {
      NULL, "\"$B\" merge a b -o m --quiet", NULL, 0, check_json_replacement, NEED_SHARDS},
 
     /* merge */
-    {"merge", "more-than-1024-directories", "15", NULL, NULL, NULL, run_many_dirs, 0,
-     check_merged, NEED_SHARDS},
+    {"merge", "more-than-1024-directories", "15", NULL, NULL, NULL, run_many_dirs, 0, check_merged,
+     NEED_SHARDS},
     {"merge", "syntax-error-in-shard-config", "16",
      COPY_SHARDS " && printf '[bogus\\n' >> a/parts/config.ini", NULL,
      "\"$B\" merge a -o m --quiet", NULL, 2, check_names_shard_config, NEED_SHARDS},
@@ -912,12 +943,14 @@ static const attack ATTACKS[] = {
      "\"$B\" merge r -o r --quiet", NULL, 0, check_sweep_bound, 0},
 
     /* links inside -o */
-    {"link inside -o", "frames-dir-is-link-outside", "title", "mkdir outside r && "
-     "ln -s ../outside r/frames", NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3,
-     check_no_escape, 0},
-    {"link inside -o", "parts-dir-is-link-outside", "title", "mkdir outside r && "
-     "ln -s ../outside r/parts", NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3,
-     check_no_escape, 0},
+    {"link inside -o", "frames-dir-is-link-outside", "title",
+     "mkdir outside r && "
+     "ln -s ../outside r/frames",
+     NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3, check_no_escape, 0},
+    {"link inside -o", "parts-dir-is-link-outside", "title",
+     "mkdir outside r && "
+     "ln -s ../outside r/parts",
+     NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3, check_no_escape, 0},
 };
 enum { N_ATTACKS = sizeof ATTACKS / sizeof ATTACKS[0] };
 
@@ -1021,7 +1054,8 @@ int main(int argc, char **argv) {
         a->check(dir, err);
         cases++;
         clock_gettime(CLOCK_MONOTONIC, &t1);
-        const double seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+        const double seconds =
+            (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
         const int ok = ds_test_failed == before;
         if (!ok) {
             failed_cases++;

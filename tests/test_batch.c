@@ -122,7 +122,8 @@ int main(void) {
         CHECK(ds_batch_run_chains(ch, after, C, 10.0, 3, b, NULL, NULL, NULL, &err) == DS_OK);
         CHECK(ds_batch_run(ch, C, 2, alone, NULL, NULL, NULL, &err) == DS_OK);
         for (int i = 0; i < C; i++)
-            CHECK(memcmp(&a[i].stats, &b[i].stats, sizeof a[i].stats) == 0 && a[i].warm == b[i].warm);
+            CHECK(memcmp(&a[i].stats, &b[i].stats, sizeof a[i].stats) == 0 &&
+                  a[i].warm == b[i].warm);
         CHECK(!a[0].warm && a[1].warm && a[2].rc == DS_ERR_RANGE && !a[2].warm);
         CHECK(!a[3].warm && !a[4].warm);
         /* a warm run averages after the transient, over the window it had */
@@ -139,7 +140,8 @@ int main(void) {
               DS_ERR_INTERNAL);
         CHECK(ds_batch_run_chains(ch, twice, C, 10.0, 1, a, NULL, NULL, NULL, &err) ==
               DS_ERR_INTERNAL);
-        CHECK(ds_batch_run_chains(ch, after, C, -1.0, 1, a, NULL, NULL, NULL, &err) == DS_ERR_RANGE);
+        CHECK(ds_batch_run_chains(ch, after, C, -1.0, 1, a, NULL, NULL, NULL, &err) ==
+              DS_ERR_RANGE);
     }
 
     DS_CASE("read-off at a target WOB");

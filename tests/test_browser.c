@@ -32,8 +32,7 @@ enum { SKIP = 77 };
 
 static const char *work;
 
-__attribute__((format(printf, 1, 2)))
-static int sh(const char *fmt, ...) {
+__attribute__((format(printf, 1, 2))) static int sh(const char *fmt, ...) {
     char cmd[4096];
     va_list ap;
     va_start(ap, fmt);
@@ -133,7 +132,8 @@ static void png(const char *rel, int w, int h, int shade) {
     snprintf(path, sizeof path, "%s/%s", work, rel);
     unsigned char *p = image(w, h, shade);
     ds_error err;
-    if (ds_png_write_rgb(path, p, w, h, 0, NULL, &err) != DS_OK) fprintf(stderr, "%s\n", err.message);
+    if (ds_png_write_rgb(path, p, w, h, 0, NULL, &err) != DS_OK)
+        fprintf(stderr, "%s\n", err.message);
     free(p);
 }
 
@@ -164,7 +164,7 @@ static void diff_page(const char *prog, const char *browser) {
     snprintf(url, sizeof url, "file://%s/diff/index.html", work);
     char *dom = dump_dom(browser, url, "diff");
     CHECK(has(dom, "data-checked=\"1\""));
-    CHECK(has(dom, "data-images=\"3\""));      /* baseline | new | difference */
+    CHECK(has(dom, "data-images=\"3\"")); /* baseline | new | difference */
     CHECK(has(dom, "data-images-broken=\"0\""));
     CHECK(has(dom, "data-status=\"fail\""));
     CHECK(has(dom, "summary.json:efficiency.ast_50"));
@@ -178,7 +178,8 @@ static const char HARNESS[] =
     "window.addEventListener('load', function () {\n"
     "  var p = document.querySelectorAll('.dsp'), a = p[0], b = p[1], r = [];\n"
     "  function key(el, k) {\n"
-    "    el.dispatchEvent(new KeyboardEvent('keydown', {key: k, bubbles: true, cancelable: true}));\n"
+    "    el.dispatchEvent(new KeyboardEvent('keydown', {key: k, bubbles: true, cancelable: "
+    "true}));\n"
     "  }\n"
     "  r.push('players=' + p.length);\n"
     "  b.focus();\n"
@@ -215,14 +216,22 @@ static void player_page(const char *browser) {
     char path[1024];
     snprintf(path, sizeof path, "%s/page/index.html", work);
     FILE *fp = fopen(path, "w");
-    fputs("<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>players</title></head><body>\n",
-          fp);
+    fputs(
+        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>players</title></head><body>\n",
+        fp);
     ds_player_page page = {0};
     ds_error err;
     /* 12 frames at 10 fps: the whole sequence in 1.2 s */
-    ds_player_spec a = {.pattern = "frames/run/frame_%05d.png", .first = 1, .count = 12, .fps = 10,
-                        .poster = "poster.png", .caption = "run <A> & \"quotes\"", .width = 96,
-                        .height = 64, .t_start = 192, .t_step = 0.05};
+    ds_player_spec a = {.pattern = "frames/run/frame_%05d.png",
+                        .first = 1,
+                        .count = 12,
+                        .fps = 10,
+                        .poster = "poster.png",
+                        .caption = "run <A> & \"quotes\"",
+                        .width = 96,
+                        .height = 64,
+                        .t_start = 192,
+                        .t_step = 0.05};
     ds_player_spec b = a;
     b.caption = "second";
     b.poster = NULL;

@@ -70,7 +70,7 @@ static void test_lines(ds_gl *gl, ds_canvas *c) {
     }
     CHECK(covered);
     CHECK(clear_above);
-    CHECK(white(16, 30) && white(204, 30)); /* round caps end 1.5 px beyond */
+    CHECK(white(16, 30) && white(204, 30));       /* round caps end 1.5 px beyond */
     CHECK(lum(28, 28) > 60 && lum(28, 28) < 230); /* anti-aliased edge row */
     /* round join: 2 px beyond the apex along the bisector is still ink */
     CHECK(dark(60, 58));
@@ -138,9 +138,10 @@ static void test_fills(ds_gl *gl, ds_canvas *c) {
 
 static void test_markers_and_text(ds_gl *gl, ds_canvas *c) {
     start(gl, c);
-    const ds_marker kinds[6] = {DS_MARKER_CIRCLE, DS_MARKER_SQUARE, DS_MARKER_TRIANGLE,
-                                DS_MARKER_DIAMOND, DS_MARKER_PLUS, DS_MARKER_CROSS};
-    for (int i = 0; i < 6; i++) ds_canvas_marker(c, kinds[i], 20.0f + 30.0f * (float)i, 20, 12, BLACK);
+    const ds_marker kinds[6] = {DS_MARKER_CIRCLE,  DS_MARKER_SQUARE, DS_MARKER_TRIANGLE,
+                                DS_MARKER_DIAMOND, DS_MARKER_PLUS,   DS_MARKER_CROSS};
+    for (int i = 0; i < 6; i++)
+        ds_canvas_marker(c, kinds[i], 20.0f + 30.0f * (float)i, 20, 12, BLACK);
     ds_canvas_fill_circle(c, 200, 20, 8, ds_rgb_hex(0xff0000, 1));
     const char *label = "Hello, T_{bit} \\Omega";
     ds_text_style st = {20.0f, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0.0f};
@@ -150,11 +151,11 @@ static void test_markers_and_text(ds_gl *gl, ds_canvas *c) {
 
     for (int i = 0; i < 6; i++) {
         int x = 20 + 30 * i;
-        CHECK(dark(x, 20));                                  /* centre inked */
+        CHECK(dark(x, 20)); /* centre inked */
         CHECK(white(x - 10, 20) && white(x + 10, 20) && white(x, 10) && white(x, 30));
     }
-    CHECK(!white(20 + 30 * 1 + 4, 24));          /* square fills its corner */
-    CHECK(white(20 + 30 * 3 + 4, 24));           /* a diamond does not */
+    CHECK(!white(20 + 30 * 1 + 4, 24));                               /* square fills its corner */
+    CHECK(white(20 + 30 * 3 + 4, 24));                                /* a diamond does not */
     CHECK(white(20 + 30 * 4 + 4, 24) && !white(20 + 30 * 5 + 3, 23)); /* plus vs cross */
     CHECK(near_rgb(200, 20, 255, 0, 0, 2) && white(200, 10) && white(210, 20));
 
@@ -167,8 +168,10 @@ static void test_markers_and_text(ds_gl *gl, ds_canvas *c) {
             int in = (float)x >= tx - margin && (float)x <= tx + m.width + margin &&
                      (float)y >= ty - m.ascent - margin && (float)y <= ty + m.descent + margin;
             if (!white(x, y)) {
-                if (in) inside++;
-                else outside++;
+                if (in)
+                    inside++;
+                else
+                    outside++;
             }
         }
     printf("text: %.1f x (%.1f + %.1f) px box, %d inked pixels inside, %d outside\n",

@@ -21,7 +21,8 @@ static double lightness(ds_rgba c) {
 }
 
 static int near_rgb(ds_rgba c, double r, double g, double b, double tol) {
-    return fabs((double)c.r - r) <= tol && fabs((double)c.g - g) <= tol && fabs((double)c.b - b) <= tol;
+    return fabs((double)c.r - r) <= tol && fabs((double)c.g - g) <= tol &&
+           fabs((double)c.b - b) <= tol;
 }
 
 static void test_viridis(void) {
@@ -74,8 +75,8 @@ static void test_coolwarm(void) {
     CHECK(near_rgb(hi, 180 / 255.0, 4 / 255.0, 38 / 255.0, 1e-6));
     CHECK_NEAR(lightness(mid), 88.0, 1e-4); /* ds_rgba holds floats */
     CHECK(near_rgb(mid, (double)mid.r, (double)mid.r, (double)mid.r, 1e-6)); /* a grey: r = g = b */
-    CHECK(lo.b > lo.r + 0.4f && hi.r > hi.b + 0.4f);  /* low blue, high red */
-    CHECK_NEAR(lightness(lo), lightness(hi), 0.5);    /* equal ends */
+    CHECK(lo.b > lo.r + 0.4f && hi.r > hi.b + 0.4f); /* low blue, high red */
+    CHECK_NEAR(lightness(lo), lightness(hi), 0.5);   /* equal ends */
     CHECK(lightness(lo) < 40);
     /* L* rises from either end to the centre */
     const int n = 2048;
@@ -127,11 +128,14 @@ static void test_nodata_and_errors(void) {
     c = ds_colormap_color(&m, -1); /* log of a negative value: no data */
     CHECK(c.r == 1 && c.g == 1 && c.b == 1);
     /* refused ranges, with a message */
-    CHECK(ds_colormap_sequential(1, 1, 0, &m, &err) == DS_ERR_RANGE && strstr(err.message, "[1, 1]"));
+    CHECK(ds_colormap_sequential(1, 1, 0, &m, &err) == DS_ERR_RANGE &&
+          strstr(err.message, "[1, 1]"));
     CHECK(ds_colormap_sequential(2, 1, 0, &m, &err) == DS_ERR_RANGE);
     CHECK(ds_colormap_sequential(0, (double)NAN, 0, &m, &err) == DS_ERR_RANGE);
-    CHECK(ds_colormap_sequential(0, 10, 1, &m, &err) == DS_ERR_RANGE && strstr(err.message, "positive"));
-    CHECK(ds_colormap_diverging(0, 3, 2, 0, &m, &err) == DS_ERR_RANGE && strstr(err.message, "centre"));
+    CHECK(ds_colormap_sequential(0, 10, 1, &m, &err) == DS_ERR_RANGE &&
+          strstr(err.message, "positive"));
+    CHECK(ds_colormap_diverging(0, 3, 2, 0, &m, &err) == DS_ERR_RANGE &&
+          strstr(err.message, "centre"));
     CHECK(ds_colormap_diverging(-1, 0, 1, 1, &m, &err) == DS_ERR_RANGE);
 }
 

@@ -28,8 +28,7 @@ static const char *prog, *work;
 
 /* ---- helpers ---- */
 
-__attribute__((format(printf, 1, 2)))
-static void sh(const char *fmt, ...) {
+__attribute__((format(printf, 1, 2))) static void sh(const char *fmt, ...) {
     char cmd[4096];
     va_list ap;
     va_start(ap, fmt);
@@ -40,8 +39,7 @@ static void sh(const char *fmt, ...) {
 
 /* Runs drillscope compare with the arguments (a shell string); output to
  * WORK/out.txt; returns the exit status. */
-__attribute__((format(printf, 1, 2)))
-static int run(const char *fmt, ...) {
+__attribute__((format(printf, 1, 2))) static int run(const char *fmt, ...) {
     char args[4096], cmd[8192];
     va_list ap;
     va_start(ap, fmt);
@@ -93,7 +91,8 @@ static void write_png(const char *rel, const unsigned char *rgb, int w, int h) {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", work, rel);
     ds_error err;
-    if (ds_png_write_rgb(path, rgb, w, h, 0, NULL, &err) != DS_OK) fprintf(stderr, "%s\n", err.message);
+    if (ds_png_write_rgb(path, rgb, w, h, 0, NULL, &err) != DS_OK)
+        fprintf(stderr, "%s\n", err.message);
 }
 
 static void write_summary(const char *dir, double efficiency, double timing) {
@@ -233,12 +232,16 @@ static int junit_well_formed(const char *diff, int *tests_out, int *failures_out
                 suite_failures++;
             }
             if (!self) {
-                if (depth == 8) ok = 0;
-                else stack[depth++] = p + 1;
+                if (depth == 8)
+                    ok = 0;
+                else
+                    stack[depth++] = p + 1;
             }
         } else {
-            if (depth == 0 || strncmp(stack[depth - 1], name, strlen(name)) != 0) ok = 0;
-            else depth--;
+            if (depth == 0 || strncmp(stack[depth - 1], name, strlen(name)) != 0)
+                ok = 0;
+            else
+                depth--;
             if (strcmp(name, "testsuite") == 0 &&
                 (suite_cases != suite_tests || suite_failures != suite_fail_decl))
                 ok = 0;
@@ -273,7 +276,8 @@ static void rules(void) {
     ds_error err;
     CHECK(ds_compare_rules_parse(text, strlen(text), "c.ini", &r, &err) == DS_OK);
     if (r) {
-        ds_compare_tol t = ds_compare_rules_lookup(r, "summary.json:efficiency.ast_50", "summary.json");
+        ds_compare_tol t =
+            ds_compare_rules_lookup(r, "summary.json:efficiency.ast_50", "summary.json");
         CHECK(t.rtol == 1e-3 && t.atol == DS_COMPARE_DEFAULT_ATOL && !t.ignore);
         CHECK(strcmp(t.rule, "eff") == 0 && t.line == 3);
         t = ds_compare_rules_lookup(r, "summary.json:x", "summary.json");
@@ -331,7 +335,8 @@ static void rules(void) {
     ds_compare_tol tol = {.rtol = 1e-3, .atol = 1e-6};
     CHECK(ds_compare_rules_numbers_agree(100, 100.1, &tol));
     CHECK(!ds_compare_rules_numbers_agree(100, 100.2, &tol));
-    CHECK(ds_compare_rules_numbers_agree(0, 1e-6, &tol) && !ds_compare_rules_numbers_agree(0, 2e-6, &tol));
+    CHECK(ds_compare_rules_numbers_agree(0, 1e-6, &tol) &&
+          !ds_compare_rules_numbers_agree(0, 2e-6, &tol));
 }
 
 static void image_stats(void) {
@@ -355,9 +360,9 @@ static void image_stats(void) {
     q[3 * (15 * w + 20)] ^= 1; /* one level in one channel of one pixel */
     ds_compare_diff_image(p, q, w, h, d);
     const unsigned char *c = d + 3 * (15 * w + 20), *u = d + 3 * (2 * w + 2);
-    CHECK(c[0] > c[1] + 40 && c[0] > c[2]);  /* red enough to see */
+    CHECK(c[0] > c[1] + 40 && c[0] > c[2]);             /* red enough to see */
     CHECK(u[0] == u[1] && u[1] == u[2] && u[0] >= 191); /* light grey */
-    const unsigned char *f = d + 3 * (15 * w + 14); /* the frame, 6 px to the left */
+    const unsigned char *f = d + 3 * (15 * w + 14);     /* the frame, 6 px to the left */
     CHECK(f[2] > 200 && f[0] < 60);
     free(p);
     free(q);
@@ -423,7 +428,8 @@ static void changed_pixel(void) {
         CHECK(ds_jdoc_member(doc->root, "passed")->boolean == 0);
         ds_jdoc_free(doc);
     }
-    CHECK(exists("d2/diff/fig01.png") && exists("d2/baseline/fig01.png") && exists("d2/new/fig01.png"));
+    CHECK(exists("d2/diff/fig01.png") && exists("d2/baseline/fig01.png") &&
+          exists("d2/new/fig01.png"));
     CHECK(!exists("d2/diff/fig02.png")); /* identical images are not copied */
     char *html = slurp("d2/index.html");
     CHECK(html && strstr(html, "<img src=\"diff/fig01.png\"") && strstr(html, "Failures (1)"));
@@ -492,14 +498,16 @@ static void numbers_tables_files(void) {
     /* files on one side only, and a JSON key on one side only */
     make_report("b");
     sh("cd '%s' && rm b/fig02.png && echo '{\"x\": 1}' > b/extra.json && "
-       "sed -i 's/\"sweep\"/\"sweeps\"/' b/summary.json", work);
+       "sed -i 's/\"sweep\"/\"sweeps\"/' b/summary.json",
+       work);
     CHECK(run("a b -o d3") == 1);
     CHECK(output_has("FAIL extra.json: not in the baseline"));
     CHECK(output_has("FAIL fig02.png: missing in new"));
     CHECK(output_has("FAIL summary.json:sweep: missing in new"));
     CHECK(output_has("FAIL summary.json:sweeps: not in the baseline"));
     char *html = slurp("d3/index.html");
-    CHECK(html && strstr(html, "<img src=\"baseline/fig02.png\"") && strstr(html, "missing in new"));
+    CHECK(html && strstr(html, "<img src=\"baseline/fig02.png\"") &&
+          strstr(html, "missing in new"));
     free(html);
     CHECK(exists("d3/baseline/fig02.png") && !exists("d3/new/fig02.png"));
     int tests, failures;
@@ -513,7 +521,8 @@ static void update_and_hashes(void) {
     sh("cd '%s' && rm b/fig02.png && rm -rf base && mkdir base && echo x > base/keep.txt", work);
     /* base starts as a (with frames), then is updated from b */
     CHECK(run("base a --update --frames") == 0);
-    CHECK(exists("base/frames/x/frame_00001.png") && !exists("base/parts") && !exists("base/thumbs"));
+    CHECK(exists("base/frames/x/frame_00001.png") && !exists("base/parts") &&
+          !exists("base/thumbs"));
     CHECK(run("base b --update") == 0);
     /* summary.json copied; fig01.png, fig01.csv unchanged; fig02.png removed; frames kept */
     CHECK(output_has("1 copied, 2 unchanged, 1 removed"));

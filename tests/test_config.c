@@ -12,9 +12,7 @@
 
 static const double PI = 3.14159265358979323846;
 
-static int one_line(const char *s) {
-    return s[0] != '\0' && strchr(s, '\n') == NULL;
-}
+static int one_line(const char *s) { return s[0] != '\0' && strchr(s, '\n') == NULL; }
 
 static int contains(const char *message, const char *want) {
     if (strstr(message, want)) return 1;
@@ -319,9 +317,10 @@ static void test_blame(void) {
                                "[scenario quiet]\n"
                                "run.model = benchmark\n");
     if (!cfg) return;
-    check_resolve_fails(cfg, "short", NULL, 0, DS_ERR_RANGE,
-                        "mem.ini:6: scenario short: run.average_from (100 s) must be before the end of the run "
-                        "(run.duration = 60 s)");
+    check_resolve_fails(
+        cfg, "short", NULL, 0, DS_ERR_RANGE,
+        "mem.ini:6: scenario short: run.average_from (100 s) must be before the end of the run "
+        "(run.duration = 60 s)");
     check_resolve_fails(cfg, "nope", NULL, 0, DS_ERR_CONFIG,
                         "mem.ini: unknown scenario 'nope'; the file defines: short, quiet");
     ds_scenario s;

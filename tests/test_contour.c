@@ -28,18 +28,23 @@ static void fill(double *z, const double *x, int nx, const double *y, int ny,
 static double radius2(double x, double y) { return x * x + y * y; }
 static double plane(double x, double y) { return 2 * x - 3 * y + 1; }
 static double product(double x, double y) { return x * y; }
-static double xonly(double x, double y) { (void)y; return x; }
+static double xonly(double x, double y) {
+    (void)y;
+    return x;
+}
 
 /* The length of the grid edge a vertex lies on (it shares x or y with a node). */
 static double edge_length(const double *x, int nx, const double *y, int ny, double vx, double vy) {
     for (int j = 0; j < ny; j++)
         if (vy == y[j])
             for (int i = 0; i + 1 < nx; i++)
-                if (vx >= fmin(x[i], x[i + 1]) && vx <= fmax(x[i], x[i + 1])) return fabs(x[i + 1] - x[i]);
+                if (vx >= fmin(x[i], x[i + 1]) && vx <= fmax(x[i], x[i + 1]))
+                    return fabs(x[i + 1] - x[i]);
     for (int i = 0; i < nx; i++)
         if (vx == x[i])
             for (int j = 0; j + 1 < ny; j++)
-                if (vy >= fmin(y[j], y[j + 1]) && vy <= fmax(y[j], y[j + 1])) return fabs(y[j + 1] - y[j]);
+                if (vy >= fmin(y[j], y[j + 1]) && vy <= fmax(y[j], y[j + 1]))
+                    return fabs(y[j + 1] - y[j]);
     return (double)NAN; /* not on an edge: a failure */
 }
 
@@ -169,7 +174,8 @@ static void test_saddle(void) {
             for (int k = 0; k < n; k++) {
                 pos += p[2 * k] > 0;
                 neg += p[2 * k] < 0;
-                worst = fmax(worst, fabs(p[2 * k] * p[2 * k + 1] - level)); /* bilinear: exact on edges */
+                worst = fmax(worst,
+                             fabs(p[2 * k] * p[2 * k + 1] - level)); /* bilinear: exact on edges */
             }
             CHECK(pos == 0 || neg == 0);
             CHECK(worst < 1e-14);
@@ -214,7 +220,7 @@ static void test_holes(void) {
     CHECK(ds_contour_trace(&c, g, N, g, N, q, 9.5, &err) == DS_OK);
     CHECK(c.n_lines == 1 && c.closed[0]);
     CHECK(ds_contour_trace(&c, g, N, g, N, q, 0.6, &err) == DS_OK);
-    CHECK(c.n_lines == 0); /* all of it inside the four dead cells */
+    CHECK(c.n_lines == 0);      /* all of it inside the four dead cells */
     q[4 * N + 6] = (double)NAN; /* (2, 0) failed: the r = 2.1 loop opens */
     CHECK(ds_contour_trace(&c, g, N, g, N, q, 2.1 * 2.1, &err) == DS_OK);
     CHECK(c.n_lines == 1 && !c.closed[0]);
@@ -240,14 +246,16 @@ static void test_range_and_errors(void) {
     const double *p;
     const int n = ds_contour_line(&c, 0, &p);
     int repeats = 0;
-    for (int k = 0; k + 1 < n; k++) repeats += p[2 * k] == p[2 * k + 2] && p[2 * k + 1] == p[2 * k + 3];
+    for (int k = 0; k + 1 < n; k++)
+        repeats += p[2 * k] == p[2 * k + 2] && p[2 * k + 1] == p[2 * k + 3];
     CHECK(repeats == 0 && n == N);
     /* bad grids say what is wrong */
     double bad[N] = {0, 1, 1, 2, 3};
     CHECK(ds_contour_trace(&c, bad, N, x, N, z, 1, &err) == DS_ERR_RANGE);
     CHECK(strstr(err.message, "x[2]") != NULL && c.n_lines == 0);
     bad[2] = (double)NAN;
-    CHECK(ds_contour_trace(&c, x, N, bad, N, z, 1, &err) == DS_ERR_RANGE && strstr(err.message, "y[2]"));
+    CHECK(ds_contour_trace(&c, x, N, bad, N, z, 1, &err) == DS_ERR_RANGE &&
+          strstr(err.message, "y[2]"));
     CHECK(ds_contour_trace(&c, x, 1, x, N, z, 1, &err) == DS_ERR_RANGE);
     ds_contour_free(&c);
 }
@@ -266,7 +274,8 @@ static void test_determinism(void) {
     ds_contour_init(&b);
     ds_error err;
     CHECK(ds_contour_trace(&a, x, NX, y, NY, z, 0.25, &err) == DS_OK);
-    CHECK(ds_contour_trace(&b, x, NX, y, NY, z, -0.6, &err) == DS_OK); /* reused after another level */
+    CHECK(ds_contour_trace(&b, x, NX, y, NY, z, -0.6, &err) ==
+          DS_OK); /* reused after another level */
     CHECK(ds_contour_trace(&b, x, NX, y, NY, z, 0.25, &err) == DS_OK);
     CHECK(a.n_lines > 3 && a.n_lines == b.n_lines && a.n_points == b.n_points);
     CHECK(memcmp(a.xy, b.xy, sizeof(double) * 2 * (size_t)a.n_points) == 0);

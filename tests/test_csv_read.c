@@ -77,8 +77,10 @@ static void fields(void) {
     CHECK(strcmp(ds_csv_read_cell(t, 0, 1)->text, "say \"hi\"") == 0);
     CHECK(strcmp(ds_csv_read_cell(t, 0, 2)->text, "two\nlines") == 0);
     CHECK(t->row_line[1] == 4); /* the quoted line break counted */
-    CHECK(ds_csv_read_cell(t, 1, 0)->number == 1500 && ds_csv_read_cell(t, 1, 0)->kind == DS_CSV_NUMBER);
-    CHECK(ds_csv_read_cell(t, 1, 1)->kind == DS_CSV_NUMBER && ds_csv_read_cell(t, 1, 1)->number == 0);
+    CHECK(ds_csv_read_cell(t, 1, 0)->number == 1500 &&
+          ds_csv_read_cell(t, 1, 0)->kind == DS_CSV_NUMBER);
+    CHECK(ds_csv_read_cell(t, 1, 1)->kind == DS_CSV_NUMBER &&
+          ds_csv_read_cell(t, 1, 1)->number == 0);
     CHECK(ds_csv_read_cell(t, 1, 2)->number == 0.5);
     /* not decimal numbers: text */
     for (int c = 0; c < 3; c++) CHECK(ds_csv_read_cell(t, 2, c)->kind == DS_CSV_TEXT);

@@ -140,8 +140,8 @@ int main(int argc, char **argv) {
 
     /* a file size limit (100 kB): the write fails cleanly, no temporaries */
     snprintf(dir, sizeof dir, "%s/fsize", work);
-    snprintf(cmd, sizeof cmd, "ulimit -f 100; '%s' report '%s' -o '%s' --no-animations", bin,
-             small, dir);
+    snprintf(cmd, sizeof cmd, "ulimit -f 100; '%s' report '%s' -o '%s' --no-animations", bin, small,
+             dir);
     CHECK(run(cmd, err, sizeof err) == 3);
     CHECK(strstr(err, "File too large") != NULL || strstr(err, "write failed") != NULL);
     int tmp = 0, files = 0;

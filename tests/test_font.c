@@ -31,9 +31,7 @@ static box lines_box(const ds_strokes *s, int l0, int l1) {
     return b;
 }
 
-static box all_box(const ds_strokes *s) {
-    return lines_box(s, 0, s->n_lines);
-}
+static box all_box(const ds_strokes *s) { return lines_box(s, 0, s->n_lines); }
 
 static int lay(ds_strokes *s, const char *m, float x, float y, float size, ds_halign ha,
                ds_valign va, float angle) {
@@ -86,18 +84,18 @@ static int well_formed(const ds_strokes *s) {
     return 1;
 }
 
-static const unsigned int GREEK[] = {
-    0x3B1, 0x3B2, 0x3B3, 0x3B4, 0x3B5, 0x3B6, 0x3B7, 0x3B8, 0x3BA, 0x3BB, 0x3BC, 0x3BD,
-    0x3BE, 0x3C0, 0x3C1, 0x3C3, 0x3C4, 0x3C6, 0x3C8, 0x3C9, 0x3A9, 0x3A6, 0x39B, 0x394,
-    0x3A3, 0x393, 0x3A8, 0x398, 0x3A0};
+static const unsigned int GREEK[] = {0x3B1, 0x3B2, 0x3B3, 0x3B4, 0x3B5, 0x3B6, 0x3B7, 0x3B8,
+                                     0x3BA, 0x3BB, 0x3BC, 0x3BD, 0x3BE, 0x3C0, 0x3C1, 0x3C3,
+                                     0x3C4, 0x3C6, 0x3C8, 0x3C9, 0x3A9, 0x3A6, 0x39B, 0x394,
+                                     0x3A3, 0x393, 0x3A8, 0x398, 0x3A0};
 static const char *const GREEK_CMD[] = {
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "kappa", "lambda",
-    "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "phi", "psi", "omega", "Omega", "Phi",
-    "Lambda", "Delta", "Sigma", "Gamma", "Psi", "Theta", "Pi"};
-static const unsigned int SYMBOLS[] = {0x27E8, 0x27E9, 0xB0, 0xD7, 0xB7, 0xB1,
+    "alpha", "beta", "gamma",  "delta", "epsilon", "zeta",  "eta", "theta", "kappa", "lambda",
+    "mu",    "nu",   "xi",     "pi",    "rho",     "sigma", "tau", "phi",   "psi",   "omega",
+    "Omega", "Phi",  "Lambda", "Delta", "Sigma",   "Gamma", "Psi", "Theta", "Pi"};
+static const unsigned int SYMBOLS[] = {0x27E8, 0x27E9, 0xB0,   0xD7,   0xB7,  0xB1,
                                        0x2212, 0x221E, 0x2248, 0x2264, 0x2265};
-static const char *const SYMBOL_CMD[] = {"langle", "rangle", "deg", "times", "cdot", "pm",
-                                         "minus", "infty", "approx", "leq", "geq"};
+static const char *const SYMBOL_CMD[] = {"langle", "rangle", "deg",    "times", "cdot", "pm",
+                                         "minus",  "infty",  "approx", "leq",   "geq"};
 #define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
 static void test_coverage(ds_strokes *s, ds_strokes *t) {
@@ -107,8 +105,10 @@ static void test_coverage(ds_strokes *s, ds_strokes *t) {
     for (unsigned int cp = 32; cp <= 126; cp++) {
         if (!ds_font_has_glyph(cp)) missing++, fprintf(stderr, "no glyph U+%04X\n", cp);
         char m[4] = {0};
-        if (strchr("\\_^{}", (int)cp)) m[0] = '\\', m[1] = (char)cp;
-        else m[0] = (char)cp;
+        if (strchr("\\_^{}", (int)cp))
+            m[0] = '\\', m[1] = (char)cp;
+        else
+            m[0] = (char)cp;
         lay0(s, m, 0.0f, 0.0f, 40.0f);
         if (cp != ' ' && (s->n_lines < 1 || s->n_points < 2)) {
             empty++;
@@ -169,8 +169,8 @@ static void test_metrics(ds_strokes *s) {
 
     /* measure agrees with layout: ink inside the advance box, ascent and
      * descent exactly the ink extent */
-    static const char *const samples[] = {"E [MPa]", "\\Omega_0 = 50 rev/min", "gjpq_y", "10^{-3}",
-                                          "\\langle W_f\\rangle [kN]", "d_n [mm]"};
+    static const char *const samples[] = {"E [MPa]", "\\Omega_0 = 50 rev/min",    "gjpq_y",
+                                          "10^{-3}", "\\langle W_f\\rangle [kN]", "d_n [mm]"};
     for (int i = 0; i < COUNT(samples); i++) {
         ds_text_metrics m = ds_font_measure(samples[i], size);
         lay0(s, samples[i], 100.0f, 200.0f, size);
@@ -251,7 +251,7 @@ static int line_count(ds_strokes *s, const char *m) {
 static void test_scripts(ds_strokes *s) {
     int nw = line_count(s, "W");
     box base = tail_box(s, "Wf", nw), sub = tail_box(s, "W_f", nw);
-    CHECK(sub.y1 > base.y1 + 2.0f);           /* lower */
+    CHECK(sub.y1 > base.y1 + 2.0f); /* lower */
     CHECK(sub.y0 > base.y0 + 2.0f);
     float hb = base.y1 - base.y0, hs = sub.y1 - sub.y0;
     CHECK_NEAR(hs / hb, 0.7, 0.02); /* smaller */
@@ -279,10 +279,8 @@ static void test_scripts(ds_strokes *s) {
     box two = tail_box(s, "x_i^2", nxi), isub = tail_box(s, "x_i", line_count(s, "x"));
     CHECK(two.y1 < isub.y0); /* superscript clear of the subscript */
     /* a marker with nothing to attach to is drawn as itself */
-    CHECK_NEAR(ds_font_measure("a_", 40.0f).width,
-               ds_font_measure("a\\_", 40.0f).width, 1e-4);
-    CHECK_NEAR(ds_font_measure("a^}", 40.0f).width,
-               ds_font_measure("a\\^\\}", 40.0f).width, 1e-4);
+    CHECK_NEAR(ds_font_measure("a_", 40.0f).width, ds_font_measure("a\\_", 40.0f).width, 1e-4);
+    CHECK_NEAR(ds_font_measure("a^}", 40.0f).width, ds_font_measure("a\\^\\}", 40.0f).width, 1e-4);
 }
 
 static void test_markup(ds_strokes *s, ds_strokes *t) {
@@ -324,8 +322,8 @@ static void test_markup(ds_strokes *s, ds_strokes *t) {
     CHECK(same_lines(s, s->n_lines - t->n_lines, t, 0, t->n_lines, 1e-3f));
     CHECK_NEAR(ds_font_measure(ang, size).width,
                ds_font_measure("\\langle W_f\\rangle", size).width, 1e-4);
-    CHECK_NEAR(ds_font_measure("\\langle  x", size).width, ds_font_measure("\\langle{}x", size).width,
-               1e-4);
+    CHECK_NEAR(ds_font_measure("\\langle  x", size).width,
+               ds_font_measure("\\langle{}x", size).width, 1e-4);
     /* elsewhere spaces are kept as typed */
     CHECK(ds_font_measure("\\eta = 1", size).width > ds_font_measure("\\eta=1", size).width);
 
@@ -353,21 +351,29 @@ static void test_markup(ds_strokes *s, ds_strokes *t) {
     lay0(s, "-3", 0.0f, 60.0f, size);
     lay0(t, "\\minus{}3", 0.0f, 60.0f, size);
     CHECK(s->n_lines == t->n_lines && same_lines(s, 0, t, 0, s->n_lines, 0.0f));
-    CHECK_NEAR(ds_font_measure("10^{-3}", size).width, ds_font_measure("10^{\\minus{}3}", size).width,
-               1e-4);
+    CHECK_NEAR(ds_font_measure("10^{-3}", size).width,
+               ds_font_measure("10^{\\minus{}3}", size).width, 1e-4);
     CHECK_NEAR(ds_font_measure("a - b", size).width, ds_font_measure("a \\minus b", size).width,
                1e-4);
-    CHECK(ds_font_measure("stick-slip", size).width < ds_font_measure("stick\\minus slip", size).width);
-    CHECK_NEAR(ds_font_measure("y^{n-1}", size).width, ds_font_measure("y^{n\\minus{}1}", size).width,
-               1e-4); /* scripts are maths */
+    CHECK(ds_font_measure("stick-slip", size).width <
+          ds_font_measure("stick\\minus slip", size).width);
+    CHECK_NEAR(ds_font_measure("y^{n-1}", size).width,
+               ds_font_measure("y^{n\\minus{}1}", size).width, 1e-4); /* scripts are maths */
 
     /* UTF-8: Greek works; invalid bytes draw a replacement box, never nothing */
     CHECK_NEAR(ds_font_measure("\xCE\xB7", size).width, ds_font_measure("\\eta", size).width, 0.0);
     lay0(s, "\xFF", 0.0f, 60.0f, size);
     CHECK(s->n_lines == 1 && ds_font_measure("\xFF", size).width > 0.0f);
     /* a truncated sequence is one bad byte, then the rest as usual */
-    CHECK_NEAR(ds_font_measure("\xCE" "a", size).width,
-               ds_font_measure("\xFF" "a", size).width, 1e-4);
+    CHECK_NEAR(ds_font_measure("\xCE"
+                               "a",
+                               size)
+                   .width,
+               ds_font_measure("\xFF"
+                               "a",
+                               size)
+                   .width,
+               1e-4);
     CHECK_NEAR(ds_font_measure("\xED\xA0\x80", size).width, /* a surrogate: 3 bad bytes */
                3.0f * ds_font_measure("\xFF", size).width, 1e-3);
 }
@@ -380,9 +386,22 @@ static unsigned int rnd(void) {
 
 static void test_robustness(ds_strokes *s, ds_strokes *t) {
     static const char pieces[] = "_^{}\\ \\-.0aZ";
-    static const char *const words[] = {"\\alpha", "\\langle", "\\rangle", "\\", "_{", "^{",
-                                        "}", "{", "\xCE\xA9", "\xE2\x9F", "\xF4\x90\x80\x80",
-                                        "\xC0\xAF", "-1", "\\,", "\\Omega_0", "\xE2\x88\x92"};
+    static const char *const words[] = {"\\alpha",
+                                        "\\langle",
+                                        "\\rangle",
+                                        "\\",
+                                        "_{",
+                                        "^{",
+                                        "}",
+                                        "{",
+                                        "\xCE\xA9",
+                                        "\xE2\x9F",
+                                        "\xF4\x90\x80\x80",
+                                        "\xC0\xAF",
+                                        "-1",
+                                        "\\,",
+                                        "\\Omega_0",
+                                        "\xE2\x88\x92"};
     char buf[512];
     int bad = 0, mismatch = 0, fails = 0;
     for (int iter = 0; iter < 600; iter++) {
@@ -470,15 +489,17 @@ static void test_robustness(ds_strokes *s, ds_strokes *t) {
 
 /* A figure lays out ~200 labels a frame at 30 frames/s; report the cost. */
 static void test_speed(ds_strokes *s) {
-    static const char *const labels[] = {"\\langle W_f\\rangle [kN]", "0.5", "-200", "t [s]",
-                                         "\\Omega_0 = 50 rev/min", "2\\times10^5", "1.25"};
+    static const char *const labels[] = {
+        "\\langle W_f\\rangle [kN]", "0.5",          "-200", "t [s]",
+        "\\Omega_0 = 50 rev/min",    "2\\times10^5", "1.25"};
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     int n = 0;
     for (int rep = 0; rep < 300; rep++)
         for (int i = 0; i < COUNT(labels); i++, n++) lay0(s, labels[i], 10.0f, 20.0f, 14.0f);
     clock_gettime(CLOCK_MONOTONIC, &t1);
-    double us = ((double)(t1.tv_sec - t0.tv_sec) * 1e6 + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-3) / n;
+    double us =
+        ((double)(t1.tv_sec - t0.tv_sec) * 1e6 + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-3) / n;
     printf("layout: %.2f us per label\n", us);
     CHECK(us < 2000.0); /* generous: holds under valgrind too */
 }

@@ -63,8 +63,12 @@ static int w_run(void *user, void *state, int job, void *result, volatile int *u
 
 static int run_workers(wspec *s, int jobs, int workers, int cancel_now, int *rc_out, wres *res,
                        int *units, ds_error *err) {
-    ds_workers_spec spec = {.jobs = jobs, .workers = workers, .result_size = sizeof(wres),
-                            .user = s, .init = w_init, .run = w_run};
+    ds_workers_spec spec = {.jobs = jobs,
+                            .workers = workers,
+                            .result_size = sizeof(wres),
+                            .user = s,
+                            .init = w_init,
+                            .run = w_run};
     ds_workers *w = NULL;
     int rc = ds_workers_start(&spec, &w, err);
     if (rc != DS_OK) return rc;
@@ -88,8 +92,9 @@ static void test_workers(void) {
     CHECK(run_workers(&s, N, 2, 0, rc, res, &units, &err) == DS_OK);
     CHECK(units == N);
     int ok = 1;
-    for (int j = 0; j < N; j++) ok &= rc[j] == DS_OK && res[j].value == j * j &&
-                                      res[j].pid != (int)getpid() && res[j].pid > 0;
+    for (int j = 0; j < N; j++)
+        ok &= rc[j] == DS_OK && res[j].value == j * j && res[j].pid != (int)getpid() &&
+              res[j].pid > 0;
     CHECK(ok);
     /* worker 1 starts at job N/2: the first jobs of the two halves run side by side */
     CHECK(res[0].pid != res[N / 2].pid);
@@ -234,7 +239,7 @@ static void test_layout(void) {
         for (int k = 0; k < 2; k++) {
             const double scale = k ? 1.3 : 1.0;
             ds_frame_setup fs = {gl, W, H, "lecture", DS_MODEL_TOOL, &s.phys, ds_sim_groups(sim),
-                                 50, 4, 4, 1.5, captions, scale};
+                                 50, 4, 4, 1.5,       captions,      scale};
             ds_frame *f = NULL;
             CHECK(ds_frame_create(&fs, &f, &err) == DS_OK);
             if (!f) continue;
@@ -250,7 +255,8 @@ static void test_layout(void) {
             CHECK(ok);
             if (captions) {
                 DS_CASE("captions: a band across the bottom, below everything");
-                CHECK(L.caption.h > 20 && L.caption.w == (float)W && L.caption.y + L.caption.h == (float)H);
+                CHECK(L.caption.h > 20 && L.caption.w == (float)W &&
+                      L.caption.y + L.caption.h == (float)H);
                 CHECK(L.view.y + L.view.h <= L.caption.y && L.strips.y + L.strips.h <= L.caption.y);
             } else {
                 CHECK(L.caption.h == 0 && L.view.y + L.view.h == (float)H);
@@ -327,7 +333,8 @@ static void test_strip_legends(void) {
             ds_panel_legend(p, i < 2 ? DS_LEGEND_ABOVE : DS_LEGEND_NONE);
         }
         CHECK(ds_figure_layout(f, &err) == DS_OK);
-        DS_CASE(k ? "strip legends above their plots, text x1.3" : "strip legends above their plots");
+        DS_CASE(k ? "strip legends above their plots, text x1.3"
+                  : "strip legends above their plots");
         for (int i = 0; i < 2; i++) {
             ds_panel_layout L;
             CHECK(ds_figure_panel_layout(f, i, &L) == 0);

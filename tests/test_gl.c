@@ -24,7 +24,10 @@ static void block(int img_h, int x, int y, int w, int h, float r, float g, float
     glDisable(GL_SCISSOR_TEST);
 }
 
-typedef struct rect { int x, y, w, h; unsigned char rgb[3]; } rect;
+typedef struct rect {
+    int x, y, w, h;
+    unsigned char rgb[3];
+} rect;
 
 /* red top-left, green top-right, blue bottom-left, white bottom-right,
  * all of different sizes, on black */
@@ -38,8 +41,8 @@ static void draw_pattern(int w, int h) {
     glClearColor(0, 0, 0, 1);
     glClear(GL_COLOR_BUFFER_BIT);
     for (int i = 0; i < 4; i++)
-        block(h, pattern[i].x, pattern[i].y, pattern[i].w, pattern[i].h,
-              pattern[i].rgb[0] / 255.0f, pattern[i].rgb[1] / 255.0f, pattern[i].rgb[2] / 255.0f);
+        block(h, pattern[i].x, pattern[i].y, pattern[i].w, pattern[i].h, pattern[i].rgb[0] / 255.0f,
+              pattern[i].rgb[1] / 255.0f, pattern[i].rgb[2] / 255.0f);
     (void)w;
 }
 
@@ -159,9 +162,12 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     int partial = 0, full = 0, empty = 0;
     for (size_t i = 0; i < (size_t)w * (size_t)h; i++) {
         unsigned char v = rgb[3 * i];
-        if (v == 255) full++;
-        else if (v == 0) empty++;
-        else partial++;
+        if (v == 255)
+            full++;
+        else if (v == 0)
+            empty++;
+        else
+            partial++;
     }
     printf("samples %d: %d full, %d empty, %d partial pixels\n", ds_gl_samples(gl), full, empty,
            partial);
@@ -207,10 +213,12 @@ static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
     CHECK(ds_gl_layer_resolve(l, 30, 20, &err) == DS_OK);
     CHECK(ds_gl_layer_resolve(l, 50, 20, &err) == DS_ERR_RANGE);
     CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
-    const struct { int x, y; unsigned char r, g, b; } probe[] = {
-        {30, 20, 0, 255, 0},   {34, 23, 0, 255, 0},   {35, 20, 255, 0, 0}, {30, 24, 255, 0, 0},
-        {49, 29, 255, 0, 0},   {29, 20, 0, 255, 255}, {50, 25, 0, 255, 255},
-        {40, 19, 0, 255, 255}, {40, 30, 0, 255, 255}};
+    const struct {
+        int x, y;
+        unsigned char r, g, b;
+    } probe[] = {{30, 20, 0, 255, 0},   {34, 23, 0, 255, 0},   {35, 20, 255, 0, 0},
+                 {30, 24, 255, 0, 0},   {49, 29, 255, 0, 0},   {29, 20, 0, 255, 255},
+                 {50, 25, 0, 255, 255}, {40, 19, 0, 255, 255}, {40, 30, 0, 255, 255}};
     for (size_t i = 0; i < sizeof probe / sizeof probe[0]; i++) {
         const unsigned char *p = rgb + ((size_t)probe[i].y * 64 + (size_t)probe[i].x) * 3;
         CHECK(p[0] == probe[i].r && p[1] == probe[i].g && p[2] == probe[i].b);

@@ -15,7 +15,6 @@
 #include "ds_colormap.h"
 #include "ds_test.h"
 
-
 /* ---- helpers ------------------------------------------------------------- */
 
 static ds_plot_renderer *R; /* one context for every test (resized as needed) */
@@ -85,7 +84,8 @@ static void test_log_ticks(void) {
     ds_ticks t;
     CHECK(ds_plot_log_ticks(1e5, 1e7, 6, &t) == DS_OK && t.log == 2 && t.count == 7 && t.sci);
     const double want[7] = {1e5, 2e5, 5e5, 1e6, 2e6, 5e6, 1e7};
-    for (int i = 0; i < 7 && i < t.count; i++) CHECK_NEAR(ds_plot_tick_value(&t, i), want[i], want[i] * 1e-15);
+    for (int i = 0; i < 7 && i < t.count; i++)
+        CHECK_NEAR(ds_plot_tick_value(&t, i), want[i], want[i] * 1e-15);
     label_is(&t, 0, "10^{5}");
     label_is(&t, 1, "2\\times10^{5}");
     label_is(&t, 2, "5\\times10^{5}");
@@ -120,7 +120,8 @@ static void test_log_ticks(void) {
     /* any range: increasing ticks inside it */
     int bad = 0;
     for (int k = 0; k < 300; k++) {
-        const double lo = pow(10.0, -6 + 12 * fabs(sin(k * 1.3))), hi = lo * pow(10.0, 0.05 + 7 * fabs(cos(k * 0.7)));
+        const double lo = pow(10.0, -6 + 12 * fabs(sin(k * 1.3))),
+                     hi = lo * pow(10.0, 0.05 + 7 * fabs(cos(k * 0.7)));
         if (ds_plot_log_ticks(lo, hi, 2 + k % 9, &t) != DS_OK || t.count < 1) {
             bad++;
             continue;
@@ -450,8 +451,10 @@ static void check_vertical_line(int xlog) {
         ds_panel_layout_point(&L, at, y[0], &ex, &ey0);
         ds_panel_layout_point(&L, at, y[NY - 1], &ex, &ey1);
         int bad = 0, rows = 0;
-        for (int r = (int)ey1 + 1; r < (int)ey0; r++, rows++) /* between the first and last grid rows */
-            bad += abs(darkest(img, w, r, (int)L.plot.x + 3, (int)(L.plot.x + L.plot.w) - 4) - (int)floor(ex)) > 1;
+        for (int r = (int)ey1 + 1; r < (int)ey0;
+             r++, rows++) /* between the first and last grid rows */
+            bad += abs(darkest(img, w, r, (int)L.plot.x + 3, (int)(L.plot.x + L.plot.w) - 4) -
+                       (int)floor(ex)) > 1;
         CHECK(rows > 200 && bad == 0);
         /* beyond the outer grid points there is no line: the field is not extrapolated */
         CHECK(lum(pix(img, w, (int)floor(ex), (int)ey0 + 6)) > 60);
@@ -553,7 +556,8 @@ static void test_log_axes(void) {
             bad += lum(pix(img, w, beside, (int)floor(Y))) > 100;
         }
         /* minor ticks: 3 x 10^3 is one, 3.5 x 10^3 halfway to the next is not */
-        const double m3 = left + span * (log10(3e3) - 2) / 4, m35 = left + span * (log10(3.5e3) - 2) / 4;
+        const double m3 = left + span * (log10(3e3) - 2) / 4,
+                     m35 = left + span * (log10(3.5e3) - 2) / 4;
         bad += lum(pix(img, w, (int)floor(m3), below - 1)) > 100;
         bad += lum(pix(img, w, (int)floor(m35), below - 1)) < 200;
         CHECK(bad == 0);

@@ -73,7 +73,7 @@ int main(void) {
     CHECK(ds_history_delay(&h, theta1 + 0.5 * OMEGA0 * dt, &d) == 0);
     CHECK(d.t > held_end.t && d.t < after.t); /* past the held stretch */
     CHECK(ds_history_delay(&h, theta1, &d) == 0);
-    CHECK(d.t >= t1 && d.t <= held_end.t); /* some point of the held stretch */
+    CHECK(d.t >= t1 && d.t <= held_end.t);           /* some point of the held stretch */
     CHECK_NEAR(d.z, held.ub - vw * held.phi, 1e-12); /* z is constant while held */
     ds_history_free(&h);
     return ds_test_finish();

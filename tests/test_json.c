@@ -42,7 +42,9 @@ static void test_strings(void) {
                   "\xC3\xA9 \xE2\x80\x94 \xF0\x9F\x9B\xA2 \xF4\x8F\xBF\xBF");
     /* a stray byte, a lone continuation, overlong forms, a surrogate, above
      * U+10FFFF, a sequence cut by the end: one U+FFFD per bad byte */
-    check_literal("a\xFF" "b", "a\\ufffdb");
+    check_literal("a\xFF"
+                  "b",
+                  "a\\ufffdb");
     check_literal("\x80", "\\ufffd");
     check_literal("\xC0\xAF", "\\ufffd\\ufffd");
     check_literal("\xE0\x80\xAF", "\\ufffd\\ufffd\\ufffd");

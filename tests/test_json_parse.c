@@ -87,7 +87,7 @@ static void unicode(void) {
     ds_jdoc_free(doc);
     /* columns count characters, not bytes: 'x' is the 8th character */
     REJECTS("{\"é€\": x}", "t.json:1:8: unknown word 'x': a value is a string (in double "
-                             "quotes), a number, true, false, null, an object or an array");
+                           "quotes), a number, true, false, null, an object or an array");
 }
 
 static void numbers(void) {
@@ -121,7 +121,7 @@ static void rejected(void) {
     REJECTS("", "t.json:1:1: empty document: expected a JSON value");
     REJECTS(" \n ", "t.json:2:2: empty document: expected a JSON value");
     REJECTS("\xEF\xBB\xBF{}", "t.json:1:1: byte-order mark: a JSON text must not start with one "
-                               "(RFC 8259, section 8.1)");
+                              "(RFC 8259, section 8.1)");
     REJECTS("{} {}", "t.json:1:4: '{' after the document's value: only one value is allowed");
     REJECTS("[1, 2,]", "t.json:1:7: a trailing comma is not allowed before ']'");
     REJECTS("{\"a\": 1,\n}", "t.json:2:1: expected a member name in double quotes, found '}' (a "
@@ -130,7 +130,7 @@ static void rejected(void) {
     REJECTS("{a: 1}", "t.json:1:2: expected a member name in double quotes, found 'a'");
     REJECTS("{\"a\" 1}", "t.json:1:6: expected ':' after member name \"a\", found '1'");
     REJECTS("{\"a\": 1 \"b\": 2}", "t.json:1:9: expected ',' or '}' after an object member, found "
-                                    "'\"'");
+                                   "'\"'");
     REJECTS("[1 2]", "t.json:1:4: expected ',' or ']' after an array item, found '2'");
     REJECTS("[1,\n 2", "t.json:2:3: unterminated array (opened at line 1): expected ',' or ']'");
     REJECTS("{\"a\":", "t.json:1:6: expected a value, found the end of the text");
@@ -151,7 +151,8 @@ static void rejected(void) {
                                     "surrogate");
     REJECTS("[\"\xC3\"]", "t.json:1:3: invalid UTF-8 (byte 0xC3) in a string");
     REJECTS("[\"\xC0\xAF\"]", "t.json:1:3: invalid UTF-8 (byte 0xC0) in a string"); /* overlong */
-    REJECTS("[\"\xED\xA0\x80\"]", "t.json:1:3: invalid UTF-8 (byte 0xED) in a string"); /* surrogate */
+    REJECTS("[\"\xED\xA0\x80\"]",
+            "t.json:1:3: invalid UTF-8 (byte 0xED) in a string"); /* surrogate */
     REJECTS("{\"a\": 1, \"b\": 2,\n \"a\": 3}", "t.json:2:2: duplicate member name \"a\" (first at "
                                                 "line 1, column 2)");
     CHECK(rejects("[1, \0]", 6, "t.json:1:5: expected a value, found byte 0x00"));
@@ -168,8 +169,10 @@ static void limits(void) {
         ds_error err;
         int rc = ds_jdoc_parse(deep, strlen(deep), "t.json", 0, &doc, &err);
         CHECK(n == 64 ? rc == DS_OK : rc == DS_ERR_CONFIG);
-        if (rc == DS_OK) ds_jdoc_free(doc);
-        else CHECK(strcmp(err.message, "t.json:1:65: nesting deeper than 64 levels") == 0);
+        if (rc == DS_OK)
+            ds_jdoc_free(doc);
+        else
+            CHECK(strcmp(err.message, "t.json:1:65: nesting deeper than 64 levels") == 0);
     }
     memset(deep, '[', 100000);
     deep[100000] = '\0';
@@ -202,7 +205,8 @@ static void limits(void) {
     CHECK(strcmp(err.message, expect) == 0);
     n = 0;
     big[n++] = '{';
-    for (int i = 0; i < 50000; i++) n += (size_t)sprintf(big + n, "%s\"k%d\":%d", i ? "," : "", i, i);
+    for (int i = 0; i < 50000; i++)
+        n += (size_t)sprintf(big + n, "%s\"k%d\":%d", i ? "," : "", i, i);
     big[n++] = '}';
     CHECK(ds_jdoc_parse(big, n, "big.json", 0, &doc, &err) == DS_OK);
     if (doc) {

@@ -22,7 +22,8 @@ static void on_sample(const ds_sample *s, void *user) {
     trace *tr = user;
     double v = (tr->which == 0 ? s->bit_velocity : s->bit_speed) - tr->mean;
     if (s->t > 0.0 && tr->v_prev < 0.0 && v >= 0.0 && tr->n < 64)
-        tr->crossings[tr->n++] = tr->t_prev + (s->t - tr->t_prev) * (-tr->v_prev) / (v - tr->v_prev);
+        tr->crossings[tr->n++] =
+            tr->t_prev + (s->t - tr->t_prev) * (-tr->v_prev) / (v - tr->v_prev);
     tr->t_prev = s->t;
     tr->v_prev = v;
 }
@@ -88,8 +89,8 @@ int main(void) {
     const double Kb = f.phys.tool.spring_stiffness, al = f.phys.tool.lead / (2 * M_PI);
     const double ia2 = I / (al * al), ca2 = C / (al * al);
     const double Mm[9] = {M + ia2, -ia2, I / al, -ia2, Mb + ia2, -I / al, I / al, -I / al, I + Ib};
-    const double Km[9] = {K + Kb + ca2, -Kb - ca2, C / al, -Kb - ca2, Kb + ca2, -C / al,
-                          C / al, -C / al, C};
+    const double Km[9] = {K + Kb + ca2, -Kb - ca2, C / al,  -Kb - ca2, Kb + ca2,
+                          -C / al,      C / al,    -C / al, C};
     /* roots of p(l) = det(K - l M) by scanning a log grid then bisection */
     double roots[3];
     int nr = 0;
@@ -109,7 +110,11 @@ int main(void) {
                 double mid = 0.5 * (lo + hi), B[9];
                 for (int i = 0; i < 9; i++) B[i] = Km[i] - mid * Mm[i];
                 double pm = det3(B);
-                if ((pm < 0) == (plo < 0)) { lo = mid; plo = pm; } else hi = mid;
+                if ((pm < 0) == (plo < 0)) {
+                    lo = mid;
+                    plo = pm;
+                } else
+                    hi = mid;
             }
             roots[nr++] = 0.5 * (lo + hi);
         }

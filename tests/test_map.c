@@ -101,7 +101,8 @@ static int next_cell(const char **pos, cell *c) {
     const char *s = q;
     /* the cell's own status: the last "status" before "reason" */
     char st[32];
-    while (json_member(&s, "status", st, sizeof st) && s < end) snprintf(c->status, sizeof c->status, "%s", st);
+    while (json_member(&s, "status", st, sizeof st) && s < end)
+        snprintf(c->status, sizeof c->status, "%s", st);
     *pos = end + 1;
     return 1;
 }
@@ -380,9 +381,10 @@ static void approximations(void) {
     }
     /* an option's bad value is the option's error, nothing written */
     char cmd[8192], path[4096];
-    snprintf(cmd, sizeof cmd,
-             "'%s' map '%s' --map speed --early-stop-tolerance 2 -o '%s/bogus_a' --quiet 2>'%s/a.err'",
-             bin, cfg, work, work);
+    snprintf(
+        cmd, sizeof cmd,
+        "'%s' map '%s' --map speed --early-stop-tolerance 2 -o '%s/bogus_a' --quiet 2>'%s/a.err'",
+        bin, cfg, work, work);
     int rc = ds_test_run(cmd);
     CHECK(rc == 2);
     snprintf(path, sizeof path, "%s/a.err", work);
@@ -401,15 +403,17 @@ static void approximations(void) {
     FILE *fp = text ? fopen(own, "w") : NULL;
     if (fp) {
         char *at = strstr(text, "[report]\n") + strlen("[report]\n");
-        fprintf(fp, "%.*smaps = warm\n%s\n[map warm]\nscenario = ast_50\n"
-                    "x = drive.rotary_speed=40..60 rpm:2\ny = drive.rop=10..20 ft/hr:2\n"
-                    "metrics = wob_mean_kN\nwarm_start = yes\n",
+        fprintf(fp,
+                "%.*smaps = warm\n%s\n[map warm]\nscenario = ast_50\n"
+                "x = drive.rotary_speed=40..60 rpm:2\ny = drive.rop=10..20 ft/hr:2\n"
+                "metrics = wob_mean_kN\nwarm_start = yes\n",
                 (int)(at - text), text, at);
         fclose(fp);
     }
     free(text);
-    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/bogus_w' --no-animations --quiet 2>'%s/w.err'",
-             bin, own, work, work);
+    snprintf(cmd, sizeof cmd,
+             "'%s' report '%s' -o '%s/bogus_w' --no-animations --quiet 2>'%s/w.err'", bin, own,
+             work, work);
     rc = ds_test_run(cmd);
     CHECK(rc == 2);
     snprintf(path, sizeof path, "%s/w.err", work);

@@ -5,8 +5,9 @@
 #include "sim_fixture.h"
 
 static void check_nominal(ds_model_kind model, double rpm) {
-    DS_CASE(model == DS_MODEL_TOOL ? (rpm < 100 ? "nominal, tool, 50 rev/min" : "nominal, tool, 120 rev/min")
-                                   : "nominal, benchmark, 50 rev/min");
+    DS_CASE(model == DS_MODEL_TOOL
+                ? (rpm < 100 ? "nominal, tool, 50 rev/min" : "nominal, tool, 120 rev/min")
+                : "nominal, benchmark, 50 rev/min");
     fixture f;
     fixture_init(&f, model, rpm);
     f.run.duration = 60.0;

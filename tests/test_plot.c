@@ -26,9 +26,9 @@ static void check_ticks(double lo, double hi, int target) {
     double a = fmin(lo, hi), b = fmax(lo, hi), tol = 1e-9 * t.step;
     CHECK(ds_plot_tick_value(&t, 0) >= a - tol);
     CHECK(ds_plot_tick_value(&t, t.count - 1) <= b + tol);
-    CHECK(ds_plot_tick_value(&t, 0) - t.step < a + tol);        /* none missing at the start */
+    CHECK(ds_plot_tick_value(&t, 0) - t.step < a + tol);           /* none missing at the start */
     CHECK(ds_plot_tick_value(&t, t.count - 1) + t.step > b - tol); /* nor at the end */
-    CHECK(abs(t.count - (target + 1)) <= target); /* near the request */
+    CHECK(abs(t.count - (target + 1)) <= target);                  /* near the request */
     char buf[64];
     for (int i = 0; i < t.count; i++) {
         ds_plot_tick_label(&t, i, buf, sizeof buf);
@@ -65,7 +65,8 @@ static void test_ticks(void) {
     check_ticks(0, 1e-300, 4);
     check_ticks(-1e300, 1e300, 4);
     for (int k = 0; k < 200; k++) { /* many random ranges */
-        double a = sin(k * 1.7) * pow(10.0, k % 13 - 6), b = a + fabs(cos(k * 0.3)) * pow(10.0, k % 7 - 3) + 1e-12;
+        double a = sin(k * 1.7) * pow(10.0, k % 13 - 6),
+               b = a + fabs(cos(k * 0.3)) * pow(10.0, k % 7 - 3) + 1e-12;
         check_ticks(a, b, 2 + k % 9);
     }
     CHECK(ds_plot_ticks(0, 3e12, 6, &t) == DS_OK && t.sci);
@@ -115,7 +116,9 @@ static void test_decimation(void) {
 enum { W = 480, H = 320 };
 static const unsigned char *img;
 static int iw;
-static const unsigned char *px(int x, int y) { return img + ((size_t)y * (size_t)iw + (size_t)x) * 3; }
+static const unsigned char *px(int x, int y) {
+    return img + ((size_t)y * (size_t)iw + (size_t)x) * 3;
+}
 static int lum(int x, int y) { return (px(x, y)[0] + px(x, y)[1] + px(x, y)[2]) / 3; }
 
 static void test_render(void) {
@@ -239,7 +242,8 @@ static void test_dense_pieces(void) {
         img = rgb;
         iw = WW;
         CHECK(L.plot.w > 2 * 1024 + 100);
-        const int y2 = (int)(2 * L.to_px.sy + L.to_px.ty), y9 = (int)(8.5 * L.to_px.sy + L.to_px.ty);
+        const int y2 = (int)(2 * L.to_px.sy + L.to_px.ty),
+                  y9 = (int)(8.5 * L.to_px.sy + L.to_px.ty);
         int gaps = 0;
         for (int c = (int)L.plot.x + 3; c < (int)(L.plot.x + L.plot.w) - 3; c++)
             gaps += lum(c, y2) > 160;

@@ -124,8 +124,7 @@ static int same_bytes(const char *a, const char *b) {
 
 /* Inflates the IDAT stream of a PNG with zlib itself (which checks the
  * Adler-32, as libpng need not) and compares it with filter byte 0 + row. */
-static int idat_inflates_to(const char *path, const unsigned char *img, int w, int h,
-                            int stride) {
+static int idat_inflates_to(const char *path, const unsigned char *img, int w, int h, int stride) {
     char *file = NULL;
     size_t n = 0;
     ds_error err;
@@ -192,7 +191,8 @@ static double both_encoders(const unsigned char *img, int w, int h, int stride) 
  * above), and all read back exact by libpng/zlib. */
 static void test_own_encoder(void) {
     unsigned int seed = 7;
-    const int sizes[][2] = {{1, 1}, {1, 40}, {2, 1}, {3, 3}, {37, 23}, {300, 200}, {40, 800}, {11000, 3}};
+    const int sizes[][2] = {{1, 1},   {1, 40},    {2, 1},    {3, 3},
+                            {37, 23}, {300, 200}, {40, 800}, {11000, 3}};
     for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
         int w = sizes[k][0], h = sizes[k][1], stride = w * 3 + (int)(k % 3);
         unsigned char *img = calloc((size_t)stride * (size_t)h, 1);
@@ -202,9 +202,9 @@ static void test_own_encoder(void) {
                     seed = seed * 1103515245u + 12345u;
                     unsigned char *q = img + (size_t)y * (size_t)stride + (size_t)x;
                     switch (kind) {
-                    case 0: *q = (unsigned char)(seed >> 24); break;     /* noise */
+                    case 0: *q = (unsigned char)(seed >> 24); break;               /* noise */
                     case 1: *q = (unsigned char)(x / 3 < w / 2 ? 255 : 30); break; /* flat */
-                    case 2: *q = (unsigned char)((x / 3 + y) % 7 * 30); break; /* diagonals */
+                    case 2: *q = (unsigned char)((x / 3 + y) % 7 * 30); break;     /* diagonals */
                     default: /* plot-like: white, rows that repeat, a few lines */
                         if (y % 17 == 0 || x / 3 % 29 == 0)
                             *q = (unsigned char)(x % 3 * 90);
@@ -345,8 +345,7 @@ static void test_read_conversions(void) {
     im.format = PNG_FORMAT_RGBA;
     CHECK(png_image_write_to_file(&im, at("rgba.png"), 0, rgba, 0, NULL) != 0);
     CHECK(ds_png_read(at("rgba.png"), &rgb, &w, &h, &err) == DS_OK);
-    CHECK(rgb && w == 2 && h == 1 && rgb[0] == 10 && rgb[2] == 30 && rgb[3] == 40 &&
-          rgb[5] == 60);
+    CHECK(rgb && w == 2 && h == 1 && rgb[0] == 10 && rgb[2] == 30 && rgb[3] == 40 && rgb[5] == 60);
     free(rgb);
 
     unsigned char map[6] = {255, 0, 0, 0, 0, 255}, idx[4] = {0, 1, 1, 0};
@@ -364,8 +363,9 @@ static void test_read_conversions(void) {
 }
 
 static void remove_all(void) {
-    const char *names[] = {"a.png", "b.png", "c.png", "text.png", "full.png", "cut.png",
-                           "plainfile", "keep.png", "gray.png", "rgba.png", "pal.png", "e.png", "t.png"};
+    const char *names[] = {"a.png",   "b.png",     "c.png",    "text.png", "full.png",
+                           "cut.png", "plainfile", "keep.png", "gray.png", "rgba.png",
+                           "pal.png", "e.png",     "t.png"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) remove(at(names[i]));
     ds_remove_temporaries(dir, DS_TEMP_DIR_ONLY);
     CHECK(rmdir(dir) == 0); /* fails if anything unexpected was left behind */

@@ -94,7 +94,8 @@ static void test_frozen_share(void) {
      * it (the moving part over the moving time) the reading is lower by the
      * frozen share's weight */
     const double d_moving = moving / (T - (t_out - t_in));
-    CHECK_NEAR(n * st->doc_mean, n * ((1.0 - f) * d_moving + f * d_frozen), 2e-4 * n * st->doc_mean);
+    CHECK_NEAR(n * st->doc_mean, n * ((1.0 - f) * d_moving + f * d_frozen),
+               2e-4 * n * st->doc_mean);
     printf("torsional stick %.4f s of %.2f s (share %.3f): n<d_n> %.4f mm = (1 - f) %.4f + f %.4f; "
            "kinematic %.4f mm\n",
            t_out - t_in, T, f, n * st->doc_mean * 1e3, n * d_moving * 1e3, n * d_frozen * 1e3,

@@ -28,15 +28,15 @@ enum { NQ_MAX = 3, NX_MAX = 6, MAX_SWITCHES = 16 };
 
 typedef struct reference {
     ds_groups g;
-    int tool, nq, ia, it;         /* q = (u, u_b, phi_b) or (u, phi); the bit's entries */
-    double mass[NQ_MAX][NQ_MAX];  /* M q'' = F + sg g */
-    double sg[NQ_MAX];            /* the wearflat force per unit of g */
-    double theta0, z0;            /* before tau = 0: theta = omega0 tau + theta0, z = z0 */
+    int tool, nq, ia, it;        /* q = (u, u_b, phi_b) or (u, phi); the bit's entries */
+    double mass[NQ_MAX][NQ_MAX]; /* M q'' = F + sg g */
+    double sg[NQ_MAX];           /* the wearflat force per unit of g */
+    double theta0, z0;           /* before tau = 0: theta = omega0 tau + theta0, z = z0 */
     /* history of the bit: time, angle theta, helical z, and their rates */
     double *t, *th, *dth, *z, *dz;
     int count, cap, cursor;
-    int failed;                   /* a lookup beyond the history, a stop outside the model */
-    int impulsive;                /* torsional stick entries with an axial velocity jump */
+    int failed;    /* a lookup beyond the history, a stop outside the model */
+    int impulsive; /* torsional stick entries with an axial velocity jump */
     ds_regime regime;
     ds_event switches[MAX_SWITCHES];
     int n_switches;
@@ -66,7 +66,10 @@ static double delayed_z(reference *r, double target) {
                          (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1 - target;
         const double df = (6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 +
                           (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1;
-        if (f < 0) lo = s; else hi = s;
+        if (f < 0)
+            lo = s;
+        else
+            hi = s;
         double next = s - f / df;
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
         if (fabs(next - s) < 1e-15) break;
@@ -122,8 +125,8 @@ static multipliers rhs(reference *r, ds_regime regime, double tau, const double 
     if (r->tool) {
         const double u = q[0], ub = q[1], ph = q[2], du = v[0], dub = v[1];
         const double k = g->kappa, nu = g->nu, eb2 = g->eta_b * g->eta_b;
-        F[0] = -(g->gamma * du + g->gamma_b * (du - dub) + g->eta * g->eta * u +
-                 eb2 * (u - ub) + k * (u - ub) + nu * ph);
+        F[0] = -(g->gamma * du + g->gamma_b * (du - dub) + g->eta * g->eta * u + eb2 * (u - ub) +
+                 k * (u - ub) + nu * ph);
         F[1] = -(g->gamma_b * (dub - du) - eb2 * (u - ub) - k * (u - ub) - nu * ph);
         F[2] = -(k / nu * (u - ub) + ph);
         rock[1] = -n * g->psi * dhat;
@@ -179,12 +182,22 @@ static void rk4(reference *r, ds_regime regime, double tau, const double *X, dou
     rhs(r, regime, tau + 0.5 * h, Y, k3);
     for (int i = 0; i < nx; i++) Y[i] = X[i] + h * k3[i];
     rhs(r, regime, tau + h, Y, k4);
-    for (int i = 0; i < nx; i++) out[i] = X[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (int i = 0; i < nx; i++)
+        out[i] = X[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
 /* The regime's switching functions, > 0 while it lasts: returns the lowest
  * and which it is */
-typedef enum which { W_STOPS, W_LANDS, W_TURN_STOPS, W_DOC, W_G_LOW, W_G_HIGH, W_SLIP, W_BACK } which;
+typedef enum which {
+    W_STOPS,
+    W_LANDS,
+    W_TURN_STOPS,
+    W_DOC,
+    W_G_LOW,
+    W_G_HIGH,
+    W_SLIP,
+    W_BACK
+} which;
 
 static double switching(reference *r, double tau, const double *X, which *w) {
     const int nq = r->nq;
@@ -196,13 +209,25 @@ static double switching(reference *r, double tau, const double *X, which *w) {
     int count = 0;
 #define ADD(kind, value) (k[count] = (kind), f[count++] = (value))
     switch (r->regime) {
-    case DS_REGIME_DRILLING: ADD(W_STOPS, v); ADD(W_TURN_STOPS, turn); ADD(W_DOC, m.doc); break;
-    case DS_REGIME_LIFT_OFF: ADD(W_LANDS, -v); ADD(W_TURN_STOPS, turn); ADD(W_DOC, m.doc); break;
+    case DS_REGIME_DRILLING:
+        ADD(W_STOPS, v);
+        ADD(W_TURN_STOPS, turn);
+        ADD(W_DOC, m.doc);
+        break;
+    case DS_REGIME_LIFT_OFF:
+        ADD(W_LANDS, -v);
+        ADD(W_TURN_STOPS, turn);
+        ADD(W_DOC, m.doc);
+        break;
     case DS_REGIME_AXIAL_STICK:
-        ADD(W_G_LOW, m.g); ADD(W_G_HIGH, 1.0 - m.g); ADD(W_TURN_STOPS, turn); ADD(W_DOC, m.doc);
+        ADD(W_G_LOW, m.g);
+        ADD(W_G_HIGH, 1.0 - m.g);
+        ADD(W_TURN_STOPS, turn);
+        ADD(W_DOC, m.doc);
         break;
     case DS_REGIME_TORSIONAL_STICK:
-        ADD(W_SLIP, m.capacity - m.reaction); ADD(W_BACK, m.capacity + m.reaction);
+        ADD(W_SLIP, m.capacity - m.reaction);
+        ADD(W_BACK, m.capacity + m.reaction);
         ADD(W_G_HIGH, 1.0 - m.g);
         break;
     }
@@ -247,7 +272,8 @@ static ds_regime next_regime(reference *r, double tau, double *X, which w) {
     case W_SLIP: {
         if (w != W_SLIP) X[r->nq + r->ia] = -r->g.v0;
         const double g = rhs(r, DS_REGIME_AXIAL_STICK, tau, X, dX).g;
-        return g > 1.0 ? DS_REGIME_LIFT_OFF : (g >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
+        return g > 1.0 ? DS_REGIME_LIFT_OFF
+                       : (g >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
     }
     case W_G_LOW: return DS_REGIME_DRILLING;
     case W_G_HIGH:
@@ -345,7 +371,10 @@ static ds_sample reference_run(const fixture *f, double h_seconds, reference *r)
             for (int it = 0; it < 60 && hi - lo > 1e-15 * (1.0 + tau); it++) {
                 const double mid = 0.5 * (lo + hi);
                 rk4(r, r->regime, tau, X, mid, Y);
-                if (switching(r, tau + mid, Y, &w) <= 0.0) hi = mid; else lo = mid;
+                if (switching(r, tau + mid, Y, &w) <= 0.0)
+                    hi = mid;
+                else
+                    lo = mid;
             }
             rk4(r, r->regime, tau, X, hi, Y);
             memcpy(X, Y, sizeof(double) * (size_t)nx);

@@ -24,9 +24,7 @@ static void check_sample(const ds_sample *s, void *user) {
     case DS_REGIME_AXIAL_STICK:
         ok = fabs(s->bit_velocity) < tiny && s->wf >= -1e-6 && s->wf <= iv->wf_max + 1e-6;
         break;
-    case DS_REGIME_LIFT_OFF:
-        ok = s->bit_velocity <= 1e-9 && fabs(s->wf) < 1e-6;
-        break;
+    case DS_REGIME_LIFT_OFF: ok = s->bit_velocity <= 1e-9 && fabs(s->wf) < 1e-6; break;
     case DS_REGIME_TORSIONAL_STICK:
         ok = fabs(s->bit_velocity) < tiny && fabs(s->bit_speed) < tiny && s->w_hold >= 0.0;
         break;
@@ -68,8 +66,10 @@ static int run_case(const scenario *sc, double h, fixture *f, invariants *iv) {
     ds_groups_compute(&f->phys, &g);
     memset(iv, 0, sizeof *iv);
     iv->wf_max = g.wf_max;
-    ds_sim_options opt = {.on_sample = check_sample, .sample_user = iv,
-                          .on_event = fixture_on_event, .event_user = f};
+    ds_sim_options opt = {.on_sample = check_sample,
+                          .sample_user = iv,
+                          .on_event = fixture_on_event,
+                          .event_user = f};
     ds_sim *sim;
     ds_error err;
     if (ds_sim_create(&f->phys, &f->run, &opt, &sim, &err) != DS_OK) {
@@ -84,34 +84,56 @@ static int run_case(const scenario *sc, double h, fixture *f, invariants *iv) {
 
 int main(void) {
     const scenario cases[] = {
-        {"torsional stick (benchmark, bit slowed to 0.3 rev/min)", DS_MODEL_BENCHMARK, 1.5,
+        {"torsional stick (benchmark, bit slowed to 0.3 rev/min)",
+         DS_MODEL_BENCHMARK,
+         1.5,
          {.bit_speed = -5.2},
          {DS_REGIME_DRILLING, DS_REGIME_AXIAL_STICK, DS_REGIME_TORSIONAL_STICK,
           DS_REGIME_AXIAL_STICK},
          {DS_REGIME_AXIAL_STICK, DS_REGIME_TORSIONAL_STICK, DS_REGIME_AXIAL_STICK,
           DS_REGIME_DRILLING},
-         4, DS_OK},
-        {"lift-off (benchmark, bit kicked down at 5 cm/s)", DS_MODEL_BENCHMARK, 0.31,
+         4,
+         DS_OK},
+        {"lift-off (benchmark, bit kicked down at 5 cm/s)",
+         DS_MODEL_BENCHMARK,
+         0.31,
          {.bit_velocity = 0.05},
          {DS_REGIME_DRILLING, DS_REGIME_LIFT_OFF, DS_REGIME_AXIAL_STICK},
          {DS_REGIME_LIFT_OFF, DS_REGIME_AXIAL_STICK, DS_REGIME_DRILLING},
-         3, DS_OK},
-        {"lift-off from the start (benchmark, bit moving up)", DS_MODEL_BENCHMARK, 0.5,
+         3,
+         DS_OK},
+        {"lift-off from the start (benchmark, bit moving up)",
+         DS_MODEL_BENCHMARK,
+         0.5,
          {.bit_velocity = -0.003},
          {DS_REGIME_LIFT_OFF, DS_REGIME_DRILLING},
          {DS_REGIME_DRILLING, DS_REGIME_AXIAL_STICK},
-         2, DS_OK},
-        {"axial stick (tool, bit slowed)", DS_MODEL_TOOL, 0.6,
+         2,
+         DS_OK},
+        {"axial stick (tool, bit slowed)",
+         DS_MODEL_TOOL,
+         0.6,
          {.bit_velocity = -0.001},
          {DS_REGIME_DRILLING, DS_REGIME_AXIAL_STICK, DS_REGIME_DRILLING, DS_REGIME_AXIAL_STICK},
          {DS_REGIME_AXIAL_STICK, DS_REGIME_DRILLING, DS_REGIME_AXIAL_STICK, DS_REGIME_DRILLING},
-         4, DS_OK},
-        {"bit bounce (benchmark, bit kicked down at 10 cm/s)", DS_MODEL_BENCHMARK, 1.0,
+         4,
+         DS_OK},
+        {"bit bounce (benchmark, bit kicked down at 10 cm/s)",
+         DS_MODEL_BENCHMARK,
+         1.0,
          {.bit_velocity = 0.1},
-         {DS_REGIME_DRILLING}, {DS_REGIME_LIFT_OFF}, 1, DS_STOP_BIT_BOUNCE},
-        {"backward rotation (tool contracting at 0.5 m/s)", DS_MODEL_TOOL, 2.0,
+         {DS_REGIME_DRILLING},
+         {DS_REGIME_LIFT_OFF},
+         1,
+         DS_STOP_BIT_BOUNCE},
+        {"backward rotation (tool contracting at 0.5 m/s)",
+         DS_MODEL_TOOL,
+         2.0,
          {.tool_contraction_rate = 0.5},
-         {DS_REGIME_DRILLING}, {DS_REGIME_AXIAL_STICK}, 1, DS_STOP_BACKWARD_ROTATION},
+         {DS_REGIME_DRILLING},
+         {DS_REGIME_AXIAL_STICK},
+         1,
+         DS_STOP_BACKWARD_ROTATION},
     };
     const double steps[] = {2e-3, 1e-3, 5e-4, 2.5e-4};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
@@ -134,8 +156,8 @@ int main(void) {
                 int ok = j < f.n_events && f.events[j].from == sc->from[j] &&
                          f.events[j].to == sc->to[j];
                 if (!ok)
-                    fprintf(stderr, "%s, h = %g: switch %d is not %s -> %s\n", sc->name,
-                            steps[k], j, ds_regime_name(sc->from[j]), ds_regime_name(sc->to[j]));
+                    fprintf(stderr, "%s, h = %g: switch %d is not %s -> %s\n", sc->name, steps[k],
+                            j, ds_regime_name(sc->from[j]), ds_regime_name(sc->to[j]));
                 CHECK(ok);
                 times[k][j] = ok ? f.events[j].t : (double)NAN;
             }
@@ -144,8 +166,8 @@ int main(void) {
          * are small at the default step */
         for (int j = 0; j < sc->n_switches; j++) {
             double d0 = fabs(times[0][j] - times[3][j]), d2 = fabs(times[2][j] - times[3][j]);
-            printf("%s: switch %d at %.6f s, step-to-step differences %.2e .. %.2e s\n",
-                   sc->name, j, times[3][j], d0, d2);
+            printf("%s: switch %d at %.6f s, step-to-step differences %.2e .. %.2e s\n", sc->name,
+                   j, times[3][j], d0, d2);
             CHECK(d0 < 1e-3);
             CHECK(d2 <= d0 + 1e-9);
         }

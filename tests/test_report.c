@@ -28,7 +28,8 @@ static int csv_fields(const char *line, const char *end, int *numeric_ok) {
         if (p == end || (!in_quotes && *p == ',')) {
             if (field < p && *field != '"') {
                 char buf[128];
-                size_t k = (size_t)(p - field) < sizeof buf - 1 ? (size_t)(p - field) : sizeof buf - 1;
+                size_t k =
+                    (size_t)(p - field) < sizeof buf - 1 ? (size_t)(p - field) : sizeof buf - 1;
                 memcpy(buf, field, k);
                 buf[k] = '\0';
                 char *e;
@@ -147,10 +148,10 @@ static char *summary_without_timings(const char *dir) {
 static const struct {
     const char *stem;
     int w, h;
-} FIGURES[] = {{"fig05", 1280, 960}, {"fig06", 1280, 960}, {"fig07", 1280, 600},
-               {"fig08", 1280, 600}, {"fig09", 1280, 720}, {"fig10", 1280, 720},
+} FIGURES[] = {{"fig05", 1280, 960}, {"fig06", 1280, 960},  {"fig07", 1280, 600},
+               {"fig08", 1280, 600}, {"fig09", 1280, 720},  {"fig10", 1280, 720},
                {"fig11", 1280, 620}, {"fig12", 1280, 1000}, {"fig13", 1280, 1000},
-               {"fig14", 1280, 560},  {"table2", 1200, 430}};
+               {"fig14", 1280, 560}, {"table2", 1200, 430}};
 enum { N_FIGURES = sizeof FIGURES / sizeof FIGURES[0] };
 
 int main(int argc, char **argv) {
@@ -184,19 +185,21 @@ int main(int argc, char **argv) {
     char *summary = ds_test_slurp(path, NULL);
     CHECK(summary && json_valid(summary));
     /* the keys the report promises */
-    const char *keys[] = {"\"efficiency\"", "\"wob_mean_kN\"", "\"wf_mean_kN\"",
-                          "\"rop_at_75kN_ft_per_hr\"", "\"timings_s\"", "\"simulate\"",
-                          "\"sweep\"", "\"render\"", "\"encode\"", "\"total\"",
-                          "\"comparison\"", "\"item\"", "\"paper\"", "\"drillscope\"",
-                          "\"deviation\"", "\"bm_50\"", "\"ast_50\"", "\"bm_120\"", "\"ast_120\"",
-                          "\"maps\"", "\"envelope\"", "\"panels\"", "\"stability\"",
-                          "\"unstable_count\"", "\"findings\""};
+    const char *keys[] = {
+        "\"efficiency\"", "\"wob_mean_kN\"", "\"wf_mean_kN\"", "\"rop_at_75kN_ft_per_hr\"",
+        "\"timings_s\"",  "\"simulate\"",    "\"sweep\"",      "\"render\"",
+        "\"encode\"",     "\"total\"",       "\"comparison\"", "\"item\"",
+        "\"paper\"",      "\"drillscope\"",  "\"deviation\"",  "\"bm_50\"",
+        "\"ast_50\"",     "\"bm_120\"",      "\"ast_120\"",    "\"maps\"",
+        "\"envelope\"",   "\"panels\"",      "\"stability\"",  "\"unstable_count\"",
+        "\"findings\""};
     for (size_t k = 0; summary && k < sizeof keys / sizeof keys[0]; k++)
         CHECK(strstr(summary, keys[k]) != NULL);
     free(summary);
     CHECK(html_links_ok(single));
     /* a bad JSON text would be caught: the checker is not vacuous */
-    CHECK(!json_valid("{\"a\": 1,}") && !json_valid("[1 2]") && json_valid("{\"a\": [1, -2.5e3, null]}"));
+    CHECK(!json_valid("{\"a\": 1,}") && !json_valid("[1 2]") &&
+          json_valid("{\"a\": [1, -2.5e3, null]}"));
 
     /* every number of a scenario survives the part files: the report's
      * entry equals `simulate --json` of the same scenario, line by line */
@@ -221,7 +224,8 @@ int main(int argc, char **argv) {
             if (n && key[n - 1] == ',') key[n - 1] = '\0'; /* the last member has no comma */
             lines++;
             found += strstr(report, key) != NULL;
-            if (!strstr(report, key)) fprintf(stderr, "%s: not in summary.json: %s\n", names[s], key);
+            if (!strstr(report, key))
+                fprintf(stderr, "%s: not in summary.json: %s\n", names[s], key);
         }
         CHECK(lines > 30 && found == lines);
         free(direct);

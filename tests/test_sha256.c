@@ -41,7 +41,8 @@ int main(void) {
     CHECK(a != NULL);
     if (a) {
         memset(a, 'a', 1000000);
-        CHECK(hex_of(a, 1000000, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0"));
+        CHECK(
+            hex_of(a, 1000000, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0"));
         ds_sha256 s;
         ds_sha256_init(&s);
         for (size_t off = 0, step = 1; off < 1000000; off += step, step = step * 3 % 1021 + 1)

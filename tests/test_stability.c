@@ -84,8 +84,7 @@ static double complex det_n(int n, double complex *A) {
     for (int c = 0; c < n; c++) {
         int p = c;
         for (int r = c + 1; r < n; r++)
-            if (cabs(A[r * n + c]) > cabs(A[p * n + c]))
-                p = r;
+            if (cabs(A[r * n + c]) > cabs(A[p * n + c])) p = r;
         if (p != c) {
             for (int j = 0; j < n; j++) {
                 double complex t = A[c * n + j];
@@ -95,21 +94,17 @@ static double complex det_n(int n, double complex *A) {
             d = -d;
         }
         d *= A[c * n + c];
-        if (A[c * n + c] == 0.0)
-            return 0.0;
+        if (A[c * n + c] == 0.0) return 0.0;
         for (int r = c + 1; r < n; r++) {
             double complex f = A[r * n + c] / A[c * n + c];
-            for (int j = c; j < n; j++)
-                A[r * n + j] -= f * A[c * n + j];
+            for (int j = c; j < n; j++) A[r * n + j] -= f * A[c * n + j];
         }
     }
     return d;
 }
 
 /* points spread over the region the roots of interest live in */
-static double complex grid_point(int i, int j) {
-    return cplx(-30.0 + 2.5 * i, 7.3 * j);
-}
+static double complex grid_point(int i, int j) { return cplx(-30.0 + 2.5 * i, 7.3 * j); }
 
 static void check_benchmark_closed_form(const char *label, const char *name,
                                         const char *const *sets, int n_sets) {
@@ -176,10 +171,8 @@ static void check_tool_matrix(const char *name) {
             tool_delta(&g, z, -1.0, F);
             ds_stab_matrix(&sys, z, E);
             double size = 0.0;
-            for (int k = 0; k < 9; k++)
-                size += cabs(D[k]);
-            for (int k = 0; k < 9; k++)
-                worst_entry = fmax(worst_entry, cabs(D[k] - E[k]) / size);
+            for (int k = 0; k < 9; k++) size += cabs(D[k]);
+            for (int k = 0; k < 9; k++) worst_entry = fmax(worst_entry, cabs(D[k] - E[k]) / size);
             /* scale: the product of the rows' sizes bounds every term of det */
             double scale = 1.0;
             for (int r = 0; r < 3; r++)
@@ -195,8 +188,7 @@ static void check_tool_matrix(const char *name) {
             for (int r = 0; r < 6; r++)
                 for (int c = 0; c < 6; c++) {
                     S[r * 6 + c] = (r == c ? z : 0.0) - m.regime[DS_REGIME_DRILLING].A[r * 6 + c];
-                    if (c < 3)
-                        S[r * 6 + c] -= m.regime[DS_REGIME_DRILLING].b[r] * m.cz[c] * w;
+                    if (c < 3) S[r * 6 + c] -= m.regime[DS_REGIME_DRILLING].b[r] * m.cz[c] * w;
                 }
             worst_model = fmax(worst_model, cabs(det_n(6, S) * det_mass - ref) / scale);
         }
@@ -219,27 +211,22 @@ static void check_eigenvalues(void) {
     const double complex roots[5] = {1.0, 2.0, -3.0, cplx(-1.0, 2.0), cplx(-1.0, -2.0)};
     int deg = 0;
     for (int k = 0; k < 5; k++) { /* c(x) *= (x - root) */
-        for (int j = deg + 1; j > 0; j--)
-            c[j] = c[j - 1] - roots[k] * c[j];
+        for (int j = deg + 1; j > 0; j--) c[j] = c[j - 1] - roots[k] * c[j];
         c[0] = -roots[k] * c[0];
         deg++;
     }
     for (int variant = 0; variant < 2; variant++) {
         double A[25] = {0}, wr[5], wi[5];
-        for (int j = 0; j < 5; j++)
-            A[j] = -creal(c[4 - j]) / creal(c[5]);
-        for (int i = 1; i < 5; i++)
-            A[i * 5 + i - 1] = 1.0;
+        for (int j = 0; j < 5; j++) A[j] = -creal(c[4 - j]) / creal(c[5]);
+        for (int i = 1; i < 5; i++) A[i * 5 + i - 1] = 1.0;
         if (variant == 1) { /* S A S^-1 with S = diag(1, 10, 100, 1000, 1e4) */
             for (int i = 0; i < 5; i++)
-                for (int j = 0; j < 5; j++)
-                    A[i * 5 + j] *= pow(10.0, i - j);
+                for (int j = 0; j < 5; j++) A[i * 5 + j] *= pow(10.0, i - j);
         }
         CHECK(ds_la_eigenvalues(5, A, wr, wi) == 0);
         for (int k = 0; k < 5; k++) {
             double best = HUGE_VAL;
-            for (int e = 0; e < 5; e++)
-                best = fmin(best, cabs(cplx(wr[e], wi[e]) - roots[k]));
+            for (int e = 0; e < 5; e++) best = fmin(best, cabs(cplx(wr[e], wi[e]) - roots[k]));
             CHECK(best < 1e-10);
         }
     }
@@ -247,9 +234,7 @@ static void check_eigenvalues(void) {
 
 /* ---- counting --------------------------------------------------------------- */
 
-static int multiplicity(const ds_stab_root *r) {
-    return r->s_im > 0.0 ? 2 : 1;
-}
+static int multiplicity(const ds_stab_root *r) { return r->s_im > 0.0 ? 2 : 1; }
 
 /* Roots right of sigma by the argument principle with fixed steps of h
  * (written independently of stability.c's adaptive one): the rectangle
@@ -264,8 +249,7 @@ static int fixed_step_count(const ds_stab_system *sys, double sigma, double h, d
         double rhs = 0.0;
         for (int k = 0; k < n; k++)
             rhs += (fabs(sys->P[k]) + (k <= n - 2 ? w * fabs(sys->Q[k]) : 0.0)) * pow(hi, k);
-        if (fabs(sys->P[n]) * pow(hi, n) > rhs)
-            break;
+        if (fabs(sys->P[n]) * pow(hi, n) > rhs) break;
         hi *= 2.0;
     }
     lo = hi / 2.0;
@@ -305,8 +289,7 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
     ds_stab_result r;
     ds_error err;
     int rc = ds_stab_system_init(&sys, p, kind, &err);
-    if (rc == DS_OK)
-        rc = ds_stab_solve(&sys, NULL, &r, &err);
+    if (rc == DS_OK) rc = ds_stab_solve(&sys, NULL, &r, &err);
     CHECK(rc == DS_OK);
     if (rc != DS_OK) {
         fprintf(stderr, "%s: %s\n", label, err.message);
@@ -316,13 +299,11 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
     int listed = 0, listed_rhp = 0;
     for (int i = 0; i < r.n_roots; i++) {
         listed += multiplicity(&r.roots[i]);
-        if (r.roots[i].s_re > 0.0)
-            listed_rhp += multiplicity(&r.roots[i]);
+        if (r.roots[i].s_re > 0.0) listed_rhp += multiplicity(&r.roots[i]);
         CHECK(r.roots[i].s_im >= 0.0);
         CHECK(r.roots[i].s_re > r.sigma_edge);
         CHECK(r.roots[i].residual < 1e-10);
-        if (i > 0)
-            CHECK(r.roots[i].growth_per_s <= r.roots[i - 1].growth_per_s);
+        if (i > 0) CHECK(r.roots[i].growth_per_s <= r.roots[i - 1].growth_per_s);
         /* the physical units */
         CHECK_NEAR(r.roots[i].growth_per_s, r.roots[i].s_re / sys.t_star,
                    1e-12 * (1.0 + fabs(r.roots[i].growth_per_s)));
@@ -352,11 +333,9 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
         }
         CHECK(big < 1e-9 * size);
     }
-    for (int i = r.n_roots; i < r.n_roots + r.n_extra; i++)
-        CHECK(r.roots[i].s_re < r.sigma_edge);
+    for (int i = r.n_roots; i < r.n_roots + r.n_extra; i++) CHECK(r.roots[i].s_re < r.sigma_edge);
     CHECK(listed == r.region_count);
-    if (r.sigma_edge < 0.0)
-        CHECK(listed_rhp == r.unstable_count);
+    if (r.sigma_edge < 0.0) CHECK(listed_rhp == r.unstable_count);
     int c0 = -1;
     CHECK(ds_stab_count(&sys, 0.0, &c0, NULL) == DS_OK);
     CHECK(c0 == r.unstable_count);
@@ -365,8 +344,7 @@ static void check_counts(const char *label, const ds_physical_params *p, ds_mode
     for (int i = 0; i + 1 < r.n_roots; i++) {
         right += multiplicity(&r.roots[i]);
         const double gap = r.roots[i].s_re - r.roots[i + 1].s_re;
-        if (gap < 1e-6)
-            continue;
+        if (gap < 1e-6) continue;
         int c = -1;
         CHECK(ds_stab_count(&sys, r.roots[i + 1].s_re + 0.5 * gap, &c, NULL) == DS_OK);
         CHECK(c == right);
@@ -405,8 +383,7 @@ static void on_sample(const ds_sample *s, void *user) {
 
 static void on_event(const ds_event *e, void *user) {
     trace *tr = user;
-    if (!(tr->first_event < HUGE_VAL))
-        tr->first_event = e->t;
+    if (!(tr->first_event < HUGE_VAL)) tr->first_event = e->t;
 }
 
 /* Runs s from the nominal solution with the bit's axial velocity kicked by
@@ -431,10 +408,8 @@ static int run_kicked(const ds_scenario *s0, double x0, double duration, double 
     ds_sim *sim = NULL;
     ds_error err;
     int rc = ds_sim_create(&s.phys, &s.run, &opt, &sim, &err);
-    if (rc == DS_OK)
-        rc = ds_sim_run(sim, &err);
-    if (rc < 0)
-        fprintf(stderr, "%s: %s\n", s.name, err.message);
+    if (rc == DS_OK) rc = ds_sim_run(sim, &err);
+    if (rc < 0) fprintf(stderr, "%s: %s\n", s.name, err.message);
     ds_sim_free(sim);
     return rc;
 }
@@ -453,24 +428,20 @@ static int fit_peaks(const trace *tr, double t0, double t1, double *growth, doub
     int n = 0;
     for (int i = 1; i + 1 < tr->n; i++) {
         const double a = tr->depth[i - 1], b = tr->depth[i], c = tr->depth[i + 1];
-        if (!(b > a && b >= c && b > 0.0))
-            continue;
+        if (!(b > a && b >= c && b > 0.0)) continue;
         const double den = a - 2.0 * b + c, d = den != 0.0 ? 0.5 * (a - c) / den : 0.0;
         const double tp = tr->t[i] + d * (tr->t[i + 1] - tr->t[i]), vp = b - 0.25 * (a - c) * d;
-        if (tp < t0 || tp > t1)
-            continue;
+        if (tp < t0 || tp > t1) continue;
         const double y = log(vp);
         st += tp;
         sy += y;
         stt += tp * tp;
         sty += tp * y;
-        if (n == 0)
-            first = tp;
+        if (n == 0) first = tp;
         last = tp;
         n++;
     }
-    if (n < 3)
-        return n;
+    if (n < 3) return n;
     *growth = (n * sty - st * sy) / (n * stt - st * st);
     *log_amp0 = (sy - *growth * st) / n;
     *omega = 2.0 * PI * (n - 1) / (last - first);
@@ -501,8 +472,7 @@ static void check_against_simulation(const char *label, const char *name, const 
     const double window = fmax(20.0 * T, fmin(log(1e3) / fabs(sigma), 250.0 * T));
     const double duration = settle + window;
     double x0 = 1e-9;
-    if (sigma > 0.0)
-        x0 = fmax(1e-14, fmin(1e-9, 1e-3 * s.phys.drive.rop * exp(-sigma * duration)));
+    if (sigma > 0.0) x0 = fmax(1e-14, fmin(1e-9, 1e-3 * s.phys.drive.rop * exp(-sigma * duration)));
     const double delay = 2.0 * PI / (s.phys.drive.rotary_speed * s.phys.bit.blades);
     const double step = fmin(fmin(s.run.step, T / 50.0), delay / 8.0);
     trace tr;
@@ -591,8 +561,7 @@ static void check_extremes(void) {
     int ok = 0, clean = 0;
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
         for (int model = 0; model < 2; model++) {
-            if (model == DS_MODEL_BENCHMARK && cases[c].kb != 9.5e5)
-                continue;
+            if (model == DS_MODEL_BENCHMARK && cases[c].kb != 9.5e5) continue;
             ds_physical_params p = base.phys;
             p.drive.rotary_speed = cases[c].rpm * RPM;
             p.drive.rop = cases[c].ft_per_hr * FT_PER_HR;
@@ -726,8 +695,7 @@ int main(void) {
     }
 
     /* against simulation: the four scenarios and points around them */
-    for (int k = 0; k < 4; k++)
-        check_against_simulation(scenarios[k], scenarios[k], NULL, 0);
+    for (int k = 0; k < 4; k++) check_against_simulation(scenarios[k], scenarios[k], NULL, 0);
     {
         /* map points where the rightmost root leads the next by enough to
          * dominate before the nonlinear terms do (where two roots grow

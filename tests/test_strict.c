@@ -81,8 +81,8 @@ int main(int argc, char **argv) {
     DS_CASE("--strict with every deviation expected: exit 0");
     snprintf(dir, sizeof dir, "%s/clean", work);
     snprintf(cmd, sizeof cmd,
-             "'%s' report '%s/tests/configs/report_small.ini' -o '%s' --no-animations --quiet",
-             bin, src, dir);
+             "'%s' report '%s/tests/configs/report_small.ini' -o '%s' --no-animations --quiet", bin,
+             src, dir);
     CHECK(ds_test_run(cmd) == 0);
     snprintf(path, sizeof path, "%s/summary.json", dir);
     summary = ds_test_slurp(path, NULL);

@@ -6,9 +6,7 @@
 
 static const double PI = 3.14159265358979323846;
 
-static ds_dim dim(int kg, int m, int s, int rad) {
-    return (ds_dim){kg, m, s, rad};
-}
+static ds_dim dim(int kg, int m, int s, int rad) { return (ds_dim){kg, m, s, rad}; }
 
 /* text converts to si (relative tolerance 1e-12) with dimension d */
 static void check_value(const char *text, double si, ds_dim d) {

@@ -36,7 +36,7 @@ jobs:
     steps:
       - uses: actions/checkout@v4
       - name: Tests (README.md, ci:test)
-        run: apt-get update && apt-get install -y --no-install-recommends ca-certificates cmake make gcc libc6-dev pkg-config libosmesa6-dev libpng-dev clang libclang-rt-14-dev valgrind python3 python3-yaml chromium && bash tests/run_all.sh
+        run: apt-get update && apt-get install -y --no-install-recommends ca-certificates cmake make gcc libc6-dev pkg-config libosmesa6-dev libpng-dev clang clang-format libclang-rt-14-dev valgrind python3 python3-yaml chromium && bash tests/run_all.sh
 
   gallery:
     runs-on: ubuntu-latest

@@ -18,11 +18,11 @@ typedef struct ds_batch_job {
 } ds_batch_job;
 
 typedef struct ds_batch_result {
-    int rc;              /* ds_sim_run's code: DS_OK, DS_STOP_* (> 0) or an error (< 0) */
+    int rc; /* ds_sim_run's code: DS_OK, DS_STOP_* (> 0) or an error (< 0) */
     ds_sim_stats stats;
     char error[DS_ERROR_MESSAGE_MAX]; /* the message when rc < 0 */
-    int warm;            /* ds_batch_run_chains: 1 when the run started where the one
-                            before it ended (with the shortened transient) */
+    int warm;                         /* ds_batch_run_chains: 1 when the run started where the one
+                                         before it ended (with the shortened transient) */
 } ds_batch_result;
 
 /* Called from worker threads, one call at a time, after job `index`

@@ -25,8 +25,8 @@ extern "C" {
 #endif
 
 /* Requests refused before anything is allocated downstream. */
-#define DS_CONFIG_MAX_STEPS 1e10   /* run.duration / run.step */
-#define DS_CONFIG_MAX_SAMPLES 1e9  /* run.sample_rate * run.duration */
+#define DS_CONFIG_MAX_STEPS 1e10  /* run.duration / run.step */
+#define DS_CONFIG_MAX_SAMPLES 1e9 /* run.sample_rate * run.duration */
 
 typedef struct ds_config ds_config;
 
@@ -54,17 +54,17 @@ void ds_report_settings_defaults(ds_report_settings *r);
 /* What `drillscope animate` renders ([animation] keys; the command line
  * overrides them). */
 typedef struct ds_animation_settings {
-    double from, to;            /* simulated interval [s]; to < 0: the end of the run */
-    double fps;                 /* video frames per second */
-    double speed;               /* simulated seconds per video second */
-    int width, height;          /* frame size [px] */
-    double exaggeration;        /* bit axial motion and rock relief drawn this many times */
-    double tool_exaggeration;   /* tool contraction drawn this many times */
-    double window;              /* strip charts' trailing window [s] */
-    double trail;               /* E-S diagram trail [s] */
-    int captions;               /* 1: teaching captions on every frame */
-    double text_scale;          /* every text of a frame this many times its size (1: as designed
-                                   for a screen; about 1.4 for a projector) */
+    double from, to;          /* simulated interval [s]; to < 0: the end of the run */
+    double fps;               /* video frames per second */
+    double speed;             /* simulated seconds per video second */
+    int width, height;        /* frame size [px] */
+    double exaggeration;      /* bit axial motion and rock relief drawn this many times */
+    double tool_exaggeration; /* tool contraction drawn this many times */
+    double window;            /* strip charts' trailing window [s] */
+    double trail;             /* E-S diagram trail [s] */
+    int captions;             /* 1: teaching captions on every frame */
+    double text_scale;        /* every text of a frame this many times its size (1: as designed
+                                 for a screen; about 1.4 for a projector) */
 } ds_animation_settings;
 
 /* Fills the [animation] defaults: the whole run at 30 fps, speed 1,
@@ -74,7 +74,7 @@ void ds_animation_settings_defaults(ds_animation_settings *a);
 /* One resolved scenario: everything a run needs.  New settings (animation,
  * report) become fields here plus rows in the key table. */
 typedef struct ds_scenario {
-    char name[64];         /* "" for the base configuration */
+    char name[64]; /* "" for the base configuration */
     char description[256];
     ds_physical_params phys;
     ds_run_settings run;

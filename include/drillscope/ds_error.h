@@ -20,21 +20,21 @@ typedef enum ds_status {
     DS_STOP_NONFINITE = 3,         /* a state variable became NaN or infinite */
     DS_STOP_INTERRUPTED = 4,       /* the caller asked to stop (signal) */
     /* errors */
-    DS_ERR_USAGE = -1,    /* bad command line */
-    DS_ERR_CONFIG = -2,   /* bad configuration file or value */
-    DS_ERR_RANGE = -3,    /* a value or request outside its allowed range */
-    DS_ERR_NOMEM = -4,    /* allocation failed */
-    DS_ERR_IO = -5,       /* reading or writing a file failed */
-    DS_ERR_GL = -6,       /* the OpenGL/OSMesa context or a shader failed */
-    DS_ERR_NUMERIC = -7,  /* a numerical procedure failed (singular matrix ...) */
-    DS_ERR_INTERNAL = -8  /* a bug: an invariant did not hold */
+    DS_ERR_USAGE = -1,   /* bad command line */
+    DS_ERR_CONFIG = -2,  /* bad configuration file or value */
+    DS_ERR_RANGE = -3,   /* a value or request outside its allowed range */
+    DS_ERR_NOMEM = -4,   /* allocation failed */
+    DS_ERR_IO = -5,      /* reading or writing a file failed */
+    DS_ERR_GL = -6,      /* the OpenGL/OSMesa context or a shader failed */
+    DS_ERR_NUMERIC = -7, /* a numerical procedure failed (singular matrix ...) */
+    DS_ERR_INTERNAL = -8 /* a bug: an invariant did not hold */
 } ds_status;
 
 enum { DS_ERROR_MESSAGE_MAX = 1024 };
 
 typedef struct ds_error {
-    int code;                            /* a ds_status value */
-    char message[DS_ERROR_MESSAGE_MAX];  /* one line, no trailing newline */
+    int code;                           /* a ds_status value */
+    char message[DS_ERROR_MESSAGE_MAX]; /* one line, no trailing newline */
 } ds_error;
 
 /* Names a status code ("DS_STOP_BIT_BOUNCE", ...); never NULL. */

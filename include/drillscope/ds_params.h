@@ -18,14 +18,14 @@ typedef enum ds_model_kind { DS_MODEL_BENCHMARK = 0, DS_MODEL_TOOL = 1 } ds_mode
 
 /* Bit/rock interaction (Table B-1). */
 typedef struct ds_bit_params {
-    double radius;            /* a [m] */
-    double specific_energy;   /* epsilon, intrinsic specific energy [Pa] */
-    double wearflat_length;   /* l_n [m] */
-    double contact_strength;  /* sigma bar [Pa] */
-    double zeta;              /* cutting-face orientation [-] */
-    double xi;                /* bit-geometry parameter [-] */
-    double mu;                /* friction coefficient [-] */
-    int blades;               /* n [-] */
+    double radius;           /* a [m] */
+    double specific_energy;  /* epsilon, intrinsic specific energy [Pa] */
+    double wearflat_length;  /* l_n [m] */
+    double contact_strength; /* sigma bar [Pa] */
+    double zeta;             /* cutting-face orientation [-] */
+    double xi;               /* bit-geometry parameter [-] */
+    double mu;               /* friction coefficient [-] */
+    int blades;              /* n [-] */
 } ds_bit_params;
 
 /* Drillstring above the tool (Table B-2). */
@@ -48,22 +48,22 @@ typedef struct ds_string_params {
 
 /* Antistall tool and the BHA below it (Table B-2). */
 typedef struct ds_tool_params {
-    double lower_length;       /* L_b, BHA below the tool [m] */
-    double outer_radius;       /* r_bo [m] */
-    double inner_radius;       /* r_bi [m] */
-    double helix_radius;       /* r_h [m] */
-    double lead_angle;         /* theta [rad] */
-    double spring_stiffness;   /* K_b [N/m] */
-    double damping;            /* D_b [N s/m] */
-    double lower_mass;         /* M_b [kg]; NaN: derive */
-    double lower_inertia;      /* I_b [kg m^2]; NaN: derive */
-    double lead;               /* p = tan(theta) 2 pi r_h [m]; NaN: derive */
+    double lower_length;     /* L_b, BHA below the tool [m] */
+    double outer_radius;     /* r_bo [m] */
+    double inner_radius;     /* r_bi [m] */
+    double helix_radius;     /* r_h [m] */
+    double lead_angle;       /* theta [rad] */
+    double spring_stiffness; /* K_b [N/m] */
+    double damping;          /* D_b [N s/m] */
+    double lower_mass;       /* M_b [kg]; NaN: derive */
+    double lower_inertia;    /* I_b [kg m^2]; NaN: derive */
+    double lead;             /* p = tan(theta) 2 pi r_h [m]; NaN: derive */
 } ds_tool_params;
 
 /* Conditions imposed at the rig. */
 typedef struct ds_drive_params {
-    double rotary_speed;  /* Omega_0 [rad/s] */
-    double rop;           /* V_0 [m/s] */
+    double rotary_speed; /* Omega_0 [rad/s] */
+    double rop;          /* V_0 [m/s] */
 } ds_drive_params;
 
 typedef struct ds_physical_params {
@@ -76,21 +76,21 @@ typedef struct ds_physical_params {
 /* Initial perturbation of the nominal solution at t = 0 (the history before
  * t = 0 is the nominal motion).  Positive depth is downwards. */
 typedef struct ds_initial_state {
-    double bit_depth;         /* U_b - U_b0 [m] */
-    double bit_velocity;      /* dU_b/dt - V_0 [m/s] */
-    double bit_angle;         /* Phi_b - Phi_b0 [rad] */
-    double bit_speed;         /* dPhi_b/dt - Omega_0 [rad/s] */
-    double tool_contraction;  /* (U - U_b) - (U_0 - U_b0) [m], tool model only */
+    double bit_depth;             /* U_b - U_b0 [m] */
+    double bit_velocity;          /* dU_b/dt - V_0 [m/s] */
+    double bit_angle;             /* Phi_b - Phi_b0 [rad] */
+    double bit_speed;             /* dPhi_b/dt - Omega_0 [rad/s] */
+    double tool_contraction;      /* (U - U_b) - (U_0 - U_b0) [m], tool model only */
     double tool_contraction_rate; /* d(U - U_b)/dt [m/s], tool model only */
 } ds_initial_state;
 
 typedef struct ds_run_settings {
     ds_model_kind model;
-    double duration;       /* simulated time [s] */
-    double average_from;   /* start of the averaging window [s] */
-    double step;           /* integrator step [s] */
-    double sample_rate;    /* output samples per second [Hz] */
-    int bit_rock;          /* 0: no bit/rock interaction (free linear string) */
+    double duration;     /* simulated time [s] */
+    double average_from; /* start of the averaging window [s] */
+    double step;         /* integrator step [s] */
+    double sample_rate;  /* output samples per second [Hz] */
+    int bit_rock;        /* 0: no bit/rock interaction (free linear string) */
     ds_initial_state initial;
     /* Early stop, an approximation (off while early_stop_tolerance is 0;
      * a map's early_stop option sets it): the run ends at the first check,
@@ -107,19 +107,19 @@ typedef struct ds_run_settings {
 
 /* Dimensionless groups (Table 1) and scales, derived by ds_groups_compute. */
 typedef struct ds_groups {
-    double t_star;    /* sqrt(I/C) [s] */
-    double L_star;    /* 2C/(eps a^2) [m] */
+    double t_star; /* sqrt(I/C) [s] */
+    double L_star; /* 2C/(eps a^2) [m] */
     double psi, beta, lambda_n, lambda, eta, gamma;
     double eta_b, gamma_b, m_star, i, kappa, nu;
-    double v0, omega0;        /* V_0 t_star / L_star, Omega_0 t_star */
-    double tau_n0, delta0;    /* nominal delay 2 pi/(n omega_0), DOC v0 tau_n0 */
-    int n;                    /* blades */
+    double v0, omega0;     /* V_0 t_star / L_star, Omega_0 t_star */
+    double tau_n0, delta0; /* nominal delay 2 pi/(n omega_0), DOC v0 tau_n0 */
+    int n;                 /* blades */
     /* physical values that recur downstream */
-    double wf_max;            /* n a l_n sigma [N] */
-    double wob_nominal;       /* B [N] */
-    double tob_nominal;       /* A [N m] */
-    double force_scale;       /* force per unit of Eqs. 21-22: M L_star / t_star^2 [N] */
-    double alpha;             /* p/(2 pi) [m] */
+    double wf_max;              /* n a l_n sigma [N] */
+    double wob_nominal;         /* B [N] */
+    double tob_nominal;         /* A [N m] */
+    double force_scale;         /* force per unit of Eqs. 21-22: M L_star / t_star^2 [N] */
+    double alpha;               /* p/(2 pi) [m] */
     double nominal_contraction; /* U_0 - U_b0 = A/(alpha K_b) + B/K_b [m] */
 } ds_groups;
 

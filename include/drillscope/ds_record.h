@@ -15,13 +15,13 @@ extern "C" {
 #endif
 
 typedef struct ds_record {
-    ds_sample *samples;  /* n_samples, in time order */
+    ds_sample *samples; /* n_samples, in time order */
     size_t n_samples, cap_samples;
-    ds_event *events;    /* n_events regime switches */
+    ds_event *events; /* n_events regime switches */
     size_t n_events, cap_events;
-    ds_sim_stats stats;  /* averages over the run's window, status */
-    ds_groups groups;    /* the run's dimensionless groups and scales */
-    int status;          /* DS_OK or the DS_STOP_* code that ended the run */
+    ds_sim_stats stats; /* averages over the run's window, status */
+    ds_groups groups;   /* the run's dimensionless groups and scales */
+    int status;         /* DS_OK or the DS_STOP_* code that ended the run */
 } ds_record;
 
 void ds_record_init(ds_record *r);

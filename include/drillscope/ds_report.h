@@ -39,8 +39,8 @@ typedef struct ds_report_timings {
                         overlap the simulations, so the stages add up to more than total */
     double encode;   /* figure PNG encoding */
     double total;
-    double cpu;      /* CPU seconds of every process (workers too): cpu / total is how
-                        busy the cores were */
+    double cpu; /* CPU seconds of every process (workers too): cpu / total is how
+                   busy the cores were */
 } ds_report_timings;
 
 /* Progress of a stage: done of total units ("sweep", 12, 76). */
@@ -65,8 +65,8 @@ typedef void (*ds_report_warn_fn)(const char *message, void *user);
 
 typedef struct ds_report_options {
     const char *config_path;
-    const char *config_name;  /* as the user named it, for the pages (NULL: config_path) */
-    const char *const *sets;  /* "section.key=value" overrides */
+    const char *config_name; /* as the user named it, for the pages (NULL: config_path) */
+    const char *const *sets; /* "section.key=value" overrides */
     int n_sets;
     const char *out_dir;
     int shard_index, shard_count; /* 0 and 1: everything, then merge */
@@ -80,8 +80,8 @@ typedef struct ds_report_options {
     void *progress_user;
     ds_report_warning_fn warning; /* may be NULL */
     void *warning_user;
-    const volatile int *cancel;   /* nonzero: stop soon (DS_STOP_INTERRUPTED) */
-    ds_report_timings *timings;   /* if not NULL, filled when the report is assembled */
+    const volatile int *cancel; /* nonzero: stop soon (DS_STOP_INTERRUPTED) */
+    ds_report_timings *timings; /* if not NULL, filled when the report is assembled */
 } ds_report_options;
 
 /* Runs this shard's tasks (all of them unsharded) and, unsharded, merges.

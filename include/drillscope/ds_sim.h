@@ -50,9 +50,9 @@ typedef struct ds_sample {
 
 /* A regime switch, located inside the step. */
 typedef struct ds_event {
-    double t;            /* [s] */
+    double t; /* [s] */
     ds_regime from, to;
-    int impulsive;       /* 1: entering torsional stick needed an axial velocity jump */
+    int impulsive;        /* 1: entering torsional stick needed an axial velocity jump */
     double velocity_jump; /* bit axial velocity change at an impulsive entry [m/s] */
 } ds_event;
 
@@ -60,53 +60,63 @@ typedef void (*ds_sample_fn)(const ds_sample *s, void *user);
 typedef void (*ds_event_fn)(const ds_event *e, void *user);
 
 typedef struct ds_sim_options {
-    ds_sample_fn on_sample;  /* called at t = 0, 1/rate, 2/rate, ... (may be NULL) */
+    ds_sample_fn on_sample; /* called at t = 0, 1/rate, 2/rate, ... (may be NULL) */
     void *sample_user;
-    ds_event_fn on_event;    /* called at every regime switch (may be NULL) */
+    ds_event_fn on_event; /* called at every regime switch (may be NULL) */
     void *event_user;
-    double history_angle;    /* bit rotation the history keeps [rad]; at least 2 pi/n
-                                is always kept; 2 pi for a full-revolution profile */
+    double history_angle;       /* bit rotation the history keeps [rad]; at least 2 pi/n
+                                   is always kept; 2 pi for a full-revolution profile */
     const volatile int *cancel; /* if not NULL and nonzero, the run stops (DS_STOP_INTERRUPTED) */
 } ds_sim_options;
 
 /* The averages of ds_sim_stats that carry a confidence interval, in the
  * order of ds_sim_stats.ci95 and of the bits of ds_sim_stats.unsettled. */
 typedef enum ds_average {
-    DS_AVG_WOB, DS_AVG_WC, DS_AVG_WF, DS_AVG_W_HOLD, /* [N] */
-    DS_AVG_TOB, DS_AVG_TC, DS_AVG_TF,                 /* [N m] */
-    DS_AVG_DOC,                                       /* [m] */
-    DS_AVG_MSE, DS_AVG_DRILLING_STRENGTH, DS_AVG_EFFICIENCY, /* kinematic d */
-    DS_AVG_MSE_TA, DS_AVG_DRILLING_STRENGTH_TA, DS_AVG_EFFICIENCY_TA, /* time-averaged d */
-    DS_AVG_AXIAL_STICK, DS_AVG_TORSIONAL_STICK,       /* fractions of the window */
+    DS_AVG_WOB,
+    DS_AVG_WC,
+    DS_AVG_WF,
+    DS_AVG_W_HOLD, /* [N] */
+    DS_AVG_TOB,
+    DS_AVG_TC,
+    DS_AVG_TF,  /* [N m] */
+    DS_AVG_DOC, /* [m] */
+    DS_AVG_MSE,
+    DS_AVG_DRILLING_STRENGTH,
+    DS_AVG_EFFICIENCY, /* kinematic d */
+    DS_AVG_MSE_TA,
+    DS_AVG_DRILLING_STRENGTH_TA,
+    DS_AVG_EFFICIENCY_TA, /* time-averaged d */
+    DS_AVG_AXIAL_STICK,
+    DS_AVG_TORSIONAL_STICK, /* fractions of the window */
     DS_AVG_COUNT
 } ds_average;
 
 /* Averages over the window [average_from, end of run], and run counters. */
 typedef struct ds_sim_stats {
-    int status;               /* DS_OK, or the DS_STOP_* code that ended the run */
-    char message[512];        /* why it stopped, with time and state, if status != 0 */
-    double t_end;             /* time reached [s] */
-    double window;            /* length of the averaging window covered [s] */
-    long long steps;          /* integrator steps taken */
-    long long events;         /* regime switches */
-    long long impulsive_entries; /* torsional stick entries with an axial velocity jump */
-    long long history_bytes;  /* memory of the delay's history buffer, at its largest */
-    double wob_mean, wc_mean, wf_mean;  /* [N]; wob_mean includes w_hold_mean */
-    double w_hold_mean;                 /* [N] */
-    double tob_mean, tc_mean, tf_mean;  /* [N m] */
-    double doc_mean;                    /* [m] */
+    int status;                        /* DS_OK, or the DS_STOP_* code that ended the run */
+    char message[512];                 /* why it stopped, with time and state, if status != 0 */
+    double t_end;                      /* time reached [s] */
+    double window;                     /* length of the averaging window covered [s] */
+    long long steps;                   /* integrator steps taken */
+    long long events;                  /* regime switches */
+    long long impulsive_entries;       /* torsional stick entries with an axial velocity jump */
+    long long history_bytes;           /* memory of the delay's history buffer, at its largest */
+    double wob_mean, wc_mean, wf_mean; /* [N]; wob_mean includes w_hold_mean */
+    double w_hold_mean;                /* [N] */
+    double tob_mean, tc_mean, tf_mean; /* [N m] */
+    double doc_mean;                   /* [m] */
     double bit_velocity_min, bit_velocity_max; /* over the window [m/s] */
     double bit_speed_min, bit_speed_max;       /* over the window [rad/s] */
     double contraction_min, contraction_max;   /* over the window [m] */
     double regime_fraction[DS_REGIME_COUNT];   /* share of the window in each regime */
-    double axial_stick_fraction;      /* bit axially at rest: axial or torsional stick */
+    double axial_stick_fraction;               /* bit axially at rest: axial or torsional stick */
     double torsional_stick_fraction;
     /* E-S diagram (Detournay & Defourny 1992) with the kinematic depth of
      * cut per revolution d = 2 pi V_0 / Omega_0: E is the energy spent per
      * volume of rock removed (docs/model.md section 6) */
-    double mse;                 /* E = 2 <T> / (a^2 d) [Pa] */
-    double drilling_strength;   /* S = <W> / (a d) [Pa] */
-    double efficiency;          /* eps / E */
+    double mse;               /* E = 2 <T> / (a^2 d) [Pa] */
+    double drilling_strength; /* S = <W> / (a d) [Pa] */
+    double efficiency;        /* eps / E */
     /* the same with the time-averaged depth of cut d = n <d_n>, which
      * exceeds the kinematic one by the share of time in torsional stick */
     double mse_time_averaged_doc, drilling_strength_time_averaged_doc;
@@ -114,13 +124,13 @@ typedef struct ds_sim_stats {
     /* 95 % confidence half-widths of the averages (ds_average order, their
      * units), from batch means over the window; NaN with too few batches */
     double ci95[DS_AVG_COUNT];
-    int ci_batches;          /* batches behind the WOB's interval, after merging */
-    double ci_batch_length;  /* their length [s] */
-    unsigned unsettled;      /* bit k: average k differs between the window's two
-                                halves by more than their intervals allow */
-    int settled;             /* no average is unsettled */
-    int stopped_early;       /* 1: the run's early stop ended it at t_end, before its
-                                duration (ds_run_settings.early_stop_tolerance) */
+    int ci_batches;         /* batches behind the WOB's interval, after merging */
+    double ci_batch_length; /* their length [s] */
+    unsigned unsettled;     /* bit k: average k differs between the window's two
+                               halves by more than their intervals allow */
+    int settled;            /* no average is unsettled */
+    int stopped_early;      /* 1: the run's early stop ended it at t_end, before its
+                               duration (ds_run_settings.early_stop_tolerance) */
 } ds_sim_stats;
 
 /* Average k of st, in its SI unit (the field ds_average names). */
@@ -131,8 +141,8 @@ typedef struct ds_sim ds_sim;
 /* Creates a simulation at t = 0.  p must be resolved (ds_params_resolve) and
  * checked; opt may be NULL.  DS_ERR_RANGE if the step cannot resolve the
  * delay, DS_ERR_NOMEM, DS_ERR_NUMERIC if a regime's equations are singular. */
-int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
-                  const ds_sim_options *opt, ds_sim **out, ds_error *err);
+int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r, const ds_sim_options *opt,
+                  ds_sim **out, ds_error *err);
 void ds_sim_free(ds_sim *sim);
 
 /* Integrates until the time is exactly t_end (clamped to the run's

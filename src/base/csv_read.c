@@ -195,8 +195,8 @@ int ds_csv_read_parse(const char *text, size_t len, const char *name, ds_csv_tab
     if (len) memcpy(copy, text, len);
     copy[len] = '\0';
     memcpy(copy + len + 1, name, name_len);
-    reader r = {.name = copy + len + 1, .src = copy, .end = copy + len, .dst = copy, .line = 1,
-                .err = err};
+    reader r = {
+        .name = copy + len + 1, .src = copy, .end = copy + len, .dst = copy, .line = 1, .err = err};
     int columns = 0;
     int rc = read_records(&r, &columns);
     table_memory *mem = NULL;

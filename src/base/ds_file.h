@@ -36,9 +36,9 @@ typedef enum ds_afile_kind {
 } ds_afile_kind;
 
 typedef struct ds_afile {
-    FILE *fp;           /* write here */
-    char *path;         /* final name (owned) */
-    char *tmp_path;     /* temporary name (owned; NULL unless DS_AFILE_ATOMIC) */
+    FILE *fp;       /* write here */
+    char *path;     /* final name (owned) */
+    char *tmp_path; /* temporary name (owned; NULL unless DS_AFILE_ATOMIC) */
     ds_afile_kind kind;
 } ds_afile;
 

@@ -38,21 +38,21 @@ typedef enum ds_jdoc_type {
 typedef struct ds_jdoc_value ds_jdoc_value;
 struct ds_jdoc_value {
     ds_jdoc_type type;
-    int line, column;              /* where the value starts, both from 1 */
-    int boolean;                   /* DS_JDOC_BOOL: 0 or 1 */
-    double number;                 /* DS_JDOC_NUMBER */
-    const char *string;            /* DS_JDOC_STRING: UTF-8, NUL-terminated; may hold
-                                    * NULs of its own (\u0000): length counts bytes */
-    size_t length;                 /* string bytes; array items; object members */
-    const ds_jdoc_value *items;    /* ARRAY and OBJECT: length values */
-    const ds_jdoc_value *keys;     /* OBJECT: length member names (strings), in order */
+    int line, column;           /* where the value starts, both from 1 */
+    int boolean;                /* DS_JDOC_BOOL: 0 or 1 */
+    double number;              /* DS_JDOC_NUMBER */
+    const char *string;         /* DS_JDOC_STRING: UTF-8, NUL-terminated; may hold
+                                 * NULs of its own (\u0000): length counts bytes */
+    size_t length;              /* string bytes; array items; object members */
+    const ds_jdoc_value *items; /* ARRAY and OBJECT: length values */
+    const ds_jdoc_value *keys;  /* OBJECT: length member names (strings), in order */
 };
 
 /* A parsed document: the root and the memory behind every value. */
 typedef struct ds_jdoc {
     const ds_jdoc_value *root;
-    const char *name;              /* the name used in messages (owned by the document) */
-    void *arena_;                  /* private */
+    const char *name; /* the name used in messages (owned by the document) */
+    void *arena_;     /* private */
 } ds_jdoc;
 
 /* Parses len bytes (need not be NUL-terminated).  name appears in error
@@ -62,8 +62,7 @@ int ds_jdoc_parse(const char *text, size_t len, const char *name, int max_depth,
                   ds_error *err);
 
 /* Reads path (DS_ERR_RANGE above max_bytes) and parses it, naming it path. */
-int ds_jdoc_load(const char *path, size_t max_bytes, int max_depth, ds_jdoc **out,
-                 ds_error *err);
+int ds_jdoc_load(const char *path, size_t max_bytes, int max_depth, ds_jdoc **out, ds_error *err);
 
 void ds_jdoc_free(ds_jdoc *doc);
 

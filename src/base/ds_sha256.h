@@ -15,9 +15,9 @@ enum { DS_SHA256_BYTES = 32, DS_SHA256_HEX = 65 /* 64 digits and the NUL */ };
 
 typedef struct ds_sha256 {
     uint32_t h[8];
-    uint64_t length;        /* bytes hashed so far */
+    uint64_t length; /* bytes hashed so far */
     unsigned char block[64];
-    size_t fill;            /* bytes waiting in block */
+    size_t fill; /* bytes waiting in block */
 } ds_sha256;
 
 void ds_sha256_init(ds_sha256 *s);

@@ -123,7 +123,7 @@ static int removable(const char *name, const owner *self) {
     if (full && o.pid == self->pid && o.start == self->start) return 1; /* our own */
     unsigned long long start = 0;
     int alive = self->start != 0 ? proc_start(o.pid, &start) : -1;
-    if (alive == 0) return 1;                    /* no such process */
+    if (alive == 0) return 1;                                        /* no such process */
     if (alive == 1) return full && o.start != 0 && start != o.start; /* PID reused */
     /* no procfs: only "no such process" proves anything */
     return kill((pid_t)o.pid, 0) != 0 && errno == ESRCH;
@@ -183,7 +183,10 @@ static int open_device(ds_afile *f, const char *path, ds_error *err) {
     f->fp = fdopen(fd, "wb");
     f->path = dup_str(path);
     if (!f->fp || !f->path) {
-        if (f->fp) fclose(f->fp); else close(fd);
+        if (f->fp)
+            fclose(f->fp);
+        else
+            close(fd);
         f->fp = NULL;
         free_names(f);
         return ds_error_set(err, DS_ERR_NOMEM, "%s: out of memory", path);
@@ -209,8 +212,8 @@ static int open_temporary(ds_afile *f, const char *path, ds_error *err) {
     }
     int fd = -1, e = 0;
     for (unsigned attempt = 0; fd < 0 && attempt < 32; attempt++) {
-        snprintf(f->tmp_path, n, "%.*s.%s%s%ld-%llu-%08x-%08x", (int)dir_len, path, base,
-                 TMP_MARK, self.pid, self.start, self.host, random_bits(attempt));
+        snprintf(f->tmp_path, n, "%.*s.%s%s%ld-%llu-%08x-%08x", (int)dir_len, path, base, TMP_MARK,
+                 self.pid, self.start, self.host, random_bits(attempt));
         /* O_EXCL with O_NOFOLLOW: whatever was planted under this name
          * (a file, a link to elsewhere) is never opened; try another name */
         fd = open(f->tmp_path, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
@@ -274,8 +277,7 @@ int ds_afile_commit(ds_afile *f, ds_error *err) {
                           f->path, kind_name(st.st_mode));
     } else if (f->kind == DS_AFILE_ATOMIC && rename(f->tmp_path, f->path) != 0) {
         e = errno;
-        rc = ds_error_set(err, DS_ERR_IO, "%s: cannot rename into place: %s", f->path,
-                          strerror(e));
+        rc = ds_error_set(err, DS_ERR_IO, "%s: cannot rename into place: %s", f->path, strerror(e));
     }
     if (rc != DS_OK && f->tmp_path) unlink(f->tmp_path);
     free_names(f);
@@ -360,8 +362,7 @@ int ds_mkdir_below(const char *base, const char *sub, ds_error *err) {
     return rc;
 }
 
-static int remove_temporaries_below(const char *dir, int depth, int max_depth,
-                                    const owner *self) {
+static int remove_temporaries_below(const char *dir, int depth, int max_depth, const owner *self) {
     DIR *d = opendir(dir);
     if (!d) return 0;
     int count = 0;
@@ -403,8 +404,8 @@ int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...) 
     int n = vsnprintf(out, size, fmt, ap);
     va_end(ap);
     if (n < 0 || (size_t)n >= size)
-        return ds_error_set(err, DS_ERR_RANGE, "path too long (over %zu bytes): %.80s...",
-                            size - 1, out);
+        return ds_error_set(err, DS_ERR_RANGE, "path too long (over %zu bytes): %.80s...", size - 1,
+                            out);
     return DS_OK;
 }
 

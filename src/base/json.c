@@ -100,7 +100,6 @@ void ds_json_bool(ds_json *j, const char *key, int v) {
     fputs(v ? "true" : "false", j->fp);
 }
 
-
 void ds_json_write_string(FILE *fp, const char *s) {
     fputc('"', fp);
     for (const unsigned char *p = (const unsigned char *)s; *p;) {

@@ -93,7 +93,8 @@ static int column_of(parser *ps, const unsigned char *q) {
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
 #endif
-static int fail_at(parser *ps, const unsigned char *q, const char *fmt, ...) {
+static int
+fail_at(parser *ps, const unsigned char *q, const char *fmt, ...) {
     if (ps->failed) return DS_ERR_CONFIG;
     ps->failed = 1;
     char what[512];
@@ -170,15 +171,18 @@ static ds_jdoc_value *pop_block(parser *ps, size_t n) {
     return b;
 }
 
-
 static int hex4(const unsigned char *q, unsigned *out) {
     unsigned v = 0;
     for (int i = 0; i < 4; i++) {
         unsigned c = q[i], d;
-        if (c >= '0' && c <= '9') d = c - '0';
-        else if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
-        else if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
-        else return 0;
+        if (c >= '0' && c <= '9')
+            d = c - '0';
+        else if (c >= 'a' && c <= 'f')
+            d = c - 'a' + 10;
+        else if (c >= 'A' && c <= 'F')
+            d = c - 'A' + 10;
+        else
+            return 0;
         v = v * 16 + d;
     }
     *out = v;
@@ -213,7 +217,8 @@ static size_t put_utf8(unsigned char *o, unsigned cp) {
 static int parse_string(parser *ps, ds_jdoc_value *v) {
     const unsigned char *open = ps->p, *q = ps->p + 1;
     const unsigned char *close = q;
-    while (close < ps->end && *close != '"') close += (*close == '\\' && close + 1 < ps->end) ? 2 : 1;
+    while (close < ps->end && *close != '"')
+        close += (*close == '\\' && close + 1 < ps->end) ? 2 : 1;
     if (close >= ps->end) return fail_at(ps, open, "unterminated string: add the closing '\"'");
     unsigned char *out = arena_alloc(&ps->arena, (size_t)(close - q) + 1);
     if (!out) return no_memory(ps);
@@ -225,7 +230,8 @@ static int parse_string(parser *ps, ds_jdoc_value *v) {
                            (unsigned)c, (unsigned)c);
         if (c >= 0x80) {
             size_t k = ds_utf8_length(q, (size_t)(close - q));
-            if (k == 0) return fail_at(ps, q, "invalid UTF-8 (byte 0x%02X) in a string", (unsigned)c);
+            if (k == 0)
+                return fail_at(ps, q, "invalid UTF-8 (byte 0x%02X) in a string", (unsigned)c);
             memcpy(out + n, q, k);
             n += k;
             q += k;
@@ -247,16 +253,17 @@ static int parse_string(parser *ps, ds_jdoc_value *v) {
         if (e != 'u') {
             char what[32];
             describe(ps, q + 1, what, sizeof what);
-            return fail_at(ps, q, "unknown escape '\\' then %s: use \\\" \\\\ \\/ \\b \\f \\n "
-                           "\\r \\t or \\uXXXX", what);
+            return fail_at(ps, q,
+                           "unknown escape '\\' then %s: use \\\" \\\\ \\/ \\b \\f \\n "
+                           "\\r \\t or \\uXXXX",
+                           what);
         }
         unsigned cp;
         if (close - q < 6 || !hex4(q + 2, &cp))
             return fail_at(ps, q, "\\u must be followed by four hexadecimal digits");
         const unsigned char *esc = q;
         q += 6;
-        if (cp >= 0xDC00 && cp <= 0xDFFF)
-            return fail_at(ps, esc, "lone low surrogate \\u%04X", cp);
+        if (cp >= 0xDC00 && cp <= 0xDFFF) return fail_at(ps, esc, "lone low surrogate \\u%04X", cp);
         if (cp >= 0xD800 && cp <= 0xDBFF) {
             unsigned lo;
             if (close - q < 6 || q[0] != '\\' || q[1] != 'u' || !hex4(q + 2, &lo) || lo < 0xDC00 ||
@@ -280,8 +287,7 @@ static int is_digit(unsigned char c) { return c >= '0' && c <= '9'; }
 static int parse_number(parser *ps, ds_jdoc_value *v) {
     const unsigned char *s = ps->p, *q = s;
     if (q < ps->end && *q == '-') q++;
-    if (q >= ps->end || !is_digit(*q))
-        return fail_at(ps, s, "a number needs a digit after '-'");
+    if (q >= ps->end || !is_digit(*q)) return fail_at(ps, s, "a number needs a digit after '-'");
     if (*q == '0') {
         q++;
         if (q < ps->end && is_digit(*q))
@@ -321,14 +327,18 @@ static int parse_number(parser *ps, ds_jdoc_value *v) {
 }
 
 static int parse_literal(parser *ps, ds_jdoc_value *v) {
-    static const struct { const char *word; ds_jdoc_type type; int b; } WORDS[] = {
-        {"true", DS_JDOC_BOOL, 1}, {"false", DS_JDOC_BOOL, 0}, {"null", DS_JDOC_NULL, 0}};
+    static const struct {
+        const char *word;
+        ds_jdoc_type type;
+        int b;
+    } WORDS[] = {{"true", DS_JDOC_BOOL, 1}, {"false", DS_JDOC_BOOL, 0}, {"null", DS_JDOC_NULL, 0}};
     for (size_t i = 0; i < sizeof WORDS / sizeof WORDS[0]; i++) {
         size_t n = strlen(WORDS[i].word);
         if ((size_t)(ps->end - ps->p) >= n && memcmp(ps->p, WORDS[i].word, n) == 0) {
             const unsigned char *after = ps->p + n;
-            if (after < ps->end && ((*after >= 'a' && *after <= 'z') || (*after >= 'A' && *after <= 'Z') ||
-                                    is_digit(*after) || *after == '_'))
+            if (after < ps->end &&
+                ((*after >= 'a' && *after <= 'z') || (*after >= 'A' && *after <= 'Z') ||
+                 is_digit(*after) || *after == '_'))
                 break;
             v->type = WORDS[i].type;
             v->boolean = WORDS[i].b;
@@ -338,11 +348,14 @@ static int parse_literal(parser *ps, ds_jdoc_value *v) {
     }
     const unsigned char *q = ps->p;
     int n = 0;
-    while (q + n < ps->end && n < 20 && ((q[n] >= 'a' && q[n] <= 'z') || (q[n] >= 'A' && q[n] <= 'Z')))
+    while (q + n < ps->end && n < 20 &&
+           ((q[n] >= 'a' && q[n] <= 'z') || (q[n] >= 'A' && q[n] <= 'Z')))
         n++;
     if (n > 0)
-        return fail_at(ps, q, "unknown word '%.*s': a value is a string (in double quotes), a "
-                       "number, true, false, null, an object or an array", n, (const char *)q);
+        return fail_at(ps, q,
+                       "unknown word '%.*s': a value is a string (in double quotes), a "
+                       "number, true, false, null, an object or an array",
+                       n, (const char *)q);
     char what[32];
     describe(ps, q, what, sizeof what);
     return fail_at(ps, q, "expected a value, found %s", what);
@@ -386,8 +399,8 @@ static int check_unique(parser *ps, const ds_jdoc_value *keys, size_t n) {
     char name[48];
     return ds_error_set(ps->err, DS_ERR_CONFIG,
                         "%s:%d:%d: duplicate member name \"%s\" (first at line %d, column %d)",
-                        ps->name, dup->line, dup->column, printable(dup->string, name),
-                        first->line, first->column);
+                        ps->name, dup->line, dup->column, printable(dup->string, name), first->line,
+                        first->column);
 }
 
 static int parse_container(parser *ps, ds_jdoc_value *v, int depth) {
@@ -409,8 +422,10 @@ static int parse_container(parser *ps, ds_jdoc_value *v, int depth) {
                     char what[32];
                     describe(ps, ps->p, what, sizeof what);
                     return fail_at(ps, ps->p, "expected a member name in double quotes, found %s%s",
-                                   what, count && ps->p < ps->end && *ps->p == '}'
-                                             ? " (a trailing comma is not allowed)" : "");
+                                   what,
+                                   count && ps->p < ps->end && *ps->p == '}'
+                                       ? " (a trailing comma is not allowed)"
+                                       : "");
                 }
                 key.line = ps->line;
                 key.column = column_of(ps, ps->p);
@@ -448,8 +463,10 @@ static int parse_container(parser *ps, ds_jdoc_value *v, int depth) {
             char what[32];
             describe(ps, ps->p, what, sizeof what);
             if (ps->p >= ps->end)
-                return fail_at(ps, ps->p, "unterminated %s (opened at line %d): expected ',' or "
-                               "'%c'", object ? "object" : "array", v->line, close);
+                return fail_at(ps, ps->p,
+                               "unterminated %s (opened at line %d): expected ',' or "
+                               "'%c'",
+                               object ? "object" : "array", v->line, close);
             return fail_at(ps, ps->p, "expected ',' or '%c' after %s, found %s", close,
                            object ? "an object member" : "an array item", what);
         }
@@ -510,12 +527,12 @@ int ds_jdoc_parse(const char *text, size_t len, const char *name, int max_depth,
     ps.name = name_copy;
     int rc = DS_OK;
     if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0)
-        rc = fail_at(&ps, ps.p, "byte-order mark: a JSON text must not start with one (RFC 8259, "
+        rc = fail_at(&ps, ps.p,
+                     "byte-order mark: a JSON text must not start with one (RFC 8259, "
                      "section 8.1)");
     if (rc == DS_OK) {
         skip_space(&ps);
-        if (ps.p >= ps.end)
-            rc = fail_at(&ps, ps.p, "empty document: expected a JSON value");
+        if (ps.p >= ps.end) rc = fail_at(&ps, ps.p, "empty document: expected a JSON value");
     }
     if (rc == DS_OK) {
         *root = (ds_jdoc_value){0};
@@ -542,8 +559,7 @@ int ds_jdoc_parse(const char *text, size_t len, const char *name, int max_depth,
     return DS_OK;
 }
 
-int ds_jdoc_load(const char *path, size_t max_bytes, int max_depth, ds_jdoc **out,
-                 ds_error *err) {
+int ds_jdoc_load(const char *path, size_t max_bytes, int max_depth, ds_jdoc **out, ds_error *err) {
     *out = NULL;
     char *text;
     size_t len;

@@ -46,8 +46,10 @@ static int profile_frames(const ds_scenario *s, const char *dir, FILE *out, ds_e
     int rc = ds_animate_run(s, &o, &res, err);
     if (rc != DS_OK) return rc;
     const double n = p.frame.frames > 0 ? p.frame.frames : 1;
-    fprintf(out, "animate: %d frames 1280x720 stage by stage, each waited for (ms per frame, "
-                 "wall / CPU of all threads):\n", p.frame.frames);
+    fprintf(out,
+            "animate: %d frames 1280x720 stage by stage, each waited for (ms per frame, "
+            "wall / CPU of all threads):\n",
+            p.frame.frames);
     double wall = 0, cpu = 0;
     for (int k = 0; k < DS_FRAME_STAGES; k++) {
         fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", ds_frame_stage_name((ds_frame_stage)k),
@@ -58,8 +60,8 @@ static int profile_frames(const ds_scenario *s, const char *dir, FILE *out, ds_e
     fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", "drawing", 1e3 * wall / n, 1e3 * cpu / n);
     fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", "readback", 1e3 * p.readback_wall / n,
             1e3 * p.readback_cpu / n);
-    fprintf(out, "animate:   %-14s %6.2f / %6.2f (encoder thread)\n", "PNG",
-            1e3 * p.png_wall / n, 1e3 * p.png_cpu / n);
+    fprintf(out, "animate:   %-14s %6.2f / %6.2f (encoder thread)\n", "PNG", 1e3 * p.png_wall / n,
+            1e3 * p.png_cpu / n);
     fprintf(out, "animate:   %-14s %6.2f wall\n", "simulation", 1e3 * p.simulate_wall / n);
     return DS_OK;
 }
@@ -96,14 +98,16 @@ int ds_bench_animation(FILE *out, ds_error *err) {
             rss[r + 1] = peak_rss_kib();
             /* the pre-roll to `from` is simulation only: time it apart */
             fprintf(out,
-                    "animate: %d composite frames 1280x720 (3-D view 4x MSAA, PNG, %d encoder thread%s): "
+                    "animate: %d composite frames 1280x720 (3-D view 4x MSAA, PNG, %d encoder "
+                    "thread%s): "
                     "%.2f s, %.1f frames/s including the %.0f s pre-roll\n",
                     res.frames, encoders, encoders > 1 ? "s" : "", res.seconds,
                     res.frames / res.seconds, o.from);
         }
         if (rc == DS_OK && encoders == 1)
-            fprintf(out, "animate: peak RSS %ld KiB after 100 frames, %ld KiB after 300 (growth "
-                         "%+ld KiB)\n",
+            fprintf(out,
+                    "animate: peak RSS %ld KiB after 100 frames, %ld KiB after 300 (growth "
+                    "%+ld KiB)\n",
                     rss[1], rss[2], rss[2] - rss[1]);
     }
     if (rc == DS_OK) rc = profile_frames(&s, dir, out, err);

@@ -20,7 +20,8 @@ static int envelope_job(const ds_config *cfg, const char *base, int m, int k, ds
     snprintf(model, sizeof model, "run.model=%s", m == DS_MODEL_TOOL ? "tool" : "benchmark");
     snprintf(speed, sizeof speed, "drive.rotary_speed=%.17g rpm",
              30.0 + 120.0 * (double)(k % GRID) / (GRID - 1));
-    snprintf(rop, sizeof rop, "drive.rop=%.17g ft/hr", 5.0 + 35.0 * (double)(k / GRID) / (GRID - 1));
+    snprintf(rop, sizeof rop, "drive.rop=%.17g ft/hr",
+             5.0 + 35.0 * (double)(k / GRID) / (GRID - 1));
     const char *over[] = {model, speed, rop};
     ds_scenario sc;
     int rc = ds_config_resolve(cfg, base, over, 3, &sc, err);
@@ -33,8 +34,8 @@ static int envelope_job(const ds_config *cfg, const char *base, int m, int k, ds
 static int batch_seconds(const ds_batch_job *jobs, const int *after, int n, int threads,
                          ds_batch_result *res, double *seconds, ds_error *err) {
     const double t0 = ds_clock_seconds();
-    const int rc = ds_batch_run_chains(jobs, after, n, WARM_TRANSIENT, threads, res, NULL, NULL,
-                                       NULL, err);
+    const int rc =
+        ds_batch_run_chains(jobs, after, n, WARM_TRANSIENT, threads, res, NULL, NULL, NULL, err);
     *seconds = ds_clock_seconds() - t0;
     return rc;
 }
@@ -69,7 +70,7 @@ static int relative_change(const ds_batch_result *a, const ds_batch_result *b, i
 /* The approximations of a map's runs, as its options set them. */
 enum { EXACT, EARLY, WARM, BOTH, MODES };
 static const char *const MODE_NAME[MODES] = {"exact", "early stop", "warm start",
-                                              "early stop + warm start"};
+                                             "early stop + warm start"};
 
 int ds_bench_map(const ds_config *cfg, const char *base, FILE *out, ds_error *err) {
     const int n = GRID * GRID, cores = ds_batch_default_threads();
@@ -135,8 +136,8 @@ int ds_bench_map(const ds_config *cfg, const char *base, FILE *out, ds_error *er
                     "10^4-run map %5.1f s\n",
                     threads, threads == 1 ? " " : "s", 2.0 / (tool + bm), 0.5e3 * (tool + bm),
                     1.0 / tool, tool * 1e3,
-                    best[t][DS_MODEL_TOOL] * threads / (double)steps[DS_MODEL_TOOL] * 1e9,
-                    1.0 / bm, 0.5 * MAP_RUNS * (tool + bm));
+                    best[t][DS_MODEL_TOOL] * threads / (double)steps[DS_MODEL_TOOL] * 1e9, 1.0 / bm,
+                    0.5 * MAP_RUNS * (tool + bm));
         }
         fprintf(out,
                 "  approximations on %d threads (early stop: %.3g %% at 95 %% on <W> and "
@@ -151,16 +152,19 @@ int ds_bench_map(const ds_config *cfg, const char *base, FILE *out, ds_error *er
                 simulated += mode_res[k][i].stats.t_end;
                 warm += mode_res[k][i].warm;
             }
-            fprintf(out, "    %-24s %7.1f runs/s, %5.2f ms/run (x%.2f), 10^4-run map %5.1f s; "
-                         "%3.0f s simulated per run, %d warm",
+            fprintf(out,
+                    "    %-24s %7.1f runs/s, %5.2f ms/run (x%.2f), 10^4-run map %5.1f s; "
+                    "%3.0f s simulated per run, %d warm",
                     MODE_NAME[k], 1.0 / per_run, per_run * 1e3, best_mode[EXACT] / best_mode[k],
                     MAP_RUNS * per_run, simulated / (MODELS * n), warm);
             if (k != EXACT) {
                 double wm, wx, em, ex;
                 relative_change(mode_res[k], mode_res[EXACT], MODELS * n, 0, &wm, &wx);
-                const int both = relative_change(mode_res[k], mode_res[EXACT], MODELS * n, 1, &em, &ex);
-                fprintf(out, "; over %d runs <W> moves by median %.3f %%, max %.3f %%, "
-                             "efficiency by median %.3f %%, max %.3f %%",
+                const int both =
+                    relative_change(mode_res[k], mode_res[EXACT], MODELS * n, 1, &em, &ex);
+                fprintf(out,
+                        "; over %d runs <W> moves by median %.3f %%, max %.3f %%, "
+                        "efficiency by median %.3f %%, max %.3f %%",
                         both, 100.0 * wm, 100.0 * wx, 100.0 * em, 100.0 * ex);
             }
             fputc('\n', out);

@@ -45,8 +45,7 @@ static int build(ds_figure **out, const double *t, const double *y, ds_error *er
         ds_panel_series(p, "with tool", ds_xy_arrays(t, y + (size_t)k * N, N), NULL);
         ds_panel_hline(p, 5.0 * k, k == 1 ? "W_{f,max}" : NULL, NULL);
         for (int j = 0; j < 40; j++)
-            ds_panel_shade(p, 5.0 * j, 5.0 * j + 1.5, ds_rgb_hex(0x999999, 0.18f),
-                           "axial stick");
+            ds_panel_shade(p, 5.0 * j, 5.0 * j + 1.5, ds_rgb_hex(0x999999, 0.18f), "axial stick");
         ds_panel_legend(p, DS_LEGEND_ABOVE);
     }
     return DS_OK; /* drawing lays the figure out, as it does for every caller */
@@ -81,14 +80,17 @@ int ds_bench_plot(FILE *out, ds_error *err) {
         }
     }
     if (rc == DS_OK) {
-        double mb = ds_bench_median(tb, FRAMES), mr = ds_bench_median(tr, FRAMES), mp = ds_bench_median(tp, FRAMES);
+        double mb = ds_bench_median(tb, FRAMES), mr = ds_bench_median(tr, FRAMES),
+               mp = ds_bench_median(tp, FRAMES);
         double mt = ds_bench_median(tt, FRAMES);
         fprintf(out, "plot: figure %dx%d, %d panels of %d-point series, no MSAA (medians of %d)\n",
                 W, H, PANELS, N, FRAMES);
-        fprintf(out, "plot:   build %.2f ms, layout + render + readback %.2f ms, PNG write %.2f ms\n",
+        fprintf(out,
+                "plot:   build %.2f ms, layout + render + readback %.2f ms, PNG write %.2f ms\n",
                 mb, mr, mp);
         /* tt is sorted by the median: its spread says how noisy the host was */
-        fprintf(out, "plot:   total %.2f ms per figure (%s); fastest %.2f, 90th percentile %.2f ms\n",
+        fprintf(out,
+                "plot:   total %.2f ms per figure (%s); fastest %.2f, 90th percentile %.2f ms\n",
                 mt, path, tt[0], tt[(FRAMES * 9) / 10]);
     }
     ds_plot_renderer_free(r);
@@ -117,7 +119,9 @@ static void heat_fill(heat_data *d) {
             const double u = (double)i / (HX - 1), v = (double)j / (HY - 1);
             d->z[0][k] = exp(-2 * u) * (0.6 + 0.5 * v) + 0.1 * sin(9 * u + 5 * v);
             d->z[1][k] = exp(0.4 * sin(4 * u) * cos(3 * v) - 0.2 * (u - 0.5));
-            d->st[k] = u < 0.12 && v > 0.8 ? DS_CELL_FAILED : k % 97 == 0 ? DS_CELL_UNSETTLED : DS_CELL_OK;
+            d->st[k] = u < 0.12 && v > 0.8 ? DS_CELL_FAILED
+                       : k % 97 == 0       ? DS_CELL_UNSETTLED
+                                           : DS_CELL_OK;
             if (d->st[k] == 1) d->z[0][k] = d->z[1][k] = (double)NAN;
         }
     d->px[0] = 50;
@@ -180,8 +184,9 @@ int ds_bench_heatmap(FILE *out, ds_error *err) {
     if (rc == DS_OK) {
         fprintf(out, "heatmap: figure %dx%d, %d panels of %dx%d cells, no MSAA (medians of %d)\n",
                 W, H, HPANELS, HX, HY, FRAMES);
-        fprintf(out, "heatmap:   layout + render + readback: axes only %.2f ms, with heatmaps %.2f ms, "
-                     "with heatmaps and labelled contours %.2f ms\n",
+        fprintf(out,
+                "heatmap:   layout + render + readback: axes only %.2f ms, with heatmaps %.2f ms, "
+                "with heatmaps and labelled contours %.2f ms\n",
                 med[0], med[1], med[2]);
         fprintf(out, "heatmap:   per panel: cells and colour bar %.2f ms, contours %.2f ms\n",
                 (med[1] - med[0]) / HPANELS, (med[2] - med[1]) / HPANELS);

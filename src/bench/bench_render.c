@@ -15,10 +15,10 @@
 enum { FIG_W = 1280, FIG_H = 720, N_PANELS = 4, N_RAW = 22000, WARMUP = 3, FRAMES = 20 };
 
 typedef struct panel {
-    float x, y, w, h;       /* plot area [px] */
-    double *px, *py;        /* decimated series, in data units */
+    float x, y, w, h; /* plot area [px] */
+    double *px, *py;  /* decimated series, in data units */
     int n;
-    double y0, y1;          /* data range of the y axis */
+    double y0, y1; /* data range of the y axis */
 } panel;
 
 /* A stick-slip-like signal: a sawtooth with noise and a slow modulation. */
@@ -47,11 +47,18 @@ static int decimate(panel *p, int k) {
         int ilo = a, ihi = a;
         for (int i = a; i < b; i++) {
             double v = signal_at(k, i, &seed);
-            if (v < lo) { lo = v; ilo = i; }
-            if (v > hi) { hi = v; ihi = i; }
+            if (v < lo) {
+                lo = v;
+                ilo = i;
+            }
+            if (v > hi) {
+                hi = v;
+                ihi = i;
+            }
         }
         int first_lo = ilo <= ihi;
-        double t0 = 10.0 * (first_lo ? ilo : ihi) / N_RAW, t1 = 10.0 * (first_lo ? ihi : ilo) / N_RAW;
+        double t0 = 10.0 * (first_lo ? ilo : ihi) / N_RAW,
+               t1 = 10.0 * (first_lo ? ihi : ilo) / N_RAW;
         p->px[p->n] = t0;
         p->py[p->n++] = first_lo ? lo : hi;
         p->px[p->n] = t1;
@@ -177,14 +184,18 @@ static int bench_figure(FILE *out, const panel *panels, int samples, unsigned ch
     if (rc == DS_OK) {
         int pts = 0;
         for (int k = 0; k < N_PANELS; k++) pts += panels[k].n;
-        fprintf(out, "render: figure %dx%d, %d samples: %d panels, %d points (min/max of %d each), "
-                     "%d labels, %d vertices\n", FIG_W, FIG_H, ds_gl_samples(gl), N_PANELS, pts,
-                N_RAW, labels, verts);
+        fprintf(out,
+                "render: figure %dx%d, %d samples: %d panels, %d points (min/max of %d each), "
+                "%d labels, %d vertices\n",
+                FIG_W, FIG_H, ds_gl_samples(gl), N_PANELS, pts, N_RAW, labels, verts);
         fprintf(out, "render:   geometry %.2f + draw %.2f + resolve/readback %.2f ms (medians)\n",
-                ds_bench_median(t_build, FRAMES), ds_bench_median(t_draw, FRAMES), ds_bench_median(t_read, FRAMES));
-        fprintf(out, "render:   canvas figure, %d samples, render + readback       %7.2f ms/frame\n",
+                ds_bench_median(t_build, FRAMES), ds_bench_median(t_draw, FRAMES),
+                ds_bench_median(t_read, FRAMES));
+        fprintf(out,
+                "render:   canvas figure, %d samples, render + readback       %7.2f ms/frame\n",
                 ds_gl_samples(gl), ds_bench_median(t_frame, FRAMES));
-        fprintf(out, "render:   canvas figure, %d samples, render + readback + PNG %7.2f ms/frame\n",
+        fprintf(out,
+                "render:   canvas figure, %d samples, render + readback + PNG %7.2f ms/frame\n",
                 ds_gl_samples(gl), ds_bench_median(t_png, FRAMES));
     }
     ds_canvas_free(c);
@@ -222,9 +233,11 @@ int ds_bench_render_base(FILE *out, ds_error *err) {
         ds_png_filter f;
         ds_png_strategy s;
     } enc[] = {
-        {"own deflate (default)", DS_PNG_ENCODER_RUNS, 0, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT},
+        {"own deflate (default)", DS_PNG_ENCODER_RUNS, 0, DS_PNG_FILTER_NONE,
+         DS_PNG_STRATEGY_DEFAULT},
         {"zlib level 1, NONE", DS_PNG_ENCODER_ZLIB, 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_DEFAULT},
-        {"zlib level 1, NONE, Z_RLE", DS_PNG_ENCODER_ZLIB, 1, DS_PNG_FILTER_NONE, DS_PNG_STRATEGY_RLE},
+        {"zlib level 1, NONE, Z_RLE", DS_PNG_ENCODER_ZLIB, 1, DS_PNG_FILTER_NONE,
+         DS_PNG_STRATEGY_RLE},
         {"zlib level 1, SUB", DS_PNG_ENCODER_ZLIB, 1, DS_PNG_FILTER_SUB, DS_PNG_STRATEGY_DEFAULT},
         {"zlib level 6, adaptive filters (libpng default)", DS_PNG_ENCODER_ZLIB, 6,
          DS_PNG_FILTER_ALL, DS_PNG_STRATEGY_DEFAULT},
@@ -242,8 +255,8 @@ int ds_bench_render_base(FILE *out, ds_error *err) {
             t[r] = ds_bench_now_ms() - t0;
         }
         if (rc == DS_OK)
-            fprintf(out, "render: PNG encode+write %dx%d %-48s %6.2f ms, %5ld KiB\n", FIG_W,
-                    FIG_H, enc[i].name, ds_bench_median(t, FRAMES), file_size(path) / 1024);
+            fprintf(out, "render: PNG encode+write %dx%d %-48s %6.2f ms, %5ld KiB\n", FIG_W, FIG_H,
+                    enc[i].name, ds_bench_median(t, FRAMES), file_size(path) / 1024);
     }
     if (rc == DS_OK) rc = ds_png_write_rgb(path, rgb, FIG_W, FIG_H, 0, NULL, err);
     if (rc == DS_OK) fprintf(out, "render: last figure kept as %s\n", path);

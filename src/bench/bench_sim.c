@@ -36,8 +36,7 @@ static void print_step_cost(FILE *out, const ds_scenario *s, const char *start, 
             t / (double)st->steps * 1e9, st->steps, st->events);
 }
 
-int ds_bench_simulation(const ds_config *cfg, const char *config_name, FILE *out,
-                        ds_error *err) {
+int ds_bench_simulation(const ds_config *cfg, const char *config_name, FILE *out, ds_error *err) {
     fprintf(out, "simulation (one core, best of 5)\n");
     /* per-step cost of each model: the 50 rev/min scenario of each */
     static const char *const per_step[] = {"bm_50", "ast_50"};

@@ -9,7 +9,6 @@
 
 enum { MAP_SIZE = 100 };
 
-
 /* point (i, j): V_0 along i, rotary speed along j */
 static void map_point(int i, int j, ds_physical_params *p, void *user) {
     (void)user;
@@ -20,8 +19,7 @@ static void map_point(int i, int j, ds_physical_params *p, void *user) {
 int ds_bench_stability(const ds_physical_params *base, ds_model_kind kind, FILE *out,
                        ds_error *err) {
     ds_stab_cell *cells = malloc(MAP_SIZE * MAP_SIZE * sizeof *cells);
-    if (!cells)
-        return ds_error_set(err, DS_ERR_NOMEM, "bench: out of memory");
+    if (!cells) return ds_error_set(err, DS_ERR_NOMEM, "bench: out of memory");
     const int thread_counts[2] = {1, 2};
     int rc = DS_OK;
     for (int k = 0; k < 2 && rc == DS_OK; k++) {
@@ -30,8 +28,7 @@ int ds_bench_stability(const ds_physical_params *base, ds_model_kind kind, FILE 
         rc = ds_stab_grid(base, kind, MAP_SIZE, MAP_SIZE, map_point, NULL, thread_counts[k], cells,
                           &failed, err);
         const double t = ds_clock_seconds() - t0;
-        if (rc != DS_OK)
-            break;
+        if (rc != DS_OK) break;
         if (failed) {
             rc = err->code;
             break;

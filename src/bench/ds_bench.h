@@ -14,8 +14,7 @@
  * their limit cycles and on their nominal solutions, then the wall time of
  * every scenario of cfg and how far its averages move when the step is
  * halved.  Best of several runs on one core.  DS_OK or the first error. */
-int ds_bench_simulation(const ds_config *cfg, const char *config_name, FILE *out,
-                        ds_error *err);
+int ds_bench_simulation(const ds_config *cfg, const char *config_name, FILE *out, ds_error *err);
 
 /* Times the runs of a map: a 10 x 10 grid of base (a scenario of cfg) over
  * 30-150 rev/min and 5-40 ft/hr, both models, through ds_batch_run on one

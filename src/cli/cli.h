@@ -9,10 +9,10 @@
 /* Exit codes (documented in README.md and --help). */
 enum {
     DS_EXIT_OK = 0,
-    DS_EXIT_FAILED = 1,      /* a run left the model's domain, or a scenario failed */
-    DS_EXIT_USAGE = 2,       /* bad command line or configuration */
-    DS_EXIT_IO = 3,          /* an output could not be written */
-    DS_EXIT_GL = 4,          /* no OpenGL/OSMesa context */
+    DS_EXIT_FAILED = 1,       /* a run left the model's domain, or a scenario failed */
+    DS_EXIT_USAGE = 2,        /* bad command line or configuration */
+    DS_EXIT_IO = 3,           /* an output could not be written */
+    DS_EXIT_GL = 4,           /* no OpenGL/OSMesa context */
     DS_EXIT_INTERRUPTED = 130 /* SIGINT/SIGTERM/SIGHUP */
 };
 
@@ -22,11 +22,11 @@ int ds_cli_exit_code(int status);
 /* Options every scenario command takes. */
 enum { DS_CLI_MAX_SETS = 256 };
 typedef struct ds_cli_common {
-    const char *config;      /* positional CONFIG */
-    const char *scenario;    /* --scenario NAME */
+    const char *config;                /* positional CONFIG */
+    const char *scenario;              /* --scenario NAME */
     const char *sets[DS_CLI_MAX_SETS]; /* --set section.key=value */
     int n_sets;
-    int quiet;               /* --quiet */
+    int quiet; /* --quiet */
 } ds_cli_common;
 
 /* Consumes argv[*i] (and its value) if it is a common option or the
@@ -43,8 +43,8 @@ enum { DS_CLI_PATH_MAX = 4096 };
  * where it looked and returns DS_EXIT_USAGE when it is nowhere. */
 int ds_cli_find_config(const char *name, char *path);
 
-/* Loads the config (found by ds_cli_find_config) and resolves the scenario; prints the error and returns
- * the exit code on failure (0 on success). */
+/* Loads the config (found by ds_cli_find_config) and resolves the scenario; prints the error and
+ * returns the exit code on failure (0 on success). */
 int ds_cli_load_scenario(const ds_cli_common *c, ds_scenario *out);
 
 /* Prints "drillscope COMMAND: message" to stderr. */
@@ -63,7 +63,6 @@ const char *ds_cli_value(int argc, char **argv, int *i, const char *command);
 /* The same for a path: NULL (message printed) also when it is empty or only
  * white space, which names no file (and "" would make DIR/parts /parts). */
 const char *ds_cli_path(int argc, char **argv, int *i, const char *command);
-
 
 /* Subcommands: each takes argv from its own name on. */
 int ds_cmd_params(int argc, char **argv);

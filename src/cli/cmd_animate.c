@@ -141,14 +141,16 @@ int ds_cmd_animate(int argc, char **argv) {
     if (has_xa) o.axial_exaggeration = xa;
     if (has_xt) o.tool_exaggeration = xt;
     if (size && !parse_size(size, &o.width, &o.height)) {
-        ds_cli_error("animate", "--size expects WxH (480x270 to 8192x8192), 720p or 1080p, got "
-                                "'%s'",
+        ds_cli_error("animate",
+                     "--size expects WxH (480x270 to 8192x8192), 720p or 1080p, got "
+                     "'%s'",
                      size);
         return DS_EXIT_USAGE;
     }
     if (size && (o.width % 2 || o.height % 2)) {
-        ds_cli_error("animate", "--size %dx%d: width and height must be even (video encoders, "
-                                "H.264 in yuv420p, need even frame sizes); use %dx%d",
+        ds_cli_error("animate",
+                     "--size %dx%d: width and height must be even (video encoders, "
+                     "H.264 in yuv420p, need even frame sizes); use %dx%d",
                      o.width, o.height, o.width + o.width % 2, o.height + o.height % 2);
         return DS_EXIT_USAGE;
     }

@@ -199,7 +199,8 @@ int ds_cmd_compare(int argc, char **argv) {
         return DS_EXIT_USAGE;
     }
     ds_compare_rules *rules = NULL;
-    int rc = config ? ds_compare_rules_load(config, &rules, &err) : ds_compare_rules_new(&rules, &err);
+    int rc =
+        config ? ds_compare_rules_load(config, &rules, &err) : ds_compare_rules_new(&rules, &err);
     if (rc != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
         return DS_EXIT_USAGE;

@@ -90,15 +90,24 @@ int ds_cmd_map(int argc, char **argv) {
             help();
             return DS_EXIT_OK;
         }
-        if (strcmp(a, "--map") == 0) slot = &map_name;
-        else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) slot = &out;
-        else if (strcmp(a, "--name") == 0) slot = &name;
-        else if (strcmp(a, "--x") == 0) slot = &x;
-        else if (strcmp(a, "--y") == 0) slot = &y;
-        else if (strcmp(a, "--models") == 0) slot = &models;
-        else if (strcmp(a, "--target-wob") == 0) slot = &target;
-        else if (strcmp(a, "--size") == 0) slot = &size;
-        else if (strcmp(a, "--rop-sweep") == 0) slot = &sweep;
+        if (strcmp(a, "--map") == 0)
+            slot = &map_name;
+        else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0)
+            slot = &out;
+        else if (strcmp(a, "--name") == 0)
+            slot = &name;
+        else if (strcmp(a, "--x") == 0)
+            slot = &x;
+        else if (strcmp(a, "--y") == 0)
+            slot = &y;
+        else if (strcmp(a, "--models") == 0)
+            slot = &models;
+        else if (strcmp(a, "--target-wob") == 0)
+            slot = &target;
+        else if (strcmp(a, "--size") == 0)
+            slot = &size;
+        else if (strcmp(a, "--rop-sweep") == 0)
+            slot = &sweep;
         if (slot) {
             if (!(*slot = ds_cli_value(argc, argv, &i, "map"))) return DS_EXIT_USAGE;
             continue;
@@ -213,9 +222,15 @@ int ds_cmd_map(int argc, char **argv) {
     }
     ds_progress prog;
     ds_progress_init(&prog, c.quiet);
-    ds_map_request rq = {.cfg = cfg, .config_name = c.config, .spec = &spec, .sets = c.sets,
-                         .n_sets = c.n_sets, .threads = threads, .progress = ds_progress_update,
-                         .progress_user = &prog, .cancel = ds_cli_interrupt_flag()};
+    ds_map_request rq = {.cfg = cfg,
+                         .config_name = c.config,
+                         .spec = &spec,
+                         .sets = c.sets,
+                         .n_sets = c.n_sets,
+                         .threads = threads,
+                         .progress = ds_progress_update,
+                         .progress_user = &prog,
+                         .cancel = ds_cli_interrupt_flag()};
     ds_map_result *res = NULL;
     rc = ds_map_compute(&rq, &res, &err);
     ds_progress_finish(&prog);

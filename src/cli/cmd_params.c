@@ -8,7 +8,6 @@
 #include "drillscope/ds_params.h"
 #include "ds_constants.h"
 
-
 static void help(void) {
     printf("usage: drillscope params CONFIG [--scenario NAME] [--set section.key=value]... "
            "[--json]\n\n"
@@ -102,7 +101,8 @@ static void print_text(const ds_scenario *s, const ds_groups *g) {
     printf("\ndrive\n");
     printf("  Omega0 = %-12.6g rev/min  (%.6g rad/s)\n", p->drive.rotary_speed * DS_RPM_PER_RAD_S,
            p->drive.rotary_speed);
-    printf("  V0     = %-12.6g ft/hr    (%.6g m/s)\n", p->drive.rop * DS_FT_HR_PER_M_S, p->drive.rop);
+    printf("  V0     = %-12.6g ft/hr    (%.6g m/s)\n", p->drive.rop * DS_FT_HR_PER_M_S,
+           p->drive.rop);
     printf("\nscales and nominal solution\n");
     printf("  t*     = %-12.6g s        sqrt(I/C)\n", g->t_star);
     printf("  L*     = %-12.6g mm       2C/(eps a^2)\n", g->L_star * 1e3);

@@ -9,7 +9,6 @@
 #include "ds_file.h"
 #include "drillscope/ds_report.h"
 
-
 /* Exit status of report and merge: 1 when a scenario failed; with
  * --strict also when a sweep point failed or a comparison with the paper
  * deviated unexpectedly (report.expected_deviations).  Temporaries left
@@ -19,8 +18,9 @@ static int finish(int rc, const ds_error *err, const ds_report_outcome *o, int s
                   const char *dir, const char *what, const volatile int *interrupted) {
     if (rc == DS_STOP_INTERRUPTED || *interrupted) {
         ds_remove_temporaries(dir, DS_TEMP_TREE);
-        fprintf(stderr, "drillscope %s: interrupted; finished results are kept in %s/parts; run "
-                        "the same command again to finish the job\n",
+        fprintf(stderr,
+                "drillscope %s: interrupted; finished results are kept in %s/parts; run "
+                "the same command again to finish the job\n",
                 what, dir);
         return DS_EXIT_INTERRUPTED;
     }
@@ -30,8 +30,9 @@ static int finish(int rc, const ds_error *err, const ds_report_outcome *o, int s
         return ds_cli_exit_code(rc);
     }
     if (o->failed_scenarios) {
-        fprintf(stderr, "drillscope %s: %d scenario(s) left the model's domain; see %s/index.html\n",
-                what, o->failed_scenarios, dir);
+        fprintf(stderr,
+                "drillscope %s: %d scenario(s) left the model's domain; see %s/index.html\n", what,
+                o->failed_scenarios, dir);
         return DS_EXIT_FAILED;
     }
     if (strict && (o->failed_points || o->unexpected)) {
@@ -76,8 +77,8 @@ static void report_help(void) {
 int ds_cmd_report(int argc, char **argv) {
     ds_cli_common c = {0};
     /* frames in worker processes: this program has made no GL context yet */
-    ds_report_options opt = {.shard_index = 0, .shard_count = 1, .threads = -1, .animations = 1,
-                             .frame_processes = -1};
+    ds_report_options opt = {
+        .shard_index = 0, .shard_count = 1, .threads = -1, .animations = 1, .frame_processes = -1};
     int sharded = 0, strict = 0;
     ds_error err;
     for (int i = 1; i < argc; i++) {
@@ -172,13 +173,14 @@ int ds_cmd_merge(int argc, char **argv) {
     const char *out = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: drillscope merge DIR... -o OUT [--strict] [--quiet]\n\n"
-                   "Assembles the report from the partial results of 'drillscope report --shard'\n"
-                   "in each DIR (any number of them; OUT may be one of them).  Every DIR must hold\n"
-                   "parts of the same configuration; the order they are given in does not\n"
-                   "matter.  If any DIR was run with --no-animations, the report has no frame\n"
-                   "sequences.  Fails, naming what is missing, unless every task is there.\n"
-                   "--strict as for report.\n");
+            printf(
+                "usage: drillscope merge DIR... -o OUT [--strict] [--quiet]\n\n"
+                "Assembles the report from the partial results of 'drillscope report --shard'\n"
+                "in each DIR (any number of them; OUT may be one of them).  Every DIR must hold\n"
+                "parts of the same configuration; the order they are given in does not\n"
+                "matter.  If any DIR was run with --no-animations, the report has no frame\n"
+                "sequences.  Fails, naming what is missing, unless every task is there.\n"
+                "--strict as for report.\n");
             free(dirs);
             return DS_EXIT_OK;
         } else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
@@ -203,9 +205,13 @@ int ds_cmd_merge(int argc, char **argv) {
     }
     ds_progress prog;
     ds_progress_init(&prog, quiet);
-    ds_report_options opt = {.shard_count = 1, .threads = -1, .animations = 1,
-                             .progress = ds_progress_update, .progress_user = &prog,
-                             .warning = ds_progress_warning, .warning_user = &prog,
+    ds_report_options opt = {.shard_count = 1,
+                             .threads = -1,
+                             .animations = 1,
+                             .progress = ds_progress_update,
+                             .progress_user = &prog,
+                             .warning = ds_progress_warning,
+                             .warning_user = &prog,
                              .cancel = ds_cli_interrupt_flag()};
     ds_error err;
     ds_report_outcome outcome;

@@ -143,7 +143,7 @@ int ds_cmd_simulate(int argc, char **argv) {
                 "%s: %s model, %.4g rev/min: <W> = %.3f kN (<W_c> = %.3f, <W_f> = %.3f), "
                 "<T> = %.4f kN m, efficiency %.4f, %lld steps\n",
                 s.name, s.run.model == DS_MODEL_TOOL ? "tool" : "benchmark",
-                s.phys.drive.rotary_speed * DS_RPM_PER_RAD_S, st.wob_mean / 1e3,
-                st.wc_mean / 1e3, st.wf_mean / 1e3, st.tob_mean / 1e3, st.efficiency, st.steps);
+                s.phys.drive.rotary_speed * DS_RPM_PER_RAD_S, st.wob_mean / 1e3, st.wc_mean / 1e3,
+                st.wf_mean / 1e3, st.tob_mean / 1e3, st.efficiency, st.steps);
     return DS_EXIT_OK;
 }

@@ -9,7 +9,6 @@
 #include "ds_json.h"
 #include "ds_stability.h"
 
-
 static void help(void) {
     printf("usage: drillscope stability CONFIG --scenario NAME [--set section.key=value]...\n"
            "                            [--json FILE] [--quiet]\n\n"
@@ -26,9 +25,7 @@ static void help(void) {
            "Exit status 1 if the roots cannot be resolved (nothing unverified is printed).\n");
 }
 
-static const char *model_name(ds_model_kind k) {
-    return k == DS_MODEL_TOOL ? "tool" : "benchmark";
-}
+static const char *model_name(ds_model_kind k) { return k == DS_MODEL_TOOL ? "tool" : "benchmark"; }
 
 static void json_members(ds_json *j, const ds_scenario *s, const ds_stab_result *r) {
     ds_json_string(j, "scenario", s->name);
@@ -79,8 +76,7 @@ static int write_json(const char *path, const ds_scenario *s, const ds_stab_resu
     }
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
-    if (rc != DS_OK)
-        return rc;
+    if (rc != DS_OK) return rc;
     ds_json_init(&j, f.fp);
     ds_json_begin_object(&j, NULL);
     json_members(&j, s, r);
@@ -101,8 +97,8 @@ static void print_text(const ds_scenario *s, const ds_stab_result *r) {
     const int tool = s->run.model == DS_MODEL_TOOL;
     printf("%s: %s model, %.4g rev/min, %.4g ft/hr (t* = %.4g s, blade delay %.4g s)\n",
            s->name[0] ? s->name : "(base)", tool ? "antistall-tool" : "benchmark",
-           s->phys.drive.rotary_speed * DS_RPM_PER_RAD_S, s->phys.drive.rop * DS_FT_HR_PER_M_S, r->t_star,
-           DS_TWO_PI / (s->phys.drive.rotary_speed * s->phys.bit.blades));
+           s->phys.drive.rotary_speed * DS_RPM_PER_RAD_S, s->phys.drive.rop * DS_FT_HR_PER_M_S,
+           r->t_star, DS_TWO_PI / (s->phys.drive.rotary_speed * s->phys.bit.blades));
     printf("\n  %12s %14s %11s %11s %8s  %s\n", "growth [1/s]", "omega [rad/s]", "f [Hz]",
            "period [s]", "ax/rot", "mode (its share of the energy)");
     for (int i = 0; i < r->n_roots; i++) {
@@ -155,13 +151,11 @@ int ds_cmd_stability(int argc, char **argv) {
             return DS_EXIT_OK;
         }
         if (strcmp(argv[i], "--json") == 0) {
-            if (!(json_path = ds_cli_value(argc, argv, &i, "stability")))
-                return DS_EXIT_USAGE;
+            if (!(json_path = ds_cli_value(argc, argv, &i, "stability"))) return DS_EXIT_USAGE;
             continue;
         }
         int r = ds_cli_common_arg(&c, argc, argv, &i, "stability");
-        if (r < 0)
-            return DS_EXIT_USAGE;
+        if (r < 0) return DS_EXIT_USAGE;
         if (r == 0) {
             ds_cli_error("stability", "unknown option '%s' (see --help)", argv[i]);
             return DS_EXIT_USAGE;
@@ -173,8 +167,7 @@ int ds_cmd_stability(int argc, char **argv) {
     }
     ds_scenario s;
     int rc = ds_cli_load_scenario(&c, &s);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     ds_error err;
     ds_stab_result res;
     rc = ds_stability(&s.phys, s.run.model, NULL, &res, &err);
@@ -186,7 +179,6 @@ int ds_cmd_stability(int argc, char **argv) {
         fprintf(stderr, "%s\n", err.message);
         return ds_cli_exit_code(rc);
     }
-    if (!c.quiet && !(json_path && strcmp(json_path, "-") == 0))
-        print_text(&s, &res);
+    if (!c.quiet && !(json_path && strcmp(json_path, "-") == 0)) print_text(&s, &res);
     return DS_EXIT_OK;
 }

@@ -24,29 +24,29 @@ static const command COMMANDS[] = {
     {"animate", ds_cmd_animate, "render composite frames of the BHA, profile and plots as PNGs"},
     {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
     {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
-    {"compare", ds_cmd_compare, "compare a report with a baseline (or hash file); diff page, JUnit"},
+    {"compare", ds_cmd_compare,
+     "compare a report with a baseline (or hash file); diff page, JUnit"},
     {"map", ds_cmd_map, "map metrics over two configuration keys: heatmaps, CSV, JSON"},
-    {"stability", ds_cmd_stability, "characteristic roots of nominal drilling: growth, frequency, mode"},
+    {"stability", ds_cmd_stability,
+     "characteristic roots of nominal drilling: growth, frequency, mode"},
 };
 static const int N_COMMANDS = (int)(sizeof COMMANDS / sizeof COMMANDS[0]);
 
 static void usage(FILE *out) {
-    fprintf(out,
-            "usage: drillscope COMMAND [OPTIONS]\n"
-            "\n"
-            "Drillstring dynamics with and without an antistall tool (Vromen et al.):\n"
-            "simulation, figures, animations and a report, rendered offscreen.\n"
-            "\n"
-            "commands:\n");
+    fprintf(out, "usage: drillscope COMMAND [OPTIONS]\n"
+                 "\n"
+                 "Drillstring dynamics with and without an antistall tool (Vromen et al.):\n"
+                 "simulation, figures, animations and a report, rendered offscreen.\n"
+                 "\n"
+                 "commands:\n");
     for (int i = 0; i < N_COMMANDS; i++)
         fprintf(out, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
-    fprintf(out,
-            "\n"
-            "'drillscope COMMAND --help' describes a command.  --version prints the version.\n"
-            "\n"
-            "exit status: 0 success; 1 a simulation left the model's domain or a scenario\n"
-            "failed; 2 bad command line or configuration; 3 an output could not be written;\n"
-            "4 no OpenGL/OSMesa context; 130 interrupted (SIGINT, SIGTERM, SIGHUP).\n");
+    fprintf(out, "\n"
+                 "'drillscope COMMAND --help' describes a command.  --version prints the version.\n"
+                 "\n"
+                 "exit status: 0 success; 1 a simulation left the model's domain or a scenario\n"
+                 "failed; 2 bad command line or configuration; 3 an output could not be written;\n"
+                 "4 no OpenGL/OSMesa context; 130 interrupted (SIGINT, SIGTERM, SIGHUP).\n");
 }
 
 /* What a command printed must have arrived (`params --json > /dev/full`):

@@ -32,8 +32,8 @@ void ds_progress_update(const char *stage, int done, int total, void *user) {
         char bar[WIDTH + 1];
         for (int i = 0; i < WIDTH; i++) bar[i] = i < fill ? '#' : '.';
         bar[WIDTH] = '\0';
-        fprintf(stderr, "\r%-12s [%s] %d/%d  %.0f s, ETA %.0f s ", stage, bar, done, total,
-                elapsed, eta);
+        fprintf(stderr, "\r%-12s [%s] %d/%d  %.0f s, ETA %.0f s ", stage, bar, done, total, elapsed,
+                eta);
         fflush(stderr);
     } else {
         int decile = (int)(10L * done / total);

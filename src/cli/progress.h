@@ -5,7 +5,7 @@
 
 typedef struct ds_progress {
     int quiet, tty;
-    double start;          /* of the current stage */
+    double start; /* of the current stage */
     char stage[32];
     int last_decile;
 } ds_progress;

@@ -14,26 +14,39 @@
 /* ---- the key table --------------------------------------------------- */
 
 #define AT(member) offsetof(ds_scenario, member)
-#define ANY {DS_BOUND_NONE, 0.0, DS_BOUND_NONE, 0.0}
-#define GT0 {DS_BOUND_OPEN, 0.0, DS_BOUND_NONE, 0.0}
-#define GE0 {DS_BOUND_CLOSED, 0.0, DS_BOUND_NONE, 0.0}
-#define OPEN(lo, hi) {DS_BOUND_OPEN, lo, DS_BOUND_OPEN, hi}
-#define CLOSED(lo, hi) {DS_BOUND_CLOSED, lo, DS_BOUND_CLOSED, hi}
+#define ANY                                                                                        \
+    { DS_BOUND_NONE, 0.0, DS_BOUND_NONE, 0.0 }
+#define GT0                                                                                        \
+    { DS_BOUND_OPEN, 0.0, DS_BOUND_NONE, 0.0 }
+#define GE0                                                                                        \
+    { DS_BOUND_CLOSED, 0.0, DS_BOUND_NONE, 0.0 }
+#define OPEN(lo, hi)                                                                               \
+    { DS_BOUND_OPEN, lo, DS_BOUND_OPEN, hi }
+#define CLOSED(lo, hi)                                                                             \
+    { DS_BOUND_CLOSED, lo, DS_BOUND_CLOSED, hi }
 
-#define NUM(name_, member, dim_, unit_, range_, help_)                                            \
-    {.name = name_, .type = DS_KEY_NUMBER, .dim = dim_, .unit = unit_, .range = range_,            \
-     .offset = AT(member), .help = help_}
+#define NUM(name_, member, dim_, unit_, range_, help_)                                             \
+    {                                                                                              \
+        .name = name_, .type = DS_KEY_NUMBER, .dim = dim_, .unit = unit_, .range = range_,         \
+        .offset = AT(member), .help = help_                                                        \
+    }
 #define INT(name_, member, range_, help_)                                                          \
-    {.name = name_, .type = DS_KEY_INTEGER, .unit = "", .range = range_, .offset = AT(member),     \
-     .help = help_}
+    {                                                                                              \
+        .name = name_, .type = DS_KEY_INTEGER, .unit = "", .range = range_, .offset = AT(member),  \
+        .help = help_                                                                              \
+    }
 #define BOOL(name_, member, help_)                                                                 \
-    {.name = name_, .type = DS_KEY_BOOLEAN, .unit = "", .offset = AT(member), .help = help_}
+    { .name = name_, .type = DS_KEY_BOOLEAN, .unit = "", .offset = AT(member), .help = help_ }
 #define ENUM(name_, member, choices_, help_)                                                       \
-    {.name = name_, .type = DS_KEY_ENUM, .unit = "", .choices = choices_, .offset = AT(member),   \
-     .help = help_}
+    {                                                                                              \
+        .name = name_, .type = DS_KEY_ENUM, .unit = "", .choices = choices_, .offset = AT(member), \
+        .help = help_                                                                              \
+    }
 #define STR(name_, member, help_)                                                                  \
-    {.name = name_, .type = DS_KEY_STRING, .unit = "", .offset = AT(member),                       \
-     .size = sizeof(((ds_scenario *)0)->member), .help = help_}
+    {                                                                                              \
+        .name = name_, .type = DS_KEY_STRING, .unit = "", .offset = AT(member),                    \
+        .size = sizeof(((ds_scenario *)0)->member), .help = help_                                  \
+    }
 
 static const char *const MODELS[] = {"benchmark", "tool", NULL};
 _Static_assert(sizeof(ds_model_kind) == sizeof(int), "run.model is stored as an int");
@@ -76,8 +89,8 @@ static const ds_config_key KEYS[] = {
     NUM("string.mass", phys.string.mass, DS_DIM_MASS, "kg", GT0, "lumped axial mass M"),
     NUM("string.inertia", phys.string.inertia, DS_DIM_INERTIA, "kg m^2", GT0,
         "lumped moment of inertia I"),
-    NUM("string.torsional_stiffness", phys.string.torsional_stiffness,
-        DS_DIM_TORSIONAL_STIFFNESS, "N m/rad", GT0, "torsional stiffness of the pipe C"),
+    NUM("string.torsional_stiffness", phys.string.torsional_stiffness, DS_DIM_TORSIONAL_STIFFNESS,
+        "N m/rad", GT0, "torsional stiffness of the pipe C"),
     NUM("string.axial_stiffness", phys.string.axial_stiffness, DS_DIM_STIFFNESS, "N/m", GT0,
         "axial stiffness of the pipe K"),
     NUM("string.axial_damping", phys.string.axial_damping, DS_DIM_DAMPING, "N s/m", GE0,
@@ -95,10 +108,8 @@ static const ds_config_key KEYS[] = {
         "lead angle of the helix theta"),
     NUM("tool.spring_stiffness", phys.tool.spring_stiffness, DS_DIM_STIFFNESS, "N/m", GT0,
         "stiffness of the tool's spring K_b"),
-    NUM("tool.damping", phys.tool.damping, DS_DIM_DAMPING, "N s/m", GE0,
-        "damping of the tool D_b"),
-    NUM("tool.lower_mass", phys.tool.lower_mass, DS_DIM_MASS, "kg", GT0,
-        "mass below the tool M_b"),
+    NUM("tool.damping", phys.tool.damping, DS_DIM_DAMPING, "N s/m", GE0, "damping of the tool D_b"),
+    NUM("tool.lower_mass", phys.tool.lower_mass, DS_DIM_MASS, "kg", GT0, "mass below the tool M_b"),
     NUM("tool.lower_inertia", phys.tool.lower_inertia, DS_DIM_INERTIA, "kg m^2", GT0,
         "moment of inertia below the tool I_b"),
     NUM("tool.lead", phys.tool.lead, DS_DIM_LENGTH, "mm", GT0,
@@ -128,8 +139,8 @@ static const ds_config_key KEYS[] = {
         "initial bit angular velocity perturbation"),
     NUM("initial.tool_contraction", run.initial.tool_contraction, DS_DIM_LENGTH, "mm", ANY,
         "initial tool contraction perturbation (tool model)"),
-    NUM("initial.tool_contraction_rate", run.initial.tool_contraction_rate, DS_DIM_VELOCITY,
-        "m/s", ANY, "initial tool contraction rate (tool model)"),
+    NUM("initial.tool_contraction_rate", run.initial.tool_contraction_rate, DS_DIM_VELOCITY, "m/s",
+        ANY, "initial tool contraction rate (tool model)"),
 
     NUM("report.sweep_from", report.sweep_from, DS_DIM_VELOCITY, "ft/hr", GT0,
         "lowest prescribed ROP of the V_0 sweeps (Figs. 7, 8)"),
@@ -185,13 +196,9 @@ static const ds_config_key KEYS[] = {
 };
 enum { N_KEYS = sizeof KEYS / sizeof KEYS[0] };
 
-int ds_config_key_count(void) {
-    return N_KEYS;
-}
+int ds_config_key_count(void) { return N_KEYS; }
 
-const ds_config_key *ds_config_key_at(int i) {
-    return i >= 0 && i < N_KEYS ? &KEYS[i] : NULL;
-}
+const ds_config_key *ds_config_key_at(int i) { return i >= 0 && i < N_KEYS ? &KEYS[i] : NULL; }
 
 const ds_config_key *ds_config_find_key(const char *name) {
     for (int i = 0; i < N_KEYS; i++)
@@ -201,17 +208,29 @@ const ds_config_key *ds_config_find_key(const char *name) {
 
 void ds_report_settings_defaults(ds_report_settings *r) {
     const double ft_per_hr = DS_M_S_PER_FT_HR;
-    *r = (ds_report_settings){.sweep_from = 4.0 * ft_per_hr, .sweep_to = 40.0 * ft_per_hr,
-                              .sweep_points = 19, .target_wob = 75e3, .threads = 0,
-                              .frame_chunk = 60, .transient_check_offset = -0.3,
-                              .transient_check_duration = 400.0, .transient_check_points = 19,
+    *r = (ds_report_settings){.sweep_from = 4.0 * ft_per_hr,
+                              .sweep_to = 40.0 * ft_per_hr,
+                              .sweep_points = 19,
+                              .target_wob = 75e3,
+                              .threads = 0,
+                              .frame_chunk = 60,
+                              .transient_check_offset = -0.3,
+                              .transient_check_duration = 400.0,
+                              .transient_check_points = 19,
                               .expected_deviations = ""};
 }
 
 void ds_animation_settings_defaults(ds_animation_settings *a) {
-    *a = (ds_animation_settings){.from = 0.0, .to = -1.0, .fps = 30.0, .speed = 1.0,
-                                 .width = 1280, .height = 720, .exaggeration = 50.0,
-                                 .tool_exaggeration = 5.0, .window = 10.0, .trail = 3.0,
+    *a = (ds_animation_settings){.from = 0.0,
+                                 .to = -1.0,
+                                 .fps = 30.0,
+                                 .speed = 1.0,
+                                 .width = 1280,
+                                 .height = 720,
+                                 .exaggeration = 50.0,
+                                 .tool_exaggeration = 5.0,
+                                 .window = 10.0,
+                                 .trail = 3.0,
                                  .text_scale = 1.0};
 }
 
@@ -267,16 +286,13 @@ static const char *nearest_key(const char *name) {
     return best && close_enough(best_d, name) ? best : NULL;
 }
 
-static int section_len(const char *key_name) {
-    return (int)(strchr(key_name, '.') - key_name);
-}
+static int section_len(const char *key_name) { return (int)(strchr(key_name, '.') - key_name); }
 
 static int is_base_section(const char *name) {
     if (strcmp(name, SCENARIO) == 0) return 0;
     size_t n = strlen(name);
     for (int i = 0; i < N_KEYS; i++)
-        if ((size_t)section_len(KEYS[i].name) == n && strncmp(KEYS[i].name, name, n) == 0)
-            return 1;
+        if ((size_t)section_len(KEYS[i].name) == n && strncmp(KEYS[i].name, name, n) == 0) return 1;
     return 0;
 }
 
@@ -286,13 +302,13 @@ static void list_sections(char *buf, size_t size) {
     buf[0] = '\0';
     for (int i = 0; i < N_KEYS && used < size; i++) {
         int n = section_len(KEYS[i].name);
-        if (i > 0 && section_len(KEYS[i - 1].name) == n && strncmp(KEYS[i - 1].name, KEYS[i].name,
-                                                                    (size_t)n) == 0)
+        if (i > 0 && section_len(KEYS[i - 1].name) == n &&
+            strncmp(KEYS[i - 1].name, KEYS[i].name, (size_t)n) == 0)
             continue;
-        int w = strncmp(KEYS[i].name, SCENARIO, (size_t)n) == 0
-                    ? snprintf(buf + used, size - used, "%s[scenario NAME]", used ? ", " : "")
-                    : snprintf(buf + used, size - used, "%s[%.*s]", used ? ", " : "", n,
-                               KEYS[i].name);
+        int w =
+            strncmp(KEYS[i].name, SCENARIO, (size_t)n) == 0
+                ? snprintf(buf + used, size - used, "%s[scenario NAME]", used ? ", " : "")
+                : snprintf(buf + used, size - used, "%s[%.*s]", used ? ", " : "", n, KEYS[i].name);
         if (w < 0) break;
         used += (size_t)w;
     }
@@ -416,8 +432,8 @@ static int parse_number(const ds_config_key *k, const char *v, const char *loc, 
                             loc, unit, ds_dim_describe(q.dim, got, sizeof got), k->name,
                             example_value(k, example, sizeof example));
     if (!dimensionless && !q.has_unit)
-        return ds_error_set(err, DS_ERR_CONFIG, "%s: %s needs a unit of %s, e.g. %s", loc,
-                            k->name, ds_dim_name(k->dim, need, sizeof need),
+        return ds_error_set(err, DS_ERR_CONFIG, "%s: %s needs a unit of %s, e.g. %s", loc, k->name,
+                            ds_dim_name(k->dim, need, sizeof need),
                             example_value(k, example, sizeof example));
     if (!ds_dim_equal(q.dim, k->dim))
         return ds_error_set(err, DS_ERR_CONFIG, "%s: '%.40s' is %s, %s needs %s, e.g. %s", loc,
@@ -447,15 +463,16 @@ static int enum_error(const ds_config_key *k, const char *v, const char *loc, ds
         if (d < best_d) best_d = d, best = k->choices[i];
     }
     if (best && close_enough(best_d, v))
-        return ds_error_set(err, DS_ERR_CONFIG, "%s: %s must be one of %s, got '%.40s'; did you "
-                                                "mean '%s'?",
+        return ds_error_set(err, DS_ERR_CONFIG,
+                            "%s: %s must be one of %s, got '%.40s'; did you "
+                            "mean '%s'?",
                             loc, k->name, list, v, best);
-    return ds_error_set(err, DS_ERR_CONFIG, "%s: %s must be one of %s, got '%.40s'", loc,
-                        k->name, list, v);
+    return ds_error_set(err, DS_ERR_CONFIG, "%s: %s must be one of %s, got '%.40s'", loc, k->name,
+                        list, v);
 }
 
-int ds_config_parse_number(const ds_config_key *k, const char *text, const char *loc,
-                           double *si, ds_error *err) {
+int ds_config_parse_number(const ds_config_key *k, const char *text, const char *loc, double *si,
+                           ds_error *err) {
     if (k->type == DS_KEY_NUMBER) return parse_number(k, text, loc, si, err);
     int n;
     if (k->type != DS_KEY_INTEGER)
@@ -503,8 +520,8 @@ static int store_value(const ds_config_key *k, const char *v, int quoted, const 
         if (!in_range(&k->range, n)) {
             char range[160];
             range_text(k, range, sizeof range);
-            return ds_error_set(err, DS_ERR_RANGE, "%s: %s must be %s (is %d)", loc, k->name,
-                                range, n);
+            return ds_error_set(err, DS_ERR_RANGE, "%s: %s must be %s (is %d)", loc, k->name, range,
+                                n);
         }
         memcpy(field, &n, sizeof n);
         return DS_OK;
@@ -528,8 +545,8 @@ static int store_value(const ds_config_key *k, const char *v, int quoted, const 
     case DS_KEY_STRING: {
         size_t n = strlen(v);
         if (n >= k->size)
-            return ds_error_set(err, DS_ERR_CONFIG, "%s: %s is longer than %zu bytes", loc,
-                                k->name, k->size - 1);
+            return ds_error_set(err, DS_ERR_CONFIG, "%s: %s is longer than %zu bytes", loc, k->name,
+                                k->size - 1);
         memcpy(field, v, n + 1);
         return DS_OK;
     }
@@ -591,8 +608,8 @@ static int scenario_key(const char *file, const ds_ini_entry *e, const ds_config
         for (int i = 0; i < N_KEYS; i++)
             if (strcmp(strchr(KEYS[i].name, '.') + 1, e->key) == 0)
                 return ds_error_set(err, DS_ERR_CONFIG,
-                                    "%s: a scenario key names its section: did you mean '%s'?",
-                                    loc, KEYS[i].name);
+                                    "%s: a scenario key names its section: did you mean '%s'?", loc,
+                                    KEYS[i].name);
         return ds_error_set(err, DS_ERR_CONFIG,
                             "%s: unknown key '%.80s': a scenario key is written section.key, "
                             "e.g. drive.rotary_speed = 120 rpm",
@@ -631,8 +648,8 @@ static int check_header(const char *file, const ds_ini_section *sec, ds_error *e
         if (!sec->arg)
             return ds_error_set(err, DS_ERR_CONFIG, "%s: a map needs a name: [map NAME]", loc);
         if (strlen(sec->arg) >= sizeof((ds_map_spec *)0)->name)
-            return ds_error_set(err, DS_ERR_CONFIG, "%s: map name longer than %zu characters",
-                                loc, sizeof((ds_map_spec *)0)->name - 1);
+            return ds_error_set(err, DS_ERR_CONFIG, "%s: map name longer than %zu characters", loc,
+                                sizeof((ds_map_spec *)0)->name - 1);
         return DS_OK;
     }
     int is_scenario = strcmp(sec->name, SCENARIO) == 0;
@@ -640,16 +657,17 @@ static int check_header(const char *file, const ds_ini_section *sec, ds_error *e
         return ds_error_set(err, DS_ERR_CONFIG, "%s: a scenario needs a name: [scenario NAME]",
                             loc);
     if (is_scenario && strlen(sec->arg) >= sizeof((ds_scenario *)0)->name)
-        return ds_error_set(err, DS_ERR_CONFIG, "%s: scenario name longer than %zu characters",
-                            loc, sizeof((ds_scenario *)0)->name - 1);
+        return ds_error_set(err, DS_ERR_CONFIG, "%s: scenario name longer than %zu characters", loc,
+                            sizeof((ds_scenario *)0)->name - 1);
     if (is_scenario) return DS_OK;
     if (!is_base_section(sec->name)) {
         const char *near = nearest_section(sec->name);
         char list[256];
         list_sections(list, sizeof list);
         if (near)
-            return ds_error_set(err, DS_ERR_CONFIG, "%s: unknown section [%.40s]; did you mean "
-                                                    "[%.*s]?",
+            return ds_error_set(err, DS_ERR_CONFIG,
+                                "%s: unknown section [%.40s]; did you mean "
+                                "[%.*s]?",
                                 loc, sec->name, section_len(near), near);
         return ds_error_set(err, DS_ERR_CONFIG, "%s: unknown section [%.40s]; the sections are %s",
                             loc, sec->name, list);
@@ -725,9 +743,7 @@ int ds_config_load(const char *path, ds_config **out, ds_error *err) {
 
 const ds_ini *ds_config_ini(const ds_config *cfg) { return cfg->ini; }
 
-int ds_config_scenario_count(const ds_config *cfg) {
-    return cfg->n_scenarios;
-}
+int ds_config_scenario_count(const ds_config *cfg) { return cfg->n_scenarios; }
 
 const char *ds_config_scenario_name(const ds_config *cfg, int i) {
     return i >= 0 && i < cfg->n_scenarios ? cfg->scenarios[i]->arg : NULL;
@@ -772,8 +788,8 @@ static int apply_override(state *st, const char *text, ds_error *err) {
                             SET, text);
     for (const char *c = text; *c; c++)
         if ((unsigned char)*c < 0x20 || *c == 0x7F)
-            return ds_error_set(err, DS_ERR_CONFIG,
-                                "%s: control character in override '%.80s'", SET, text);
+            return ds_error_set(err, DS_ERR_CONFIG, "%s: control character in override '%.80s'",
+                                SET, text);
     char key[KEY_MAX];
     memcpy(key, k0, klen);
     key[klen] = '\0';
@@ -882,8 +898,7 @@ static int check_radii(const state *st, const char *inner, const char *outer, ds
 
 static int check_cross(const state *st, ds_error *err) {
     const ds_run_settings *r = &st->s.run;
-    int rc = check_radii(st, "string.drillpipe_inner_radius", "string.drillpipe_outer_radius",
-                         err);
+    int rc = check_radii(st, "string.drillpipe_inner_radius", "string.drillpipe_outer_radius", err);
     if (rc == DS_OK)
         rc = check_radii(st, "string.heavy_inner_radius", "string.heavy_outer_radius", err);
     if (rc == DS_OK && r->model == DS_MODEL_TOOL)
@@ -920,8 +935,8 @@ static int check_cross(const state *st, ds_error *err) {
         format_value(ds_config_find_key("report.sweep_from"), rs->sweep_from, a, sizeof a);
         format_value(ds_config_find_key("report.sweep_to"), rs->sweep_to, b, sizeof b);
         return ds_error_set(err, DS_ERR_RANGE,
-                            "%s: report.sweep_to (%s) must be above report.sweep_from (%s)", loc,
-                            b, a);
+                            "%s: report.sweep_to (%s) must be above report.sweep_from (%s)", loc, b,
+                            a);
     }
     const ds_animation_settings *an = &st->s.animation;
     const double to = an->to < 0 ? r->duration : an->to;
@@ -1015,12 +1030,18 @@ static void default_text(const ds_config_key *k, const ds_scenario *d, char *buf
         else
             format_value(k, x, buf, size);
         return;
-    case DS_KEY_INTEGER: memcpy(&n, field, sizeof n); snprintf(buf, size, "%d", n); return;
+    case DS_KEY_INTEGER:
+        memcpy(&n, field, sizeof n);
+        snprintf(buf, size, "%d", n);
+        return;
     case DS_KEY_BOOLEAN:
         memcpy(&n, field, sizeof n);
         snprintf(buf, size, "%s", n ? "on" : "off");
         return;
-    case DS_KEY_ENUM: memcpy(&n, field, sizeof n); snprintf(buf, size, "%s", k->choices[n]); return;
+    case DS_KEY_ENUM:
+        memcpy(&n, field, sizeof n);
+        snprintf(buf, size, "%s", k->choices[n]);
+        return;
     case DS_KEY_STRING: snprintf(buf, size, "\"%s\"", field); return;
     }
 }

@@ -29,15 +29,15 @@ typedef struct ds_range {
 } ds_range;
 
 typedef struct ds_config_key {
-    const char *name;            /* "section.key" */
+    const char *name; /* "section.key" */
     ds_key_type type;
-    ds_dim dim;                  /* numbers */
-    const char *unit;            /* numbers: display unit, "" when dimensionless */
-    ds_range range;              /* numbers and integers */
-    const char *const *choices;  /* enums: names in value order, NULL-terminated */
-    size_t offset;               /* target: offsetof(ds_scenario, ...) */
-    size_t size;                 /* strings: capacity including the terminator */
-    const char *help;            /* one line */
+    ds_dim dim;                 /* numbers */
+    const char *unit;           /* numbers: display unit, "" when dimensionless */
+    ds_range range;             /* numbers and integers */
+    const char *const *choices; /* enums: names in value order, NULL-terminated */
+    size_t offset;              /* target: offsetof(ds_scenario, ...) */
+    size_t size;                /* strings: capacity including the terminator */
+    const char *help;           /* one line */
 } ds_config_key;
 
 /* The key table (static, never NULL for 0 <= i < count). */
@@ -52,8 +52,8 @@ const ds_ini *ds_config_ini(const ds_config *cfg);
 /* Parses a value for a number or integer key as a configuration line would
  * ("50 rpm", "6"): unit, dimension and range checked, SI out.  loc starts
  * the error message ("file:line" or "--x"). */
-int ds_config_parse_number(const ds_config_key *k, const char *text, const char *loc,
-                           double *si, ds_error *err);
+int ds_config_parse_number(const ds_config_key *k, const char *text, const char *loc, double *si,
+                           ds_error *err);
 
 /* The override "section.key=VALUE UNIT" that sets key k to si exactly
  * (%.17g in SI base units, which read back to the same double). */

@@ -30,15 +30,15 @@ typedef struct ds_ini_entry {
 } ds_ini_entry;
 
 typedef struct ds_ini_section {
-    const char *name;     /* first word of the header */
-    const char *arg;      /* second word ("[scenario NAME]"), NULL if none */
+    const char *name; /* first word of the header */
+    const char *arg;  /* second word ("[scenario NAME]"), NULL if none */
     int line;
     int n_entries;
     const ds_ini_entry *entries; /* in file order */
 } ds_ini_section;
 
 typedef struct ds_ini {
-    const char *name;               /* file name used in messages */
+    const char *name; /* file name used in messages */
     int n_sections;
     const ds_ini_section *sections; /* in file order, names unique */
     /* private */

@@ -34,21 +34,21 @@
 /* What a map can show.  Per model: each model's own average; comparisons:
  * the tool against the benchmark in the same cell. */
 typedef enum ds_map_metric {
-    DS_MAP_WOB,                 /* wob_mean_kN */
-    DS_MAP_EFFICIENCY,          /* efficiency (kinematic depth of cut) */
-    DS_MAP_EFFICIENCY_TA,       /* efficiency_time_averaged_doc */
-    DS_MAP_MSE,                 /* mse_MPa */
-    DS_MAP_AXIAL_STICK,         /* axial_stick_fraction */
-    DS_MAP_TORSIONAL_STICK,     /* torsional_stick_fraction */
-    DS_MAP_VELOCITY_MAX,        /* bit_velocity_max_mm_per_s */
-    DS_MAP_SEVERITY,            /* stick_slip_severity: (max - min bit speed) / (2 Omega_0) */
-    DS_MAP_ROP_AT_WOB,          /* rop_at_wob_ft_per_hr: V_0 where <W> reaches the target */
-    DS_MAP_GROWTH,              /* growth_rate_per_s: the rightmost root (no simulation) */
-    DS_MAP_UNSTABLE,            /* unstable_count (no simulation) */
-    DS_MAP_EFFICIENCY_GAIN,     /* efficiency_gain: tool / benchmark, kinematic */
-    DS_MAP_EFFICIENCY_GAIN_TA,  /* efficiency_gain_time_averaged_doc */
-    DS_MAP_WOB_REDUCTION,       /* wob_reduction_kN: benchmark - tool */
-    DS_MAP_ROP_GAIN,            /* rop_gain: tool / benchmark at equal WOB */
+    DS_MAP_WOB,                /* wob_mean_kN */
+    DS_MAP_EFFICIENCY,         /* efficiency (kinematic depth of cut) */
+    DS_MAP_EFFICIENCY_TA,      /* efficiency_time_averaged_doc */
+    DS_MAP_MSE,                /* mse_MPa */
+    DS_MAP_AXIAL_STICK,        /* axial_stick_fraction */
+    DS_MAP_TORSIONAL_STICK,    /* torsional_stick_fraction */
+    DS_MAP_VELOCITY_MAX,       /* bit_velocity_max_mm_per_s */
+    DS_MAP_SEVERITY,           /* stick_slip_severity: (max - min bit speed) / (2 Omega_0) */
+    DS_MAP_ROP_AT_WOB,         /* rop_at_wob_ft_per_hr: V_0 where <W> reaches the target */
+    DS_MAP_GROWTH,             /* growth_rate_per_s: the rightmost root (no simulation) */
+    DS_MAP_UNSTABLE,           /* unstable_count (no simulation) */
+    DS_MAP_EFFICIENCY_GAIN,    /* efficiency_gain: tool / benchmark, kinematic */
+    DS_MAP_EFFICIENCY_GAIN_TA, /* efficiency_gain_time_averaged_doc */
+    DS_MAP_WOB_REDUCTION,      /* wob_reduction_kN: benchmark - tool */
+    DS_MAP_ROP_GAIN,           /* rop_gain: tool / benchmark at equal WOB */
     DS_MAP_METRIC_COUNT
 } ds_map_metric;
 
@@ -62,12 +62,12 @@ int ds_map_metric_is_gain(ds_map_metric m);
 int ds_map_metric_linear(ds_map_metric m);
 
 typedef struct ds_map_axis {
-    char key[64];              /* "drive.rotary_speed", or "target_wob" */
-    const ds_config_key *k;    /* NULL for target_wob */
-    double lo, hi;             /* SI */
-    int n;                     /* points, >= 2 */
-    int log;                   /* log spacing (lo, hi > 0) */
-    char unit[32];             /* the unit shown on the axis: as written, else the key's */
+    char key[64];           /* "drive.rotary_speed", or "target_wob" */
+    const ds_config_key *k; /* NULL for target_wob */
+    double lo, hi;          /* SI */
+    int n;                  /* points, >= 2 */
+    int log;                /* log spacing (lo, hi > 0) */
+    char unit[32];          /* the unit shown on the axis: as written, else the key's */
 } ds_map_axis;
 
 /* Point i of an axis in SI (integers rounded for integer keys). */
@@ -88,18 +88,18 @@ enum { DS_MAP_BENCHMARK = 1, DS_MAP_TOOL = 2 };
 typedef struct ds_map_spec {
     char name[64];
     char description[256];
-    char scenario[64];          /* the base scenario */
+    char scenario[64]; /* the base scenario */
     ds_map_axis x, y;
-    int models;                 /* DS_MAP_BENCHMARK | DS_MAP_TOOL */
+    int models; /* DS_MAP_BENCHMARK | DS_MAP_TOOL */
     int n_metrics;
     ds_map_metric metrics[DS_MAP_MAX_METRICS];
-    double target_wob;          /* [N]; NaN: the scenario's report.target_wob */
-    ds_map_axis rop_sweep;      /* key drive.rop */
+    double target_wob;     /* [N]; NaN: the scenario's report.target_wob */
+    ds_map_axis rop_sweep; /* key drive.rop */
     int n_sets;
     char sets[DS_MAP_MAX_SETS][160];
     int n_marks;
     char marks[DS_MAP_MAX_MARKS][64]; /* scenario names */
-    int width, height;          /* [px] */
+    int width, height;                /* [px] */
     /* Approximations, off by default (a cell is then the run simulate
      * gives); each changes the numbers, and the outputs name it when on. */
     int early_stop;               /* a run ends once its averages have settled */
@@ -132,8 +132,7 @@ int ds_map_parse_approximation(const char *key, const char *value, const char *w
 /* Checks a spec against a configuration: the scenario and the marks exist,
  * the axes differ, rop_at_wob metrics have a sweep, the cells are not too
  * many, a comparison has both models.  where names the source. */
-int ds_map_spec_check(const ds_map_spec *s, const ds_config *cfg, const char *where,
-                      ds_error *err);
+int ds_map_spec_check(const ds_map_spec *s, const ds_config *cfg, const char *where, ds_error *err);
 
 /* The maps a configuration defines, in file order. */
 int ds_config_map_count(const ds_config *cfg);

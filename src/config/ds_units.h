@@ -25,27 +25,43 @@ typedef struct ds_dim {
 
 /* Brace initialisers for the dimensions the configuration uses; write
  * (ds_dim)DS_DIM_LENGTH in an expression. */
-#define DS_DIM_NONE {0, 0, 0, 0}
-#define DS_DIM_LENGTH {0, 1, 0, 0}
-#define DS_DIM_MASS {1, 0, 0, 0}
-#define DS_DIM_TIME {0, 0, 1, 0}
-#define DS_DIM_ANGLE {0, 0, 0, 1}
-#define DS_DIM_VELOCITY {0, 1, -1, 0}
-#define DS_DIM_ANGULAR_VELOCITY {0, 0, -1, 1}
-#define DS_DIM_FREQUENCY {0, 0, -1, 0}
-#define DS_DIM_FORCE {1, 1, -2, 0}
-#define DS_DIM_PRESSURE {1, -1, -2, 0}
-#define DS_DIM_DENSITY {1, -3, 0, 0}
-#define DS_DIM_INERTIA {1, 2, 0, 0}
-#define DS_DIM_TORQUE {1, 2, -2, 0}
-#define DS_DIM_TORSIONAL_STIFFNESS {1, 2, -2, -1}
-#define DS_DIM_STIFFNESS {1, 0, -2, 0}
-#define DS_DIM_DAMPING {1, 0, -1, 0}
+#define DS_DIM_NONE                                                                                \
+    { 0, 0, 0, 0 }
+#define DS_DIM_LENGTH                                                                              \
+    { 0, 1, 0, 0 }
+#define DS_DIM_MASS                                                                                \
+    { 1, 0, 0, 0 }
+#define DS_DIM_TIME                                                                                \
+    { 0, 0, 1, 0 }
+#define DS_DIM_ANGLE                                                                               \
+    { 0, 0, 0, 1 }
+#define DS_DIM_VELOCITY                                                                            \
+    { 0, 1, -1, 0 }
+#define DS_DIM_ANGULAR_VELOCITY                                                                    \
+    { 0, 0, -1, 1 }
+#define DS_DIM_FREQUENCY                                                                           \
+    { 0, 0, -1, 0 }
+#define DS_DIM_FORCE                                                                               \
+    { 1, 1, -2, 0 }
+#define DS_DIM_PRESSURE                                                                            \
+    { 1, -1, -2, 0 }
+#define DS_DIM_DENSITY                                                                             \
+    { 1, -3, 0, 0 }
+#define DS_DIM_INERTIA                                                                             \
+    { 1, 2, 0, 0 }
+#define DS_DIM_TORQUE                                                                              \
+    { 1, 2, -2, 0 }
+#define DS_DIM_TORSIONAL_STIFFNESS                                                                 \
+    { 1, 2, -2, -1 }
+#define DS_DIM_STIFFNESS                                                                           \
+    { 1, 0, -2, 0 }
+#define DS_DIM_DAMPING                                                                             \
+    { 1, 0, -1, 0 }
 
 typedef struct ds_quantity {
-    double value;  /* in SI */
+    double value; /* in SI */
     ds_dim dim;
-    int has_unit;  /* 0: a bare number (dim is dimensionless) */
+    int has_unit;   /* 0: a bare number (dim is dimensionless) */
     size_t unit_at; /* offset of the unit expression in the parsed text */
 } ds_quantity;
 

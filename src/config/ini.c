@@ -23,16 +23,12 @@ typedef struct parser {
     int *entry_section; /* section index of each entry, parallel to entries */
 } parser;
 
-static int is_space(char c) {
-    return c == ' ' || c == '\t';
-}
+static int is_space(char c) { return c == ' ' || c == '\t'; }
 static int is_name_char(char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-' || c == '.';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || c == '.';
 }
-static int is_comment(char c) {
-    return c == '#' || c == ';';
-}
+static int is_comment(char c) { return c == '#' || c == ';'; }
 
 static void format_limit(size_t bytes, char *buf, size_t size) {
     if (bytes >= (1u << 20) && bytes % (1u << 20) == 0)
@@ -42,7 +38,6 @@ static void format_limit(size_t bytes, char *buf, size_t size) {
     else
         snprintf(buf, size, "%zu bytes", bytes);
 }
-
 
 /* Rejects what is not text before anything is interpreted. */
 static int check_encoding(const char *file, const unsigned char *s, size_t len, ds_error *err) {
@@ -61,8 +56,8 @@ static int check_encoding(const char *file, const unsigned char *s, size_t len, 
             i++;
         } else if ((c < 0x20 && c != '\t') || c == 0x7F) {
             return ds_error_set(err, DS_ERR_CONFIG,
-                                "%s:%d: control character 0x%02X: only text is allowed", file,
-                                line, (unsigned)c);
+                                "%s:%d: control character 0x%02X: only text is allowed", file, line,
+                                (unsigned)c);
         } else if (c >= 0x80) {
             size_t n = ds_utf8_length(s + i, len - i);
             if (n == 0)
@@ -125,8 +120,7 @@ static int parse_header(parser *ps, char *p, int line, ds_error *err) {
         while (*q && !is_space(*q)) q++;
     }
     if (n == 0)
-        return ds_error_set(err, DS_ERR_CONFIG, "%s:%d: empty section header '[]'", ps->file,
-                            line);
+        return ds_error_set(err, DS_ERR_CONFIG, "%s:%d: empty section header '[]'", ps->file, line);
     if (n > 2)
         return ds_error_set(err, DS_ERR_CONFIG,
                             "%s:%d: malformed section header: expected [section] or "
@@ -136,8 +130,7 @@ static int parse_header(parser *ps, char *p, int line, ds_error *err) {
         int rc = check_name(ps, line, "section header", words[k], err);
         if (rc != DS_OK) return rc;
     }
-    if (grow((void **)&ps->sections, &ps->cap_sections, ps->n_sections + 1,
-             sizeof *ps->sections))
+    if (grow((void **)&ps->sections, &ps->cap_sections, ps->n_sections + 1, sizeof *ps->sections))
         return no_memory(ps, err);
     ps->sections[ps->n_sections++] =
         (ds_ini_section){.name = words[0], .arg = words[1], .line = line};
@@ -150,8 +143,8 @@ static int parse_quoted(const parser *ps, char *q, int line, ds_error *err) {
     for (;; src++) {
         if (*src == '\0')
             return ds_error_set(err, DS_ERR_CONFIG,
-                                "%s:%d: unterminated quoted value: add the closing '\"'",
-                                ps->file, line);
+                                "%s:%d: unterminated quoted value: add the closing '\"'", ps->file,
+                                line);
         if (*src == '"') break;
         if (*src == '\\') {
             src++;
@@ -167,9 +160,8 @@ static int parse_quoted(const parser *ps, char *q, int line, ds_error *err) {
     *dst = '\0';
     while (is_space(*after)) after++;
     if (*after && !is_comment(*after))
-        return ds_error_set(err, DS_ERR_CONFIG,
-                            "%s:%d: unexpected '%.20s' after the closing quote", ps->file, line,
-                            after);
+        return ds_error_set(err, DS_ERR_CONFIG, "%s:%d: unexpected '%.20s' after the closing quote",
+                            ps->file, line, after);
     return DS_OK;
 }
 
@@ -206,8 +198,8 @@ static int parse_entry(parser *ps, char *p, int line, ds_error *err) {
     }
     if (grow((void **)&ps->entries, &ps->cap_entries, ps->n_entries + 1, sizeof *ps->entries))
         return no_memory(ps, err);
-    ps->entries[ps->n_entries++] = (ds_ini_entry){.key = p, .value = v, .quoted = quoted,
-                                                  .line = line};
+    ps->entries[ps->n_entries++] =
+        (ds_ini_entry){.key = p, .value = v, .quoted = quoted, .line = line};
     ps->sections[ps->n_sections - 1].n_entries++;
     return DS_OK;
 }
@@ -256,8 +248,8 @@ static int check_duplicates(parser *ps, ds_error *err) {
     named_item dup_section = s >= 0 ? items[s] : (named_item){0};
     int first_section = s >= 0 ? items[s - 1].line : 0;
     for (int i = 0; i < ps->n_entries; i++)
-        items[i] = (named_item){ps->entry_section[i], ps->entries[i].key, NULL,
-                                ps->entries[i].line};
+        items[i] =
+            (named_item){ps->entry_section[i], ps->entries[i].key, NULL, ps->entries[i].line};
     int k = earliest_duplicate(items, ps->n_entries);
     int rc = DS_OK;
     if (s >= 0 && (k < 0 || dup_section.line < items[k].line)) {
@@ -268,8 +260,8 @@ static int check_duplicates(parser *ps, ds_error *err) {
     } else if (k >= 0) {
         const ds_ini_section *sec = &ps->sections[items[k].group];
         rc = ds_error_set(err, DS_ERR_CONFIG,
-                          "%s:%d: duplicate key '%s' in [%s%s%s] (first set at line %d)",
-                          ps->file, items[k].line, items[k].a, sec->name, sec->arg ? " " : "",
+                          "%s:%d: duplicate key '%s' in [%s%s%s] (first set at line %d)", ps->file,
+                          items[k].line, items[k].a, sec->name, sec->arg ? " " : "",
                           sec->arg ? sec->arg : "", items[k - 1].line);
     }
     free(items);
@@ -355,8 +347,12 @@ int ds_ini_parse(const char *text, size_t len, const char *name, size_t max_byte
         ps.sections[s].entries = ps.entries ? ps.entries + e : NULL;
         e += ps.sections[s].n_entries;
     }
-    *ini = (ds_ini){.name = ps.file, .n_sections = ps.n_sections, .sections = ps.sections,
-                    .text_ = ps.text, .sections_ = ps.sections, .entries_ = ps.entries};
+    *ini = (ds_ini){.name = ps.file,
+                    .n_sections = ps.n_sections,
+                    .sections = ps.sections,
+                    .text_ = ps.text,
+                    .sections_ = ps.sections,
+                    .entries_ = ps.entries};
     *out = ini;
     return DS_OK;
 }

@@ -71,7 +71,8 @@ void ds_map_spec_defaults(ds_map_spec *s) {
 
 /* yes/no, on/off, true/false, 1/0 */
 static int parse_yes_no(const char *v, int *out) {
-    static const char *const YES[] = {"yes", "on", "true", "1"}, *const NO[] = {"no", "off", "false", "0"};
+    static const char *const YES[] = {"yes", "on", "true", "1"}, *const NO[] = {"no", "off",
+                                                                                "false", "0"};
     for (int i = 0; i < 4; i++) {
         if (strcmp(v, YES[i]) == 0) return *out = 1, 1;
         if (strcmp(v, NO[i]) == 0) return *out = 0, 1;
@@ -81,9 +82,10 @@ static int parse_yes_no(const char *v, int *out) {
 
 int ds_map_parse_approximation(const char *key, const char *value, const char *where,
                                ds_map_spec *s, int *rc, ds_error *err) {
-    int *flag = strcmp(key, "early_stop") == 0 ? &s->early_stop
-                : strcmp(key, "warm_start") == 0 ? &s->warm_start : NULL;
-    double *seconds = strcmp(key, "early_stop_min_window") == 0 ? &s->early_stop_min_window
+    int *flag = strcmp(key, "early_stop") == 0   ? &s->early_stop
+                : strcmp(key, "warm_start") == 0 ? &s->warm_start
+                                                 : NULL;
+    double *seconds = strcmp(key, "early_stop_min_window") == 0  ? &s->early_stop_min_window
                       : strcmp(key, "warm_start_transient") == 0 ? &s->warm_start_transient
                                                                  : NULL;
     const int tolerance = strcmp(key, "early_stop_tolerance") == 0;
@@ -105,14 +107,16 @@ int ds_map_parse_approximation(const char *key, const char *value, const char *w
         if (q.has_unit || !(q.value > 0.0 && q.value < 1.0))
             *rc = ds_error_set(err, DS_ERR_RANGE,
                                "%s: early_stop_tolerance is a fraction between 0 and 1 without "
-                               "a unit (0.01 for 1 %%), got '%.40s'", where, value);
+                               "a unit (0.01 for 1 %%), got '%.40s'",
+                               where, value);
         else
             s->early_stop_tolerance = q.value;
         return 1;
     }
     if (!q.has_unit || !ds_dim_equal(q.dim, (ds_dim)DS_DIM_TIME) || !(q.value >= 0.0))
-        *rc = ds_error_set(err, DS_ERR_RANGE, "%s: %s is a time, at least 0 s (e.g. 40 s), got '%.40s'",
-                           where, key, value);
+        *rc = ds_error_set(err, DS_ERR_RANGE,
+                           "%s: %s is a time, at least 0 s (e.g. 40 s), got '%.40s'", where, key,
+                           value);
     else
         *seconds = q.value;
     return 1;
@@ -186,8 +190,9 @@ int ds_map_parse_axis(const char *text, const char *where, ds_map_axis *out, ds_
     char *end;
     long n = strtol(n_text, &end, 10);
     if (!*n_text || *end || n < 2 || n > DS_MAP_MAX_POINTS)
-        return ds_error_set(err, DS_ERR_RANGE, "%s: %s: the point count must be 2 to %d, got '%.20s'",
-                            where, key, DS_MAP_MAX_POINTS, n_text);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "%s: %s: the point count must be 2 to %d, got '%.20s'", where, key,
+                            DS_MAP_MAX_POINTS, n_text);
     out->n = (int)n;
     /* "30..150 rpm": a unit written once applies to both ends */
     const char *hi_unit = unit_of(hi_text);
@@ -281,7 +286,8 @@ int ds_map_spec_check(const ds_map_spec *s, const ds_config *cfg, const char *wh
             return ds_error_set(err, DS_ERR_CONFIG, "%s: marks: unknown scenario '%.60s'", where,
                                 s->marks[i]);
     if (!s->x.n || !s->y.n)
-        return ds_error_set(err, DS_ERR_CONFIG, "%s: a map needs both axes (x = ..., y = ...)", where);
+        return ds_error_set(err, DS_ERR_CONFIG, "%s: a map needs both axes (x = ..., y = ...)",
+                            where);
     if (strcmp(s->x.key, s->y.key) == 0)
         return ds_error_set(err, DS_ERR_CONFIG, "%s: both axes are %s", where, s->x.key);
     if ((long)s->x.n * s->y.n > DS_MAP_MAX_CELLS)
@@ -329,7 +335,6 @@ const char *ds_config_map_name(const ds_config *cfg, int k) {
         if (k-- == 0) return ini->sections[i].arg;
     return NULL;
 }
-
 
 static int parse_entry(ds_map_spec *s, const ds_ini_entry *e, const char *loc, ds_error *err) {
     const char *k = e->key, *v = e->value;
@@ -393,20 +398,20 @@ static int parse_entry(ds_map_spec *s, const ds_ini_entry *e, const char *loc, d
     if (strcmp(k, "size") == 0) {
         int w, h;
         char extra;
-        if (sscanf(v, "%dx%d%c", &w, &h, &extra) != 2 || w < 480 || h < 270 || w > 8192 ||
-            h > 8192)
+        if (sscanf(v, "%dx%d%c", &w, &h, &extra) != 2 || w < 480 || h < 270 || w > 8192 || h > 8192)
             return ds_error_set(err, DS_ERR_CONFIG,
                                 "%s: size must be WxH, 480x270 to 8192x8192, got '%.40s'", loc, v);
         s->width = w;
         s->height = h;
         return DS_OK;
     }
-    return ds_error_set(err, DS_ERR_CONFIG,
-                        "%s: unknown key '%.60s' in a map; the keys are description, scenario, "
-                        "x, y, models, metrics, target_wob, rop_sweep, set, marks, size, early_stop, "
-                        "early_stop_tolerance, early_stop_min_window, warm_start, "
-                        "warm_start_transient",
-                        loc, k);
+    return ds_error_set(
+        err, DS_ERR_CONFIG,
+        "%s: unknown key '%.60s' in a map; the keys are description, scenario, "
+        "x, y, models, metrics, target_wob, rop_sweep, set, marks, size, early_stop, "
+        "early_stop_tolerance, early_stop_min_window, warm_start, "
+        "warm_start_transient",
+        loc, k);
 }
 
 int ds_config_map(const ds_config *cfg, const char *name, ds_map_spec *out, ds_error *err) {

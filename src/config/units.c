@@ -7,7 +7,6 @@
 #include <string.h>
 #include "ds_constants.h"
 
-
 typedef struct unit_atom {
     const char *name;
     double factor; /* SI value of one unit */
@@ -55,18 +54,10 @@ enum { N_ATOMS = sizeof ATOMS / sizeof ATOMS[0] };
 /* Atom names are short; anything longer is not worth echoing in full. */
 enum { ATOM_NAME_MAX = 16, POWER_MAX = 12 };
 
-static int is_alpha(char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
-}
-static int is_digit(char c) {
-    return c >= '0' && c <= '9';
-}
-static int is_space(char c) {
-    return c == ' ' || c == '\t';
-}
-static char lower(char c) {
-    return (c >= 'A' && c <= 'Z') ? (char)(c - 'A' + 'a') : c;
-}
+static int is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+static int is_digit(char c) { return c >= '0' && c <= '9'; }
+static int is_space(char c) { return c == ' ' || c == '\t'; }
+static char lower(char c) { return (c >= 'A' && c <= 'Z') ? (char)(c - 'A' + 'a') : c; }
 
 static const unit_atom *find_atom(const char *name, size_t len, int fold_case) {
     for (int i = 0; i < N_ATOMS; i++) {

@@ -24,8 +24,8 @@ typedef struct pool {
 
 /* Runs job (with run settings `run`); *end receives its final state as a
  * perturbation when it ran. */
-static void run_one(const ds_batch_job *job, const ds_run_settings *run,
-                    const volatile int *cancel, ds_batch_result *out, ds_initial_state *end) {
+static void run_one(const ds_batch_job *job, const ds_run_settings *run, const volatile int *cancel,
+                    ds_batch_result *out, ds_initial_state *end) {
     ds_sim_options opt = {.cancel = cancel};
     ds_sim *sim = NULL;
     ds_error err;
@@ -41,7 +41,9 @@ static void run_one(const ds_batch_job *job, const ds_run_settings *run,
     ds_sim_free(sim);
 }
 
-static int ran_through(const ds_batch_result *r) { return r->rc == DS_OK && r->stats.status == DS_OK; }
+static int ran_through(const ds_batch_result *r) {
+    return r->rc == DS_OK && r->stats.status == DS_OK;
+}
 
 /* The jobs of one chain, in order: each warm from the one before when that
  * one ran through, else (and when the warm start fails) as given. */
@@ -124,8 +126,10 @@ int ds_batch_run_chains(const ds_batch_job *jobs, const int *after, int n, doubl
                         ds_batch_progress_fn progress, void *user, ds_error *err) {
     if (n <= 0) return DS_OK;
     if (!(transient >= 0.0) || !isfinite(transient))
-        return ds_error_set(err, DS_ERR_RANGE, "batch: the warm start's transient must be "
-                            "non-negative and finite (is %g s)", transient);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "batch: the warm start's transient must be "
+                            "non-negative and finite (is %g s)",
+                            transient);
     int *heads = malloc(sizeof(int) * (size_t)n), *next = NULL;
     if (!heads) return ds_error_set(err, DS_ERR_NOMEM, "batch: out of memory");
     int n_heads = 0;
@@ -145,7 +149,8 @@ int ds_batch_run_chains(const ds_batch_job *jobs, const int *after, int n, doubl
                 free(next);
                 return ds_error_set(err, DS_ERR_INTERNAL,
                                     "batch: job %d cannot follow job %d (chains run forward, "
-                                    "one job after another)", i, k);
+                                    "one job after another)",
+                                    i, k);
             } else {
                 next[k] = i;
             }
@@ -153,9 +158,16 @@ int ds_batch_run_chains(const ds_batch_job *jobs, const int *after, int n, doubl
     } else {
         for (int i = 0; i < n; i++) heads[n_heads++] = i;
     }
-    pool p = {.jobs = jobs, .results = results, .next_in_chain = next, .heads = heads,
-              .n = n, .n_heads = n_heads, .transient = transient, .cancel = cancel,
-              .progress = progress, .user = user};
+    pool p = {.jobs = jobs,
+              .results = results,
+              .next_in_chain = next,
+              .heads = heads,
+              .n = n,
+              .n_heads = n_heads,
+              .transient = transient,
+              .cancel = cancel,
+              .progress = progress,
+              .user = user};
     const int rc = run_pool(&p, threads, err);
     free(heads);
     free(next);

@@ -8,20 +8,20 @@
  * narrow, so adjacent batches are merged in pairs while an
  * autocorrelation of the batch residuals x_b - R y_b at lags 1 to
  * min(8, B/4) exceeds 1/sqrt(B) for B batches (one standard error of an
- * uncorrelated series), down to at least DS_BM_MIN_BATCHES.  The half-width is then the delta method's for a
- * ratio: t(0.975, B-1) sqrt(sum (x_b - R y_b)^2 / (B (B-1))) / mean(y_b). */
+ * uncorrelated series), down to at least DS_BM_MIN_BATCHES.  The half-width is then the delta
+ * method's for a ratio: t(0.975, B-1) sqrt(sum (x_b - R y_b)^2 / (B (B-1))) / mean(y_b). */
 #ifndef DS_BATCH_MEANS_H
 #define DS_BATCH_MEANS_H
 
 enum {
-    DS_BM_MIN_BATCHES = 8,   /* merging stops here: t(0.975, 7) = 2.36 */
-    DS_BM_MAX_BATCHES = 256  /* the finest cut a simulation records */
+    DS_BM_MIN_BATCHES = 8,  /* merging stops here: t(0.975, 7) = 2.36 */
+    DS_BM_MAX_BATCHES = 256 /* the finest cut a simulation records */
 };
 
 typedef struct ds_bm_interval {
-    double estimate;    /* sum x / sum y (NaN when sum y is 0) */
-    double half_width;  /* 95 % half-width (NaN with fewer than 2 batches) */
-    int batches;        /* batches after merging */
+    double estimate;   /* sum x / sum y (NaN when sum y is 0) */
+    double half_width; /* 95 % half-width (NaN with fewer than 2 batches) */
+    int batches;       /* batches after merging */
 } ds_bm_interval;
 
 /* The interval of sum x / sum y over n <= DS_BM_MAX_BATCHES batches;

@@ -10,7 +10,9 @@ static ds_hist_node *node(const ds_history *h, size_t i) { return &h->buf[h->fir
 
 /* A cubic on one interval in monomial form, c0 + c1 u + c2 u^2 + c3 u^3
  * over u in [0, 1], from Hermite end values and time derivatives. */
-typedef struct cubic { double c0, c1, c2, c3; } cubic;
+typedef struct cubic {
+    double c0, c1, c2, c3;
+} cubic;
 
 static cubic hermite_cubic(double dt, double p0, double d0, double p1, double d1) {
     const double m0 = d0 * dt, m1 = d1 * dt, dp = p1 - p0;
@@ -51,7 +53,10 @@ int ds_history_make_room(ds_history *h) {
     size_t lo = h->first + 1, hi = h->end; /* the first angle >= oldest_needed is in [lo, hi] */
     while (lo < hi) {
         const size_t mid = lo + (hi - lo) / 2;
-        if (h->buf[mid].p[DS_TH] < oldest_needed) lo = mid + 1; else hi = mid;
+        if (h->buf[mid].p[DS_TH] < oldest_needed)
+            lo = mid + 1;
+        else
+            hi = mid;
     }
     size_t first = lo - 1;
     if (first > h->cursor) first = h->cursor;
@@ -79,8 +84,7 @@ int ds_history_make_room(ds_history *h) {
     return 0;
 }
 
-double ds_history_solve_from(const ds_hist_node *a, double target, double u, double lo,
-                             double hi) {
+double ds_history_solve_from(const ds_hist_node *a, double target, double u, double lo, double hi) {
     const double f0 = a->p[DS_TH] - target, ftol = ds_history_ftol(target);
     for (int iter = 1; iter < 60; iter++)
         if (ds_history_newton(a, f0, ftol, &u, &lo, &hi)) break;
@@ -131,9 +135,7 @@ int ds_history_delay_search(ds_history *h, double theta_target, ds_delayed *out)
     return 0;
 }
 
-double ds_history_oldest_theta(const ds_history *h) {
-    return node(h, 0)->p[DS_TH];
-}
+double ds_history_oldest_theta(const ds_history *h) { return node(h, 0)->p[DS_TH]; }
 
 int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub) {
     if (theta < ds_history_oldest_theta(h) && h->nominal_kept) {
@@ -142,13 +144,15 @@ int ds_history_at_angle(const ds_history *h, double theta, double *t, double *ub
         return 0;
     }
     const size_t count = ds_history_count(h);
-    if (count < 2 || theta < ds_history_oldest_theta(h) ||
-        theta > node(h, count - 1)->p[DS_TH])
+    if (count < 2 || theta < ds_history_oldest_theta(h) || theta > node(h, count - 1)->p[DS_TH])
         return -1;
     size_t lo = 0, hi = count - 1; /* theta(lo) <= theta <= theta(hi) */
     while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
-        if (node(h, mid)->p[DS_TH] <= theta) lo = mid; else hi = mid;
+        if (node(h, mid)->p[DS_TH] <= theta)
+            lo = mid;
+        else
+            hi = mid;
     }
     const ds_hist_node *a = node(h, lo), *b = node(h, hi);
     if (!(a->dt > 0.0)) {

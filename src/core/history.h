@@ -22,8 +22,8 @@
 /* dimensionless perturbation coordinates of the bit at time t */
 typedef struct ds_hist_sample {
     double t;
-    double ub, dub;    /* u_b, u_b' */
-    double phi, dphi;  /* phi_b, phi_b' */
+    double ub, dub;   /* u_b, u_b' */
+    double phi, dphi; /* phi_b, phi_b' */
 } ds_hist_sample;
 
 /* Index of theta and z in the pairs below: the two are interpolated with the
@@ -33,11 +33,11 @@ enum { DS_TH = 0, DS_Z = 1 };
 /* A kept sample and the interval from it to the next sample, as cubics in
  * u = (t - t_sample) / dt over [0, 1] (filled when the next sample arrives). */
 typedef struct ds_hist_node {
-    double t, dt;          /* the sample's time; interval length, 0 at an event */
-    double ub, dub;        /* u_b and u_b' */
-    double p[2];           /* total bit angle theta = omega0 t + phi_b, and
-                            * z = u_b - (v0/omega0) phi_b */
-    double dp[2];          /* theta', z' */
+    double t, dt;   /* the sample's time; interval length, 0 at an event */
+    double ub, dub; /* u_b and u_b' */
+    double p[2];    /* total bit angle theta = omega0 t + phi_b, and
+                     * z = u_b - (v0/omega0) phi_b */
+    double dp[2];   /* theta', z' */
     /* theta(u) - theta = c1 u + c2 u^2 + c3 u^3, z likewise */
     double c1[2], c2[2], c3[2];
     /* first guess of u at an angle: the cubic Hermite interpolant of the
@@ -52,20 +52,20 @@ typedef struct ds_hist_node {
  * plain offset.  buf[end] is a sentinel: only its angle is set, to
  * +infinity. */
 typedef struct ds_history {
-    ds_hist_node *buf;   /* owned, cap nodes */
+    ds_hist_node *buf; /* owned, cap nodes */
     size_t cap, first, end;
-    size_t cursor;       /* absolute index of the last delay lookup's interval */
+    size_t cursor; /* absolute index of the last delay lookup's interval */
     double omega0, v_over_w;
-    double keep_angle;   /* angle kept behind the newest sample */
+    double keep_angle;     /* angle kept behind the newest sample */
     ds_hist_sample before; /* constant perturbation of the motion before t = 0 */
-    int nominal_kept;    /* 1 while the first sample (t = 0-) is still kept */
+    int nominal_kept;      /* 1 while the first sample (t = 0-) is still kept */
 } ds_history;
 
 /* The delayed point found by ds_history_delay. */
 typedef struct ds_delayed {
-    double t;          /* tau - tau_n */
-    double z;          /* z = u_b - (v0/omega0) phi_b at that time */
-    double dz_dtheta;  /* dz/dtheta there (for the input's time derivative) */
+    double t;         /* tau - tau_n */
+    double z;         /* z = u_b - (v0/omega0) phi_b at that time */
+    double dz_dtheta; /* dz/dtheta there (for the input's time derivative) */
 } ds_delayed;
 
 int ds_history_init(ds_history *h, double omega0, double v0, double keep_angle,
@@ -154,9 +154,8 @@ int ds_history_make_room(ds_history *h);
 
 /* always inline: the step's only call, and without it GCC keeps one
  * out-of-line copy for all instances of the step */
-static inline __attribute__((always_inline)) int ds_history_push(ds_history *h,
-                                                                 const ds_hist_sample *s,
-                                                                 int replace_last) {
+static inline __attribute__((always_inline)) int
+ds_history_push(ds_history *h, const ds_hist_sample *s, int replace_last) {
     if (replace_last && ds_history_count(h) >= 2) {
         ds_hist_node *last = &h->buf[h->end - 1];
         ds_history_set_node(h, last, s);
@@ -187,7 +186,10 @@ static inline int ds_history_newton(const ds_hist_node *a, double f0, double fto
     const double c1 = a->c1[DS_TH], c2 = a->c2[DS_TH], c3 = a->c3[DS_TH], x = *u;
     const double fu = f0 + x * (c1 + x * (c2 + x * c3));
     if (fabs(fu) <= ftol) return 1;
-    if (fu < 0.0) *lo = x; else *hi = x;
+    if (fu < 0.0)
+        *lo = x;
+    else
+        *hi = x;
     const double df = c1 + x * (2.0 * c2 + x * 3.0 * c3);
     double next = (df > 0.0) ? x - fu / df : 0.5 * (*lo + *hi);
     if (!(next >= *lo && next <= *hi)) next = 0.5 * (*lo + *hi);
@@ -199,9 +201,7 @@ static inline int ds_history_newton(const ds_hist_node *a, double f0, double fto
 }
 
 /* |f| below the rounding of theta itself cannot be improved */
-static inline double ds_history_ftol(double target) {
-    return 8.0 * 2.2e-16 * (fabs(target) + 1.0);
-}
+static inline double ds_history_ftol(double target) { return 8.0 * 2.2e-16 * (fabs(target) + 1.0); }
 
 /* The solve's first step, for theta_a < target < theta_b: the guess from
  * the inverse interpolant, then one Newton step whose derivative comes from
@@ -214,8 +214,8 @@ static inline double ds_history_ftol(double target) {
  * goes on (a few per cent of the lookups).  Returns 1 when u has converged;
  * else u and [lo, hi] seed the exact Newton iteration.  The polynomials are in Estrin's form (fewer
  * dependent operations): the lookup is on the longest chain between steps. */
-static inline int ds_history_first_step(const ds_hist_node *a, double target, double *u,
-                                        double *lo, double *hi) {
+static inline int ds_history_first_step(const ds_hist_node *a, double target, double *u, double *lo,
+                                        double *hi) {
     const double s = (target - a->p[DS_TH]) * a->inv_dtheta, s2 = s * s;
     const double g = a->guess[0] * s + s2 * (a->guess[1] + a->guess[2] * s);
     const double rate = ((a->guess[0] + 2.0 * a->guess[1] * s) + 3.0 * a->guess[2] * s2) *
@@ -252,8 +252,7 @@ static inline void ds_history_eval(const ds_history *h, const ds_hist_node *a, d
 
 /* Out of line: the general search, and the Newton iteration continued. */
 int ds_history_delay_search(ds_history *h, double theta_target, ds_delayed *out);
-double ds_history_solve_from(const ds_hist_node *a, double target, double u, double lo,
-                             double hi);
+double ds_history_solve_from(const ds_hist_node *a, double target, double u, double lo, double hi);
 
 static inline int ds_history_delay(ds_history *h, double theta_target, ds_delayed *out) {
     {

@@ -15,10 +15,14 @@ int ds_la_solve(int n, double *A, int k, double *B) {
         if (scale == 0.0 || fabs(A[piv * n + col]) <= 1e-14 * scale) return -1;
         if (piv != col) {
             for (int c = 0; c < n; c++) {
-                double t = A[col * n + c]; A[col * n + c] = A[piv * n + c]; A[piv * n + c] = t;
+                double t = A[col * n + c];
+                A[col * n + c] = A[piv * n + c];
+                A[piv * n + c] = t;
             }
             for (int c = 0; c < k; c++) {
-                double t = B[col * k + c]; B[col * k + c] = B[piv * k + c]; B[piv * k + c] = t;
+                double t = B[col * k + c];
+                B[col * k + c] = B[piv * k + c];
+                B[piv * k + c] = t;
             }
         }
         for (int r = col + 1; r < n; r++) {
@@ -93,7 +97,7 @@ void ds_la_expm(int n, const double *A, double *E) {
 /* ---- eigenvalues ---------------------------------------------------------
  * The three classical steps, 1-based inside (H(i, j) is a[i-1][j-1]) so that
  * the index arithmetic reads as in the published algorithms. */
-#define H(i, j) A[((i) - 1) * n + ((j) - 1)]
+#define H(i, j) A[((i)-1) * n + ((j)-1)]
 
 /* Scales rows and columns by powers of 2 until their norms are comparable:
  * a similarity transform that leaves the eigenvalues exact and makes QR's
@@ -142,10 +146,14 @@ static void hessenberg(int n, double *A) {
             }
         if (piv != m) {
             for (int j = m - 1; j <= n; j++) {
-                double t = H(piv, j); H(piv, j) = H(m, j); H(m, j) = t;
+                double t = H(piv, j);
+                H(piv, j) = H(m, j);
+                H(m, j) = t;
             }
             for (int j = 1; j <= n; j++) {
-                double t = H(j, piv); H(j, piv) = H(j, m); H(j, m) = t;
+                double t = H(j, piv);
+                H(j, piv) = H(j, m);
+                H(j, m) = t;
             }
         }
         if (x == 0.0) continue;

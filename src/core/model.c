@@ -33,11 +33,19 @@ static void assemble(ds_model *m, const ds_groups *g, double *damp, double *stif
     } else {
         /* Eqs. 21-23 in (u, u_b, phi_b) */
         const double k = g->kappa, nu = g->nu, eb2 = g->eta_b * g->eta_b;
-        const double mass[9] = {1.0 + k, -k, nu, -k, g->m_star + k, -nu, k / nu, -k / nu, 1.0 + g->i};
-        const double dmp[9] = {g->gamma + g->gamma_b, -g->gamma_b, 0, -g->gamma_b, g->gamma_b, 0,
-                               0, 0, 0};
-        const double stf[9] = {g->eta * g->eta + eb2 + k, -(eb2 + k), nu, -(eb2 + k), eb2 + k, -nu,
-                               k / nu, -k / nu, 1.0};
+        const double mass[9] = {1.0 + k, -k,     nu,      -k,        g->m_star + k,
+                                -nu,     k / nu, -k / nu, 1.0 + g->i};
+        const double dmp[9] = {
+            g->gamma + g->gamma_b, -g->gamma_b, 0, -g->gamma_b, g->gamma_b, 0, 0, 0, 0};
+        const double stf[9] = {g->eta * g->eta + eb2 + k,
+                               -(eb2 + k),
+                               nu,
+                               -(eb2 + k),
+                               eb2 + k,
+                               -nu,
+                               k / nu,
+                               -k / nu,
+                               1.0};
         memcpy(m->mass, mass, sizeof mass);
         memcpy(damp, dmp, sizeof dmp);
         memcpy(stiff, stf, sizeof stf);
@@ -89,8 +97,8 @@ static int build_regime(ds_model *m, ds_regime r, const double *damp, const doub
         else if (r == DS_REGIME_LIFT_OFF)
             R[row * ni + col_1] = sg[row];
     }
-    if (has_g) L[ug * nu + m->ia] = 1.0;       /* bit axial acceleration 0 */
-    if (has_torque) L[ut * nu + m->it] = 1.0;  /* bit angular acceleration 0 */
+    if (has_g) L[ug * nu + m->ia] = 1.0;      /* bit axial acceleration 0 */
+    if (has_torque) L[ut * nu + m->it] = 1.0; /* bit angular acceleration 0 */
     if (ds_la_solve(nu, L, ni, R) != 0) return -1;
 
     ds_regime_system *sys = &m->regime[r];

@@ -31,15 +31,15 @@ typedef struct ds_regime_system {
     double A[DS_MAX_X * DS_MAX_X];
     double b[DS_MAX_X];
     double c[DS_MAX_X];
-    ds_affine g;       /* wearflat variable g = 1/2 (1 - Sign(y')) */
-    ds_affine torque;  /* torsional stick: bit reaction torque T/C; else unused */
+    ds_affine g;      /* wearflat variable g = 1/2 (1 - Sign(y')) */
+    ds_affine torque; /* torsional stick: bit reaction torque T/C; else unused */
 } ds_regime_system;
 
 typedef struct ds_model {
     ds_model_kind kind;
-    int nq, nx;           /* coordinates, state size 2 nq */
-    int ia, it;           /* index of the bit's axial and angular coordinate in q */
-    int bit_rock;         /* 0: interaction switched off */
+    int nq, nx;   /* coordinates, state size 2 nq */
+    int ia, it;   /* index of the bit's axial and angular coordinate in q */
+    int bit_rock; /* 0: interaction switched off */
     /* the equations as written (Eqs. 21-23, A-1/A-2): mass q'' + damp q' +
      * stiff q = -rock delta^ + rock_g g; linear stability builds its
      * characteristic matrix from these */
@@ -49,7 +49,7 @@ typedef struct ds_model {
     double rock[DS_MAX_Q];   /* bit/rock force directions of delta^ */
     double rock_g[DS_MAX_Q]; /* and of the wearflat variable g */
     double inv_mass[DS_MAX_Q * DS_MAX_Q];
-    double cz[DS_MAX_Q];  /* z = cz . q */
+    double cz[DS_MAX_Q];   /* z = cz . q */
     double nominal_torque; /* A/C = n (delta0 + beta lambda_n) */
     ds_groups g;
     ds_regime_system regime[DS_REGIME_COUNT];

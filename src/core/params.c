@@ -9,7 +9,6 @@
 #include <math.h>
 #include "ds_constants.h"
 
-
 void ds_params_defaults(ds_physical_params *p) {
     p->bit = (ds_bit_params){
         .radius = 0.16,
@@ -49,7 +48,8 @@ void ds_params_defaults(ds_physical_params *p) {
         .lower_inertia = (double)NAN,
         .lead = (double)NAN,
     };
-    p->drive = (ds_drive_params){.rotary_speed = 50.0 * DS_RAD_S_PER_RPM, .rop = 20.0 * DS_M_S_PER_FT_HR};
+    p->drive =
+        (ds_drive_params){.rotary_speed = 50.0 * DS_RAD_S_PER_RPM, .rop = 20.0 * DS_M_S_PER_FT_HR};
 }
 
 void ds_run_defaults(ds_run_settings *r) {
@@ -85,7 +85,8 @@ void ds_params_resolve(ds_physical_params *p) {
         s->inertia = modal * rho * s->drillpipe_length * j_p + rho * s->heavy_length * j_hp;
     if (isnan(s->torsional_stiffness))
         s->torsional_stiffness = s->shear_modulus * j_p / s->drillpipe_length;
-    if (isnan(s->axial_stiffness)) s->axial_stiffness = s->young_modulus * a_p / s->drillpipe_length;
+    if (isnan(s->axial_stiffness))
+        s->axial_stiffness = s->young_modulus * a_p / s->drillpipe_length;
 
     ds_tool_params *t = &p->tool;
     if (isnan(t->lower_mass))
@@ -95,17 +96,17 @@ void ds_params_resolve(ds_physical_params *p) {
     if (isnan(t->lead)) t->lead = tan(t->lead_angle) * 2.0 * DS_PI * t->helix_radius;
 }
 
-#define REQUIRE_POSITIVE(value, name)                                                             \
-    do {                                                                                          \
-        if (!((value) > 0.0) || !isfinite(value))                                                 \
+#define REQUIRE_POSITIVE(value, name)                                                              \
+    do {                                                                                           \
+        if (!((value) > 0.0) || !isfinite(value))                                                  \
             return ds_error_set(err, DS_ERR_RANGE, "%s must be positive and finite (is %g)", name, \
-                                (double)(value));                                                 \
+                                (double)(value));                                                  \
     } while (0)
-#define REQUIRE_NONNEGATIVE(value, name)                                                          \
-    do {                                                                                          \
-        if (!((value) >= 0.0) || !isfinite(value))                                                \
+#define REQUIRE_NONNEGATIVE(value, name)                                                           \
+    do {                                                                                           \
+        if (!((value) >= 0.0) || !isfinite(value))                                                 \
             return ds_error_set(err, DS_ERR_RANGE, "%s must be non-negative and finite (is %g)",   \
-                                name, (double)(value));                                           \
+                                name, (double)(value));                                            \
     } while (0)
 
 int ds_params_check(const ds_physical_params *p, const ds_run_settings *r, ds_error *err) {

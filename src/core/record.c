@@ -56,8 +56,11 @@ int ds_record_run(const ds_physical_params *p, const ds_run_settings *run,
     size_t expected = (size_t)(run->duration * run->sample_rate) + 2;
     if (grow((void **)&out->samples, &out->cap_samples, expected, sizeof(ds_sample)) != 0)
         return ds_error_set(err, DS_ERR_NOMEM, "record: out of memory for %zu samples", expected);
-    ds_sim_options opt = {.on_sample = on_sample, .sample_user = &k, .on_event = on_event,
-                          .event_user = &k, .cancel = cancel};
+    ds_sim_options opt = {.on_sample = on_sample,
+                          .sample_user = &k,
+                          .on_event = on_event,
+                          .event_user = &k,
+                          .cancel = cancel};
     ds_sim *sim = NULL;
     int rc = ds_sim_create(p, run, &opt, &sim, err);
     if (rc != DS_OK) return rc;

@@ -57,7 +57,6 @@
 #define DS_HAVE_AVX2_STEP 0
 #endif
 
-
 const char *ds_regime_name(ds_regime r) {
     switch (r) {
     case DS_REGIME_DRILLING: return "drilling";
@@ -107,21 +106,22 @@ typedef struct observation {
  * at the step's ends; the root search then evaluates that cubic, not the
  * whole dense state. */
 typedef struct event_form {
-    ds_affine f;   /* affine part */
-    ds_affine df;  /* rate of f.x . X along the regime's flow: (A^T f.x) . X + (f.x . b) zhat + f.x . c */
-    double kc;     /* coefficient of clamp01(g); 0 when the function has no such term */
+    ds_affine f; /* affine part */
+    ds_affine
+        df; /* rate of f.x . X along the regime's flow: (A^T f.x) . X + (f.x . b) zhat + f.x . c */
+    double kc;       /* coefficient of clamp01(g); 0 when the function has no such term */
     ds_affine g, dg; /* g and its rate, when kc != 0 */
 } event_form;
 
 /* Integrals over the averaging window so far, from which every average
  * follows (dimensionless; times in tau). */
 typedef struct window_sums {
-    double time;      /* window covered */
-    double delta;     /* DOC delta */
-    double g;         /* raw wearflat variable */
-    double held;      /* torsional stick: g clamped minus g, carried by the held bit */
-    double torque;    /* T / C */
-    double t_axial;   /* bit axially at rest: axial or torsional stick */
+    double time;    /* window covered */
+    double delta;   /* DOC delta */
+    double g;       /* raw wearflat variable */
+    double held;    /* torsional stick: g clamped minus g, carried by the held bit */
+    double torque;  /* T / C */
+    double t_axial; /* bit axially at rest: axial or torsional stick */
     double t_torsional;
 } window_sums;
 
@@ -130,31 +130,31 @@ struct ds_sim {
     ds_run_settings run;
     ds_sim_options opt;
     ds_model model;
-    ds_propagator prop[DS_REGIME_COUNT]; /* at the regular step */
+    ds_propagator prop[DS_REGIME_COUNT];            /* at the regular step */
     event_form events[DS_REGIME_COUNT][MAX_EVENTS]; /* REGIME_EVENTS as forms */
     ds_history hist;
     /* the instance of the step loop (DEFINE_STEP) */
     int (*step)(ds_sim *, const ds_propagator *, double, unsigned *, ds_error *);
 
-    double h;           /* regular step */
-    double blade;       /* 2 pi / n, the angle between blades */
-    double tau_end;     /* duration */
-    double tau_avg;     /* start of the averaging window */
-    double sample_dt;   /* output sampling interval */
+    double h;         /* regular step */
+    double blade;     /* 2 pi / n, the angle between blades */
+    double tau_end;   /* duration */
+    double tau_avg;   /* start of the averaging window */
+    double sample_dt; /* output sampling interval */
     long long next_sample;
 
     /* state at tau */
     double tau;
     double X[DS_MAX_X];
-    double zhat;        /* z(tau_d) */
-    double zslope;      /* dz/dtheta at tau_d: zhat' = zslope theta'(tau) */
+    double zhat;   /* z(tau_d) */
+    double zslope; /* dz/dtheta at tau_d: zhat' = zslope theta'(tau) */
     double tau_d;
     ds_regime regime;
-    unsigned armed;     /* bit j: REGIME_EVENTS[regime][j] has been above EVENT_TOL */
-    int held_samples;   /* history samples pushed during this torsional stick */
-    int done;           /* the run ended (duration reached or stopped) */
-    double target;      /* where the current ds_sim_advance ends [tau]; an early stop
-                           moves it to the step that stops */
+    unsigned armed;   /* bit j: REGIME_EVENTS[regime][j] has been above EVENT_TOL */
+    int held_samples; /* history samples pushed during this torsional stick */
+    int done;         /* the run ended (duration reached or stopped) */
+    double target;    /* where the current ds_sim_advance ends [tau]; an early stop
+                         moves it to the step that stops */
 
     /* integrals over the averaging window */
     /* trapezoid integrals of the state and of zhat per regime: every
@@ -211,9 +211,10 @@ static observation observe(const ds_model *m, const double *X, double zhat, ds_r
 
 /* Switching function ev of regime r at (X, zhat); each reads only what it
  * needs (g and the reaction exist only in the stuck regimes). */
-static inline __attribute__((always_inline)) double
-event_value_k(const ds_model *m, ds_model_kind k, ds_regime r, event_kind ev, const double *X,
-              double zhat) {
+static inline __attribute__((always_inline)) double event_value_k(const ds_model *m,
+                                                                  ds_model_kind k, ds_regime r,
+                                                                  event_kind ev, const double *X,
+                                                                  double zhat) {
     const ds_groups *g = &m->g;
     const int nx = ds_model_nx(k);
     switch (ev) {
@@ -247,9 +248,9 @@ static double event_value(const ds_model *m, ds_regime r, event_kind ev, const d
                                     : event_value_k(m, DS_MODEL_BENCHMARK, r, ev, X, zhat);
 }
 
-static inline __attribute__((always_inline)) void
-derivative_k(const ds_model *m, ds_model_kind k, ds_regime r, const double *X, double zhat,
-             double *dX) {
+static inline __attribute__((always_inline)) void derivative_k(const ds_model *m, ds_model_kind k,
+                                                               ds_regime r, const double *X,
+                                                               double zhat, double *dX) {
     const ds_regime_system *sys = &m->regime[r];
     const int nx = ds_model_nx(k);
     for (int i = 0; i < nx; i++) {
@@ -259,8 +260,7 @@ derivative_k(const ds_model *m, ds_model_kind k, ds_regime r, const double *X, d
     }
 }
 
-static void derivative(const ds_model *m, ds_regime r, const double *X, double zhat,
-                       double *dX) {
+static void derivative(const ds_model *m, ds_regime r, const double *X, double zhat, double *dX) {
     if (m->kind == DS_MODEL_TOOL)
         derivative_k(m, DS_MODEL_TOOL, r, X, zhat, dX);
     else
@@ -269,8 +269,8 @@ static void derivative(const ds_model *m, ds_regime r, const double *X, double z
 
 /* ---- physical output ---------------------------------------------------- */
 
-static void make_sample(const ds_sim *s, double tau, const double *X, double zhat,
-                        double tau_d, ds_regime r, ds_sample *o) {
+static void make_sample(const ds_sim *s, double tau, const double *X, double zhat, double tau_d,
+                        ds_regime r, ds_sample *o) {
     const ds_model *m = &s->model;
     const ds_groups *g = &m->g;
     const ds_bit_params *b = &s->phys.bit;
@@ -301,8 +301,8 @@ static void make_sample(const ds_sim *s, double tau, const double *X, double zha
     o->regime = r;
 }
 
-static void describe_state(const ds_sim *s, double tau, const double *X, double zhat,
-                           ds_regime r, char *buf, size_t len) {
+static void describe_state(const ds_sim *s, double tau, const double *X, double zhat, ds_regime r,
+                           char *buf, size_t len) {
     ds_sample o;
     make_sample(s, tau, X, zhat, s->tau_d, r, &o);
     snprintf(buf, len,
@@ -424,8 +424,7 @@ static __attribute__((noinline)) void end_batch(ds_sim *s, double tau) {
 
 /* ---- history interface ---------------------------------------------------- */
 
-static inline void hist_sample(ds_model_kind k, double tau, const double *X,
-                               ds_hist_sample *o) {
+static inline void hist_sample(ds_model_kind k, double tau, const double *X, ds_hist_sample *o) {
     o->t = tau;
     o->ub = X[ds_model_ia(k)];
     o->dub = X[bit_axial(k)];
@@ -434,8 +433,8 @@ static inline void hist_sample(ds_model_kind k, double tau, const double *X,
 }
 
 /* inline with a constant kind in the step (one push per step) */
-static inline __attribute__((always_inline)) int
-push_history_k(ds_sim *s, ds_model_kind k, double tau, const double *X) {
+static inline __attribute__((always_inline)) int push_history_k(ds_sim *s, ds_model_kind k,
+                                                                double tau, const double *X) {
     ds_hist_sample hs;
     hist_sample(k, tau, X, &hs);
     /* while the bit is held its motion is linear in time, so the samples
@@ -510,8 +509,9 @@ static void dense_eval(const dense *d, double sigma, double *X, double *z) {
         dense_eval_k(d, DS_MODEL_BENCHMARK, sigma, X, z);
 }
 
-
-typedef struct event_cubic { double c[4]; } event_cubic;
+typedef struct event_cubic {
+    double c[4];
+} event_cubic;
 
 /* the rate form of a along regime system sys */
 static ds_affine rate_form(const ds_affine *a, const ds_regime_system *sys, int nx) {
@@ -533,9 +533,18 @@ static event_form make_event_form(const ds_model *m, ds_regime r, event_kind ev)
     event_form e;
     memset(&e, 0, sizeof e);
     switch (ev) {
-    case EV_BIT_STOPS: e.f.x[bit_axial(m->kind)] = 1.0; e.f.c = g->v0; break;
-    case EV_BIT_LANDS: e.f.x[bit_axial(m->kind)] = -1.0; e.f.c = -g->v0; break;
-    case EV_ROTATION_STOPS: e.f.x[bit_rot(m->kind)] = 1.0; e.f.c = g->omega0; break;
+    case EV_BIT_STOPS:
+        e.f.x[bit_axial(m->kind)] = 1.0;
+        e.f.c = g->v0;
+        break;
+    case EV_BIT_LANDS:
+        e.f.x[bit_axial(m->kind)] = -1.0;
+        e.f.c = -g->v0;
+        break;
+    case EV_ROTATION_STOPS:
+        e.f.x[bit_rot(m->kind)] = 1.0;
+        e.f.c = g->omega0;
+        break;
     case EV_DOC:
         e.f.x[m->ia] = 1.0;
         e.f.x[m->it] = m->cz[m->it];
@@ -571,8 +580,8 @@ static event_form make_event_form(const ds_model *m, ds_regime r, event_kind ev)
 /* The cubic in u of affine a (rate form da) over the step: Hermite in the
  * state part, plus a.z times zhat = z0 + dz0 h u + e u^2. */
 static inline __attribute__((always_inline)) event_cubic
-event_cubic_k(ds_model_kind k, const ds_affine *a, const ds_affine *da, double h,
-              const double *X0, const double *X1, double z0, double dz0, double e, double zend) {
+event_cubic_k(ds_model_kind k, const ds_affine *a, const ds_affine *da, double h, const double *X0,
+              const double *X1, double z0, double dz0, double e, double zend) {
     const int nx = ds_model_nx(k);
     double F0 = 0.0, F1 = 0.0, r0 = da->c + da->z * z0, r1 = da->c + da->z * zend;
     for (int i = 0; i < nx; i++) {
@@ -595,9 +604,8 @@ static inline double cubic_at(const event_cubic *c, double u) {
  * method on its cubic; returns the first point where the function is
  * <= -offset.  f0 and f1 are its values at the step's ends. */
 static inline __attribute__((always_inline)) double
-locate_k(ds_model_kind k, const event_form *ef, double h, const double *X0,
-         const double *X1, double z0, double dz0, double e, double zend, double f0, double f1,
-         double offset) {
+locate_k(ds_model_kind k, const event_form *ef, double h, const double *X0, const double *X1,
+         double z0, double dz0, double e, double zend, double f0, double f1, double offset) {
     double flo = f0 + offset, fhi = f1 + offset;
     if (!(flo > 0.0)) return 0.0;
     const event_cubic P = event_cubic_k(k, &ef->f, &ef->df, h, X0, X1, z0, dz0, e, zend);
@@ -672,13 +680,15 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
         switch (ev) {
         case EV_DOC: return stop_run(s, DS_STOP_BIT_BOUNCE, "bit bounce (depth of cut below zero)");
         case EV_BACKWARD:
-            return stop_run(s, DS_STOP_BACKWARD_ROTATION,
-                            "backward rotation (the held bit's reaction torque exceeds its capacity)");
+            return stop_run(
+                s, DS_STOP_BACKWARD_ROTATION,
+                "backward rotation (the held bit's reaction torque exceeds its capacity)");
         case EV_BIT_STOPS:
         case EV_BIT_LANDS: {
             s->X[bit_axial(m->kind)] = -m->g.v0;
             double g = g_if_stuck(s);
-            to = g > 1.0 ? DS_REGIME_LIFT_OFF : (g >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
+            to = g > 1.0 ? DS_REGIME_LIFT_OFF
+                         : (g >= 0.0 ? DS_REGIME_AXIAL_STICK : DS_REGIME_DRILLING);
             break;
         }
         case EV_ROTATION_STOPS:
@@ -689,7 +699,8 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
         case EV_G_HIGH: to = DS_REGIME_LIFT_OFF; break;
         case EV_SLIP: {
             double g = g_if_stuck(s);
-            to = g < 0.0 ? DS_REGIME_DRILLING : (g > 1.0 ? DS_REGIME_LIFT_OFF : DS_REGIME_AXIAL_STICK);
+            to = g < 0.0 ? DS_REGIME_DRILLING
+                         : (g > 1.0 ? DS_REGIME_LIFT_OFF : DS_REGIME_AXIAL_STICK);
             break;
         }
         case EV_NONE: return ds_error_set(err, DS_ERR_INTERNAL, "sim: event without kind");
@@ -698,8 +709,9 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
             double dX[DS_MAX_X];
             derivative(m, to, s->X, s->zhat, dX);
             if (dX[bit_rot(m->kind)] < 0.0)
-                return stop_run(s, DS_STOP_BACKWARD_ROTATION,
-                                "backward rotation (the bit lifted off while held and would turn back)");
+                return stop_run(
+                    s, DS_STOP_BACKWARD_ROTATION,
+                    "backward rotation (the bit lifted off while held and would turn back)");
         }
         s->regime = to;
         s->held_samples = 0;
@@ -708,7 +720,9 @@ static int switch_regime(ds_sim *s, event_kind ev, ds_error *err) {
         s->stats.events++;
         if (jump != 0.0 && fabs(jump) > 1e-12) s->stats.impulsive_entries++;
         if (s->opt.on_event) {
-            ds_event e = {.t = s->tau * m->g.t_star, .from = from, .to = to,
+            ds_event e = {.t = s->tau * m->g.t_star,
+                          .from = from,
+                          .to = to,
                           .impulsive = fabs(jump) > 1e-12,
                           .velocity_jump = jump * m->g.L_star / m->g.t_star};
             s->opt.on_event(&e, s->opt.event_user);
@@ -741,9 +755,9 @@ static int delay_failure(ds_sim *s, ds_error *err) {
 /* The step, inlined for each model and regime (the hot path: every step of
  * every run), so the state is indexed with constants, the loops unroll and
  * the switch checks fold to the regime's own switching functions. */
-static inline __attribute__((always_inline)) int
-take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kind k,
-            const ds_regime r) {
+static inline __attribute__((always_inline)) int take_step_k(ds_sim *s, const ds_propagator *P,
+                                                             ds_error *err, const ds_model_kind k,
+                                                             const ds_regime r) {
     const ds_model *m = &s->model;
     const int nx = ds_model_nx(k);
     const double h = P->h, tau0 = s->tau, z0 = s->zhat;
@@ -763,7 +777,8 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
         part[j] = P->Phi_col[2 * j * DS_MAX_X + it] * s->X[2 * j] +
                   P->Phi_col[(2 * j + 1) * DS_MAX_X + it] * s->X[2 * j + 1];
     part[nx / 2] = P->g0[it] * z0 + P->g1[it] * dz0;
-    double dtheta1 = nx == 6 ? (part[0] + part[1]) + (part[2] + part[3]) : (part[0] + part[1]) + part[2];
+    double dtheta1 =
+        nx == 6 ? (part[0] + part[1]) + (part[2] + part[3]) : (part[0] + part[1]) + part[2];
     /* the angle one blade back: the part not depending on X added last */
     const double theta_d = (m->g.omega0 * (tau0 + h) - s->blade) + (dtheta1 + P->gc[it]);
     double z1, slope1, tau_d1;
@@ -777,8 +792,7 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
     z1 += slope1 * (P->g2_h2[ds_model_it(k)] * e);
     double sum = 0.0;
     for (int i = 0; i < nx; i++) sum += X1[i];
-    if (!isfinite(sum) || !isfinite(z1))
-        return stop_run(s, DS_STOP_NONFINITE, "non-finite state");
+    if (!isfinite(sum) || !isfinite(z1)) return stop_run(s, DS_STOP_NONFINITE, "non-finite state");
     s->stats.steps++;
 
     /* switches inside the step */
@@ -821,8 +835,8 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
                 if (ev == EV_NONE || !((fired >> j) & 1u)) continue;
                 /* a function that fires is <= 0 at the end: its bit is as before */
                 const double v0 = event_value_k(m, k, r, ev, s->X, z0);
-                const double sigma = locate_k(k, &s->events[r][j], h, s->X, X1, z0, dz0, e, z1,
-                                              v0, v1[j], ((armed >> j) & 1u) ? 0.0 : EVENT_TOL);
+                const double sigma = locate_k(k, &s->events[r][j], h, s->X, X1, z0, dz0, e, z1, v0,
+                                              v1[j], ((armed >> j) & 1u) ? 0.0 : EVENT_TOL);
                 if (first == EV_NONE || sigma < first_sigma) {
                     first = ev;
                     first_sigma = sigma;
@@ -875,9 +889,10 @@ take_step_k(ds_sim *s, const ds_propagator *P, ds_error *err, const ds_model_kin
  * flag.  Inline per model and regime: consecutive steps of one regime (two
  * dozen on average in a stick/slip cycle, all of them on the nominal
  * solution) then pay neither a call nor the dispatch on the regime. */
-static inline __attribute__((always_inline)) int
-run_regime_k(ds_sim *s, double eps, unsigned *polls, ds_error *err, const ds_model_kind k,
-             const ds_regime r) {
+static inline __attribute__((always_inline)) int run_regime_k(ds_sim *s, double eps,
+                                                              unsigned *polls, ds_error *err,
+                                                              const ds_model_kind k,
+                                                              const ds_regime r) {
     const ds_propagator *P = &s->prop[r];
     const double full = s->h * (1.0 + 1e-9);
     while (s->regime == r && s->tau < s->target - eps && !(s->target - s->tau < full)) {
@@ -897,45 +912,44 @@ run_regime_k(ds_sim *s, double eps, unsigned *polls, ds_error *err, const ds_mod
  * != NULL the instance takes the one step with that propagator (the last
  * of a piece, cut to land on its end); else it runs regular steps until
  * run_regime_k returns for anything but a change of regime. */
-#define DEFINE_STEP(NAME, K, ATTR)                                                         \
-    static ATTR int NAME(ds_sim *s, const ds_propagator *last, double eps, unsigned *polls, \
-                         ds_error *err) {                                                  \
-        if (last) {                                                                        \
-            switch (s->regime) {                                                           \
-            case DS_REGIME_DRILLING: return take_step_k(s, last, err, K, DS_REGIME_DRILLING); \
-            case DS_REGIME_AXIAL_STICK:                                                    \
-                return take_step_k(s, last, err, K, DS_REGIME_AXIAL_STICK);                \
-            case DS_REGIME_LIFT_OFF: return take_step_k(s, last, err, K, DS_REGIME_LIFT_OFF); \
-            case DS_REGIME_TORSIONAL_STICK:                                                \
-                return take_step_k(s, last, err, K, DS_REGIME_TORSIONAL_STICK);            \
-            }                                                                              \
-            return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");              \
-        }                                                                                  \
-        for (;;) {                                                                         \
-            const ds_regime before = s->regime;                                            \
-            const unsigned polled = *polls;                                                \
-            int rc = DS_OK;                                                                \
-            switch (before) {                                                              \
-            case DS_REGIME_DRILLING:                                                       \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_DRILLING);              \
-                break;                                                                     \
-            case DS_REGIME_AXIAL_STICK:                                                    \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_AXIAL_STICK);           \
-                break;                                                                     \
-            case DS_REGIME_LIFT_OFF:                                                       \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_LIFT_OFF);              \
-                break;                                                                     \
-            case DS_REGIME_TORSIONAL_STICK:                                                \
-                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_TORSIONAL_STICK);       \
-                break;                                                                     \
-            default: return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");     \
-            }                                                                              \
-            /* back to the caller for anything but a change of regime, and at              \
-             * every 1024th step (the cancel flag) */                                      \
-            if (rc != DS_OK || s->regime == before || *polls == polled ||                  \
-                (*polls & 1023u) == 0)                                                     \
-                return rc;                                                                 \
-        }                                                                                  \
+#define DEFINE_STEP(NAME, K, ATTR)                                                                 \
+    static ATTR int NAME(ds_sim *s, const ds_propagator *last, double eps, unsigned *polls,        \
+                         ds_error *err) {                                                          \
+        if (last) {                                                                                \
+            switch (s->regime) {                                                                   \
+            case DS_REGIME_DRILLING: return take_step_k(s, last, err, K, DS_REGIME_DRILLING);      \
+            case DS_REGIME_AXIAL_STICK:                                                            \
+                return take_step_k(s, last, err, K, DS_REGIME_AXIAL_STICK);                        \
+            case DS_REGIME_LIFT_OFF: return take_step_k(s, last, err, K, DS_REGIME_LIFT_OFF);      \
+            case DS_REGIME_TORSIONAL_STICK:                                                        \
+                return take_step_k(s, last, err, K, DS_REGIME_TORSIONAL_STICK);                    \
+            }                                                                                      \
+            return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");                      \
+        }                                                                                          \
+        for (;;) {                                                                                 \
+            const ds_regime before = s->regime;                                                    \
+            const unsigned polled = *polls;                                                        \
+            int rc = DS_OK;                                                                        \
+            switch (before) {                                                                      \
+            case DS_REGIME_DRILLING:                                                               \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_DRILLING);                      \
+                break;                                                                             \
+            case DS_REGIME_AXIAL_STICK:                                                            \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_AXIAL_STICK);                   \
+                break;                                                                             \
+            case DS_REGIME_LIFT_OFF:                                                               \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_LIFT_OFF);                      \
+                break;                                                                             \
+            case DS_REGIME_TORSIONAL_STICK:                                                        \
+                rc = run_regime_k(s, eps, polls, err, K, DS_REGIME_TORSIONAL_STICK);               \
+                break;                                                                             \
+            default: return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");             \
+            }                                                                                      \
+            /* back to the caller for anything but a change of regime, and at                      \
+             * every 1024th step (the cancel flag) */                                              \
+            if (rc != DS_OK || s->regime == before || *polls == polled || (*polls & 1023u) == 0)   \
+                return rc;                                                                         \
+        }                                                                                          \
     }
 
 DEFINE_STEP(step_tool, DS_MODEL_TOOL, )
@@ -986,8 +1000,8 @@ static ds_regime initial_regime(const ds_sim *s) {
     return g < 0.0 ? DS_REGIME_DRILLING : (g > 1.0 ? DS_REGIME_LIFT_OFF : DS_REGIME_AXIAL_STICK);
 }
 
-int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
-                  const ds_sim_options *opt, ds_sim **out, ds_error *err) {
+int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r, const ds_sim_options *opt,
+                  ds_sim **out, ds_error *err) {
     *out = NULL;
     int rc = ds_params_check(p, r, err);
     if (rc != DS_OK) return rc;
@@ -1040,8 +1054,8 @@ int ds_sim_create(const ds_physical_params *p, const ds_run_settings *r,
     s->regime = initial_regime(s);
     ds_sim_use_avx2(s, 1);
     for (int k = 0; k < MAX_EVENTS && REGIME_EVENTS[s->regime][k] != EV_NONE; k++)
-        s->armed |= (unsigned)(event_value(&s->model, s->regime, REGIME_EVENTS[s->regime][k],
-                                           s->X, s->zhat) > EVENT_TOL)
+        s->armed |= (unsigned)(event_value(&s->model, s->regime, REGIME_EVENTS[s->regime][k], s->X,
+                                           s->zhat) > EVENT_TOL)
                     << k;
     *out = s;
     return DS_OK;
@@ -1095,9 +1109,7 @@ int ds_sim_advance(ds_sim *s, double t_end, ds_error *err) {
     return DS_OK;
 }
 
-int ds_sim_run(ds_sim *s, ds_error *err) {
-    return ds_sim_advance(s, s->run.duration, err);
-}
+int ds_sim_run(ds_sim *s, ds_error *err) { return ds_sim_advance(s, s->run.duration, err); }
 
 double ds_sim_time(const ds_sim *s) { return s->tau * s->model.g.t_star; }
 
@@ -1125,7 +1137,20 @@ void ds_sim_perturbation(const ds_sim *s, ds_initial_state *out) {
 
 /* Per batch, the integral over it of every averaged quantity (physical
  * units times dimensionless time), from the sums at the batch ends. */
-enum { I_TIME, I_DOC, I_WC, I_WF, I_WHOLD, I_WOB, I_TOB, I_TC, I_TF, I_AXIAL, I_TORSIONAL, I_COUNT };
+enum {
+    I_TIME,
+    I_DOC,
+    I_WC,
+    I_WF,
+    I_WHOLD,
+    I_WOB,
+    I_TOB,
+    I_TC,
+    I_TF,
+    I_AXIAL,
+    I_TORSIONAL,
+    I_COUNT
+};
 
 static int batch_integrals(const ds_sim *s, double I[I_COUNT][DS_BM_MAX_BATCHES]) {
     const ds_groups *g = &s->model.g;
@@ -1162,15 +1187,22 @@ static int batch_integrals(const ds_sim *s, double I[I_COUNT][DS_BM_MAX_BATCHES]
 static const struct {
     int num, den;
 } RATIO[DS_AVG_COUNT] = {
-    [DS_AVG_WOB] = {I_WOB, I_TIME},    [DS_AVG_WC] = {I_WC, I_TIME},
-    [DS_AVG_WF] = {I_WF, I_TIME},      [DS_AVG_W_HOLD] = {I_WHOLD, I_TIME},
-    [DS_AVG_TOB] = {I_TOB, I_TIME},    [DS_AVG_TC] = {I_TC, I_TIME},
-    [DS_AVG_TF] = {I_TF, I_TIME},      [DS_AVG_DOC] = {I_DOC, I_TIME},
-    [DS_AVG_MSE] = {I_TOB, I_TIME},    [DS_AVG_DRILLING_STRENGTH] = {I_WOB, I_TIME},
+    [DS_AVG_WOB] = {I_WOB, I_TIME},
+    [DS_AVG_WC] = {I_WC, I_TIME},
+    [DS_AVG_WF] = {I_WF, I_TIME},
+    [DS_AVG_W_HOLD] = {I_WHOLD, I_TIME},
+    [DS_AVG_TOB] = {I_TOB, I_TIME},
+    [DS_AVG_TC] = {I_TC, I_TIME},
+    [DS_AVG_TF] = {I_TF, I_TIME},
+    [DS_AVG_DOC] = {I_DOC, I_TIME},
+    [DS_AVG_MSE] = {I_TOB, I_TIME},
+    [DS_AVG_DRILLING_STRENGTH] = {I_WOB, I_TIME},
     [DS_AVG_EFFICIENCY] = {I_TIME, I_TOB},
-    [DS_AVG_MSE_TA] = {I_TOB, I_DOC},  [DS_AVG_DRILLING_STRENGTH_TA] = {I_WOB, I_DOC},
+    [DS_AVG_MSE_TA] = {I_TOB, I_DOC},
+    [DS_AVG_DRILLING_STRENGTH_TA] = {I_WOB, I_DOC},
     [DS_AVG_EFFICIENCY_TA] = {I_DOC, I_TOB},
-    [DS_AVG_AXIAL_STICK] = {I_AXIAL, I_TIME}, [DS_AVG_TORSIONAL_STICK] = {I_TORSIONAL, I_TIME},
+    [DS_AVG_AXIAL_STICK] = {I_AXIAL, I_TIME},
+    [DS_AVG_TORSIONAL_STICK] = {I_TORSIONAL, I_TIME},
 };
 
 static void average_scales(const ds_sim *s, double scale[DS_AVG_COUNT]) {

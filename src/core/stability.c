@@ -39,7 +39,6 @@
 #include "linalg.h"
 #include "model.h"
 
-
 /* x + i y (glibc's CMPLX is GCC-only; C11 lays a complex out as double[2]) */
 static inline double complex cplx(double x, double y) {
     const union {
@@ -51,12 +50,8 @@ static inline double complex cplx(double x, double y) {
 /* Complex arithmetic of the hot loops written out: C's * and / on complex
  * operands guard against infinities and overflow (a library call for /),
  * which the values here (|s| < 1e4, degree 6) never come near. */
-static inline double norm2(double complex z) {
-    return creal(z) * creal(z) + cimag(z) * cimag(z);
-}
-static inline double mag(double complex z) {
-    return sqrt(norm2(z));
-}
+static inline double norm2(double complex z) { return creal(z) * creal(z) + cimag(z) * cimag(z); }
+static inline double mag(double complex z) { return sqrt(norm2(z)); }
 static inline double complex mul(double complex a, double complex b) {
     return cplx(creal(a) * creal(b) - cimag(a) * cimag(b),
                 creal(a) * cimag(b) + cimag(a) * creal(b));
@@ -90,20 +85,17 @@ typedef struct poly {
 static poly poly_mul(poly a, poly b) {
     poly out = {{0}};
     for (int i = 0; i < POLY_MAX; i++)
-        for (int j = 0; i + j < POLY_MAX; j++)
-            out.c[i + j] += a.c[i] * b.c[j];
+        for (int j = 0; i + j < POLY_MAX; j++) out.c[i + j] += a.c[i] * b.c[j];
     return out;
 }
 
 static poly poly_axpy(double a, poly x, poly y) {
-    for (int k = 0; k < POLY_MAX; k++)
-        y.c[k] += a * x.c[k];
+    for (int k = 0; k < POLY_MAX; k++) y.c[k] += a * x.c[k];
     return y;
 }
 
 static poly poly_scale(double a, poly x) {
-    for (int k = 0; k < POLY_MAX; k++)
-        x.c[k] *= a;
+    for (int k = 0; k < POLY_MAX; k++) x.c[k] *= a;
     return x;
 }
 
@@ -121,11 +113,9 @@ static poly poly_adjugate(const poly *a, int n, int i, int j) {
     }
     int r[2], c[2];
     for (int k = 0, m = 0; k < 3; k++)
-        if (k != j)
-            r[m++] = k;
+        if (k != j) r[m++] = k;
     for (int k = 0, m = 0; k < 3; k++)
-        if (k != i)
-            c[m++] = k;
+        if (k != i) c[m++] = k;
     poly minor =
         poly_det2(a[r[0] * 3 + c[0]], a[r[0] * 3 + c[1]], a[r[1] * 3 + c[0]], a[r[1] * 3 + c[1]]);
     return ((i + j) % 2 == 0) ? minor : poly_scale(-1.0, minor);
@@ -167,14 +157,12 @@ int ds_stab_system_init(ds_stab_system *sys, const ds_physical_params *p, ds_mod
     if (p->drive.rotary_speed > 0.0 && p->bit.blades > 0)
         run.step = DS_TWO_PI / ((double)p->bit.blades * p->drive.rotary_speed) / 16.0;
     int rc = ds_params_check(p, &run, err);
-    if (rc != DS_OK)
-        return rc;
+    if (rc != DS_OK) return rc;
     ds_groups g;
     ds_groups_compute(p, &g);
     ds_model m;
     rc = ds_model_build(&m, &g, kind, 1, err);
-    if (rc != DS_OK)
-        return rc;
+    if (rc != DS_OK) return rc;
 
     const int nq = m.nq, nx = m.nx;
     sys->kind = kind;
@@ -199,8 +187,7 @@ int ds_stab_system_init(ds_stab_system *sys, const ds_physical_params *p, ds_mod
      * the mass matrix; its input b multiplies zhat = c^T q(tau - tau_n0) */
     const ds_regime_system *dr = &m.regime[DS_REGIME_DRILLING];
     for (int i = 0; i < nx; i++) {
-        for (int j = 0; j < nx; j++)
-            sys->A0[i * nx + j] = dr->A[i * nx + j];
+        for (int j = 0; j < nx; j++) sys->A0[i * nx + j] = dr->A[i * nx + j];
         sys->b[i] = dr->b[i];
     }
 
@@ -250,8 +237,7 @@ double complex ds_stab_det(const ds_stab_system *sys, double complex s, double c
     double complex dp, dq;
     const double complex p = horner(sys->P, sys->degree, s, &dp);
     const double complex q = horner(sys->Q, sys->degree - 2, s, &dq);
-    if (deriv)
-        *deriv = dp + mul(dq - sys->tau * q, w);
+    if (deriv) *deriv = dp + mul(dq - sys->tau * q, w);
     return p + mul(q, w);
 }
 
@@ -259,10 +245,8 @@ double complex ds_stab_det(const ds_stab_system *sys, double complex s, double c
 static double det_scale(const ds_stab_system *sys, double complex s) {
     const double a = mag(s), w = exp(-creal(s) * sys->tau);
     double p = 0.0, q = 0.0;
-    for (int k = sys->degree; k >= 0; k--)
-        p = p * a + fabs(sys->P[k]);
-    for (int k = sys->degree - 2; k >= 0; k--)
-        q = q * a + fabs(sys->Q[k]);
+    for (int k = sys->degree; k >= 0; k--) p = p * a + fabs(sys->P[k]);
+    for (int k = sys->degree - 2; k >= 0; k--) q = q * a + fabs(sys->Q[k]);
     return p + w * q;
 }
 
@@ -279,18 +263,15 @@ static double root_bound(const ds_stab_system *sys, double x) {
     double lo = 0.0, hi = 1.0;
     for (int it = 0; it < 2100; it++) { /* hi overflows to inf at the latest */
         double g = 0.0;
-        for (int k = 0; k < n; k++)
-            g = (g + a[k]) * hi;
-        if (g >= 1.0)
-            break;
+        for (int k = 0; k < n; k++) g = (g + a[k]) * hi;
+        if (g >= 1.0) break;
         lo = hi;
         hi *= 2.0;
     }
     for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; it++) {
         const double mid = 0.5 * (lo + hi);
         double g = 0.0;
-        for (int k = 0; k < n; k++)
-            g = (g + a[k]) * mid;
+        for (int k = 0; k < n; k++) g = (g + a[k]) * mid;
         if (g >= 1.0)
             hi = mid;
         else
@@ -310,8 +291,7 @@ static int evaluate(const ds_stab_system *sys, double complex s, sample *o, long
     (*evals)++;
     o->f = ds_stab_det(sys, s, &df);
     const double f2 = norm2(o->f);
-    if (!(f2 > 0.0) || !isfinite(f2) || !isfinite(norm2(df)))
-        return -1;
+    if (!(f2 > 0.0) || !isfinite(f2) || !isfinite(norm2(df))) return -1;
     o->L = mul(df, conj(o->f)) / f2;
     return 0;
 }
@@ -329,18 +309,15 @@ static int arg_change(const ds_stab_system *sys, double complex a, double comple
     const double complex d = b - a;
     const double len = mag(d);
     sample s0, s1;
-    if (evaluate(sys, a, &s0, evals) != 0)
-        return -1;
+    if (evaluate(sys, a, &s0, evals) != 0) return -1;
     double t = 0.0, total = 0.0;
     /* first step: a tenth of the distance to the origin or of a turn of
      * the exponential, whichever is shorter; then the error sets it */
     double h = fmin(1.0, fmin(0.1 * (1.0 + mag(a)), 0.5 / sys->tau) / len);
     for (long steps = 0; t < 1.0; steps++) {
-        if (steps > MAX_STEPS)
-            return -2;
+        if (steps > MAX_STEPS) return -2;
         const double t1 = fmin(1.0, t + h), dt = t1 - t;
-        if (evaluate(sys, a + t1 * d, &s1, evals) != 0)
-            return -1;
+        if (evaluate(sys, a + t1 * d, &s1, evals) != 0) return -1;
         const double complex ratio = mul(s1.f, conj(s0.f)); /* f1/f0 times |f0|^2 */
         const double complex dlog =
             cplx(0.5 * log(norm2(s1.f) / norm2(s0.f)), atan2(cimag(ratio), creal(ratio)));
@@ -353,8 +330,7 @@ static int arg_change(const ds_stab_system *sys, double complex a, double comple
             h = dt * fmin(2.0, 0.8 * cbrt(STEP_TOL / fmax(e, 1e-300)));
         } else {
             h = 0.5 * dt;
-            if (h * len < 1e-13 * (1.0 + mag(a + t * d)))
-                return -1;
+            if (h * len < 1e-13 * (1.0 + mag(a + t * d))) return -1;
         }
     }
     *darg = total;
@@ -370,14 +346,10 @@ static int count_two(const ds_stab_system *sys, double x_lo, double x_hi, int *n
     /* the upper halves of the two rectangles [x_hi, X] and [x_lo, X] x [-Y, Y],
      * counter-clockwise, in pieces that the two share */
     int bad = arg_change(sys, X, cplx(X, Y), &right, evals);
-    if (!bad)
-        bad = arg_change(sys, cplx(X, Y), cplx(x_hi, Y), &top_hi, evals);
-    if (!bad)
-        bad = arg_change(sys, cplx(x_hi, Y), x_hi, &v_hi, evals);
-    if (!bad && x_lo < x_hi)
-        bad = arg_change(sys, cplx(x_hi, Y), cplx(x_lo, Y), &top_lo, evals);
-    if (!bad && x_lo < x_hi)
-        bad = arg_change(sys, cplx(x_lo, Y), x_lo, &v_lo, evals);
+    if (!bad) bad = arg_change(sys, cplx(X, Y), cplx(x_hi, Y), &top_hi, evals);
+    if (!bad) bad = arg_change(sys, cplx(x_hi, Y), x_hi, &v_hi, evals);
+    if (!bad && x_lo < x_hi) bad = arg_change(sys, cplx(x_hi, Y), cplx(x_lo, Y), &top_lo, evals);
+    if (!bad && x_lo < x_hi) bad = arg_change(sys, cplx(x_lo, Y), x_lo, &v_lo, evals);
     if (bad == -2)
         return ds_error_set(err, DS_ERR_NUMERIC,
                             "stability: the counting contour needs more than %d samples a side",
@@ -415,14 +387,14 @@ typedef struct root {
 static int winding(const ds_stab_system *sys, double complex s, double radius, long *evals) {
     enum { POINTS = 8 }; /* a simple root turns the arg by pi/4 a step; pi/2 is refused */
     sample first, prev, cur;
-    if (evaluate(sys, s + radius, &first, evals) != 0)
-        return -1;
+    if (evaluate(sys, s + radius, &first, evals) != 0) return -1;
     prev = first;
     double total = 0.0;
     for (int k = 1; k <= POINTS; k++) {
         if (k < POINTS) {
             if (evaluate(sys,
-                         s + radius * cplx(cos(2.0 * DS_PI * k / POINTS), sin(2.0 * DS_PI * k / POINTS)),
+                         s + radius *
+                                 cplx(cos(2.0 * DS_PI * k / POINTS), sin(2.0 * DS_PI * k / POINTS)),
                          &cur, evals) != 0)
                 return -1;
         } else {
@@ -430,8 +402,7 @@ static int winding(const ds_stab_system *sys, double complex s, double radius, l
         }
         const double complex ratio = mul(cur.f, conj(prev.f));
         const double d = atan2(cimag(ratio), creal(ratio));
-        if (fabs(d) > 0.5 * DS_PI)
-            return -1; /* too coarse to follow: not certified */
+        if (fabs(d) > 0.5 * DS_PI) return -1; /* too coarse to follow: not certified */
         total += d;
         prev = cur;
     }
@@ -449,24 +420,20 @@ static int refine(const ds_stab_system *sys, double complex s0, double limit, ro
         (*evals)++;
         const double complex f = ds_stab_det(sys, s, &df);
         const double df2 = norm2(df);
-        if (!isfinite(norm2(f)) || !(df2 > 0.0) || !isfinite(df2))
-            return -1;
+        if (!isfinite(norm2(f)) || !(df2 > 0.0) || !isfinite(df2)) return -1;
         double complex step = mul(f, conj(df)) / df2;
         /* a step longer than the distance to the origin only jumps about */
         const double cap = 0.5 * (1.0 + mag(s));
-        if (mag(step) > cap)
-            step *= cap / mag(step);
+        if (mag(step) > cap) step *= cap / mag(step);
         s -= step;
-        if (mag(s) > limit)
-            return -1;
+        if (mag(s) > limit) return -1;
         before = last;
         last = mag(step);
         /* converged, or down at the rounding floor (no longer quadratic) */
         const double size = 1.0 + mag(s);
         converged = last <= 1e-13 * size || (last <= 1e-9 * size && last > 0.5 * before);
     }
-    if (!(last <= 1e-9 * (1.0 + cabs(s))))
-        return -1;
+    if (!(last <= 1e-9 * (1.0 + cabs(s)))) return -1;
     if (fabs(cimag(s)) <= 1e-8 * (1.0 + cabs(s))) {
         /* det Delta is real on the real axis: a real root is found there */
         double x = creal(s), dx = HUGE_VAL;
@@ -474,21 +441,17 @@ static int refine(const ds_stab_system *sys, double complex s0, double limit, ro
             double complex df;
             (*evals)++;
             const double f = creal(ds_stab_det(sys, x, &df));
-            if (!(fabs(creal(df)) > 0.0))
-                break;
+            if (!(fabs(creal(df)) > 0.0)) break;
             dx = f / creal(df);
             x -= dx;
         }
-        if (fabs(dx) <= 1e-9 * (1.0 + fabs(x)))
-            s = x;
+        if (fabs(dx) <= 1e-9 * (1.0 + fabs(x))) s = x;
     }
-    if (cimag(s) < 0.0)
-        s = conj(s);
+    if (cimag(s) < 0.0) s = conj(s);
     /* a root of multiplicity one inside a circle small against its distance
      * to the others (relative 1e-6; 1e-9 if two roots are that close) */
     const double r6 = 1e-6 * (1.0 + cabs(s));
-    if (winding(sys, s, r6, evals) != 1 && winding(sys, s, 1e-3 * r6, evals) != 1)
-        return -1;
+    if (winding(sys, s, r6, evals) != 1 && winding(sys, s, 1e-3 * r6, evals) != 1) return -1;
     out->s = s;
     out->residual = cabs(ds_stab_det(sys, s, NULL)) / det_scale(sys, s);
     return 0;
@@ -505,10 +468,8 @@ typedef struct root_set {
 static void add_root(root_set *set, root r) {
     int leftmost = 0;
     for (int i = 0; i < set->n; i++) {
-        if (cabs(set->r[i].s - r.s) <= 1e-7 * (1.0 + cabs(r.s)))
-            return;
-        if (creal(set->r[i].s) < creal(set->r[leftmost].s))
-            leftmost = i;
+        if (cabs(set->r[i].s - r.s) <= 1e-7 * (1.0 + cabs(r.s))) return;
+        if (creal(set->r[i].s) < creal(set->r[leftmost].s)) leftmost = i;
     }
     if (set->n < SET_CAPACITY)
         set->r[set->n++] = r;
@@ -518,15 +479,12 @@ static void add_root(root_set *set, root r) {
 
 static int by_growth(const void *a, const void *b) {
     const root *x = a, *y = b;
-    if (creal(x->s) != creal(y->s))
-        return creal(x->s) > creal(y->s) ? -1 : 1;
+    if (creal(x->s) != creal(y->s)) return creal(x->s) > creal(y->s) ? -1 : 1;
     return cimag(x->s) < cimag(y->s) ? -1 : (cimag(x->s) > cimag(y->s));
 }
 
 /* roots counted by the argument principle: a complex pair is two */
-static int multiplicity(const root *r) {
-    return cimag(r->s) > 0.0 ? 2 : 1;
-}
+static int multiplicity(const root *r) { return cimag(r->s) > 0.0 ? 2 : 1; }
 
 /* ---- candidates from the collocated generator ------------------------------ */
 
@@ -538,8 +496,7 @@ static void chebyshev_matrix(int N, double *Dm) {
     for (int i = 0; i <= N; i++) {
         double sum = 0.0;
         for (int j = 0; j <= N; j++) {
-            if (i == j)
-                continue;
+            if (i == j) continue;
             const double ci = (i == 0 || i == N) ? 2.0 : 1.0, cj = (j == 0 || j == N) ? 2.0 : 1.0;
             const double sign = ((i + j) % 2 == 0) ? 1.0 : -1.0;
             const double diff =
@@ -563,42 +520,33 @@ static int spectral_candidates(const ds_stab_system *sys, int N, double complex 
                                int *n_cand) {
     const int nx = 2 * sys->nq, m = nx + N, n1 = N + 1;
     double *G = calloc((size_t)(m * m + n1 * n1 + 2 * m), sizeof *G);
-    if (!G)
-        return DS_ERR_NOMEM;
+    if (!G) return DS_ERR_NOMEM;
     double *Dm = G + m * m, *wr = Dm + n1 * n1, *wi = wr + m;
     chebyshev_matrix(N, Dm);
     const double scale = 2.0 / sys->tau;
     for (int i = 0; i < nx; i++) {
-        for (int j = 0; j < nx; j++)
-            G[i * m + j] = sys->A0[i * nx + j];
+        for (int j = 0; j < nx; j++) G[i * m + j] = sys->A0[i * nx + j];
         G[i * m + nx + N - 1] = sys->b[i];
     }
     for (int i = 1; i <= N; i++) {
         double *row = G + (nx + i - 1) * m;
-        for (int j = 0; j < sys->nq; j++)
-            row[j] = scale * Dm[i * n1] * sys->c[j];
-        for (int j = 1; j <= N; j++)
-            row[nx + j - 1] = scale * Dm[i * n1 + j];
+        for (int j = 0; j < sys->nq; j++) row[j] = scale * Dm[i * n1] * sys->c[j];
+        for (int j = 1; j <= N; j++) row[nx + j - 1] = scale * Dm[i * n1 + j];
     }
     int rc = ds_la_eigenvalues(m, G, wr, wi);
     int n = 0;
     if (rc == 0) {
         for (int k = 0; k < m; k++) {
-            if (wi[k] < 0.0)
-                continue;
+            if (wi[k] < 0.0) continue;
             const double complex z = cplx(wr[k], wi[k]);
             /* sorted insertion, rightmost first, at most cap kept */
             int pos = n < cap ? n : cap;
-            while (pos > 0 && creal(cand[pos - 1]) < wr[k])
-                pos--;
-            if (pos >= cap)
-                continue;
+            while (pos > 0 && creal(cand[pos - 1]) < wr[k]) pos--;
+            if (pos >= cap) continue;
             int last = n < cap ? n : cap - 1;
-            for (int q = last; q > pos; q--)
-                cand[q] = cand[q - 1];
+            for (int q = last; q > pos; q--) cand[q] = cand[q - 1];
             cand[pos] = z;
-            if (n < cap)
-                n++;
+            if (n < cap) n++;
         }
     }
     free(G);
@@ -632,12 +580,10 @@ static int branch_candidates(const ds_stab_system *sys, double ymax, double offs
                 break;
             }
             const double complex next = (clog(-quot(q, p)) + cplx(0.0, phase)) / tau;
-            if (!isfinite(creal(next)) || !isfinite(cimag(next)))
-                break;
+            if (!isfinite(creal(next)) || !isfinite(cimag(next))) break;
             s = next;
         }
-        if (ok)
-            cand[n++] = s;
+        if (ok) cand[n++] = s;
     }
     return n;
 }
@@ -669,8 +615,7 @@ static void mode_energy(const ds_stab_system *sys, double complex s, const doubl
                                  sys->stiff_tool * c * c;
     }
     const double total = e[0] + e[1] + e[2];
-    for (int k = 0; k < DS_STAB_MODE_COUNT; k++)
-        share[k] = total > 0.0 ? e[k] / total : 0.0;
+    for (int k = 0; k < DS_STAB_MODE_COUNT; k++) share[k] = total > 0.0 ? e[k] / total : 0.0;
 }
 
 /* Null vector of the singular Delta(s): a column of its adjugate, or for 3x3
@@ -710,11 +655,9 @@ void ds_stab_mode_shape(const ds_stab_system *sys, const ds_stab_root *r, double
     null_vector(sys, cplx(r->s_re, r->s_im), w);
     int big = 0;
     for (int k = 1; k < sys->nq; k++)
-        if (mag(w[k]) > mag(w[big]))
-            big = k;
+        if (mag(w[k]) > mag(w[big])) big = k;
     const double complex unit = conj(w[big]) / mag(w[big]);
-    for (int k = 0; k < sys->nq; k++)
-        v[k] = mul(w[k], unit) / mag(w[big]);
+    for (int k = 0; k < sys->nq; k++) v[k] = mul(w[k], unit) / mag(w[big]);
 }
 
 static void fill_root(const ds_stab_system *sys, const root *r, ds_stab_root *out) {
@@ -733,8 +676,7 @@ static void fill_root(const ds_stab_system *sys, const root *r, ds_stab_root *ou
     out->bit_axial_over_rotary = mag(v[ia]) * sys->omega0 / (mag(v[it]) * sys->v0);
     int best = 0;
     for (int k = 1; k < DS_STAB_MODE_COUNT; k++)
-        if (out->energy_share[k] > out->energy_share[best])
-            best = k;
+        if (out->energy_share[k] > out->energy_share[best]) best = k;
     out->mode = (ds_stab_mode)best;
 }
 
@@ -750,40 +692,32 @@ static int verify(const ds_stab_system *sys, root_set *set, ds_stab_result *out,
     /* the edge: in the widest gap after the first K roots, 5 <= K <= 8 */
     const int k_lo = DS_STAB_MIN_ROOTS;
     int k_hi = k_lo + 3;
-    if (k_hi > n - 1)
-        k_hi = n - 1;
-    if (k_lo > k_hi)
-        return 0;
+    if (k_hi > n - 1) k_hi = n - 1;
+    if (k_lo > k_hi) return 0;
     int K = k_lo;
     for (int k = k_lo + 1; k <= k_hi; k++)
         if (creal(set->r[k - 1].s) - creal(set->r[k].s) >
             creal(set->r[K - 1].s) - creal(set->r[K].s))
             K = k;
     const double edge = 0.5 * (creal(set->r[K - 1].s) + creal(set->r[K].s));
-    if (!(creal(set->r[K - 1].s) - creal(set->r[K].s) > 1e-9 * (1.0 + fabs(edge))))
-        return 0;
+    if (!(creal(set->r[K - 1].s) - creal(set->r[K].s) > 1e-9 * (1.0 + fabs(edge)))) return 0;
 
     int expect_edge = 0, expect_rhp = 0;
     for (int i = 0; i < n; i++) {
-        if (creal(set->r[i].s) > edge)
-            expect_edge += multiplicity(&set->r[i]);
-        if (creal(set->r[i].s) > 0.0)
-            expect_rhp += multiplicity(&set->r[i]);
+        if (creal(set->r[i].s) > edge) expect_edge += multiplicity(&set->r[i]);
+        if (creal(set->r[i].s) > 0.0) expect_rhp += multiplicity(&set->r[i]);
     }
     int c_edge, c_rhp, rc;
     if (edge < 0.0)
         rc = count_two(sys, edge, 0.0, &c_edge, &c_rhp, evals, err);
     else
         rc = count_two(sys, 0.0, edge, &c_rhp, &c_edge, evals, err);
-    if (rc != DS_OK)
-        return rc;
-    if (c_edge != expect_edge)
-        return 0;
+    if (rc != DS_OK) return rc;
+    if (c_edge != expect_edge) return 0;
     /* right of an edge left of the axis every unstable root is one found;
      * right of an edge in the right half plane the roots found are the
      * rightmost few of more */
-    if (edge < 0.0 ? c_rhp != expect_rhp : c_rhp < c_edge)
-        return 0;
+    if (edge < 0.0 ? c_rhp != expect_rhp : c_rhp < c_edge) return 0;
 
     out->model = sys->kind;
     out->t_star = sys->t_star;
@@ -815,22 +749,18 @@ int ds_stab_solve(const ds_stab_system *sys, const ds_stab_result *hint, ds_stab
                 add_root(set, r);
         }
         rc = verify(sys, set, out, &evals, err);
-        if (rc == 1)
-            out->continued = 1;
+        if (rc == 1) out->continued = 1;
     }
     /* collocation points: enough to resolve e^{s theta} on [-tau, 0] for the
      * roots within the bound of Re s >= 0, up to a size whose eigenvalues
      * cost a millisecond; the branches of the logarithm cover the rest */
     const double reach = root_bound(sys, 0.0);
     int N = (int)ceil(0.6 * sys->tau * reach) + 12;
-    if (N < 16)
-        N = 16;
-    if (N > 64)
-        N = 64;
+    if (N < 16) N = 16;
+    if (N > 64) N = 64;
     enum { CAP = 1024 };
     double complex *cand = rc == 0 ? malloc(CAP * sizeof *cand) : NULL;
-    if (rc == 0 && !cand)
-        return ds_error_set(err, DS_ERR_NOMEM, "stability: out of memory");
+    if (rc == 0 && !cand) return ds_error_set(err, DS_ERR_NOMEM, "stability: out of memory");
     for (int attempt = 0; rc == 0 && attempt < 3; attempt++, N *= 2) {
         int n_cand = 0;
         if (spectral_candidates(sys, N, cand, 3 * DS_STAB_MAX_ROOTS, &n_cand) == DS_ERR_NOMEM) {
@@ -844,16 +774,14 @@ int ds_stab_solve(const ds_stab_system *sys, const ds_stab_result *hint, ds_stab
             n_cand += branch_candidates(sys, 1.2 * reach, 0.25, cand + n_cand, CAP - n_cand);
         for (int i = 0; i < n_cand; i++) {
             root r;
-            if (refine(sys, cand[i], limit, &r, &evals) == 0)
-                add_root(set, r);
+            if (refine(sys, cand[i], limit, &r, &evals) == 0) add_root(set, r);
         }
         rc = verify(sys, set, out, &evals, err);
         out->spectral_points = N;
     }
     free(cand);
     out->evaluations = evals;
-    if (rc < 0)
-        return rc;
+    if (rc < 0) return rc;
     if (rc == 0)
         return ds_error_set(err, DS_ERR_NUMERIC,
                             "stability: could not resolve the rightmost roots (the argument "
@@ -866,8 +794,7 @@ int ds_stability(const ds_physical_params *p, ds_model_kind kind, const ds_stab_
                  ds_stab_result *out, ds_error *err) {
     ds_stab_system sys;
     int rc = ds_stab_system_init(&sys, p, kind, err);
-    if (rc != DS_OK)
-        return rc;
+    if (rc != DS_OK) return rc;
     return ds_stab_solve(&sys, hint, out, err);
 }
 
@@ -908,8 +835,7 @@ static void grid_point(grid *g, int i, int j, const ds_stab_result *prev, int pr
     }
     c->growth_per_s = c->omega_rad_s = (double)NAN;
     pthread_mutex_lock(&g->lock);
-    if (g->failed++ == 0)
-        g->first_error = err;
+    if (g->failed++ == 0) g->first_error = err;
     pthread_mutex_unlock(&g->lock);
 }
 
@@ -921,8 +847,7 @@ static void *grid_worker(void *arg) {
         pthread_mutex_lock(&g->lock);
         const int i = g->next_row < g->ni ? g->next_row++ : -1;
         pthread_mutex_unlock(&g->lock);
-        if (i < 0)
-            return NULL;
+        if (i < 0) return NULL;
         int ok = g->cells[i * g->nj].status == DS_OK;
         const ds_stab_result *prev = &g->first_column[i];
         for (int j = 1; j < g->nj; j++) {
@@ -936,14 +861,12 @@ int ds_stab_grid(const ds_physical_params *base, ds_model_kind kind, int ni, int
                  ds_stab_point_fn point, void *user, int threads, ds_stab_cell *cells, int *failed,
                  ds_error *err) {
     *failed = 0;
-    if (ni <= 0 || nj <= 0)
-        return DS_OK;
+    if (ni <= 0 || nj <= 0) return DS_OK;
     if (threads <= 0) {
         long n = sysconf(_SC_NPROCESSORS_ONLN);
         threads = n < 1 ? 1 : (int)n;
     }
-    if (threads > ni)
-        threads = ni;
+    if (threads > ni) threads = ni;
     grid g = {.base = base,
               .kind = kind,
               .ni = ni,
@@ -952,8 +875,7 @@ int ds_stab_grid(const ds_physical_params *base, ds_model_kind kind, int ni, int
               .user = user,
               .cells = cells};
     g.first_column = malloc((size_t)ni * sizeof *g.first_column);
-    if (!g.first_column)
-        return ds_error_set(err, DS_ERR_NOMEM, "stability map: out of memory");
+    if (!g.first_column) return ds_error_set(err, DS_ERR_NOMEM, "stability map: out of memory");
     pthread_mutex_init(&g.lock, NULL);
     /* the first column, in order: each point continues from the one before */
     int ok = 0;
@@ -963,17 +885,13 @@ int ds_stab_grid(const ds_physical_params *base, ds_model_kind kind, int ni, int
     int started = 0;
     if (tid)
         for (; started < threads; started++)
-            if (pthread_create(&tid[started], NULL, grid_worker, &g) != 0)
-                break;
-    if (started == 0)
-        grid_worker(&g); /* no thread could start: run here */
-    for (int t = 0; t < started; t++)
-        pthread_join(tid[t], NULL);
+            if (pthread_create(&tid[started], NULL, grid_worker, &g) != 0) break;
+    if (started == 0) grid_worker(&g); /* no thread could start: run here */
+    for (int t = 0; t < started; t++) pthread_join(tid[t], NULL);
     free(tid);
     pthread_mutex_destroy(&g.lock);
     free(g.first_column);
     *failed = g.failed;
-    if (g.failed && err)
-        *err = g.first_error;
+    if (g.failed && err) *err = g.first_error;
     return DS_OK;
 }

@@ -3,11 +3,10 @@
  *
  * Why not zlib's deflate: drillscope's images are plots and rendered
  * frames, large flat areas with edges, and on them zlib spends most of its
- * time hashing every position.  Here the only match candidates are the pixel to the left (distance 3:
- * runs of one colour) and the pixel above (distance = one scanline: rows
- * that repeat, vertical lines), compared eight bytes at a time, so a flat
- * area costs a compare per 258 bytes and nothing is hashed.  Each block of
- * symbols gets its own dynamic Huffman codes, so the literals of
+ * time hashing every position.  Here the only match candidates are the pixel to the left (distance
+ * 3: runs of one colour) and the pixel above (distance = one scanline: rows that repeat, vertical
+ * lines), compared eight bytes at a time, so a flat area costs a compare per 258 bytes and nothing
+ * is hashed.  Each block of symbols gets its own dynamic Huffman codes, so the literals of
  * anti-aliased edges and shading still compress.  Dense figures come out
  * smaller than zlib's, text-only ones larger (zlib finds the repeated
  * glyphs), in a fraction of the time: docs/performance.md has the figures. */
@@ -37,16 +36,18 @@ enum {
     MAX_CL_BITS = 7,
 };
 
-static const uint16_t LEN_BASE[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
-                                      31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+static const uint16_t LEN_BASE[29] = {3,  4,  5,  6,   7,   8,   9,   10,  11, 13,
+                                      15, 17, 19, 23,  27,  31,  35,  43,  51, 59,
+                                      67, 83, 99, 115, 131, 163, 195, 227, 258};
 static const uint8_t LEN_EXTRA[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
                                       2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
-static const uint16_t DIST_BASE[30] = {1,    2,    3,    4,    5,    7,     9,     13,    17,  25,
-                                       33,   49,   65,   97,   129,  193,   257,   385,   513, 769,
-                                       1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
+static const uint16_t DIST_BASE[30] = {
+    1,   2,   3,   4,   5,   7,    9,    13,   17,   25,   33,   49,   65,    97,    129,
+    193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
 static const uint8_t DIST_EXTRA[30] = {0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
                                        6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
-static const uint8_t CL_ORDER[NCL] = {16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15};
+static const uint8_t CL_ORDER[NCL] = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
+                                      11, 4,  12, 3, 13, 2, 14, 1, 15};
 
 /* A symbol of the LZ77 pass: a literal (len 0) or a match of len bytes at
  * one of the two candidate distances. */
@@ -272,7 +273,7 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
     /* room: the header (< 700 bytes), then at most 15 + 5 + 15 + 13 bits
      * per symbol */
     if (!reserve(w, 1024 + (size_t)ns * 6)) return;
-    put(w, (uint32_t)final, 1);
+    put(w, (uint32_t) final, 1);
     put(w, 2, 2); /* dynamic Huffman codes */
     put(w, (uint32_t)(hlit - 257), 5);
     put(w, (uint32_t)(hdist - 1), 5);
@@ -370,8 +371,8 @@ static uint32_t adler32_rows(uint32_t adler, const unsigned char *p, size_t n) {
         _mm_storeu_si128((__m128i *)(void *)a, sums);
         _mm_storeu_si128((__m128i *)(void *)b, prefix);
         _mm_storeu_si128((__m128i *)(void *)c, weighted);
-        uint64_t add2 = (uint64_t)16 * blocks * s1 + (uint64_t)16 * (b[0] + b[2]) +
-                        (uint64_t)c[0] + c[1] + c[2] + c[3];
+        uint64_t add2 = (uint64_t)16 * blocks * s1 + (uint64_t)16 * (b[0] + b[2]) + (uint64_t)c[0] +
+                        c[1] + c[2] + c[3];
         s2 = (uint32_t)((s2 + add2) % BASE);
         s1 += a[0] + a[2];
 #endif
@@ -449,8 +450,8 @@ static void encode_band(band *b) {
         adler = adler32_rows(adler32_rows(adler, &FILTER_NONE, 1), r, (size_t)bytes);
         int i = 0; /* pixel bytes done */
         /* the filter byte: with the row above, as one match */
-        int l1 = up ? 1 + match_length_rows(r, up, bytes < MAX_MATCH - 1 ? bytes : MAX_MATCH - 1)
-                    : 0;
+        int l1 =
+            up ? 1 + match_length_rows(r, up, bytes < MAX_MATCH - 1 ? bytes : MAX_MATCH - 1) : 0;
         if (l1 >= MIN_MATCH) {
             i = l1 - 1;
             emit(&z, (uint16_t)l1, 1, final && i == bytes);
@@ -472,8 +473,7 @@ static void encode_band(band *b) {
             }
         }
     }
-    if (!b->last && z.ns > 0 && !z.w.failed)
-        write_block(&z.w, z.sym, z.ns, z.t, z.lf, z.df, 0);
+    if (!b->last && z.ns > 0 && !z.w.failed) write_block(&z.w, z.sym, z.ns, z.t, z.lf, z.df, 0);
     free(z.sym);
     if (z.w.failed || !reserve(&z.w, 16)) {
         free(z.w.buf);
@@ -531,8 +531,8 @@ static int start_elsewhere(pthread_t *t, void *(*fn)(void *), void *arg) {
 /* 8 bands for most images (720 rows and up): an even split on 2 or 4 threads */
 enum { MAX_BANDS = 8, BAND_ROWS = 64 };
 
-int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride,
-                     int threads, unsigned char **out, size_t *out_len) {
+int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride, int threads,
+                     unsigned char **out, size_t *out_len) {
     *out = NULL;
     *out_len = 0;
     const size_t row = (size_t)width * 3 + 1; /* a scanline in the stream */
@@ -550,9 +550,17 @@ int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t str
     nb = nb < 1 ? 1 : nb > MAX_BANDS ? MAX_BANDS : nb;
     band bands[MAX_BANDS];
     for (int k = 0; k < nb; k++)
-        bands[k] = (band){rgb, &t, width, (int)((long long)height * k / nb),
-                          (int)((long long)height * (k + 1) / nb), k == nb - 1, stride,
-                          NULL, 0, 0, 0};
+        bands[k] = (band){rgb,
+                          &t,
+                          width,
+                          (int)((long long)height * k / nb),
+                          (int)((long long)height * (k + 1) / nb),
+                          k == nb - 1,
+                          stride,
+                          NULL,
+                          0,
+                          0,
+                          0};
     /* threads take contiguous runs of bands; this thread takes the first */
     int nt = threads < 1 ? 1 : threads > nb ? nb : threads;
     pthread_t tid[MAX_BANDS];

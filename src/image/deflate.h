@@ -11,7 +11,7 @@
  * threads; the bytes are the same for any number.  *out (malloc'd,
  * *out_len bytes) is the caller's.  Returns 0, or -1 when memory runs out
  * (nothing to free then). */
-int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride,
-                     int threads, unsigned char **out, size_t *out_len);
+int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride, int threads,
+                     unsigned char **out, size_t *out_len);
 
 #endif

@@ -37,17 +37,17 @@ typedef enum ds_png_strategy {
 
 typedef struct ds_png_options {
     ds_png_encoder encoder;
-    int threads;              /* own encoder: threads for one image, 1..64 (the
-                               * file's bytes do not depend on it); default:
-                               * one per CPU, at most 8 */
-    int zlib_level;           /* 0..9 */
+    int threads;    /* own encoder: threads for one image, 1..64 (the
+                     * file's bytes do not depend on it); default:
+                     * one per CPU, at most 8 */
+    int zlib_level; /* 0..9 */
     ds_png_filter filter;
     ds_png_strategy strategy;
     /* tEXt chunks (iTXt when not plain ASCII); NULL: not written.  Software
      * ("drillscope VERSION") is always written. */
-    const char *title;        /* "Title" */
-    const char *config_name;  /* "Config-Name": the config file that produced the image */
-    const char *config_text;  /* "Config": its text */
+    const char *title;       /* "Title" */
+    const char *config_name; /* "Config-Name": the config file that produced the image */
+    const char *config_text; /* "Config": its text */
 } ds_png_options;
 
 /* Fast defaults: the own encoder on one thread per CPU (docs/performance.md
@@ -57,8 +57,8 @@ ds_png_options ds_png_options_default(void);
 /* Writes width x height RGB8 pixels, rows top-down with `stride` bytes
  * between rows (0 means width*3).  opts may be NULL (defaults).
  * DS_ERR_RANGE for a bad size, DS_ERR_IO naming the path and the reason. */
-int ds_png_write_rgb(const char *path, const unsigned char *rgb, int width, int height,
-                     int stride, const ds_png_options *opts, ds_error *err);
+int ds_png_write_rgb(const char *path, const unsigned char *rgb, int width, int height, int stride,
+                     const ds_png_options *opts, ds_error *err);
 
 /* Reads any PNG as RGB8 (palette, gray, 16-bit are converted; alpha is
  * dropped).  *rgb (width*height*3 bytes, top-down) is owned by the caller

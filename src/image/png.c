@@ -29,8 +29,8 @@
 ds_png_options ds_png_options_default(void) {
     long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     int threads = cpus < 1 ? 1 : cpus > 8 ? 8 : (int)cpus;
-    ds_png_options o = {DS_PNG_ENCODER_RUNS, threads, 1, DS_PNG_FILTER_NONE,
-                        DS_PNG_STRATEGY_DEFAULT, NULL, NULL, NULL};
+    ds_png_options o = {DS_PNG_ENCODER_RUNS,     threads, 1,    DS_PNG_FILTER_NONE,
+                        DS_PNG_STRATEGY_DEFAULT, NULL,    NULL, NULL};
     return o;
 }
 
@@ -77,8 +77,8 @@ static void set_text(png_text *t, const char *key, const char *value) {
 
 static int encode(FILE *fp, const char *path, const unsigned char *rgb, int width, int height,
                   size_t stride, const ds_png_options *o, ds_error *err) {
-    static const int filters[] = {PNG_FILTER_NONE, PNG_FILTER_SUB, PNG_FILTER_UP,
-                                  PNG_FILTER_AVG, PNG_FILTER_PAETH, PNG_ALL_FILTERS};
+    static const int filters[] = {PNG_FILTER_NONE, PNG_FILTER_SUB,   PNG_FILTER_UP,
+                                  PNG_FILTER_AVG,  PNG_FILTER_PAETH, PNG_ALL_FILTERS};
     static const int strategies[] = {Z_DEFAULT_STRATEGY, Z_FILTERED, Z_RLE};
     png_sink sink = {path, err};
     png_text text[4];
@@ -134,22 +134,21 @@ static int encode(FILE *fp, const char *path, const unsigned char *rgb, int widt
     return DS_OK;
 }
 
-int ds_png_write_rgb(const char *path, const unsigned char *rgb, int width, int height,
-                     int stride, const ds_png_options *opts, ds_error *err) {
+int ds_png_write_rgb(const char *path, const unsigned char *rgb, int width, int height, int stride,
+                     const ds_png_options *opts, ds_error *err) {
     ds_png_options o = opts ? *opts : ds_png_options_default();
     if (width < 1 || height < 1 || width > (1 << 24) / 3 || height > (1 << 24) ||
         (stride != 0 && stride < 3 * width))
-        return ds_error_set(err, DS_ERR_RANGE, "%s: bad PNG size %dx%d (stride %d)", path,
-                            width, height, stride);
-    if ((int)o.encoder < 0 || o.encoder > DS_PNG_ENCODER_ZLIB || o.threads < 1 ||
-        o.threads > 64 || o.zlib_level < 0 ||
-        o.zlib_level > 9 || (int)o.filter < 0 ||
-        o.filter > DS_PNG_FILTER_ALL || (int)o.strategy < 0 || o.strategy > DS_PNG_STRATEGY_RLE)
-        return ds_error_set(err, DS_ERR_RANGE,
-                            "%s: bad PNG options (encoder %d, threads %d, zlib level %d, filter %d, "
-                            "strategy %d)",
-                            path, (int)o.encoder, o.threads, o.zlib_level, (int)o.filter,
-                            (int)o.strategy);
+        return ds_error_set(err, DS_ERR_RANGE, "%s: bad PNG size %dx%d (stride %d)", path, width,
+                            height, stride);
+    if ((int)o.encoder < 0 || o.encoder > DS_PNG_ENCODER_ZLIB || o.threads < 1 || o.threads > 64 ||
+        o.zlib_level < 0 || o.zlib_level > 9 || (int)o.filter < 0 || o.filter > DS_PNG_FILTER_ALL ||
+        (int)o.strategy < 0 || o.strategy > DS_PNG_STRATEGY_RLE)
+        return ds_error_set(
+            err, DS_ERR_RANGE,
+            "%s: bad PNG options (encoder %d, threads %d, zlib level %d, filter %d, "
+            "strategy %d)",
+            path, (int)o.encoder, o.threads, o.zlib_level, (int)o.filter, (int)o.strategy);
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
     /* one large stdio buffer: the image leaves in a few big writes */
@@ -166,8 +165,8 @@ int ds_png_write_rgb(const char *path, const unsigned char *rgb, int width, int 
 
 /* Decodes path; fills the pixels if rgb != NULL, the text of `key` if
  * key != NULL. */
-static int decode(const char *path, unsigned char **rgb, int *width, int *height,
-                  const char *key, char **value, ds_error *err) {
+static int decode(const char *path, unsigned char **rgb, int *width, int *height, const char *key,
+                  char **value, ds_error *err) {
     FILE *fp = fopen(path, "rb");
     if (!fp) return ds_error_set(err, DS_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
     unsigned char sig[8];

@@ -18,18 +18,18 @@
 #define FILL_HW 1.0e6f
 
 typedef struct vertex {
-    float x, y;               /* pixels */
-    float u, v;               /* along / across the segment [px] */
-    float len, hw, s0;        /* segment length, half width, dash distance at its start */
-    float dash[4];            /* on, off, on, off; dash[0] <= 0: solid */
-    unsigned char rgba[4];    /* straight alpha */
+    float x, y;            /* pixels */
+    float u, v;            /* along / across the segment [px] */
+    float len, hw, s0;     /* segment length, half width, dash distance at its start */
+    float dash[4];         /* on, off, on, off; dash[0] <= 0: solid */
+    unsigned char rgba[4]; /* straight alpha */
 } vertex;
 
 typedef struct batch {
-    int first;        /* first index */
-    int dashed;       /* program: 0 solid, 1 dashed */
-    int clipped;      /* scissor on? */
-    int clip[4];      /* x, y (top-left origin), w, h in pixels */
+    int first;   /* first index */
+    int dashed;  /* program: 0 solid, 1 dashed */
+    int clipped; /* scissor on? */
+    int clip[4]; /* x, y (top-left origin), w, h in pixels */
 } batch;
 
 /* What a primitive needs besides its geometry. */
@@ -154,8 +154,9 @@ static unsigned char unit_byte(float x) {
 }
 
 static paint make_paint(ds_rgba col, float alpha_scale) {
-    paint p = {{unit_byte(col.r), unit_byte(col.g), unit_byte(col.b), unit_byte(col.a * alpha_scale)},
-               {0, 0, 0, 0}};
+    paint p = {
+        {unit_byte(col.r), unit_byte(col.g), unit_byte(col.b), unit_byte(col.a * alpha_scale)},
+        {0, 0, 0, 0}};
     return p;
 }
 
@@ -397,17 +398,25 @@ void ds_canvas_stroke_rect(ds_canvas *c, float x, float y, float w, float h, flo
     float x0, y0, x1, y1;
     map(c, (double)x, (double)y, &x0, &y0);
     map(c, (double)(x + w), (double)(y + h), &x1, &y1);
-    if (x1 < x0) { float t = x0; x0 = x1; x1 = t; }
-    if (y1 < y0) { float t = y0; y0 = y1; y1 = t; }
+    if (x1 < x0) {
+        float t = x0;
+        x0 = x1;
+        x1 = t;
+    }
+    if (y1 < y0) {
+        float t = y0;
+        y0 = y1;
+        y1 = t;
+    }
     if (!(width > 0.0f)) return;
     if (2.0f * width >= x1 - x0 || 2.0f * width >= y1 - y0) {
         fill_px_rect(c, x0, y0, x1, y1, &p);
         return;
     }
-    fill_px_rect(c, x0, y0, x1, y0 + width, &p);                  /* top */
-    fill_px_rect(c, x0, y1 - width, x1, y1, &p);                  /* bottom */
-    fill_px_rect(c, x0, y0 + width, x0 + width, y1 - width, &p);  /* left */
-    fill_px_rect(c, x1 - width, y0 + width, x1, y1 - width, &p);  /* right */
+    fill_px_rect(c, x0, y0, x1, y0 + width, &p);                 /* top */
+    fill_px_rect(c, x0, y1 - width, x1, y1, &p);                 /* bottom */
+    fill_px_rect(c, x0, y0 + width, x0 + width, y1 - width, &p); /* left */
+    fill_px_rect(c, x1 - width, y0 + width, x1, y1 - width, &p); /* right */
 }
 
 void ds_canvas_fill_triangle(ds_canvas *c, float x0, float y0, float x1, float y1, float x2,
@@ -430,8 +439,7 @@ void ds_canvas_fill_circle(ds_canvas *c, float x, float y, float radius, ds_rgba
     capsule(c, px, py, px, py, radius, 0, &p);
 }
 
-void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size,
-                      ds_rgba color) {
+void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size, ds_rgba color) {
     if (!(size > 0.0f)) return;
     paint p = make_paint(color, 1.0f);
     float px, py;
@@ -439,9 +447,7 @@ void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size
     float r = 0.5f * size;
     float hw = fmaxf(0.5f, 0.09f * size); /* plus/cross stroke half width */
     switch (kind) {
-    case DS_MARKER_CIRCLE:
-        capsule(c, px, py, px, py, r, 0, &p);
-        break;
+    case DS_MARKER_CIRCLE: capsule(c, px, py, px, py, r, 0, &p); break;
     case DS_MARKER_SQUARE: {
         float h = 0.443f * size; /* same area as the circle */
         fill_px_rect(c, px - h, py - h, px + h, py + h, &p);
@@ -449,8 +455,8 @@ void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size
     }
     case DS_MARKER_TRIANGLE: {
         float rt = 1.15f * r; /* inscribed triangles look small: enlarge */
-        float xy[6] = {px, py - rt, px + 0.866f * rt, py + 0.5f * rt, px - 0.866f * rt,
-                       py + 0.5f * rt};
+        float xy[6] = {
+            px, py - rt, px + 0.866f * rt, py + 0.5f * rt, px - 0.866f * rt, py + 0.5f * rt};
         fan(c, xy, 3, 0, &p);
         break;
     }
@@ -505,8 +511,8 @@ static void text_strokes(ds_canvas *c, const char *markup, float x, float y,
     }
 }
 
-void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
-                    const ds_text_style *style, ds_rgba color) {
+void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y, const ds_text_style *style,
+                    ds_rgba color) {
     text_strokes(c, markup, x, y, style, color, 0.0f);
 }
 

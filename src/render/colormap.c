@@ -191,7 +191,8 @@ static ds_rgba msh_to_rgba(msh c) {
     const double r = 3.2404542 * x - 1.5371385 * y - 0.4985314 * z;
     const double g = -0.9692660 * x + 1.8760108 * y + 0.0415560 * z;
     const double b = 0.0556434 * x - 0.2040259 * y + 1.0572252 * z;
-    ds_rgba o = {(float)linear_to_srgb(r), (float)linear_to_srgb(g), (float)linear_to_srgb(b), 1.0f};
+    ds_rgba o = {(float)linear_to_srgb(r), (float)linear_to_srgb(g), (float)linear_to_srgb(b),
+                 1.0f};
     return o;
 }
 
@@ -232,7 +233,8 @@ static ds_rgba viridis(double t) {
     if (i > 254) i = 254;
     const float f = (float)(u - i);
     const float *a = VIRIDIS[i], *b = VIRIDIS[i + 1];
-    ds_rgba o = {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), 1.0f};
+    ds_rgba o = {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]),
+                 1.0f};
     return o;
 }
 

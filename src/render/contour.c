@@ -145,8 +145,9 @@ int ds_contour_trace(ds_contour *c, const double *x, int nx, const double *y, in
     c->n_points = c->n_lines = 0;
     if (c->start) c->start[0] = 0;
     if (nx < 2 || ny < 2 || (double)nx * (double)ny > (double)(1 << 28))
-        return ds_error_set(err, DS_ERR_RANGE, "contour: a %d x %d grid (2 to 2^28 nodes, at least 2 each way)",
-                            nx, ny);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "contour: a %d x %d grid (2 to 2^28 nodes, at least 2 each way)", nx,
+                            ny);
     int bad = monotone(x, nx);
     if (bad >= 0)
         return ds_error_set(err, DS_ERR_RANGE,
@@ -183,8 +184,7 @@ int ds_contour_trace(ds_contour *c, const double *x, int nx, const double *y, in
         const double *z0 = z + (size_t)j * (size_t)nx, *z1 = z0 + nx;
         for (int i = 0; i + 1 < nx; i++) {
             const double q[4] = {z0[i], z0[i + 1], z1[i + 1], z1[i]};
-            if (!(isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]) && isfinite(q[3])))
-                continue;
+            if (!(isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]) && isfinite(q[3]))) continue;
             int above[4], n_above = 0;
             for (int k = 0; k < 4; k++) n_above += above[k] = q[k] >= level;
             if (n_above == 0 || n_above == 4) continue;
@@ -199,7 +199,8 @@ int ds_contour_trace(ds_contour *c, const double *x, int nx, const double *y, in
                 if (saddle) /* the rising edge beside it, on the side the centre says */
                     r = centre_above ? (k + 1) & 3 : (k + 3) & 3;
                 else
-                    for (r = 0; !((!above[r]) && above[(r + 1) & 3]); r++) {}
+                    for (r = 0; !((!above[r]) && above[(r + 1) & 3]); r++) {
+                    }
                 c->next[e[k]] = e[r];
                 c->mark[e[r]] |= 1;
                 c->touched[n_touched++] = e[k];
@@ -292,8 +293,7 @@ static int stretch(walk *w, double a, double length, double tol, const double bo
 }
 
 int ds_contour_label_anchors(const ds_contour *c, int l, double length, double tol,
-                             const double box[4], double spacing, ds_contour_label *out,
-                             int max) {
+                             const double box[4], double spacing, ds_contour_label *out, int max) {
     const double *p;
     const int n = ds_contour_line(c, l, &p);
     if (n < 2 || max < 1 || !(length > 0) || !(tol >= 0)) return 0;

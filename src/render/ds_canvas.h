@@ -42,10 +42,10 @@ typedef struct ds_rgba {
 ds_rgba ds_rgb_hex(unsigned int rrggbb, float alpha);
 
 typedef struct ds_line_style {
-    float width;    /* [px] */
+    float width; /* [px] */
     ds_rgba color;
-    float dash[4];  /* on, off[, on, off] lengths [px] */
-    int n_dash;     /* 0: solid; 2 or 4 (1 means on = off = dash[0]; 3 drops dash[2]) */
+    float dash[4];     /* on, off[, on, off] lengths [px] */
+    int n_dash;        /* 0: solid; 2 or 4 (1 means on = off = dash[0]; 3 drops dash[2]) */
     float dash_offset; /* where in the pattern the polyline starts [px] */
 } ds_line_style;
 
@@ -144,20 +144,18 @@ void ds_canvas_fill_convex(ds_canvas *c, const float *xy, int n, ds_rgba color);
 /* Filled circle, anti-aliased by distance (radius in pixels). */
 void ds_canvas_fill_circle(ds_canvas *c, float x, float y, float radius, ds_rgba color);
 /* Marker of overall size `size` px centred on (x, y) (transformed). */
-void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size,
-                      ds_rgba color);
+void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size, ds_rgba color);
 
 /* Text with the project's stroke font (ds_font_layout), stroked with
  * ds_font_stroke_width(style->size).  The anchor (x, y) is transformed;
  * the glyphs are in pixels. */
-void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y,
-                    const ds_text_style *style, ds_rgba color);
+void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y, const ds_text_style *style,
+                    ds_rgba color);
 
 /* The same text on a halo: its strokes drawn first `halo` px wider on
  * each side in halo_color, so it stays readable over lines and colours. */
 void ds_canvas_text_halo(ds_canvas *c, const char *markup, float x, float y,
-                         const ds_text_style *style, ds_rgba color, ds_rgba halo_color,
-                         float halo);
+                         const ds_text_style *style, ds_rgba color, ds_rgba halo_color, float halo);
 
 /* Vertices pending (for tests and benchmarks). */
 int ds_canvas_pending_vertices(const ds_canvas *c);

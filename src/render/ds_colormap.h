@@ -34,18 +34,18 @@ extern "C" {
 #endif
 
 typedef enum ds_colormap_kind {
-    DS_COLORMAP_VIRIDIS = 0,  /* sequential */
-    DS_COLORMAP_COOLWARM = 1  /* diverging */
+    DS_COLORMAP_VIRIDIS = 0, /* sequential */
+    DS_COLORMAP_COOLWARM = 1 /* diverging */
 } ds_colormap_kind;
 
 /* Filled by ds_colormap_sequential / ds_colormap_diverging; the caller may
  * change `nodata` afterwards, nothing else. */
 typedef struct ds_colormap {
     ds_colormap_kind kind;
-    double lo, hi;   /* value range, lo < hi */
-    double centre;   /* diverging: the neutral value, lo <= centre <= hi; NaN otherwise */
-    int log;         /* positions from log10(value) */
-    ds_rgba nodata;  /* NaN input (default: white, the figure's background) */
+    double lo, hi;  /* value range, lo < hi */
+    double centre;  /* diverging: the neutral value, lo <= centre <= hi; NaN otherwise */
+    int log;        /* positions from log10(value) */
+    ds_rgba nodata; /* NaN input (default: white, the figure's background) */
     /* derived: position t = t0 + dt * u, u the value or its log10; the
      * diverging map's end colours in Moreland's Msh coordinates */
     double t0, dt;

@@ -38,15 +38,15 @@ extern "C" {
  * first use, ds_contour_free at the end; reuse across levels and grids
  * (each trace replaces the previous lines and keeps the memory). */
 typedef struct ds_contour {
-    double *xy;    /* vertex k is (xy[2k], xy[2k+1]) */
-    int *start;    /* line l is vertices start[l] .. start[l+1]-1 (start[n_lines] == n_points) */
+    double *xy; /* vertex k is (xy[2k], xy[2k+1]) */
+    int *start; /* line l is vertices start[l] .. start[l+1]-1 (start[n_lines] == n_points) */
     unsigned char *closed; /* line l is a closed loop */
     int n_points, n_lines;
     /* private */
     int cap_points, cap_lines;
-    int *next;     /* per grid edge: the edge the line goes on to, or -1 */
+    int *next; /* per grid edge: the edge the line goes on to, or -1 */
     unsigned char *mark;
-    int *touched;  /* the edges a segment leaves from */
+    int *touched; /* the edges a segment leaves from */
     size_t cap_edges;
 } ds_contour;
 
@@ -82,8 +82,7 @@ typedef struct ds_contour_label {
  * gets none (a label would hide most of it).  Returns how many were
  * written.  Pure: no allocation, deterministic. */
 int ds_contour_label_anchors(const ds_contour *c, int l, double length, double tol,
-                             const double box[4], double spacing, ds_contour_label *out,
-                             int max);
+                             const double box[4], double spacing, ds_contour_label *out, int max);
 
 #ifdef __cplusplus
 }

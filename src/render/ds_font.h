@@ -55,9 +55,9 @@ typedef enum ds_valign {
  * across calls with ds_strokes_clear to avoid allocation).  Every polyline
  * has at least 2 points (dots are tiny closed rings). */
 typedef struct ds_strokes {
-    float *xy;        /* point i is (xy[2i], xy[2i+1]) in pixels */
-    int *start;       /* polyline k is points start[k] .. start[k+1]-1;
-                         start[n_lines] == n_points once a line exists */
+    float *xy;  /* point i is (xy[2i], xy[2i+1]) in pixels */
+    int *start; /* polyline k is points start[k] .. start[k+1]-1;
+                   start[n_lines] == n_points once a line exists */
     int n_points, n_lines;
     int cap_points, cap_lines;
 } ds_strokes;
@@ -69,9 +69,9 @@ void ds_strokes_free(ds_strokes *s);
 /* Ascent and descent are those of the stroke centre lines: add half the
  * stroke width for the inked extent. */
 typedef struct ds_text_metrics {
-    float width;    /* advance width of the whole string [px] */
-    float ascent;   /* highest point above the baseline, >= 0 [px] */
-    float descent;  /* lowest point below the baseline, >= 0 [px] */
+    float width;   /* advance width of the whole string [px] */
+    float ascent;  /* highest point above the baseline, >= 0 [px] */
+    float descent; /* lowest point below the baseline, >= 0 [px] */
 } ds_text_metrics;
 
 /* Horizontal alignment uses the advance box (ink sits a side bearing,
@@ -79,10 +79,10 @@ typedef struct ds_text_metrics {
  * height 0.7 size, descender 0.233 size), not the ink, so labels in a row
  * share a baseline whatever their letters. */
 typedef struct ds_text_style {
-    float size;        /* em size in pixels (the height of 'H' is 0.7 size) */
+    float size; /* em size in pixels (the height of 'H' is 0.7 size) */
     ds_halign halign;
     ds_valign valign;
-    float angle;       /* rotation in radians, counter-clockwise on screen (pi/2: reads bottom to top) */
+    float angle; /* rotation in radians, counter-clockwise on screen (pi/2: reads bottom to top) */
 } ds_text_style;
 
 /* Measures markup at the style's size (angle and alignment ignored). */

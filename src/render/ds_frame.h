@@ -25,28 +25,28 @@ extern "C" {
 #endif
 
 typedef struct ds_frame_setup {
-    ds_gl *gl;                   /* the single-sampled image drawn into, width x height */
-    int width, height;           /* [px] */
-    const char *name;            /* shown in the title bar (the scenario's name); copied */
+    ds_gl *gl;         /* the single-sampled image drawn into, width x height */
+    int width, height; /* [px] */
+    const char *name;  /* shown in the title bar (the scenario's name); copied */
     ds_model_kind model;
     const ds_physical_params *phys; /* resolved; copied */
-    const ds_groups *groups;     /* of the run's simulation; copied */
-    double axial_exaggeration;   /* bit axial motion and rock relief */
-    double tool_exaggeration;    /* tool contraction */
-    double window;               /* strip charts' trailing window [s] */
-    double trail;                /* E-S trail [s] (at most window) */
-    int captions;                /* 1: a caption box explains the current regime, in a band
-                                    above the 3-D view that the view keeps clear */
-    double text_scale;           /* every text this many times its designed size (0.5 to 3) */
+    const ds_groups *groups;        /* of the run's simulation; copied */
+    double axial_exaggeration;      /* bit axial motion and rock relief */
+    double tool_exaggeration;       /* tool contraction */
+    double window;                  /* strip charts' trailing window [s] */
+    double trail;                   /* E-S trail [s] (at most window) */
+    int captions;                   /* 1: a caption box explains the current regime, in a band
+                                       above the 3-D view that the view keeps clear */
+    double text_scale;              /* every text this many times its designed size (0.5 to 3) */
 } ds_frame_setup;
 
 typedef struct ds_frame_input {
-    const ds_sample *now;        /* the state shown */
-    const ds_sample *history;    /* samples, time order, covering [t - window, t] */
+    const ds_sample *now;     /* the state shown */
+    const ds_sample *history; /* samples, time order, covering [t - window, t] */
     size_t n_history;
-    const double *sector;        /* ds_sim_profile over 2 pi/n */
+    const double *sector; /* ds_sim_profile over 2 pi/n */
     int n_sector;
-    const double *revolution;    /* ds_sim_profile over 2 pi */
+    const double *revolution; /* ds_sim_profile over 2 pi */
     int n_revolution;
 } ds_frame_input;
 
@@ -94,7 +94,6 @@ typedef struct ds_frame_profile {
 void ds_frame_set_profile(ds_frame *f, ds_frame_profile *p);
 /* The stage's name ("scene", "text", "profile view", "strips", "E-S"). */
 const char *ds_frame_stage_name(ds_frame_stage s);
-
 
 #ifdef __cplusplus
 }

@@ -85,8 +85,8 @@ void ds_plot_tick_label(const ds_ticks *t, int i, char *buf, size_t size);
  * non-finite point breaks the line; an isolated point marks its column.
  * lo[c] > hi[c] (+inf, -inf) for a column the line does not touch.
  * x and y are read with `stride` bytes between points (0: sizeof(double)). */
-void ds_plot_column_ranges(const double *x, const double *y, size_t n, size_t stride,
-                           double x0, double x1, int cols, float *lo, float *hi);
+void ds_plot_column_ranges(const double *x, const double *y, size_t n, size_t stride, double x0,
+                           double x1, int cols, float *lo, float *hi);
 
 /* ---- building a figure --------------------------------------------------- */
 
@@ -106,11 +106,11 @@ typedef enum ds_plot_line {
 
 typedef struct ds_series_style {
     ds_rgba color;
-    float width;        /* [px] at scale 1 (the figure scale multiplies it) */
+    float width; /* [px] at scale 1 (the figure scale multiplies it) */
     ds_plot_line line;
-    int marker;         /* a ds_marker, or -1 for none */
-    float marker_size;  /* [px] at scale 1 */
-    int hollow;         /* 1: the marker's inside is left white */
+    int marker;        /* a ds_marker, or -1 for none */
+    float marker_size; /* [px] at scale 1 */
+    int hollow;        /* 1: the marker's inside is left white */
 } ds_series_style;
 
 /* Palette colour `index`, solid, 1.5 px, no markers. */
@@ -132,15 +132,15 @@ ds_xy ds_xy_strided(const double *x, const double *y, size_t n, size_t stride, d
                     double y_scale);
 
 typedef enum ds_legend_pos {
-    DS_LEGEND_AUTO = 0,  /* the inside corner the data crosses least; ABOVE if all are busy */
+    DS_LEGEND_AUTO = 0, /* the inside corner the data crosses least; ABOVE if all are busy */
     DS_LEGEND_NONE,
-    DS_LEGEND_ABOVE,     /* one row above the plot area, right-aligned (never hides data) */
+    DS_LEGEND_ABOVE, /* one row above the plot area, right-aligned (never hides data) */
     DS_LEGEND_UPPER_RIGHT,
     DS_LEGEND_UPPER_LEFT,
     DS_LEGEND_LOWER_RIGHT,
     DS_LEGEND_LOWER_LEFT,
-    DS_LEGEND_RIGHT,     /* inside, at the right edge, centred vertically (never chosen by AUTO) */
-    DS_LEGEND_LEFT       /* the same at the left edge */
+    DS_LEGEND_RIGHT, /* inside, at the right edge, centred vertically (never chosen by AUTO) */
+    DS_LEGEND_LEFT   /* the same at the left edge */
 } ds_legend_pos;
 
 /* A figure of rows x cols panels on a width x height pixel image.  *out is
@@ -197,8 +197,8 @@ void ds_panel_hline(ds_panel *p, double y, const char *label, const ds_series_st
 void ds_panel_shade(ds_panel *p, double x0, double x1, ds_rgba color, const char *label);
 /* Text at data point (tx, ty) (its centre) with an arrow to the data point
  * (x, y); arrow 0 draws the text only. */
-void ds_panel_annotate(ds_panel *p, const char *markup, double x, double y, double tx,
-                       double ty, int arrow);
+void ds_panel_annotate(ds_panel *p, const char *markup, double x, double y, double tx, double ty,
+                       int arrow);
 /* A vertical cursor line at x (NaN removes it), with an optional label. */
 void ds_panel_cursor(ds_panel *p, double x, const char *label);
 
@@ -276,15 +276,15 @@ typedef struct ds_plot_rect {
 
 /* Where a panel ended up, after ds_figure_layout. */
 typedef struct ds_panel_layout {
-    ds_plot_rect plot;    /* plot area: integer edges; the frame is drawn on its border pixels */
-    ds_plot_rect legend;  /* legend box (w = 0: none) */
+    ds_plot_rect plot;     /* plot area: integer edges; the frame is drawn on its border pixels */
+    ds_plot_rect legend;   /* legend box (w = 0: none) */
     double x0, x1, y0, y1; /* axis ranges in data units */
     ds_ticks xticks, yticks;
-    ds_transform to_px;   /* axis coordinates -> pixel centre coordinates; an axis
-                             coordinate is the value, or log10 of it on a log axis */
+    ds_transform to_px; /* axis coordinates -> pixel centre coordinates; an axis
+                           coordinate is the value, or log10 of it on a log axis */
     int xlog, ylog;
     ds_plot_rect colorbar; /* the colour bar's gradient (w = 0: none) */
-    ds_ticks cticks;      /* its ticks (values of the field) */
+    ds_ticks cticks;       /* its ticks (values of the field) */
     int legend_entries;
 } ds_panel_layout;
 
@@ -312,8 +312,7 @@ void ds_plot_gpu_free(ds_plot_gpu *g);
  * top-left corner at pixel (ox, oy) of that target (for compositing a plot
  * into a larger frame).  Flushes the canvas.  Clears the figure's
  * rectangle to white first. */
-int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float oy,
-                   ds_error *err);
+int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float oy, ds_error *err);
 
 /* Convenience: an offscreen context of one size with canvas, plot GPU
  * state and an RGB buffer, for rendering figures to images. */

@@ -25,7 +25,7 @@ typedef struct ds_profile_view_data {
     int n;
     double bit_angle; /* Phi_b [rad]: where blade 0 is */
     int blades;
-    double doc;       /* d_n [m], for the label */
+    double doc; /* d_n [m], for the label */
     ds_regime regime;
 } ds_profile_view_data;
 

@@ -6,14 +6,12 @@
 #include <string.h>
 #include "ds_constants.h"
 
-
-
 typedef struct es_run {
     char *label;
-    double S[1], E[1];  /* state point (arrays: the figure plots them as series) */
-    double S_ta[1], E_ta[1]; /* the same with the time-averaged depth of cut (NaN: none) */
+    double S[1], E[1];           /* state point (arrays: the figure plots them as series) */
+    double S_ta[1], E_ta[1];     /* the same with the time-averaged depth of cut (NaN: none) */
     double pair_s[2], pair_e[2]; /* the line joining the two */
-    double *ts, *te;    /* trajectory [Pa] */
+    double *ts, *te;             /* trajectory [Pa] */
     size_t n;
 } es_run;
 
@@ -49,8 +47,8 @@ int ds_es_add_run(ds_es_diagram *es, const char *label, double S, double E,
                   const ds_sample *samples, size_t n, double t_from, double t_to,
                   double depth_per_rev, ds_error *err) {
     if (!(depth_per_rev > 0))
-        return ds_error_set(err, DS_ERR_RANGE, "es: depth of cut per revolution %g m is not positive",
-                            depth_per_rev);
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "es: depth of cut per revolution %g m is not positive", depth_per_rev);
     if (es->n_runs == es->cap_runs) {
         int nc = es->cap_runs ? 2 * es->cap_runs : 4;
         es_run *q = realloc(es->runs, (size_t)nc * sizeof *q);
@@ -147,14 +145,15 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
         ds_series_style ts = ds_series_style_default(i);
         ts.width = 0.8f;
         ts.color.a = 0.3f;
-        ds_panel_series(p, NULL, ds_xy_strided(r->ts, r->te, r->n, sizeof(double), 1e-6, 1e-6), &ts);
+        ds_panel_series(p, NULL, ds_xy_strided(r->ts, r->te, r->n, sizeof(double), 1e-6, 1e-6),
+                        &ts);
     }
     ds_series_style cs = ds_series_style_default(6);
     cs.line = DS_PLOT_NO_LINE;
     cs.marker = DS_MARKER_DIAMOND;
     cs.marker_size = 11.0f;
-    ds_panel_series(p, NULL,
-                    ds_xy_strided(es->cut_s, es->cut_e, 1, sizeof(double), 1e-6, 1e-6), &cs);
+    ds_panel_series(p, NULL, ds_xy_strided(es->cut_s, es->cut_e, 1, sizeof(double), 1e-6, 1e-6),
+                    &cs);
     static const int markers[4] = {DS_MARKER_CIRCLE, DS_MARKER_SQUARE, DS_MARKER_TRIANGLE,
                                    DS_MARKER_DIAMOND};
     for (int i = 0; i < es->n_runs; i++) {
@@ -180,10 +179,12 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
             r->pair_e[1] = r->E_ta[0];
             ds_series_style js = ds_series_style_default(i);
             js.width = 1.0f;
-            ds_panel_series(p, NULL, ds_xy_strided(r->pair_s, r->pair_e, 2, sizeof(double), 1e-6, 1e-6), &js);
+            ds_panel_series(
+                p, NULL, ds_xy_strided(r->pair_s, r->pair_e, 2, sizeof(double), 1e-6, 1e-6), &js);
             ds_series_style hs = ps;
             hs.hollow = 1;
-            ds_panel_series(p, NULL, ds_xy_strided(r->S_ta, r->E_ta, 1, sizeof(double), 1e-6, 1e-6), &hs);
+            ds_panel_series(p, NULL, ds_xy_strided(r->S_ta, r->E_ta, 1, sizeof(double), 1e-6, 1e-6),
+                            &hs);
         }
         /* the label beside the point, pointing at it: alternately above-left
          * and below-right of the friction line, so neighbouring points (a
@@ -214,8 +215,8 @@ int ds_es_plot(ds_es_diagram *es, ds_figure *f, int panel, ds_error *err) {
     }
     /* below-right of the point, but clear of the S axis and its labels */
     const double cut_ly = fmax(eps - 0.12 * emax, 0.07 * emax);
-    ds_panel_annotate(p, "cutting point (\\zeta\\epsilon, \\epsilon)", es->cut_s[0] * 1e-6, eps * 1e-6,
-                      es->cut_s[0] * 1e-6 + 0.14 * smax * 1e-6, cut_ly * 1e-6, 1);
+    ds_panel_annotate(p, "cutting point (\\zeta\\epsilon, \\epsilon)", es->cut_s[0] * 1e-6,
+                      eps * 1e-6, es->cut_s[0] * 1e-6 + 0.14 * smax * 1e-6, cut_ly * 1e-6, 1);
     return DS_OK;
 }
 

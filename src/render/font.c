@@ -149,9 +149,11 @@ static const glyph GLYPHS[] = {
     {'x', 21, "M0 30 L21 0 M0 0 L21 30"},
     {'y', 23, "M0 30 L11.5 0 M23 30 L6.1 -14"},
     {'z', 21, "M0 30 L21 30 L0 0 L21 0"},
-    {'{', 10, "M10 45 A10 40 5 5 90 180 L5 23 A0 23 5 5 0 -90 A0 13 5 5 90 0 L5 -4 A10 -4 5 5 180 270"},
+    {'{', 10,
+     "M10 45 A10 40 5 5 90 180 L5 23 A0 23 5 5 0 -90 A0 13 5 5 90 0 L5 -4 A10 -4 5 5 180 270"},
     {'|', 0, "M0 45 L0 -9"},
-    {'}', 10, "M0 45 A0 40 5 5 90 0 L5 23 A10 23 5 5 180 270 A10 13 5 5 90 180 L5 -4 A0 -4 5 5 0 -90"},
+    {'}', 10,
+     "M0 45 A0 40 5 5 90 0 L5 23 A10 23 5 5 180 270 A10 13 5 5 90 180 L5 -4 A0 -4 5 5 0 -90"},
     {'~', 24, "A6 16 6 4 180 0 A18 16 6 4 180 360"},
     /* Latin-1 symbols */
     {0x00B0, 12, "A6 36 6 6 0 360"},                       /* degree */
@@ -182,7 +184,8 @@ static const glyph GLYPHS[] = {
     {0x03BB, 22, "M2 42 L22 0 M11.5 22 L0 0"},
     {0x03BC, 22, MU_PATH},
     {0x03BD, 22, "M0 30 L10 0 A10 30 12 30 -90 0"},
-    {0x03BE, 20, "M4 42 L19 42 A12 34 8 7 70 270 A12 13.5 12 13.5 90 270 L15 0 A15 -5 4 5 90 -90 L12 -10"},
+    {0x03BE, 20,
+     "M4 42 L19 42 A12 34 8 7 70 270 A12 13.5 12 13.5 90 270 L15 0 A15 -5 4 5 90 -90 L12 -10"},
     {0x03C0, 24, "M-1 30 L25 30 M6 30 L6 0 M18 30 L18 0"},
     {0x03C1, 22, "M0 -14 L0 15 A11 15 11 15 180 540"},
     {0x03C3, 26, "M26 30 L11 30 A11 15 11 15 90 450"},
@@ -193,13 +196,13 @@ static const glyph GLYPHS[] = {
     {0x03D5, 24, PHI_PATH}, /* phi symbol */
     {0x03F5, 22, EPS_PATH}, /* lunate epsilon */
     /* symbols */
-    {0x2126, 28, OMEGA_PATH},                                   /* ohm sign */
-    {0x2212, 24, "M0 16 L24 16"},                               /* minus */
-    {0x221E, 32, "A8 16 8 7 0 360 A24 16 8 7 -180 180"},        /* infinity */
+    {0x2126, 28, OMEGA_PATH},                            /* ohm sign */
+    {0x2212, 24, "M0 16 L24 16"},                        /* minus */
+    {0x221E, 32, "A8 16 8 7 0 360 A24 16 8 7 -180 180"}, /* infinity */
     {0x2248, 24, "A6 22 6 3 180 0 A18 22 6 3 180 360 A6 10 6 3 180 0 A18 10 6 3 180 360"},
-    {0x2264, 22, "M22 34 L0 23 L22 12 M0 3 L22 3"},             /* less or equal */
-    {0x2265, 22, "M0 34 L22 23 L0 12 M0 3 L22 3"},              /* greater or equal */
-    {0x2329, 10, LANGLE_PATH},                                  /* deprecated brackets */
+    {0x2264, 22, "M22 34 L0 23 L22 12 M0 3 L22 3"}, /* less or equal */
+    {0x2265, 22, "M0 34 L22 23 L0 12 M0 3 L22 3"},  /* greater or equal */
+    {0x2329, 10, LANGLE_PATH},                      /* deprecated brackets */
     {0x232A, 10, RANGLE_PATH},
     {0x27E8, 10, LANGLE_PATH}, /* mathematical angle brackets */
     {0x27E9, 10, RANGLE_PATH},
@@ -217,17 +220,17 @@ typedef struct command {
 } command;
 
 static const command COMMANDS[] = {
-    {"alpha", 0x03B1},   {"beta", 0x03B2},   {"gamma", 0x03B3},    {"delta", 0x03B4},
-    {"epsilon", 0x03B5}, {"varepsilon", 0x03B5}, {"zeta", 0x03B6}, {"eta", 0x03B7},
-    {"theta", 0x03B8},   {"kappa", 0x03BA},  {"lambda", 0x03BB},   {"mu", 0x03BC},
-    {"nu", 0x03BD},      {"xi", 0x03BE},     {"pi", 0x03C0},       {"rho", 0x03C1},
-    {"sigma", 0x03C3},   {"tau", 0x03C4},    {"phi", 0x03C6},      {"varphi", 0x03C6},
-    {"psi", 0x03C8},     {"omega", 0x03C9},  {"Omega", 0x03A9},    {"Phi", 0x03A6},
-    {"Lambda", 0x039B},  {"Delta", 0x0394},  {"Sigma", 0x03A3},    {"Gamma", 0x0393},
-    {"Psi", 0x03A8},     {"Theta", 0x0398},  {"Pi", 0x03A0},       {"langle", 0x27E8},
-    {"rangle", 0x27E9},  {"deg", 0x00B0},    {"times", 0x00D7},    {"cdot", 0x00B7},
-    {"pm", 0x00B1},      {"minus", 0x2212},  {"infty", 0x221E},    {"approx", 0x2248},
-    {"leq", 0x2264},     {"le", 0x2264},     {"geq", 0x2265},      {"ge", 0x2265},
+    {"alpha", 0x03B1},   {"beta", 0x03B2},       {"gamma", 0x03B3},  {"delta", 0x03B4},
+    {"epsilon", 0x03B5}, {"varepsilon", 0x03B5}, {"zeta", 0x03B6},   {"eta", 0x03B7},
+    {"theta", 0x03B8},   {"kappa", 0x03BA},      {"lambda", 0x03BB}, {"mu", 0x03BC},
+    {"nu", 0x03BD},      {"xi", 0x03BE},         {"pi", 0x03C0},     {"rho", 0x03C1},
+    {"sigma", 0x03C3},   {"tau", 0x03C4},        {"phi", 0x03C6},    {"varphi", 0x03C6},
+    {"psi", 0x03C8},     {"omega", 0x03C9},      {"Omega", 0x03A9},  {"Phi", 0x03A6},
+    {"Lambda", 0x039B},  {"Delta", 0x0394},      {"Sigma", 0x03A3},  {"Gamma", 0x0393},
+    {"Psi", 0x03A8},     {"Theta", 0x0398},      {"Pi", 0x03A0},     {"langle", 0x27E8},
+    {"rangle", 0x27E9},  {"deg", 0x00B0},        {"times", 0x00D7},  {"cdot", 0x00B7},
+    {"pm", 0x00B1},      {"minus", 0x2212},      {"infty", 0x221E},  {"approx", 0x2248},
+    {"leq", 0x2264},     {"le", 0x2264},         {"geq", 0x2265},    {"ge", 0x2265},
 };
 
 static const glyph *find_glyph(unsigned int cp) {
@@ -236,17 +239,17 @@ static const glyph *find_glyph(unsigned int cp) {
     while (lo <= hi) {
         int mid = lo + (hi - lo) / 2;
         if (GLYPHS[mid].cp == cp) return &GLYPHS[mid];
-        if (GLYPHS[mid].cp < cp) lo = mid + 1;
-        else hi = mid - 1;
+        if (GLYPHS[mid].cp < cp)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
     }
     return NULL;
 }
 
 /* ---- strokes buffer -------------------------------------------------- */
 
-void ds_strokes_init(ds_strokes *s) {
-    memset(s, 0, sizeof *s);
-}
+void ds_strokes_init(ds_strokes *s) { memset(s, 0, sizeof *s); }
 
 void ds_strokes_clear(ds_strokes *s) {
     s->n_points = 0;
@@ -284,10 +287,10 @@ typedef enum mode {
 typedef struct sink {
     mode mode;
     ds_strokes *out;
-    float ox, oy;         /* anchor on screen */
-    float dx, dy;         /* alignment offset of the pen origin, unrotated */
-    float c, s;           /* cos and sin of the angle */
-    float ymin, ymax;     /* ink extent, y up from the baseline [px] */
+    float ox, oy;     /* anchor on screen */
+    float dx, dy;     /* alignment offset of the pen origin, unrotated */
+    float c, s;       /* cos and sin of the angle */
+    float ymin, ymax; /* ink extent, y up from the baseline [px] */
     int has_ink, failed;
     int line_start;       /* first point of the open stroke, -1 if none */
     float pen_gx, pen_gy; /* last design point of the open stroke */
@@ -463,13 +466,9 @@ static const char *utf8(const char *p, unsigned int *cp) {
     return p + 1 + n;
 }
 
-static int is_digit(char ch) {
-    return ch >= '0' && ch <= '9';
-}
+static int is_digit(char ch) { return ch >= '0' && ch <= '9'; }
 
-static int is_letter(char ch) {
-    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z');
-}
+static int is_letter(char ch) { return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z'); }
 
 /* A hyphen that is really a minus: a sign before a number ("-3", "10^{-3}",
  * "(-0.5"), a binary operator between spaces ("a - b") or anywhere in a
@@ -676,9 +675,7 @@ static void sink_init(sink *k, mode md) {
     k->line_start = -1;
 }
 
-static int valid_size(float size) {
-    return size > 0.0f && size < 1e6f; /* also rejects NaN */
-}
+static int valid_size(float size) { return size > 0.0f && size < 1e6f; /* also rejects NaN */ }
 
 ds_text_metrics ds_font_measure(const char *markup, float size) {
     ds_text_metrics tm = {0.0f, 0.0f, 0.0f};
@@ -705,7 +702,7 @@ int ds_font_layout(const char *markup, float x, float y, const ds_text_style *st
     k.out = out;
     k.ox = x;
     k.oy = y;
-    k.dx = style->halign == DS_ALIGN_CENTER ? -0.5f * width
+    k.dx = style->halign == DS_ALIGN_CENTER  ? -0.5f * width
            : style->halign == DS_ALIGN_RIGHT ? -width
                                              : 0.0f;
     /* font-wide lines, not ink, so labels do not jump with their content */
@@ -736,9 +733,7 @@ float ds_font_stroke_width(float size) {
     return 0.065f * size + 0.45f;
 }
 
-int ds_font_glyph_count(void) {
-    return N_GLYPHS;
-}
+int ds_font_glyph_count(void) { return N_GLYPHS; }
 
 int ds_font_has_glyph(unsigned int codepoint) {
     const glyph *g = find_glyph(codepoint);

@@ -30,11 +30,11 @@ struct ds_frame {
     ds_gl_layer *background; /* the view's background, drawn once, copied every frame */
     ds_canvas *canvas;
     ds_plot_gpu *gpu;
-    ds_frame_profile *prof; /* NULL: not profiled */
-    double mark_wall, mark_cpu;  /* when the current stage began */
-    float u;  /* size unit: 1 at 720 px high */
-    float ts; /* text scale (setup.text_scale) */
-    rect caption;       /* the captions' band across the bottom (h 0: no captions) */
+    ds_frame_profile *prof;     /* NULL: not profiled */
+    double mark_wall, mark_cpu; /* when the current stage began */
+    float u;                    /* size unit: 1 at 720 px high */
+    float ts;                   /* text scale (setup.text_scale) */
+    rect caption;               /* the captions' band across the bottom (h 0: no captions) */
     rect title, view, profile, strips, es;
 };
 
@@ -47,8 +47,8 @@ static rect mk(float x, float y, float w, float h) {
 
 int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) {
     *out = NULL;
-    if (!setup || !setup->gl || !setup->phys || !setup->name || !setup->groups || setup->width < 480 ||
-        setup->height < 270 || setup->width > 8192 || setup->height > 8192 ||
+    if (!setup || !setup->gl || !setup->phys || !setup->name || !setup->groups ||
+        setup->width < 480 || setup->height < 270 || setup->width > 8192 || setup->height > 8192 ||
         !(setup->window > 0) || !(setup->trail > 0) ||
         !(setup->text_scale >= 0.5 && setup->text_scale <= 3.0))
         return ds_error_set(err, DS_ERR_RANGE,
@@ -140,8 +140,8 @@ void ds_frame_get_layout(const ds_frame *f, ds_frame_layout *out) {
 }
 
 const char *ds_frame_stage_name(ds_frame_stage s) {
-    static const char *const names[DS_FRAME_STAGES] = {"scene", "text", "profile view",
-                                                       "strips", "E-S"};
+    static const char *const names[DS_FRAME_STAGES] = {"scene", "text", "profile view", "strips",
+                                                       "E-S"};
     return s >= 0 && s < DS_FRAME_STAGES ? names[s] : "?";
 }
 
@@ -237,10 +237,18 @@ static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
          1e-3,
          10.0},
         {"TOB [kN m]", {offsetof(ds_sample, tob)}, {NULL}, 1, 1e-3, 0.5},
-        tool ? (strip){"tool contraction [mm]", {offsetof(ds_sample, tool_contraction)}, {NULL}, 1,
-                       1e3, 2.0}
-             : (strip){"bit speed [rev/min]", {offsetof(ds_sample, bit_speed)}, {NULL}, 1,
-                       DS_RPM_PER_RAD_S, 10.0},
+        tool ? (strip){"tool contraction [mm]",
+                       {offsetof(ds_sample, tool_contraction)},
+                       {NULL},
+                       1,
+                       1e3,
+                       2.0}
+             : (strip){"bit speed [rev/min]",
+                       {offsetof(ds_sample, bit_speed)},
+                       {NULL},
+                       1,
+                       DS_RPM_PER_RAD_S,
+                       10.0},
     };
     ds_figure *fig = NULL;
     int rc = ds_figure_create((int)f->strips.w, (int)f->strips.h, 4, 1, &fig, err);
@@ -357,8 +365,8 @@ static int caption_sentences(ds_regime regime, double wc, double wf, double wf_m
         break;
     case DS_REGIME_AXIAL_STICK:
         snprintf(out[n++], z, "Axial stick: the bit has stopped moving down, still turning.");
-        snprintf(out[n++], z, "The wearflats now carry less, W_f = %.1f kN < %.0f kN;",
-                 wf / 1e3, wf_max / 1e3);
+        snprintf(out[n++], z, "The wearflats now carry less, W_f = %.1f kN < %.0f kN;", wf / 1e3,
+                 wf_max / 1e3);
         snprintf(out[n++], z, "the cutters carry W_c = %.1f kN.", wc / 1e3);
         break;
     case DS_REGIME_TORSIONAL_STICK:
@@ -510,8 +518,8 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
         name[k++] = *p;
     }
     name[k] = '\0';
-    const char *model = f->setup.model == DS_MODEL_TOOL ? "antistall tool model"
-                                                         : "benchmark model (no tool)";
+    const char *model =
+        f->setup.model == DS_MODEL_TOOL ? "antistall tool model" : "benchmark model (no tool)";
     snprintf(title, sizeof title, "%s: %s,  %.0f rev/min,  ROP V_0 = %.3g ft/hr", name, model,
              f->phys.drive.rotary_speed * DS_RPM_PER_RAD_S, f->phys.drive.rop * DS_FT_HR_PER_M_S);
     ds_canvas_fill_rect(c, 0, 0, (float)W, f->title.h, ds_rgb_hex(0x1d2733, 1));
@@ -525,8 +533,8 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     rc = stage_end(f, DS_FRAME_STAGE_TEXT, rc, err);
     if (rc != DS_OK) return rc;
 
-    ds_profile_view_data pd = {in->revolution, in->n_revolution, now->bit_angle,
-                               f->phys.bit.blades, now->doc, now->regime};
+    ds_profile_view_data pd = {in->revolution,     in->n_revolution, now->bit_angle,
+                               f->phys.bit.blades, now->doc,         now->regime};
     ds_profile_view_draw(c, f->profile.x, f->profile.y, f->profile.w, f->profile.h, &pd,
                          1.5 * f->groups.delta0 * f->groups.L_star, 13 * u * f->ts);
     rc = ds_canvas_flush(c, err);

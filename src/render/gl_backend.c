@@ -21,8 +21,8 @@ struct ds_gl {
     unsigned char dummy[4];
     int width, height, samples;
     GLuint fbo_ms, rb_ms_color, rb_ms_depth; /* multisampled render target (samples > 0) */
-    GLuint fbo, rb_color, rb_depth;          /* single-sample resolve (and render if samples == 0) */
-    unsigned char *rgba;                     /* readback scratch, width*height*4 (owned) */
+    GLuint fbo, rb_color, rb_depth; /* single-sample resolve (and render if samples == 0) */
+    unsigned char *rgba;            /* readback scratch, width*height*4 (owned) */
 };
 
 const char *ds_gl_error_name(unsigned int e) {
@@ -138,8 +138,8 @@ static int make_multisampled(int w, int h, int samples, const char *what, GLuint
 static int build_targets(ds_gl *gl, int samples, ds_error *err) {
     samples = make_multisampled(gl->width, gl->height, samples, "framebuffer", &gl->fbo_ms,
                                 &gl->rb_ms_color, &gl->rb_ms_depth);
-    GLenum st = make_target(gl->width, gl->height, 0, samples == 0, &gl->fbo, &gl->rb_color,
-                            &gl->rb_depth);
+    GLenum st =
+        make_target(gl->width, gl->height, 0, samples == 0, &gl->fbo, &gl->rb_color, &gl->rb_depth);
     GLenum e = take_gl_error();
     if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
         delete_targets(gl);
@@ -165,9 +165,8 @@ static int check_size(int width, int height, ds_error *err) {
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, vp);
     if (width < 1 || height < 1 || width > max_rb || height > max_rb || width > vp[0] ||
         height > vp[1])
-        return ds_error_set(err, DS_ERR_RANGE,
-                            "gl: image size %dx%d outside 1..%d x 1..%d", width, height,
-                            (int)(max_rb < vp[0] ? max_rb : vp[0]),
+        return ds_error_set(err, DS_ERR_RANGE, "gl: image size %dx%d outside 1..%d x 1..%d", width,
+                            height, (int)(max_rb < vp[0] ? max_rb : vp[0]),
                             (int)(max_rb < vp[1] ? max_rb : vp[1]));
     return DS_OK;
 }
@@ -175,13 +174,22 @@ static int check_size(int width, int height, ds_error *err) {
 int ds_gl_create(int width, int height, int samples, ds_gl **out, ds_error *err) {
     *out = NULL;
     if (width < 1 || height < 1 || samples < 0)
-        return ds_error_set(err, DS_ERR_RANGE, "gl: bad image size %dx%d or sample count %d",
-                            width, height, samples);
+        return ds_error_set(err, DS_ERR_RANGE, "gl: bad image size %dx%d or sample count %d", width,
+                            height, samples);
     ds_gl *gl = calloc(1, sizeof *gl);
     if (!gl) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
-                           OSMESA_STENCIL_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3,
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
                            0};
     gl->ctx = OSMesaCreateContextAttribs(attribs, NULL);
     if (!gl->ctx) {
@@ -280,9 +288,12 @@ rgba_rows_to_rgb_ssse3(const unsigned char *rgba, int w, int h, unsigned char *r
         int x = 0;
         for (; x + 16 <= w; x += 16, s += 64, d += 48) {
             __m128i a = _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)s), pack);
-            __m128i b = _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 16)), pack);
-            __m128i c = _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 32)), pack);
-            __m128i e = _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 48)), pack);
+            __m128i b =
+                _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 16)), pack);
+            __m128i c =
+                _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 32)), pack);
+            __m128i e =
+                _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 48)), pack);
             /* 12 + 4 | 8 + 8 | 4 + 12 bytes */
             __m128i o0 = _mm_or_si128(a, _mm_slli_si128(b, 12));
             __m128i o1 = _mm_or_si128(_mm_srli_si128(b, 4), _mm_slli_si128(c, 8));
@@ -343,22 +354,21 @@ int ds_gl_layer_create(ds_gl *gl, int width, int height, int samples, ds_gl_laye
     if (gl->samples > 0)
         return ds_error_set(err, DS_ERR_GL, "gl: a layer needs a single-sampled image");
     if (width < 1 || height < 1 || width > gl->width || height > gl->height || samples < 0)
-        return ds_error_set(err, DS_ERR_RANGE, "gl: bad layer size %dx%d in a %dx%d image",
-                            width, height, gl->width, gl->height);
+        return ds_error_set(err, DS_ERR_RANGE, "gl: bad layer size %dx%d in a %dx%d image", width,
+                            height, gl->width, gl->height);
     ds_gl_layer *l = calloc(1, sizeof *l);
     if (!l) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
     l->gl = gl;
     l->width = width;
     l->height = height;
-    l->samples = make_multisampled(width, height, samples, "layer", &l->fbo, &l->color,
-                                   &l->depth);
+    l->samples = make_multisampled(width, height, samples, "layer", &l->fbo, &l->color, &l->depth);
     if (l->samples == 0) {
         GLenum st = make_target(width, height, 0, 1, &l->fbo, &l->color, &l->depth);
         GLenum e = take_gl_error();
         if (st != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
             ds_gl_layer_free(l);
-            return ds_error_set(err, DS_ERR_GL, "gl: cannot create a %dx%d layer (%s, %s)",
-                                width, height, fbo_status_name(st), ds_gl_error_name(e));
+            return ds_error_set(err, DS_ERR_GL, "gl: cannot create a %dx%d layer (%s, %s)", width,
+                                height, fbo_status_name(st), ds_gl_error_name(e));
         }
     }
     ds_gl_bind(gl);

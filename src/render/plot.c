@@ -17,9 +17,9 @@
 
 /* ---- style (pixels at scale 1) ------------------------------------------- */
 
-#define INK 0x222222u        /* text */
-#define FRAME 0x404040u      /* axes frame and ticks */
-#define GRID 0xe3e3e3u       /* grid lines */
+#define INK 0x222222u   /* text */
+#define FRAME 0x404040u /* axes frame and ticks */
+#define GRID 0xe3e3e3u  /* grid lines */
 #define LEGEND_EDGE 0xc8c8c8u
 #define NOTE_INK 0x555555u
 
@@ -61,8 +61,7 @@ int ds_plot_ticks(double lo, double hi, int target, ds_ticks *out) {
         lo = hi;
         hi = t;
     }
-    if (!isfinite(lo) || !isfinite(hi) || !(hi - lo > 0) || !isfinite(hi - lo))
-        return DS_ERR_RANGE;
+    if (!isfinite(lo) || !isfinite(hi) || !(hi - lo > 0) || !isfinite(hi - lo)) return DS_ERR_RANGE;
     /* a span below the double resolution of its values cannot be labelled */
     double mag = fmax(fabs(lo), fabs(hi));
     if (hi - lo < mag * 1e-12) return DS_ERR_RANGE;
@@ -108,7 +107,8 @@ int ds_plot_log_ticks(double lo, double hi, int target, ds_ticks *out) {
     /* 1-2-5 x 10^k inside [lo, hi] */
     long k0 = 3 * (long)floor(l0) - 3, k1;
     while (value_125(k0) < lo * (1 - tol)) k0++;
-    for (k1 = k0; value_125(k1 + 1) <= hi * (1 + tol) && k1 - k0 < 3 * DS_TICKS_MAX; k1++) {}
+    for (k1 = k0; value_125(k1 + 1) <= hi * (1 + tol) && k1 - k0 < 3 * DS_TICKS_MAX; k1++) {
+    }
     const long n125 = value_125(k1) <= hi * (1 + tol) ? k1 - k0 + 1 : 0;
     const double d0 = ceil(l0 - tol), d1 = floor(l1 + tol);
     const double decades = d1 - d0 + 1;
@@ -338,8 +338,8 @@ static int column_ranges(const ds_xy *d, int xlog, int ylog, double ua, double k
     return monotonic;
 }
 
-void ds_plot_column_ranges(const double *x, const double *y, size_t n, size_t stride,
-                           double x0, double x1, int cols, float *lo, float *hi) {
+void ds_plot_column_ranges(const double *x, const double *y, size_t n, size_t stride, double x0,
+                           double x1, int cols, float *lo, float *hi) {
     if (cols < 1) return;
     ds_xy d = ds_xy_strided(x, y, n, stride, 1, 1);
     double ku = x1 != x0 ? cols / (x1 - x0) : 0;
@@ -354,8 +354,8 @@ typedef struct series {
     ds_series_style st;
     const double *yerr; /* error bar half-widths at d's stride and y scale; NULL: none */
     /* layout results */
-    int dense;       /* drawn from columns by the shader */
-    float *lo, *hi;  /* pixel spans per plot column (top-down y) */
+    int dense;      /* drawn from columns by the shader */
+    float *lo, *hi; /* pixel spans per plot column (top-down y) */
     int cols;
 } series;
 
@@ -396,7 +396,7 @@ typedef struct heatmap {
 enum { LEGEND_SERIES, LEGEND_HLINE, LEGEND_SHADE, LEGEND_FAILED, LEGEND_UNSETTLED };
 
 typedef struct legend_entry {
-    int kind;  /* LEGEND_* */
+    int kind; /* LEGEND_* */
     int index;
     float label_w;
 } legend_entry;
@@ -440,7 +440,8 @@ struct ds_figure {
 };
 
 static void fig_fail(ds_figure *f, const char *what) {
-    if (f->error.code == DS_OK) ds_error_set(&f->error, DS_ERR_NOMEM, "plot: out of memory %s", what);
+    if (f->error.code == DS_OK)
+        ds_error_set(&f->error, DS_ERR_NOMEM, "plot: out of memory %s", what);
 }
 
 static void set_str(ds_figure *f, char **dst, const char *src) {
@@ -499,8 +500,8 @@ int ds_figure_create(int width, int height, int rows, int cols, ds_figure **out,
     *out = NULL;
     if (width < 64 || height < 64 || width > 8192 || height > 8192 || rows < 1 || cols < 1 ||
         rows > 16 || cols > 16)
-        return ds_error_set(err, DS_ERR_RANGE, "plot: bad figure %dx%d px with %dx%d panels",
-                            width, height, rows, cols);
+        return ds_error_set(err, DS_ERR_RANGE, "plot: bad figure %dx%d px with %dx%d panels", width,
+                            height, rows, cols);
     ds_figure *f = calloc(1, sizeof *f);
     if (f) f->p = calloc((size_t)(rows * cols), sizeof *f->p);
     if (!f || !f->p) {
@@ -650,8 +651,8 @@ void ds_panel_shade(ds_panel *p, double x0, double x1, ds_rgba color, const char
     p->nsh++;
 }
 
-void ds_panel_annotate(ds_panel *p, const char *markup, double x, double y, double tx,
-                       double ty, int arrow) {
+void ds_panel_annotate(ds_panel *p, const char *markup, double x, double y, double tx, double ty,
+                       int arrow) {
     if (!room(p->fig, (void **)&p->a, &p->cap_a, p->na, sizeof *p->a)) return;
     annot *a = &p->a[p->na];
     memset(a, 0, sizeof *a);
@@ -951,8 +952,7 @@ static void build_legend(ds_panel *p, float font) {
     const char *fl = failed_label(h), *ul = unsettled_label(h);
     if (h->has_failed && fl && room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
         p->le[p->nle++] = (legend_entry){LEGEND_FAILED, 0, text_w(fl, font)};
-    if (h->has_unsettled && ul &&
-        room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
+    if (h->has_unsettled && ul && room(p->fig, (void **)&p->le, &p->cap_le, p->nle, sizeof *p->le))
         p->le[p->nle++] = (legend_entry){LEGEND_UNSETTLED, 0, text_w(ul, font)};
 }
 
@@ -962,7 +962,8 @@ static void legend_box_size(const ds_panel *p, float s, float *w, float *h) {
     for (int i = 0; i < p->nle; i++) lw = fmaxf(lw, p->le[i].label_w);
     float pad = 6.0f * s;
     *w = 2 * pad + LEGEND_SAMPLE * s + 6.0f * s + lw;
-    *h = 2 * pad + (float)p->nle * LEGEND_FONT * s * p->fig->text_scale * 1.45f - 0.45f * LEGEND_FONT * s * p->fig->text_scale;
+    *h = 2 * pad + (float)p->nle * LEGEND_FONT * s * p->fig->text_scale * 1.45f -
+         0.45f * LEGEND_FONT * s * p->fig->text_scale;
 }
 
 /* Width of the one-row legend above the plot. */
@@ -997,8 +998,8 @@ static void place_legend(ds_panel *p, float s, float title_right) {
     const ds_plot_rect *a = &p->lay.plot;
     float row_w = legend_row_width(p, s);
     float row_h = LEGEND_FONT * s * p->fig->text_scale * 1.2f;
-    int above_ok = p->legend_row ||
-                   (header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w);
+    int above_ok =
+        p->legend_row || (header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w);
     ds_plot_rect above = {a->x + a->w - row_w, a->y - GAP * s - row_h, row_w, row_h};
     float bw, bh;
     legend_box_size(p, s, &bw, &bh);
@@ -1024,7 +1025,8 @@ static void place_legend(ds_panel *p, float s, float title_right) {
                 best = k;
             }
         }
-        want = best_n > 0 && above_ok ? DS_LEGEND_ABOVE : (ds_legend_pos)(DS_LEGEND_UPPER_RIGHT + best);
+        want = best_n > 0 && above_ok ? DS_LEGEND_ABOVE
+                                      : (ds_legend_pos)(DS_LEGEND_UPPER_RIGHT + best);
     }
     p->legend_used = want;
     ds_plot_rect r = want == DS_LEGEND_ABOVE ? above : corner[want - DS_LEGEND_UPPER_RIGHT];
@@ -1056,8 +1058,8 @@ static int panel_columns(ds_panel *p) {
         }
         /* column c covers pixels [a->x + c, a->x + c + 1] */
         double ua = ((double)a->x - t->tx) / t->sx;
-        int monotonic = column_ranges(&s->d, p->xlog, p->ylog, ua, t->sx, t->sy, t->ty, cols,
-                                      s->lo, s->hi);
+        int monotonic =
+            column_ranges(&s->d, p->xlog, p->ylog, ua, t->sx, t->sy, t->ty, cols, s->lo, s->hi);
         /* the column shader reaches one column either side: lines up to
          * DENSE_MAX_WIDTH px; wider ones are drawn as strokes */
         s->dense = monotonic && s->st.line == DS_PLOT_SOLID && s->d.n >= (size_t)cols / 2 &&
@@ -1069,7 +1071,8 @@ static int panel_columns(ds_panel *p) {
 int ds_figure_layout(ds_figure *f, ds_error *err) {
     if (f->error.code != DS_OK) return ds_error_set(err, f->error.code, "%s", f->error.message);
     const float s = f->scale;
-    const float tick_f = TICK_FONT * s * f->text_scale, label_f = LABEL_FONT * s * f->text_scale, title_f = TITLE_FONT * s * f->text_scale;
+    const float tick_f = TICK_FONT * s * f->text_scale, label_f = LABEL_FONT * s * f->text_scale,
+                title_f = TITLE_FONT * s * f->text_scale;
     float top = PAD * s, bottom = (float)f->h - PAD * s;
     if (f->title) top += FIG_TITLE_FONT * s * f->text_scale * 1.5f;
     if (f->note) bottom -= NOTE_FONT * s * f->text_scale * 1.6f;
@@ -1158,7 +1161,8 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
         if (a->w < 16 || a->h < 16)
             return ds_error_set(err, DS_ERR_RANGE,
                                 "plot: a %dx%d px figure with %dx%d panels is too small for its "
-                                "labels", f->w, f->h, f->rows, f->cols);
+                                "labels",
+                                f->w, f->h, f->rows, f->cols);
         x_axis_ticks(p->xlog, p->lay.x0, p->lay.x1, a->w, tick_f, &p->lay.xticks);
         /* the frame's border pixels hold the axis ends */
         p->lay.to_px = ds_transform_data_to_rect(
@@ -1343,7 +1347,8 @@ static void draw_image(ds_plot_gpu *g, const unsigned char *rgba, int w, int h, 
     if (opaque && samples == 0) {
         glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
         glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo[k]);
-        glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g->tex[k], 0);
+        glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g->tex[k],
+                               0);
         if (glCheckFramebufferStatus(GL_READ_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) {
             glDisable(GL_SCISSOR_TEST);
             glBlitFramebuffer(0, 0, w, h, x, target_h - y - h, x + w, target_h - y,
@@ -1486,7 +1491,8 @@ static ds_line_style line_style(const ds_series_style *st, float s) {
 /* A series' marker at (x, y), hollow ones with a white inside. */
 static void draw_marker(ds_canvas *c, const ds_series_style *st, float x, float y, float size) {
     ds_canvas_marker(c, (ds_marker)st->marker, x, y, size, st->color);
-    if (st->hollow) ds_canvas_marker(c, (ds_marker)st->marker, x, y, 0.5f * size, ds_rgb_hex(0xffffff, 1));
+    if (st->hollow)
+        ds_canvas_marker(c, (ds_marker)st->marker, x, y, 0.5f * size, ds_rgb_hex(0xffffff, 1));
 }
 
 /* Sparse or non-monotonic series: the polyline thinned to points at least
@@ -1526,8 +1532,8 @@ static void draw_sparse(ds_canvas *c, const ds_panel *p, const series *s, float 
             draw_marker(c, &s->st, X, Y, s->st.marker_size * sc);
         }
         if (s->st.line == DS_PLOT_NO_LINE) continue;
-        if (finite && n > 0 && i + 1 < s->d.n && isfinite(buf[2 * n - 2]) &&
-            fabsf(X - lx) < 0.4f && fabsf(Y - ly) < 0.4f)
+        if (finite && n > 0 && i + 1 < s->d.n && isfinite(buf[2 * n - 2]) && fabsf(X - lx) < 0.4f &&
+            fabsf(Y - ly) < 0.4f)
             continue;
         if (n == cap) { /* flush a full buffer, keeping its last point */
             ds_canvas_polyline(c, buf, n, &ls);
@@ -1675,8 +1681,8 @@ static int covered(const int *idx, int n, int *first, int *last) {
 /* The cells as an image of the block of plot pixels they cover (a pixel
  * belongs to the cell its centre lies in), failed ones hatched, and the
  * colour bar's gradient; both drawn as images, one texel a pixel. */
-static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float ox, float oy,
-                        int tw, int th, ds_error *err) {
+static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float ox, float oy, int tw,
+                        int th, ds_error *err) {
     const heatmap *h = p->heat;
     const ds_field *f = &h->f;
     const ds_plot_rect *a = &p->lay.plot, *bar = &p->lay.colorbar;
@@ -1686,8 +1692,8 @@ static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float o
     const int bw = (int)bar->w, bh = (int)bar->h;
     const size_t n_cells = (size_t)nx * (size_t)ny;
     const size_t img_bytes = 4 * (size_t)pw * (size_t)ph, bar_bytes = 4 * (size_t)bw * (size_t)bh;
-    unsigned char *img = scratch(g, img_bytes + bar_bytes + sizeof(int) * (size_t)(pw + ph) +
-                                        4 * n_cells);
+    unsigned char *img =
+        scratch(g, img_bytes + bar_bytes + sizeof(int) * (size_t)(pw + ph) + 4 * n_cells);
     if (!img) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a heatmap");
     unsigned char *bar_img = img + img_bytes;
     int *col = (int *)(void *)(bar_img + bar_bytes), *row = col + pw;
@@ -1735,7 +1741,8 @@ static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float o
         const double q = ((double)r + 0.5) / bh;
         unsigned char rgba[4];
         pack_rgba(ds_colormap_color(&h->map, ds_colormap_bar_value(&h->map, q)), rgba);
-        for (int k = 0; k < bw; k++) memcpy(bar_img + 4 * ((size_t)r * (size_t)bw + (size_t)k), rgba, 4);
+        for (int k = 0; k < bw; k++)
+            memcpy(bar_img + 4 * ((size_t)r * (size_t)bw + (size_t)k), rgba, 4);
     }
     int rc = ds_canvas_flush(c, err);
     if (rc != DS_OK) return rc;
@@ -1808,8 +1815,10 @@ static int boxes_overlap(const obox *a, const obox *b) {
     const double axes[4][2] = {{a->ux, a->uy}, {-a->uy, a->ux}, {b->ux, b->uy}, {-b->uy, b->ux}};
     for (int k = 0; k < 4; k++) {
         const double kx = axes[k][0], ky = axes[k][1];
-        const double ra = a->hl * fabs(a->ux * kx + a->uy * ky) + a->hh * fabs(-a->uy * kx + a->ux * ky);
-        const double rb = b->hl * fabs(b->ux * kx + b->uy * ky) + b->hh * fabs(-b->uy * kx + b->ux * ky);
+        const double ra =
+            a->hl * fabs(a->ux * kx + a->uy * ky) + a->hh * fabs(-a->uy * kx + a->ux * ky);
+        const double rb =
+            b->hl * fabs(b->ux * kx + b->uy * ky) + b->hh * fabs(-b->uy * kx + b->ux * ky);
         if (fabs(dx * kx + dy * ky) > ra + rb) return 0;
     }
     return 1;
@@ -1891,8 +1900,9 @@ static int obstacles(const ds_panel *p, float ox, float oy, obox *box, int max) 
     int n = 0;
     const ds_plot_rect *l = &p->lay.legend;
     if (l->w > 0 && p->legend_used != DS_LEGEND_ABOVE && n < max)
-        box[n++] = (obox){(double)(l->x + 0.5f * l->w + ox), (double)(l->y + 0.5f * l->h + oy), 1,
-                          0, (double)(0.5f * l->w + 2 * s), (double)(0.5f * l->h + 2 * s)};
+        box[n++] =
+            (obox){(double)(l->x + 0.5f * l->w + ox), (double)(l->y + 0.5f * l->h + oy), 1, 0,
+                   (double)(0.5f * l->w + 2 * s),     (double)(0.5f * l->h + 2 * s)};
     for (int k = 0; k < p->ns; k++) {
         const series *se = &p->s[k];
         if (se->st.line != DS_PLOT_NO_LINE || se->st.marker < 0) continue;
@@ -1980,8 +1990,8 @@ static int place_labels(const ds_contour *ct, int l, const char *text, const ds_
                             (double)(a->x + a->w) - inset, (double)(a->y + a->h) - inset};
     const double spacing = fmax(6 * len, 0.6 * (double)fmaxf(a->w, a->h));
     ds_contour_label cand[LABELS_PER_LINE];
-    const int nc = ds_contour_label_anchors(ct, l, len, (double)(0.22f * font), keep, spacing,
-                                            cand, LABELS_PER_LINE);
+    const int nc = ds_contour_label_anchors(ct, l, len, (double)(0.22f * font), keep, spacing, cand,
+                                            LABELS_PER_LINE);
     const double *pts;
     const int n = ds_contour_line(ct, l, &pts);
     double loop = 0; /* a closed line's length: a gap may wrap past its start */
@@ -2018,16 +2028,16 @@ static int place_labels(const ds_contour *ct, int l, const char *text, const ds_
 
 /* Contour lines (with gaps for their labels), not-settled dots, then the
  * labels on their halos.  ct: the tracing workspace; buf: cap points. */
-static int draw_heat_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy,
-                              ds_contour *ct, float *buf, int cap, ds_error *err) {
+static int draw_heat_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, ds_contour *ct,
+                              float *buf, int cap, ds_error *err) {
     const heatmap *h = p->heat;
     const ds_field *f = &h->f;
     const ds_contour_lines_style *cs = &h->cst;
     const float s = p->fig->scale;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
     double *xs = malloc(sizeof(double) * (size_t)(f->nx + f->ny));
-    label_set ls = {malloc(sizeof(obox) * MAX_BOXES), 0,
-                    malloc(sizeof(pending_label) * MAX_LABELS), 0};
+    label_set ls = {malloc(sizeof(obox) * MAX_BOXES), 0, malloc(sizeof(pending_label) * MAX_LABELS),
+                    0};
     level_item *levels = NULL;
     const int n_levels = h->contours ? contour_levels(h, &p->lay.cticks, &levels) : 0;
     if (!xs || !ls.box || !ls.lab || n_levels < 0) {
@@ -2100,11 +2110,12 @@ static void draw_colorbar_axes(ds_canvas *c, const ds_panel *p, float ox, float 
     }
 }
 
-static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e, float x,
-                          float y, float s) {
+static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e, float x, float y,
+                          float s) {
     float len = LEGEND_SAMPLE * s;
     if (e->kind == LEGEND_FAILED) { /* a hatched swatch, as on the map */
-        const float hh = 0.45f * LEGEND_FONT * s * p->fig->text_scale, x1 = x + len, y0 = y - hh, y1 = y + hh;
+        const float hh = 0.45f * LEGEND_FONT * s * p->fig->text_scale, x1 = x + len, y0 = y - hh,
+                    y1 = y + hh;
         ds_canvas_fill_rect(c, x, y0, len, 2 * hh, p->heat->map.nodata);
         ds_canvas_push_clip(c, x, y0, len, 2 * hh);
         const ds_line_style ls = ds_line_solid(HATCH_W * s, ds_rgb_hex(HATCH_INK, 1));
@@ -2172,8 +2183,7 @@ static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
     }
 }
 
-static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, float ox,
-                            float oy) {
+static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, float ox, float oy) {
     float s = p->fig->scale, font = LEGEND_FONT * s * p->fig->text_scale;
     float tx = (float)map_x(p, an->tx) + ox, ty = (float)map_y(p, an->ty) + oy;
     float x = (float)map_x(p, an->x) + ox, y = (float)map_y(p, an->y) + oy;
@@ -2193,10 +2203,10 @@ static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, fl
             if ((ex - sx) * ux + (ey - sy) * uy > 0) {
                 ds_canvas_line(c, sx, sy, ex, ey, &ls);
                 float h = 7.0f * s, ca = 0.906f, sa = 0.423f; /* +-25 degrees */
-                ds_canvas_line(c, ex, ey, ex - h * (ux * ca - uy * sa), ey - h * (uy * ca + ux * sa),
-                               &ls);
-                ds_canvas_line(c, ex, ey, ex - h * (ux * ca + uy * sa), ey - h * (uy * ca - ux * sa),
-                               &ls);
+                ds_canvas_line(c, ex, ey, ex - h * (ux * ca - uy * sa),
+                               ey - h * (uy * ca + ux * sa), &ls);
+                ds_canvas_line(c, ex, ey, ex - h * (ux * ca + uy * sa),
+                               ey - h * (uy * ca - ux * sa), &ls);
             }
         }
     }
@@ -2220,7 +2230,8 @@ static int minor_ticks(const ds_ticks *t, double lo, double hi, double *out, int
 
 /* Grid, frame, ticks, labels, letter and title of one panel. */
 static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int grid_only) {
-    const float s = p->fig->scale, tick_f = TICK_FONT * s * p->fig->text_scale, label_f = LABEL_FONT * s * p->fig->text_scale;
+    const float s = p->fig->scale, tick_f = TICK_FONT * s * p->fig->text_scale,
+                label_f = LABEL_FONT * s * p->fig->text_scale;
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
     ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1), grid = ds_rgb_hex(GRID, 1);
     char buf[64];
@@ -2256,14 +2267,15 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
         ds_canvas_text(c, buf, a.x - tl - GAP * s, y + 0.5f * gw, &yt, ink);
     }
     double minor[8 * DS_TICKS_MAX];
-    int nm = p->xlog ? minor_ticks(&p->lay.xticks, p->lay.x0, p->lay.x1, minor, 8 * DS_TICKS_MAX) : 0;
+    int nm =
+        p->xlog ? minor_ticks(&p->lay.xticks, p->lay.x0, p->lay.x1, minor, 8 * DS_TICKS_MAX) : 0;
     for (int i = 0; i < nm; i++)
         ds_canvas_fill_rect(c, floorf((float)map_x(p, minor[i])) + ox, a.y + a.h, gw, 0.55f * tl,
                             frame);
     nm = p->ylog ? minor_ticks(&p->lay.yticks, p->lay.y0, p->lay.y1, minor, 8 * DS_TICKS_MAX) : 0;
     for (int i = 0; i < nm; i++)
-        ds_canvas_fill_rect(c, a.x - 0.55f * tl, floorf((float)map_y(p, minor[i])) + oy,
-                            0.55f * tl, gw, frame);
+        ds_canvas_fill_rect(c, a.x - 0.55f * tl, floorf((float)map_y(p, minor[i])) + oy, 0.55f * tl,
+                            gw, frame);
     if (p->xlabel) {
         ds_text_style ls = {label_f, DS_ALIGN_CENTER, DS_VALIGN_TOP, 0};
         float y = a.y + a.h + tl + GAP * s + (p->xtick_labels ? tick_f * 0.95f + GAP * s : 0);
@@ -2302,7 +2314,8 @@ static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, f
         ds_line_style ls = ds_line_solid(1.25f * s, ds_rgb_hex(0x111111, 0.85f));
         ds_canvas_line(c, x, a.y, x, a.y + a.h, &ls);
         if (p->cursor_label) {
-            ds_text_style ts = {LEGEND_FONT * s * p->fig->text_scale, DS_ALIGN_LEFT, DS_VALIGN_TOP, 0};
+            ds_text_style ts = {LEGEND_FONT * s * p->fig->text_scale, DS_ALIGN_LEFT, DS_VALIGN_TOP,
+                                0};
             float w = text_w(p->cursor_label, LEGEND_FONT * s * p->fig->text_scale);
             int left = x + 4 * s + w > a.x + a.w;
             if (left) ts.halign = DS_ALIGN_RIGHT;
@@ -2316,8 +2329,7 @@ static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, f
 
 enum { SPARSE_BUF = 4096 };
 
-int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float oy,
-                   ds_error *err) {
+int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float oy, ds_error *err) {
     int rc = ds_figure_layout(f, err);
     if (rc != DS_OK) return rc;
     GLint vp[4];
@@ -2365,12 +2377,14 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
         draw_legend(c, &f->p[i], ox, oy);
     }
     if (rc == DS_OK && f->title) {
-        ds_text_style ts = {FIG_TITLE_FONT * f->scale * f->text_scale, DS_ALIGN_CENTER, DS_VALIGN_TOP, 0};
+        ds_text_style ts = {FIG_TITLE_FONT * f->scale * f->text_scale, DS_ALIGN_CENTER,
+                            DS_VALIGN_TOP, 0};
         ds_canvas_text(c, f->title, ox + 0.5f * (float)f->w, oy + PAD * f->scale, &ts,
                        ds_rgb_hex(INK, 1));
     }
     if (rc == DS_OK && f->note) {
-        ds_text_style ts = {NOTE_FONT * f->scale * f->text_scale, DS_ALIGN_LEFT, DS_VALIGN_BOTTOM, 0};
+        ds_text_style ts = {NOTE_FONT * f->scale * f->text_scale, DS_ALIGN_LEFT, DS_VALIGN_BOTTOM,
+                            0};
         ds_canvas_text(c, f->note, ox + PAD * f->scale, oy + (float)f->h - PAD * f->scale, &ts,
                        ds_rgb_hex(NOTE_INK, 1));
     }
@@ -2400,7 +2414,8 @@ int ds_plot_renderer_create(int width, int height, int samples, ds_plot_renderer
     if (rc == DS_OK) rc = ds_canvas_create(&r->canvas, err);
     if (rc == DS_OK) rc = ds_plot_gpu_create(&r->gpu, err);
     if (rc == DS_OK && !(r->rgb = malloc((size_t)width * (size_t)height * 3)))
-        rc = ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a %dx%d image", width, height);
+        rc =
+            ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a %dx%d image", width, height);
     if (rc != DS_OK) {
         ds_plot_renderer_free(r);
         return rc;

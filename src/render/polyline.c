@@ -40,4 +40,3 @@ int ds_polyline_simplify(float *xy, int n, float tol) {
     xy[2 * m + 1] = orig[2 * (n - 1) + 1];
     return m + 1;
 }
-

@@ -92,8 +92,8 @@ static void draw_rock(const view *v, int cols) {
         edge[2 * i + 1] = ty(v, surface_at(d, a) * 1e3);
     }
     for (int i = 0; i < cols; i++) {
-        float q[8] = {edge[2 * i], edge[2 * i + 1], edge[2 * i + 2], edge[2 * i + 3],
-                      edge[2 * i + 2], v->py + v->ph, edge[2 * i], v->py + v->ph};
+        float q[8] = {edge[2 * i],     edge[2 * i + 1], edge[2 * i + 2], edge[2 * i + 3],
+                      edge[2 * i + 2], v->py + v->ph,   edge[2 * i],     v->py + v->ph};
         ds_canvas_fill_convex(c, q, 4, rock);
     }
     ds_line_style es = ds_line_solid(2.0f, rock_edge), gh = ds_line_solid(1.2f, ghost);
@@ -221,8 +221,16 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
     int t = 0;
     while (t < 2 && ds_font_measure(titles[t], title.size).width > room) t++;
     ds_canvas_text(c, titles[t], x + 8, y + 6, &title, ink());
-    view v = {c, d, {0, 0, 0, 0}, x, y, x + 4.2f * fs, y + 2.3f * fs, w - 4.2f * fs - 10,
-              h - 2.3f * fs - 2.2f * fs, fs};
+    view v = {c,
+              d,
+              {0, 0, 0, 0},
+              x,
+              y,
+              x + 4.2f * fs,
+              y + 2.3f * fs,
+              w - 4.2f * fs - 10,
+              h - 2.3f * fs - 2.2f * fs,
+              fs};
     if (v.pw < 20 || v.ph < 20) return;
 
     /* depth axis [mm], down: the relief plus room for the blades above */

@@ -18,7 +18,6 @@
 #include "gl_impl.h"
 #include "ds_constants.h"
 
-
 /* Vertical layout [m], nominal state, y up from the bit face.  Lengths along
  * the string are shortened to fit one view; radii are true. */
 #define BLADE_TOP 0.10
@@ -56,8 +55,8 @@
 typedef struct material {
     float color[3];
     float specular, shininess;
-    int mode;          /* scene.frag u_mode */
-    float pattern[4];  /* scene.frag u_pattern (phase entries set per frame) */
+    int mode;         /* scene.frag u_mode */
+    float pattern[4]; /* scene.frag u_pattern (phase entries set per frame) */
 } material;
 
 typedef enum xform {
@@ -114,7 +113,7 @@ struct ds_scene {
     int cap_rim;
     float view_proj[16];
     float eye[3];
-    int vp_w, vp_h; /* size of the last drawn target [px] */
+    int vp_w, vp_h;        /* size of the last drawn target [px] */
     double wedge0, wedge1; /* cut-away [rad], world angles */
 };
 
@@ -404,8 +403,7 @@ static material mat(unsigned int rgb, float spec, float shine, int mode) {
 }
 
 /* Closes the vertices added since *mark into a part. */
-static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind kind,
-                     material mt) {
+static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind kind, material mt) {
     if (m->n > *mark && s->n_parts < MAX_PARTS) {
         part *p = &s->parts[s->n_parts++];
         p->first = *mark;
@@ -740,9 +738,7 @@ ds_rgba ds_regime_color(ds_regime r) {
     return ds_rgb_hex(0x777777, 1);
 }
 
-static double clampd(double v, double lo, double hi) {
-    return v < lo ? lo : v > hi ? hi : v;
-}
+static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
 
 void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_layout *out) {
     memset(out, 0, sizeof *out);
@@ -824,8 +820,7 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)0);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                          (void *)(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)(3 * sizeof(float)));
     free(m.v);
 
     glGenVertexArrays(1, &s->rock_vao);
@@ -835,8 +830,7 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)0);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                          (void *)(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)(3 * sizeof(float)));
 
     static const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
     glGenVertexArrays(1, &s->bg_vao);
@@ -948,8 +942,8 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
     model_matrix(st->bit_angle, L.bit_offset, 1, model[XF_BIT], normal[XF_BIT]);
     model_matrix(st->bha_angle, L.upper_offset, 1, model[XF_UPPER], normal[XF_UPPER]);
     model_matrix(0, L.upper_offset, 1, model[XF_HOUSING], normal[XF_HOUSING]);
-    model_matrix(st->bha_angle, MANDREL_TOP + L.bit_offset, spring_scale > 0.05 ? spring_scale : 0.05,
-                 model[XF_SPRING], normal[XF_SPRING]);
+    model_matrix(st->bha_angle, MANDREL_TOP + L.bit_offset,
+                 spring_scale > 0.05 ? spring_scale : 0.05, model[XF_SPRING], normal[XF_SPRING]);
 
     glBindVertexArray(s->vao);
     ds_rgba rc = ds_regime_color(st->regime);
@@ -1010,9 +1004,7 @@ int ds_scene_project(const ds_scene *s, double x, double y, double z, float *px,
     return 1;
 }
 
-int ds_scene_triangles(const ds_scene *s) {
-    return (s->static_vertices + s->rock.n) / 3;
-}
+int ds_scene_triangles(const ds_scene *s) { return (s->static_vertices + s->rock.n) / 3; }
 
 /* ---- annotations ------------------------------------------------------ */
 
@@ -1048,8 +1040,7 @@ static void scale_bar(ds_canvas *c, float x, float yb, float len_px, const char 
     ds_canvas_text(c, text, x + 9, yb - 0.5f * len_px, &ts, ink);
 }
 
-void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c,
-                       float top_clear) {
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c, float top_clear) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
     /* in the coordinates of the drawn target, origin top-left */
@@ -1081,14 +1072,16 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     };
     int is_tool = s->setup.model == DS_MODEL_TOOL;
     const label *lab = is_tool ? tool : bench;
-    int n_lab = is_tool ? (int)(sizeof tool / sizeof tool[0]) : (int)(sizeof bench / sizeof bench[0]);
+    int n_lab =
+        is_tool ? (int)(sizeof tool / sizeof tool[0]) : (int)(sizeof bench / sizeof bench[0]);
     ds_text_style ls_left = {fs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
     ds_text_style ls_right = {fs, DS_ALIGN_RIGHT, DS_VALIGN_MIDDLE, 0.0f};
     ds_line_style leader = ds_line_solid(1.2f, lead);
     for (int i = 0; i < n_lab; i++) {
         const label *l = &lab[i];
         /* silhouettes: left at az + pi/2, right at az - pi/2 */
-        double psi = (l->right ? az - 0.5 * DS_PI : az + 0.5 * DS_PI) + (l->right ? -1 : 1) * l->psi_off;
+        double psi =
+            (l->right ? az - 0.5 * DS_PI : az + 0.5 * DS_PI) + (l->right ? -1 : 1) * l->psi_off;
         double y = l->y + (l->moves == 1 ? L.bit_offset : l->moves == 2 ? L.upper_offset : 0.0);
         if (l->moves == 1 && l->y < 0.01 && l->r < a) y = surface_y(s, st, L.bit_offset, psi, 0);
         float px, py;
@@ -1152,7 +1145,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         format_length(rt, len, sizeof len);
         snprintf(text, sizeof text, "%s: tool contraction (\\times%g; %.0f mm nominal)%s", len, Xt,
                  s->setup.nominal_contraction * 1e3, L.clamped ? ", clamped" : "");
-        scale_bar(c, x, yb - (float)(real * Xa * px_per_m) - 1.4f * fs,
-                  (float)(rt * Xt * px_per_m), text, fs * 0.9f, ink);
+        scale_bar(c, x, yb - (float)(real * Xa * px_per_m) - 1.4f * fs, (float)(rt * Xt * px_per_m),
+                  text, fs * 0.9f, ink);
     }
 }

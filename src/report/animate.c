@@ -197,11 +197,20 @@ static void queue_release(queue *q, int i) {
 
 /* ---- frames.csv ------------------------------------------------------- */
 
-static const char *const CSV_HEADER[] = {
-    "frame",          "t [s]",           "bit_velocity [mm/s]", "bit_speed [rev/min]",
-    "wob [kN]",       "wc [kN]",         "wf [kN]",             "tob [kN m]",
-    "doc [mm]",       "tool_contraction [mm]", "bit_depth [mm]", "bit_angle [rad]",
-    "bha_angle [rad]", "regime"};
+static const char *const CSV_HEADER[] = {"frame",
+                                         "t [s]",
+                                         "bit_velocity [mm/s]",
+                                         "bit_speed [rev/min]",
+                                         "wob [kN]",
+                                         "wc [kN]",
+                                         "wf [kN]",
+                                         "tob [kN m]",
+                                         "doc [mm]",
+                                         "tool_contraction [mm]",
+                                         "bit_depth [mm]",
+                                         "bit_angle [rad]",
+                                         "bha_angle [rad]",
+                                         "regime"};
 enum { CSV_COLUMNS = sizeof CSV_HEADER / sizeof CSV_HEADER[0] };
 
 static void csv_frame(ds_csv *csv, int k, const ds_sample *s) {
@@ -328,11 +337,10 @@ static int same_setup(const ds_frame_setup *a, const ds_frame_setup *b) {
     return a->width == b->width && a->height == b->height && strcmp(a->name, b->name) == 0 &&
            a->model == b->model && a->axial_exaggeration == b->axial_exaggeration &&
            a->tool_exaggeration == b->tool_exaggeration && a->window == b->window &&
-           a->trail == b->trail && a->captions == b->captions &&
-           a->text_scale == b->text_scale && x->radius == y->radius &&
-           x->specific_energy == y->specific_energy && x->wearflat_length == y->wearflat_length &&
-           x->contact_strength == y->contact_strength && x->zeta == y->zeta && x->xi == y->xi &&
-           x->mu == y->mu && x->blades == y->blades &&
+           a->trail == b->trail && a->captions == b->captions && a->text_scale == b->text_scale &&
+           x->radius == y->radius && x->specific_energy == y->specific_energy &&
+           x->wearflat_length == y->wearflat_length && x->contact_strength == y->contact_strength &&
+           x->zeta == y->zeta && x->xi == y->xi && x->mu == y->mu && x->blades == y->blades &&
            memcmp(&a->phys->string, &b->phys->string, sizeof a->phys->string) == 0 &&
            memcmp(&a->phys->tool, &b->phys->tool, sizeof a->phys->tool) == 0 &&
            memcmp(&a->phys->drive, &b->phys->drive, sizeof a->phys->drive) == 0;
@@ -488,8 +496,8 @@ static int run_frame(animation_run *r, ds_animator *a, const ds_animate_options 
     ds_sim_current(r->sim, &now);
     const size_t first = window_start(&r->h, t);
     ds_frame_input in = {&now, r->h.s + first, r->h.n - first, r->sector, 0, r->rev, 0};
-    in.n_sector = ds_sim_profile(r->sim, DS_TWO_PI / r->s.phys.bit.blades, SECTOR_POINTS,
-                                 r->sector);
+    in.n_sector =
+        ds_sim_profile(r->sim, DS_TWO_PI / r->s.phys.bit.blades, SECTOR_POINTS, r->sector);
     in.n_revolution = ds_sim_profile(r->sim, DS_TWO_PI, REVOLUTION_POINTS, r->rev);
     if (prof) prof->simulate_wall += ds_clock_seconds() - w0;
     ds_gl_bind(a->gl);
@@ -521,8 +529,8 @@ static int run_frame(animation_run *r, ds_animator *a, const ds_animate_options 
 
 /* Joins the encoders (their error wins over DS_OK), closes the CSV (kept
  * when done or interrupted) and frees the run; returns the final code. */
-static int run_close(animation_run *r, const ds_animate_options *o, int rc,
-                     ds_animate_result *res, ds_error *err) {
+static int run_close(animation_run *r, const ds_animate_options *o, int rc, ds_animate_result *res,
+                     ds_error *err) {
     queue *q = &r->q;
     if (r->threads > 0) {
         pthread_mutex_lock(&q->mu);
@@ -717,10 +725,10 @@ typedef struct run_progress {
 static void run_progress_fn(int frames, void *user) {
     const run_progress *p = user;
     if (frames > 0 && p->o->progress)
-        p->o->progress(p->first + frames - 1, p->total,
-                       ds_animate_frame_time(p->o->from, p->o->fps, p->o->speed,
-                                             p->first + frames - 1),
-                       p->o->progress_user);
+        p->o->progress(
+            p->first + frames - 1, p->total,
+            ds_animate_frame_time(p->o->from, p->o->fps, p->o->speed, p->first + frames - 1),
+            p->o->progress_user);
 }
 
 /* The chunks' CSV rows, in frame order, under one header: the file one

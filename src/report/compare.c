@@ -33,7 +33,8 @@ static char *dup_str(const char *s) {
 #if defined(__GNUC__)
 __attribute__((format(printf, 1, 2)))
 #endif
-static char *str_printf(const char *fmt, ...) {
+static char *
+str_printf(const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
     int n = vsnprintf(NULL, 0, fmt, ap);
@@ -115,7 +116,8 @@ static ds_compare_item *add_item(ds_compare_result *res, ds_compare_kind kind, c
         res->cap_ = cap;
     }
     ds_compare_item *it = &res->items[res->n_items];
-    *it = (ds_compare_item){.kind = kind, .type_a = -1, .type_b = -1, .a = (double)NAN, .b = (double)NAN};
+    *it = (ds_compare_item){
+        .kind = kind, .type_a = -1, .type_b = -1, .a = (double)NAN, .b = (double)NAN};
     it->image.x1 = -1;
     it->path = dup_str(path);
     it->file = dup_str(file);
@@ -132,7 +134,8 @@ static ds_compare_item *add_item(ds_compare_result *res, ds_compare_kind kind, c
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
 #endif
-static int settle(ds_compare_item *it, ds_compare_status st, const char *fmt, ...) {
+static int
+settle(ds_compare_item *it, ds_compare_status st, const char *fmt, ...) {
     it->status = st;
     free(it->message);
     it->message = NULL;
@@ -184,8 +187,8 @@ static int list_below(const char *root, const char *rel, int depth, int frames,
     if (!dir) return no_memory(err);
     DIR *d = opendir(dir);
     if (!d) {
-        int rc = ds_error_set(err, DS_ERR_IO, "%s: cannot read the directory: %s", dir,
-                              strerror(errno));
+        int rc =
+            ds_error_set(err, DS_ERR_IO, "%s: cannot read the directory: %s", dir, strerror(errno));
         free(dir);
         return rc;
     }
@@ -217,7 +220,8 @@ static int list_below(const char *root, const char *rel, int depth, int frames,
             if (out->n == *cap) {
                 size_t c = *cap ? *cap * 2 : 64;
                 char **p = realloc(out->paths, c * sizeof *p);
-                if (!p) rc = no_memory(err);
+                if (!p)
+                    rc = no_memory(err);
                 else {
                     out->paths = p;
                     *cap = c;
@@ -239,8 +243,7 @@ static int list_below(const char *root, const char *rel, int depth, int frames,
 int ds_compare_list(const char *dir, int frames, ds_compare_files *out, ds_error *err) {
     *out = (ds_compare_files){0};
     struct stat st;
-    if (stat(dir, &st) != 0)
-        return ds_error_set(err, DS_ERR_USAGE, "%s: no such directory", dir);
+    if (stat(dir, &st) != 0) return ds_error_set(err, DS_ERR_USAGE, "%s: no such directory", dir);
     if (!S_ISDIR(st.st_mode)) return ds_error_set(err, DS_ERR_USAGE, "%s: not a directory", dir);
     size_t cap = 0;
     int rc = list_below(dir, "", 0, frames, out, &cap, err);
@@ -319,7 +322,8 @@ void ds_compare_diff_image(const unsigned char *baseline, const unsigned char *f
     if (s.x1 < s.x0) return;
     /* a frame 6 px around the changed region: a single pixel is found at a glance */
     int x0 = s.x0 - 6 < 0 ? 0 : s.x0 - 6, y0 = s.y0 - 6 < 0 ? 0 : s.y0 - 6;
-    int x1 = s.x1 + 6 >= width ? width - 1 : s.x1 + 6, y1 = s.y1 + 6 >= height ? height - 1 : s.y1 + 6;
+    int x1 = s.x1 + 6 >= width ? width - 1 : s.x1 + 6,
+        y1 = s.y1 + 6 >= height ? height - 1 : s.y1 + 6;
     for (int t = 0; t < 2; t++) {
         for (int x = x0; x <= x1; x++)
             for (int k = 0; k < 2; k++) {
@@ -352,8 +356,8 @@ static int compare_images(const char *base_dir, const char *new_dir, ds_compare_
     if (rc == DS_OK) rc = read_png(pb, &b, &it->width_b, &it->height_b, err);
     if (rc == DS_OK) {
         if (it->width_a != it->width_b || it->height_a != it->height_b) {
-            if (settle(it, DS_COMPARE_FAIL, "sizes differ: baseline %dx%d, new %dx%d",
-                       it->width_a, it->height_a, it->width_b, it->height_b) != DS_OK)
+            if (settle(it, DS_COMPARE_FAIL, "sizes differ: baseline %dx%d, new %dx%d", it->width_a,
+                       it->height_a, it->width_b, it->height_b) != DS_OK)
                 rc = no_memory(err);
         } else {
             ds_compare_image_stats_of(a, b, it->width_a, it->height_a, &it->image);
@@ -380,8 +384,8 @@ static int compare_images(const char *base_dir, const char *new_dir, ds_compare_
 
 /* ---- tables ---- */
 
-static int keep_cell_diff(ds_compare_item *it, size_t row, int line, int col,
-                          const ds_csv_cell *a, const ds_csv_cell *b) {
+static int keep_cell_diff(ds_compare_item *it, size_t row, int line, int col, const ds_csv_cell *a,
+                          const ds_csv_cell *b) {
     if (it->n_cell_diffs == DS_COMPARE_CELL_DIFFS) return DS_OK;
     if (!it->cell_diffs) {
         it->cell_diffs = calloc(DS_COMPARE_CELL_DIFFS, sizeof *it->cell_diffs);
@@ -393,7 +397,8 @@ static int keep_cell_diff(ds_compare_item *it, size_t row, int line, int col,
     d->column = col;
     d->a = dup_str(a->text);
     d->b = dup_str(b->text);
-    d->delta = a->kind == DS_CSV_NUMBER && b->kind == DS_CSV_NUMBER ? b->number - a->number : (double)NAN;
+    d->delta =
+        a->kind == DS_CSV_NUMBER && b->kind == DS_CSV_NUMBER ? b->number - a->number : (double)NAN;
     if (!d->a || !d->b) return DS_ERR_NOMEM;
     it->n_cell_diffs++;
     return DS_OK;
@@ -473,7 +478,8 @@ static int compare_tables(const char *base_dir, const char *new_dir, const ds_co
         char cells[256] = "";
         if (it->cells_differ) {
             const ds_compare_cell_diff *f = &it->cell_diffs[0];
-            snprintf(cells, sizeof cells, "%zu of %zu cells differ, the first at line %d, column "
+            snprintf(cells, sizeof cells,
+                     "%zu of %zu cells differ, the first at line %d, column "
                      "'%.40s' (%.24s -> %.24s)",
                      it->cells_differ, it->cells, f->line, a->header[f->column], f->a, f->b);
         }
@@ -505,7 +511,8 @@ static char *value_text(const ds_jdoc_value *v) {
     case DS_JDOC_NULL: return dup_str("null");
     case DS_JDOC_BOOL: return dup_str(v->boolean ? "true" : "false");
     case DS_JDOC_NUMBER: return str_printf("%.17g", v->number);
-    case DS_JDOC_ARRAY: return str_printf("[...] (%zu item%s)", v->length, v->length == 1 ? "" : "s");
+    case DS_JDOC_ARRAY:
+        return str_printf("[...] (%zu item%s)", v->length, v->length == 1 ? "" : "s");
     case DS_JDOC_OBJECT:
         return str_printf("{...} (%zu member%s)", v->length, v->length == 1 ? "" : "s");
     case DS_JDOC_STRING: {
@@ -558,12 +565,15 @@ static int leaf(json_walk *w, const ds_jdoc_value *a, const ds_jdoc_value *b) {
     ds_compare_item *it = NULL;
     int rc = add_value(w, a, b, &it);
     if (rc != DS_OK) return rc;
-    if (it->tol.ignore) rc = settle(it, DS_COMPARE_SKIP, "ignored (%s)", it->tol.rule);
-    else if (!b) rc = settle(it, DS_COMPARE_FAIL, "missing in new");
-    else if (!a) rc = settle(it, DS_COMPARE_FAIL, "not in the baseline");
+    if (it->tol.ignore)
+        rc = settle(it, DS_COMPARE_SKIP, "ignored (%s)", it->tol.rule);
+    else if (!b)
+        rc = settle(it, DS_COMPARE_FAIL, "missing in new");
+    else if (!a)
+        rc = settle(it, DS_COMPARE_FAIL, "not in the baseline");
     else if (a->type != b->type)
-        rc = settle(it, DS_COMPARE_FAIL, "%s in the baseline, %s in new", ds_jdoc_type_name(a->type),
-                    ds_jdoc_type_name(b->type));
+        rc = settle(it, DS_COMPARE_FAIL, "%s in the baseline, %s in new",
+                    ds_jdoc_type_name(a->type), ds_jdoc_type_name(b->type));
     else if (a->type == DS_JDOC_NUMBER) {
         double d = b->number - a->number;
         if (d == 0)
@@ -624,7 +634,8 @@ static int walk(json_walk *w, const ds_jdoc_value *a, const ds_jdoc_value *b) {
             memcmp(b->keys[i].string, k->string, k->length) == 0)
             mb = &b->items[i];
         for (size_t j = 0; j < b->length && !mb; j++)
-            if (b->keys[j].length == k->length && memcmp(b->keys[j].string, k->string, k->length) == 0)
+            if (b->keys[j].length == k->length &&
+                memcmp(b->keys[j].string, k->string, k->length) == 0)
                 mb = &b->items[j];
         rc = walk_member(w, k->string, k->length, 0, 0, &a->items[i], mb);
     }
@@ -633,7 +644,8 @@ static int walk(json_walk *w, const ds_jdoc_value *a, const ds_jdoc_value *b) {
         int found = j < a->length && a->keys[j].length == k->length &&
                     memcmp(a->keys[j].string, k->string, k->length) == 0;
         for (size_t i = 0; i < a->length && !found; i++)
-            found = a->keys[i].length == k->length && memcmp(a->keys[i].string, k->string, k->length) == 0;
+            found = a->keys[i].length == k->length &&
+                    memcmp(a->keys[i].string, k->string, k->length) == 0;
         if (!found) rc = walk_member(w, k->string, k->length, 0, 0, NULL, &b->items[j]);
     }
     return rc;
@@ -764,7 +776,8 @@ static int compare_pair(const ds_compare_options *o, const char *rel, ds_compare
                         ds_compare_item **file_item, ds_error *err) {
     *file_item = NULL;
     ds_compare_kind kind = kind_of(rel);
-    if (kind == DS_COMPARE_FILE) return compare_json(o->baseline, o->new_dir, o->rules, rel, res, err);
+    if (kind == DS_COMPARE_FILE)
+        return compare_json(o->baseline, o->new_dir, o->rules, rel, res, err);
     ds_compare_item *it = add_item(res, kind, rel, rel);
     if (!it) return no_memory(err);
     it->tol = ds_compare_rules_lookup(o->rules, rel, NULL);
@@ -930,13 +943,15 @@ static int run_hashes(const ds_compare_options *o, const ds_compare_files *fresh
                                  res->items[k].status == DS_COMPARE_FAIL;
             if (with_baseline && fi->kind == DS_COMPARE_FILE)
                 snprintf(detail, sizeof detail, "; against the baseline: %zu value%s differ%s",
-                         values_failed, values_failed == 1 ? "" : "s", values_failed == 1 ? "s" : "");
+                         values_failed, values_failed == 1 ? "" : "s",
+                         values_failed == 1 ? "s" : "");
             else if (with_baseline && fi->message)
                 snprintf(detail, sizeof detail, "; against the baseline: %.500s", fi->message);
             else if (with_baseline)
                 snprintf(detail, sizeof detail, "; identical to the baseline");
-            rc = settle(fi, DS_COMPARE_FAIL, "digest %.12s... differs from the hash file's %.12s...%s%s",
-                        hex, expected, detail,
+            rc = settle(fi, DS_COMPARE_FAIL,
+                        "digest %.12s... differs from the hash file's %.12s...%s%s", hex, expected,
+                        detail,
                         with_baseline && strcmp(base_hex, expected) != 0
                             ? " (the baseline's copy does not match the hash file either: it is "
                               "older than the hash file)"
@@ -955,9 +970,12 @@ static void count(ds_compare_result *res) {
     res->passed = res->failed = res->skipped = 0;
     for (size_t i = 0; i < res->n_items; i++) {
         ds_compare_status s = res->items[i].status;
-        if (s == DS_COMPARE_PASS) res->passed++;
-        else if (s == DS_COMPARE_FAIL) res->failed++;
-        else res->skipped++;
+        if (s == DS_COMPARE_PASS)
+            res->passed++;
+        else if (s == DS_COMPARE_FAIL)
+            res->failed++;
+        else
+            res->skipped++;
     }
 }
 
@@ -965,7 +983,8 @@ int ds_compare_run(const ds_compare_options *o, ds_compare_result *res, ds_error
     *res = (ds_compare_result){0};
     ds_compare_files base = {0}, fresh = {0};
     int rc = ds_compare_list(o->new_dir, o->frames, &fresh, err);
-    if (rc == DS_OK && o->baseline && !o->hashes) rc = ds_compare_list(o->baseline, o->frames, &base, err);
+    if (rc == DS_OK && o->baseline && !o->hashes)
+        rc = ds_compare_list(o->baseline, o->frames, &base, err);
     if (rc == DS_OK && o->baseline && o->hashes) {
         struct stat st;
         if (stat(o->baseline, &st) != 0 || !S_ISDIR(st.st_mode))
@@ -1008,7 +1027,7 @@ int ds_compare_write_hashes(const ds_compare_options *o, const char *path, size_
     ds_compare_files fresh;
     int rc = ds_compare_list(o->new_dir, o->frames, &fresh, err);
     if (rc != DS_OK) return rc;
-    char (*hex)[DS_SHA256_HEX] = calloc(fresh.n ? fresh.n : 1, sizeof *hex);
+    char(*hex)[DS_SHA256_HEX] = calloc(fresh.n ? fresh.n : 1, sizeof *hex);
     if (!hex) rc = no_memory(err);
     /* every digest first: a bad file leaves the old hash file in place */
     for (size_t i = 0; rc == DS_OK && i < fresh.n; i++)
@@ -1116,8 +1135,10 @@ int ds_compare_update(const ds_compare_options *o, ds_compare_update_stats *st, 
         const char *rel = fresh.paths[i];
         if (ds_compare_rules_lookup(o->rules, rel, NULL).ignore) continue;
         char *src = join(o->new_dir, rel), *dst = join(o->baseline, rel);
-        if (!src || !dst) rc = no_memory(err);
-        else if (same_bytes(src, dst)) st->unchanged++;
+        if (!src || !dst)
+            rc = no_memory(err);
+        else if (same_bytes(src, dst))
+            st->unchanged++;
         else {
             rc = make_parent(dst, err);
             if (rc == DS_OK) rc = ds_compare_copy_file(src, dst, err);
@@ -1133,7 +1154,8 @@ int ds_compare_update(const ds_compare_options *o, ds_compare_update_stats *st, 
                    ds_compare_rules_lookup(o->rules, base.paths[i], NULL).ignore;
         if (kept) continue;
         char *p = join(o->baseline, base.paths[i]);
-        if (!p) rc = no_memory(err);
+        if (!p)
+            rc = no_memory(err);
         else if (remove(p) != 0)
             rc = ds_error_set(err, DS_ERR_IO, "%s: cannot remove: %s", p, strerror(errno));
         else {
@@ -1177,12 +1199,14 @@ static char *resolve(const char *full) {
             out = dup_str(parent);
         } else if (strcmp(base, "..") == 0) {
             char *s2 = strrchr(parent, '/');
-            if (s2 && s2 != parent) *s2 = '\0';
-            else if (s2) s2[1] = '\0';
+            if (s2 && s2 != parent)
+                *s2 = '\0';
+            else if (s2)
+                s2[1] = '\0';
             out = dup_str(parent);
         } else {
             out = strcmp(parent, "/") == 0 ? str_printf("/%s", base)
-                                            : str_printf("%s/%s", parent, base);
+                                           : str_printf("%s/%s", parent, base);
         }
     }
     free(parent);
@@ -1215,16 +1239,21 @@ int ds_compare_check_apart(const char *out, const char *what, const char *a, con
     for (int k = 0; k < 2 && rc == DS_OK; k++) {
         if (!dirs[k]) continue;
         char *ad = absolute(dirs[k]);
-        if (!ad) rc = no_memory(err);
+        if (!ad)
+            rc = no_memory(err);
         else if (strcmp(ao, ad) == 0)
             rc = ds_error_set(err, DS_ERR_USAGE, "%s %s is the directory %s itself: choose another",
                               what, out, dirs[k]);
         else if (within(ao, ad))
-            rc = ds_error_set(err, DS_ERR_USAGE, "%s %s is inside %s: choose a directory apart "
-                              "from the compared ones", what, out, dirs[k]);
+            rc = ds_error_set(err, DS_ERR_USAGE,
+                              "%s %s is inside %s: choose a directory apart "
+                              "from the compared ones",
+                              what, out, dirs[k]);
         else if (within(ad, ao))
-            rc = ds_error_set(err, DS_ERR_USAGE, "%s %s contains %s: choose a directory apart "
-                              "from the compared ones", what, out, dirs[k]);
+            rc = ds_error_set(err, DS_ERR_USAGE,
+                              "%s %s contains %s: choose a directory apart "
+                              "from the compared ones",
+                              what, out, dirs[k]);
         free(ad);
     }
     free(ao);

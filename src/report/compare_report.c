@@ -23,7 +23,6 @@ static const char TOOL[] = "drillscope compare";
 
 /* ---- text ---- */
 
-
 static const char *plural(size_t n, const char *one, const char *many) {
     return n == 1 ? one : many;
 }
@@ -90,7 +89,8 @@ int ds_compare_report_check(const char *diff_dir, ds_error *err) {
     if (!S_ISDIR(st.st_mode))
         return ds_error_set(err, DS_ERR_USAGE, "%s: exists and is not a directory", diff_dir);
     DIR *d = opendir(diff_dir);
-    if (!d) return ds_error_set(err, DS_ERR_USAGE, "%s: cannot read: %s", diff_dir, strerror(errno));
+    if (!d)
+        return ds_error_set(err, DS_ERR_USAGE, "%s: cannot read: %s", diff_dir, strerror(errno));
     int empty = 1;
     struct dirent *e;
     while (empty && (e = readdir(d)) != NULL)
@@ -197,8 +197,10 @@ static int write_images(const ds_compare_options *o, const ds_compare_result *re
     for (size_t i = 0; i < res->n_items && rc == DS_OK; i++) {
         const ds_compare_item *it = &res->items[i];
         if (!shows_image(it)) continue;
-        if (has_baseline_copy(o, it)) rc = copy_into(o->baseline, it->file, diff_dir, "baseline", err);
-        if (rc == DS_OK && has_new_copy(it)) rc = copy_into(o->new_dir, it->file, diff_dir, "new", err);
+        if (has_baseline_copy(o, it))
+            rc = copy_into(o->baseline, it->file, diff_dir, "baseline", err);
+        if (rc == DS_OK && has_new_copy(it))
+            rc = copy_into(o->new_dir, it->file, diff_dir, "new", err);
         if (rc == DS_OK && has_diff(o, it)) rc = write_diff_image(o, it, diff_dir, err);
     }
     return rc;
@@ -323,9 +325,10 @@ static int write_junit(const ds_compare_result *res, const char *diff_dir, ds_er
     free(path);
     if (rc != DS_OK) return rc;
     FILE *fp = f.fp;
-    fprintf(fp, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-                "<testsuites name=\"%s\" tests=\"%zu\" failures=\"%zu\" errors=\"0\" "
-                "skipped=\"%zu\" time=\"0\">\n",
+    fprintf(fp,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<testsuites name=\"%s\" tests=\"%zu\" failures=\"%zu\" errors=\"0\" "
+            "skipped=\"%zu\" time=\"0\">\n",
             TOOL, res->n_items, res->failed, res->skipped);
     static const ds_compare_kind KINDS[] = {DS_COMPARE_IMAGE, DS_COMPARE_TABLE, DS_COMPARE_VALUE,
                                             DS_COMPARE_FILE};
@@ -339,8 +342,9 @@ static int write_junit(const ds_compare_result *res, const char *diff_dir, ds_er
                 skipped += res->items[i].status == DS_COMPARE_SKIP;
             }
         if (!n) continue;
-        fprintf(fp, "  <testsuite name=\"compare.%s\" tests=\"%zu\" failures=\"%zu\" errors=\"0\" "
-                    "skipped=\"%zu\" time=\"0\">\n",
+        fprintf(fp,
+                "  <testsuite name=\"compare.%s\" tests=\"%zu\" failures=\"%zu\" errors=\"0\" "
+                "skipped=\"%zu\" time=\"0\">\n",
                 SUITES[k], n, failed, skipped);
         for (size_t i = 0; i < res->n_items; i++) {
             const ds_compare_item *it = &res->items[i];
@@ -350,8 +354,10 @@ static int write_junit(const ds_compare_result *res, const char *diff_dir, ds_er
             if (it->kind == DS_COMPARE_VALUE && strlen(it->path) > strlen(it->file))
                 name = it->path + strlen(it->file) + 1;
             fputs("    <testcase classname=\"", fp);
-            if (it->kind == DS_COMPARE_VALUE) ds_html_text(fp, it->file);
-            else fprintf(fp, "compare.%s", SUITES[k]);
+            if (it->kind == DS_COMPARE_VALUE)
+                ds_html_text(fp, it->file);
+            else
+                fprintf(fp, "compare.%s", SUITES[k]);
             fputs("\" name=\"", fp);
             ds_html_text(fp, name[0] ? name : "(root)");
             fputs("\" file=\"", fp);
@@ -428,7 +434,8 @@ static void image_card(FILE *fp, const ds_compare_options *o, const ds_compare_i
     ds_html_text(fp, it->message);
     if (has_diff(o, it))
         fputs(". <small>Difference: changed pixels in red over a faded baseline, the changed "
-              "region framed in blue.</small>", fp);
+              "region framed in blue.</small>",
+              fp);
     fputs("</figcaption><div class=\"three\">\n", fp);
     const char *labels[3] = {"baseline", "new", "difference"};
     const char *subs[3] = {"baseline", "new", "diff"};
@@ -447,10 +454,11 @@ static void image_card(FILE *fp, const ds_compare_options *o, const ds_compare_i
             if (w > 0 && h > 0) fprintf(fp, " width=\"%d\" height=\"%d\"", w, h);
             fputs("></a>", fp);
         } else {
-            const char *why = k == 2 ? (it->width_a && it->width_b ? "sizes differ: no difference image"
-                                                                   : "no difference image")
-                              : k == 0 ? (o->baseline ? "not in the baseline" : "no baseline directory given")
-                                       : "missing in new";
+            const char *why =
+                k == 2   ? (it->width_a && it->width_b ? "sizes differ: no difference image"
+                                                       : "no difference image")
+                : k == 0 ? (o->baseline ? "not in the baseline" : "no baseline directory given")
+                         : "missing in new";
             fprintf(fp, "<div class=\"missing\">%s</div>", why);
         }
         fputs("</div>\n", fp);
@@ -473,8 +481,10 @@ static void table_card(FILE *fp, const ds_compare_item *it) {
             ds_html_text(fp, d->a);
             fputs("</td><td class=\"num\">", fp);
             ds_html_text(fp, d->b);
-            if (isnan(d->delta)) fputs("</td><td></td></tr>\n", fp);
-            else fprintf(fp, "</td><td class=\"num\">%+.3g</td></tr>\n", d->delta);
+            if (isnan(d->delta))
+                fputs("</td><td></td></tr>\n", fp);
+            else
+                fprintf(fp, "</td><td class=\"num\">%+.3g</td></tr>\n", d->delta);
         }
         fputs("</table>", fp);
         if (it->cells_differ > (size_t)it->n_cell_diffs)
@@ -494,17 +504,21 @@ static void value_row(FILE *fp, const ds_compare_item *it) {
     for (int k = 0; k < 2; k++) {
         const char *t = k == 0 ? it->text_a : it->text_b;
         fputs(numbers ? "<td class=\"num\">" : "<td class=\"text\">", fp);
-        if (!t) fputs("<i>absent</i>", fp);
+        if (!t)
+            fputs("<i>absent</i>", fp);
         else if (k == 0 ? it->type_a == DS_JDOC_NUMBER : it->type_b == DS_JDOC_NUMBER)
             fprintf(fp, "%.10g", k == 0 ? it->a : it->b);
-        else ds_html_text(fp, t);
+        else
+            ds_html_text(fp, t);
         fputs("</td>", fp);
     }
     if (numbers) {
         double d = it->b - it->a;
         fprintf(fp, "<td class=\"num\">%+.3g</td>", d);
-        if (it->a != 0) fprintf(fp, "<td class=\"num\">%+.3g</td>", d / fabs(it->a));
-        else fputs("<td></td>", fp);
+        if (it->a != 0)
+            fprintf(fp, "<td class=\"num\">%+.3g</td>", d / fabs(it->a));
+        else
+            fputs("<td></td>", fp);
     } else {
         fputs("<td></td><td></td>", fp);
     }
@@ -516,7 +530,8 @@ static void value_row(FILE *fp, const ds_compare_item *it) {
 static void values_table(FILE *fp, const ds_compare_result *res, ds_compare_status want,
                          int within_only) {
     fputs("<table><tr><th>path</th><th>baseline</th><th>new</th><th>delta</th>"
-          "<th>relative</th><th></th></tr>\n", fp);
+          "<th>relative</th><th></th></tr>\n",
+          fp);
     for (size_t i = 0; i < res->n_items; i++) {
         const ds_compare_item *it = &res->items[i];
         if (it->kind != DS_COMPARE_VALUE || it->status != want) continue;
@@ -531,7 +546,8 @@ static size_t count_of(const ds_compare_result *res, int kind, ds_compare_status
     size_t n = 0;
     for (size_t i = 0; i < res->n_items; i++) {
         const ds_compare_item *it = &res->items[i];
-        if ((kind < 0 || (int)it->kind == kind) && it->status == st && (!within_only || it->message))
+        if ((kind < 0 || (int)it->kind == kind) && it->status == st &&
+            (!within_only || it->message))
             n++;
     }
     return n;
@@ -589,8 +605,9 @@ static void summary_row(FILE *fp, const char *what, const ds_compare_result *res
             skipped += res->items[i].status == DS_COMPARE_SKIP;
         }
     if (!n) return; /* nothing of that kind: no empty row */
-    fprintf(fp, "<tr%s><td>%s</td><td class=\"num\">%zu</td><td class=\"num\">%zu</td>"
-                "<td class=\"num\">%zu</td></tr>\n",
+    fprintf(fp,
+            "<tr%s><td>%s</td><td class=\"num\">%zu</td><td class=\"num\">%zu</td>"
+            "<td class=\"num\">%zu</td></tr>\n",
             failed ? " class=\"fail\"" : "", what, n, failed, skipped);
 }
 
@@ -602,7 +619,8 @@ static const char CHECK_SCRIPT[] =
     "window.addEventListener('load', function () {\n"
     "  var imgs = document.images, bad = [];\n"
     "  for (var i = 0; i < imgs.length; i++)\n"
-    "    if (!(imgs[i].complete && imgs[i].naturalWidth > 0)) bad.push(imgs[i].getAttribute('src'));\n"
+    "    if (!(imgs[i].complete && imgs[i].naturalWidth > 0)) "
+    "bad.push(imgs[i].getAttribute('src'));\n"
     "  document.body.setAttribute('data-images', String(imgs.length));\n"
     "  document.body.setAttribute('data-images-broken', String(bad.length));\n"
     "  if (bad.length) {\n"
@@ -627,10 +645,11 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
     if (rc != DS_OK) return rc;
     FILE *fp = f.fp;
     int failed = res->failed > 0;
-    fprintf(fp, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
-                "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-                "<title>%s: %zu of %zu %s failed</title>\n<style>%s</style></head>\n"
-                "<body data-status=\"%s\" data-failed=\"%zu\">\n",
+    fprintf(fp,
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+            "<title>%s: %zu of %zu %s failed</title>\n<style>%s</style></head>\n"
+            "<body data-status=\"%s\" data-failed=\"%zu\">\n",
             failed ? "FAILED" : "passed", res->failed, res->n_items,
             plural(res->n_items, "check", "checks"), STYLE, failed ? "fail" : "pass", res->failed);
     fputs("<h1>drillscope compare</h1>\n", fp);
@@ -669,10 +688,11 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
                 DS_COMPARE_FILE);
     fputs("</table>\n", fp);
     ds_compare_tol d = ds_compare_rules_defaults(o->rules);
-    fprintf(fp, "<p>A number passes when |new &minus; baseline| &le; atol + rtol &middot; "
-                "|baseline|, with rtol %g and atol %g unless a rule says otherwise; an image "
-                "passes when the RMS of its pixel differences (0-255, every channel) is at most "
-                "%g; strings must be equal.%s</p>\n",
+    fprintf(fp,
+            "<p>A number passes when |new &minus; baseline| &le; atol + rtol &middot; "
+            "|baseline|, with rtol %g and atol %g unless a rule says otherwise; an image "
+            "passes when the RMS of its pixel differences (0-255, every channel) is at most "
+            "%g; strings must be equal.%s</p>\n",
             d.rtol, d.atol, d.image_rms,
             o->hashes ? " A file of the hash file passes when the digest of its content (a PNG's "
                         "pixels, a JSON file's values, a CSV file's bytes) is the one listed."
@@ -703,7 +723,8 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
     }
     if (res->passed) {
         fprintf(fp, "<h2 id=\"passed\">Passed (%zu)</h2>\n", res->passed);
-        static const ds_compare_kind KINDS[] = {DS_COMPARE_IMAGE, DS_COMPARE_TABLE, DS_COMPARE_FILE};
+        static const ds_compare_kind KINDS[] = {DS_COMPARE_IMAGE, DS_COMPARE_TABLE,
+                                                DS_COMPARE_FILE};
         static const char *const NAMES[] = {"Images", "Tables", "Files"};
         for (int k = 0; k < 3; k++) {
             size_t n = count_of(res, (int)KINDS[k], DS_COMPARE_PASS, 0);
@@ -729,7 +750,8 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
         }
         size_t nv = count_of(res, DS_COMPARE_VALUE, DS_COMPARE_PASS, 0);
         if (nv) {
-            fprintf(fp, "<details><summary>Numbers and strings, with their deltas (%zu)</summary>\n",
+            fprintf(fp,
+                    "<details><summary>Numbers and strings, with their deltas (%zu)</summary>\n",
                     nv);
             values_table(fp, res, DS_COMPARE_PASS, 0);
             fputs("</details>\n", fp);
@@ -748,9 +770,10 @@ static int write_html(const ds_compare_options *o, const ds_compare_result *res,
         }
         fputs("</ul>\n", fp);
     }
-    fprintf(fp, "<p><small>Written by drillscope %s. <a href=\"summary.json\">summary.json</a> "
-                "and <a href=\"junit.xml\">junit.xml</a> hold the same results.</small></p>\n%s"
-                "</body></html>\n",
+    fprintf(fp,
+            "<p><small>Written by drillscope %s. <a href=\"summary.json\">summary.json</a> "
+            "and <a href=\"junit.xml\">junit.xml</a> hold the same results.</small></p>\n%s"
+            "</body></html>\n",
             DRILLSCOPE_VERSION, CHECK_SCRIPT);
     return ds_afile_commit(&f, err);
 }

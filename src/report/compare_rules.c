@@ -11,9 +11,9 @@
 enum { MAX_GLOBS = 16 };
 
 typedef struct rule {
-    const char *name;  /* the key (owned by the ini) or a static name */
+    const char *name; /* the key (owned by the ini) or a static name */
     const char *globs_text;
-    char *globs_copy;  /* the value cut into words (owned) */
+    char *globs_copy; /* the value cut into words (owned) */
     const char *globs[MAX_GLOBS];
     int n_globs;
     int has_rtol, has_atol, has_rms;
@@ -126,8 +126,10 @@ static int parse_rule(const ds_ini *ini, const ds_ini_entry *e, rule *ru, ds_err
     int k = 0;
     while (k < n && !is_keyword(words[k])) {
         if (ru->n_globs == MAX_GLOBS)
-            return ds_error_set(err, DS_ERR_CONFIG, "%s:%d: rule '%s' has more than %d globs: "
-                                "split it", file, e->line, e->key, MAX_GLOBS);
+            return ds_error_set(err, DS_ERR_CONFIG,
+                                "%s:%d: rule '%s' has more than %d globs: "
+                                "split it",
+                                file, e->line, e->key, MAX_GLOBS);
         ru->globs[ru->n_globs++] = words[k++];
     }
     if (ru->n_globs == 0)
@@ -146,8 +148,10 @@ static int parse_rule(const ds_ini *ini, const ds_ini_entry *e, rule *ru, ds_err
         const char *w = words[k];
         if (strcmp(w, "ignore") == 0 || strcmp(w, "exact") == 0) {
             if (n - k != 1 || ru->has_rtol || ru->has_atol || ru->has_rms)
-                return ds_error_set(err, DS_ERR_CONFIG, "%s:%d: rule '%s': '%s' stands alone "
-                                    "after the globs", file, e->line, e->key, w);
+                return ds_error_set(err, DS_ERR_CONFIG,
+                                    "%s:%d: rule '%s': '%s' stands alone "
+                                    "after the globs",
+                                    file, e->line, e->key, w);
             if (w[0] == 'i') ru->tol.ignore = 1;
             ru->has_rtol = ru->has_atol = ru->has_rms = 1;
             break;
@@ -169,9 +173,12 @@ static int parse_rule(const ds_ini *ini, const ds_ini_entry *e, rule *ru, ds_err
             return ds_error_set(err, DS_ERR_CONFIG, "%s:%d: rule '%s': '%s' given twice", file,
                                 e->line, e->key, w);
         *has = 1;
-        if (has == &ru->has_rtol) ru->tol.rtol = x;
-        else if (has == &ru->has_atol) ru->tol.atol = x;
-        else ru->tol.image_rms = x;
+        if (has == &ru->has_rtol)
+            ru->tol.rtol = x;
+        else if (has == &ru->has_atol)
+            ru->tol.atol = x;
+        else
+            ru->tol.image_rms = x;
         k += 2; /* the keyword and its number */
     }
     return DS_OK;
@@ -196,8 +203,7 @@ static int from_ini(ds_ini *ini, ds_compare_rules **out, ds_error *err) {
                                     ini->name, ini->sections[i].line, ini->sections[i].arg);
             sec = &ini->sections[i];
         }
-    if (!sec)
-        return ds_error_set(err, DS_ERR_CONFIG, "%s: no [compare] section", ini->name);
+    if (!sec) return ds_error_set(err, DS_ERR_CONFIG, "%s: no [compare] section", ini->name);
     ds_compare_rules *r = alloc_rules();
     if (r) r->rules = calloc((size_t)sec->n_entries + 1, sizeof *r->rules);
     if (!r || !r->rules) {
@@ -207,8 +213,10 @@ static int from_ini(ds_ini *ini, ds_compare_rules **out, ds_error *err) {
     int rc = DS_OK;
     for (int i = 0; i < sec->n_entries && rc == DS_OK; i++) {
         const ds_ini_entry *e = &sec->entries[i];
-        if (strcmp(e->key, "rtol") == 0) rc = parse_default(ini, e, &r->defaults.rtol, err);
-        else if (strcmp(e->key, "atol") == 0) rc = parse_default(ini, e, &r->defaults.atol, err);
+        if (strcmp(e->key, "rtol") == 0)
+            rc = parse_default(ini, e, &r->defaults.rtol, err);
+        else if (strcmp(e->key, "atol") == 0)
+            rc = parse_default(ini, e, &r->defaults.atol, err);
         else if (strcmp(e->key, "image_rms") == 0)
             rc = parse_default(ini, e, &r->defaults.image_rms, err);
         else {

@@ -27,11 +27,11 @@ extern "C" {
 /* Where the time of a run goes (benchmarks; see ds_frame_set_profile):
  * seconds summed over the frames drawn. */
 typedef struct ds_animate_profile {
-    ds_frame_profile frame;       /* the drawing, stage by stage */
-    double simulate_wall;         /* advancing the simulation and sampling profiles */
+    ds_frame_profile frame;             /* the drawing, stage by stage */
+    double simulate_wall;               /* advancing the simulation and sampling profiles */
     double readback_wall, readback_cpu; /* the image read back from GL */
-    double queue_wait_wall;       /* the renderer waiting for a free image slot */
-    double png_wall, png_cpu;     /* encoding and writing, on the encoder threads */
+    double queue_wait_wall;             /* the renderer waiting for a free image slot */
+    double png_wall, png_cpu;           /* encoding and writing, on the encoder threads */
 } ds_animate_profile;
 
 typedef struct ds_animate_options {
@@ -57,9 +57,9 @@ typedef struct ds_animate_options {
     void (*progress)(int frame, int total, double t, void *user);
     void *progress_user;
     ds_animate_profile *profile; /* NULL, or summed into (slows drawing; benchmarks only) */
-    int processes;              /* ds_animate_run only: 0 or 1 renders in this process; N > 1
-                                   in N worker processes, chunk by chunk (see
-                                   ds_animate_jobs_start for the precondition) */
+    int processes;               /* ds_animate_run only: 0 or 1 renders in this process; N > 1
+                                    in N worker processes, chunk by chunk (see
+                                    ds_animate_jobs_start for the precondition) */
 } ds_animate_options;
 
 /* Options from a scenario's [animation] settings (out_dir NULL, no
@@ -67,11 +67,11 @@ typedef struct ds_animate_options {
 void ds_animate_options_from(const ds_animation_settings *a, ds_animate_options *o);
 
 typedef struct ds_animate_result {
-    int frames;          /* frames written */
-    int total;           /* frames requested */
-    double seconds;      /* wall time */
-    int status;          /* DS_OK or the DS_STOP_* code that ended the simulation */
-    char message[512];   /* why it stopped early, if status != DS_OK */
+    int frames;        /* frames written */
+    int total;         /* frames requested */
+    double seconds;    /* wall time */
+    int status;        /* DS_OK or the DS_STOP_* code that ended the simulation */
+    char message[512]; /* why it stopped early, if status != DS_OK */
 } ds_animate_result;
 
 /* Number of frames for [from, to] at fps and speed: every t_k <= to. */
@@ -148,7 +148,6 @@ int ds_animate_jobs_wait(ds_animate_jobs *b, const volatile int *cancel,
  * DS_STOP_INTERRUPTED when cancelled. */
 int ds_animate_run(const ds_scenario *s, const ds_animate_options *o, ds_animate_result *result,
                    ds_error *err);
-
 
 #ifdef __cplusplus
 }

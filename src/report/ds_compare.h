@@ -38,7 +38,7 @@ typedef enum ds_compare_kind {
 typedef enum ds_compare_status {
     DS_COMPARE_PASS = 0, /* identical, or within tolerance */
     DS_COMPARE_FAIL,
-    DS_COMPARE_SKIP      /* ignored by a rule */
+    DS_COMPARE_SKIP /* ignored by a rule */
 } ds_compare_status;
 
 typedef enum ds_compare_presence {
@@ -48,20 +48,20 @@ typedef enum ds_compare_presence {
 } ds_compare_presence;
 
 typedef struct ds_compare_image_stats {
-    double rms;        /* sqrt of the mean squared difference over every channel, 0-255 */
-    int max_diff;      /* the largest channel difference, 0-255 */
-    long long changed; /* pixels with any channel different */
+    double rms;         /* sqrt of the mean squared difference over every channel, 0-255 */
+    int max_diff;       /* the largest channel difference, 0-255 */
+    long long changed;  /* pixels with any channel different */
     int x0, y0, x1, y1; /* the changed pixels' bounding box, inclusive; x1 < x0 if none */
 } ds_compare_image_stats;
 
 /* The first differing cells of a table, kept for the report. */
 enum { DS_COMPARE_CELL_DIFFS = 20 };
 typedef struct ds_compare_cell_diff {
-    size_t row;        /* data row, from 0 */
-    int line;          /* its line in the baseline's file */
+    size_t row; /* data row, from 0 */
+    int line;   /* its line in the baseline's file */
     int column;
-    char *a, *b;       /* the two cells as written (owned) */
-    double delta;      /* new - baseline when both are numbers, else NaN */
+    char *a, *b;  /* the two cells as written (owned) */
+    double delta; /* new - baseline when both are numbers, else NaN */
 } ds_compare_cell_diff;
 
 typedef struct ds_compare_item {
@@ -82,8 +82,8 @@ typedef struct ds_compare_item {
     /* DS_COMPARE_TABLE */
     int columns_a, columns_b;
     size_t rows_a, rows_b;
-    size_t cells, cells_differ; /* compared, and beyond tolerance */
-    double max_delta;           /* largest |new - baseline| of a numeric cell */
+    size_t cells, cells_differ;       /* compared, and beyond tolerance */
+    double max_delta;                 /* largest |new - baseline| of a numeric cell */
     ds_compare_cell_diff *cell_diffs; /* the first n_cell_diffs (owned) */
     int n_cell_diffs;
     /* hash mode: the digests (empty strings when not used) */
@@ -103,7 +103,7 @@ typedef struct ds_compare_options {
     const char *new_dir;  /* NEW directory */
     const char *hashes;   /* a hash file NEW is checked against, or NULL */
     const ds_compare_rules *rules;
-    int frames;           /* read frames/ too */
+    int frames; /* read frames/ too */
 } ds_compare_options;
 
 /* Compares; res is owned by the caller (ds_compare_result_free, also after

@@ -39,7 +39,7 @@ typedef struct ds_map_request {
     const ds_map_spec *spec;
     const char *const *sets; /* --set overrides, before the spec's own and the axes */
     int n_sets;
-    int threads;             /* 0: one per core */
+    int threads;                    /* 0: one per core */
     ds_report_progress_fn progress; /* (stage, done, total): may be NULL */
     void *progress_user;
     const volatile int *cancel;
@@ -98,8 +98,8 @@ void ds_map_approximations(const ds_map_result *r, char *buf, size_t size);
 /* What changed the run(s) behind model's value in cell (i, j): "early
  * stop at 262.5 s", "warm start", both ("; "), counts for the runs of a
  * V_0 sweep, or "". */
-void ds_map_cell_approximation(const ds_map_result *r, ds_model_kind model, int i, int j,
-                               char *buf, size_t size);
+void ds_map_cell_approximation(const ds_map_result *r, ds_model_kind model, int i, int j, char *buf,
+                               size_t size);
 
 /* Runs the map needed, runs it ran once for cells that share it. */
 typedef struct ds_map_counts {

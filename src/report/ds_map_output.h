@@ -37,8 +37,7 @@ int ds_map_write_json(const ds_map_result *r, const char *config_name, const cha
 /* Several maps in one long CSV (a figure's data): one row per map, panel
  * and cell: map, the axes' keys, values and units, model, metric, value,
  * ci95, status, reason. */
-int ds_map_write_long_csv(const ds_map_result *const *maps, int n, const char *path,
-                          ds_error *err);
+int ds_map_write_long_csv(const ds_map_result *const *maps, int n, const char *path, ds_error *err);
 
 /* What a map panel holds, for the words beside it: the range of a metric
  * and where it is reached (axis display units), the cells with a value,

@@ -12,7 +12,6 @@
 #include "ds_png.h"
 #include "ds_constants.h"
 
-
 static int at_rest(ds_regime r) {
     return r == DS_REGIME_AXIAL_STICK || r == DS_REGIME_TORSIONAL_STICK;
 }
@@ -60,8 +59,8 @@ int ds_figures_timeseries(const ds_record *rec, const ds_scenario *sc, int width
     size_t n = rec->n_samples, st = sizeof(ds_sample);
     static const char *titles[5] = {"bit axial velocity", "weight on bit", "torque on bit",
                                     "bit rotary speed", "tool contraction"};
-    static const char *ylabels[5] = {"dU_b/dt [mm/s]", "W [kN]", "T [kN m]",
-                                     "\\Omega_b [rev/min]", "U - U_b [mm]"};
+    static const char *ylabels[5] = {"dU_b/dt [mm/s]", "W [kN]", "T [kN m]", "\\Omega_b [rev/min]",
+                                     "U - U_b [mm]"};
     for (int k = 0; k < rows; k++) {
         ds_panel *p = ds_figure_panel(f, k);
         ds_panel_title(p, titles[k]);
@@ -82,11 +81,13 @@ int ds_figures_timeseries(const ds_record *rec, const ds_scenario *sc, int width
     ds_panel_series(w, "W_c", ds_xy_strided(&s[0].t, &s[0].wc, n, st, 1, 1e-3), &wc);
     ds_panel_series(w, "W_f", ds_xy_strided(&s[0].t, &s[0].wf, n, st, 1, 1e-3), &wf);
     ds_panel_hline(w, rec->groups.wf_max * 1e-3, "W_{f,max}", NULL);
-    ds_panel_series(ds_figure_panel(f, 2), NULL,
-                    ds_xy_strided(&s[0].t, &s[0].tob, n, st, 1, 1e-3), &one);
+    ds_panel_series(ds_figure_panel(f, 2), NULL, ds_xy_strided(&s[0].t, &s[0].tob, n, st, 1, 1e-3),
+                    &one);
     ds_panel *o = ds_figure_panel(f, 3);
-    ds_panel_series(o, "\\Omega_b", ds_xy_strided(&s[0].t, &s[0].bit_speed, n, st, 1, DS_RPM_PER_RAD_S), &one);
-    snprintf(buf, sizeof buf, "\\Omega_0 = %.0f rev/min", sc->phys.drive.rotary_speed * DS_RPM_PER_RAD_S);
+    ds_panel_series(o, "\\Omega_b",
+                    ds_xy_strided(&s[0].t, &s[0].bit_speed, n, st, 1, DS_RPM_PER_RAD_S), &one);
+    snprintf(buf, sizeof buf, "\\Omega_0 = %.0f rev/min",
+             sc->phys.drive.rotary_speed * DS_RPM_PER_RAD_S);
     ds_panel_hline(o, sc->phys.drive.rotary_speed * DS_RPM_PER_RAD_S, buf, NULL);
     if (tool)
         ds_panel_series(ds_figure_panel(f, 4), NULL,
@@ -105,8 +106,9 @@ int ds_figures_timeseries(const ds_record *rec, const ds_scenario *sc, int width
 int ds_figures_timeseries_csv(const ds_record *rec, const ds_scenario *sc, const char *path,
                               ds_error *err) {
     int tool = sc->run.model == DS_MODEL_TOOL;
-    const char *h[13] = {"t [s]", "dU_b/dt [mm/s]", "W [kN]", "W_c [kN]", "W_f [kN]",
-                         "W_f_max [kN]", "T [kN m]", "Omega_b [rev/min]", "Omega_0 [rev/min]"};
+    const char *h[13] = {"t [s]",    "dU_b/dt [mm/s]",    "W [kN]",
+                         "W_c [kN]", "W_f [kN]",          "W_f_max [kN]",
+                         "T [kN m]", "Omega_b [rev/min]", "Omega_0 [rev/min]"};
     int nc = 9;
     if (tool) h[nc++] = "U - U_b [mm]";
     h[nc++] = "axial stick";

@@ -10,8 +10,10 @@ void ds_html_text(FILE *fp, const char *s) {
         const unsigned char c = *p;
         if (c >= 0x80) {
             const size_t n = ds_utf8_length(p, 4); /* NUL-terminated: 4 is safe */
-            if (n) fwrite(p, 1, n, fp);
-            else fputc('?', fp);
+            if (n)
+                fwrite(p, 1, n, fp);
+            else
+                fputc('?', fp);
             p += n ? n : 1;
             continue;
         }

@@ -16,24 +16,24 @@ enum { MODELS = 2 }; /* index = ds_model_kind */
 struct ds_map_result {
     ds_map_spec spec;
     int nx, ny, ncell;
-    double *x, *y;        /* axis values, SI */
-    int target_axis;      /* 0: none, 1: x is target_wob, 2: y is */
+    double *x, *y;                      /* axis values, SI */
+    int target_axis;                    /* 0: none, 1: x is target_wob, 2: y is */
     int need_runs, need_rop, need_stab; /* which kinds of work the metrics need */
     int model_on[MODELS];
-    ds_batch_job *cell_job[MODELS];   /* [ncell]: the cell's run */
-    int *run_of_cell[MODELS];         /* [ncell]: index into unique (runs) */
+    ds_batch_job *cell_job[MODELS]; /* [ncell]: the cell's run */
+    int *run_of_cell[MODELS];       /* [ncell]: index into unique (runs) */
     /* the V_0 sweeps behind rop_at_wob: one per group of cells that share
      * every setting but the target WOB */
     int ngroup, npts;
-    int *group_of_cell;               /* [ncell] */
-    int *sweep_run[MODELS];           /* [ngroup * npts]: index into unique */
-    double *rop[MODELS], *rop_ci[MODELS];     /* [ncell] ft/hr */
-    ds_map_status *rop_status[MODELS];        /* [ncell] */
-    ds_stab_cell *stability[MODELS];  /* [ncell] */
-    ds_scenario base;                 /* the base scenario, resolved with --set */
-    ds_batch_job *jobs;               /* [n_unique]: the runs to make */
-    int *unique_of;                   /* [n_jobs]: which of them each cell's run is */
-    ds_batch_result *unique;          /* [n_unique]: their results */
+    int *group_of_cell;                   /* [ncell] */
+    int *sweep_run[MODELS];               /* [ngroup * npts]: index into unique */
+    double *rop[MODELS], *rop_ci[MODELS]; /* [ncell] ft/hr */
+    ds_map_status *rop_status[MODELS];    /* [ncell] */
+    ds_stab_cell *stability[MODELS];      /* [ncell] */
+    ds_scenario base;                     /* the base scenario, resolved with --set */
+    ds_batch_job *jobs;                   /* [n_unique]: the runs to make */
+    int *unique_of;                       /* [n_jobs]: which of them each cell's run is */
+    ds_batch_result *unique;              /* [n_unique]: their results */
     int n_unique, n_jobs;
     double mark_x[DS_MAP_MAX_MARKS], mark_y[DS_MAP_MAX_MARKS];
     double seconds;
@@ -120,29 +120,49 @@ static int resolve_cell(const ds_map_request *rq, const ds_map_result *r, int m,
 static void canonical(const ds_batch_job *j, double *out, int *n) {
     int k = 0;
     const ds_bit_params *b = &j->phys.bit;
-    const double bit[] = {b->radius, b->specific_energy, b->wearflat_length, b->contact_strength,
-                          b->zeta, b->xi, b->mu, (double)b->blades};
+    const double bit[] = {
+        b->radius, b->specific_energy, b->wearflat_length, b->contact_strength, b->zeta, b->xi,
+        b->mu,     (double)b->blades};
     for (size_t i = 0; i < sizeof bit / sizeof bit[0]; i++) out[k++] = bit[i];
     const ds_string_params *s = &j->phys.string;
-    const double str[] = {s->steel_density, s->shear_modulus, s->young_modulus,
-                          s->drillpipe_length, s->heavy_length, s->drillpipe_outer_radius,
-                          s->drillpipe_inner_radius, s->heavy_outer_radius,
-                          s->heavy_inner_radius, s->mass, s->inertia, s->torsional_stiffness,
-                          s->axial_stiffness, s->axial_damping};
+    const double str[] = {s->steel_density,
+                          s->shear_modulus,
+                          s->young_modulus,
+                          s->drillpipe_length,
+                          s->heavy_length,
+                          s->drillpipe_outer_radius,
+                          s->drillpipe_inner_radius,
+                          s->heavy_outer_radius,
+                          s->heavy_inner_radius,
+                          s->mass,
+                          s->inertia,
+                          s->torsional_stiffness,
+                          s->axial_stiffness,
+                          s->axial_damping};
     for (size_t i = 0; i < sizeof str / sizeof str[0]; i++) out[k++] = str[i];
     const int tool = j->run.model == DS_MODEL_TOOL;
     const ds_tool_params *t = &j->phys.tool;
-    const double tl[] = {t->lower_length, t->outer_radius, t->inner_radius, t->helix_radius,
-                         t->lead_angle, t->spring_stiffness, t->damping, t->lower_mass,
-                         t->lower_inertia, t->lead};
+    const double tl[] = {
+        t->lower_length,     t->outer_radius, t->inner_radius, t->helix_radius,  t->lead_angle,
+        t->spring_stiffness, t->damping,      t->lower_mass,   t->lower_inertia, t->lead};
     for (size_t i = 0; i < sizeof tl / sizeof tl[0]; i++) out[k++] = tool ? tl[i] : 0.0;
     const ds_run_settings *r = &j->run;
-    const double run[] = {j->phys.drive.rotary_speed, j->phys.drive.rop, (double)r->model,
-                          r->duration, r->average_from, r->step, r->sample_rate,
-                          (double)r->bit_rock, r->initial.bit_depth, r->initial.bit_velocity,
-                          r->initial.bit_angle, r->initial.bit_speed,
-                          r->initial.tool_contraction, r->initial.tool_contraction_rate,
-                          r->early_stop_tolerance, r->early_stop_min_window,
+    const double run[] = {j->phys.drive.rotary_speed,
+                          j->phys.drive.rop,
+                          (double)r->model,
+                          r->duration,
+                          r->average_from,
+                          r->step,
+                          r->sample_rate,
+                          (double)r->bit_rock,
+                          r->initial.bit_depth,
+                          r->initial.bit_velocity,
+                          r->initial.bit_angle,
+                          r->initial.bit_speed,
+                          r->initial.tool_contraction,
+                          r->initial.tool_contraction_rate,
+                          r->early_stop_tolerance,
+                          r->early_stop_min_window,
                           (double)r->early_stop_averages};
     for (size_t i = 0; i < sizeof run / sizeof run[0]; i++) out[k++] = run[i];
     *n = k;
@@ -247,9 +267,7 @@ static void stab_point(int i, int j, ds_physical_params *p, void *user) {
 
 /* The cell that stands for group g (every cell of a group has the same
  * run but for the target WOB). */
-static int group_cell(const ds_map_result *r, int g) {
-    return r->target_axis == 1 ? r->nx * g : g;
-}
+static int group_cell(const ds_map_result *r, int g) { return r->target_axis == 1 ? r->nx * g : g; }
 
 static double target_of(const ds_map_result *r, const ds_scenario *base, int i, int j) {
     if (r->target_axis == 1) return r->x[i];
@@ -273,7 +291,8 @@ static void read_off(ds_map_result *r, int m, int cell, double target) {
     const double v = ds_batch_rop_at_wob(rop, wob, np, target, &spans);
     r->rop[m][cell] = v * DS_FT_HR_PER_M_S;
     r->rop_ci[m][cell] = (double)NAN;
-    r->rop_status[m][cell] = isfinite(v) ? DS_MAP_OK : (failed == np ? DS_MAP_FAILED : DS_MAP_NOT_REACHED);
+    r->rop_status[m][cell] =
+        isfinite(v) ? DS_MAP_OK : (failed == np ? DS_MAP_FAILED : DS_MAP_NOT_REACHED);
     if (!isfinite(v)) return;
     /* the bracket: the nearest finite points on either side */
     int lo = -1, hi = -1;
@@ -333,9 +352,12 @@ static unsigned judged_averages(const ds_map_spec *s) {
     for (int k = 0; k < s->n_metrics; k++) {
         ds_map_metric m = s->metrics[k];
         if (ds_map_metric_linear(m)) continue;
-        if (m == DS_MAP_EFFICIENCY_GAIN) m = DS_MAP_EFFICIENCY;
-        else if (m == DS_MAP_EFFICIENCY_GAIN_TA) m = DS_MAP_EFFICIENCY_TA;
-        else if (m == DS_MAP_WOB_REDUCTION || m == DS_MAP_ROP_GAIN) m = DS_MAP_WOB;
+        if (m == DS_MAP_EFFICIENCY_GAIN)
+            m = DS_MAP_EFFICIENCY;
+        else if (m == DS_MAP_EFFICIENCY_GAIN_TA)
+            m = DS_MAP_EFFICIENCY_TA;
+        else if (m == DS_MAP_WOB_REDUCTION || m == DS_MAP_ROP_GAIN)
+            m = DS_MAP_WOB;
         bits |= 1u << settled_by(m);
     }
     return bits;
@@ -384,8 +406,10 @@ static int plan(const ds_map_request *rq, int allow_warm, ds_map_result **out, d
         if (!r->model_on[m]) continue;
         for (int j = 0; j < r->ny && rc == DS_OK; j++)
             for (int i = 0; i < r->nx && rc == DS_OK; i++) {
-                if (rq->cancel && *rq->cancel) rc = DS_STOP_INTERRUPTED;
-                else rc = resolve_cell(rq, r, m, i, j, &r->cell_job[m][i + r->nx * j], NULL, err);
+                if (rq->cancel && *rq->cancel)
+                    rc = DS_STOP_INTERRUPTED;
+                else
+                    rc = resolve_cell(rq, r, m, i, j, &r->cell_job[m][i + r->nx * j], NULL, err);
             }
     }
     if (s->early_stop) {
@@ -482,7 +506,8 @@ int ds_map_finish(ds_map_result *r, int threads, const ds_map_request *rq, ds_er
             for (int c = 0; c < r->ncell; c++) r->run_of_cell[m][c] = r->unique_of[k++];
         if (r->need_rop) {
             for (int g = 0; g < r->ngroup; g++)
-                for (int p = 0; p < r->npts; p++) r->sweep_run[m][g * r->npts + p] = r->unique_of[k++];
+                for (int p = 0; p < r->npts; p++)
+                    r->sweep_run[m][g * r->npts + p] = r->unique_of[k++];
             for (int c = 0; c < r->ncell; c++)
                 read_off(r, m, c, target_of(r, &r->base, c % r->nx, c / r->nx));
         }
@@ -585,8 +610,8 @@ static ds_map_status run_status(const ds_sim_stats *st, ds_map_metric m) {
 static ds_map_status worse(ds_map_status a, ds_map_status b) { return a > b ? a : b; }
 
 /* A per-model metric from its run. */
-static double model_value(const ds_map_result *r, ds_map_metric m, int model, int cell,
-                          double *ci, ds_map_status *status, const char **reason) {
+static double model_value(const ds_map_result *r, ds_map_metric m, int model, int cell, double *ci,
+                          ds_map_status *status, const char **reason) {
     const double nan = (double)NAN;
     *ci = nan;
     if (reason) *reason = "";
@@ -634,8 +659,7 @@ static double model_value(const ds_map_result *r, ds_map_metric m, int model, in
 double ds_map_value(const ds_map_result *r, ds_map_metric m, ds_model_kind model, int i, int j,
                     double *ci, ds_map_status *status, const char **reason) {
     const int cell = i + r->nx * j;
-    if (!ds_map_metric_compares(m))
-        return model_value(r, m, (int)model, cell, ci, status, reason);
+    if (!ds_map_metric_compares(m)) return model_value(r, m, (int)model, cell, ci, status, reason);
     /* the tool against the benchmark in the same cell */
     static const ds_map_metric BASE[DS_MAP_METRIC_COUNT] = {
         [DS_MAP_EFFICIENCY_GAIN] = DS_MAP_EFFICIENCY,
@@ -732,8 +756,8 @@ void ds_map_approximations(const ds_map_result *r, char *buf, size_t size) {
                  r->n_unique);
 }
 
-void ds_map_cell_approximation(const ds_map_result *r, ds_model_kind model, int i, int j,
-                               char *buf, size_t size) {
+void ds_map_cell_approximation(const ds_map_result *r, ds_model_kind model, int i, int j, char *buf,
+                               size_t size) {
     buf[0] = '\0';
     if (!(r->spec.early_stop || r->spec.warm_start) || !r->model_on[model] || r->n_unique == 0)
         return;
@@ -763,5 +787,6 @@ void ds_map_cell_approximation(const ds_map_result *r, ds_model_kind model, int 
     }
     if (n_early) at = (size_t)snprintf(buf, size, "early stop in %d of %d runs", n_early, runs);
     if (n_warm && at < size)
-        snprintf(buf + at, size - at, "%swarm start in %d of %d runs", at ? "; " : "", n_warm, runs);
+        snprintf(buf + at, size - at, "%swarm start in %d of %d runs", at ? "; " : "", n_warm,
+                 runs);
 }

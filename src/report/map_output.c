@@ -81,11 +81,16 @@ static void literal(const char *text, char *buf, size_t size) {
 static void axis_label(const ds_map_axis *a, char *buf, size_t size) {
     static const struct {
         const char *key, *label;
-    } KNOWN[] = {{"drive.rotary_speed", "\\Omega_0"},     {"drive.rop", "V_0"},
-                 {"tool.spring_stiffness", "K_b"},         {"tool.damping", "D_b"},
-                 {"tool.lead", "helix lead p"},            {"tool.lead_angle", "lead angle"},
-                 {"tool.helix_radius", "helix radius r_h"}, {"target_wob", "target \\langle W\\rangle"},
-                 {"bit.wearflat_length", "wearflat length l_n"}, {"bit.mu", "\\mu"}};
+    } KNOWN[] = {{"drive.rotary_speed", "\\Omega_0"},
+                 {"drive.rop", "V_0"},
+                 {"tool.spring_stiffness", "K_b"},
+                 {"tool.damping", "D_b"},
+                 {"tool.lead", "helix lead p"},
+                 {"tool.lead_angle", "lead angle"},
+                 {"tool.helix_radius", "helix radius r_h"},
+                 {"target_wob", "target \\langle W\\rangle"},
+                 {"bit.wearflat_length", "wearflat length l_n"},
+                 {"bit.mu", "\\mu"}};
     const char *label = NULL;
     for (size_t i = 0; i < sizeof KNOWN / sizeof KNOWN[0]; i++)
         if (strcmp(KNOWN[i].key, a->key) == 0) label = KNOWN[i].label;
@@ -242,8 +247,8 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
         for (int c = 0; c < nc; c++) {
             double ci;
             ds_map_status st;
-            p->z[k][c] = ds_map_value(r, refs[k].metric, refs[k].model, c % nx, c / nx, &ci, &st,
-                                      NULL);
+            p->z[k][c] =
+                ds_map_value(r, refs[k].metric, refs[k].model, c % nx, c / nx, &ci, &st, NULL);
             p->st[k][c] = (unsigned char)cell_status(st);
             p->has_failed |= p->st[k][c] == DS_CELL_FAILED;
             p->has_unsettled |= p->st[k][c] == DS_CELL_UNSETTLED;
@@ -255,7 +260,8 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
     for (int k = 0; k < np && rc == DS_OK; k++) {
         ds_panel *pn = ds_figure_panel(fig, first_panel + k);
         if (!pn) {
-            rc = ds_error_set(err, DS_ERR_RANGE, "map: the figure has no panel %d", first_panel + k);
+            rc =
+                ds_error_set(err, DS_ERR_RANGE, "map: the figure has no panel %d", first_panel + k);
             break;
         }
         const ds_map_metric m = refs[k].metric;
@@ -278,7 +284,8 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
         const ds_field field = {p->x, p->y, nx, ny, p->z[k], p->st[k]};
         ds_panel_heatmap(pn, &field, &map, ds_map_metric_is_gain(m) ? "gain" : NULL);
         ds_panel_heatmap_labels(pn, "no value", "not settled");
-        const double bold = ds_map_metric_is_gain(m) ? 1.0 : (m == DS_MAP_GROWTH ? 0.0 : (double)NAN);
+        const double bold =
+            ds_map_metric_is_gain(m) ? 1.0 : (m == DS_MAP_GROWTH ? 0.0 : (double)NAN);
         ds_panel_contours(pn, NULL, 0, bold, NULL);
         /* nominal drilling's stability boundary of the panel's model (the
          * tool's on a comparison) */
@@ -294,8 +301,8 @@ int ds_map_plot_create(const ds_map_result *r, ds_figure *fig, int first_panel, 
                 bs.width = 1.6f;
                 bs.color = ds_rgb_hex(0xffffff, 1.0f);
                 ds_panel_series(pn, l == 0 ? "growth = 0: nominal drilling stable/unstable" : NULL,
-                                ds_xy_strided(p->bxy[bm][l], p->bxy[bm][l] + 1, (size_t)p->bn[bm][l],
-                                              2 * sizeof(double), 1.0, 1.0),
+                                ds_xy_strided(p->bxy[bm][l], p->bxy[bm][l] + 1,
+                                              (size_t)p->bn[bm][l], 2 * sizeof(double), 1.0, 1.0),
                                 &bs);
             }
         if (p->n_marks > 0) {
@@ -338,7 +345,8 @@ void ds_map_plot_note(const ds_map_plot *const *plots, int n, char *buf, size_t 
         part[np++] = any.has_readoff ? "hatched: no value (a run failed, or the V_0 sweep never "
                                        "reaches the target WOB)"
                                      : "hatched: no value (the run failed)";
-    if (any.has_unsettled) part[np++] = "dots: not settled (the averaging window's halves disagree)";
+    if (any.has_unsettled)
+        part[np++] = "dots: not settled (the averaging window's halves disagree)";
     if (any.has_boundary) part[np++] = "dashed white: growth = 0 of nominal drilling";
     if (any.n_marks) part[np++] = "diamonds: the marked scenarios";
     if (any.has_gain) part[np++] = "bold: gain = 1";
@@ -554,7 +562,8 @@ static void axis_json(ds_json *j, const char *name, const ds_map_axis *a, const 
     ds_json_bool(j, "log", a->log);
     ds_json_begin_array(j, "values");
     for (int i = 0; i < a->n; i++)
-        ds_json_number_digits(j, NULL, ds_map_axis_display(a, is_x ? ds_map_x(r, i) : ds_map_y(r, i)), 15);
+        ds_json_number_digits(j, NULL,
+                              ds_map_axis_display(a, is_x ? ds_map_x(r, i) : ds_map_y(r, i)), 15);
     ds_json_end_array(j);
     ds_json_begin_array(j, "values_si");
     for (int i = 0; i < a->n; i++) ds_json_number(j, NULL, is_x ? ds_map_x(r, i) : ds_map_y(r, i));
@@ -583,7 +592,8 @@ int ds_map_write_json(const ds_map_result *r, const char *config_name, const cha
     if (s->models & DS_MAP_TOOL) ds_json_string(&j, NULL, "tool");
     ds_json_end_array(&j);
     ds_json_begin_array(&j, "metrics");
-    for (int k = 0; k < s->n_metrics; k++) ds_json_string(&j, NULL, ds_map_metric_name(s->metrics[k]));
+    for (int k = 0; k < s->n_metrics; k++)
+        ds_json_string(&j, NULL, ds_map_metric_name(s->metrics[k]));
     ds_json_end_array(&j);
     ds_map_counts counts;
     ds_map_counts_of(r, &counts);
@@ -628,7 +638,8 @@ int ds_map_write_json(const ds_map_result *r, const char *config_name, const cha
                     double ci;
                     ds_map_status st;
                     const char *reason;
-                    const double v = ds_map_value(r, mt, (ds_model_kind)m, i, jy, &ci, &st, &reason);
+                    const double v =
+                        ds_map_value(r, mt, (ds_model_kind)m, i, jy, &ci, &st, &reason);
                     char key[96];
                     ds_json_number(&j, ds_map_metric_name(mt), v);
                     snprintf(key, sizeof key, "%s_ci95", ds_map_metric_name(mt));
@@ -675,8 +686,8 @@ int ds_map_write_long_csv(const ds_map_result *const *maps, int n, const char *p
                     double ci;
                     ds_map_status st;
                     const char *reason;
-                    const double v = ds_map_value(r, refs[p].metric, refs[p].model, i, j, &ci, &st,
-                                                  &reason);
+                    const double v =
+                        ds_map_value(r, refs[p].metric, refs[p].model, i, j, &ci, &st, &reason);
                     fprintf(fp, "%s,%s,%.10g,%s,%s,%.10g,%s,%s,%s,", s->name, s->x.key,
                             ds_map_axis_display(&s->x, ds_map_x(r, i)), s->x.unit, s->y.key,
                             ds_map_axis_display(&s->y, ds_map_y(r, j)), s->y.unit,

@@ -7,7 +7,6 @@
 #include <string.h>
 #include "ds_html.h"
 
-
 /* Writes the n first bytes of s escaped. */
 static void esc_n(FILE *fp, const char *s, size_t n) {
     char buf[512];
@@ -64,7 +63,8 @@ static const char SCRIPT[] =
     "    var d = root.dataset, prefix = d.prefix, suffix = d.suffix, width = +d.pad;\n"
     "    var first = +d.first, count = +d.count, fps = +d.fps, t0 = +d.t0, dt = +d.dt;\n"
     "    var img = root.querySelector('.dsp-view img'), btn = root.querySelector('.dsp-play');\n"
-    "    var slider = root.querySelector('.dsp-slider'), speed = root.querySelector('.dsp-speed');\n"
+    "    var slider = root.querySelector('.dsp-slider'), speed = "
+    "root.querySelector('.dsp-speed');\n"
     "    var counter = root.querySelector('.dsp-counter');\n"
     "    var index = 0, playing = false, timer = null, cache = {};\n"
     "    function url(i) { return prefix + pad(first + i, width) + suffix; }\n"
@@ -152,7 +152,8 @@ static const char SCRIPT[] =
     "    var all = document.querySelectorAll('.dsp');\n"
     "    for (var i = 0; i < all.length; i++) setup(all[i]);\n"
     "  }\n"
-    "  if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', init);\n"
+    "  if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', "
+    "init);\n"
     "  else init();\n"
     "})();\n"
     "</script>\n";
@@ -177,14 +178,16 @@ int ds_player_write(FILE *fp, ds_player_page *page, const ds_player_spec *spec, 
     int id = ++page->players;
     fprintf(fp, "<figure class=\"dsp\" id=\"dsp-%d\" tabindex=\"0\"", id);
     /* as wide as a frame (the controls take what is left of that) */
-    if (spec->width > 0) fprintf(fp, " style=\"width:%dpx\"", spec->width < 360 ? 360 : spec->width);
+    if (spec->width > 0)
+        fprintf(fp, " style=\"width:%dpx\"", spec->width < 360 ? 360 : spec->width);
     fputs(" data-prefix=\"", fp);
     esc_n(fp, spec->pattern, prefix);
     fputs("\" data-suffix=\"", fp);
     ds_html_text(fp, spec->pattern + suffix_at);
-    fprintf(fp, "\" data-pad=\"%d\" data-first=\"%d\" data-count=\"%d\" data-fps=\"%.17g\" "
-                "data-t0=\"%.17g\" data-dt=\"%.17g\" data-frame=\"1\" data-playing=\"0\" "
-                "aria-label=\"animation",
+    fprintf(fp,
+            "\" data-pad=\"%d\" data-first=\"%d\" data-count=\"%d\" data-fps=\"%.17g\" "
+            "data-t0=\"%.17g\" data-dt=\"%.17g\" data-frame=\"1\" data-playing=\"0\" "
+            "aria-label=\"animation",
             pad, spec->first, spec->count, spec->fps, spec->t_start, spec->t_step);
     if (spec->caption) {
         fputs(": ", fp);
@@ -205,15 +208,16 @@ int ds_player_write(FILE *fp, ds_player_page *page, const ds_player_spec *spec, 
     fputs(" (press play)\"", fp);
     if (spec->width > 0 && spec->height > 0)
         fprintf(fp, " width=\"%d\" height=\"%d\"", spec->width, spec->height);
-    fprintf(fp, "></div>\n<div class=\"dsp-bar\">"
-                "<button type=\"button\" class=\"dsp-play\" aria-label=\"Play\">&#9654;</button>"
-                "<input type=\"range\" class=\"dsp-slider\" min=\"1\" max=\"%d\" value=\"1\" "
-                "aria-label=\"frame\">"
-                "<select class=\"dsp-speed\" aria-label=\"speed\">"
-                "<option value=\"0.1\">0.1&times;</option><option value=\"0.25\">0.25&times;</option>"
-                "<option value=\"0.5\">0.5&times;</option><option value=\"1\" selected>1&times;"
-                "</option><option value=\"2\">2&times;</option><option value=\"4\">4&times;</option>"
-                "</select><span class=\"dsp-counter\">%d frame%s</span></div>\n<figcaption>",
+    fprintf(fp,
+            "></div>\n<div class=\"dsp-bar\">"
+            "<button type=\"button\" class=\"dsp-play\" aria-label=\"Play\">&#9654;</button>"
+            "<input type=\"range\" class=\"dsp-slider\" min=\"1\" max=\"%d\" value=\"1\" "
+            "aria-label=\"frame\">"
+            "<select class=\"dsp-speed\" aria-label=\"speed\">"
+            "<option value=\"0.1\">0.1&times;</option><option value=\"0.25\">0.25&times;</option>"
+            "<option value=\"0.5\">0.5&times;</option><option value=\"1\" selected>1&times;"
+            "</option><option value=\"2\">2&times;</option><option value=\"4\">4&times;</option>"
+            "</select><span class=\"dsp-counter\">%d frame%s</span></div>\n<figcaption>",
             spec->count, spec->count, spec->count == 1 ? "" : "s");
     if (spec->caption) {
         ds_html_text(fp, spec->caption);

@@ -107,8 +107,8 @@ static int plan_maps(const ds_config *cfg, const char *name, const char *const *
                                 DS_REPORT_MAX_MAPS);
         ds_map_spec spec;
         rc = ds_config_map(cfg, map, &spec, err);
-        ds_map_request rq = {.cfg = cfg, .config_name = name, .spec = &spec, .sets = sets,
-                             .n_sets = n_sets};
+        ds_map_request rq = {
+            .cfg = cfg, .config_name = name, .spec = &spec, .sets = sets, .n_sets = n_sets};
         if (rc == DS_OK) rc = ds_map_plan(&rq, &d->maps[d->n_maps], err);
         if (rc == DS_OK) d->n_maps++;
     }
@@ -139,8 +139,8 @@ static int resolve_scenarios(const char *name, const char *text, size_t len,
                               "ast_120; '%s' is missing",
                               name, ds_report_scenario_names[s]);
         else
-            rc = ds_config_resolve(cfg, ds_report_scenario_names[s], sets, n_sets, &d->scen[s],
-                                   err);
+            rc =
+                ds_config_resolve(cfg, ds_report_scenario_names[s], sets, n_sets, &d->scen[s], err);
     }
     if (rc == DS_OK) rc = plan_maps(cfg, name, sets, n_sets, d, err);
     ds_config_free(cfg);
@@ -233,26 +233,57 @@ static ds_batch_result *task_result(ds_report_data *d, const task *t) {
 
 /* ---- part files: "key value" lines, numbers with %.17g ------------------------ */
 
-#define STAT(f) {#f, offsetof(ds_sim_stats, f)}
+#define STAT(f)                                                                                    \
+    { #f, offsetof(ds_sim_stats, f) }
 static const struct {
     const char *name;
     size_t offset;
 } STAT_DOUBLES[] = {
-    STAT(t_end), STAT(window), STAT(wob_mean), STAT(wc_mean), STAT(wf_mean), STAT(w_hold_mean),
+    STAT(t_end),
+    STAT(window),
+    STAT(wob_mean),
+    STAT(wc_mean),
+    STAT(wf_mean),
+    STAT(w_hold_mean),
     STAT(tob_mean),
-    STAT(tc_mean), STAT(tf_mean), STAT(doc_mean), STAT(bit_velocity_min), STAT(bit_velocity_max),
-    STAT(bit_speed_min), STAT(bit_speed_max), STAT(contraction_min), STAT(contraction_max),
-    STAT(regime_fraction[0]), STAT(regime_fraction[1]), STAT(regime_fraction[2]),
-    STAT(regime_fraction[3]), STAT(axial_stick_fraction), STAT(torsional_stick_fraction),
-    STAT(mse), STAT(drilling_strength), STAT(efficiency), STAT(mse_time_averaged_doc),
-    STAT(drilling_strength_time_averaged_doc), STAT(efficiency_time_averaged_doc),
-    STAT(ci95[DS_AVG_WOB]), STAT(ci95[DS_AVG_WC]), STAT(ci95[DS_AVG_WF]),
-    STAT(ci95[DS_AVG_W_HOLD]), STAT(ci95[DS_AVG_TOB]), STAT(ci95[DS_AVG_TC]),
-    STAT(ci95[DS_AVG_TF]), STAT(ci95[DS_AVG_DOC]), STAT(ci95[DS_AVG_MSE]),
-    STAT(ci95[DS_AVG_DRILLING_STRENGTH]), STAT(ci95[DS_AVG_EFFICIENCY]),
-    STAT(ci95[DS_AVG_MSE_TA]), STAT(ci95[DS_AVG_DRILLING_STRENGTH_TA]),
-    STAT(ci95[DS_AVG_EFFICIENCY_TA]), STAT(ci95[DS_AVG_AXIAL_STICK]),
-    STAT(ci95[DS_AVG_TORSIONAL_STICK]), STAT(ci_batch_length),
+    STAT(tc_mean),
+    STAT(tf_mean),
+    STAT(doc_mean),
+    STAT(bit_velocity_min),
+    STAT(bit_velocity_max),
+    STAT(bit_speed_min),
+    STAT(bit_speed_max),
+    STAT(contraction_min),
+    STAT(contraction_max),
+    STAT(regime_fraction[0]),
+    STAT(regime_fraction[1]),
+    STAT(regime_fraction[2]),
+    STAT(regime_fraction[3]),
+    STAT(axial_stick_fraction),
+    STAT(torsional_stick_fraction),
+    STAT(mse),
+    STAT(drilling_strength),
+    STAT(efficiency),
+    STAT(mse_time_averaged_doc),
+    STAT(drilling_strength_time_averaged_doc),
+    STAT(efficiency_time_averaged_doc),
+    STAT(ci95[DS_AVG_WOB]),
+    STAT(ci95[DS_AVG_WC]),
+    STAT(ci95[DS_AVG_WF]),
+    STAT(ci95[DS_AVG_W_HOLD]),
+    STAT(ci95[DS_AVG_TOB]),
+    STAT(ci95[DS_AVG_TC]),
+    STAT(ci95[DS_AVG_TF]),
+    STAT(ci95[DS_AVG_DOC]),
+    STAT(ci95[DS_AVG_MSE]),
+    STAT(ci95[DS_AVG_DRILLING_STRENGTH]),
+    STAT(ci95[DS_AVG_EFFICIENCY]),
+    STAT(ci95[DS_AVG_MSE_TA]),
+    STAT(ci95[DS_AVG_DRILLING_STRENGTH_TA]),
+    STAT(ci95[DS_AVG_EFFICIENCY_TA]),
+    STAT(ci95[DS_AVG_AXIAL_STICK]),
+    STAT(ci95[DS_AVG_TORSIONAL_STICK]),
+    STAT(ci_batch_length),
 };
 _Static_assert(DS_AVG_COUNT == 16, "every interval has its line in the part file");
 #undef STAT
@@ -264,14 +295,14 @@ static void put_line(FILE *fp, const char *s) {
     fputc('\n', fp);
 }
 
-static int write_part(const char *path, const char *hash, const ds_batch_result *r,
-                      ds_error *err) {
+static int write_part(const char *path, const char *hash, const ds_batch_result *r, ds_error *err) {
     ds_afile f;
     int rc = ds_afile_open(&f, path, err);
     if (rc != DS_OK) return rc;
     FILE *fp = f.fp;
-    fprintf(fp, "drillscope-part 3\nconfig %s\nrc %d\nstatus %d\nsteps %lld\nevents %lld\n"
-                "impulsive %lld\nhistory %lld\nci_batches %d\nunsettled %u\n",
+    fprintf(fp,
+            "drillscope-part 3\nconfig %s\nrc %d\nstatus %d\nsteps %lld\nevents %lld\n"
+            "impulsive %lld\nhistory %lld\nci_batches %d\nunsettled %u\n",
             hash, r->rc, r->stats.status, r->stats.steps, r->stats.events,
             r->stats.impulsive_entries, r->stats.history_bytes, r->stats.ci_batches,
             r->stats.unsettled);
@@ -508,8 +539,8 @@ static int load_common(const ds_report_options *opt, const char *display, const 
     d->points = rs->sweep_points;
     d->sweep_rop = calloc((size_t)d->points, sizeof *d->sweep_rop);
     d->transient_points = rs->transient_check_points;
-    d->transient_rop = calloc((size_t)(d->transient_points ? d->transient_points : 1),
-                              sizeof *d->transient_rop);
+    d->transient_rop =
+        calloc((size_t)(d->transient_points ? d->transient_points : 1), sizeof *d->transient_rop);
     int ok = d->sweep_rop != NULL && d->transient_rop != NULL;
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         d->sweep[s] = calloc((size_t)d->points, sizeof *d->sweep[s]);
@@ -604,8 +635,13 @@ static int run_stage(ds_report_data *d, const ds_report_options *opt, const task
         task_of_job[n_jobs++] = i;
     }
     if (rc == DS_OK && n_jobs > 0) {
-        job_sink sink = {.d = d, .tasks = tasks, .task_of_job = task_of_job, .results = results,
-                         .parts_dir = parts, .opt = opt, .stage = stage};
+        job_sink sink = {.d = d,
+                         .tasks = tasks,
+                         .task_of_job = task_of_job,
+                         .results = results,
+                         .parts_dir = parts,
+                         .opt = opt,
+                         .stage = stage};
         rc = ds_batch_run(jobs, n_jobs, threads_for(opt, d), results, opt->cancel, on_job_done,
                           &sink, err);
         if (sink.write_failed && rc == DS_OK) {
@@ -668,8 +704,7 @@ static int write_frames_part(const char *dir, const ds_report_data *d, const tas
         ds_path_printf(frame, sizeof frame, NULL, "%s/frame_%05d.png", fdir, k);
         if (!ds_png_check_file(frame, &size, NULL)) {
             ds_afile_abort(&f);
-            return ds_error_set(err, DS_ERR_IO, "%s: incomplete right after it was written",
-                                frame);
+            return ds_error_set(err, DS_ERR_IO, "%s: incomplete right after it was written", frame);
         }
         fprintf(f.fp, "frame %d %lld\n", k, size);
     }
@@ -757,14 +792,14 @@ static void on_frame(int frame, int total, double t, void *user) {
  * process after them. */
 typedef struct frame_stage {
     ds_animate_job *jobs;
-    const task **task;  /* each job's task */
-    char (*csv)[4096];  /* each job's CSV rows */
-    char (*dir)[4096];  /* each job's frames directory */
-    int n, total;       /* jobs, frames */
+    const task **task; /* each job's task */
+    char (*csv)[4096]; /* each job's CSV rows */
+    char (*dir)[4096]; /* each job's frames directory */
+    int n, total;      /* jobs, frames */
     const char *out_dir;
     const ds_report_data *data;
     ds_animate_jobs *workers; /* NULL: render in this process */
-    double seconds;     /* wall time from the first frame job's start to the last's end */
+    double seconds;           /* wall time from the first frame job's start to the last's end */
 } frame_stage;
 
 /* In the worker, after a chunk: its part, so a rerun skips it. */
@@ -877,12 +912,12 @@ static int write_timings(const char *parts, const ds_report_options *opt,
                          const ds_report_timings *t, ds_error *err) {
     char path[4096], text[256];
     ds_path_printf(path, sizeof path, NULL, "%s/timings_%d_of_%d.txt", parts, opt->shard_index,
-             opt->shard_count > 0 ? opt->shard_count : 1);
-    int n = snprintf(text, sizeof text,
-                     "simulate %.6f\nsweep %.6f\nmaps %.6f\nrender %.6f\nencode %.6f\n"
-                     "frames %.6f\nwall %.6f\ncpu %.6f\n",
-                     t->simulate, t->sweep, t->maps, t->render, t->encode, t->frames, t->total,
-                     t->cpu);
+                   opt->shard_count > 0 ? opt->shard_count : 1);
+    int n =
+        snprintf(text, sizeof text,
+                 "simulate %.6f\nsweep %.6f\nmaps %.6f\nrender %.6f\nencode %.6f\n"
+                 "frames %.6f\nwall %.6f\ncpu %.6f\n",
+                 t->simulate, t->sweep, t->maps, t->render, t->encode, t->frames, t->total, t->cpu);
     return write_text(path, text, (size_t)n, err);
 }
 
@@ -954,8 +989,8 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
      * runs that were killed */
     if (rc == DS_OK) ds_remove_temporaries(opt->out_dir, DS_TEMP_TREE);
     if (rc == DS_OK)
-        rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, display,
-                        opt->animations, err);
+        rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, display, opt->animations,
+                        err);
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
@@ -1001,14 +1036,14 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
 
 /* What a directory's parts/ says about the report its parts belong to. */
 typedef struct parts_meta {
-    char *text;                /* config.ini */
+    char *text; /* config.ini */
     size_t len;
-    char **sets;               /* sets.txt, one override a line */
+    char **sets; /* sets.txt, one override a line */
     int n_sets;
-    char name[256];            /* config_name.txt */
-    int animations;            /* animations.txt */
+    char name[256]; /* config_name.txt */
+    int animations; /* animations.txt */
     char hash[17];
-    char source[4096];         /* DIR/parts/config.ini, for messages */
+    char source[4096]; /* DIR/parts/config.ini, for messages */
 } parts_meta;
 
 static void free_meta(parts_meta *m) {
@@ -1207,7 +1242,7 @@ static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
  * is ignored, with a warning. */
 static double add_shard_timings(const char *dir, const ds_report_options *opt,
                                 ds_report_timings *t) {
-    static const char *const KEYS[8] = {"simulate", "sweep", "maps", "render",
+    static const char *const KEYS[8] = {"simulate", "sweep",  "maps", "render",
                                         "encode",   "frames", "wall", "cpu"};
     double wall = 0.0;
     char parts[4096];
@@ -1265,8 +1300,8 @@ static int read_offs(ds_report_data *d, ds_error *err) {
             for (int p = 0; p < n; p++)
                 wob[p] = r[p].stats.status == DS_OK ? r[p].stats.wob_mean : (double)NAN;
             if (k == 0)
-                d->rop_at_target[s] = ds_batch_rop_at_wob(d->sweep_rop, wob, n, target,
-                                                          &d->rop_spans_failed[s]);
+                d->rop_at_target[s] =
+                    ds_batch_rop_at_wob(d->sweep_rop, wob, n, target, &d->rop_spans_failed[s]);
             else
                 d->rop_at_target_transient[s] = ds_batch_rop_at_wob(
                     d->transient_rop, wob, n, target, &d->rop_transient_spans_failed[s]);
@@ -1330,8 +1365,9 @@ static int load_shards(const char *const *dirs, int n_dirs, const ds_report_opti
     *name_at = 0;
     for (int k = 0; rc == DS_OK && k < n_dirs; k++) {
         if (!meta[k].animations && opt->animations)
-            warn(opt, "merge: %s was run with --no-animations: the merged report has no frame "
-                      "sequences",
+            warn(opt,
+                 "merge: %s was run with --no-animations: the merged report has no frame "
+                 "sequences",
                  dirs[k]);
         *animations = *animations && meta[k].animations;
         if (strcmp(meta[k].name, meta[*name_at].name) < 0) *name_at = k;
@@ -1343,9 +1379,9 @@ static int load_shards(const char *const *dirs, int n_dirs, const ds_report_opti
  * one), reads it into d, and for frame chunks records which shard holds the
  * frames (frame_home) and how many (frame_count).  A part in doubt is
  * warned about and not used; a task that no shard holds fails the merge. */
-static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks,
-                        const char *const *dirs, int n_dirs, const ds_report_options *opt,
-                        int *frame_home, int *frame_count, ds_error *err) {
+static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks, const char *const *dirs,
+                        int n_dirs, const ds_report_options *opt, int *frame_home, int *frame_count,
+                        ds_error *err) {
     int missing = 0;
     char first_missing[128] = "";
     for (int i = 0; i < n_tasks; i++) {
@@ -1364,8 +1400,7 @@ static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks,
                     frame_count[i] = frames;
                 }
             } else {
-                state = read_part(path, d->config_hash, task_result(d, &tasks[i]), why,
-                                  sizeof why);
+                state = read_part(path, d->config_hash, task_result(d, &tasks[i]), why, sizeof why);
             }
             if (state == PART_DOUBT) warn(opt, "%s: %s; not used", path, why);
             found = state == PART_OK;
@@ -1385,8 +1420,7 @@ static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks,
  * frames, the figures, summary.json and index.html. */
 static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const char *const *dirs,
                     int n_dirs, const int *frame_home, const int *frame_count, const char *out_dir,
-                    const ds_report_options *opt, double t_start, double cpu_start,
-                    ds_error *err) {
+                    const ds_report_options *opt, double t_start, double cpu_start, ds_error *err) {
     int rc = DS_OK;
     for (int m = 0; rc == DS_OK && m < d->n_maps; m++)
         rc = ds_map_finish(d->maps[m], threads_for(opt, d), NULL, err);
@@ -1397,8 +1431,7 @@ static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const cha
         double t0 = ds_clock_seconds();
         if (rc == DS_OK) rc = record_all(d, opt->cancel, err);
         d->timings.simulate += ds_clock_seconds() - t0;
-        d->transient_bm_50 =
-            transient_time(&d->rec[DS_BM_50], d->scen[DS_BM_50].run.average_from);
+        d->transient_bm_50 = transient_time(&d->rec[DS_BM_50], d->scen[DS_BM_50].run.average_from);
     }
     double shard_seconds = 0.0;
     for (int k = 0; rc == DS_OK && k < n_dirs; k++)
@@ -1433,8 +1466,8 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     if (rc == DS_OK) {
         o.sets = (const char *const *)meta[0].sets;
         o.n_sets = meta[0].n_sets;
-        rc = load_common(&o, meta[name_at].name, meta[0].source, meta[0].text, meta[0].len, &d,
-                         err);
+        rc =
+            load_common(&o, meta[name_at].name, meta[0].source, meta[0].text, meta[0].len, &d, err);
     }
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
@@ -1448,8 +1481,8 @@ int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
     /* everything is checked: the first byte */
     if (rc == DS_OK) {
         ds_remove_temporaries(out_dir, DS_TEMP_TREE);
-        rc = write_meta(out_dir, meta[0].text, meta[0].len, o.sets, o.n_sets,
-                        meta[name_at].name, animations, err);
+        rc = write_meta(out_dir, meta[0].text, meta[0].len, o.sets, o.n_sets, meta[name_at].name,
+                        animations, err);
     }
     if (rc == DS_OK)
         rc = assemble(&d, tasks, n_tasks, dirs, n_dirs, frame_home, frame_count, out_dir, opt,

@@ -48,9 +48,9 @@ static void say(text *t, const char *fmt, ...) {
 static const char *axis_words(const ds_map_axis *a) {
     static const struct {
         const char *key, *words;
-    } KNOWN[] = {{"drive.rotary_speed", "Omega_0"},    {"drive.rop", "V_0"},
-                 {"tool.spring_stiffness", "K_b"},      {"tool.damping", "D_b"},
-                 {"tool.lead_angle", "lead angle"},     {"tool.lead", "helix lead"},
+    } KNOWN[] = {{"drive.rotary_speed", "Omega_0"}, {"drive.rop", "V_0"},
+                 {"tool.spring_stiffness", "K_b"},  {"tool.damping", "D_b"},
+                 {"tool.lead_angle", "lead angle"}, {"tool.lead", "helix lead"},
                  {"target_wob", "target WOB"}};
     for (size_t i = 0; i < sizeof KNOWN / sizeof KNOWN[0]; i++)
         if (strcmp(KNOWN[i].key, a->key) == 0) return KNOWN[i].words;
@@ -93,7 +93,8 @@ static void say_gain(text *t, const ds_map_result *r, ds_map_metric m, const cha
 }
 
 static void fig12(const ds_report_data *d, text *t) {
-    const ds_map_result *env = ds_report_map(d, "envelope"), *wob = ds_report_map(d, "envelope_wob");
+    const ds_map_result *env = ds_report_map(d, "envelope"),
+                        *wob = ds_report_map(d, "envelope_wob");
     if (!env || !wob) return;
     say_gain(t, env, DS_MAP_EFFICIENCY_GAIN, "raises the efficiency");
     const double threshold = 0.5;
@@ -101,24 +102,30 @@ static void fig12(const ds_report_data *d, text *t) {
     ds_map_summarize(env, DS_MAP_SEVERITY, DS_MODEL_BENCHMARK, threshold, &sb);
     ds_map_summarize(env, DS_MAP_SEVERITY, DS_MODEL_TOOL, threshold, &st);
     const char *unit = ds_map_spec_of(env)->x.unit;
-    say(t, "Torsional stick/slip (severity above %.1f: the bit speed swings by more than "
-           "Omega_0/2 either way) fills %d of %d cells without the tool",
+    say(t,
+        "Torsional stick/slip (severity above %.1f: the bit speed swings by more than "
+        "Omega_0/2 either way) fills %d of %d cells without the tool",
         threshold, sb.above, sb.valued);
-    if (sb.above) say(t, " (%s %.3g to %.3g %s)", axis_words(&ds_map_spec_of(env)->x), sb.above_x_lo, sb.above_x_hi, unit);
+    if (sb.above)
+        say(t, " (%s %.3g to %.3g %s)", axis_words(&ds_map_spec_of(env)->x), sb.above_x_lo,
+            sb.above_x_hi, unit);
     say(t, " and %d with it", st.above);
     if (st.above) say(t, " (%.3g to %.3g %s)", st.above_x_lo, st.above_x_hi, unit);
     say(t, "%s; its severity peaks at %.2f without and %.2f with the tool. ",
-        st.above > sb.above ? ": the tool widens the region of stick/slip"
-        : st.above < sb.above ? ": the tool narrows the region of stick/slip" : "",
+        st.above > sb.above   ? ": the tool widens the region of stick/slip"
+        : st.above < sb.above ? ": the tool narrows the region of stick/slip"
+                              : "",
         sb.max, st.max);
     say_gain(t, wob, DS_MAP_ROP_GAIN, "drills faster at equal WOB");
     ds_map_summary rg;
     ds_map_summarize(wob, DS_MAP_ROP_GAIN, DS_MODEL_TOOL, 1.0, &rg);
     if (rg.failed)
-        say(t, "Hatched cells: a V_0 sweep (%.3g to %.3g ft/hr) of one of the models never "
-               "reaches that WOB, or failed.",
+        say(t,
+            "Hatched cells: a V_0 sweep (%.3g to %.3g ft/hr) of one of the models never "
+            "reaches that WOB, or failed.",
             ds_map_axis_display(&ds_map_spec_of(wob)->rop_sweep, ds_map_spec_of(wob)->rop_sweep.lo),
-            ds_map_axis_display(&ds_map_spec_of(wob)->rop_sweep, ds_map_spec_of(wob)->rop_sweep.hi));
+            ds_map_axis_display(&ds_map_spec_of(wob)->rop_sweep,
+                                ds_map_spec_of(wob)->rop_sweep.hi));
 }
 
 /* One design map: the ROP and efficiency gains, and the paper's tool. */
@@ -131,8 +138,10 @@ static void design(text *t, const ds_map_result *r, const char *speed) {
     if (!rg.valued) {
         say(t, "no cell has an ROP gain. ");
     } else {
-        say(t, "the ROP gain at equal WOB runs from %.2f to %.2f (%d of %d cells above 1), "
-               "highest at ", rg.min, rg.max, rg.above, rg.valued);
+        say(t,
+            "the ROP gain at equal WOB runs from %.2f to %.2f (%d of %d cells above 1), "
+            "highest at ",
+            rg.min, rg.max, rg.above, rg.valued);
         say_at(t, r, rg.max_x, rg.max_y);
         say(t, "; ");
     }
@@ -193,8 +202,9 @@ static void fig14(const ds_report_data *d, text *t) {
     ds_map_summary gb, gt;
     ds_map_summarize(r, DS_MAP_GROWTH, DS_MODEL_BENCHMARK, 0.0, &gb);
     ds_map_summarize(r, DS_MAP_GROWTH, DS_MODEL_TOOL, 0.0, &gt);
-    say(t, "Nominal drilling is linearly unstable in %d of %d cells without the tool and in %d "
-           "of %d with it. ",
+    say(t,
+        "Nominal drilling is linearly unstable in %d of %d cells without the tool and in %d "
+        "of %d with it. ",
         gb.above, gb.valued, gt.above, gt.valued);
     if (gb.valued) {
         say(t, "Without the tool the growth rate runs from %.3g/s (", gb.max);
@@ -204,8 +214,9 @@ static void fig14(const ds_report_data *d, text *t) {
         say(t, ")");
         const double level = 0.01, from = calm_from(r, DS_MODEL_BENCHMARK, level);
         if (isfinite(from))
-            say(t, "; from %.3g %s on it stays below %.2g/s, a mode that takes %.0f s or more "
-                   "to grow e-fold, which is why the 120 rev/min runs need a far-off start",
+            say(t,
+                "; from %.3g %s on it stays below %.2g/s, a mode that takes %.0f s or more "
+                "to grow e-fold, which is why the 120 rev/min runs need a far-off start",
                 from, ds_map_spec_of(r)->x.unit, level, 1.0 / level);
         say(t, ". ");
     }
@@ -255,8 +266,9 @@ void ds_report_stability_findings(const ds_report_data *d, char *buf, size_t siz
         say(t, "Linearly, the tool slows the growth of torsional stick/slip at both speeds%s. ",
             g[DS_AST_120] < 0 ? " and stops it at 120 rev/min" : "");
     if (d->stab_rc[DS_AST_50] == DS_OK && d->stab[DS_AST_50].n_roots > 0)
-        say(t, "What grows fastest with the tool is the %s (%.3g/s at 50 rev/min), an axial "
-               "motion of the bit (ax/rot column); ",
+        say(t,
+            "What grows fastest with the tool is the %s (%.3g/s at 50 rev/min), an axial "
+            "motion of the bit (ax/rot column); ",
             ds_stab_mode_name(d->stab[DS_AST_50].roots[0].mode),
             d->stab[DS_AST_50].roots[0].growth_per_s);
     const ds_map_result *env = ds_report_map(d, "envelope");
@@ -265,14 +277,16 @@ void ds_report_stability_findings(const ds_report_data *d, char *buf, size_t siz
         ds_map_summarize(env, DS_MAP_SEVERITY, DS_MODEL_BENCHMARK, 0.5, &sb);
         ds_map_summarize(env, DS_MAP_SEVERITY, DS_MODEL_TOOL, 0.5, &st);
         if (slower && st.above > sb.above)
-            say(t, "yet in the simulations the tool's runs stick and slip torsionally over more "
-                   "of the envelope (Fig. 12 b, c: %d against %d cells): the limit cycles are "
-                   "decided by the nonlinear coupling through the bit's axial stick, not by "
-                   "the linear growth of the torsional mode.",
+            say(t,
+                "yet in the simulations the tool's runs stick and slip torsionally over more "
+                "of the envelope (Fig. 12 b, c: %d against %d cells): the limit cycles are "
+                "decided by the nonlinear coupling through the bit's axial stick, not by "
+                "the linear growth of the torsional mode.",
                 st.above, sb.above);
         else
-            say(t, "the simulations (Fig. 12 b, c) show torsional stick/slip in %d cells "
-                   "with the tool and %d without.",
+            say(t,
+                "the simulations (Fig. 12 b, c) show torsional stick/slip in %d cells "
+                "with the tool and %d without.",
                 st.above, sb.above);
     }
     while (t->used > 0 && buf[t->used - 1] == ' ') buf[--t->used] = '\0';

@@ -58,9 +58,11 @@ static int write_thumbnail(const char *dir, const char *stem, const unsigned cha
             unsigned sum[3] = {0, 0, 0}, n = 0;
             for (int yy = y0; yy < y1; yy++)
                 for (int xx = x0; xx < x1; xx++, n++)
-                    for (int c = 0; c < 3; c++) sum[c] += rgb[((size_t)yy * (size_t)w + (size_t)xx) * 3 + (size_t)c];
+                    for (int c = 0; c < 3; c++)
+                        sum[c] += rgb[((size_t)yy * (size_t)w + (size_t)xx) * 3 + (size_t)c];
             for (int c = 0; c < 3; c++)
-                t[((size_t)y * (size_t)tw + (size_t)x) * 3 + (size_t)c] = (unsigned char)(n ? sum[c] / n : 255);
+                t[((size_t)y * (size_t)tw + (size_t)x) * 3 + (size_t)c] =
+                    (unsigned char)(n ? sum[c] / n : 255);
         }
     char path[4096];
     ds_path_printf(path, sizeof path, NULL, "%s/thumbs", dir);
@@ -107,8 +109,8 @@ static void with_interval(char *buf, size_t size, double v, double ci, int least
 static ds_xy field(const ds_record *r, const double *first_field, size_t from, double y_scale) {
     const ds_sample *s = r->samples + from;
     size_t n = r->n_samples - from;
-    const double *y = (const double *)((const char *)s + ((const char *)first_field -
-                                                          (const char *)r->samples));
+    const double *y =
+        (const double *)((const char *)s + ((const char *)first_field - (const char *)r->samples));
     return ds_xy_strided(&s->t, y, n, sizeof(ds_sample), 1.0, y_scale);
 }
 
@@ -153,16 +155,17 @@ static int write_columns(const char *path, const char *const *header, const colu
     if (rc != DS_OK) return rc;
     size_t rows = 0;
     for (int c = 0; c < n; c++)
-        if (cols[c].rec->n_samples - cols[c].from > rows) rows = cols[c].rec->n_samples - cols[c].from;
+        if (cols[c].rec->n_samples - cols[c].from > rows)
+            rows = cols[c].rec->n_samples - cols[c].from;
     double v[16];
     for (size_t i = 0; i < rows; i++) {
         for (int c = 0; c < n; c++) {
             const ds_record *r = cols[c].rec;
             size_t k = cols[c].from + i;
             if (k < r->n_samples) {
-                const double *y = (const double *)((const char *)(r->samples + k) +
-                                                   ((const char *)cols[c].first -
-                                                    (const char *)r->samples));
+                const double *y =
+                    (const double *)((const char *)(r->samples + k) +
+                                     ((const char *)cols[c].first - (const char *)r->samples));
                 v[c] = *y * cols[c].scale;
             } else {
                 v[c] = (double)NAN;
@@ -219,7 +222,7 @@ static int fig_velocity_wob(out *o, int bm, int ast, const char *stem, const cha
     rc = emit(o, fig, 1280, 960, stem, buf, err);
     ds_figure_free(fig);
     if (rc != DS_OK) return rc;
-    const char *header[] = {"t_bm [s]", "dU/dt_bm [mm/s]", "W_bm [kN]",
+    const char *header[] = {"t_bm [s]",  "dU/dt_bm [mm/s]",    "W_bm [kN]",
                             "t_ast [s]", "dU_b/dt_ast [mm/s]", "W_ast [kN]"};
     const ds_record *rb = &d->rec[bm], *ra = &d->rec[ast];
     column cols[6] = {{rb, from[0], &rb->samples[0].t, 1.0},
@@ -278,10 +281,10 @@ static int fig_force_window(out *o, int which_wf, const char *stem, const char *
     ds_path_printf(path, sizeof path, NULL, "%s/%s.csv", o->dir, stem);
     ds_csv csv;
     /* bit_at_rest: the shading (1 in axial or torsional stick) */
-    const char *header[] = {"t_bm [s]", which_wf ? "W_f_bm [kN]" : "W_c_bm [kN]",
-                            "bit_at_rest_bm", "t_ast [s]",
-                            which_wf ? "W_f_ast [kN]" : "W_c_ast [kN]", "bit_at_rest_ast",
-                            "W_f_max [kN]"};
+    const char *header[] = {
+        "t_bm [s]",    which_wf ? "W_f_bm [kN]" : "W_c_bm [kN]",   "bit_at_rest_bm",
+        "t_ast [s]",   which_wf ? "W_f_ast [kN]" : "W_c_ast [kN]", "bit_at_rest_ast",
+        "W_f_max [kN]"};
     rc = ds_csv_open(&csv, path, header, 7, err);
     if (rc != DS_OK) return rc;
     size_t n0 = rb->n_samples - from[0], n1 = ra->n_samples - from[1];
@@ -295,8 +298,10 @@ static int fig_force_window(out *o, int which_wf, const char *stem, const char *
                 const ds_sample *s = &rr[k]->samples[from[k] + i];
                 v[3 * k] = s->t;
                 v[3 * k + 1] = (which_wf ? s->wf : s->wc) / 1e3;
-                v[3 * k + 2] = (s->regime == DS_REGIME_AXIAL_STICK ||
-                                s->regime == DS_REGIME_TORSIONAL_STICK) ? 1.0 : 0.0;
+                v[3 * k + 2] =
+                    (s->regime == DS_REGIME_AXIAL_STICK || s->regime == DS_REGIME_TORSIONAL_STICK)
+                        ? 1.0
+                        : 0.0;
             } else {
                 v[3 * k] = v[3 * k + 1] = v[3 * k + 2] = (double)NAN;
             }
@@ -312,11 +317,11 @@ static int fig_force_window(out *o, int which_wf, const char *stem, const char *
 static const ds_average SWEEP_AVERAGES[3] = {DS_AVG_WOB, DS_AVG_WC, DS_AVG_WF};
 
 typedef struct sweep_arrays {
-    double *rop;          /* [points] ft/hr */
-    double *v[4][3];      /* [scenario][W, Wc, Wf][points] kN; NaN where the run failed */
-    double *ci[4][3];     /* their 95 % half-widths [kN] */
-    double *fail_x[4];    /* V_0 of the failed points [ft/hr] */
-    double *fail_y[4];    /* where their markers sit, set per panel */
+    double *rop;       /* [points] ft/hr */
+    double *v[4][3];   /* [scenario][W, Wc, Wf][points] kN; NaN where the run failed */
+    double *ci[4][3];  /* their 95 % half-widths [kN] */
+    double *fail_x[4]; /* V_0 of the failed points [ft/hr] */
+    double *fail_y[4]; /* where their markers sit, set per panel */
     int n_fail[4];
 } sweep_arrays;
 
@@ -361,8 +366,8 @@ static void sweep_arrays_free(sweep_arrays *a) {
 
 /* A sweep's failed points as crosses at height y, in the model's colour,
  * with a legend entry saying how they failed. */
-static void failed_markers(ds_panel *p, const ds_report_data *d, sweep_arrays *a, int s,
-                           int color, double y) {
+static void failed_markers(ds_panel *p, const ds_report_data *d, sweep_arrays *a, int s, int color,
+                           double y) {
     if (a->n_fail[s] == 0) return;
     for (int k = 0; k < a->n_fail[s]; k++) a->fail_y[s][k] = y;
     char what[256], name[64], label[400];
@@ -391,8 +396,8 @@ static void ran_text(const ds_report_data *d, char *buf, size_t size) {
         if (!failed) continue;
         char what[256];
         ds_report_failures_text(d->sweep_rop, d->points, d->sweep[s], what, sizeof what);
-        int w = snprintf(buf + at, size - at, "; %s: %d of %d ran (%s)", ds_report_scenario_names[s],
-                         d->points - failed, d->points, what);
+        int w = snprintf(buf + at, size - at, "; %s: %d of %d ran (%s)",
+                         ds_report_scenario_names[s], d->points - failed, d->points, what);
         if (w < 0) break;
         at += (size_t)w;
     }
@@ -436,9 +441,9 @@ static int write_sweep_csv(const ds_report_data *d, const sweep_arrays *a, const
         for (int s = 0; s < 4 && at < sizeof failed; s++) {
             const ds_sim_stats *st = &d->sweep[s][p].stats;
             if (st->status == DS_OK) continue;
-            int w = snprintf(failed + at, sizeof failed - at, "%s%s: %s at t = %.1f s",
-                             at ? "; " : "", ds_report_scenario_names[s],
-                             ds_report_stop_words(st->status), st->t_end);
+            int w =
+                snprintf(failed + at, sizeof failed - at, "%s%s: %s at t = %.1f s", at ? "; " : "",
+                         ds_report_scenario_names[s], ds_report_stop_words(st->status), st->t_end);
             if (w < 0) break;
             at += (size_t)w;
         }
@@ -455,8 +460,9 @@ static int fig07(out *o, sweep_arrays *a, ds_error *err) {
     if (rc != DS_OK) return rc;
     const double target = d->scen[DS_BM_50].report.target_wob / 1e3;
     char buf[256];
-    snprintf(buf, sizeof buf, "Fig. 7  averaged WOB against the prescribed ROP; read-off at "
-                              "\\langle W\\rangle = %.0f kN",
+    snprintf(buf, sizeof buf,
+             "Fig. 7  averaged WOB against the prescribed ROP; read-off at "
+             "\\langle W\\rangle = %.0f kN",
              target);
     ds_figure_title(fig, buf);
     /* the read-off lines need fixed lower y limits: same for both panels */
@@ -542,11 +548,13 @@ static int fig08(out *o, sweep_arrays *a, ds_error *err) {
             for (int w = 1; w <= 2; w++)
                 for (int q = 0; q < d->points; q++)
                     if (isfinite(a->v[m == 0 ? bm : ast][w][q]))
-                        top = fmax(top, a->v[m == 0 ? bm : ast][w][q] + a->ci[m == 0 ? bm : ast][w][q]);
+                        top = fmax(top,
+                                   a->v[m == 0 ? bm : ast][w][q] + a->ci[m == 0 ? bm : ast][w][q]);
         ds_panel_yrange(p, 0.0, 1.05 * top);
         const int ids[2] = {bm, ast};
-        const char *lab[2][2] = {{"\\langle W_c\\rangle benchmark", "\\langle W_f\\rangle benchmark"},
-                                 {"\\langle W_c\\rangle with tool", "\\langle W_f\\rangle with tool"}};
+        const char *lab[2][2] = {
+            {"\\langle W_c\\rangle benchmark", "\\langle W_f\\rangle benchmark"},
+            {"\\langle W_c\\rangle with tool", "\\langle W_f\\rangle with tool"}};
         for (int m = 0; m < 2; m++)
             for (int w = 1; w <= 2; w++) {
                 ds_series_style st = ds_series_style_default(m);
@@ -638,10 +646,15 @@ static int table2_csv(const ds_report_data *d, const char *dir, ds_error *err) {
     char path[4096];
     ds_path_printf(path, sizeof path, NULL, "%s/table2.csv", dir);
     ds_csv csv;
-    const char *header[] = {"model", "rev/min", "efficiency_paper",
-                            "efficiency_time_averaged_doc", "efficiency_time_averaged_doc_ci95",
-                            "deviation_time_averaged [%]", "efficiency_kinematic",
-                            "efficiency_kinematic_ci95", "settled"};
+    const char *header[] = {"model",
+                            "rev/min",
+                            "efficiency_paper",
+                            "efficiency_time_averaged_doc",
+                            "efficiency_time_averaged_doc_ci95",
+                            "deviation_time_averaged [%]",
+                            "efficiency_kinematic",
+                            "efficiency_kinematic_ci95",
+                            "settled"};
     int rc = ds_csv_open(&csv, path, header, 9, err);
     if (rc != DS_OK) return rc;
     for (int i = 0; i < 4; i++) {
@@ -669,8 +682,9 @@ static void table2_draw(ds_canvas *cv, const ds_report_data *d, int W) {
     ds_canvas_text(cv, "Table 2  Results of simulations: drilling efficiency \\eta = \\epsilon/E",
                    40.0f, 56.0f, &title, ink);
     const float col[6] = {60.0f, 280.0f, 420.0f, 700.0f, 860.0f, 1120.0f};
-    const char *heads[6] = {"model", "rev/min", "\\eta, paper", "\\eta, d = n\\langle d_n\\rangle",
-                            "deviation", "\\eta, d = 2\\pi V_0/\\Omega_0"};
+    const char *heads[6] = {"model",        "rev/min",
+                            "\\eta, paper", "\\eta, d = n\\langle d_n\\rangle",
+                            "deviation",    "\\eta, d = 2\\pi V_0/\\Omega_0"};
     ds_text_style hs = {.size = 22.0f, .halign = DS_ALIGN_RIGHT, .valign = DS_VALIGN_BASELINE};
     for (int c = 0; c < 6; c++) {
         hs.halign = c == 0 ? DS_ALIGN_LEFT : DS_ALIGN_RIGHT;
@@ -699,9 +713,9 @@ static void table2_draw(ds_canvas *cv, const ds_report_data *d, int W) {
             snprintf(cell[4], 96, "-");
             snprintf(cell[5], 96, "failed");
         }
-        const int beyond = st->status == DS_OK &&
-                           fabs(st->efficiency_time_averaged_doc - TABLE2_PAPER[s]) >
-                               st->ci95[DS_AVG_EFFICIENCY_TA];
+        const int beyond =
+            st->status == DS_OK && fabs(st->efficiency_time_averaged_doc - TABLE2_PAPER[s]) >
+                                       st->ci95[DS_AVG_EFFICIENCY_TA];
         for (int c = 0; c < 6; c++) {
             cs.halign = c == 0 ? DS_ALIGN_LEFT : DS_ALIGN_RIGHT;
             ds_canvas_text(cv, cell[c], col[c], y, &cs, c == 4 ? (beyond ? warn : grey) : ink);
@@ -794,8 +808,10 @@ static int map_figure(out *o, const char *stem, const char *figno, const char *t
 
 static int beyond_the_paper(out *o, ds_error *err) {
     ds_report_data *d = o->d;
-    const ds_map_result *env = ds_report_map(d, "envelope"), *wob = ds_report_map(d, "envelope_wob");
-    const ds_map_result *d50 = ds_report_map(d, "design_50"), *d120 = ds_report_map(d, "design_120");
+    const ds_map_result *env = ds_report_map(d, "envelope"),
+                        *wob = ds_report_map(d, "envelope_wob");
+    const ds_map_result *d50 = ds_report_map(d, "design_50"),
+                        *d120 = ds_report_map(d, "design_120");
     const ds_map_result *stab = ds_report_map(d, "stability");
     int rc = DS_OK;
     char caption[2048];
@@ -818,11 +834,14 @@ static int beyond_the_paper(out *o, ds_error *err) {
             add_beyond_figure(d, "fig12", "Fig. 12: the operating envelope", caption);
         }
     }
-    if (rc == DS_OK && d50 && d120 && ds_map_panel_count(d50) == 2 && ds_map_panel_count(d120) == 2) {
+    if (rc == DS_OK && d50 && d120 && ds_map_panel_count(d50) == 2 &&
+        ds_map_panel_count(d120) == 2) {
         const ds_map_result *maps[2] = {d50, d120};
         const char *prefixes[2] = {"50 rev/min: ", "120 rev/min: "};
-        rc = map_figure(o, "fig13", "Fig. 13", "the tool's design chart: spring stiffness K_b "
-                        "against the helix lead angle", maps, prefixes, 2, 2, 2, 1280, 1000, err);
+        rc = map_figure(o, "fig13", "Fig. 13",
+                        "the tool's design chart: spring stiffness K_b "
+                        "against the helix lead angle",
+                        maps, prefixes, 2, 2, 2, 1280, 1000, err);
         if (rc == DS_OK) {
             ds_map_counts c5, c12;
             ds_map_counts_of(d50, &c5);
@@ -879,7 +898,8 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
     int rc = ds_plot_renderer_create(1280, 960, 0, &o.renderer, err);
     if (rc != DS_OK) return rc;
     sweep_arrays a;
-    if (sweep_arrays_fill(d, &a) != 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    if (sweep_arrays_fill(d, &a) != 0)
+        rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
     char caption[2048];
     if (rc == DS_OK) rc = fig_velocity_wob(&o, DS_BM_50, DS_AST_50, "fig05", "Fig. 5", 0.0, err);
     if (rc == DS_OK) {
@@ -890,7 +910,8 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
         add_figure(d, "fig05", "Fig. 5: axial bit velocity and WOB, 50 rev/min", caption);
     }
     const double window = 400.0;
-    if (rc == DS_OK) rc = fig_velocity_wob(&o, DS_BM_120, DS_AST_120, "fig06", "Fig. 6", window, err);
+    if (rc == DS_OK)
+        rc = fig_velocity_wob(&o, DS_BM_120, DS_AST_120, "fig06", "Fig. 6", window, err);
     if (rc == DS_OK) {
         snprintf(caption, sizeof caption,
                  "The same at 120 rev/min, over the last %.0f s of each run (the benchmark is "
@@ -909,8 +930,10 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
                  "dashed: the ROP each model reaches at <W> = %.0f kN "
                  "(benchmark %.1f / %.1f ft/hr, tool %.1f / %.1f ft/hr). Compare paper Fig. 7.",
                  ran, d->scen[DS_BM_50].report.target_wob / 1e3,
-                 d->rop_at_target[DS_BM_50] / DS_M_S_PER_FT_HR, d->rop_at_target[DS_BM_120] / DS_M_S_PER_FT_HR,
-                 d->rop_at_target[DS_AST_50] / DS_M_S_PER_FT_HR, d->rop_at_target[DS_AST_120] / DS_M_S_PER_FT_HR);
+                 d->rop_at_target[DS_BM_50] / DS_M_S_PER_FT_HR,
+                 d->rop_at_target[DS_BM_120] / DS_M_S_PER_FT_HR,
+                 d->rop_at_target[DS_AST_50] / DS_M_S_PER_FT_HR,
+                 d->rop_at_target[DS_AST_120] / DS_M_S_PER_FT_HR);
         add_figure(d, "fig07", "Fig. 7: averaged WOB against V_0", caption);
     }
     if (rc == DS_OK) rc = fig08(&o, &a, err);
@@ -933,9 +956,10 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
                    "Compare paper Fig. 9.");
     if (rc == DS_OK) rc = fig_force_window(&o, 0, "fig10", "Fig. 10", 20.0, err);
     if (rc == DS_OK)
-        add_figure(d, "fig10", "Fig. 10: cutting force over time, 120 rev/min",
-                   "W_c over the last 20 s at 120 rev/min, 20 ft/hr: (a) benchmark, (b) tool; grey: "
-                   "the bit axially at rest. Compare paper Fig. 10.");
+        add_figure(
+            d, "fig10", "Fig. 10: cutting force over time, 120 rev/min",
+            "W_c over the last 20 s at 120 rev/min, 20 ft/hr: (a) benchmark, (b) tool; grey: "
+            "the bit axially at rest. Compare paper Fig. 10.");
     if (rc == DS_OK) rc = fig11(&o, err);
     if (rc == DS_OK)
         add_figure(d, "fig11", "Fig. 11: E-S diagram",

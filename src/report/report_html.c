@@ -12,8 +12,6 @@
 #include "ds_constants.h"
 #include "drillscope/ds_version.h"
 
-
-
 static int exists(const char *dir, const char *name) {
     char path[4096];
     struct stat st;
@@ -45,7 +43,9 @@ static void param_row(FILE *fp, const char *name, const char *symbol, double val
 }
 
 /* "1 frame", "2 frames". */
-static const char *plural(double n, const char *one, const char *many) { return n == 1.0 ? one : many; }
+static const char *plural(double n, const char *one, const char *many) {
+    return n == 1.0 ? one : many;
+}
 
 /* A number with its 95 % interval: "74.42 &plusmn; 0.13". */
 static void num_ci(FILE *fp, double v, double ci, int decimals) {
@@ -56,20 +56,23 @@ static void num_ci(FILE *fp, double v, double ci, int decimals) {
 }
 
 static void html_head(FILE *fp, const ds_report_data *d) {
-    fprintf(fp, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-                "<title>drillscope report</title><style>%s</style></head><body>\n",
+    fprintf(fp,
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            "<title>drillscope report</title><style>%s</style></head><body>\n",
             STYLE);
     fprintf(fp, "<h1>Drillstring dynamics with an antistall tool: the paper reproduced</h1>\n");
-    fprintf(fp, "<p>Vromen, Detournay, Nijmeijer and van de Wouw, <i>Dynamics of Drilling "
-                "Systems With an Antistall Tool: Effect on Rate of Penetration and Mechanical "
-                "Specific Energy</i>, recomputed by drillscope %s from <code>",
+    fprintf(fp,
+            "<p>Vromen, Detournay, Nijmeijer and van de Wouw, <i>Dynamics of Drilling "
+            "Systems With an Antistall Tool: Effect on Rate of Penetration and Mechanical "
+            "Specific Energy</i>, recomputed by drillscope %s from <code>",
             DRILLSCOPE_VERSION);
     ds_html_text(fp, d->config_name);
-    fprintf(fp, "</code> (configuration hash %s). Every figure links to its PNG and to a CSV "
-                "of exactly the data it plots; <a href=\"summary.json\">summary.json</a> holds "
-                "every number on this page. What drillscope implements, and where it departs "
-                "from the paper's printed text, is in the project's <code>docs/model.md</code>."
-                "</p>\n",
+    fprintf(fp,
+            "</code> (configuration hash %s). Every figure links to its PNG and to a CSV "
+            "of exactly the data it plots; <a href=\"summary.json\">summary.json</a> holds "
+            "every number on this page. What drillscope implements, and where it departs "
+            "from the paper's printed text, is in the project's <code>docs/model.md</code>."
+            "</p>\n",
             d->config_hash);
 }
 
@@ -93,17 +96,19 @@ static void html_scenarios(FILE *fp, const ds_report_data *d) {
                 sc->run.model == DS_MODEL_TOOL ? "with tool" : "benchmark",
                 sc->phys.drive.rotary_speed * DS_RPM_PER_RAD_S);
         if (st->status == DS_OK) {
-            fprintf(fp, "<td>%s</td>", st->settled ? "ok" : "<span class=\"failed\">not settled</span>");
+            fprintf(fp, "<td>%s</td>",
+                    st->settled ? "ok" : "<span class=\"failed\">not settled</span>");
             const struct {
                 ds_average k;
                 double scale;
                 int decimals;
-            } cols[] = {{DS_AVG_WOB, 1e-3, 2},        {DS_AVG_WC, 1e-3, 2},
-                        {DS_AVG_WF, 1e-3, 2},         {DS_AVG_TOB, 1e-3, 3},
-                        {DS_AVG_EFFICIENCY, 1.0, 3},  {DS_AVG_EFFICIENCY_TA, 1.0, 3},
+            } cols[] = {{DS_AVG_WOB, 1e-3, 2},          {DS_AVG_WC, 1e-3, 2},
+                        {DS_AVG_WF, 1e-3, 2},           {DS_AVG_TOB, 1e-3, 3},
+                        {DS_AVG_EFFICIENCY, 1.0, 3},    {DS_AVG_EFFICIENCY_TA, 1.0, 3},
                         {DS_AVG_AXIAL_STICK, 100.0, 1}, {DS_AVG_TORSIONAL_STICK, 100.0, 1}};
             for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++) {
-                fprintf(fp, "<td class=\"num%s\">", st->unsettled & (1u << cols[c].k) ? " bad" : "");
+                fprintf(fp, "<td class=\"num%s\">",
+                        st->unsettled & (1u << cols[c].k) ? " bad" : "");
                 num_ci(fp, ds_sim_average(st, cols[c].k) * cols[c].scale,
                        st->ci95[cols[c].k] * cols[c].scale, cols[c].decimals);
                 fprintf(fp, "%s</td>", cols[c].scale == 100.0 ? " %" : "");
@@ -137,8 +142,9 @@ static void html_readings(FILE *fp, const ds_report_data *d) {
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         const ds_sim_stats *st = &d->run[s].stats;
         if (st->status != DS_OK) continue;
-        fprintf(fp, "<tr><td>%s</td><td class=\"num\">%.1f %%</td><td class=\"num\">%.3f</td>"
-                    "<td class=\"num\">",
+        fprintf(fp,
+                "<tr><td>%s</td><td class=\"num\">%.1f %%</td><td class=\"num\">%.3f</td>"
+                "<td class=\"num\">",
                 ds_report_scenario_names[s], 100.0 * st->torsional_stick_fraction,
                 st->efficiency_time_averaged_doc / st->efficiency);
         num_ci(fp, st->efficiency, st->ci95[DS_AVG_EFFICIENCY], 3);
@@ -151,13 +157,15 @@ static void html_readings(FILE *fp, const ds_report_data *d) {
     for (int k = 0; k < 2; k++) {
         const ds_sim_stats *b = &d->run[pairs[k][0]].stats, *t = &d->run[pairs[k][1]].stats;
         if (b->status != DS_OK || t->status != DS_OK) continue;
-        const double gain_ta = t->efficiency_time_averaged_doc / b->efficiency_time_averaged_doc - 1.0;
+        const double gain_ta =
+            t->efficiency_time_averaged_doc / b->efficiency_time_averaged_doc - 1.0;
         const double gain_kin = t->efficiency / b->efficiency - 1.0;
-        fprintf(fp, "<p>At %.0f rev/min the tool raises the time-averaged efficiency by %+.1f %% "
-                    "but the energy per rock volume only by %+.1f %%: %.0f %% of the gain the "
-                    "time-averaged reading reports comes from averaging over torsional stick "
-                    "(%.1f %% of the tool's window against the benchmark's %.1f %%), not from "
-                    "energy saved.</p>\n",
+        fprintf(fp,
+                "<p>At %.0f rev/min the tool raises the time-averaged efficiency by %+.1f %% "
+                "but the energy per rock volume only by %+.1f %%: %.0f %% of the gain the "
+                "time-averaged reading reports comes from averaging over torsional stick "
+                "(%.1f %% of the tool's window against the benchmark's %.1f %%), not from "
+                "energy saved.</p>\n",
                 rpm(d, pairs[k][1]), 100.0 * gain_ta, 100.0 * gain_kin,
                 gain_ta != 0.0 ? 100.0 * (gain_ta - gain_kin) / gain_ta : 0.0,
                 100.0 * t->torsional_stick_fraction, 100.0 * b->torsional_stick_fraction);
@@ -168,18 +176,19 @@ static void html_failures(FILE *fp, const ds_report_data *d) {
     int total = 0;
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) total += ds_report_failed_points(d, s);
     if (total == 0) return;
-    fprintf(fp, "<h2>Failed runs</h2>\n<p>%d %s of the V<sub>0</sub> sweeps left the model's "
-                "domain. Each is drawn as a cross in Figs. 7 and 8 at the V<sub>0</sub> where it "
-                "failed, flagged in the figures' CSV files and listed in summary.json "
-                "(<code>failed_points</code>); no average is shown for it.</p>\n<table><tr>"
-                "<th>sweep</th><th>V<sub>0</sub> [ft/hr]</th><th>what happened</th></tr>\n",
+    fprintf(fp,
+            "<h2>Failed runs</h2>\n<p>%d %s of the V<sub>0</sub> sweeps left the model's "
+            "domain. Each is drawn as a cross in Figs. 7 and 8 at the V<sub>0</sub> where it "
+            "failed, flagged in the figures' CSV files and listed in summary.json "
+            "(<code>failed_points</code>); no average is shown for it.</p>\n<table><tr>"
+            "<th>sweep</th><th>V<sub>0</sub> [ft/hr]</th><th>what happened</th></tr>\n",
             total, plural(total, "run", "runs"));
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
         for (int p = 0; p < d->points; p++) {
             const ds_sim_stats *st = &d->sweep[s][p].stats;
             if (st->status == DS_OK) continue;
-            fprintf(fp, "<tr><td>%s</td><td class=\"num\">%.4g</td><td>", ds_report_scenario_names[s],
-                    d->sweep_rop[p] * DS_FT_HR_PER_M_S);
+            fprintf(fp, "<tr><td>%s</td><td class=\"num\">%.4g</td><td>",
+                    ds_report_scenario_names[s], d->sweep_rop[p] * DS_FT_HR_PER_M_S);
             ds_html_text(fp, st->message);
             fprintf(fp, "</td></tr>\n");
         }
@@ -194,14 +203,15 @@ static void html_comparison(FILE *fp, const ds_report_data *d) {
         disagree += !rows[i].agrees;
         expected += !rows[i].agrees && rows[i].expected;
     }
-    fprintf(fp, "<h2>The paper's numbers beside drillscope's</h2>\n<p>%d of %d numbers agree "
-                "within their tolerance (5 %% for printed values, 5 points for read-off "
-                "percentages); the others are shown with the reason this run's own "
-                "measurements give. &plusmn; is the run's 95 %% interval; <i>beyond scatter</i> "
-                "says whether a deviation is larger than it. Nothing in the model was tuned to "
-                "any of them. %d of the deviations are listed as expected in "
-                "<code>report.expected_deviations</code>, which <code>--strict</code> "
-                "accepts.</p>\n",
+    fprintf(fp,
+            "<h2>The paper's numbers beside drillscope's</h2>\n<p>%d of %d numbers agree "
+            "within their tolerance (5 %% for printed values, 5 points for read-off "
+            "percentages); the others are shown with the reason this run's own "
+            "measurements give. &plusmn; is the run's 95 %% interval; <i>beyond scatter</i> "
+            "says whether a deviation is larger than it. Nothing in the model was tuned to "
+            "any of them. %d of the deviations are listed as expected in "
+            "<code>report.expected_deviations</code>, which <code>--strict</code> "
+            "accepts.</p>\n",
             n - disagree, n, expected);
     fprintf(fp, "<table><tr><th>item</th><th>paper</th><th>drillscope</th><th>deviation</th>"
                 "<th>beyond scatter</th><th>reason (measured in this run)</th></tr>\n");
@@ -213,7 +223,8 @@ static void html_comparison(FILE *fp, const ds_report_data *d) {
         fprintf(fp, "</td><td class=\"num\">");
         ds_html_text(fp, rows[i].ours_text);
         fprintf(fp, "</td><td class=\"num\">%s</td><td>%s</td><td>", rows[i].deviation,
-                isfinite(rows[i].ours_ci95) ? (rows[i].beyond_scatter ? "yes" : "no") : "no interval");
+                isfinite(rows[i].ours_ci95) ? (rows[i].beyond_scatter ? "yes" : "no")
+                                            : "no interval");
         ds_html_text(fp, rows[i].reason);
         if (!rows[i].agrees)
             fprintf(fp, "%s<code>%s</code>%s", rows[i].reason[0] ? " " : "", rows[i].id,
@@ -272,8 +283,9 @@ static void html_stability_table(FILE *fp, const ds_report_data *d) {
             continue;
         }
         const ds_stab_root *a = &r->roots[0];
-        fprintf(fp, "<td class=\"num\">%d</td><td class=\"num\">%+.4g</td><td class=\"num\">"
-                    "%.4g</td><td>%s</td><td class=\"num\">%.3g</td>",
+        fprintf(fp,
+                "<td class=\"num\">%d</td><td class=\"num\">%+.4g</td><td class=\"num\">"
+                "%.4g</td><td>%s</td><td class=\"num\">%.3g</td>",
                 r->unstable_count, a->growth_per_s, a->frequency_hz, ds_stab_mode_name(a->mode),
                 a->bit_axial_over_rotary);
         const int k = ds_report_torsional_root(r);
@@ -285,11 +297,12 @@ static void html_stability_table(FILE *fp, const ds_report_data *d) {
     }
     char words[2048];
     ds_report_stability_findings(d, words, sizeof words);
-    fprintf(fp, "</table>\n<p>Roots of the linearised model about nominal drilling (docs/model.md, "
-                "section 7), counted by the argument principle, a complex pair as two. "
-                "<i>ax/rot</i>: the mode's swing of the bit's axial velocity relative to V<sub>0</sub> "
-                "over that of its rotary speed relative to &Omega;<sub>0</sub>; well above 1, the bit "
-                "stops axially first. ");
+    fprintf(fp,
+            "</table>\n<p>Roots of the linearised model about nominal drilling (docs/model.md, "
+            "section 7), counted by the argument principle, a complex pair as two. "
+            "<i>ax/rot</i>: the mode's swing of the bit's axial velocity relative to V<sub>0</sub> "
+            "over that of its rotary speed relative to &Omega;<sub>0</sub>; well above 1, the bit "
+            "stops axially first. ");
     ds_html_text(fp, words);
     fprintf(fp, "</p>\n");
 }
@@ -357,8 +370,9 @@ static void html_animations(FILE *fp, const ds_report_data *d, const char *out_d
         char pattern[96], poster[96], caption[512];
         snprintf(pattern, sizeof pattern, "frames/%s/frame_%%05d.png", name);
         snprintf(poster, sizeof poster, "thumbs/anim_%s.png", name);
-        snprintf(caption, sizeof caption, "%s: %d %s, t = %.2f to %.2f s, %.3g simulated %s per "
-                                          "second of video",
+        snprintf(caption, sizeof caption,
+                 "%s: %d %s, t = %.2f to %.2f s, %.3g simulated %s per "
+                 "second of video",
                  d->scen[s].description[0] ? d->scen[s].description : name, d->frames[s],
                  plural(d->frames[s], "frame", "frames"), an->from, t1, speed,
                  plural(speed, "second", "seconds"));
@@ -376,15 +390,18 @@ static void html_animations(FILE *fp, const ds_report_data *d, const char *out_d
         ds_error err;
         if (ds_player_write(fp, &page, &spec, &err) != DS_OK)
             fprintf(fp, "<p><a href=\"frames/%s/frame_00001.png\">first frame</a></p>", name);
-        fprintf(fp, "<p class=\"caption\">The frames: frames/%s/ (<a href=\"frames/%s/frames.csv\">"
-                    "their times and states</a>). Made by ", name, name);
+        fprintf(fp,
+                "<p class=\"caption\">The frames: frames/%s/ (<a href=\"frames/%s/frames.csv\">"
+                "their times and states</a>). Made by ",
+                name, name);
         char args[96];
         snprintf(args, sizeof args, " --scenario %s -o DIR", name);
         command(fp, d, "animate", args);
-        fprintf(fp, " (the same frames). A video, run in this report's folder (from elsewhere, "
-                    "put the folder's path before <code>frames/</code>):<pre>ffmpeg -framerate "
-                    "%g -i frames/%s/frame_%%05d.png -c:v libx264 -pix_fmt yuv420p %s.mp4</pre>"
-                    "</p></div>\n",
+        fprintf(fp,
+                " (the same frames). A video, run in this report's folder (from elsewhere, "
+                "put the folder's path before <code>frames/</code>):<pre>ffmpeg -framerate "
+                "%g -i frames/%s/frame_%%05d.png -c:v libx264 -pix_fmt yuv420p %s.mp4</pre>"
+                "</p></div>\n",
                 fps, name, name);
     }
 }
@@ -395,7 +412,8 @@ static void html_parameters(FILE *fp, const ds_report_data *d) {
     fprintf(fp, "<h2>Parameters</h2>\n<table><tr><th>physical (Appendix B)</th><th>symbol</th>"
                 "<th>value</th><th>unit</th></tr>\n");
     param_row(fp, "bit radius", "a", sc->phys.bit.radius, "m");
-    param_row(fp, "intrinsic specific energy", "&epsilon;", sc->phys.bit.specific_energy / 1e6, "MPa");
+    param_row(fp, "intrinsic specific energy", "&epsilon;", sc->phys.bit.specific_energy / 1e6,
+              "MPa");
     param_row(fp, "wearflat length", "l<sub>n</sub>", sc->phys.bit.wearflat_length * 1e3, "mm");
     param_row(fp, "contact strength", "&sigma;", sc->phys.bit.contact_strength / 1e6, "MPa");
     param_row(fp, "cutting-face orientation", "&zeta;", sc->phys.bit.zeta, "");
@@ -410,47 +428,58 @@ static void html_parameters(FILE *fp, const ds_report_data *d) {
     param_row(fp, "tool spring stiffness", "K<sub>b</sub>", sc->phys.tool.spring_stiffness, "N/m");
     param_row(fp, "tool damping", "D<sub>b</sub>", sc->phys.tool.damping, "N s/m");
     param_row(fp, "mass below the tool", "M<sub>b</sub>", sc->phys.tool.lower_mass, "kg");
-    param_row(fp, "inertia below the tool", "I<sub>b</sub>", sc->phys.tool.lower_inertia, "kg m<sup>2</sup>");
+    param_row(fp, "inertia below the tool", "I<sub>b</sub>", sc->phys.tool.lower_inertia,
+              "kg m<sup>2</sup>");
     param_row(fp, "helix constant p/(2&pi;)", "&alpha;", g->alpha, "m");
-    param_row(fp, "prescribed ROP", "V<sub>0</sub>", sc->phys.drive.rop * DS_FT_HR_PER_M_S, "ft/hr");
+    param_row(fp, "prescribed ROP", "V<sub>0</sub>", sc->phys.drive.rop * DS_FT_HR_PER_M_S,
+              "ft/hr");
     fprintf(fp, "</table>\n<table><tr><th>dimensionless (Table 1)</th><th>value</th>"
                 "<th>paper</th></tr>\n");
     const struct {
         const char *name;
         double v;
         const char *paper;
-    } t1[] = {{"&psi;", g->psi, "129.4"},     {"&beta;", g->beta, "0.36"},
-              {"&lambda;<sub>n</sub>", g->lambda_n, "5.6"}, {"&eta;", g->eta, "1.59"},
-              {"&gamma;", g->gamma, "0.86"},  {"&eta;<sub>b</sub>", g->eta_b, "4.62"},
-              {"&gamma;<sub>b</sub>", g->gamma_b, "0.18"}, {"m<sub>*</sub>", g->m_star, "0.080"},
-              {"i", g->i, "0.082"},           {"&kappa;", g->kappa, "0.94"},
+    } t1[] = {{"&psi;", g->psi, "129.4"},
+              {"&beta;", g->beta, "0.36"},
+              {"&lambda;<sub>n</sub>", g->lambda_n, "5.6"},
+              {"&eta;", g->eta, "1.59"},
+              {"&gamma;", g->gamma, "0.86"},
+              {"&eta;<sub>b</sub>", g->eta_b, "4.62"},
+              {"&gamma;<sub>b</sub>", g->gamma_b, "0.18"},
+              {"m<sub>*</sub>", g->m_star, "0.080"},
+              {"i", g->i, "0.082"},
+              {"&kappa;", g->kappa, "0.94"},
               {"&nu;", g->nu, "213.0"}};
     for (size_t i = 0; i < sizeof t1 / sizeof t1[0]; i++)
         fprintf(fp, "<tr><td>%s</td><td class=\"num\">%.4f</td><td class=\"num\">%s</td></tr>\n",
                 t1[i].name, t1[i].v, t1[i].paper);
-    fprintf(fp, "<tr><td>t<sub>*</sub> = &radic;(I/C)</td><td class=\"num\">%.4f s</td><td></td></tr>"
-                "<tr><td>L<sub>*</sub> = 2C/(&epsilon;a<sup>2</sup>)</td><td class=\"num\">%.4f mm</td>"
-                "<td></td></tr><tr><td>W<sub>f,max</sub> = n a l<sub>n</sub> &sigma;</td>"
-                "<td class=\"num\">%.2f kN</td><td class=\"num\">69.12 kN</td></tr></table>\n",
+    fprintf(fp,
+            "<tr><td>t<sub>*</sub> = &radic;(I/C)</td><td class=\"num\">%.4f s</td><td></td></tr>"
+            "<tr><td>L<sub>*</sub> = 2C/(&epsilon;a<sup>2</sup>)</td><td class=\"num\">%.4f mm</td>"
+            "<td></td></tr><tr><td>W<sub>f,max</sub> = n a l<sub>n</sub> &sigma;</td>"
+            "<td class=\"num\">%.2f kN</td><td class=\"num\">69.12 kN</td></tr></table>\n",
             g->t_star, g->L_star * 1e3, g->wf_max / 1e3);
 }
 
 static void html_timings(FILE *fp, const ds_report_data *d) {
     int checks = 0;
-    for (int s = 0; s < DS_REPORT_SCENARIOS; s++) checks += d->transient[s] ? d->transient_points : 0;
-    fprintf(fp, "<h2>This run</h2>\n<table><tr><th>work</th><th>seconds</th></tr>"
-                "<tr><td>simulations (scenarios and recorded series)</td><td class=\"num\">%.2f</td></tr>"
-                "<tr><td>V<sub>0</sub> sweeps and start-up checks (%d simulations)</td>"
-                "<td class=\"num\">%.2f</td></tr>"
-                "<tr><td>rendering: animation frames (alongside the simulations)</td>"
-                "<td class=\"num\">%.2f</td></tr>"
-                "<tr><td>rendering: figures</td><td class=\"num\">%.2f</td></tr>"
-                "<tr><td>PNG encoding (figures)</td><td class=\"num\">%.2f</td></tr>"
-                "<tr><td>total</td><td class=\"num\">%.2f</td></tr>"
-                "<tr><td>CPU, all processes</td><td class=\"num\">%.2f</td></tr></table>\n",
-            d->timings.simulate, DS_REPORT_SCENARIOS * d->points + checks, d->timings.sweep,
-            d->timings.frames, d->timings.render - d->timings.frames, d->timings.encode,
-            d->timings.total, d->timings.cpu);
+    for (int s = 0; s < DS_REPORT_SCENARIOS; s++)
+        checks += d->transient[s] ? d->transient_points : 0;
+    fprintf(
+        fp,
+        "<h2>This run</h2>\n<table><tr><th>work</th><th>seconds</th></tr>"
+        "<tr><td>simulations (scenarios and recorded series)</td><td class=\"num\">%.2f</td></tr>"
+        "<tr><td>V<sub>0</sub> sweeps and start-up checks (%d simulations)</td>"
+        "<td class=\"num\">%.2f</td></tr>"
+        "<tr><td>rendering: animation frames (alongside the simulations)</td>"
+        "<td class=\"num\">%.2f</td></tr>"
+        "<tr><td>rendering: figures</td><td class=\"num\">%.2f</td></tr>"
+        "<tr><td>PNG encoding (figures)</td><td class=\"num\">%.2f</td></tr>"
+        "<tr><td>total</td><td class=\"num\">%.2f</td></tr>"
+        "<tr><td>CPU, all processes</td><td class=\"num\">%.2f</td></tr></table>\n",
+        d->timings.simulate, DS_REPORT_SCENARIOS * d->points + checks, d->timings.sweep,
+        d->timings.frames, d->timings.render - d->timings.frames, d->timings.encode,
+        d->timings.total, d->timings.cpu);
     fprintf(fp, "<p>drillscope %s. Sums over all shards when the report was split.</p>\n",
             DRILLSCOPE_VERSION);
 }

@@ -22,10 +22,10 @@ static inline int ds_report_has_transient_check(int s) { return s == DS_BM_120 |
 
 /* A figure written by the report: file stem and caption for the gallery. */
 typedef struct ds_report_figure {
-    char stem[32];          /* "fig05" -> fig05.png, fig05.csv */
+    char stem[32]; /* "fig05" -> fig05.png, fig05.csv */
     char title[128];
     char caption[2048];
-    int beyond;             /* 1: beyond the paper (a map), in its own gallery section */
+    int beyond; /* 1: beyond the paper (a map), in its own gallery section */
 } ds_report_figure;
 
 enum { DS_REPORT_MAX_FIGURES = 16, DS_REPORT_MAX_MAPS = 8 };
@@ -35,25 +35,26 @@ enum { DS_REPORT_MAX_FIGURES = 16, DS_REPORT_MAX_MAPS = 8 };
 enum { DS_REPORT_POSTER_WIDTH = 960 };
 
 typedef struct ds_report_data {
-    char config_name[256];  /* the CONFIG argument as given */
-    char set_args[1024];    /* its --set overrides as shell words (" --set 'k=v'"), or "" */
+    char config_name[256]; /* the CONFIG argument as given */
+    char set_args[1024];   /* its --set overrides as shell words (" --set 'k=v'"), or "" */
     char config_hash[17];
     ds_scenario scen[DS_REPORT_SCENARIOS];
     ds_batch_result run[DS_REPORT_SCENARIOS];
-    int points;               /* sweep points */
-    double *sweep_rop;        /* [points] prescribed ROP [m/s] */
+    int points;                                  /* sweep points */
+    double *sweep_rop;                           /* [points] prescribed ROP [m/s] */
     ds_batch_result *sweep[DS_REPORT_SCENARIOS]; /* [points] each */
     double rop_at_target[DS_REPORT_SCENARIOS];   /* [m/s], NaN if not reached */
-    int rop_spans_failed[DS_REPORT_SCENARIOS];   /* the read-off interpolates across a failed point */
+    int rop_spans_failed[DS_REPORT_SCENARIOS]; /* the read-off interpolates across a failed point */
     /* the start-up check (ds_report_has_transient_check): the same sweep
      * started from a displaced string and averaged from t = 0 */
-    int transient_points;      /* V_0 points of the check */
-    double *transient_rop;     /* [transient_points] [m/s] */
-    ds_batch_result *transient[DS_REPORT_SCENARIOS]; /* [transient_points], NULL without the check */
+    int transient_points;  /* V_0 points of the check */
+    double *transient_rop; /* [transient_points] [m/s] */
+    ds_batch_result
+        *transient[DS_REPORT_SCENARIOS]; /* [transient_points], NULL without the check */
     double rop_at_target_transient[DS_REPORT_SCENARIOS];
     int rop_transient_spans_failed[DS_REPORT_SCENARIOS];
-    ds_record rec[DS_REPORT_SCENARIOS];          /* time series for the figures */
-    double transient_bm_50;   /* seconds before the bm_50 limit cycle, NaN if unknown */
+    ds_record rec[DS_REPORT_SCENARIOS]; /* time series for the figures */
+    double transient_bm_50;             /* seconds before the bm_50 limit cycle, NaN if unknown */
     ds_report_figure figures[DS_REPORT_MAX_FIGURES];
     int n_figures;
     int animations;                  /* 1: the report renders the frame sequences */
@@ -113,18 +114,18 @@ int ds_report_html(const ds_report_data *d, const char *out_dir, ds_error *err);
 
 /* The comparison with the paper (docs/model.md, sections 6 and 8). */
 typedef struct ds_comparison {
-    char id[40];             /* stable name, for report.expected_deviations: "efficiency_ast_50" */
-    const char *item;        /* what is compared */
-    const char *paper_text;  /* as printed: "0.321", "up to 20 %" */
-    double paper;            /* the printed number (NaN for text only) */
-    double ours;             /* drillscope's value, same units */
-    double ours_ci95;        /* its 95 % half-width (NaN when it has none) */
+    char id[40];            /* stable name, for report.expected_deviations: "efficiency_ast_50" */
+    const char *item;       /* what is compared */
+    const char *paper_text; /* as printed: "0.321", "up to 20 %" */
+    double paper;           /* the printed number (NaN for text only) */
+    double ours;            /* drillscope's value, same units */
+    double ours_ci95;       /* its 95 % half-width (NaN when it has none) */
     char ours_text[64];
-    char deviation[64];      /* "+6.2 %", "-3.1 points" */
-    char reason[640];        /* most likely reason for a deviation ("" when it agrees) */
-    int agrees;              /* within its tolerance, or the qualitative claim holds */
-    int beyond_scatter;      /* the deviation exceeds the run's own 95 % interval */
-    int expected;            /* listed in report.expected_deviations */
+    char deviation[64]; /* "+6.2 %", "-3.1 points" */
+    char reason[640];   /* most likely reason for a deviation ("" when it agrees) */
+    int agrees;         /* within its tolerance, or the qualitative claim holds */
+    int beyond_scatter; /* the deviation exceeds the run's own 95 % interval */
+    int expected;       /* listed in report.expected_deviations */
 } ds_comparison;
 
 enum { DS_REPORT_MAX_COMPARISONS = 24 };

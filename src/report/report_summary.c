@@ -12,9 +12,7 @@
 #include "ds_constants.h"
 #include "drillscope/ds_version.h"
 
-
 static int ok(const ds_report_data *d, int s) { return d->run[s].stats.status == DS_OK; }
-
 
 /* Largest wearflat reduction 1 - <W_f>/W_f,max over a sweep [%], and the
  * V_0 where it occurs [ft/hr]. */
@@ -174,7 +172,8 @@ static void cmp_rop(const ds_report_data *d, int s, ds_comparison *c) {
     if (isnan(c->ours))
         snprintf(c->ours_text, sizeof c->ours_text, "not reached");
     else
-        snprintf(c->ours_text, sizeof c->ours_text, "%.1f \u00b1 %.2f ft/hr", c->ours, c->ours_ci95);
+        snprintf(c->ours_text, sizeof c->ours_text, "%.1f \u00b1 %.2f ft/hr", c->ours,
+                 c->ours_ci95);
     relative(c, 0.05);
     char failures[256];
     ds_report_failures_text(d->sweep_rop, d->points, d->sweep[s], failures, sizeof failures);
@@ -191,15 +190,17 @@ static void cmp_rop(const ds_report_data *d, int s, ds_comparison *c) {
         const ds_report_settings *rs = &d->scen[s].report;
         const double tr = d->rop_at_target_transient[s] * DS_FT_HR_PER_M_S;
         char tf[256];
-        ds_report_failures_text(d->transient_rop, d->transient_points, d->transient[s], tf, sizeof tf);
+        ds_report_failures_text(d->transient_rop, d->transient_points, d->transient[s], tf,
+                                sizeof tf);
         if (isfinite(tr))
-            add_reason(c,
-                       "Start-up check: started from a string %s by %.2f m and averaged from "
-                       "t = 0 over %.0f s, the model reads %.1f ft/hr (%+.1f %% from the paper)%s%s%s.",
-                       rs->transient_check_offset < 0 ? "compressed" : "extended",
-                       fabs(rs->transient_check_offset), rs->transient_check_duration, tr,
-                       100.0 * (tr - c->paper) / c->paper, tf[0] ? "; failed points: " : "", tf,
-                       d->rop_transient_spans_failed[s] ? ", interpolated across one" : "");
+            add_reason(
+                c,
+                "Start-up check: started from a string %s by %.2f m and averaged from "
+                "t = 0 over %.0f s, the model reads %.1f ft/hr (%+.1f %% from the paper)%s%s%s.",
+                rs->transient_check_offset < 0 ? "compressed" : "extended",
+                fabs(rs->transient_check_offset), rs->transient_check_duration, tr,
+                100.0 * (tr - c->paper) / c->paper, tf[0] ? "; failed points: " : "", tf,
+                d->rop_transient_spans_failed[s] ? ", interpolated across one" : "");
         else
             add_reason(c,
                        "Start-up check: started from a string %s by %.2f m and averaged from "
@@ -211,8 +212,9 @@ static void cmp_rop(const ds_report_data *d, int s, ds_comparison *c) {
     const int bm = s == DS_AST_50 ? DS_BM_50 : (s == DS_AST_120 ? DS_BM_120 : -1);
     if (bm >= 0) {
         const double paper_bm = bm == DS_BM_50 ? 10.0 : 15.7;
-        add_reason(c, "The tool's gain over the benchmark at equal WOB is %.2fx here, %.2fx in "
-                      "the paper.",
+        add_reason(c,
+                   "The tool's gain over the benchmark at equal WOB is %.2fx here, %.2fx in "
+                   "the paper.",
                    d->rop_at_target[s] / d->rop_at_target[bm], c->paper / paper_bm);
     }
 }
@@ -276,21 +278,36 @@ static const struct {
     double paper;
     compare_fn fn;
 } COMPARISONS[] = {
-    {"efficiency", DS_BM_50, "efficiency, benchmark, 50 rev/min (Table 2)", "0.321", 0.321, cmp_efficiency},
-    {"efficiency", DS_AST_50, "efficiency, with tool, 50 rev/min (Table 2)", "0.372", 0.372, cmp_efficiency},
-    {"efficiency", DS_BM_120, "efficiency, benchmark, 120 rev/min (Table 2)", "0.166", 0.166, cmp_efficiency},
-    {"efficiency", DS_AST_120, "efficiency, with tool, 120 rev/min (Table 2)", "0.205", 0.205, cmp_efficiency},
-    {"rop_at_target", DS_BM_50, "ROP at <W> = 75 kN, benchmark, 50 rev/min (Fig. 7a)", "10 ft/hr", 10.0, cmp_rop},
-    {"rop_at_target", DS_AST_50, "ROP at <W> = 75 kN, with tool, 50 rev/min (Fig. 7a)", "22.9 ft/hr", 22.9, cmp_rop},
-    {"rop_at_target", DS_BM_120, "ROP at <W> = 75 kN, benchmark, 120 rev/min (Fig. 7b)", "15.7 ft/hr", 15.7, cmp_rop},
-    {"rop_at_target", DS_AST_120, "ROP at <W> = 75 kN, with tool, 120 rev/min (Fig. 7b)", "23.8 ft/hr", 23.8, cmp_rop},
+    {"efficiency", DS_BM_50, "efficiency, benchmark, 50 rev/min (Table 2)", "0.321", 0.321,
+     cmp_efficiency},
+    {"efficiency", DS_AST_50, "efficiency, with tool, 50 rev/min (Table 2)", "0.372", 0.372,
+     cmp_efficiency},
+    {"efficiency", DS_BM_120, "efficiency, benchmark, 120 rev/min (Table 2)", "0.166", 0.166,
+     cmp_efficiency},
+    {"efficiency", DS_AST_120, "efficiency, with tool, 120 rev/min (Table 2)", "0.205", 0.205,
+     cmp_efficiency},
+    {"rop_at_target", DS_BM_50, "ROP at <W> = 75 kN, benchmark, 50 rev/min (Fig. 7a)", "10 ft/hr",
+     10.0, cmp_rop},
+    {"rop_at_target", DS_AST_50, "ROP at <W> = 75 kN, with tool, 50 rev/min (Fig. 7a)",
+     "22.9 ft/hr", 22.9, cmp_rop},
+    {"rop_at_target", DS_BM_120, "ROP at <W> = 75 kN, benchmark, 120 rev/min (Fig. 7b)",
+     "15.7 ft/hr", 15.7, cmp_rop},
+    {"rop_at_target", DS_AST_120, "ROP at <W> = 75 kN, with tool, 120 rev/min (Fig. 7b)",
+     "23.8 ft/hr", 23.8, cmp_rop},
     {"wf_max", DS_BM_50, "W_f,max = n a l_n sigma", "69.12 kN", 69.12, cmp_wf_max},
-    {"wf_reduction", DS_BM_50, "<W_f> below W_f,max, benchmark, 50 rev/min (text, Fig. 8a)", "~0", 0.0, cmp_wf_reduction},
-    {"wf_reduction", DS_AST_50, "<W_f> below W_f,max, with tool, 50 rev/min (text, Fig. 8a)", "up to 20 %", 20.0, cmp_wf_reduction},
-    {"wf_reduction", DS_BM_120, "<W_f> below W_f,max, benchmark, 120 rev/min (text, Figs. 8b, 9a)", "~0", 0.0, cmp_wf_reduction},
-    {"wf_reduction", DS_AST_120, "<W_f> below W_f,max, with tool, 120 rev/min (text, Figs. 8b, 9b)", "up to 10 %", 10.0, cmp_wf_reduction},
-    {"peak_velocity_ratio", DS_AST_50, "peak bit axial velocity, tool vs benchmark, 50 rev/min (Fig. 5)", "up to 5x", 5.0, cmp_peak_velocity},
-    {"transient", DS_BM_50, "transient before the limit cycle, benchmark, 50 rev/min (text)", "~80 s", 80.0, cmp_transient},
+    {"wf_reduction", DS_BM_50, "<W_f> below W_f,max, benchmark, 50 rev/min (text, Fig. 8a)", "~0",
+     0.0, cmp_wf_reduction},
+    {"wf_reduction", DS_AST_50, "<W_f> below W_f,max, with tool, 50 rev/min (text, Fig. 8a)",
+     "up to 20 %", 20.0, cmp_wf_reduction},
+    {"wf_reduction", DS_BM_120, "<W_f> below W_f,max, benchmark, 120 rev/min (text, Figs. 8b, 9a)",
+     "~0", 0.0, cmp_wf_reduction},
+    {"wf_reduction", DS_AST_120, "<W_f> below W_f,max, with tool, 120 rev/min (text, Figs. 8b, 9b)",
+     "up to 10 %", 10.0, cmp_wf_reduction},
+    {"peak_velocity_ratio", DS_AST_50,
+     "peak bit axial velocity, tool vs benchmark, 50 rev/min (Fig. 5)", "up to 5x", 5.0,
+     cmp_peak_velocity},
+    {"transient", DS_BM_50, "transient before the limit cycle, benchmark, 50 rev/min (text)",
+     "~80 s", 80.0, cmp_transient},
 };
 enum { N_COMPARISONS = (int)(sizeof COMPARISONS / sizeof COMPARISONS[0]) };
 _Static_assert((int)N_COMPARISONS <= (int)DS_REPORT_MAX_COMPARISONS, "room for every comparison");
@@ -351,7 +368,9 @@ static double v_wf(const ds_report_data *d, int s) {
 static double v_wc(const ds_report_data *d, int s) {
     return ok(d, s) ? d->run[s].stats.wc_mean / 1e3 : (double)NAN;
 }
-static double v_rop(const ds_report_data *d, int s) { return d->rop_at_target[s] / DS_M_S_PER_FT_HR; }
+static double v_rop(const ds_report_data *d, int s) {
+    return d->rop_at_target[s] / DS_M_S_PER_FT_HR;
+}
 
 /* One sweep's averages with their intervals, point by point (null where a
  * point failed: its status says why). */
@@ -378,7 +397,8 @@ static void sweep_members(ds_json *j, int points, const ds_batch_result *r) {
             ds_json_end_array(j);
         }
     ds_json_begin_array(j, "status");
-    for (int p = 0; p < points; p++) ds_json_string(j, NULL, ds_results_status_name(r[p].stats.status));
+    for (int p = 0; p < points; p++)
+        ds_json_string(j, NULL, ds_results_status_name(r[p].stats.status));
     ds_json_end_array(j);
 }
 
@@ -505,8 +525,7 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_begin_object(&j, "status");
     int failed = 0;
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
-        ds_json_string(&j, ds_report_scenario_names[s],
-                       ok(d, s) ? "ok" : "failed");
+        ds_json_string(&j, ds_report_scenario_names[s], ok(d, s) ? "ok" : "failed");
         failed += !ok(d, s);
     }
     ds_json_end_object(&j);
@@ -578,7 +597,8 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
 
     ds_json_begin_object(&j, "sweeps");
     ds_json_begin_array(&j, "rop_ft_per_hr");
-    for (int p = 0; p < d->points; p++) ds_json_number(&j, NULL, d->sweep_rop[p] / DS_M_S_PER_FT_HR);
+    for (int p = 0; p < d->points; p++)
+        ds_json_number(&j, NULL, d->sweep_rop[p] / DS_M_S_PER_FT_HR);
     ds_json_end_array(&j);
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         ds_json_begin_object(&j, ds_report_scenario_names[s]);
@@ -625,7 +645,7 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_end_array(&j);
     /* measurements: the only member that differs between identical runs;
      * kept last and on one line so comparisons can drop it */
-    const char *const timing_names[8] = {"simulate", "sweep", "maps",  "render",
+    const char *const timing_names[8] = {"simulate", "sweep",  "maps",  "render",
                                          "frames",   "encode", "total", "cpu"};
     const double timing[8] = {d->timings.simulate, d->timings.sweep,  d->timings.maps,
                               d->timings.render,   d->timings.frames, d->timings.encode,

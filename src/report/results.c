@@ -6,7 +6,6 @@
 
 #include "ds_constants.h"
 
-
 const char *ds_results_status_name(int status) {
     switch (status) {
     case DS_OK: return "ok";
@@ -84,7 +83,8 @@ void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stat
     const double nan = (double)NAN;
     for (int i = 0; i < N_AVERAGES; i++) {
         char key[96];
-        ds_json_number(j, AVERAGES[i].key, ok ? ds_sim_average(st, AVERAGES[i].k) * AVERAGES[i].scale : nan);
+        ds_json_number(j, AVERAGES[i].key,
+                       ok ? ds_sim_average(st, AVERAGES[i].k) * AVERAGES[i].scale : nan);
         snprintf(key, sizeof key, "%s_ci95", AVERAGES[i].key);
         ds_json_number(j, key, ok ? st->ci95[AVERAGES[i].k] * AVERAGES[i].scale : nan);
     }
@@ -94,7 +94,8 @@ void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stat
         ds_json_number(j, "settled", nan); /* null: a failed run has no steady state */
     ds_json_begin_array(j, "unsettled");
     for (int k = 0; ok && k < DS_AVG_COUNT; k++)
-        if (st->unsettled & (1u << k)) ds_json_string(j, NULL, ds_results_average_key((ds_average)k));
+        if (st->unsettled & (1u << k))
+            ds_json_string(j, NULL, ds_results_average_key((ds_average)k));
     ds_json_end_array(j);
     ds_json_integer(j, "ci_batches", st->ci_batches);
     ds_json_number(j, "ci_batch_length_s", ok ? st->ci_batch_length : nan);
@@ -113,11 +114,20 @@ void ds_results_json_members(ds_json *j, const ds_scenario *s, const ds_sim_stat
     ds_json_integer(j, "history_bytes", st->history_bytes);
 }
 
-static const char *const HEADER[] = {
-    "t [s]",         "bit_velocity [mm/s]", "bit_speed [rev/min]", "wob [kN]",
-    "wc [kN]",       "wf [kN]",             "w_hold [kN]",         "tob [kN m]",          "tc [kN m]",
-    "tf [kN m]",     "doc [mm]",            "delay [s]",           "tool_contraction [mm]",
-    "regime"};
+static const char *const HEADER[] = {"t [s]",
+                                     "bit_velocity [mm/s]",
+                                     "bit_speed [rev/min]",
+                                     "wob [kN]",
+                                     "wc [kN]",
+                                     "wf [kN]",
+                                     "w_hold [kN]",
+                                     "tob [kN m]",
+                                     "tc [kN m]",
+                                     "tf [kN m]",
+                                     "doc [mm]",
+                                     "delay [s]",
+                                     "tool_contraction [mm]",
+                                     "regime"};
 enum { COLUMNS = (int)(sizeof HEADER / sizeof HEADER[0]) };
 
 int ds_results_csv_open(ds_csv *csv, const char *path, ds_error *err) {

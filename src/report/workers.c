@@ -20,16 +20,16 @@ enum { JOB_FREE = 0, JOB_CLAIMED = 1, JOB_DONE = 2 };
 
 /* One job's slot in shared memory. */
 typedef struct job_slot {
-    int state;     /* JOB_*, claimed by compare-and-swap */
-    int worker;    /* who claimed it */
+    int state;  /* JOB_*, claimed by compare-and-swap */
+    int worker; /* who claimed it */
     int rc;
     ds_error err;
 } job_slot;
 
 /* The shared block: header, then jobs slots, then the result records. */
 typedef struct shared {
-    int units;     /* progress, atomic adds */
-    int cancel;    /* set by the caller */
+    int units;  /* progress, atomic adds */
+    int cancel; /* set by the caller */
     int init_rc[DS_WORKERS_MAX];
     ds_error init_err[DS_WORKERS_MAX];
 } shared;
@@ -91,8 +91,8 @@ static void worker_main(ds_workers *w, int id) {
             if (__atomic_load_n(&w->sh->cancel, __ATOMIC_RELAXED)) {
                 rc = ds_error_set(&e, DS_STOP_INTERRUPTED, "interrupted");
             } else {
-                rc = sp->run(sp->user, state, j, result_of(w, j), &w->sh->units,
-                             &w->sh->cancel, &e);
+                rc =
+                    sp->run(sp->user, state, j, result_of(w, j), &w->sh->units, &w->sh->cancel, &e);
             }
             s->rc = rc;
             s->err = e;
