@@ -189,8 +189,7 @@ static const char *const LABELS[] = {
     "2\\times10^5",
     "x_i^2 + y_{k+1}^{n-1} \\leq \\infty",
     "-0.5  0  0.5  1.0  1.5",
-    "\\alpha\\beta\\gamma\\delta\\epsilon\\zeta\\eta\\theta\\kappa\\lambda\\mu\\nu\\xi\\pi\\rho\\si"
-    "gma\\tau\\phi\\psi\\omega",
+    "\\alpha\\beta\\gamma\\delta\\epsilon\\zeta\\eta\\theta\\kappa\\lambda\\mu\\nu\\xi\\pi\\rho\\sigma\\tau\\phi\\psi\\omega",
     "The quick brown fox jumps over the lazy dog.",
     "SPHINX OF BLACK QUARTZ, JUDGE MY VOW 0123456789",
 };

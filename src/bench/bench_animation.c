@@ -97,12 +97,12 @@ int ds_bench_animation(FILE *out, ds_error *err) {
             if (rc != DS_OK) break;
             rss[r + 1] = peak_rss_kib();
             /* the pre-roll to `from` is simulation only: time it apart */
-            fprintf(out,
-                    "animate: %d composite frames 1280x720 (3-D view 4x MSAA, PNG, %d encoder "
-                    "thread%s): "
-                    "%.2f s, %.1f frames/s including the %.0f s pre-roll\n",
-                    res.frames, encoders, encoders > 1 ? "s" : "", res.seconds,
-                    res.frames / res.seconds, o.from);
+            fprintf(
+                out,
+                "animate: %d composite frames 1280x720 (3-D view 4x MSAA, PNG, %d encoder thread%s): "
+                "%.2f s, %.1f frames/s including the %.0f s pre-roll\n",
+                res.frames, encoders, encoders > 1 ? "s" : "", res.seconds,
+                res.frames / res.seconds, o.from);
         }
         if (rc == DS_OK && encoders == 1)
             fprintf(out,

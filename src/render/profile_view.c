@@ -213,8 +213,8 @@ void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
     ds_canvas_fill_rect(c, x, y, w, h, ds_rgb_hex(0xffffff, 1));
     /* the longest title that ends before "blades move" (large text, narrow frames) */
     static const char *const titles[] = {
-        "Bottomhole profile unrolled: angle around the hole (rock frame) vs. depth; "
-        "earlier passes faint",
+        ("Bottomhole profile unrolled: angle around the hole (rock frame) vs. depth; "
+         "earlier passes faint"),
         "Bottomhole profile unrolled (rock frame); earlier passes faint",
         "Bottomhole profile unrolled"};
     const float room = w - 8.6f * fs - 30; /* to the arrow's box, less a gap */
