@@ -82,9 +82,9 @@ static int run_workers(wspec *s, int jobs, int workers, int cancel_now, int *rc_
 }
 
 static void test_workers(void) {
-    enum { N = 8 };
-    int rc[N], units = 0;
-    wres res[N];
+    enum { N = 8, MOST = 32 }; /* jobs in most cases; in the cancel case */
+    int rc[MOST], units = 0;
+    wres res[MOST];
     ds_error err;
     DS_CASE("every job once, results back");
     wspec s = {.fail_job = -1, .kill_job = -1, .nap_ms = 20};
@@ -118,8 +118,8 @@ static void test_workers(void) {
 
     DS_CASE("a cancel stops the workers");
     s = (wspec){.fail_job = -1, .kill_job = -1, .nap_ms = 30};
-    CHECK(run_workers(&s, 32, 2, 1, rc, res, &units, &err) == DS_STOP_INTERRUPTED);
-    CHECK(units < 32);
+    CHECK(run_workers(&s, MOST, 2, 1, rc, res, &units, &err) == DS_STOP_INTERRUPTED);
+    CHECK(units < MOST);
 
     DS_CASE("a bad spec");
     ds_workers *w = NULL;
