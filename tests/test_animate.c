@@ -12,11 +12,8 @@
 
 static ds_scenario scenario(ds_model_kind model) {
     ds_scenario s;
-    memset(&s, 0, sizeof s);
+    ds_scenario_defaults(&s);
     snprintf(s.name, sizeof s.name, "test_%s", model == DS_MODEL_TOOL ? "tool" : "bm");
-    ds_params_defaults(&s.phys);
-    ds_run_defaults(&s.run);
-    ds_animation_settings_defaults(&s.animation);
     ds_params_resolve(&s.phys);
     s.run.model = model;
     s.run.initial.bit_velocity = 1e-3;

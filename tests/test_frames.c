@@ -23,6 +23,7 @@
 #include "ds_plot.h"
 #include "ds_png.h"
 #include "ds_test.h"
+#include "ds_test_files.h"
 #include "ds_workers.h"
 
 /* ---- ds_workers ------------------------------------------------------- */
@@ -131,11 +132,8 @@ static void test_workers(void) {
 
 static ds_scenario scenario(void) {
     ds_scenario s;
-    memset(&s, 0, sizeof s);
+    ds_scenario_defaults(&s);
     snprintf(s.name, sizeof s.name, "test_frames");
-    ds_params_defaults(&s.phys);
-    ds_run_defaults(&s.run);
-    ds_animation_settings_defaults(&s.animation);
     ds_params_resolve(&s.phys);
     s.run.model = DS_MODEL_TOOL;
     s.run.initial.bit_velocity = 1e-3;
@@ -145,17 +143,6 @@ static ds_scenario scenario(void) {
 static void dir_for(char *buf, size_t size, const char *name) {
     const char *b = getenv("DS_BINARY_DIR");
     snprintf(buf, size, "%s/test_frames_%s", b ? b : ".", name);
-}
-
-static int same_file(const char *a, const char *b) {
-    char *x = NULL, *y = NULL;
-    size_t nx = 0, ny = 0;
-    int same = ds_file_read(a, (size_t)64 << 20, &x, &nx, NULL) == DS_OK &&
-               ds_file_read(b, (size_t)64 << 20, &y, &ny, NULL) == DS_OK && nx == ny &&
-               memcmp(x, y, nx) == 0;
-    free(x);
-    free(y);
-    return same;
 }
 
 static int progress_calls;
@@ -198,13 +185,13 @@ static void test_parallel_animate(void) {
         char pa[1100], pb[1100];
         snprintf(pa, sizeof pa, "%s/frame_%05d.png", a, k);
         snprintf(pb, sizeof pb, "%s/frame_%05d.png", b, k);
-        same &= same_file(pa, pb);
+        same &= ds_test_same_file(pa, pb);
     }
     CHECK(same);
     char ca[1100], cb[1100];
     snprintf(ca, sizeof ca, "%s/frames.csv", a);
     snprintf(cb, sizeof cb, "%s/frames.csv", b);
-    CHECK(same_file(ca, cb));
+    CHECK(ds_test_same_file(ca, cb));
     /* no chunk's CSV left behind */
     snprintf(ca, sizeof ca, "%s/frames.csv.part000", a);
     CHECK(access(ca, F_OK) != 0);

@@ -82,6 +82,10 @@ typedef struct ds_scenario {
     ds_animation_settings animation;
 } ds_scenario;
 
+/* A scenario of every section's defaults, unnamed and unresolved: set what
+ * differs, then ds_params_resolve(&s->phys). */
+void ds_scenario_defaults(ds_scenario *s);
+
 /* Reads and checks a file: syntax, known sections and keys, every value's
  * type, unit and range.  *out is owned by the caller (ds_config_free); NULL
  * on failure.  DS_ERR_IO if the file cannot be read. */

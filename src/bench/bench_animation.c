@@ -68,11 +68,8 @@ static int profile_frames(const ds_scenario *s, const char *dir, FILE *out, ds_e
 
 int ds_bench_animation(FILE *out, ds_error *err) {
     ds_scenario s;
-    memset(&s, 0, sizeof s);
+    ds_scenario_defaults(&s);
     snprintf(s.name, sizeof s.name, "bench");
-    ds_params_defaults(&s.phys);
-    ds_run_defaults(&s.run);
-    ds_animation_settings_defaults(&s.animation);
     ds_params_resolve(&s.phys);
     s.run.model = DS_MODEL_TOOL;
     s.run.initial.bit_velocity = 1e-3;

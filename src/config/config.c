@@ -234,7 +234,7 @@ void ds_animation_settings_defaults(ds_animation_settings *a) {
                                  .text_scale = 1.0};
 }
 
-static void scenario_defaults(ds_scenario *s) {
+void ds_scenario_defaults(ds_scenario *s) {
     memset(s, 0, sizeof *s);
     ds_params_defaults(&s->phys);
     ds_run_defaults(&s->run);
@@ -366,7 +366,7 @@ static int in_range(const ds_range *r, double v) {
 /* "0.16 m" for "e.g." hints: the resolved default in the display unit */
 static const char *example_value(const ds_config_key *k, char *buf, size_t size) {
     ds_scenario d;
-    scenario_defaults(&d);
+    ds_scenario_defaults(&d);
     ds_params_resolve(&d.phys);
     double v;
     memcpy(&v, (const char *)&d + k->offset, sizeof v);
@@ -706,7 +706,7 @@ static int load_ini(ds_ini *ini, ds_config **out, ds_error *err) {
         rc = check_header(ini->name, sec, err);
         if (rc != DS_OK) break;
         if (strcmp(sec->name, "map") == 0) continue;
-        scenario_defaults(&scratch->s);
+        ds_scenario_defaults(&scratch->s);
         scratch->seq = 0;
         rc = apply_section(scratch, ini->name, sec, err);
         if (sec->arg) cfg->scenarios[cfg->n_scenarios++] = sec;
@@ -816,7 +816,7 @@ static int apply_override(state *st, const char *text, ds_error *err) {
 
 static int apply_all(const ds_config *cfg, const char *scenario, const char *const *overrides,
                      int n_overrides, state *st, ds_error *err) {
-    scenario_defaults(&st->s);
+    ds_scenario_defaults(&st->s);
     memset(st->set, 0, sizeof st->set);
     st->seq = 0;
     st->fallback_file = cfg->ini->name;
@@ -1048,7 +1048,7 @@ static void default_text(const ds_config_key *k, const ds_scenario *d, char *buf
 
 void ds_config_print_keys(FILE *out) {
     ds_scenario d;
-    scenario_defaults(&d);
+    ds_scenario_defaults(&d);
     fprintf(out, "Configuration keys.  Dimensional values need a unit (0.16 m, 50 rpm, "
                  "20 ft/hr); [scenario NAME]\nsections override them as section.key = value; "
                  "--set section.key=value comes last.\n");

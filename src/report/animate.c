@@ -278,6 +278,15 @@ static int check_options(const ds_scenario *sc, const ds_animate_options *o, dou
     return DS_OK;
 }
 
+/* What every run checks first: *to, the last frame's time, and the options. */
+static int begin_run(const ds_scenario *sc, const ds_animate_options *o, double *to,
+                     ds_error *err) {
+    *to = o->to < 0 ? sc->run.duration : o->to;
+    if (ds_path_blank(o->out_dir))
+        return ds_error_set(err, DS_ERR_USAGE, "animate: no output directory");
+    return check_options(sc, o, *to, err);
+}
+
 int ds_animate_check(const ds_scenario *s, const ds_animate_options *o, ds_error *err) {
     return check_options(s, o, o->to < 0 ? s->run.duration : o->to, err);
 }
@@ -577,10 +586,8 @@ int ds_animator_run(ds_animator *a, const ds_scenario *sc, const ds_animate_opti
                     ds_animate_result *res, ds_error *err) {
     memset(res, 0, sizeof *res);
     const double t_start = ds_clock_seconds();
-    const double to = o->to < 0 ? sc->run.duration : o->to;
-    if (ds_path_blank(o->out_dir))
-        return ds_error_set(err, DS_ERR_USAGE, "animate: no output directory");
-    int rc = check_options(sc, o, to, err);
+    double to;
+    int rc = begin_run(sc, o, &to, err);
     if (rc != DS_OK) return rc;
     const int total = ds_animate_frame_count(o->from, to, o->fps, o->speed);
     res->total = total;
@@ -752,10 +759,8 @@ static int join_csv(const char *path, char (*parts)[4096], int n, ds_error *err)
 static int animate_in_workers(const ds_scenario *sc, const ds_animate_options *o,
                               ds_animate_result *res, ds_error *err) {
     const double t_start = ds_clock_seconds();
-    const double to = o->to < 0 ? sc->run.duration : o->to;
-    if (ds_path_blank(o->out_dir))
-        return ds_error_set(err, DS_ERR_USAGE, "animate: no output directory");
-    int rc = check_options(sc, o, to, err);
+    double to;
+    int rc = begin_run(sc, o, &to, err);
     if (rc != DS_OK) return rc;
     const int total = ds_animate_frame_count(o->from, to, o->fps, o->speed);
     const int first = o->first > 0 ? o->first : 1;
