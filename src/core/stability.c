@@ -33,8 +33,8 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "drillscope/ds_batch.h"
 #include "ds_constants.h"
 #include "linalg.h"
 #include "model.h"
@@ -862,10 +862,7 @@ int ds_stab_grid(const ds_physical_params *base, ds_model_kind kind, int ni, int
                  ds_error *err) {
     *failed = 0;
     if (ni <= 0 || nj <= 0) return DS_OK;
-    if (threads <= 0) {
-        long n = sysconf(_SC_NPROCESSORS_ONLN);
-        threads = n < 1 ? 1 : (int)n;
-    }
+    if (threads <= 0) threads = ds_batch_default_threads();
     if (threads > ni) threads = ni;
     grid g = {.base = base,
               .kind = kind,
