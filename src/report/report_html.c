@@ -20,11 +20,13 @@ static int exists(const char *dir, const char *name) {
 }
 
 static const char STYLE[] =
-    "body{font-family:sans-serif;margin:2em auto;max-width:1400px;color:#222;line-height:1.4}"
+    "body{font-family:sans-serif;margin:2em auto;padding:0 1em;max-width:1400px;color:#222;"
+    "line-height:1.4}"
     "h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}"
-    "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 8px;"
+    "table{border-collapse:collapse;margin:1em 0;display:block;max-width:100%;overflow-x:auto}"
+    "td,th{border:1px solid #ccc;padding:4px 8px;"
     "vertical-align:top;font-size:0.9em}th{background:#f2f2f2;text-align:left}"
-    ".num{text-align:right;font-variant-numeric:tabular-nums}.bad{background:#fff0e8}"
+    ".num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}.bad{background:#fff0e8}"
     ".good{background:#eef8ee}.failed{color:#b00;font-weight:bold}"
     ".gallery{display:flex;flex-wrap:wrap;gap:1.5em}.fig{width:360px}"
     ".fig img{width:360px;border:1px solid #ddd}.caption{font-size:0.85em}"
