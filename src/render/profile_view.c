@@ -66,8 +66,11 @@ static void draw_axes(const view *v, double top, double bottom) {
         snprintf(buf, sizeof buf, "%d\\deg", a);
         ds_canvas_text(v->c, buf, tx(v, a), v->py + v->ph + 4, &tick_x, ink());
     }
+    /* four depth ticks, fewer where their labels would touch (large text) */
+    int target = (int)(v->ph / (2.0f * tick_y.size));
+    target = target < 2 ? 2 : target > 4 ? 4 : target;
     ds_ticks yt;
-    if (ds_plot_ticks(top, bottom, 4, &yt) == DS_OK)
+    if (ds_plot_ticks(top, bottom, target, &yt) == DS_OK)
         for (int i = 0; i < yt.count; i++) {
             double val = ds_plot_tick_value(&yt, i);
             ds_canvas_line(v->c, v->px, ty(v, val), v->px + v->pw, ty(v, val), &gs);
