@@ -578,6 +578,9 @@ void ds_figure_scale(ds_figure *f, float scale) {
 void ds_figure_text_scale(ds_figure *f, float k) {
     if (k >= 0.25f && k <= 4.0f) f->text_scale = k;
 }
+
+/* A font size in pixels: points times the figure's scale and text scale. */
+static float font_px(const ds_figure *f, float points) { return points * f->scale * f->text_scale; }
 int ds_figure_panel_count(const ds_figure *f) { return f->np; }
 ds_panel *ds_figure_panel(ds_figure *f, int i) { return i >= 0 && i < f->np ? &f->p[i] : NULL; }
 
@@ -962,8 +965,8 @@ static void legend_box_size(const ds_panel *p, float s, float *w, float *h) {
     for (int i = 0; i < p->nle; i++) lw = fmaxf(lw, p->le[i].label_w);
     float pad = 6.0f * s;
     *w = 2 * pad + LEGEND_SAMPLE * s + 6.0f * s + lw;
-    *h = 2 * pad + (float)p->nle * LEGEND_FONT * s * p->fig->text_scale * 1.45f -
-         0.45f * LEGEND_FONT * s * p->fig->text_scale;
+    *h = 2 * pad + font_px(p->fig, (float)p->nle * LEGEND_FONT) * 1.45f -
+         font_px(p->fig, 0.45f * LEGEND_FONT);
 }
 
 /* Width of the one-row legend above the plot. */
@@ -997,7 +1000,7 @@ static void place_legend(ds_panel *p, float s, float title_right) {
     if (p->nle == 0 || p->legend == DS_LEGEND_NONE) return;
     const ds_plot_rect *a = &p->lay.plot;
     float row_w = legend_row_width(p, s);
-    float row_h = LEGEND_FONT * s * p->fig->text_scale * 1.2f;
+    float row_h = font_px(p->fig, LEGEND_FONT) * 1.2f;
     int above_ok =
         p->legend_row || (header_needed(p) && title_right + 20.0f * s + row_w <= a->x + a->w);
     ds_plot_rect above = {a->x + a->w - row_w, a->y - GAP * s - row_h, row_w, row_h};
@@ -1071,11 +1074,11 @@ static int panel_columns(ds_panel *p) {
 int ds_figure_layout(ds_figure *f, ds_error *err) {
     if (f->error.code != DS_OK) return ds_error_set(err, f->error.code, "%s", f->error.message);
     const float s = f->scale;
-    const float tick_f = TICK_FONT * s * f->text_scale, label_f = LABEL_FONT * s * f->text_scale,
-                title_f = TITLE_FONT * s * f->text_scale;
+    const float tick_f = font_px(f, TICK_FONT), label_f = font_px(f, LABEL_FONT),
+                title_f = font_px(f, TITLE_FONT);
     float top = PAD * s, bottom = (float)f->h - PAD * s;
-    if (f->title) top += FIG_TITLE_FONT * s * f->text_scale * 1.5f;
-    if (f->note) bottom -= NOTE_FONT * s * f->text_scale * 1.6f;
+    if (f->title) top += font_px(f, FIG_TITLE_FONT) * 1.5f;
+    if (f->note) bottom -= font_px(f, NOTE_FONT) * 1.6f;
     float cell_w = ((float)f->w - 2 * PAD * s) / (float)f->cols;
     float cell_h = (bottom - top) / (float)f->rows;
     /* pass 1: ranges, ticks and the margins they need */
@@ -1121,7 +1124,7 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
             p->right = fmaxf(p->right, bar);
             /* a legend over the cells would hide data: if it cannot share
              * the title's row, it gets a row of its own under it */
-            build_legend(p, LEGEND_FONT * s * f->text_scale);
+            build_legend(p, font_px(f, LEGEND_FONT));
             const float title_w = (p->letter ? text_w(p->letter, title_f) + 0.4f * title_f : 0) +
                                   text_w(p->title, title_f);
             const float est_w = cell_w - p->left - p->right;
@@ -1129,7 +1132,7 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
                 (p->legend == DS_LEGEND_AUTO || p->legend == DS_LEGEND_ABOVE) &&
                 title_w + 20.0f * s + legend_row_width(p, s) > est_w) {
                 p->legend_row = 1;
-                p->top += LEGEND_FONT * s * f->text_scale * 1.2f + GAP * s;
+                p->top += font_px(f, LEGEND_FONT) * 1.2f + GAP * s;
             }
         }
     }
@@ -1174,7 +1177,7 @@ int ds_figure_layout(ds_figure *f, ds_error *err) {
             p->lay.colorbar =
                 (ds_plot_rect){floorf(a->x + a->w + BAR_GAP * s), a->y, roundf(BAR_W * s), a->h};
         if (!panel_columns(p)) break;
-        build_legend(p, LEGEND_FONT * s * f->text_scale);
+        build_legend(p, font_px(f, LEGEND_FONT));
         p->lay.legend_entries = p->nle;
         float title_right = a->x;
         if (p->letter) title_right += text_w(p->letter, title_f) + 0.4f * title_f;
@@ -2086,7 +2089,7 @@ static void draw_colorbar_axes(ds_canvas *c, const ds_panel *p, float ox, float 
     const ds_plot_rect b = {p->lay.colorbar.x + ox, p->lay.colorbar.y + oy, p->lay.colorbar.w,
                             p->lay.colorbar.h};
     if (!(b.w > 0)) return;
-    const float s = p->fig->scale, tick_f = TICK_FONT * s * p->fig->text_scale;
+    const float s = p->fig->scale, tick_f = font_px(p->fig, TICK_FONT);
     const float tl = 0.8f * TICK_LEN * s;
     const float gw = fmaxf(1.0f, roundf(s));
     const ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1);
@@ -2103,8 +2106,8 @@ static void draw_colorbar_axes(ds_canvas *c, const ds_panel *p, float ox, float 
         ds_canvas_text(c, buf, b.x + b.w + tl + GAP * s, y + 0.5f * gw, &ts, ink);
     }
     if (p->heat->bar_label) {
-        const ds_text_style ls = {LABEL_FONT * s * p->fig->text_scale, DS_ALIGN_CENTER,
-                                  DS_VALIGN_TOP, 1.5707963f};
+        const ds_text_style ls = {font_px(p->fig, LABEL_FONT), DS_ALIGN_CENTER, DS_VALIGN_TOP,
+                                  1.5707963f};
         const float x = b.x + b.w + tl + GAP * s + p->ctick_w + GAP * s;
         ds_canvas_text(c, p->heat->bar_label, x, b.y + 0.5f * b.h, &ls, ink);
     }
@@ -2114,7 +2117,7 @@ static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e
                           float s) {
     float len = LEGEND_SAMPLE * s;
     if (e->kind == LEGEND_FAILED) { /* a hatched swatch, as on the map */
-        const float hh = 0.45f * LEGEND_FONT * s * p->fig->text_scale, x1 = x + len, y0 = y - hh,
+        const float hh = font_px(p->fig, 0.45f * LEGEND_FONT), x1 = x + len, y0 = y - hh,
                     y1 = y + hh;
         ds_canvas_fill_rect(c, x, y0, len, 2 * hh, p->heat->map.nodata);
         ds_canvas_push_clip(c, x, y0, len, 2 * hh);
@@ -2131,7 +2134,7 @@ static void legend_sample(ds_canvas *c, const ds_panel *p, const legend_entry *e
         return;
     }
     if (e->kind == 2) {
-        float hh = 0.45f * LEGEND_FONT * s * p->fig->text_scale;
+        float hh = font_px(p->fig, 0.45f * LEGEND_FONT);
         ds_rgba col = p->sh[e->index].color;
         ds_canvas_fill_rect(c, x, y - hh, len, 2 * hh, col);
         return;
@@ -2156,7 +2159,7 @@ static const char *entry_label(const ds_panel *p, const legend_entry *e) {
 
 static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
     if (p->legend_used == DS_LEGEND_NONE) return;
-    float s = p->fig->scale, font = LEGEND_FONT * s * p->fig->text_scale;
+    float s = p->fig->scale, font = font_px(p->fig, LEGEND_FONT);
     ds_plot_rect r = p->lay.legend;
     r.x += ox;
     r.y += oy;
@@ -2184,7 +2187,7 @@ static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
 }
 
 static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, float ox, float oy) {
-    float s = p->fig->scale, font = LEGEND_FONT * s * p->fig->text_scale;
+    float s = p->fig->scale, font = font_px(p->fig, LEGEND_FONT);
     float tx = (float)map_x(p, an->tx) + ox, ty = (float)map_y(p, an->ty) + oy;
     float x = (float)map_x(p, an->x) + ox, y = (float)map_y(p, an->y) + oy;
     if (!isfinite(tx) || !isfinite(ty)) return;
@@ -2230,8 +2233,8 @@ static int minor_ticks(const ds_ticks *t, double lo, double hi, double *out, int
 
 /* Grid, frame, ticks, labels, letter and title of one panel. */
 static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int grid_only) {
-    const float s = p->fig->scale, tick_f = TICK_FONT * s * p->fig->text_scale,
-                label_f = LABEL_FONT * s * p->fig->text_scale;
+    const float s = p->fig->scale, tick_f = font_px(p->fig, TICK_FONT),
+                label_f = font_px(p->fig, LABEL_FONT);
     const ds_plot_rect a = {p->lay.plot.x + ox, p->lay.plot.y + oy, p->lay.plot.w, p->lay.plot.h};
     ds_rgba ink = ds_rgb_hex(INK, 1), frame = ds_rgb_hex(FRAME, 1), grid = ds_rgb_hex(GRID, 1);
     char buf[64];
@@ -2286,7 +2289,7 @@ static void draw_axes(ds_canvas *c, const ds_panel *p, float ox, float oy, int g
         float x = a.x - tl - GAP * s - p->ytick_w - GAP * s;
         ds_canvas_text(c, p->ylabel, x, a.y + 0.5f * a.h, &ls, ink);
     }
-    float title_f = TITLE_FONT * s * p->fig->text_scale, x = a.x;
+    float title_f = font_px(p->fig, TITLE_FONT), x = a.x;
     ds_text_style hs = {title_f, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0};
     float base = a.y - GAP * s - 0.3f * title_f - p->header_extra;
     if (p->letter) {
@@ -2314,9 +2317,8 @@ static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, f
         ds_line_style ls = ds_line_solid(1.25f * s, ds_rgb_hex(0x111111, 0.85f));
         ds_canvas_line(c, x, a.y, x, a.y + a.h, &ls);
         if (p->cursor_label) {
-            ds_text_style ts = {LEGEND_FONT * s * p->fig->text_scale, DS_ALIGN_LEFT, DS_VALIGN_TOP,
-                                0};
-            float w = text_w(p->cursor_label, LEGEND_FONT * s * p->fig->text_scale);
+            ds_text_style ts = {font_px(p->fig, LEGEND_FONT), DS_ALIGN_LEFT, DS_VALIGN_TOP, 0};
+            float w = text_w(p->cursor_label, font_px(p->fig, LEGEND_FONT));
             int left = x + 4 * s + w > a.x + a.w;
             if (left) ts.halign = DS_ALIGN_RIGHT;
             ds_canvas_text(c, p->cursor_label, left ? x - 4 * s : x + 4 * s, a.y + 4 * s, &ts,
@@ -2377,14 +2379,12 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
         draw_legend(c, &f->p[i], ox, oy);
     }
     if (rc == DS_OK && f->title) {
-        ds_text_style ts = {FIG_TITLE_FONT * f->scale * f->text_scale, DS_ALIGN_CENTER,
-                            DS_VALIGN_TOP, 0};
+        ds_text_style ts = {font_px(f, FIG_TITLE_FONT), DS_ALIGN_CENTER, DS_VALIGN_TOP, 0};
         ds_canvas_text(c, f->title, ox + 0.5f * (float)f->w, oy + PAD * f->scale, &ts,
                        ds_rgb_hex(INK, 1));
     }
     if (rc == DS_OK && f->note) {
-        ds_text_style ts = {NOTE_FONT * f->scale * f->text_scale, DS_ALIGN_LEFT, DS_VALIGN_BOTTOM,
-                            0};
+        ds_text_style ts = {font_px(f, NOTE_FONT), DS_ALIGN_LEFT, DS_VALIGN_BOTTOM, 0};
         ds_canvas_text(c, f->note, ox + PAD * f->scale, oy + (float)f->h - PAD * f->scale, &ts,
                        ds_rgb_hex(NOTE_INK, 1));
     }
