@@ -661,17 +661,27 @@ static void frames_dir(const char *dir, int s, char *out, size_t size) {
     ds_path_printf(out, size, NULL, "%s/frames/%s", dir, ds_report_scenario_names[s]);
 }
 
-static void chunk_csv(const char *dir, const task *t, char *out, size_t size) {
-    ds_path_printf(out, size, NULL, "%s/parts/frames_%s_%03d.csv", dir,
-                   ds_report_scenario_names[t->scen], t->point);
-}
+/* A frame chunk's files in a report directory, and its frames first..last
+ * (1-based, last clipped to the sequence). */
+typedef struct chunk_files {
+    char part[4096];   /* what was done */
+    char frames[4096]; /* the scenario's frames directory */
+    char csv[4096];    /* the chunk's rows of frames.csv */
+    int first, last;
+} chunk_files;
 
-/* Frames first..last of a chunk (1-based, last clipped to the sequence). */
-static void chunk_range(const ds_report_data *d, const task *t, int *first, int *last) {
+static void chunk_files_of(const char *dir, const ds_report_data *d, const task *t,
+                           chunk_files *c) {
+    char name[64];
+    part_name(d, t, name, sizeof name);
+    ds_path_printf(c->part, sizeof c->part, NULL, "%s/parts/%s", dir, name);
+    frames_dir(dir, t->scen, c->frames, sizeof c->frames);
+    ds_path_printf(c->csv, sizeof c->csv, NULL, "%s/parts/frames_%s_%03d.csv", dir,
+                   ds_report_scenario_names[t->scen], t->point);
     const int chunk = d->scen[DS_BM_50].report.frame_chunk;
     const int total = frame_total(&d->scen[t->scen]);
-    *first = t->point * chunk + 1;
-    *last = *first + chunk - 1 < total ? *first + chunk - 1 : total;
+    c->first = t->point * chunk + 1;
+    c->last = c->first + chunk - 1 < total ? c->first + chunk - 1 : total;
 }
 
 static long long file_size(const char *path) {
@@ -682,26 +692,19 @@ static long long file_size(const char *path) {
 /* The chunk's part names every frame it wrote with its size, and the size
  * of its CSV rows, so a rerun (or merge) can tell a deleted, truncated or
  * replaced output from a finished one. */
-static int write_frames_part(const char *dir, const ds_report_data *d, const task *t,
+static int write_frames_part(const chunk_files *c, const char *config_hash,
                              const ds_animate_result *r, ds_error *err) {
-    char path[4096], name[64], fdir[4096], csv[4096];
-    part_name(d, t, name, sizeof name);
-    ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dir, name);
-    frames_dir(dir, t->scen, fdir, sizeof fdir);
-    chunk_csv(dir, t, csv, sizeof csv);
-    int first, last;
-    chunk_range(d, t, &first, &last);
     ds_afile f;
-    int rc = ds_afile_open(&f, path, err);
+    int rc = ds_afile_open(&f, c->part, err);
     if (rc != DS_OK) return rc;
     fprintf(f.fp, "drillscope-frames 2\nconfig %s\nfirst %d\nframes %d\nstatus %d\nmessage ",
-            d->config_hash, first, r->frames, r->status);
+            config_hash, c->first, r->frames, r->status);
     put_line(f.fp, r->message);
-    fprintf(f.fp, "csv %lld\n", file_size(csv));
-    for (int k = first; k < first + r->frames; k++) {
+    fprintf(f.fp, "csv %lld\n", file_size(c->csv));
+    for (int k = c->first; k < c->first + r->frames; k++) {
         char frame[4096];
         long long size = -1;
-        ds_path_printf(frame, sizeof frame, NULL, "%s/frame_%05d.png", fdir, k);
+        ds_path_printf(frame, sizeof frame, NULL, "%s/frame_%05d.png", c->frames, k);
         if (!ds_png_check_file(frame, &size, NULL)) {
             ds_afile_abort(&f);
             return ds_error_set(err, DS_ERR_IO, "%s: incomplete right after it was written", frame);
@@ -715,20 +718,13 @@ static int write_frames_part(const char *dir, const ds_report_data *d, const tas
 /* Reads a chunk's part in dir strictly and checks the outputs it names:
  * every frame a complete PNG of the recorded size, the CSV rows of the
  * recorded size.  PART_OK with *frames, PART_ABSENT, or PART_DOUBT (why). */
-static int read_frames_part(const char *dir, const ds_report_data *d, const task *t, int *frames,
-                            char *why, size_t why_size) {
-    char path[4096], name[64], fdir[4096], csv[4096];
-    part_name(d, t, name, sizeof name);
-    ds_path_printf(path, sizeof path, NULL, "%s/parts/%s", dir, name);
-    frames_dir(dir, t->scen, fdir, sizeof fdir);
-    chunk_csv(dir, t, csv, sizeof csv);
-    int first, last;
-    chunk_range(d, t, &first, &last);
-    const int expected = last - first + 1;
+static int read_frames_part(const chunk_files *cf, const ds_report_data *d, const task *t,
+                            int *frames, char *why, size_t why_size) {
+    const int first = cf->first, expected = cf->last - cf->first + 1;
     char *text = NULL, message[512];
     lines c;
     *frames = 0;
-    int state = open_part(path, "drillscope-frames 2", d->config_hash, &text, &c);
+    int state = open_part(cf->part, "drillscope-frames 2", d->config_hash, &text, &c);
     if (state == PART_OK) {
         int_value(&c, "first", first, first);
         const int n = (int)int_value(&c, "frames", 0, expected);
@@ -740,7 +736,7 @@ static int read_frames_part(const char *dir, const ds_report_data *d, const task
         }
         text_value(&c, "message", message, sizeof message);
         const long long csv_size = int_value(&c, "csv", 0, (long long)1 << 40);
-        if (!c.bad && file_size(csv) != csv_size) bad_line(&c, "the chunk's CSV rows changed");
+        if (!c.bad && file_size(cf->csv) != csv_size) bad_line(&c, "the chunk's CSV rows changed");
         for (int k = 0; k < n && !c.bad; k++) {
             const char *v = next_value(&c, "frame");
             char *end = NULL;
@@ -752,7 +748,7 @@ static int read_frames_part(const char *dir, const ds_report_data *d, const task
             }
             char frame[4096];
             long long got = -1;
-            ds_path_printf(frame, sizeof frame, NULL, "%s/frame_%05d.png", fdir, first + k);
+            ds_path_printf(frame, sizeof frame, NULL, "%s/frame_%05d.png", cf->frames, first + k);
             if (!ds_png_check_file(frame, &got, NULL) || got != size) {
                 char what[128];
                 snprintf(what, sizeof what, "frames/%s/frame_%05d.png is missing or incomplete",
@@ -792,12 +788,9 @@ static void on_frame(int frame, int total, double t, void *user) {
  * process after them. */
 typedef struct frame_stage {
     ds_animate_job *jobs;
-    const task **task; /* each job's task */
-    char (*csv)[4096]; /* each job's CSV rows */
-    char (*dir)[4096]; /* each job's frames directory */
-    int n, total;      /* jobs, frames */
-    const char *out_dir;
-    const ds_report_data *data;
+    chunk_files *files; /* each job's */
+    int n, total;       /* jobs, frames */
+    const char *config_hash;
     ds_animate_jobs *workers; /* NULL: render in this process */
     double seconds;           /* wall time from the first frame job's start to the last's end */
 } frame_stage;
@@ -805,7 +798,7 @@ typedef struct frame_stage {
 /* In the worker, after a chunk: its part, so a rerun skips it. */
 static int frame_chunk_done(int job, const ds_animate_result *r, void *user, ds_error *err) {
     const frame_stage *f = user;
-    return write_frames_part(f->out_dir, f->data, f->task[job], r, err);
+    return write_frames_part(&f->files[job], f->config_hash, r, err);
 }
 
 static int frame_processes(const ds_report_options *opt, const ds_report_data *d) {
@@ -817,43 +810,35 @@ static int frame_processes(const ds_report_options *opt, const ds_report_data *d
 static int frames_start(const ds_report_data *d, const ds_report_options *opt, const task *tasks,
                         int n_tasks, frame_stage *f, ds_error *err) {
     memset(f, 0, sizeof *f);
-    f->out_dir = opt->out_dir;
-    f->data = d;
+    f->config_hash = d->config_hash;
     const int count = opt->shard_count > 0 ? opt->shard_count : 1;
     int n = 0;
     for (int i = 0; i < n_tasks; i++)
         n += tasks[i].kind == TASK_FRAMES && i % count == opt->shard_index;
     if (n == 0) return DS_OK;
     f->jobs = calloc((size_t)n, sizeof *f->jobs);
-    f->task = calloc((size_t)n, sizeof *f->task);
-    f->csv = calloc((size_t)n, sizeof *f->csv);
-    f->dir = calloc((size_t)n, sizeof *f->dir);
-    if (!f->jobs || !f->task || !f->csv || !f->dir)
-        return ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    f->files = calloc((size_t)n, sizeof *f->files);
+    if (!f->jobs || !f->files) return ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
     for (int i = 0; i < n_tasks; i++) {
         const task *t = &tasks[i];
         if (t->kind != TASK_FRAMES || i % count != opt->shard_index) continue;
+        chunk_files *c = &f->files[f->n];
+        chunk_files_of(opt->out_dir, d, t, c);
         int done;
         char why[256];
-        const int state = read_frames_part(opt->out_dir, d, t, &done, why, sizeof why);
+        const int state = read_frames_part(c, d, t, &done, why, sizeof why);
         if (state == PART_OK) continue;
-        const ds_scenario *sc = &d->scen[t->scen];
-        int first, last;
-        chunk_range(d, t, &first, &last);
         if (state == PART_DOUBT)
-            warn(opt, "%s/parts/frames_%s_%03d.part: %s; rendering frames %d to %d again",
-                 opt->out_dir, sc->name, t->point, why, first, last);
-        frames_dir(opt->out_dir, t->scen, f->dir[f->n], sizeof f->dir[f->n]);
-        chunk_csv(opt->out_dir, t, f->csv[f->n], sizeof f->csv[f->n]);
-        f->task[f->n] = t;
+            warn(opt, "%s: %s; rendering frames %d to %d again", c->part, why, c->first, c->last);
+        const ds_scenario *sc = &d->scen[t->scen];
         ds_animate_job *j = &f->jobs[f->n];
         j->scenario = sc;
         ds_animate_options_from(&sc->animation, &j->options);
-        j->options.out_dir = f->dir[f->n];
-        j->options.first = first;
-        j->options.last = last;
-        j->options.csv_path = f->csv[f->n];
-        f->total += last - first + 1;
+        j->options.out_dir = c->frames;
+        j->options.first = c->first;
+        j->options.last = c->last;
+        j->options.csv_path = c->csv;
+        f->total += c->last - c->first + 1;
         f->n++;
     }
     const int procs = frame_processes(opt, d);
@@ -898,9 +883,7 @@ static int frames_finish(const ds_report_options *opt, frame_stage *f, int go, d
         f->seconds += ds_clock_seconds();
     }
     free(f->jobs);
-    free(f->task);
-    free(f->csv);
-    free(f->dir);
+    free(f->files);
     const double seconds = f->seconds;
     memset(f, 0, sizeof *f);
     f->seconds = seconds;
@@ -1198,26 +1181,23 @@ static int assemble_frames(ds_report_data *d, const task *tasks, int n_tasks,
             const task *t = &tasks[i];
             if (t->kind != TASK_FRAMES || t->scen != s) continue;
             const char *src = dirs[home[i]];
-            int first, last;
-            chunk_range(d, t, &first, &last);
+            chunk_files c;
+            chunk_files_of(src, d, t, &c);
+            const int first = c.first;
             if (strcmp(src, out_dir) != 0) {
-                char sdir[4096];
-                frames_dir(src, s, sdir, sizeof sdir);
                 for (int k = first; rc == DS_OK && k < first + count[i]; k++) {
                     char a[4096], b[4096];
-                    ds_path_printf(a, sizeof a, NULL, "%s/frame_%05d.png", sdir, k);
+                    ds_path_printf(a, sizeof a, NULL, "%s/frame_%05d.png", c.frames, k);
                     ds_path_printf(b, sizeof b, NULL, "%s/frame_%05d.png", out, k);
                     rc = copy_file(a, b, err);
                 }
             }
             d->frames[s] += count[i];
             if (count[i] > 0) last_frame = first + count[i] - 1;
-            char chunk[4096];
-            chunk_csv(src, t, chunk, sizeof chunk);
             char *rows = NULL;
             size_t len = 0;
             /* read_frames_part checked the rows' size: failing now is an error */
-            if (rc == DS_OK) rc = read_file(chunk, &rows, &len, err);
+            if (rc == DS_OK) rc = read_file(c.csv, &rows, &len, err);
             if (rc == DS_OK) {
                 /* the header line once, then every chunk's rows */
                 const char *body = strchr(rows, '\n');
@@ -1394,7 +1374,9 @@ static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks, const
             int state;
             if (tasks[i].kind == TASK_FRAMES) {
                 int frames = 0;
-                state = read_frames_part(dirs[k], d, &tasks[i], &frames, why, sizeof why);
+                chunk_files c;
+                chunk_files_of(dirs[k], d, &tasks[i], &c);
+                state = read_frames_part(&c, d, &tasks[i], &frames, why, sizeof why);
                 if (state == PART_OK) {
                     frame_home[i] = k;
                     frame_count[i] = frames;
