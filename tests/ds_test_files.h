@@ -42,15 +42,24 @@ static inline int ds_test_run(const char *cmd) {
     return rc;
 }
 
-/* 1 when both files exist and hold the same bytes. */
-static inline int ds_test_same_file(const char *a, const char *b) {
+/* 1 when both files exist and hold the same bytes up to the first `stop`
+ * in each (NULL: the whole files). */
+static inline int ds_test_same_until(const char *a, const char *b, const char *stop) {
     size_t la = 0, lb = 0;
     char *x = ds_test_slurp(a, &la), *y = ds_test_slurp(b, &lb);
+    char *ex = x && stop ? strstr(x, stop) : NULL, *ey = y && stop ? strstr(y, stop) : NULL;
+    if (ex) la = (size_t)(ex - x);
+    if (ey) lb = (size_t)(ey - y);
     int same = x && y && la == lb && memcmp(x, y, la) == 0;
     if (!same) fprintf(stderr, "differ: %s %s\n", a, b);
     free(x);
     free(y);
     return same;
+}
+
+/* 1 when both files exist and hold the same bytes. */
+static inline int ds_test_same_file(const char *a, const char *b) {
+    return ds_test_same_until(a, b, NULL);
 }
 
 #endif

@@ -27,27 +27,6 @@
 
 static const char *bin, *cfg, *work;
 
-/* The file's text up to its timings (the one thing a rerun changes). */
-static char *without_timings(const char *path, size_t *len) {
-    char *s = ds_test_slurp(path, len);
-    char *t = s ? strstr(s, ",\n  \"timings_s\"") : NULL;
-    if (t) {
-        *t = '\0';
-        *len = (size_t)(t - s);
-    }
-    return s;
-}
-
-static int same_file(const char *a, const char *b) {
-    size_t la = 0, lb = 0;
-    char *x = without_timings(a, &la), *y = without_timings(b, &lb);
-    int same = x && y && la == lb && memcmp(x, y, la) == 0;
-    if (!same) fprintf(stderr, "differ: %s %s\n", a, b);
-    free(x);
-    free(y);
-    return same;
-}
-
 /* The text of "key": VALUE on the line at or after *pos (the rest of the
  * line, no trailing comma), advancing *pos past it; NULL when absent. */
 static const char *json_member(const char **pos, const char *key, char *buf, size_t size) {
@@ -155,7 +134,7 @@ static void cells_are_simulate_runs(void) {
         char a[4096], b[4096];
         snprintf(a, sizeof a, "%s/t1/speed.%s", work, ext[k]);
         snprintf(b, sizeof b, "%s/t2/speed.%s", work, ext[k]);
-        CHECK(same_file(a, b));
+        CHECK(ds_test_same_until(a, b, ",\n  \"timings_s\"")); /* all but the timings */
     }
     /* the figure: its size, and the diverging colours of the gain panel */
     unsigned char *rgb = NULL;
