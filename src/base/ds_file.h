@@ -22,6 +22,7 @@
 #define DS_FILE_H
 
 #include <stdio.h>
+#include <sys/stat.h>
 
 #include "drillscope/ds_error.h"
 
@@ -78,6 +79,16 @@ int ds_mkdir_p(const char *dir, ds_error *err);
  * symbolic link: a program's own subdirectories (DIR/parts, DIR/frames/NAME)
  * never lead out of DIR.  DS_ERR_IO naming the component. */
 int ds_mkdir_below(const char *base, const char *sub, ds_error *err);
+
+/* Calls visit for every entry below dir but . and .., with its path, its
+ * name and its lstat (a symbolic link is never followed), depth 0 for
+ * dir's own entries; descends into a directory for which visit returns 1,
+ * up to max_depth levels, and then calls leave (may be NULL) with it.
+ * Entries lstat cannot read are skipped. */
+void ds_dir_walk(const char *dir, int max_depth,
+                 int (*visit)(const char *path, const char *name, const struct stat *st, int depth,
+                              void *user),
+                 void (*leave)(const char *path, void *user), void *user);
 
 /* Depth for ds_remove_temporaries: dir alone, or its tree. */
 enum { DS_TEMP_DIR_ONLY = 0, DS_TEMP_TREE = 8 };

@@ -362,10 +362,11 @@ int ds_mkdir_below(const char *base, const char *sub, ds_error *err) {
     return rc;
 }
 
-static int remove_temporaries_below(const char *dir, int depth, int max_depth, const owner *self) {
+static void walk_below(const char *dir, int depth, int max_depth,
+                       int (*visit)(const char *, const char *, const struct stat *, int, void *),
+                       void (*leave)(const char *, void *), void *user) {
     DIR *d = opendir(dir);
-    if (!d) return 0;
-    int count = 0;
+    if (!d) return;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
@@ -374,28 +375,44 @@ static int remove_temporaries_below(const char *dir, int depth, int max_depth, c
         if (!p) break;
         snprintf(p, n, "%s/%s", dir, e->d_name);
         struct stat st;
-        if (lstat(p, &st) != 0) {
-            free(p);
-            continue;
-        }
-        if (strstr(e->d_name, TMP_MARK)) {
-            /* a temporary is a file (or a link planted in its place): never
-             * a directory */
-            if (!S_ISDIR(st.st_mode) && removable(e->d_name, self) && unlink(p) == 0) count++;
-        } else if (depth < max_depth && S_ISDIR(st.st_mode)) {
-            count += remove_temporaries_below(p, depth + 1, max_depth, self);
+        if (lstat(p, &st) == 0 && visit(p, e->d_name, &st, depth, user) == 1 &&
+            S_ISDIR(st.st_mode) && depth < max_depth) {
+            walk_below(p, depth + 1, max_depth, visit, leave, user);
+            if (leave) leave(p, user);
         }
         free(p);
     }
     closedir(d);
-    return count;
+}
+
+void ds_dir_walk(const char *dir, int max_depth,
+                 int (*visit)(const char *path, const char *name, const struct stat *st, int depth,
+                              void *user),
+                 void (*leave)(const char *path, void *user), void *user) {
+    walk_below(dir, 0, max_depth, visit, leave, user);
+}
+
+typedef struct temp_sweep {
+    owner self;
+    int count;
+} temp_sweep;
+
+static int remove_if_stale(const char *path, const char *name, const struct stat *st, int depth,
+                           void *user) {
+    (void)depth;
+    temp_sweep *t = user;
+    if (!strstr(name, TMP_MARK)) return 1; /* look inside directories */
+    /* a temporary is a file (or a link planted in its place): never a directory */
+    if (!S_ISDIR(st->st_mode) && removable(name, &t->self) && unlink(path) == 0) t->count++;
+    return 0;
 }
 
 int ds_remove_temporaries(const char *dir, int max_depth) {
     if (ds_path_blank(dir)) return 0;
-    owner self;
-    self_owner(&self);
-    return remove_temporaries_below(dir, 0, max_depth, &self);
+    temp_sweep t = {.count = 0};
+    self_owner(&t.self);
+    ds_dir_walk(dir, max_depth, remove_if_stale, NULL, &t);
+    return t.count;
 }
 
 int ds_path_printf(char *out, size_t size, ds_error *err, const char *fmt, ...) {

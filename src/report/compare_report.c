@@ -105,29 +105,22 @@ int ds_compare_report_check(const char *diff_dir, ds_error *err) {
 
 /* Removes the .png files under dir (and the directories they leave empty):
  * the image copies of an earlier output, which may no longer apply. */
-static void remove_images(const char *dir, int depth) {
-    DIR *d = opendir(dir);
-    if (!d) return;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
-        size_t n = strlen(dir) + strlen(e->d_name) + 2;
-        char *p = malloc(n);
-        if (!p) break;
-        snprintf(p, n, "%s/%s", dir, e->d_name);
-        struct stat st;
-        if (lstat(p, &st) == 0) {
-            if (S_ISDIR(st.st_mode) && depth < 8) {
-                remove_images(p, depth + 1);
-                rmdir(p); /* fails, harmlessly, when something else is inside */
-            } else if (S_ISREG(st.st_mode) && strlen(e->d_name) > 4 &&
-                       strcmp(e->d_name + strlen(e->d_name) - 4, ".png") == 0) {
-                remove(p);
-            }
-        }
-        free(p);
-    }
-    closedir(d);
+static int remove_image(const char *path, const char *name, const struct stat *st, int depth,
+                        void *user) {
+    (void)depth;
+    (void)user;
+    const size_t n = strlen(name);
+    if (S_ISREG(st->st_mode) && n > 4 && strcmp(name + n - 4, ".png") == 0) remove(path);
+    return 1;
+}
+
+static void remove_if_empty(const char *dir, void *user) {
+    (void)user;
+    rmdir(dir); /* fails, harmlessly, when something else is inside */
+}
+
+static void remove_images(const char *dir) {
+    ds_dir_walk(dir, 8, remove_image, remove_if_empty, NULL);
 }
 
 static char *path_in(const char *dir, const char *sub, const char *rel) {
@@ -785,7 +778,7 @@ int ds_compare_report_write(const ds_compare_options *o, const ds_compare_result
     for (int k = 0; k < 3; k++) {
         char *p = path_in(diff_dir, ".", SUBS[k]);
         if (!p) return ds_error_set(err, DS_ERR_NOMEM, "out of memory");
-        remove_images(p, 0);
+        remove_images(p);
         rmdir(p);
         free(p);
     }
