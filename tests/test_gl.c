@@ -210,8 +210,8 @@ static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
     glClearColor(1, 0, 0, 1);
     glClear(GL_COLOR_BUFFER_BIT);
     block(10, 0, 0, 5, 4, 0, 1, 0);
-    CHECK(ds_gl_layer_resolve(l, 30, 20, &err) == DS_OK);
-    CHECK(ds_gl_layer_resolve(l, 50, 20, &err) == DS_ERR_RANGE);
+    CHECK(ds_gl_layer_resolve(l, ds_gl_layer_rect(l), 30, 20, &err) == DS_OK);
+    CHECK(ds_gl_layer_resolve(l, ds_gl_layer_rect(l), 50, 20, &err) == DS_ERR_RANGE);
     CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
     const struct {
         int x, y;
@@ -233,7 +233,7 @@ static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
         ds_gl_layer_bind(l);
         glClearColor(0, 0, 1, 1);
         glClear(GL_COLOR_BUFFER_BIT);
-        CHECK(ds_gl_layer_resolve(l, 0, 0, &err) == DS_OK);
+        CHECK(ds_gl_layer_resolve(l, ds_gl_layer_rect(l), 0, 0, &err) == DS_OK);
         CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
         CHECK(rgb[0] == 0 && rgb[1] == 0 && rgb[2] == 255);
         ds_gl_layer_free(l);

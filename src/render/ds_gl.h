@@ -67,18 +67,30 @@ int ds_gl_layer_create(ds_gl *gl, int width, int height, int samples, ds_gl_laye
 /* Binds the layer's framebuffer with the viewport on the whole layer. */
 void ds_gl_layer_bind(ds_gl_layer *l);
 
-/* Resolves the layer into gl's image with the layer's top-left corner at
- * pixel (x, y) of the image (top-down; the layer must fit), then binds gl's
- * render framebuffer again.  DS_ERR_GL on a GL error. */
-int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err);
+/* A rectangle of pixels: columns x .. x + w - 1 and rows y .. y + h - 1,
+ * rows counted from the top. */
+typedef struct ds_gl_rect {
+    int x, y, w, h;
+} ds_gl_rect;
+
+ds_gl_rect ds_gl_layer_rect(const ds_gl_layer *l); /* the whole layer */
+
+/* Resolves rectangle r of the layer into gl's image, the layer's top-left
+ * corner at pixel (x, y) of the image (top-down; the rectangle must lie in
+ * the layer and land in the image; an empty one does nothing), then binds
+ * gl's render framebuffer again.  On llvmpipe a resolve costs per pixel,
+ * so a frame resolves only where it drew.  DS_ERR_RANGE, DS_ERR_GL. */
+int ds_gl_layer_resolve(ds_gl_layer *l, ds_gl_rect r, int x, int y, ds_error *err);
 
 int ds_gl_layer_samples(const ds_gl_layer *l); /* samples in use (0 = none) */
 
-/* Copies src's colour, every sample, into dst (same size and samples, same
- * context), then binds gl's render framebuffer.  On llvmpipe this is a
- * copy of memory, far cheaper than drawing the same pixels again.
- * DS_ERR_RANGE when the layers differ, DS_ERR_GL on a GL error. */
-int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_error *err);
+/* Copies rectangle r of src's colour into the same rectangle of dst (same
+ * size, same context): every sample when both have the same samples,
+ * resolved when dst has none.  Then binds gl's render framebuffer.  On
+ * llvmpipe a copy of equal samples is a copy of memory, far cheaper than
+ * drawing the same pixels again.  DS_ERR_RANGE when the layers differ or r
+ * leaves them, DS_ERR_GL on a GL error. */
+int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_gl_rect r, ds_error *err);
 void ds_gl_layer_free(ds_gl_layer *l);
 
 /* Destroys the framebuffers and the context; NULL is allowed.  The context

@@ -17,6 +17,7 @@
 #define DS_SCENE_H
 
 #include "ds_canvas.h"
+#include "ds_gl.h"
 #include "drillscope/ds_error.h"
 #include "drillscope/ds_params.h"
 #include "drillscope/ds_sim.h"
@@ -81,9 +82,12 @@ void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_la
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
 /* The two halves of ds_scene_draw: the background alone (the same for
  * every state: a frame draws it once and copies it), and the rest over
- * whatever colour the target has (depth cleared). */
+ * whatever colour the target has (depth cleared).  *drawn (if not NULL)
+ * gets a rectangle that holds every pixel the objects touched: outside it
+ * the target keeps its colour. */
 void ds_scene_draw_background(ds_scene *s, int w, int h);
-int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
+int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_gl_rect *drawn,
+                          ds_error *err);
 
 /* Annotations drawn with the canvas over the last ds_scene_draw target (in
  * its pixels, origin top-left; a canvas transform places them elsewhere):

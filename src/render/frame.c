@@ -26,8 +26,10 @@ struct ds_frame {
     ds_physical_params phys;
     ds_groups groups;
     ds_scene *scene;
-    ds_gl_layer *view_layer; /* the 3-D view, multisampled; the rest is not */
-    ds_gl_layer *background; /* the view's background, drawn once, copied every frame */
+    ds_gl_layer *view_layer;      /* the 3-D view, multisampled; the rest is not */
+    ds_gl_layer *background;      /* the view's background, drawn once, multisampled */
+    ds_gl_layer *flat_background; /* the same resolved, copied into every frame */
+    ds_gl_rect dirty;             /* where view_layer differs from the background */
     ds_canvas *canvas;
     ds_plot_gpu *gpu;
     ds_frame_profile *prof;     /* NULL: not profiled */
@@ -101,10 +103,14 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     if (rc == DS_OK)
         rc = ds_gl_layer_create(setup->gl, ss.width, ss.height, ds_gl_layer_samples(f->view_layer),
                                 &f->background, err);
+    if (rc == DS_OK)
+        rc = ds_gl_layer_create(setup->gl, ss.width, ss.height, 0, &f->flat_background, err);
     if (rc == DS_OK) {
         ds_gl_layer_bind(f->background);
         ds_scene_draw_background(f->scene, ss.width, ss.height);
         ds_gl_bind(setup->gl);
+        f->dirty = ds_gl_layer_rect(f->view_layer); /* not drawn yet */
+        rc = ds_gl_layer_copy(f->flat_background, f->background, f->dirty, err);
     }
     if (rc == DS_OK) rc = ds_canvas_create(&f->canvas, err);
     if (rc == DS_OK) rc = ds_plot_gpu_create(&f->gpu, err);
@@ -121,6 +127,7 @@ void ds_frame_free(ds_frame *f) {
     ds_scene_free(f->scene);
     ds_gl_layer_free(f->view_layer);
     ds_gl_layer_free(f->background);
+    ds_gl_layer_free(f->flat_background);
     ds_canvas_free(f->canvas);
     ds_plot_gpu_free(f->gpu);
     free(f);
@@ -495,11 +502,20 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     st.profile = in->sector;
     st.n_profile = in->n_sector;
     const int vw = (int)f->view.w, vh = (int)f->view.h;
-    int rc = ds_gl_layer_copy(f->view_layer, f->background, err);
+    /* the view layer is the background but where the last frame drew; the
+     * frame gets the resolved background and over it the part drawn now */
+    int rc = ds_gl_layer_copy(f->view_layer, f->background, f->dirty, err);
+    f->dirty = ds_gl_layer_rect(f->view_layer);
+    ds_gl_rect drawn = f->dirty;
     ds_gl_layer_bind(f->view_layer);
-    if (rc == DS_OK) rc = ds_scene_draw_objects(f->scene, &st, vw, vh, err);
-    if (rc == DS_OK) rc = ds_gl_layer_resolve(f->view_layer, (int)f->view.x, (int)f->view.y, err);
+    if (rc == DS_OK) rc = ds_scene_draw_objects(f->scene, &st, vw, vh, &drawn, err);
+    if (rc == DS_OK)
+        rc = ds_gl_layer_resolve(f->flat_background, ds_gl_layer_rect(f->flat_background),
+                                 (int)f->view.x, (int)f->view.y, err);
+    if (rc == DS_OK)
+        rc = ds_gl_layer_resolve(f->view_layer, drawn, (int)f->view.x, (int)f->view.y, err);
     if (rc != DS_OK) return rc;
+    f->dirty = drawn;
     /* the scene was drawn at the layer's origin: its annotations move with
      * the view to where the layer was resolved */
     ds_transform at_view = {1, 1, (double)f->view.x, (double)f->view.y};

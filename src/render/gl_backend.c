@@ -382,19 +382,38 @@ void ds_gl_layer_bind(ds_gl_layer *l) {
     glViewport(0, 0, l->width, l->height);
 }
 
-int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err) {
+ds_gl_rect ds_gl_layer_rect(const ds_gl_layer *l) {
+    return (ds_gl_rect){0, 0, l->width, l->height};
+}
+
+static int rect_in_layer(ds_gl_rect r, const ds_gl_layer *l) {
+    return r.x >= 0 && r.y >= 0 && r.w >= 0 && r.h >= 0 && r.x <= l->width - r.w &&
+           r.y <= l->height - r.h;
+}
+
+/* Blits colour rectangle r of framebuffer `from` (rows bottom-up, from_h
+ * high) to the same size at (x, y) top-down of `to` (to_h high). */
+static GLenum blit_rect(GLuint from, int from_h, ds_gl_rect r, GLuint to, int to_h, int x, int y) {
+    const int sy = from_h - r.y - r.h, dy = to_h - y - r.h; /* GL rows are bottom-up */
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    glDisable(GL_SCISSOR_TEST);
+    glBlitFramebuffer(r.x, sy, r.x + r.w, sy + r.h, x, dy, x + r.w, dy + r.h, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    return take_gl_error();
+}
+
+int ds_gl_layer_resolve(ds_gl_layer *l, ds_gl_rect r, int x, int y, ds_error *err) {
     ds_gl *gl = l->gl;
     make_current(gl);
-    if (x < 0 || y < 0 || x + l->width > gl->width || y + l->height > gl->height)
-        return ds_error_set(err, DS_ERR_RANGE, "gl: a %dx%d layer at (%d, %d) leaves the image",
-                            l->width, l->height, x, y);
-    int y0 = gl->height - y - l->height; /* GL rows are bottom-up */
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, l->fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl->fbo);
-    glDisable(GL_SCISSOR_TEST);
-    glBlitFramebuffer(0, 0, l->width, l->height, x, y0, x + l->width, y0 + l->height,
-                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    GLenum e = take_gl_error();
+    if (!rect_in_layer(r, l) || x < 0 || y < 0 || x > gl->width - r.x - r.w ||
+        y > gl->height - r.y - r.h)
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "gl: rectangle %dx%d at (%d, %d) of a %dx%d layer at (%d, %d) leaves "
+                            "the layer or the image",
+                            r.w, r.h, r.x, r.y, l->width, l->height, x, y);
+    if (r.w == 0 || r.h == 0) return DS_OK;
+    GLenum e = blit_rect(l->fbo, l->height, r, gl->fbo, gl->height, x + r.x, y + r.y);
     ds_gl_bind(gl);
     if (e != GL_NO_ERROR)
         return ds_error_set(err, DS_ERR_GL, "gl: resolving a layer failed: %s",
@@ -404,19 +423,18 @@ int ds_gl_layer_resolve(ds_gl_layer *l, int x, int y, ds_error *err) {
 
 int ds_gl_layer_samples(const ds_gl_layer *l) { return l->samples; }
 
-int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_error *err) {
+int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_gl_rect r, ds_error *err) {
     if (dst->gl != src->gl || dst->width != src->width || dst->height != src->height ||
-        dst->samples != src->samples)
-        return ds_error_set(err, DS_ERR_RANGE, "gl: layers of %dx%d (%d samples) and %dx%d (%d)",
-                            dst->width, dst->height, dst->samples, src->width, src->height,
-                            src->samples);
+        (dst->samples != src->samples && dst->samples != 0) || !rect_in_layer(r, dst))
+        return ds_error_set(err, DS_ERR_RANGE,
+                            "gl: rectangle %dx%d at (%d, %d) from a %dx%d layer (%d samples) to "
+                            "a %dx%d layer (%d)",
+                            r.w, r.h, r.x, r.y, src->width, src->height, src->samples, dst->width,
+                            dst->height, dst->samples);
     make_current(dst->gl);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, src->fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, dst->fbo);
-    glDisable(GL_SCISSOR_TEST);
-    glBlitFramebuffer(0, 0, src->width, src->height, 0, 0, dst->width, dst->height,
-                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    GLenum e = take_gl_error();
+    GLenum e = GL_NO_ERROR;
+    if (r.w > 0 && r.h > 0)
+        e = blit_rect(src->fbo, src->height, r, dst->fbo, dst->height, r.x, r.y);
     ds_gl_bind(dst->gl);
     if (e != GL_NO_ERROR)
         return ds_error_set(err, DS_ERR_GL, "gl: copying a layer failed: %s", ds_gl_error_name(e));

@@ -79,7 +79,8 @@ typedef struct part {
     xform xf;
     part_kind kind;
     material mat;
-    int closed; /* a closed surface: its back faces never show, so they are culled */
+    int closed;         /* a closed surface: its back faces never show, so they are culled */
+    float lo[3], hi[3]; /* bounding box in the part's frame [m] */
 } part;
 
 typedef struct mesh {
@@ -402,6 +403,19 @@ static material mat(unsigned int rgb, float spec, float shine, int mode) {
     return m;
 }
 
+/* The bounding box of n interleaved position+normal vertices. */
+static void box_of(const float *v, int n, float *lo, float *hi) {
+    for (int i = 0; i < 3; i++) {
+        lo[i] = HUGE_VALF;
+        hi[i] = -HUGE_VALF;
+    }
+    for (int k = 0; k < n; k++, v += 6)
+        for (int i = 0; i < 3; i++) {
+            lo[i] = fminf(lo[i], v[i]);
+            hi[i] = fmaxf(hi[i], v[i]);
+        }
+}
+
 /* Closes the vertices added since *mark into a part. */
 static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind kind, material mt) {
     if (m->n > *mark && s->n_parts < MAX_PARTS) {
@@ -412,6 +426,7 @@ static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind 
         p->kind = kind;
         p->mat = mt;
         p->closed = 0;
+        box_of(m->v + (size_t)p->first * 6, p->count, p->lo, p->hi);
     }
     *mark = m->n;
 }
@@ -909,10 +924,47 @@ void ds_scene_draw_background(ds_scene *s, int w, int h) {
 
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
     ds_scene_draw_background(s, w, h);
-    return ds_scene_draw_objects(s, st, w, h, err);
+    return ds_scene_draw_objects(s, st, w, h, NULL, err);
 }
 
-int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
+/* Widens the pixel box b (x0 y0 x1 y1, top-down) over the projection of the
+ * box [lo, hi] placed by model matrix m: a box's projection covers its
+ * contents'.  0 if a corner lies behind the camera. */
+static int cover_box(const ds_scene *s, const float *m, const float *lo, const float *hi,
+                     float *b) {
+    for (int k = 0; k < 8; k++) {
+        const float c[3] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]};
+        double wld[3];
+        for (int r = 0; r < 3; r++)
+            wld[r] = m[r] * c[0] + m[4 + r] * c[1] + m[8 + r] * c[2] + m[12 + r];
+        float px, py;
+        if (!ds_scene_project(s, wld[0], wld[1], wld[2], &px, &py)) return 0;
+        b[0] = fminf(b[0], px);
+        b[1] = fminf(b[1], py);
+        b[2] = fmaxf(b[2], px);
+        b[3] = fmaxf(b[3], py);
+    }
+    return 1;
+}
+
+/* The pixels the parts and the rock may cover in a w x h target, with a
+ * margin of two pixels for the rasteriser's rounding. */
+static ds_gl_rect drawn_rect(const ds_scene *s, const float (*model)[16], int w, int h) {
+    float b[4] = {HUGE_VALF, HUGE_VALF, -HUGE_VALF, -HUGE_VALF}, lo[3], hi[3];
+    int ok = 1;
+    for (int i = 0; i < s->n_parts && ok; i++)
+        ok = cover_box(s, model[s->parts[i].xf], s->parts[i].lo, s->parts[i].hi, b);
+    box_of(s->rock.v, s->rock.n, lo, hi);
+    if (ok && s->rock.n > 0) ok = cover_box(s, model[XF_WORLD], lo, hi, b);
+    if (!ok || !(b[0] <= b[2])) return (ds_gl_rect){0, 0, w, h};
+    const int x0 = (int)fmaxf(floorf(b[0]) - 2, 0), y0 = (int)fmaxf(floorf(b[1]) - 2, 0);
+    const int x1 = (int)fminf(ceilf(b[2]) + 2, (float)w),
+              y1 = (int)fminf(ceilf(b[3]) + 2, (float)h);
+    return (ds_gl_rect){x0, y0, x1 > x0 ? x1 - x0 : 0, y1 > y0 ? y1 - y0 : 0};
+}
+
+int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_gl_rect *drawn,
+                          ds_error *err) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
     s->vp_w = w;
@@ -944,6 +996,7 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
     model_matrix(0, L.upper_offset, 1, model[XF_HOUSING], normal[XF_HOUSING]);
     model_matrix(st->bha_angle, MANDREL_TOP + L.bit_offset,
                  spring_scale > 0.05 ? spring_scale : 0.05, model[XF_SPRING], normal[XF_SPRING]);
+    if (drawn) *drawn = drawn_rect(s, (const float(*)[16])model, w, h);
 
     glBindVertexArray(s->vao);
     ds_rgba rc = ds_regime_color(st->regime);
