@@ -240,6 +240,61 @@ static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
     }
 }
 
+/* Rectangles of layers: a copy moves only its rectangle, every sample, or
+ * resolves it into a single-sampled layer; a resolve puts only its
+ * rectangle into the image, at the layer's offset. */
+static void test_layer_rects(ds_gl *gl0, unsigned char *rgb) {
+    ds_error err;
+    ds_gl_layer *a = NULL, *b = NULL, *flat = NULL;
+    CHECK(ds_gl_layer_create(gl0, 20, 10, 4, &a, &err) == DS_OK);
+    CHECK(ds_gl_layer_create(gl0, 20, 10, 4, &b, &err) == DS_OK);
+    CHECK(ds_gl_layer_create(gl0, 20, 10, 0, &flat, &err) == DS_OK);
+    if (a && b && flat) {
+        ds_gl_layer_bind(a);
+        block(10, 0, 0, 20, 10, 1, 0, 0);
+        block(10, 4, 2, 6, 5, 0, 1, 0); /* green at columns 4-9, rows 2-6 */
+        ds_gl_layer_bind(b);
+        block(10, 0, 0, 20, 10, 0, 0, 1);
+        const ds_gl_rect r = {2, 1, 10, 6}; /* columns 2-11, rows 1-6 */
+        CHECK(ds_gl_layer_copy(b, a, r, &err) == DS_OK);
+        ds_gl_bind(gl0);
+        block(48, 0, 0, 64, 48, 0, 1, 1);
+        /* b's top five rows at (30, 20) of the image */
+        CHECK(ds_gl_layer_resolve(b, (ds_gl_rect){0, 0, 20, 5}, 30, 20, &err) == DS_OK);
+        CHECK(ds_gl_layer_copy(flat, b, ds_gl_layer_rect(flat), &err) == DS_OK);
+        CHECK(ds_gl_layer_resolve(flat, ds_gl_layer_rect(flat), 0, 0, &err) == DS_OK);
+        CHECK(ds_gl_layer_resolve(flat, (ds_gl_rect){3, 3, 0, 4}, 0, 0, &err) == DS_OK);
+        CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
+        const struct {
+            int x, y;
+            unsigned char r, g, b;
+        } probe[] = {
+            {31, 21, 0, 0, 255},   /* b outside the copied rectangle */
+            {32, 21, 255, 0, 0},   /* copied from a */
+            {34, 22, 0, 255, 0},   /* a's green, copied */
+            {42, 22, 0, 0, 255},   /* right of the rectangle */
+            {34, 26, 0, 255, 255}, /* below the resolved rows: the image's cyan */
+            {1, 1, 0, 0, 255},     /* flat = b, resolved whole at (0, 0) */
+            {4, 2, 0, 255, 0},     {11, 6, 255, 0, 0}, {4, 8, 0, 0, 255}, {20, 5, 0, 255, 255},
+        };
+        for (size_t i = 0; i < sizeof probe / sizeof probe[0]; i++) {
+            const unsigned char *p = rgb + ((size_t)probe[i].y * 64 + (size_t)probe[i].x) * 3;
+            CHECK(p[0] == probe[i].r && p[1] == probe[i].g && p[2] == probe[i].b);
+        }
+        /* rectangles that leave a layer or the image, samples that cannot be copied */
+        CHECK(ds_gl_layer_copy(b, a, (ds_gl_rect){15, 0, 10, 5}, &err) == DS_ERR_RANGE);
+        CHECK(ds_gl_layer_copy(b, a, (ds_gl_rect){0, 0, -1, 5}, &err) == DS_ERR_RANGE);
+        CHECK(ds_gl_layer_copy(a, flat, ds_gl_layer_rect(a), &err) == DS_ERR_RANGE);
+        CHECK(ds_gl_layer_resolve(b, (ds_gl_rect){0, 0, 20, 10}, 50, 20, &err) == DS_ERR_RANGE);
+        CHECK(ds_gl_layer_resolve(b, (ds_gl_rect){0, 8, 20, 3}, 0, 0, &err) == DS_ERR_RANGE);
+        CHECK(ds_gl_layer_resolve(b, (ds_gl_rect){10, 0, 10, 5}, 45, 0, &err) == DS_ERR_RANGE);
+        CHECK(ds_gl_layer_resolve(b, (ds_gl_rect){10, 0, 10, 5}, 44, 0, &err) == DS_OK);
+    }
+    ds_gl_layer_free(a);
+    ds_gl_layer_free(b);
+    ds_gl_layer_free(flat);
+}
+
 int main(void) {
     const char *bin = getenv("DS_BINARY_DIR");
     char dir[512], png[600];
@@ -312,6 +367,7 @@ int main(void) {
         CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
         CHECK(rgb[0] == 0 && rgb[1] == 255 && rgb[2] == 255);
         test_layer(gl, gl0, rgb);
+        test_layer_rects(gl0, rgb);
         free(rgb);
         ds_gl_free(gl0);
     }

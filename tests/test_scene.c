@@ -147,6 +147,59 @@ static void test_benchmark(ds_gl *gl, ds_canvas *c) {
     ds_scene_free(s);
 }
 
+/* The rectangle ds_scene_draw_objects reports holds every pixel the objects
+ * changed, and not much more: a frame copies back and resolves only it. */
+static void test_drawn_rect(ds_gl *gl) {
+    ds_error err;
+    unsigned char *bg = malloc((size_t)W * H * 3), *img = malloc((size_t)W * H * 3);
+    double profile[33];
+    ramp(profile, 33, 0.4e-3);
+    const ds_scene_state states[] = {
+        {0.3, 0.25, 0.2e-3, 0.0, 0.4e-3, DS_REGIME_DRILLING, profile, 33},
+        {2.0, 1.4, -4e-3, 30e-3, 0.4e-3, DS_REGIME_AXIAL_STICK, profile, 33},
+        {4.0, 4.1, 6e-3, 1.0, 0.4e-3, DS_REGIME_LIFT_OFF, profile, 33}, /* clamped */
+    };
+    for (int model = 0; model < 2; model++) {
+        ds_scene_setup su = setup_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
+        ds_scene *s = NULL;
+        CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+        if (!s || !bg || !img) break;
+        ds_gl_bind(gl);
+        ds_scene_draw_background(s, W, H);
+        CHECK(ds_gl_read_rgb(gl, bg, &err) == DS_OK);
+        for (size_t k = 0; k < sizeof states / sizeof states[0]; k++) {
+            ds_gl_rect r = {-1, -1, -1, -1};
+            ds_gl_bind(gl);
+            ds_scene_draw_background(s, W, H);
+            CHECK(ds_scene_draw_objects(s, &states[k], W, H, &r, &err) == DS_OK);
+            CHECK(ds_gl_read_rgb(gl, img, &err) == DS_OK);
+            int x0 = W, y0 = H, x1 = -1, y1 = -1; /* the changed pixels' box */
+            for (int y = 0; y < H; y++)
+                for (int x = 0; x < W; x++) {
+                    const size_t i = ((size_t)y * W + (size_t)x) * 3;
+                    if (memcmp(bg + i, img + i, 3) == 0) continue;
+                    x0 = x < x0 ? x : x0;
+                    x1 = x > x1 ? x : x1;
+                    y0 = y < y0 ? y : y0;
+                    y1 = y > y1 ? y : y1;
+                }
+            printf("%s state %zu: changed pixels %d..%d x %d..%d, rectangle %d..%d x %d..%d\n",
+                   model ? "tool" : "benchmark", k, x0, x1, y0, y1, r.x, r.x + r.w - 1, r.y,
+                   r.y + r.h - 1);
+            CHECK(x1 > x0 && y1 > y0);
+            CHECK(r.x >= 0 && r.y >= 0 && r.x + r.w <= W && r.y + r.h <= H);
+            CHECK(r.x <= x0 && r.y <= y0 && r.x + r.w > x1 && r.y + r.h > y1);
+            /* tight: the margin, and a pixel more where a vertex projects
+             * beyond the pixels its triangles cover (clamped at the edges) */
+            CHECK(x0 - r.x <= 3 && r.x + r.w - 1 - x1 <= 3);
+            CHECK(y0 - r.y <= 3 && r.y + r.h - 1 - y1 <= 3);
+        }
+        ds_scene_free(s);
+    }
+    free(bg);
+    free(img);
+}
+
 static void test_bad_setup(void) {
     ds_error err;
     ds_scene_setup su = setup_for(DS_MODEL_TOOL);
@@ -168,6 +221,7 @@ int main(void) {
     }
     test_tool(gl, c);
     test_benchmark(gl, c);
+    test_drawn_rect(gl);
     DS_RUN(test_bad_setup);
     ds_canvas_free(c);
     ds_gl_free(gl);

@@ -106,6 +106,7 @@ struct ds_scene {
     GLint u_bg_top, u_bg_bottom;
     part parts[MAX_PARTS];
     int n_parts, static_vertices;
+    float *static_v; /* the parts' vertices (as uploaded), to bound what a frame covers */
     mesh rock;
     int rock_first[ROCK_PARTS], rock_count[ROCK_PARTS];
     size_t rock_bytes;
@@ -403,19 +404,6 @@ static material mat(unsigned int rgb, float spec, float shine, int mode) {
     return m;
 }
 
-/* The bounding box of n interleaved position+normal vertices. */
-static void box_of(const float *v, int n, float *lo, float *hi) {
-    for (int i = 0; i < 3; i++) {
-        lo[i] = HUGE_VALF;
-        hi[i] = -HUGE_VALF;
-    }
-    for (int k = 0; k < n; k++, v += 6)
-        for (int i = 0; i < 3; i++) {
-            lo[i] = fminf(lo[i], v[i]);
-            hi[i] = fmaxf(hi[i], v[i]);
-        }
-}
-
 /* Closes the vertices added since *mark into a part. */
 static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind kind, material mt) {
     if (m->n > *mark && s->n_parts < MAX_PARTS) {
@@ -426,7 +414,6 @@ static void end_part(ds_scene *s, const mesh *m, int *mark, xform xf, part_kind 
         p->kind = kind;
         p->mat = mt;
         p->closed = 0;
-        box_of(m->v + (size_t)p->first * 6, p->count, p->lo, p->hi);
     }
     *mark = m->n;
 }
@@ -836,7 +823,7 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)0);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void *)(3 * sizeof(float)));
-    free(m.v);
+    s->static_v = m.v;
 
     glGenVertexArrays(1, &s->rock_vao);
     glGenBuffers(1, &s->rock_vbo);
@@ -875,6 +862,7 @@ void ds_scene_free(ds_scene *s) {
     ds_shader_delete(s->prog);
     ds_shader_delete(s->bg_prog);
     free(s->rock.v);
+    free(s->static_v);
     free(s->rim_psi);
     free(s->rim_y);
     free(s->rim_in_wedge);
@@ -927,18 +915,19 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error 
     return ds_scene_draw_objects(s, st, w, h, NULL, err);
 }
 
-/* Widens the pixel box b (x0 y0 x1 y1, top-down) over the projection of the
- * box [lo, hi] placed by model matrix m: a box's projection covers its
- * contents'.  0 if a corner lies behind the camera. */
-static int cover_box(const ds_scene *s, const float *m, const float *lo, const float *hi,
-                     float *b) {
-    for (int k = 0; k < 8; k++) {
-        const float c[3] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]};
-        double wld[3];
-        for (int r = 0; r < 3; r++)
-            wld[r] = m[r] * c[0] + m[4 + r] * c[1] + m[8 + r] * c[2] + m[12 + r];
-        float px, py;
-        if (!ds_scene_project(s, wld[0], wld[1], wld[2], &px, &py)) return 0;
+/* Widens the pixel box b (x0 y0 x1 y1, top-down) over the projections of n
+ * interleaved position+normal vertices placed by model matrix m.  0 if one
+ * lies behind the camera. */
+static int cover_points(const ds_scene *s, const float *m, const float *v, int n, float *b) {
+    float pm[16]; /* view_proj * m: clip coordinates of a point of the part */
+    mat_mul(pm, s->view_proj, m);
+    for (int k = 0; k < n; k++, v += 6) {
+        const float cx = pm[0] * v[0] + pm[4] * v[1] + pm[8] * v[2] + pm[12];
+        const float cy = pm[1] * v[0] + pm[5] * v[1] + pm[9] * v[2] + pm[13];
+        const float cw = pm[3] * v[0] + pm[7] * v[1] + pm[11] * v[2] + pm[15];
+        if (!(cw > 1e-6f)) return 0;
+        const float px = (0.5f * cx / cw + 0.5f) * (float)s->vp_w;
+        const float py = (0.5f - 0.5f * cy / cw) * (float)s->vp_h;
         b[0] = fminf(b[0], px);
         b[1] = fminf(b[1], py);
         b[2] = fmaxf(b[2], px);
@@ -947,15 +936,17 @@ static int cover_box(const ds_scene *s, const float *m, const float *lo, const f
     return 1;
 }
 
-/* The pixels the parts and the rock may cover in a w x h target, with a
- * margin of two pixels for the rasteriser's rounding. */
+/* The pixels the parts and the rock cover in a w x h target: the box of
+ * their projected vertices, with a margin of two pixels for the
+ * rasteriser's rounding and the multisample positions. */
 static ds_gl_rect drawn_rect(const ds_scene *s, const float (*model)[16], int w, int h) {
-    float b[4] = {HUGE_VALF, HUGE_VALF, -HUGE_VALF, -HUGE_VALF}, lo[3], hi[3];
+    float b[4] = {HUGE_VALF, HUGE_VALF, -HUGE_VALF, -HUGE_VALF};
     int ok = 1;
-    for (int i = 0; i < s->n_parts && ok; i++)
-        ok = cover_box(s, model[s->parts[i].xf], s->parts[i].lo, s->parts[i].hi, b);
-    box_of(s->rock.v, s->rock.n, lo, hi);
-    if (ok && s->rock.n > 0) ok = cover_box(s, model[XF_WORLD], lo, hi, b);
+    for (int i = 0; i < s->n_parts && ok; i++) {
+        const part *p = &s->parts[i];
+        ok = cover_points(s, model[p->xf], s->static_v + (size_t)p->first * 6, p->count, b);
+    }
+    if (ok) ok = cover_points(s, model[XF_WORLD], s->rock.v, s->rock.n, b);
     if (!ok || !(b[0] <= b[2])) return (ds_gl_rect){0, 0, w, h};
     const int x0 = (int)fmaxf(floorf(b[0]) - 2, 0), y0 = (int)fmaxf(floorf(b[1]) - 2, 0);
     const int x1 = (int)fminf(ceilf(b[2]) + 2, (float)w),
