@@ -461,6 +461,14 @@ static void check_nothing_written(const char *dir, const char *err) {
     CHECK(dir_is_empty_but(dir, ""));
 }
 
+/* The GL driver's shader cache, written by default under $XDG_CACHE_HOME
+ * or ~/.cache, is kept off: the home stays empty, and the frames are there. */
+static void check_home_untouched(const char *dir, const char *err) {
+    (void)err;
+    CHECK(dir_is_empty_but(at(dir, "home"), ""));
+    CHECK(kind(at(dir, "out/frame_00001.png")) == 'f');
+}
+
 static void check_blank_config(const char *dir, const char *err) {
     (void)dir;
     CHECK(has(err, "is empty"));
@@ -801,6 +809,12 @@ static const attack ATTACKS[] = {
     {"non-regular output", "link-to-outside-file (held before)", "1",
      "echo keep > outside.json && mkdir out && ln -s ../outside.json out/link.json", NULL,
      SIM " --json out/link.json", NULL, 0, check_outside_untouched, 0},
+    {"non-regular output", "gl-shader-cache-not-in-home", "also", "mkdir home", NULL,
+     "env -u MESA_SHADER_CACHE_DIR -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR "
+     "-u MESA_GLSL_CACHE_DISABLE HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
+     "\"$B\" animate \"$C\" "
+     "--scenario bm_50 -o out --from 10 --to 10.1 --quiet",
+     NULL, 0, check_home_untouched, 0},
 
     /* temporaries */
     {"temporaries", "planted-links-at-predictable-names", "2",

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "ds_gl.h"
 #include "drillscope/ds_version.h"
 
 typedef struct command {
@@ -70,6 +71,9 @@ int main(int argc, char **argv) {
      * again on every image.  Keeping such blocks in the heap reuses them. */
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    /* nothing is written outside the output directory, the GL driver's
+     * shader cache included */
+    ds_gl_disk_cache_off();
     if (argc < 2) {
         usage(stderr);
         return DS_EXIT_USAGE;

@@ -21,6 +21,13 @@ extern "C" {
 
 typedef struct ds_gl ds_gl;
 
+/* Keeps Mesa's shader disk cache off, unless the environment already
+ * chooses one (MESA_SHADER_CACHE_DIR, MESA_SHADER_CACHE_DISABLE or their
+ * MESA_GLSL_ forms): by default it writes under $XDG_CACHE_HOME or
+ * ~/.cache, outside any output directory.  Call once at the start of the
+ * process, before any thread or context (it sets the environment). */
+void ds_gl_disk_cache_off(void);
+
 /* Creates a context and framebuffers of width x height pixels with `samples`
  * multisamples (4 is the usual choice; 0 disables multisampling; more than
  * the driver supports is clamped).  If multisampling is unavailable, renders

@@ -1,5 +1,6 @@
 /* ds_gl backend: OSMesa (Mesa 22.3, llvmpipe) -> GL 3.3 core context,
  * multisampled FBO, resolve by glBlitFramebuffer, top-down RGB readback. */
+#define _POSIX_C_SOURCE 200809L /* setenv */
 #include "ds_gl.h"
 
 #include <stdint.h>
@@ -169,6 +170,14 @@ static int check_size(int width, int height, ds_error *err) {
                             height, (int)(max_rb < vp[0] ? max_rb : vp[0]),
                             (int)(max_rb < vp[1] ? max_rb : vp[1]));
     return DS_OK;
+}
+
+void ds_gl_disk_cache_off(void) {
+    static const char *const chosen[] = {"MESA_SHADER_CACHE_DIR", "MESA_SHADER_CACHE_DISABLE",
+                                         "MESA_GLSL_CACHE_DIR", "MESA_GLSL_CACHE_DISABLE"};
+    for (size_t i = 0; i < sizeof chosen / sizeof chosen[0]; i++)
+        if (getenv(chosen[i])) return;
+    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
 }
 
 int ds_gl_create(int width, int height, int samples, ds_gl **out, ds_error *err) {
