@@ -79,8 +79,7 @@ typedef struct part {
     xform xf;
     part_kind kind;
     material mat;
-    int closed;         /* a closed surface: its back faces never show, so they are culled */
-    float lo[3], hi[3]; /* bounding box in the part's frame [m] */
+    int closed; /* a closed surface: its back faces never show, so they are culled */
 } part;
 
 typedef struct mesh {
@@ -948,10 +947,10 @@ static ds_gl_rect drawn_rect(const ds_scene *s, const float (*model)[16], int w,
     }
     if (ok) ok = cover_points(s, model[XF_WORLD], s->rock.v, s->rock.n, b);
     if (!ok || !(b[0] <= b[2])) return (ds_gl_rect){0, 0, w, h};
-    const int x0 = (int)fmaxf(floorf(b[0]) - 2, 0), y0 = (int)fmaxf(floorf(b[1]) - 2, 0);
-    const int x1 = (int)fminf(ceilf(b[2]) + 2, (float)w),
-              y1 = (int)fminf(ceilf(b[3]) + 2, (float)h);
-    return (ds_gl_rect){x0, y0, x1 > x0 ? x1 - x0 : 0, y1 > y0 ? y1 - y0 : 0};
+    /* clamped to the target: nothing seen may also be nothing drawn */
+    const int x0 = (int)clampd(floor(b[0]) - 2, 0, w), y0 = (int)clampd(floor(b[1]) - 2, 0, h);
+    const int x1 = (int)clampd(ceil(b[2]) + 2, x0, w), y1 = (int)clampd(ceil(b[3]) + 2, y0, h);
+    return (ds_gl_rect){x0, y0, x1 - x0, y1 - y0};
 }
 
 int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_gl_rect *drawn,
