@@ -948,8 +948,10 @@ static ds_gl_rect drawn_rect(const ds_scene *s, const float (*model)[16], int w,
     if (ok) ok = cover_points(s, model[XF_WORLD], s->rock.v, s->rock.n, b);
     if (!ok || !(b[0] <= b[2])) return (ds_gl_rect){0, 0, w, h};
     /* clamped to the target: nothing seen may also be nothing drawn */
-    const int x0 = (int)clampd(floor(b[0]) - 2, 0, w), y0 = (int)clampd(floor(b[1]) - 2, 0, h);
-    const int x1 = (int)clampd(ceil(b[2]) + 2, x0, w), y1 = (int)clampd(ceil(b[3]) + 2, y0, h);
+    const int x0 = (int)clampd(floor((double)b[0]) - 2, 0, w),
+              y0 = (int)clampd(floor((double)b[1]) - 2, 0, h);
+    const int x1 = (int)clampd(ceil((double)b[2]) + 2, x0, w),
+              y1 = (int)clampd(ceil((double)b[3]) + 2, y0, h);
     return (ds_gl_rect){x0, y0, x1 - x0, y1 - y0};
 }
 
