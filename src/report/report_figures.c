@@ -742,7 +742,7 @@ static int table2(out *o, ds_error *err) {
     double t0 = ds_clock_seconds();
     ds_gl *gl = NULL;
     ds_canvas *cv = NULL;
-    rc = ds_gl_create(W, H, 4, &gl, err);
+    rc = ds_gl_create(W, H, 0, &gl, err);
     if (rc == DS_OK) {
         ds_gl_bind(gl);
         rc = ds_canvas_create(&cv, err);
