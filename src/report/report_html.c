@@ -24,8 +24,8 @@ static const char STYLE[] =
     "line-height:1.4}"
     "h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}"
     "table{border-collapse:collapse;margin:1em 0;display:block;max-width:100%;overflow-x:auto}"
-    "td,th{border:1px solid #ccc;padding:4px 8px;"
-    "vertical-align:top;font-size:0.9em}th{background:#f2f2f2;text-align:left}"
+    "td,th{border:1px solid #ccc;padding:4px 5px;"
+    "vertical-align:top;font-size:0.85em}th{background:#f2f2f2;text-align:left}"
     ".num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}.bad{background:#fff0e8}"
     ".good{background:#eef8ee}.failed{color:#b00;font-weight:bold}"
     ".gallery{display:flex;flex-wrap:wrap;gap:1.5em}.fig{width:360px}"
@@ -89,7 +89,7 @@ static void html_scenarios(FILE *fp, const ds_report_data *d) {
                 "<th>&lt;W<sub>f</sub>&gt; [kN]</th><th>&lt;T&gt; [kN m]</th>"
                 "<th>efficiency, d = 2&pi;V<sub>0</sub>/&Omega;<sub>0</sub></th>"
                 "<th>efficiency, d = n&lt;d<sub>n</sub>&gt;</th><th>axial stick</th>"
-                "<th>torsional stick</th><th>simulated</th></tr>\n");
+                "<th>torsional stick</th><th>simulated, averaged</th></tr>\n");
     for (int s = 0; s < DS_REPORT_SCENARIOS; s++) {
         const ds_scenario *sc = &d->scen[s];
         const ds_sim_stats *st = &d->run[s].stats;
@@ -120,8 +120,8 @@ static void html_scenarios(FILE *fp, const ds_report_data *d) {
             ds_html_text(fp, st->message[0] ? st->message : d->run[s].error);
             fprintf(fp, "</td>");
         }
-        fprintf(fp, "<td class=\"num\">%.0f&nbsp;s, window from %.0f&nbsp;s</td></tr>\n",
-                sc->run.duration, sc->run.average_from);
+        fprintf(fp, "<td>%.0f&nbsp;s, from %.0f&nbsp;s</td></tr>\n", sc->run.duration,
+                sc->run.average_from);
     }
     fprintf(fp, "</table>\n");
 }
