@@ -469,6 +469,13 @@ static void check_home_untouched(const char *dir, const char *err) {
     CHECK(kind(at(dir, "out/frame_00001.png")) == 'f');
 }
 
+/* ... unless the user chose a cache directory: then the driver fills it. */
+static void check_chosen_cache_used(const char *dir, const char *err) {
+    (void)err;
+    CHECK(dir_is_empty_but(at(dir, "home"), ""));
+    CHECK(!dir_is_empty_but(at(dir, "cache"), ""));
+}
+
 static void check_blank_config(const char *dir, const char *err) {
     (void)dir;
     CHECK(has(err, "is empty"));
@@ -815,6 +822,11 @@ static const attack ATTACKS[] = {
      "\"$B\" animate \"$C\" "
      "--scenario bm_50 -o out --from 10 --to 10.1 --quiet",
      NULL, 0, check_home_untouched, 0},
+    {"non-regular output", "gl-shader-cache-where-chosen", "also", "mkdir home cache", NULL,
+     "env -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR -u MESA_GLSL_CACHE_DISABLE "
+     "HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" MESA_SHADER_CACHE_DIR=\"$PWD/cache\" "
+     "\"$B\" animate \"$C\" --scenario bm_50 -o out --from 10 --to 10.1 --quiet",
+     NULL, 0, check_chosen_cache_used, 0},
 
     /* temporaries */
     {"temporaries", "planted-links-at-predictable-names", "2",
