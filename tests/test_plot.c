@@ -322,6 +322,61 @@ static void test_shades(void) {
     ds_figure_free(f);
 }
 
+/* An annotation whose label would sit under the legend box (drawn after
+ * it, over a 90 % white fill) is moved clear of it: with and without the
+ * annotation, no pixel inside the box differs, and the label is drawn. */
+static ds_figure *legend_figure(int annotate, double px, double py, double ty) {
+    static const double x[2] = {60, 95}, y[2] = {1, 2};
+    ds_panel *p = NULL;
+    ds_figure *f = one_panel(600, 400, 100, &p);
+    if (!f) return NULL;
+    ds_panel_series(p, "a series with a long legend label", ds_xy_arrays(x, y, 2), NULL);
+    ds_panel_legend(p, DS_LEGEND_UPPER_LEFT);
+    if (annotate) ds_panel_annotate(p, "the point", px, py, 14, ty, 1);
+    return f;
+}
+
+static void test_annotation_clear_of_legend(void) {
+    ds_error err;
+    ds_plot_renderer *r = NULL;
+    CHECK(ds_plot_renderer_create(600, 400, 0, &r, &err) == DS_OK);
+    if (!r) return;
+    unsigned char *plain = malloc(600 * 400 * 3);
+    /* point (x, y) and the label's height, in the box: the point's other
+     * side is clear; it leaves the plot (the label goes below the box) */
+    const double spots[2][3] = {{30, 8, 9.5}, {4, 8.4, 9.6}};
+    for (int k = 0; k < 2 && plain; k++) {
+        ds_figure *f0 = legend_figure(0, 0, 0, 0),
+                  *f1 = legend_figure(1, spots[k][0], spots[k][1], spots[k][2]);
+        const unsigned char *rgb = NULL;
+        ds_panel_layout L;
+        if (!f0 || !f1) break;
+        CHECK(ds_plot_renderer_render(r, f0, &rgb, &err) == DS_OK);
+        if (rgb) memcpy(plain, rgb, 600 * 400 * 3);
+        CHECK(ds_plot_renderer_render(r, f1, &rgb, &err) == DS_OK);
+        CHECK(ds_figure_panel_layout(f1, 0, &L) == 0);
+        const ds_plot_rect *b = &L.legend;
+        CHECK(b->w > 100 && b->h > 10);
+        int inside = 0, outside = 0;
+        for (int yy = 0; rgb && yy < 400; yy++)
+            for (int xx = 0; xx < 600; xx++) {
+                const size_t i = ((size_t)yy * 600 + (size_t)xx) * 3;
+                if (memcmp(plain + i, rgb + i, 3) == 0) continue;
+                if (xx >= b->x && xx < b->x + b->w && yy >= b->y && yy < b->y + b->h)
+                    inside++;
+                else
+                    outside++;
+            }
+        printf("point (%g, %g), label at %g: %d changed pixels inside the legend box, %d outside\n",
+               spots[k][0], spots[k][1], spots[k][2], inside, outside);
+        CHECK(inside == 0 && outside > 100);
+        ds_figure_free(f0);
+        ds_figure_free(f1);
+    }
+    free(plain);
+    ds_plot_renderer_free(r);
+}
+
 static void test_errors(void) {
     ds_error err;
     ds_figure *f = NULL;
@@ -351,5 +406,6 @@ int main(void) {
     DS_RUN(test_render);
     DS_RUN(test_dense_pieces);
     DS_RUN(test_shades);
+    DS_RUN(test_annotation_clear_of_legend);
     return ds_test_finish();
 }

@@ -2186,6 +2186,30 @@ static void draw_legend(ds_canvas *c, const ds_panel *p, float ox, float oy) {
     }
 }
 
+/* Does the box of half sizes (bw, bh) about (cx, cy) meet rectangle r? */
+static int box_meets(float cx, float cy, float bw, float bh, const ds_plot_rect *r) {
+    return cx + bw > r->x && cx - bw < r->x + r->w && cy + bh > r->y && cy - bh < r->y + r->h;
+}
+
+/* A label (centre *tx, *ty) that the legend box, drawn later, would hide
+ * moves to the other side of the point it marks (x, y) when that side is
+ * clear and inside the plot area, else just below the box. */
+static void clear_of_legend(const ds_panel *p, float x, float y, float bw, float bh, float ox,
+                            float oy, float *tx, float *ty) {
+    const ds_plot_rect L = {p->lay.legend.x + ox, p->lay.legend.y + oy, p->lay.legend.w,
+                            p->lay.legend.h};
+    if (!(L.w > 0) || !box_meets(*tx, *ty, bw, bh, &L)) return;
+    const ds_plot_rect *a = &p->lay.plot;
+    const float mx = 2.0f * x - *tx, my = 2.0f * y - *ty;
+    if (!box_meets(mx, my, bw, bh, &L) && mx - bw >= a->x + ox && mx + bw <= a->x + a->w + ox &&
+        my - bh >= a->y + oy && my + bh <= a->y + a->h + oy) {
+        *tx = mx;
+        *ty = my;
+    } else {
+        *ty = L.y + L.h + bh + 4.0f * p->fig->scale;
+    }
+}
+
 static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, float ox, float oy) {
     float s = p->fig->scale, font = font_px(p->fig, LEGEND_FONT);
     float tx = (float)map_x(p, an->tx) + ox, ty = (float)map_y(p, an->ty) + oy;
@@ -2194,6 +2218,9 @@ static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, fl
     ds_text_metrics m = ds_font_measure(an->text, font);
     float bw = 0.5f * m.width + 3.0f * s, bh = 0.5f * 0.7f * font + 4.0f * s;
     ds_rgba ink = ds_rgb_hex(INK, 1);
+    if (p->legend_used != DS_LEGEND_NONE && p->legend_used != DS_LEGEND_ABOVE && isfinite(x) &&
+        isfinite(y))
+        clear_of_legend(p, x, y, bw, bh, ox, oy, &tx, &ty);
     if (an->arrow && isfinite(x) && isfinite(y)) {
         float dx = x - tx, dy = y - ty, len = sqrtf(dx * dx + dy * dy);
         if (len > 1.0f) {
