@@ -362,7 +362,8 @@ static void test_annotation_clear_of_legend(void) {
             for (int xx = 0; xx < 600; xx++) {
                 const size_t i = ((size_t)yy * 600 + (size_t)xx) * 3;
                 if (memcmp(plain + i, rgb + i, 3) == 0) continue;
-                if (xx >= b->x && xx < b->x + b->w && yy >= b->y && yy < b->y + b->h)
+                const float fx = (float)xx, fy = (float)yy;
+                if (fx >= b->x && fx < b->x + b->w && fy >= b->y && fy < b->y + b->h)
                     inside++;
                 else
                     outside++;
