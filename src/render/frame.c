@@ -505,8 +505,8 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     /* the view layer is the background but where the last frame drew; the
      * frame gets the resolved background and over it the part drawn now */
     int rc = ds_gl_layer_copy(f->view_layer, f->background, f->dirty, err);
-    f->dirty = ds_gl_layer_rect(f->view_layer);
-    ds_gl_rect drawn = f->dirty;
+    ds_gl_rect drawn = ds_gl_layer_rect(f->view_layer);
+    f->dirty = drawn; /* until the draw succeeds, all of it is in doubt */
     ds_gl_layer_bind(f->view_layer);
     if (rc == DS_OK) rc = ds_scene_draw_objects(f->scene, &st, vw, vh, &drawn, err);
     if (rc == DS_OK)

@@ -2193,9 +2193,11 @@ static int box_meets(float cx, float cy, float bw, float bh, const ds_plot_rect 
 
 /* A label (centre *tx, *ty) that the legend box, drawn later, would hide
  * moves to the other side of the point it marks (x, y) when that side is
- * clear and inside the plot area, else just below the box. */
+ * clear and inside the plot area, else just below the box.  (A legend
+ * above the plot has no box and hides nothing.) */
 static void clear_of_legend(const ds_panel *p, float x, float y, float bw, float bh, float ox,
                             float oy, float *tx, float *ty) {
+    if (p->legend_used == DS_LEGEND_NONE || p->legend_used == DS_LEGEND_ABOVE) return;
     const ds_plot_rect L = {p->lay.legend.x + ox, p->lay.legend.y + oy, p->lay.legend.w,
                             p->lay.legend.h};
     if (!(L.w > 0) || !box_meets(*tx, *ty, bw, bh, &L)) return;
@@ -2218,9 +2220,7 @@ static void draw_annotation(ds_canvas *c, const ds_panel *p, const annot *an, fl
     ds_text_metrics m = ds_font_measure(an->text, font);
     float bw = 0.5f * m.width + 3.0f * s, bh = 0.5f * 0.7f * font + 4.0f * s;
     ds_rgba ink = ds_rgb_hex(INK, 1);
-    if (p->legend_used != DS_LEGEND_NONE && p->legend_used != DS_LEGEND_ABOVE && isfinite(x) &&
-        isfinite(y))
-        clear_of_legend(p, x, y, bw, bh, ox, oy, &tx, &ty);
+    if (isfinite(x) && isfinite(y)) clear_of_legend(p, x, y, bw, bh, ox, oy, &tx, &ty);
     if (an->arrow && isfinite(x) && isfinite(y)) {
         float dx = x - tx, dy = y - ty, len = sqrtf(dx * dx + dy * dy);
         if (len > 1.0f) {

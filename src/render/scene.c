@@ -914,6 +914,16 @@ int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error 
     return ds_scene_draw_objects(s, st, w, h, NULL, err);
 }
 
+/* Pixel position (top-left origin) in the last drawn target of a point with
+ * clip coordinates (cx, cy, ., cw); 0 if it lies behind the camera. */
+static int clip_to_pixels(const ds_scene *s, double cx, double cy, double cw, float *px,
+                          float *py) {
+    if (!(cw > 1e-9)) return 0;
+    *px = (float)((0.5 * cx / cw + 0.5) * s->vp_w);
+    *py = (float)((0.5 - 0.5 * cy / cw) * s->vp_h);
+    return 1;
+}
+
 /* Widens the pixel box b (x0 y0 x1 y1, top-down) over the projections of n
  * interleaved position+normal vertices placed by model matrix m.  0 if one
  * lies behind the camera. */
@@ -924,9 +934,8 @@ static int cover_points(const ds_scene *s, const float *m, const float *v, int n
         const float cx = pm[0] * v[0] + pm[4] * v[1] + pm[8] * v[2] + pm[12];
         const float cy = pm[1] * v[0] + pm[5] * v[1] + pm[9] * v[2] + pm[13];
         const float cw = pm[3] * v[0] + pm[7] * v[1] + pm[11] * v[2] + pm[15];
-        if (!(cw > 1e-6f)) return 0;
-        const float px = (0.5f * cx / cw + 0.5f) * (float)s->vp_w;
-        const float py = (0.5f - 0.5f * cy / cw) * (float)s->vp_h;
+        float px, py;
+        if (!clip_to_pixels(s, (double)cx, (double)cy, (double)cw, &px, &py)) return 0;
         b[0] = fminf(b[0], px);
         b[1] = fminf(b[1], py);
         b[2] = fmaxf(b[2], px);
@@ -1042,11 +1051,7 @@ int ds_scene_project(const ds_scene *s, double x, double y, double z, float *px,
     double c[4];
     for (int r = 0; r < 4; r++)
         c[r] = (double)m[r] * x + (double)m[4 + r] * y + (double)m[8 + r] * z + (double)m[12 + r];
-    if (!(c[3] > 1e-9)) return 0;
-    double nx = c[0] / c[3], ny = c[1] / c[3];
-    *px = (float)((0.5 * nx + 0.5) * s->vp_w);
-    *py = (float)((0.5 - 0.5 * ny) * s->vp_h);
-    return 1;
+    return clip_to_pixels(s, c[0], c[1], c[3], px, py);
 }
 
 int ds_scene_triangles(const ds_scene *s) { return (s->static_vertices + s->rock.n) / 3; }
