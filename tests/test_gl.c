@@ -195,6 +195,19 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     CHECK(src == NULL);
 }
 
+/* A pixel of a 64-px wide image and the colour it must have. */
+typedef struct probe {
+    int x, y;
+    unsigned char r, g, b;
+} probe;
+
+static void check_probes(const unsigned char *rgb, const probe *probes, size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        const unsigned char *p = rgb + ((size_t)probes[i].y * 64 + (size_t)probes[i].x) * 3;
+        CHECK(p[0] == probes[i].r && p[1] == probes[i].g && p[2] == probes[i].b);
+    }
+}
+
 /* A multisampled layer resolved into a single-sampled image (cyan) at an
  * offset: red, with a green 5x4 block at its own top-left. */
 static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
@@ -213,16 +226,10 @@ static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
     CHECK(ds_gl_layer_resolve(l, ds_gl_layer_rect(l), 30, 20, &err) == DS_OK);
     CHECK(ds_gl_layer_resolve(l, ds_gl_layer_rect(l), 50, 20, &err) == DS_ERR_RANGE);
     CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
-    const struct {
-        int x, y;
-        unsigned char r, g, b;
-    } probe[] = {{30, 20, 0, 255, 0},   {34, 23, 0, 255, 0},   {35, 20, 255, 0, 0},
-                 {30, 24, 255, 0, 0},   {49, 29, 255, 0, 0},   {29, 20, 0, 255, 255},
-                 {50, 25, 0, 255, 255}, {40, 19, 0, 255, 255}, {40, 30, 0, 255, 255}};
-    for (size_t i = 0; i < sizeof probe / sizeof probe[0]; i++) {
-        const unsigned char *p = rgb + ((size_t)probe[i].y * 64 + (size_t)probe[i].x) * 3;
-        CHECK(p[0] == probe[i].r && p[1] == probe[i].g && p[2] == probe[i].b);
-    }
+    const probe probes[] = {{30, 20, 0, 255, 0},   {34, 23, 0, 255, 0},   {35, 20, 255, 0, 0},
+                            {30, 24, 255, 0, 0},   {49, 29, 255, 0, 0},   {29, 20, 0, 255, 255},
+                            {50, 25, 0, 255, 255}, {40, 19, 0, 255, 255}, {40, 30, 0, 255, 255}};
+    check_probes(rgb, probes, sizeof probes / sizeof probes[0]);
     ds_gl_layer_free(l);
     /* without multisampling (limit 0) a layer is a plain target */
     setenv("DRILLSCOPE_GL_MAX_SAMPLES", "0", 1);
@@ -265,10 +272,7 @@ static void test_layer_rects(ds_gl *gl0, unsigned char *rgb) {
         CHECK(ds_gl_layer_resolve(flat, ds_gl_layer_rect(flat), 0, 0, &err) == DS_OK);
         CHECK(ds_gl_layer_resolve(flat, (ds_gl_rect){3, 3, 0, 4}, 0, 0, &err) == DS_OK);
         CHECK(ds_gl_read_rgb(gl0, rgb, &err) == DS_OK);
-        const struct {
-            int x, y;
-            unsigned char r, g, b;
-        } probe[] = {
+        const probe probes[] = {
             {31, 21, 0, 0, 255},   /* b outside the copied rectangle */
             {32, 21, 255, 0, 0},   /* copied from a */
             {34, 22, 0, 255, 0},   /* a's green, copied */
@@ -277,10 +281,7 @@ static void test_layer_rects(ds_gl *gl0, unsigned char *rgb) {
             {1, 1, 0, 0, 255},     /* flat = b, resolved whole at (0, 0) */
             {4, 2, 0, 255, 0},     {11, 6, 255, 0, 0}, {4, 8, 0, 0, 255}, {20, 5, 0, 255, 255},
         };
-        for (size_t i = 0; i < sizeof probe / sizeof probe[0]; i++) {
-            const unsigned char *p = rgb + ((size_t)probe[i].y * 64 + (size_t)probe[i].x) * 3;
-            CHECK(p[0] == probe[i].r && p[1] == probe[i].g && p[2] == probe[i].b);
-        }
+        check_probes(rgb, probes, sizeof probes / sizeof probes[0]);
         /* rectangles that leave a layer or the image, samples that cannot be copied */
         CHECK(ds_gl_layer_copy(b, a, (ds_gl_rect){15, 0, 10, 5}, &err) == DS_ERR_RANGE);
         CHECK(ds_gl_layer_copy(b, a, (ds_gl_rect){0, 0, -1, 5}, &err) == DS_ERR_RANGE);
