@@ -41,7 +41,7 @@ static void render(ds_gl *gl, ds_canvas *c, ds_scene *s, const ds_scene_state *s
     ds_canvas_begin(c, W, H);
     ds_canvas_clear(c, ds_rgb_hex(0xffffff, 1));
     CHECK(ds_scene_draw(s, st, W, H, &err) == DS_OK);
-    if (annotate) ds_scene_annotate(s, st, c, 0.0f);
+    if (annotate) ds_scene_annotate(s, st, c);
     CHECK(ds_canvas_flush(c, &err) == DS_OK);
     CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
 }
@@ -200,6 +200,64 @@ static void test_drawn_rect(ds_gl *gl) {
     free(img);
 }
 
+/* The camera keeps the string inside the view in a short view (a lecture's
+ * frame, its captions' band below), the collar at the tool's full drawn
+ * extension included; a label whose anchor the exaggerated bit motion lifts
+ * out of the view points at what shows of its part instead. */
+static void test_framing(ds_gl *gl, ds_canvas *c) {
+    ds_error err;
+    ds_scene_setup su = setup_for(DS_MODEL_TOOL);
+    ds_scene *s = NULL;
+    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    unsigned char *bg = malloc((size_t)W * H * 3), *img = malloc((size_t)W * H * 3);
+    if (!s || !bg || !img) return;
+    double profile[33];
+    ramp(profile, 33, 0.4e-3);
+    /* the tool extended beyond its drawn travel (clamped), the bit at its mean */
+    ds_scene_state st = {0.3, 0.25, 0.0, -1.0, 0.4e-3, DS_REGIME_DRILLING, profile, 33};
+    ds_scene_layout l;
+    ds_scene_layout_of(s, &st, &l);
+    CHECK(l.clamped);
+    ds_gl_bind(gl);
+    ds_scene_draw_background(s, W, H);
+    CHECK(ds_gl_read_rgb(gl, bg, &err) == DS_OK);
+    render(gl, c, s, &st, img, 0);
+    int top = H, bottom = -1; /* rows the objects changed */
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            const size_t i = ((size_t)y * W + (size_t)x) * 3;
+            if (memcmp(bg + i, img + i, 3) == 0) continue;
+            top = y < top ? y : top;
+            bottom = y > bottom ? y : bottom;
+        }
+    printf("framing: objects in rows %d..%d of %d\n", top, bottom, H);
+    /* 8 px of margin, less the multisample positions' reach */
+    CHECK(top >= 6 && bottom <= H - 7);
+    /* the string drawn 0.3 m high: the collar's label anchor leaves the view */
+    st.tool_contraction = 0.0;
+    st.bit_depth = -0.3 / su.axial_exaggeration;
+    render(gl, c, s, &st, bg, 0);
+    render(gl, c, s, &st, img, 1);
+    save("test_scene_framing.png", img);
+    int top_marks = 0, label_marks = 0;
+    for (int y = 0; y < H / 3; y++)
+        for (int x = 0; x < W; x++) {
+            const size_t i = ((size_t)y * W + (size_t)x) * 3;
+            if (memcmp(bg + i, img + i, 3) == 0) continue;
+            top_marks += y < 3;
+            /* left, in the row right below the regime badge (rows 8 to 37 here) */
+            label_marks += x < W / 4 && y >= 40 && y < 60;
+        }
+    printf("framing: string drawn high: %d annotation pixels in the top rows, %d in the collar "
+           "label's row\n",
+           top_marks, label_marks);
+    CHECK(top_marks == 0);   /* no leader line runs out of the view */
+    CHECK(label_marks > 50); /* the collar keeps its label */
+    free(bg);
+    free(img);
+    ds_scene_free(s);
+}
+
 static void test_bad_setup(void) {
     ds_error err;
     ds_scene_setup su = setup_for(DS_MODEL_TOOL);
@@ -222,6 +280,7 @@ int main(void) {
     test_tool(gl, c);
     test_benchmark(gl, c);
     test_drawn_rect(gl);
+    test_framing(gl, c);
     DS_RUN(test_bad_setup);
     ds_canvas_free(c);
     ds_gl_free(gl);

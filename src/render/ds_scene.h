@@ -91,11 +91,9 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
 
 /* Annotations drawn with the canvas over the last ds_scene_draw target (in
  * its pixels, origin top-left; a canvas transform places them elsewhere):
- * part labels with leader lines, the regime badge, and the scale bars that
- * state both exaggeration factors. */
-void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c, float top_clear);
-/* (top_clear: part labels stay below this many pixels from the view's top,
- * to keep clear of what is drawn there, such as a caption box; 0: none) */
+ * part labels with leader lines (to a point of the part in view), the
+ * regime badge, and the scale bars that state both exaggeration factors. */
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c);
 
 /* Pixel position (top-left origin) of scene point (x, y, z) in the last
  * drawn rectangle; 0 if behind the camera. */

@@ -520,7 +520,7 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
      * the view to where the layer was resolved */
     ds_transform at_view = {1, 1, (double)f->view.x, (double)f->view.y};
     ds_canvas_set_transform(c, at_view);
-    ds_scene_annotate(f->scene, &st, c, 0.0f);
+    ds_scene_annotate(f->scene, &st, c);
     ds_canvas_set_transform(c, ds_transform_identity());
     rc = stage_end(f, DS_FRAME_STAGE_SCENE, rc, err);
     if (rc != DS_OK) return rc;

@@ -46,6 +46,12 @@
 #define ROCK_R 0.32
 #define ROCK_TOP 0.045
 #define ROCK_BOT (-0.16)
+/* the camera: its field of view, the heights it frames [m], and the
+ * margin [px] the string keeps from the view's top and bottom edges */
+#define CAMERA_FOVY (24.0 * DS_PI / 180.0)
+#define FRAME_Y_LO (ROCK_BOT - 0.02)
+#define FRAME_Y_HI (COLLAR_Y1 + 0.02)
+#define FRAME_MARGIN 8.0f
 /* drawn travel of the tool: the spline stays visible, the spring positive */
 #define TRAVEL_CLOSE 0.14
 #define TRAVEL_OPEN 0.12
@@ -868,23 +874,64 @@ void ds_scene_free(ds_scene *s) {
     free(s);
 }
 
-/* Camera framing the string from the rock block to the collar. */
-static void set_camera(ds_scene *s, int w, int h) {
-    double aspect = (double)w / h;
-    double fovy = 24.0 * DS_PI / 180.0;
-    double y_lo = ROCK_BOT - 0.02, y_hi = COLLAR_Y1 + 0.02;
-    double half_h = 0.5 * (y_hi - y_lo), half_w = ROCK_R + 0.03;
-    /* the labels take the margins: fit the width in the middle 62 % */
-    double need = fmax(half_h / tan(0.5 * fovy), half_w / (0.62 * tan(0.5 * fovy) * aspect));
-    double dist = need * 1.06 + ROCK_R;
+/* The view and projection for a camera `dist` from the string's middle. */
+static void camera_at(ds_scene *s, double dist, double aspect) {
+    const double fovy = CAMERA_FOVY, y_mid = 0.5 * (FRAME_Y_LO + FRAME_Y_HI);
     double el = 24.0 * DS_PI / 180.0, az = 0.5 * DS_PI + 0.45;
-    double at[3] = {0, 0.5 * (y_lo + y_hi) - 0.02, 0};
+    double at[3] = {0, y_mid - 0.02, 0};
     double eye[3] = {dist * cos(el) * cos(az), at[1] + dist * sin(el), dist * cos(el) * sin(az)};
     float v[16], p[16];
     look_at(v, eye, at);
     perspective(p, fovy, aspect, 0.2 * dist, 3.0 * dist);
     mat_mul(s->view_proj, p, v);
     for (int i = 0; i < 3; i++) s->eye[i] = (float)eye[i];
+}
+
+/* Whether the collar's top rim (the tool drawn at its full extension) and
+ * the rock block's bottom rim project at least FRAME_MARGIN px inside the
+ * top and bottom of the view. */
+static int fits_vertically(const ds_scene *s) {
+    const double top = COLLAR_Y1 + (s->setup.model == DS_MODEL_TOOL ? TRAVEL_OPEN : 0.0);
+    const float lo = FRAME_MARGIN, hi = (float)s->vp_h - FRAME_MARGIN;
+    for (int k = 0; k < 16; k++) {
+        const double psi = DS_TWO_PI * k / 16;
+        float px, py;
+        if (!ds_scene_project(s, COLLAR_R * cos(psi), top, COLLAR_R * sin(psi), &px, &py) ||
+            py < lo)
+            return 0;
+        if (!ds_scene_project(s, ROCK_R * cos(psi), ROCK_BOT, ROCK_R * sin(psi), &px, &py) ||
+            py > hi)
+            return 0;
+    }
+    return 1;
+}
+
+/* Camera framing the string from the rock block to the collar: the width
+ * fills the middle 62 % (the labels take the margins); where the view is
+ * too short for that, the camera backs off until the height fits (a
+ * lecture's frame gives the captions a band). */
+static void set_camera(ds_scene *s, int w, int h) {
+    const double aspect = (double)w / h, t = tan(0.5 * CAMERA_FOVY);
+    const double half_h = 0.5 * (FRAME_Y_HI - FRAME_Y_LO), half_w = ROCK_R + 0.03;
+    const double need = fmax(half_h / t, half_w / (0.62 * t * aspect));
+    double dist = need * 1.06 + ROCK_R;
+    camera_at(s, dist, aspect);
+    if (fits_vertically(s)) return;
+    /* the smallest distance that fits, to a millimetre of the scene */
+    double near = dist, far = 2.0 * dist;
+    for (int k = 0; k < 8; k++, far *= 2.0) {
+        camera_at(s, far, aspect);
+        if (fits_vertically(s)) break;
+    }
+    while (far - near > 1e-3) {
+        const double mid = 0.5 * (near + far);
+        camera_at(s, mid, aspect);
+        if (fits_vertically(s))
+            far = mid;
+        else
+            near = mid;
+    }
+    camera_at(s, far, aspect);
 }
 
 static void set_material(const ds_scene *s, const material *m, const float *pattern) {
@@ -1071,6 +1118,9 @@ static void format_length(double m, char *buf, size_t size) {
         snprintf(buf, size, "%g \\mum", m * 1e6);
 }
 
+/* how far below the view's top edge a label's anchor must lie [px] */
+#define ANCHOR_CLEAR 3.0f
+
 typedef struct label {
     const char *text;
     double r, psi_off, y; /* anchor: radius, angle from the silhouette, height [m] */
@@ -1078,6 +1128,14 @@ typedef struct label {
     int moves;            /* 0 fixed, 1 with the bit, 2 with the upper body */
     int right;
 } label;
+
+/* The light box behind a label of font size fs at (x, y), its text left of
+ * x when `right`: readable over the parts and the rock. */
+static void label_backing(ds_canvas *c, const char *text, float x, float y, float fs, int right) {
+    const float w = ds_font_measure(text, fs).width;
+    ds_canvas_fill_rect(c, right ? x - w - 3 : x - 3, y - 0.62f * fs, w + 6, 1.24f * fs,
+                        ds_rgb_hex(0xf4f7fa, 0.8f));
+}
 
 /* A vertical scale bar of `len_px` pixels at (x, y_bottom), with a label. */
 static void scale_bar(ds_canvas *c, float x, float yb, float len_px, const char *text, float fs,
@@ -1087,10 +1145,11 @@ static void scale_bar(ds_canvas *c, float x, float yb, float len_px, const char 
     ds_canvas_line(c, x - 4, yb, x + 4, yb, &ls);
     ds_canvas_line(c, x - 4, yb - len_px, x + 4, yb - len_px, &ls);
     ds_text_style ts = {fs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    label_backing(c, text, x + 9, yb - 0.5f * len_px, fs, 0);
     ds_canvas_text(c, text, x + 9, yb - 0.5f * len_px, &ts, ink);
 }
 
-void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c, float top_clear) {
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
     /* in the coordinates of the drawn target, origin top-left */
@@ -1136,14 +1195,29 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         if (l->moves == 1 && l->y < 0.01 && l->r < a) y = surface_y(s, st, L.bit_offset, psi, 0);
         float px, py;
         if (!ds_scene_project(s, l->r * cos(psi), y, l->r * sin(psi), &px, &py)) continue;
-        /* an anchor under the caption box slides down its part to where the
-         * part shows; a part hidden all along gets no label */
-        if (top_clear > 0.0f && py < top_clear + 3.0f) {
-            if (!(l->slide > 0.0) ||
-                !ds_scene_project(s, l->r * cos(psi), y - l->slide, l->r * sin(psi), &px, &py) ||
-                py < top_clear + 3.0f)
-                continue;
+        /* the highest a label sits: on the left below the regime badge */
+        const float clear = l->right ? 0.0f : BADGE + badge_h + 4;
+        /* an anchor above the label's row (the string drawn high: the bit's
+         * motion exaggerated) slides down its part, at most to its end, so
+         * the leader points at the part where it shows; a part out of view
+         * all along gets no label */
+        const float want = clear + 0.62f * fs;
+        if (py < want && l->slide > 0.0) {
+            double lo = y - l->slide, hi = y; /* lo: the lowest the anchor goes */
+            float mx, my;
+            if (ds_scene_project(s, l->r * cos(psi), lo, l->r * sin(psi), &mx, &my) && my < want)
+                hi = lo;
+            for (int k = 0; k < 30 && hi > lo; k++) {
+                const double mid = 0.5 * (lo + hi);
+                if (ds_scene_project(s, l->r * cos(psi), mid, l->r * sin(psi), &mx, &my) &&
+                    my >= want)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            ds_scene_project(s, l->r * cos(psi), lo, l->r * sin(psi), &px, &py);
         }
+        if (py < ANCHOR_CLEAR) continue;
         float w = ds_font_measure(l->text, fs).width;
         float tx = l->right ? vw - 8 : 8;
         float ty = py;
@@ -1153,11 +1227,8 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
             ty = py - 1.6f * fs;
             end = l->right ? tx - w - 6 : tx + w + 6;
         }
-        /* below the caption box, if any, and (on the left) the regime badge */
-        float clear = l->right ? top_clear : fmaxf(top_clear, BADGE + badge_h + 4);
-        if (ty - 0.62f * fs < clear) ty = clear + 0.62f * fs;
-        ds_canvas_fill_rect(c, l->right ? tx - w - 3 : tx - 3, ty - 0.62f * fs, w + 6, 1.24f * fs,
-                            ds_rgb_hex(0xf4f7fa, 0.8f));
+        if (ty < want) ty = want;
+        label_backing(c, l->text, tx, ty, fs, l->right);
         ds_canvas_text(c, l->text, tx, ty, l->right ? &ls_right : &ls_left, ink);
         ds_canvas_line(c, end, ty, px, py, &leader);
         ds_canvas_fill_circle(c, px, py, 2.6f, ink);
