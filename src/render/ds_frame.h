@@ -35,8 +35,8 @@ typedef struct ds_frame_setup {
     double tool_exaggeration;       /* tool contraction */
     double window;                  /* strip charts' trailing window [s] */
     double trail;                   /* E-S trail [s] (at most window) */
-    int captions;                   /* 1: a caption box explains the current regime, in a band
-                                       above the 3-D view that the view keeps clear */
+    int captions;                   /* 1: captions explain the current regime, in a band across
+                                       the bottom that covers nothing */
     double text_scale;              /* every text this many times its designed size (0.5 to 3) */
 } ds_frame_setup;
 
