@@ -147,6 +147,21 @@ static void test_benchmark(ds_gl *gl, ds_canvas *c) {
     ds_scene_free(s);
 }
 
+/* The box x0, y0, x1, y1 of the pixels where images a and b differ (x0 > x1
+ * when none do). */
+static void changed_box(const unsigned char *a, const unsigned char *b, int box[4]) {
+    box[0] = W, box[1] = H, box[2] = -1, box[3] = -1;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            const size_t i = ((size_t)y * W + (size_t)x) * 3;
+            if (memcmp(a + i, b + i, 3) == 0) continue;
+            box[0] = x < box[0] ? x : box[0];
+            box[2] = x > box[2] ? x : box[2];
+            box[1] = y < box[1] ? y : box[1];
+            box[3] = y > box[3] ? y : box[3];
+        }
+}
+
 /* The rectangle ds_scene_draw_objects reports holds every pixel the objects
  * changed, and not much more: a frame copies back and resolves only it. */
 static void test_drawn_rect(ds_gl *gl) {
@@ -173,16 +188,9 @@ static void test_drawn_rect(ds_gl *gl) {
             ds_scene_draw_background(s, W, H);
             CHECK(ds_scene_draw_objects(s, &states[k], W, H, &r, &err) == DS_OK);
             CHECK(ds_gl_read_rgb(gl, img, &err) == DS_OK);
-            int x0 = W, y0 = H, x1 = -1, y1 = -1; /* the changed pixels' box */
-            for (int y = 0; y < H; y++)
-                for (int x = 0; x < W; x++) {
-                    const size_t i = ((size_t)y * W + (size_t)x) * 3;
-                    if (memcmp(bg + i, img + i, 3) == 0) continue;
-                    x0 = x < x0 ? x : x0;
-                    x1 = x > x1 ? x : x1;
-                    y0 = y < y0 ? y : y0;
-                    y1 = y > y1 ? y : y1;
-                }
+            int box[4];
+            changed_box(bg, img, box);
+            const int x0 = box[0], y0 = box[1], x1 = box[2], y1 = box[3];
             printf("%s state %zu: changed pixels %d..%d x %d..%d, rectangle %d..%d x %d..%d\n",
                    model ? "tool" : "benchmark", k, x0, x1, y0, y1, r.x, r.x + r.w - 1, r.y,
                    r.y + r.h - 1);
@@ -222,14 +230,9 @@ static void test_framing(ds_gl *gl, ds_canvas *c) {
     ds_scene_draw_background(s, W, H);
     CHECK(ds_gl_read_rgb(gl, bg, &err) == DS_OK);
     render(gl, c, s, &st, img, 0);
-    int top = H, bottom = -1; /* rows the objects changed */
-    for (int y = 0; y < H; y++)
-        for (int x = 0; x < W; x++) {
-            const size_t i = ((size_t)y * W + (size_t)x) * 3;
-            if (memcmp(bg + i, img + i, 3) == 0) continue;
-            top = y < top ? y : top;
-            bottom = y > bottom ? y : bottom;
-        }
+    int box[4];
+    changed_box(bg, img, box);
+    const int top = box[1], bottom = box[3]; /* rows the objects changed */
     printf("framing: objects in rows %d..%d of %d\n", top, bottom, H);
     /* 8 px of margin, less the multisample positions' reach */
     CHECK(top >= 6 && bottom <= H - 7);
