@@ -903,29 +903,33 @@ static inline __attribute__((always_inline)) int run_regime_k(ds_sim *s, double 
     return DS_OK;
 }
 
+/* The step that ends a piece, cut to land on its end: one in a frame's
+ * worth of steps at most, so one copy for every model and regime, with
+ * both known only at run time, instead of one inlined into every instance
+ * below (it halves sim.c's compile time).  The same operations in the same
+ * order as the instances': the same bits (test_step_isa). */
+static __attribute__((noinline)) int take_last_step(ds_sim *s, const ds_propagator *last,
+                                                    ds_error *err) {
+    const ds_regime r = s->regime;
+    if (r != DS_REGIME_DRILLING && r != DS_REGIME_AXIAL_STICK && r != DS_REGIME_LIFT_OFF &&
+        r != DS_REGIME_TORSIONAL_STICK)
+        return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");
+    return take_step_k(s, last, err, s->model.kind, r);
+}
+
 /* One instance of the step loop per model and regime, compiled twice: for
  * any x86-64 and with AVX2 limited to 128-bit vectors (three-operand
  * forms, fewer instructions; 256-bit vectors were slower).  Both round
  * identically: the same operations in the same order, no contraction into
  * fused multiply-adds (AVX2 does not imply FMA, and sim.c is built with
  * -ffp-contract=off); test_step_isa compares them bit for bit.  With last
- * != NULL the instance takes the one step with that propagator (the last
- * of a piece, cut to land on its end); else it runs regular steps until
- * run_regime_k returns for anything but a change of regime. */
+ * != NULL the instance hands the one step with that propagator to
+ * take_last_step; else it runs regular steps until run_regime_k returns
+ * for anything but a change of regime. */
 #define DEFINE_STEP(NAME, K, ATTR)                                                                 \
     static ATTR int NAME(ds_sim *s, const ds_propagator *last, double eps, unsigned *polls,        \
                          ds_error *err) {                                                          \
-        if (last) {                                                                                \
-            switch (s->regime) {                                                                   \
-            case DS_REGIME_DRILLING: return take_step_k(s, last, err, K, DS_REGIME_DRILLING);      \
-            case DS_REGIME_AXIAL_STICK:                                                            \
-                return take_step_k(s, last, err, K, DS_REGIME_AXIAL_STICK);                        \
-            case DS_REGIME_LIFT_OFF: return take_step_k(s, last, err, K, DS_REGIME_LIFT_OFF);      \
-            case DS_REGIME_TORSIONAL_STICK:                                                        \
-                return take_step_k(s, last, err, K, DS_REGIME_TORSIONAL_STICK);                    \
-            }                                                                                      \
-            return ds_error_set(err, DS_ERR_INTERNAL, "sim: unknown regime");                      \
-        }                                                                                          \
+        if (last) return take_last_step(s, last, err);                                             \
         for (;;) {                                                                                 \
             const ds_regime before = s->regime;                                                    \
             const unsigned polled = *polls;                                                        \
