@@ -11,6 +11,7 @@ endif()
 
 option(DS_WERROR "Treat warnings as errors" OFF)
 set(DS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(DS_TESTS "Build the tests (the presets turn them on)" OFF)
 option(DS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 include(GNUInstallDirs)
@@ -37,5 +38,9 @@ add_subdirectory(src)
 
 include(cmake/install.cmake)
 
-enable_testing()
-add_subdirectory(tests)
+# The tests are asked for (the presets in CMakePresets.json do): the
+# program alone builds in half the time.
+if(DS_TESTS OR DS_FUZZ)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
