@@ -120,7 +120,7 @@ struct ds_scene {
     int cap_rim;
     float view_proj[16];
     float eye[3];
-    int vp_w, vp_h;        /* size of the last drawn target [px] */
+    int vp_w, vp_h;        /* size of the last drawn target [px], which set the camera */
     double wedge0, wedge1; /* cut-away [rad], world angles */
 };
 
@@ -1015,9 +1015,11 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
                           ds_error *err) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
-    s->vp_w = w;
-    s->vp_h = h;
-    set_camera(s, w, h);
+    if (w != s->vp_w || h != s->vp_h) { /* the camera depends on the target's size alone */
+        s->vp_w = w;
+        s->vp_h = h;
+        set_camera(s, w, h);
+    }
     if (!build_rock(s, st, L.bit_offset))
         return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory building the rock");
 
