@@ -1131,6 +1131,29 @@ typedef struct label {
     int right;
 } label;
 
+/* Where a label's leader ends on its part, the point (x, y, z): when that
+ * projects above the label's row `want` (the string drawn high, the bit's
+ * motion exaggerated), the anchor slides down the part, at most `slide`,
+ * to where the part shows at or below the row; if all of that stays above
+ * the row, to the slide's end.  0 when the point lies behind the camera. */
+static int anchor_point(const ds_scene *s, double x, double z, double y, double slide, float want,
+                        float *px, float *py) {
+    if (!ds_scene_project(s, x, y, z, px, py)) return 0;
+    if (*py >= want || !(slide > 0.0)) return 1;
+    double lo = y - slide, hi = y; /* lo projects at or below the row, hi above */
+    if (!ds_scene_project(s, x, lo, z, px, py)) return 0;
+    if (*py < want) return 1;
+    for (int k = 0; k < 30; k++) {
+        const double mid = 0.5 * (lo + hi);
+        float mx, my;
+        if (ds_scene_project(s, x, mid, z, &mx, &my) && my >= want)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return ds_scene_project(s, x, lo, z, px, py);
+}
+
 /* The light box behind a label of font size fs at (x, y), its text left of
  * x when `right`: readable over the parts and the rock. */
 static void label_backing(ds_canvas *c, const char *text, float x, float y, float fs, int right) {
@@ -1195,31 +1218,12 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
             (l->right ? az - 0.5 * DS_PI : az + 0.5 * DS_PI) + (l->right ? -1 : 1) * l->psi_off;
         double y = l->y + (l->moves == 1 ? L.bit_offset : l->moves == 2 ? L.upper_offset : 0.0);
         if (l->moves == 1 && l->y < 0.01 && l->r < a) y = surface_y(s, st, L.bit_offset, psi, 0);
+        /* the highest row a label takes: on the left below the regime badge */
+        const float want = (l->right ? 0.0f : BADGE + badge_h + 4) + 0.62f * fs;
         float px, py;
-        if (!ds_scene_project(s, l->r * cos(psi), y, l->r * sin(psi), &px, &py)) continue;
-        /* the highest a label sits: on the left below the regime badge */
-        const float clear = l->right ? 0.0f : BADGE + badge_h + 4;
-        /* an anchor above the label's row (the string drawn high: the bit's
-         * motion exaggerated) slides down its part, at most to its end, so
-         * the leader points at the part where it shows; a part out of view
-         * all along gets no label */
-        const float want = clear + 0.62f * fs;
-        if (py < want && l->slide > 0.0) {
-            double lo = y - l->slide, hi = y; /* lo: the lowest the anchor goes */
-            float mx, my;
-            if (ds_scene_project(s, l->r * cos(psi), lo, l->r * sin(psi), &mx, &my) && my < want)
-                hi = lo;
-            for (int k = 0; k < 30 && hi > lo; k++) {
-                const double mid = 0.5 * (lo + hi);
-                if (ds_scene_project(s, l->r * cos(psi), mid, l->r * sin(psi), &mx, &my) &&
-                    my >= want)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            ds_scene_project(s, l->r * cos(psi), lo, l->r * sin(psi), &px, &py);
-        }
-        if (py < ANCHOR_CLEAR) continue;
+        if (!anchor_point(s, l->r * cos(psi), l->r * sin(psi), y, l->slide, want, &px, &py))
+            continue;
+        if (py < ANCHOR_CLEAR) continue; /* a part out of view all along: no label */
         float w = ds_font_measure(l->text, fs).width;
         float tx = l->right ? vw - 8 : 8;
         float ty = py;
