@@ -28,6 +28,16 @@ static ds_scene_setup setup_for(ds_model_kind model) {
     return s;
 }
 
+/* A scene of the test's setup for `model` (NULL, after a failed check, if
+ * it cannot be made). */
+static ds_scene *scene_for(ds_model_kind model) {
+    ds_error err;
+    ds_scene_setup su = setup_for(model);
+    ds_scene *s = NULL;
+    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    return s;
+}
+
 /* A staircase like the simulation's: the last 2 pi/n of one blade's path,
  * rising linearly by doc towards the oldest point. */
 static void ramp(double *profile, int n, double doc) {
@@ -66,10 +76,7 @@ static int housing_bottom_row(const unsigned char *rgb, int x) {
 }
 
 static void test_tool(ds_gl *gl, ds_canvas *c) {
-    ds_error err;
-    ds_scene_setup su = setup_for(DS_MODEL_TOOL);
-    ds_scene *s = NULL;
-    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    ds_scene *s = scene_for(DS_MODEL_TOOL);
     if (!s) return;
     double profile[33];
     ramp(profile, 33, 0.4e-3);
@@ -127,10 +134,7 @@ static void test_tool(ds_gl *gl, ds_canvas *c) {
 }
 
 static void test_benchmark(ds_gl *gl, ds_canvas *c) {
-    ds_error err;
-    ds_scene_setup su = setup_for(DS_MODEL_BENCHMARK);
-    ds_scene *s = NULL;
-    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    ds_scene *s = scene_for(DS_MODEL_BENCHMARK);
     if (!s) return;
     double profile[33];
     ramp(profile, 33, 0.3e-3);
@@ -175,9 +179,7 @@ static void test_drawn_rect(ds_gl *gl) {
         {4.0, 4.1, 6e-3, 1.0, 0.4e-3, DS_REGIME_LIFT_OFF, profile, 33}, /* clamped */
     };
     for (int model = 0; model < 2; model++) {
-        ds_scene_setup su = setup_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
-        ds_scene *s = NULL;
-        CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+        ds_scene *s = scene_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
         if (!s || !bg || !img) break;
         ds_gl_bind(gl);
         ds_scene_draw_background(s, W, H);
@@ -214,11 +216,14 @@ static void test_drawn_rect(ds_gl *gl) {
  * out of the view points at what shows of its part instead. */
 static void test_framing(ds_gl *gl, ds_canvas *c) {
     ds_error err;
-    ds_scene_setup su = setup_for(DS_MODEL_TOOL);
-    ds_scene *s = NULL;
-    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    ds_scene *s = scene_for(DS_MODEL_TOOL);
     unsigned char *bg = malloc((size_t)W * H * 3), *img = malloc((size_t)W * H * 3);
-    if (!s || !bg || !img) return;
+    if (!s || !bg || !img) {
+        free(bg);
+        free(img);
+        ds_scene_free(s);
+        return;
+    }
     double profile[33];
     ramp(profile, 33, 0.4e-3);
     /* the tool extended beyond its drawn travel (clamped), the bit at its mean */
@@ -238,7 +243,7 @@ static void test_framing(ds_gl *gl, ds_canvas *c) {
     CHECK(top >= 6 && bottom <= H - 7);
     /* the string drawn 0.3 m high: the collar's label anchor leaves the view */
     st.tool_contraction = 0.0;
-    st.bit_depth = -0.3 / su.axial_exaggeration;
+    st.bit_depth = -0.3 / setup_for(DS_MODEL_TOOL).axial_exaggeration;
     render(gl, c, s, &st, bg, 0);
     render(gl, c, s, &st, img, 1);
     save("test_scene_framing.png", img);
