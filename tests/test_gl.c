@@ -3,6 +3,8 @@
  * resize, two contexts, multisampled layers resolved at an offset, shader
  * override directory and compile errors. */
 #define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -247,8 +249,8 @@ static void test_layer(ds_gl *gl_ms, ds_gl *gl0, unsigned char *rgb) {
     }
 }
 
-/* Rectangles of layers: a copy moves only its rectangle, every sample, or
- * resolves it into a single-sampled layer; a resolve puts only its
+/* Rectangles of layers: a copy moves only its rectangle's colour and
+ * depth, every sample, or resolves it into a single-sampled layer; a resolve puts only its
  * rectangle into the image, at the layer's offset. */
 static void test_layer_rects(ds_gl *gl0, unsigned char *rgb) {
     ds_error err;
@@ -260,11 +262,25 @@ static void test_layer_rects(ds_gl *gl0, unsigned char *rgb) {
         ds_gl_layer_bind(a);
         block(10, 0, 0, 20, 10, 1, 0, 0);
         block(10, 4, 2, 6, 5, 0, 1, 0); /* green at columns 4-9, rows 2-6 */
+        glClearDepth(0.25);
+        glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
         ds_gl_layer_bind(b);
         block(10, 0, 0, 20, 10, 0, 0, 1);
+        glClearDepth(1.0);
+        glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
         const ds_gl_rect r = {2, 1, 10, 6}; /* columns 2-11, rows 1-6 */
         CHECK(ds_gl_layer_copy(b, a, r, &err) == DS_OK);
+        /* the depth came along, inside the rectangle only (read through
+         * the single-sampled layer: GL reads no multisampled depth) */
+        CHECK(ds_gl_layer_copy(flat, b, ds_gl_layer_rect(flat), &err) == DS_OK);
+        ds_gl_layer_bind(flat);
+        float depth[2] = {-1, -1};
+        glReadPixels(3, 10 - 1 - 2, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &depth[0]);  /* (3, 2) */
+        glReadPixels(13, 10 - 1 - 2, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &depth[1]); /* (13, 2) */
         ds_gl_bind(gl0);
+        printf("layer copy: depth %.4f inside the rectangle, %.4f beside it\n", (double)depth[0],
+               (double)depth[1]);
+        CHECK(fabsf(depth[0] - 0.25f) < 1e-4f && fabsf(depth[1] - 1.0f) < 1e-4f);
         block(48, 0, 0, 64, 48, 0, 1, 1);
         /* b's top five rows at (30, 20) of the image */
         CHECK(ds_gl_layer_resolve(b, (ds_gl_rect){0, 0, 20, 5}, 30, 20, &err) == DS_OK);

@@ -266,6 +266,66 @@ static void test_framing(ds_gl *gl, ds_canvas *c) {
     ds_scene_free(s);
 }
 
+/* A frame's way to draw the scene, state after state: the background (with
+ * the rock block) drawn once into a layer, its colour and depth copied back
+ * where the last state drew, the objects over that.  It gives the pixels of
+ * the whole scene drawn at once: the block hides the rock behind it, and
+ * nothing of the last state stays. */
+static void test_layered(void) {
+    ds_error err;
+    ds_gl *gl = NULL;
+    ds_gl_layer *whole = NULL, *bg = NULL, *view = NULL;
+    ds_scene *s = NULL;
+    unsigned char *want = malloc((size_t)W * H * 3), *got = malloc((size_t)W * H * 3);
+    CHECK(ds_gl_create(W, H, 0, &gl, &err) == DS_OK); /* layers need a single-sampled image */
+    if (gl) {
+        CHECK(ds_gl_layer_create(gl, W, H, 4, &whole, &err) == DS_OK);
+        CHECK(ds_gl_layer_create(gl, W, H, 4, &bg, &err) == DS_OK);
+        CHECK(ds_gl_layer_create(gl, W, H, 4, &view, &err) == DS_OK);
+        ds_gl_bind(gl);
+        s = scene_for(DS_MODEL_TOOL);
+    }
+    double profile[33];
+    ramp(profile, 33, 0.4e-3);
+    const ds_scene_state states[] = {
+        {0.3, 0.25, 0.2e-3, 0.0, 0.4e-3, DS_REGIME_DRILLING, profile, 33},
+        {2.0, 1.4, -4e-3, 30e-3, 0.4e-3, DS_REGIME_AXIAL_STICK, profile, 33},
+        {4.0, 4.1, 6e-3, 0.08, 0.4e-3, DS_REGIME_LIFT_OFF, profile, 33},
+        {5.1, 4.6, 0.0, 0.01, 0.4e-3, DS_REGIME_TORSIONAL_STICK, profile, 33},
+    };
+    if (s && whole && bg && view && want && got) {
+        ds_gl_layer_bind(bg);
+        ds_scene_draw_background(s, W, H);
+        ds_gl_rect dirty = ds_gl_layer_rect(view); /* not drawn yet */
+        for (size_t k = 0; k < sizeof states / sizeof states[0]; k++) {
+            ds_gl_layer_bind(whole);
+            CHECK(ds_scene_draw(s, &states[k], W, H, &err) == DS_OK);
+            CHECK(ds_gl_layer_resolve(whole, ds_gl_layer_rect(whole), 0, 0, &err) == DS_OK);
+            CHECK(ds_gl_read_rgb(gl, want, &err) == DS_OK);
+            ds_gl_rect drawn;
+            CHECK(ds_gl_layer_copy(view, bg, dirty, &err) == DS_OK);
+            ds_gl_layer_bind(view);
+            CHECK(ds_scene_draw_objects(s, &states[k], W, H, &drawn, &err) == DS_OK);
+            dirty = drawn;
+            CHECK(ds_gl_layer_resolve(view, ds_gl_layer_rect(view), 0, 0, &err) == DS_OK);
+            CHECK(ds_gl_read_rgb(gl, got, &err) == DS_OK);
+            int differ = 0;
+            for (size_t i = 0; i < (size_t)W * H; i++)
+                differ += memcmp(want + 3 * i, got + 3 * i, 3) != 0;
+            printf("layered, state %zu: %d pixels differ from the scene drawn at once\n", k,
+                   differ);
+            CHECK(differ == 0);
+        }
+    }
+    ds_scene_free(s);
+    ds_gl_layer_free(whole);
+    ds_gl_layer_free(bg);
+    ds_gl_layer_free(view);
+    ds_gl_free(gl);
+    free(want);
+    free(got);
+}
+
 static void test_bad_setup(void) {
     ds_error err;
     ds_scene_setup su = setup_for(DS_MODEL_TOOL);
@@ -289,6 +349,8 @@ int main(void) {
     test_benchmark(gl, c);
     test_drawn_rect(gl);
     test_framing(gl, c);
+    test_layered();
+    ds_gl_bind(gl);
     DS_RUN(test_bad_setup);
     ds_canvas_free(c);
     ds_gl_free(gl);

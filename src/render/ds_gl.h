@@ -91,9 +91,9 @@ int ds_gl_layer_resolve(ds_gl_layer *l, ds_gl_rect r, int x, int y, ds_error *er
 
 int ds_gl_layer_samples(const ds_gl_layer *l); /* samples in use (0 = none) */
 
-/* Copies rectangle r of src's colour into the same rectangle of dst (same
- * size, same context): every sample when both have the same samples,
- * resolved when dst has none.  Then binds gl's render framebuffer.  On
+/* Copies rectangle r of src's colour and depth into the same rectangle of
+ * dst (same size, same context): every sample when both have the same
+ * samples, resolved when dst has none.  Then binds gl's render framebuffer.  On
  * llvmpipe a copy of equal samples is a copy of memory, far cheaper than
  * drawing the same pixels again.  DS_ERR_RANGE when the layers differ or r
  * leaves them, DS_ERR_GL on a GL error. */

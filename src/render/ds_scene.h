@@ -80,11 +80,13 @@ void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_la
  * depth test on while drawing.  Leaves the viewport on the target, the
  * depth test and the scissor off, as ds_canvas expects.  DS_ERR_GL. */
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err);
-/* The two halves of ds_scene_draw: the background alone (the same for
- * every state: a frame draws it once and copies it), and the rest over
- * whatever colour the target has (depth cleared).  *drawn (if not NULL)
- * gets a rectangle that holds every pixel the objects touched: outside it
- * the target keeps its colour. */
+/* The two halves of ds_scene_draw.  The background is the same for every
+ * state: the gradient and the rock block, which never moves, with their
+ * depth (a frame draws it once and copies its colour and depth).  The
+ * objects, the moving parts and the rock the bit shapes, are drawn over
+ * the background's colour and depth, which the target must hold.  *drawn
+ * (if not NULL) gets a rectangle that holds every pixel the objects
+ * touched: outside it the target keeps its colour and depth. */
 void ds_scene_draw_background(ds_scene *s, int w, int h);
 int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, ds_gl_rect *drawn,
                           ds_error *err);

@@ -400,15 +400,16 @@ static int rect_in_layer(ds_gl_rect r, const ds_gl_layer *l) {
            r.y <= l->height - r.h;
 }
 
-/* Blits colour rectangle r of framebuffer `from` (rows bottom-up, from_h
- * high) to the same size at (x, y) top-down of `to` (to_h high). */
-static GLenum blit_rect(GLuint from, int from_h, ds_gl_rect r, GLuint to, int to_h, int x, int y) {
+/* Blits the buffers `mask` names of rectangle r of framebuffer `from`
+ * (rows bottom-up, from_h high) to the same size at (x, y) top-down of `to`
+ * (to_h high). */
+static GLenum blit_rect(GLuint from, int from_h, ds_gl_rect r, GLuint to, int to_h, int x, int y,
+                        GLbitfield mask) {
     const int sy = from_h - r.y - r.h, dy = to_h - y - r.h; /* GL rows are bottom-up */
     glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
     glDisable(GL_SCISSOR_TEST);
-    glBlitFramebuffer(r.x, sy, r.x + r.w, sy + r.h, x, dy, x + r.w, dy + r.h, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+    glBlitFramebuffer(r.x, sy, r.x + r.w, sy + r.h, x, dy, x + r.w, dy + r.h, mask, GL_NEAREST);
     return take_gl_error();
 }
 
@@ -422,7 +423,8 @@ int ds_gl_layer_resolve(ds_gl_layer *l, ds_gl_rect r, int x, int y, ds_error *er
                             "the layer or the image",
                             r.w, r.h, r.x, r.y, l->width, l->height, x, y);
     if (r.w == 0 || r.h == 0) return DS_OK;
-    GLenum e = blit_rect(l->fbo, l->height, r, gl->fbo, gl->height, x + r.x, y + r.y);
+    GLenum e =
+        blit_rect(l->fbo, l->height, r, gl->fbo, gl->height, x + r.x, y + r.y, GL_COLOR_BUFFER_BIT);
     ds_gl_bind(gl);
     if (e != GL_NO_ERROR)
         return ds_error_set(err, DS_ERR_GL, "gl: resolving a layer failed: %s",
@@ -443,7 +445,10 @@ int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_gl_rect r, ds_
     make_current(dst->gl);
     GLenum e = GL_NO_ERROR;
     if (r.w > 0 && r.h > 0)
-        e = blit_rect(src->fbo, src->height, r, dst->fbo, dst->height, r.x, r.y);
+        /* depth with stencil: llvmpipe copies a whole D24S8 as memory, while
+         * depth alone is drawn through a shader to keep the stencil bits */
+        e = blit_rect(src->fbo, src->height, r, dst->fbo, dst->height, r.x, r.y,
+                      GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     ds_gl_bind(dst->gl);
     if (e != GL_NO_ERROR)
         return ds_error_set(err, DS_ERR_GL, "gl: copying a layer failed: %s", ds_gl_error_name(e));

@@ -5,7 +5,8 @@
  * seen from above, as a drill bit turns).  Every mesh is one interleaved
  * position+normal array; parts share one static buffer and differ by
  * transform and material, so a frame is a dozen uniform updates and draws
- * plus the rock, rebuilt into its own small buffer. */
+ * plus the rock around the bit, rebuilt into its own small buffer.  The
+ * rock block never moves: it is drawn with the background, once. */
 #include "ds_scene.h"
 
 #include <math.h>
@@ -66,11 +67,11 @@ typedef struct material {
 } material;
 
 typedef enum xform {
-    XF_WORLD = 0,
-    XF_BIT,     /* bit angle, bit offset */
-    XF_UPPER,   /* BHA angle, upper offset */
-    XF_HOUSING, /* upper offset only: the cut-away stays facing the camera */
-    XF_SPRING,  /* upper-body angle, from the lower body's top, scaled to its length */
+    XF_WORLD = 0, /* never moves: the background's part */
+    XF_BIT,       /* bit angle, bit offset */
+    XF_UPPER,     /* BHA angle, upper offset */
+    XF_HOUSING,   /* upper offset only: the cut-away stays facing the camera */
+    XF_SPRING,    /* upper-body angle, from the lower body's top, scaled to its length */
     XF_COUNT
 } xform;
 
@@ -566,6 +567,58 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
 
 /* ---- rock ------------------------------------------------------------- */
 
+/* Rock part k: 0 the bottomhole, 1 walls and block, 2 cut faces. */
+static material rock_material(int k) {
+    static const unsigned int rgb[ROCK_PARTS] = {0xdcc39a, 0xc2a276, 0xa98658};
+    material m = mat(rgb[k], 0.08f, 12.0f, k == 0 ? 0 : 2);
+    m.pattern[0] = 0.045f; /* strata spacing [m] */
+    return m;
+}
+
+/* The block around the hole, outside the cut-away wedge: its side, its top
+ * and the floor of the notch (the walls' material), then the outer parts
+ * of the two cut faces.  None depends on the state. */
+static void build_rock_block(ds_scene *s, mesh *m, int *mark) {
+    const double a = s->setup.bit_radius, w0 = s->wedge0, w1 = s->wedge1;
+    const double up[3] = {0, 1, 0};
+    const int segs = s->segs;
+    const int outer = (int)ceil(segs * (DS_TWO_PI - (w1 - w0)) / DS_TWO_PI);
+    for (int i = 0; i < outer; i++) {
+        double b0 = w1 + (w0 + DS_TWO_PI - w1) * i / outer,
+               b1 = w1 + (w0 + DS_TWO_PI - w1) * (i + 1) / outer, p[4][3];
+        double bm = 0.5 * (b0 + b1), out[3] = {cos(bm), 0, sin(bm)};
+        polar(ROCK_R, b0, ROCK_BOT, p[0]);
+        polar(ROCK_R, b1, ROCK_BOT, p[1]);
+        polar(ROCK_R, b1, ROCK_TOP, p[2]);
+        polar(ROCK_R, b0, ROCK_TOP, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
+        polar(a, b0, ROCK_TOP, p[0]);
+        polar(a, b1, ROCK_TOP, p[1]);
+        mesh_flat_quad(m, p[0], p[3], p[2], p[1], up);
+    }
+    const int notch = (int)ceil(segs * (w1 - w0) / DS_TWO_PI);
+    for (int i = 0; i < notch; i++) {
+        double b0 = w0 + (w1 - w0) * i / notch, b1 = w0 + (w1 - w0) * (i + 1) / notch, p[4][3];
+        polar(a, b0, ROCK_BOT, p[0]);
+        polar(ROCK_R, b0, ROCK_BOT, p[1]);
+        polar(ROCK_R, b1, ROCK_BOT, p[2]);
+        polar(a, b1, ROCK_BOT, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], up);
+    }
+    end_part(s, m, mark, XF_WORLD, P_PLAIN, rock_material(1));
+    const double edges[2] = {w0, w1};
+    for (int e = 0; e < 2; e++) {
+        const double b = edges[e];
+        double into[3] = {-sin(b) * (e ? -1 : 1), 0, cos(b) * (e ? -1 : 1)}, p[4][3];
+        polar(a, b, ROCK_BOT, p[0]);
+        polar(ROCK_R, b, ROCK_BOT, p[1]);
+        polar(ROCK_R, b, ROCK_TOP, p[2]);
+        polar(a, b, ROCK_TOP, p[3]);
+        mesh_flat_quad(m, p[0], p[1], p[2], p[3], into);
+    }
+    end_part(s, m, mark, XF_WORLD, P_PLAIN, rock_material(2));
+}
+
 /* Profile value (rock depth relative to the bit, m) a rotation lam after the
  * last blade passed, lam in [0, 2 pi/n]. */
 static double profile_at(const ds_scene_state *st, double lam, double sector) {
@@ -616,8 +669,9 @@ static double surface_y(const ds_scene *s, const ds_scene_state *st, double base
     return base - s->setup.axial_exaggeration * profile_at(st, lam, sector);
 }
 
-/* Rebuilds the rock mesh: the bottomhole surface with its steps, the
- * borehole wall, the cut-away faces and the block around. */
+/* Rebuilds the rock that the bit's state shapes: the bottomhole surface
+ * with its steps, the borehole wall, the core's side in the wedge and the
+ * inner parts of the cut faces (the block is build_rock_block's). */
 static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
     mesh *m = &s->rock;
     m->n = 0;
@@ -685,31 +739,6 @@ static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
         polar(a, b0, yhi0, p[3]);
         mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
     }
-    /* outer block, its top, the floor of the notch */
-    int segs = s->segs;
-    int outer = (int)ceil(segs * (DS_TWO_PI - (w1 - w0)) / DS_TWO_PI);
-    for (int i = 0; i < outer; i++) {
-        double b0 = w1 + (w0 + DS_TWO_PI - w1) * i / outer,
-               b1 = w1 + (w0 + DS_TWO_PI - w1) * (i + 1) / outer, p[4][3];
-        double bm = 0.5 * (b0 + b1), out[3] = {cos(bm), 0, sin(bm)};
-        polar(ROCK_R, b0, ROCK_BOT, p[0]);
-        polar(ROCK_R, b1, ROCK_BOT, p[1]);
-        polar(ROCK_R, b1, ROCK_TOP, p[2]);
-        polar(ROCK_R, b0, ROCK_TOP, p[3]);
-        mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
-        polar(a, b0, ROCK_TOP, p[0]);
-        polar(a, b1, ROCK_TOP, p[1]);
-        mesh_flat_quad(m, p[0], p[3], p[2], p[1], up);
-    }
-    int notch = (int)ceil(segs * (w1 - w0) / DS_TWO_PI);
-    for (int i = 0; i < notch; i++) {
-        double b0 = w0 + (w1 - w0) * i / notch, b1 = w0 + (w1 - w0) * (i + 1) / notch, p[4][3];
-        polar(a, b0, ROCK_BOT, p[0]);
-        polar(ROCK_R, b0, ROCK_BOT, p[1]);
-        polar(ROCK_R, b1, ROCK_BOT, p[2]);
-        polar(a, b1, ROCK_BOT, p[3]);
-        mesh_flat_quad(m, p[0], p[1], p[2], p[3], up);
-    }
     s->rock_count[1] = m->n - s->rock_first[1];
     /* the two cut faces of the wedge, facing into it */
     s->rock_first[2] = m->n;
@@ -722,11 +751,6 @@ static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
         polar(a, b, ROCK_BOT, p[1]);
         polar(a, b, ys, p[2]);
         polar(0, b, ys, p[3]);
-        mesh_flat_quad(m, p[0], p[1], p[2], p[3], into);
-        polar(a, b, ROCK_BOT, p[0]);
-        polar(ROCK_R, b, ROCK_BOT, p[1]);
-        polar(ROCK_R, b, ROCK_TOP, p[2]);
-        polar(a, b, ROCK_TOP, p[3]);
         mesh_flat_quad(m, p[0], p[1], p[2], p[3], into);
     }
     s->rock_count[2] = m->n - s->rock_first[2];
@@ -811,6 +835,7 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     build_bit(s, &m, &mark);
     build_cutters(s, &m, &mark);
     build_string(s, &m, &mark);
+    build_rock_block(s, &m, &mark);
     if (m.failed) {
         free(m.v);
         ds_scene_free(s);
@@ -942,7 +967,57 @@ static void set_material(const ds_scene *s, const material *m, const float *patt
     glUniform4fv(s->u_pattern, 1, pattern);
 }
 
+/* The camera depends on the target's size alone: set when that changes. */
+static void fit_camera(ds_scene *s, int w, int h) {
+    if (w == s->vp_w && h == s->vp_h) return;
+    s->vp_w = w;
+    s->vp_h = h;
+    set_camera(s, w, h);
+}
+
+/* The lit program with the camera's uniforms, depth test on. */
+static void begin_lit(const ds_scene *s, int w, int h) {
+    glViewport(0, 0, w, h);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glUseProgram(s->prog);
+    glUniformMatrix4fv(s->u_view_proj, 1, GL_FALSE, s->view_proj);
+    glUniform3fv(s->u_eye, 1, s->eye);
+}
+
+/* Draws the parts in the world frame (world = 1: the background's) or the
+ * moving ones (world = 0) with the model matrices of their transforms; st
+ * gives the housing's phase and the regime's colour (NULL for the world). */
+static void draw_parts(const ds_scene *s, const ds_scene_state *st, int world,
+                       const float (*model)[16], const float (*normal)[9]) {
+    glBindVertexArray(s->vao);
+    for (int i = 0; i < s->n_parts; i++) {
+        const part *p = &s->parts[i];
+        if ((p->xf == XF_WORLD) != world) continue;
+        material m = p->mat;
+        float pattern[4];
+        memcpy(pattern, m.pattern, sizeof pattern);
+        if (p->kind == P_HOUSING) pattern[1] = (float)fmod(st->bha_angle, DS_TWO_PI);
+        if (p->kind == P_REGIME) {
+            const ds_rgba rc = ds_regime_color(st->regime);
+            m.color[0] = rc.r;
+            m.color[1] = rc.g;
+            m.color[2] = rc.b;
+        }
+        glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[p->xf]);
+        glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[p->xf]);
+        set_material(s, &m, pattern);
+        if (p->closed) glEnable(GL_CULL_FACE);
+        glDrawArrays(GL_TRIANGLES, p->first, p->count);
+        if (p->closed) glDisable(GL_CULL_FACE);
+    }
+}
+
 void ds_scene_draw_background(ds_scene *s, int w, int h) {
+    fit_camera(s, w, h);
     glViewport(0, 0, w, h);
     glDisable(GL_SCISSOR_TEST);
     glDisable(GL_BLEND);
@@ -953,7 +1028,16 @@ void ds_scene_draw_background(ds_scene *s, int w, int h) {
     glUniform3f(s->u_bg_bottom, 0.80f, 0.835f, 0.87f);
     glBindVertexArray(s->bg_vao);
     glDrawArrays(GL_TRIANGLES, 0, 6);
+    /* a whole-target clear of depth and stencil together: llvmpipe's fast
+     * one; depth alone keeps the stencil bits of D24S8 and is a read and a
+     * write of every sample (the stencil is unused) */
+    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    begin_lit(s, w, h);
+    float model[XF_COUNT][16], normal[XF_COUNT][9];
+    model_matrix(0, 0, 1, model[XF_WORLD], normal[XF_WORLD]);
+    draw_parts(s, NULL, 1, (const float(*)[16])model, (const float(*)[9])normal);
     glBindVertexArray(0);
+    glDisable(GL_DEPTH_TEST);
 }
 
 int ds_scene_draw(ds_scene *s, const ds_scene_state *st, int w, int h, ds_error *err) {
@@ -991,15 +1075,16 @@ static int cover_points(const ds_scene *s, const float *m, const float *v, int n
     return 1;
 }
 
-/* The pixels the parts and the rock cover in a w x h target: the box of
- * their projected vertices, with a margin of two pixels for the
+/* The pixels the moving parts and the rock around the bit cover in a w x h
+ * target: the box of their projected vertices, with a margin of two pixels for the
  * rasteriser's rounding and the multisample positions. */
 static ds_gl_rect drawn_rect(const ds_scene *s, const float (*model)[16], int w, int h) {
     float b[4] = {HUGE_VALF, HUGE_VALF, -HUGE_VALF, -HUGE_VALF};
     int ok = 1;
     for (int i = 0; i < s->n_parts && ok; i++) {
         const part *p = &s->parts[i];
-        ok = cover_points(s, model[p->xf], s->static_v + (size_t)p->first * 6, p->count, b);
+        if (p->xf != XF_WORLD)
+            ok = cover_points(s, model[p->xf], s->static_v + (size_t)p->first * 6, p->count, b);
     }
     if (ok) ok = cover_points(s, model[XF_WORLD], s->rock.v, s->rock.n, b);
     if (!ok || !(b[0] <= b[2])) return (ds_gl_rect){0, 0, w, h};
@@ -1015,29 +1100,11 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
                           ds_error *err) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
-    if (w != s->vp_w || h != s->vp_h) { /* the camera depends on the target's size alone */
-        s->vp_w = w;
-        s->vp_h = h;
-        set_camera(s, w, h);
-    }
+    fit_camera(s, w, h);
     if (!build_rock(s, st, L.bit_offset))
         return ds_error_set(err, DS_ERR_NOMEM, "scene: out of memory building the rock");
 
-    glViewport(0, 0, w, h);
-    /* a whole-target clear of depth and stencil together: llvmpipe's fast
-     * one; depth alone keeps the stencil bits of D24S8 and is a read and a
-     * write of every sample (the stencil is unused) */
-    glDisable(GL_SCISSOR_TEST);
-    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glUseProgram(s->prog);
-    glUniformMatrix4fv(s->u_view_proj, 1, GL_FALSE, s->view_proj);
-    glUniform3fv(s->u_eye, 1, s->eye);
-
+    begin_lit(s, w, h);
     float model[XF_COUNT][16], normal[XF_COUNT][9];
     double spring_scale = L.spring_length / (WINDOW_Y1 - MANDREL_TOP);
     model_matrix(0, 0, 1, model[XF_WORLD], normal[XF_WORLD]);
@@ -1047,27 +1114,7 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
     model_matrix(st->bha_angle, MANDREL_TOP + L.bit_offset,
                  spring_scale > 0.05 ? spring_scale : 0.05, model[XF_SPRING], normal[XF_SPRING]);
     if (drawn) *drawn = drawn_rect(s, (const float(*)[16])model, w, h);
-
-    glBindVertexArray(s->vao);
-    ds_rgba rc = ds_regime_color(st->regime);
-    for (int i = 0; i < s->n_parts; i++) {
-        const part *p = &s->parts[i];
-        material m = p->mat;
-        float pattern[4];
-        memcpy(pattern, m.pattern, sizeof pattern);
-        if (p->kind == P_HOUSING) pattern[1] = (float)fmod(st->bha_angle, DS_TWO_PI);
-        if (p->kind == P_REGIME) {
-            m.color[0] = rc.r;
-            m.color[1] = rc.g;
-            m.color[2] = rc.b;
-        }
-        glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[p->xf]);
-        glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[p->xf]);
-        set_material(s, &m, pattern);
-        if (p->closed) glEnable(GL_CULL_FACE);
-        glDrawArrays(GL_TRIANGLES, p->first, p->count);
-        if (p->closed) glDisable(GL_CULL_FACE);
-    }
+    draw_parts(s, st, 0, (const float(*)[16])model, (const float(*)[9])normal);
 
     /* rock: one upload into a buffer that only ever grows */
     size_t bytes = (size_t)s->rock.n * 6 * sizeof(float);
@@ -1080,10 +1127,8 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
     glBufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)bytes, s->rock.v);
     glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[XF_WORLD]);
     glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[XF_WORLD]);
-    static const unsigned int rock_rgb[ROCK_PARTS] = {0xdcc39a, 0xc2a276, 0xa98658};
     for (int k = 0; k < ROCK_PARTS; k++) {
-        material m = mat(rock_rgb[k], 0.08f, 12.0f, k == 0 ? 0 : 2);
-        m.pattern[0] = 0.045f;
+        const material m = rock_material(k);
         set_material(s, &m, m.pattern);
         glDrawArrays(GL_TRIANGLES, s->rock_first[k], s->rock_count[k]);
     }
