@@ -529,20 +529,32 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     spline.pattern[1] = SPLINE_STARTS;
     end_part(s, m, mark, XF_BIT, P_PLAIN, spline);
     closed_part(s);
-    /* upper tool body: the housing, cut away in front over the window */
+    /* upper tool body: the housing, cut away in front over the window.  A
+     * closed solid (the wall between its two radii, solid above the
+     * window): every surface meets its neighbours at the same vertices,
+     * the window's arc [w0, w1] and the rest split alike at every height,
+     * so no crack shows what culling leaves out behind it. */
     double w0 = s->wedge0 + 0.08, w1 = s->wedge1 - 0.08; /* narrower than the rock's */
     double rest0 = w1, rest1 = w0 + DS_TWO_PI;
+    int window_segs = (int)ceil(segs * (w1 - w0) / DS_TWO_PI);
     int part_segs = (int)ceil(segs * (rest1 - rest0) / DS_TWO_PI);
-    add_cylinder(m, BHA_R, HOUSING_BOT, WINDOW_Y0, 0, DS_TWO_PI, segs, 1);
-    add_cylinder(m, BHA_R, WINDOW_Y1, HOUSING_TOP, 0, DS_TWO_PI, segs, 1);
+    for (int k = 0; k < 2; k++) { /* k = 0: the window's arc, 1: the rest */
+        double a0 = k ? rest0 : w0, a1 = k ? rest1 : w1;
+        int n = k ? part_segs : window_segs;
+        add_cylinder(m, BHA_R, HOUSING_BOT, WINDOW_Y0, a0, a1, n, 1);
+        add_cylinder(m, BHA_R, WINDOW_Y1, HOUSING_TOP, a0, a1, n, 1);
+        add_cylinder(m, HOUSING_IN, HOUSING_BOT, WINDOW_Y0, a0, a1, n, -1);
+        add_annulus(m, HOUSING_IN, BHA_R, HOUSING_BOT, a0, a1, n, -1);
+        add_annulus(m, 0, HOUSING_IN, WINDOW_Y1, a0, a1, n, -1); /* the window's ceiling */
+        /* under the collar's frustum, which turns: what a seam between the
+         * two lets through */
+        add_annulus(m, 0, BHA_R, HOUSING_TOP, a0, a1, n, 1);
+    }
+    /* the wall beside the window, the window's rims */
     add_cylinder(m, BHA_R, WINDOW_Y0, WINDOW_Y1, rest0, rest1, part_segs, 1);
-    add_cylinder(m, HOUSING_IN, HOUSING_BOT, WINDOW_Y0, 0, DS_TWO_PI, segs, -1);
     add_cylinder(m, HOUSING_IN, WINDOW_Y0, WINDOW_Y1, rest0, rest1, part_segs, -1);
-    add_annulus(m, HOUSING_IN, BHA_R, HOUSING_BOT, 0, DS_TWO_PI, segs, -1);
-    /* rims of the window */
-    add_annulus(m, HOUSING_IN, BHA_R, WINDOW_Y0, w0, w1, 6, 1);
-    add_annulus(m, 0, BHA_R, WINDOW_Y1, w0, w1, 6, -1);
-    add_annulus(m, 0, HOUSING_IN, WINDOW_Y1, rest0, rest1, part_segs, -1);
+    add_annulus(m, HOUSING_IN, BHA_R, WINDOW_Y0, w0, w1, window_segs, 1);
+    add_annulus(m, HOUSING_IN, BHA_R, WINDOW_Y1, w0, w1, window_segs, -1);
     double edges[2] = {w0, w1};
     for (int e = 0; e < 2; e++) {
         double p[4][3], out[3] = {-sin(edges[e]) * (e ? -1 : 1), 0, cos(edges[e]) * (e ? -1 : 1)};
@@ -555,6 +567,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     material housing = mat(HOUSING, 0.5f, 32.0f, 3);
     housing.pattern[0] = 3.0f;
     end_part(s, m, mark, XF_HOUSING, P_HOUSING, housing);
+    closed_part(s);
     /* collar above the tool */
     add_frustum(m, BHA_R, HOUSING_TOP, COLLAR_R, COLLAR_Y0, segs);
     add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, DS_TWO_PI, segs, 1);
