@@ -41,6 +41,8 @@
 #define COLLAR_Y0 1.10
 #define COLLAR_Y1 1.26
 #define COLLAR_R 0.084
+#define COLLAR_BORE 0.036 /* a drill collar's bore: 2 13/16 in through an 8 in collar */
+#define BORE_DEPTH 0.08   /* deeper than the camera sees into it */
 #define SPRING_R 0.060
 #define SPRING_WIRE 0.008
 #define SPRING_TURNS 6
@@ -502,6 +504,20 @@ static void build_cutters(ds_scene *s, mesh *m, int *mark) {
     closed_part(s);
 }
 
+/* The collar's top face around its bore, ending the part in progress (the
+ * collar), then the bore as a dark part of its own under transform xf: the
+ * collar is a closed solid, drawn with its back faces culled. */
+static void end_collar(ds_scene *s, mesh *m, int *mark, xform xf, material collar) {
+    const int segs = s->segs;
+    add_annulus(m, COLLAR_BORE, COLLAR_R, COLLAR_Y1, 0, DS_TWO_PI, segs, 1);
+    end_part(s, m, mark, xf, P_PLAIN, collar);
+    closed_part(s);
+    add_cylinder(m, COLLAR_BORE, COLLAR_Y1 - BORE_DEPTH, COLLAR_Y1, 0, DS_TWO_PI, segs, -1);
+    add_annulus(m, 0, COLLAR_BORE, COLLAR_Y1 - BORE_DEPTH, 0, DS_TWO_PI, segs, 1);
+    end_part(s, m, mark, xf, P_PLAIN, mat(0x262b31, 0.1f, 12.0f, 0));
+    closed_part(s);
+}
+
 static void build_string(ds_scene *s, mesh *m, int *mark) {
     int segs = s->segs;
     material collar = mat(DARK_STEEL, 0.45f, 28.0f, 3);
@@ -512,7 +528,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
         add_annulus(m, SHANK_R, BHA_R, SUB_Y0, 0, DS_TWO_PI, segs, -1);
         add_frustum(m, BHA_R, HOUSING_TOP, COLLAR_R, COLLAR_Y0, segs);
         add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, DS_TWO_PI, segs, 1);
-        end_part(s, m, mark, XF_BIT, P_PLAIN, collar);
+        end_collar(s, m, mark, XF_BIT, collar);
         return;
     }
     /* lower BHA (below the tool) */
@@ -571,7 +587,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     /* collar above the tool */
     add_frustum(m, BHA_R, HOUSING_TOP, COLLAR_R, COLLAR_Y0, segs);
     add_cylinder(m, COLLAR_R, COLLAR_Y0, COLLAR_Y1, 0, DS_TWO_PI, segs, 1);
-    end_part(s, m, mark, XF_UPPER, P_PLAIN, collar);
+    end_collar(s, m, mark, XF_UPPER, collar);
     /* the spring between the lower body's top and the seat in the housing */
     add_spring(m, SPRING_R, SPRING_WIRE, WINDOW_Y1 - MANDREL_TOP, SPRING_TURNS,
                s->segs >= 40 ? 12 : 10, 5);
