@@ -356,46 +356,65 @@ static void add_cutter(mesh *side, mesh *face, const double *c, const double *w,
     }
 }
 
+/* A point of a coil spring's wire: its centre line at s turns (coil radius
+ * R, `turns` turns from y = rw to y = length - rw, so the wire sits on its
+ * seats), and the unit offset q from the centre line at angle t around the
+ * wire. */
+static void spring_point(double R, double length, double rw, int turns, double s, double t,
+                         double *c, double *q) {
+    const double b = DS_TWO_PI * s, pitch = length / turns;
+    const double y = rw + (length - 2 * rw) * s / turns;
+    c[0] = R * cos(b);
+    c[1] = y;
+    c[2] = R * sin(b);
+    double tg[3] = {-R * sin(b) * DS_TWO_PI, pitch, R * cos(b) * DS_TWO_PI};
+    const double tl = sqrt(tg[0] * tg[0] + tg[1] * tg[1] + tg[2] * tg[2]);
+    for (int k = 0; k < 3; k++) tg[k] /= tl;
+    const double nr[3] = {cos(b), 0, sin(b)};
+    const double bn[3] = {tg[1] * nr[2] - tg[2] * nr[1], tg[2] * nr[0] - tg[0] * nr[2],
+                          tg[0] * nr[1] - tg[1] * nr[0]};
+    for (int a = 0; a < 3; a++) q[a] = cos(t) * nr[a] + sin(t) * bn[a];
+}
+
 /* Coil spring of `turns` turns, coil radius R, wire radius rw, from y = 0 to
- * y = length (the draw call scales it to the current length). */
+ * y = length (the draw call scales it to the current length); the wire's
+ * ends are capped, so it is a closed solid. */
 static void add_spring(mesh *m, double R, double rw, double length, int turns, int per_turn,
                        int sides) {
-    int n = turns * per_turn;
-    double pitch = length / turns;
+    const int n = turns * per_turn;
     for (int i = 0; i < n; i++) {
-        double s0 = (double)i / per_turn, s1 = (double)(i + 1) / per_turn;
-        double cs[2][3], tg[2][3], nr[2][3], bn[2][3];
-        double ss[2] = {s0, s1};
-        for (int j = 0; j < 2; j++) {
-            double b = DS_TWO_PI * ss[j];
-            /* centre line, clipped at the ends so the wire sits on its seats */
-            double y = rw + (length - 2 * rw) * ss[j] / turns;
-            cs[j][0] = R * cos(b);
-            cs[j][1] = y;
-            cs[j][2] = R * sin(b);
-            double t[3] = {-R * sin(b) * DS_TWO_PI, pitch, R * cos(b) * DS_TWO_PI};
-            double tl = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-            for (int k = 0; k < 3; k++) tg[j][k] = t[k] / tl;
-            nr[j][0] = cos(b);
-            nr[j][1] = 0;
-            nr[j][2] = sin(b);
-            bn[j][0] = tg[j][1] * nr[j][2] - tg[j][2] * nr[j][1];
-            bn[j][1] = tg[j][2] * nr[j][0] - tg[j][0] * nr[j][2];
-            bn[j][2] = tg[j][0] * nr[j][1] - tg[j][1] * nr[j][0];
-        }
+        const double ss[2] = {(double)i / per_turn, (double)(i + 1) / per_turn};
         for (int k = 0; k < sides; k++) {
-            double t0 = DS_TWO_PI * k / sides, t1 = DS_TWO_PI * (k + 1) / sides;
+            const double tt[4] = {DS_TWO_PI * k / sides, DS_TWO_PI * k / sides,
+                                  DS_TWO_PI * (k + 1) / sides, DS_TWO_PI * (k + 1) / sides};
+            const int jj[4] = {0, 1, 1, 0};
             double p[4][3], q[4][3];
-            double tt[4] = {t0, t0, t1, t1};
-            int jj[4] = {0, 1, 1, 0};
             for (int c = 0; c < 4; c++) {
-                int j = jj[c];
-                for (int a = 0; a < 3; a++) {
-                    q[c][a] = cos(tt[c]) * nr[j][a] + sin(tt[c]) * bn[j][a];
-                    p[c][a] = cs[j][a] + rw * q[c][a];
-                }
+                double centre[3];
+                spring_point(R, length, rw, turns, ss[jj[c]], tt[c], centre, q[c]);
+                for (int a = 0; a < 3; a++) p[c][a] = centre[a] + rw * q[c][a];
             }
             mesh_quad(m, p[0], p[1], p[2], p[3], q[0], q[1], q[2], q[3]);
+        }
+    }
+    /* the two ends: fans facing back along the wire and on along it */
+    for (int e = 0; e < 2; e++) {
+        const double s_end = e ? (double)turns : 0.0;
+        double centre[3], q[3], ahead[3], p0[3], p1[3];
+        spring_point(R, length, rw, turns, s_end + (e ? 1e-3 : -1e-3), 0, ahead, q);
+        spring_point(R, length, rw, turns, s_end, 0, centre, q);
+        double l = 0; /* out of the wire's end, as a unit normal */
+        for (int a = 0; a < 3; a++) {
+            ahead[a] -= centre[a];
+            l += ahead[a] * ahead[a];
+        }
+        for (int a = 0; a < 3; a++) ahead[a] /= sqrt(l);
+        for (int k = 0; k < sides; k++) {
+            spring_point(R, length, rw, turns, s_end, DS_TWO_PI * k / sides, centre, q);
+            for (int a = 0; a < 3; a++) p0[a] = centre[a] + rw * q[a];
+            spring_point(R, length, rw, turns, s_end, DS_TWO_PI * (k + 1) / sides, centre, q);
+            for (int a = 0; a < 3; a++) p1[a] = centre[a] + rw * q[a];
+            mesh_tri(m, centre, p0, p1, ahead, ahead, ahead);
         }
     }
 }
@@ -592,6 +611,7 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     add_spring(m, SPRING_R, SPRING_WIRE, WINDOW_Y1 - MANDREL_TOP, SPRING_TURNS,
                s->segs >= 40 ? 12 : 10, 5);
     end_part(s, m, mark, XF_SPRING, P_PLAIN, mat(SPRING, 0.6f, 40.0f, 0));
+    closed_part(s);
 }
 
 /* ---- rock ------------------------------------------------------------- */
