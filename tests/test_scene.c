@@ -326,6 +326,52 @@ static void test_layered(void) {
     free(got);
 }
 
+/* Labels on one side never overlap, however the exaggerated motions move
+ * their parts: the bit lifted or sunk (its bottomhole label meets the
+ * rock's), the tool contracted or extended.  Each stays in the view, its
+ * leader at its row, its anchor in the view. */
+static void test_labels(ds_gl *gl) {
+    ds_error err;
+    double profile[33];
+    ramp(profile, 33, 0.4e-3);
+    for (int model = 0; model < 2; model++) {
+        ds_scene *s = scene_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
+        if (!s) break;
+        ds_gl_bind(gl);
+        ds_scene_draw_background(s, W, H); /* sets the camera for W x H */
+        int states = 0, overlaps = 0, outside = 0, tight = 0;
+        for (double depth = -8e-3; depth <= 8e-3; depth += 0.25e-3)
+            for (double contraction = -0.02; contraction <= 0.04; contraction += 0.02) {
+                ds_scene_state st = {1.0,     0.7, depth, contraction, 0.4e-3, DS_REGIME_DRILLING,
+                                     profile, 33};
+                ds_scene_label lab[DS_SCENE_LABELS];
+                const int n = ds_scene_labels(s, &st, lab);
+                states++;
+                for (int i = 0; i < n; i++) {
+                    const float *b = lab[i].box;
+                    outside += b[1] < 0 || b[1] + b[3] > H || lab[i].anchor_y < 0 ||
+                               lab[i].anchor_y > H || lab[i].leader_x < b[0] - 4 ||
+                               lab[i].leader_x > b[0] + b[2] + 4;
+                    for (int j = 0; j < n; j++) {
+                        if (j == i || lab[j].right != lab[i].right) continue;
+                        const float *c = lab[j].box;
+                        const float gap = c[1] - (b[1] + b[3]); /* j below i: >= 0 */
+                        if (c[1] >= b[1]) {
+                            overlaps += gap < -1e-3f;
+                            tight += gap < 1.5f;
+                        }
+                    }
+                }
+            }
+        printf("%s labels: %d states, %d overlaps, %d outside, %d pairs spread to touch\n",
+               model ? "tool" : "benchmark", states, overlaps, outside, tight);
+        CHECK(overlaps == 0 && outside == 0);
+        CHECK(tight > 0); /* the sweep made labels meet: the spreading was needed */
+        ds_scene_free(s);
+    }
+    (void)err;
+}
+
 static void test_bad_setup(void) {
     ds_error err;
     ds_scene_setup su = setup_for(DS_MODEL_TOOL);
@@ -349,6 +395,7 @@ int main(void) {
     test_benchmark(gl, c);
     test_drawn_rect(gl);
     test_framing(gl, c);
+    test_labels(gl);
     test_layered();
     ds_gl_bind(gl);
     DS_RUN(test_bad_setup);

@@ -97,6 +97,26 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
  * regime badge, and the scale bars that state both exaggeration factors. */
 void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c);
 
+/* A part's label as ds_scene_annotate places it, in pixels of the last
+ * drawn target (origin top-left). */
+typedef struct ds_scene_label {
+    char text[64];            /* ds_font markup */
+    float x, y;               /* the text's end at the margin (its right end when right), its row */
+    float box[4];             /* its light backing: x, y, width, height */
+    float leader_x;           /* where its leader leaves it, at row y */
+    float anchor_x, anchor_y; /* the point of the part the leader ends at */
+    int right;                /* on the right margin */
+} ds_scene_label;
+enum { DS_SCENE_LABELS = 8 };
+
+/* The labels for state st: each beside its part's silhouette, its row its
+ * anchor's where that is free; on each side the rows are spread so that no
+ * two backings overlap, within the view and clear of the regime badge and
+ * the scale bars where there is room.  A part out of view gets none.
+ * Returns their count (at most DS_SCENE_LABELS).  Pure geometry: no GL. */
+int ds_scene_labels(const ds_scene *s, const ds_scene_state *st,
+                    ds_scene_label out[DS_SCENE_LABELS]);
+
 /* Pixel position (top-left origin) of scene point (x, y, z) in the last
  * drawn rectangle; 0 if behind the camera. */
 int ds_scene_project(const ds_scene *s, double x, double y, double z, float *px, float *py);

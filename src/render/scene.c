@@ -1250,10 +1250,18 @@ static int anchor_point(const ds_scene *s, double x, double z, double y, double 
 
 /* The light box behind a label of font size fs at (x, y), its text left of
  * x when `right`: readable over the parts and the rock. */
-static void label_backing(ds_canvas *c, const char *text, float x, float y, float fs, int right) {
+static void backing_box(const char *text, float x, float y, float fs, int right, float *box) {
     const float w = ds_font_measure(text, fs).width;
-    ds_canvas_fill_rect(c, right ? x - w - 3 : x - 3, y - 0.62f * fs, w + 6, 1.24f * fs,
-                        ds_rgb_hex(0xf4f7fa, 0.8f));
+    box[0] = right ? x - w - 3 : x - 3;
+    box[1] = y - 0.62f * fs;
+    box[2] = w + 6;
+    box[3] = 1.24f * fs;
+}
+
+static void label_backing(ds_canvas *c, const char *text, float x, float y, float fs, int right) {
+    float box[4];
+    backing_box(text, x, y, fs, right, box);
+    ds_canvas_fill_rect(c, box[0], box[1], box[2], box[3], ds_rgb_hex(0xf4f7fa, 0.8f));
 }
 
 /* A vertical scale bar of `len_px` pixels at (x, y_bottom), with a label. */
@@ -1268,15 +1276,68 @@ static void scale_bar(ds_canvas *c, float x, float yb, float len_px, const char 
     ds_canvas_text(c, text, x + 9, yb - 0.5f * len_px, &ts, ink);
 }
 
-void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c) {
+/* The labels' text size [px] in the last drawn target. */
+static float label_size(const ds_scene *s) {
+    return (float)clampd((double)s->vp_h / 44.0, 11.0, 24.0) * s->setup.text_scale;
+}
+
+/* The regime badge, top left: BADGE px in, its text bfs high. */
+static const float BADGE = 8;
+static float badge_height(float fs) { return 1.7f * (fs * 1.15f); }
+
+/* The scale bars, bottom left: pixels per scene metre at the axis, at the
+ * bit's level (0 if that cannot be projected), and the bars' lengths. */
+typedef struct bars {
+    float x, yb;             /* the lower bar's foot */
+    float axial_px, tool_px; /* lengths; tool_px 0 without the tool */
+    double axial_m, tool_m;  /* the lengths they stand for [m] */
+    float fs;                /* their text size */
+} bars;
+
+static int scale_bars(const ds_scene *s, const ds_scene_layout *L, float fs, bars *b) {
+    float p0x, p0y, p1x, p1y;
+    if (!ds_scene_project(s, 0, L->bit_offset, 0, &p0x, &p0y) ||
+        !ds_scene_project(s, 0, L->bit_offset + 0.1, 0, &p1x, &p1y))
+        return 0;
+    const double px_per_m = (double)(p0y - p1y) / 0.1;
+    const double Xa = s->setup.axial_exaggeration, Xt = s->setup.tool_exaggeration;
+    b->x = 14;
+    b->yb = (float)s->vp_h - 12;
+    b->axial_m = nice_below(0.10 / Xa);
+    b->axial_px = (float)(b->axial_m * Xa * px_per_m);
+    b->tool_m = s->setup.model == DS_MODEL_TOOL ? nice_below(0.10 / Xt) : 0.0;
+    b->tool_px = (float)(b->tool_m * Xt * px_per_m);
+    b->fs = 0.9f * fs;
+    return 1;
+}
+
+/* The upper bar's top row, less its text's half height. */
+static float bars_top(const bars *b, float fs) {
+    float top = b->yb - b->axial_px - 0.62f * b->fs;
+    if (b->tool_px > 0) top = b->yb - b->axial_px - 1.4f * fs - b->tool_px - 0.62f * b->fs;
+    return top;
+}
+
+/* Rows y[0..n) (in their order down the side) moved apart by at least
+ * pitch, none above its lo[i] nor, where there is room, below hi. */
+static void spread_rows(float *y, const float *lo, int n, float pitch, float hi) {
+    for (int i = 1; i < n; i++)
+        if (y[i] < y[i - 1] + pitch) y[i] = y[i - 1] + pitch;
+    if (n > 0 && y[n - 1] > hi) y[n - 1] = hi;
+    for (int i = n - 2; i >= 0; i--)
+        if (y[i] > y[i + 1] - pitch) y[i] = y[i + 1] - pitch;
+    for (int i = 0; i < n; i++) {
+        const float up = i > 0 ? y[i - 1] + pitch : lo[i];
+        if (y[i] < lo[i]) y[i] = lo[i];
+        if (y[i] < up) y[i] = up;
+    }
+}
+
+int ds_scene_labels(const ds_scene *s, const ds_scene_state *st,
+                    ds_scene_label out[DS_SCENE_LABELS]) {
     ds_scene_layout L;
     ds_scene_layout_of(s, st, &L);
-    /* in the coordinates of the drawn target, origin top-left */
-    const float vw = (float)s->vp_w, vh = (float)s->vp_h;
-    float fs = (float)clampd((double)vh / 44.0, 11.0, 24.0) * s->setup.text_scale;
-    /* the regime badge, top left: BADGE px in, bfs high text */
-    const float BADGE = 8, bfs = fs * 1.15f, badge_h = 1.7f * bfs;
-    const ds_rgba ink = ds_rgb_hex(0x1d2733, 1), lead = ds_rgb_hex(0x1d2733, 0.75f);
+    const float vw = (float)s->vp_w, vh = (float)s->vp_h, fs = label_size(s);
     const double az = 0.5 * DS_PI + 0.45;
     const double a = s->setup.bit_radius;
     char blades[64];
@@ -1298,14 +1359,13 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         {"bottomhole: a step d_n per blade", 0.6 * a, -DS_PI / 2 - 0.3, 0.0, 0, 1, 1},
         {"rock, cut away", ROCK_R, -0.2, -0.12, 0, 0, 1},
     };
-    int is_tool = s->setup.model == DS_MODEL_TOOL;
+    const int is_tool = s->setup.model == DS_MODEL_TOOL;
     const label *lab = is_tool ? tool : bench;
-    int n_lab =
+    const int n_lab =
         is_tool ? (int)(sizeof tool / sizeof tool[0]) : (int)(sizeof bench / sizeof bench[0]);
-    ds_text_style ls_left = {fs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
-    ds_text_style ls_right = {fs, DS_ALIGN_RIGHT, DS_VALIGN_MIDDLE, 0.0f};
-    ds_line_style leader = ds_line_solid(1.2f, lead);
-    for (int i = 0; i < n_lab; i++) {
+    float lo[DS_SCENE_LABELS];
+    int n = 0;
+    for (int i = 0; i < n_lab && n < DS_SCENE_LABELS; i++) {
         const label *l = &lab[i];
         /* silhouettes: left at az + pi/2, right at az - pi/2 */
         double psi =
@@ -1313,25 +1373,67 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         double y = l->y + (l->moves == 1 ? L.bit_offset : l->moves == 2 ? L.upper_offset : 0.0);
         if (l->moves == 1 && l->y < 0.01 && l->r < a) y = surface_y(s, st, L.bit_offset, psi, 0);
         /* the highest row a label takes: on the left below the regime badge */
-        const float want = (l->right ? 0.0f : BADGE + badge_h + 4) + 0.62f * fs;
+        const float want = (l->right ? 0.0f : BADGE + badge_height(fs) + 4) + 0.62f * fs;
         float px, py;
         if (!anchor_point(s, l->r * cos(psi), l->r * sin(psi), y, l->slide, want, &px, &py))
             continue;
         if (py < ANCHOR_CLEAR) continue; /* a part out of view all along: no label */
-        float w = ds_font_measure(l->text, fs).width;
-        float tx = l->right ? vw - 8 : 8;
-        float ty = py;
-        float end = l->right ? tx - w - 6 : tx + w + 6;
-        if ((l->right && end < px + 4) || (!l->right && end > px - 4)) {
-            /* no room beside the part: put the label above its anchor */
-            ty = py - 1.6f * fs;
-            end = l->right ? tx - w - 6 : tx + w + 6;
+        ds_scene_label *o = &out[n];
+        snprintf(o->text, sizeof o->text, "%s", l->text);
+        const float w = ds_font_measure(o->text, fs).width;
+        o->right = l->right;
+        o->x = l->right ? vw - 8 : 8;
+        o->y = py;
+        o->leader_x = l->right ? o->x - w - 6 : o->x + w + 6;
+        if ((l->right && o->leader_x < px + 4) || (!l->right && o->leader_x > px - 4))
+            o->y = py - 1.6f * fs; /* no room beside the part: the label above its anchor */
+        if (o->y < want) o->y = want;
+        o->anchor_x = px;
+        o->anchor_y = py;
+        lo[n] = want;
+        n++;
+    }
+    /* each side's rows, top to bottom, apart by a backing's height and a pixel */
+    bars b;
+    const float right_hi = vh - 4 - 0.62f * fs;
+    const float left_hi = scale_bars(s, &L, fs, &b) ? bars_top(&b, fs) - 4 - 0.62f * fs : right_hi;
+    for (int side = 0; side < 2; side++) {
+        int idx[DS_SCENE_LABELS], m = 0;
+        for (int i = 0; i < n; i++)
+            if (out[i].right == side) {
+                int j = m++;
+                for (; j > 0 && out[idx[j - 1]].y > out[i].y; j--) idx[j] = idx[j - 1];
+                idx[j] = i;
+            }
+        float y[DS_SCENE_LABELS], ylo[DS_SCENE_LABELS];
+        for (int j = 0; j < m; j++) {
+            y[j] = out[idx[j]].y;
+            ylo[j] = lo[idx[j]];
         }
-        if (ty < want) ty = want;
-        label_backing(c, l->text, tx, ty, fs, l->right);
-        ds_canvas_text(c, l->text, tx, ty, l->right ? &ls_right : &ls_left, ink);
-        ds_canvas_line(c, end, ty, px, py, &leader);
-        ds_canvas_fill_circle(c, px, py, 2.6f, ink);
+        spread_rows(y, ylo, m, 1.24f * fs + 1.0f, side ? right_hi : left_hi);
+        for (int j = 0; j < m; j++) out[idx[j]].y = y[j];
+    }
+    for (int i = 0; i < n; i++)
+        backing_box(out[i].text, out[i].x, out[i].y, fs, out[i].right, out[i].box);
+    return n;
+}
+
+void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c) {
+    ds_scene_layout L;
+    ds_scene_layout_of(s, st, &L);
+    const float fs = label_size(s), bfs = fs * 1.15f, badge_h = badge_height(fs);
+    const ds_rgba ink = ds_rgb_hex(0x1d2733, 1), lead = ds_rgb_hex(0x1d2733, 0.75f);
+    ds_text_style ls_left = {fs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_text_style ls_right = {fs, DS_ALIGN_RIGHT, DS_VALIGN_MIDDLE, 0.0f};
+    ds_line_style leader = ds_line_solid(1.2f, lead);
+    ds_scene_label lab[DS_SCENE_LABELS];
+    const int n = ds_scene_labels(s, st, lab);
+    for (int i = 0; i < n; i++) {
+        const ds_scene_label *l = &lab[i];
+        label_backing(c, l->text, l->x, l->y, fs, l->right);
+        ds_canvas_text(c, l->text, l->x, l->y, l->right ? &ls_right : &ls_left, ink);
+        ds_canvas_line(c, l->leader_x, l->y, l->anchor_x, l->anchor_y, &leader);
+        ds_canvas_fill_circle(c, l->anchor_x, l->anchor_y, 2.6f, ink);
     }
 
     /* regime badge */
@@ -1347,26 +1449,18 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
                    &(ds_text_style){bfs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f},
                    ds_rgb_hex(0xffffff, 1));
 
-    /* scale bars: pixels per scene metre at the axis, bit level */
-    float p0x, p0y, p1x, p1y;
-    if (!ds_scene_project(s, 0, L.bit_offset, 0, &p0x, &p0y) ||
-        !ds_scene_project(s, 0, L.bit_offset + 0.1, 0, &p1x, &p1y))
-        return;
-    double px_per_m = (double)(p0y - p1y) / 0.1;
+    /* scale bars */
+    bars bb;
+    if (!scale_bars(s, &L, fs, &bb)) return;
     char text[160], len[32];
-    float x = 14, yb = vh - 12;
-    double Xa = s->setup.axial_exaggeration;
-    double real = nice_below(0.10 / Xa);
-    format_length(real, len, sizeof len);
+    const double Xa = s->setup.axial_exaggeration, Xt = s->setup.tool_exaggeration;
+    format_length(bb.axial_m, len, sizeof len);
     snprintf(text, sizeof text, "%s: bit motion about its mean, rock relief (\\times%g)", len, Xa);
-    scale_bar(c, x, yb, (float)(real * Xa * px_per_m), text, fs * 0.9f, ink);
-    if (is_tool) {
-        double Xt = s->setup.tool_exaggeration;
-        double rt = nice_below(0.10 / Xt);
-        format_length(rt, len, sizeof len);
+    scale_bar(c, bb.x, bb.yb, bb.axial_px, text, bb.fs, ink);
+    if (bb.tool_px > 0) {
+        format_length(bb.tool_m, len, sizeof len);
         snprintf(text, sizeof text, "%s: tool contraction (\\times%g; %.0f mm nominal)%s", len, Xt,
                  s->setup.nominal_contraction * 1e3, L.clamped ? ", clamped" : "");
-        scale_bar(c, x, yb - (float)(real * Xa * px_per_m) - 1.4f * fs, (float)(rt * Xt * px_per_m),
-                  text, fs * 0.9f, ink);
+        scale_bar(c, bb.x, bb.yb - bb.axial_px - 1.4f * fs, bb.tool_px, text, bb.fs, ink);
     }
 }
