@@ -121,7 +121,8 @@ int ds_scene_labels(const ds_scene *s, const ds_scene_state *st,
  * drawn rectangle; 0 if behind the camera. */
 int ds_scene_project(const ds_scene *s, double x, double y, double z, float *px, float *py);
 
-/* Triangles drawn per frame (static + rock). */
+/* Triangles of the whole scene as ds_scene_draw draws it (the static parts,
+ * the rock block included, and the rock the last state shaped). */
 int ds_scene_triangles(const ds_scene *s);
 
 /* Colour that stands for a regime everywhere (scene badge, charts). */
