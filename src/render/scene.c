@@ -356,24 +356,34 @@ static void add_cutter(mesh *side, mesh *face, const double *c, const double *w,
     }
 }
 
-/* A point of a coil spring's wire: its centre line at s turns (coil radius
- * R, `turns` turns from y = rw to y = length - rw, so the wire sits on its
- * seats), and the unit offset q from the centre line at angle t around the
- * wire. */
-static void spring_point(double R, double length, double rw, int turns, double s, double t,
-                         double *c, double *q) {
+/* A point of a coil spring's wire, at s turns along its centre line (coil
+ * radius R, `turns` turns from y = rw to y = length - rw, so the wire sits
+ * on its seats) and angle t around the wire. */
+typedef struct wire_point {
+    double centre[3], tangent[3]; /* the centre line there, its unit direction */
+    double p[3], n[3];            /* the point on the wire's surface, its normal */
+} wire_point;
+
+static wire_point spring_point(double R, double length, double rw, int turns, double s, double t) {
+    wire_point w;
     const double b = DS_TWO_PI * s, pitch = length / turns;
-    const double y = rw + (length - 2 * rw) * s / turns;
-    c[0] = R * cos(b);
-    c[1] = y;
-    c[2] = R * sin(b);
-    double tg[3] = {-R * sin(b) * DS_TWO_PI, pitch, R * cos(b) * DS_TWO_PI};
+    w.centre[0] = R * cos(b);
+    w.centre[1] = rw + (length - 2 * rw) * s / turns;
+    w.centre[2] = R * sin(b);
+    double *tg = w.tangent;
+    tg[0] = -R * sin(b) * DS_TWO_PI;
+    tg[1] = pitch;
+    tg[2] = R * cos(b) * DS_TWO_PI;
     const double tl = sqrt(tg[0] * tg[0] + tg[1] * tg[1] + tg[2] * tg[2]);
     for (int k = 0; k < 3; k++) tg[k] /= tl;
     const double nr[3] = {cos(b), 0, sin(b)};
     const double bn[3] = {tg[1] * nr[2] - tg[2] * nr[1], tg[2] * nr[0] - tg[0] * nr[2],
                           tg[0] * nr[1] - tg[1] * nr[0]};
-    for (int a = 0; a < 3; a++) q[a] = cos(t) * nr[a] + sin(t) * bn[a];
+    for (int a = 0; a < 3; a++) {
+        w.n[a] = cos(t) * nr[a] + sin(t) * bn[a];
+        w.p[a] = w.centre[a] + rw * w.n[a];
+    }
+    return w;
 }
 
 /* Coil spring of `turns` turns, coil radius R, wire radius rw, from y = 0 to
@@ -383,38 +393,26 @@ static void add_spring(mesh *m, double R, double rw, double length, int turns, i
                        int sides) {
     const int n = turns * per_turn;
     for (int i = 0; i < n; i++) {
-        const double ss[2] = {(double)i / per_turn, (double)(i + 1) / per_turn};
+        const double s0 = (double)i / per_turn, s1 = (double)(i + 1) / per_turn;
         for (int k = 0; k < sides; k++) {
-            const double tt[4] = {DS_TWO_PI * k / sides, DS_TWO_PI * k / sides,
-                                  DS_TWO_PI * (k + 1) / sides, DS_TWO_PI * (k + 1) / sides};
-            const int jj[4] = {0, 1, 1, 0};
-            double p[4][3], q[4][3];
-            for (int c = 0; c < 4; c++) {
-                double centre[3];
-                spring_point(R, length, rw, turns, ss[jj[c]], tt[c], centre, q[c]);
-                for (int a = 0; a < 3; a++) p[c][a] = centre[a] + rw * q[c][a];
-            }
-            mesh_quad(m, p[0], p[1], p[2], p[3], q[0], q[1], q[2], q[3]);
+            const double t0 = DS_TWO_PI * k / sides, t1 = DS_TWO_PI * (k + 1) / sides;
+            const wire_point q[4] = {spring_point(R, length, rw, turns, s0, t0),
+                                     spring_point(R, length, rw, turns, s1, t0),
+                                     spring_point(R, length, rw, turns, s1, t1),
+                                     spring_point(R, length, rw, turns, s0, t1)};
+            mesh_quad(m, q[0].p, q[1].p, q[2].p, q[3].p, q[0].n, q[1].n, q[2].n, q[3].n);
         }
     }
     /* the two ends: fans facing back along the wire and on along it */
     for (int e = 0; e < 2; e++) {
         const double s_end = e ? (double)turns : 0.0;
-        double centre[3], q[3], ahead[3], p0[3], p1[3];
-        spring_point(R, length, rw, turns, s_end + (e ? 1e-3 : -1e-3), 0, ahead, q);
-        spring_point(R, length, rw, turns, s_end, 0, centre, q);
-        double l = 0; /* out of the wire's end, as a unit normal */
-        for (int a = 0; a < 3; a++) {
-            ahead[a] -= centre[a];
-            l += ahead[a] * ahead[a];
-        }
-        for (int a = 0; a < 3; a++) ahead[a] /= sqrt(l);
         for (int k = 0; k < sides; k++) {
-            spring_point(R, length, rw, turns, s_end, DS_TWO_PI * k / sides, centre, q);
-            for (int a = 0; a < 3; a++) p0[a] = centre[a] + rw * q[a];
-            spring_point(R, length, rw, turns, s_end, DS_TWO_PI * (k + 1) / sides, centre, q);
-            for (int a = 0; a < 3; a++) p1[a] = centre[a] + rw * q[a];
-            mesh_tri(m, centre, p0, p1, ahead, ahead, ahead);
+            const wire_point q0 = spring_point(R, length, rw, turns, s_end, DS_TWO_PI * k / sides);
+            const wire_point q1 =
+                spring_point(R, length, rw, turns, s_end, DS_TWO_PI * (k + 1) / sides);
+            double out[3];
+            for (int a = 0; a < 3; a++) out[a] = e ? q0.tangent[a] : -q0.tangent[a];
+            mesh_tri(m, q0.centre, q0.p, q1.p, out, out, out);
         }
     }
 }
