@@ -307,6 +307,20 @@ static void add_annulus(mesh *m, double r0, double r1, double y, double a0, doub
     }
 }
 
+/* The flat face in the half-plane at angle b between radii r0 and r1 and
+ * heights y0 and y1, facing towards larger angles (dir = 1) or smaller
+ * (dir = -1): the side of a cut. */
+static void add_radial_face(mesh *m, double r0, double r1, double b, double y0, double y1,
+                            double dir) {
+    const double toward[3] = {-sin(b) * dir, 0, cos(b) * dir};
+    double p[4][3];
+    polar(r0, b, y0, p[0]);
+    polar(r1, b, y0, p[1]);
+    polar(r1, b, y1, p[2]);
+    polar(r0, b, y1, p[3]);
+    mesh_flat_quad(m, p[0], p[1], p[2], p[3], toward);
+}
+
 /* Box spanned by origin o and edge vectors e0, e1, e2 (all six faces). */
 static void add_box(mesh *m, const double *o, const double *e0, const double *e1,
                     const double *e2) {
@@ -588,15 +602,8 @@ static void build_string(ds_scene *s, mesh *m, int *mark) {
     add_cylinder(m, HOUSING_IN, WINDOW_Y0, WINDOW_Y1, rest0, rest1, part_segs, -1);
     add_annulus(m, HOUSING_IN, BHA_R, WINDOW_Y0, w0, w1, window_segs, 1);
     add_annulus(m, HOUSING_IN, BHA_R, WINDOW_Y1, w0, w1, window_segs, -1);
-    double edges[2] = {w0, w1};
-    for (int e = 0; e < 2; e++) {
-        double p[4][3], out[3] = {-sin(edges[e]) * (e ? -1 : 1), 0, cos(edges[e]) * (e ? -1 : 1)};
-        polar(HOUSING_IN, edges[e], WINDOW_Y0, p[0]);
-        polar(BHA_R, edges[e], WINDOW_Y0, p[1]);
-        polar(BHA_R, edges[e], WINDOW_Y1, p[2]);
-        polar(HOUSING_IN, edges[e], WINDOW_Y1, p[3]);
-        mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
-    }
+    add_radial_face(m, HOUSING_IN, BHA_R, w0, WINDOW_Y0, WINDOW_Y1, 1); /* the window's sides */
+    add_radial_face(m, HOUSING_IN, BHA_R, w1, WINDOW_Y0, WINDOW_Y1, -1);
     material housing = mat(HOUSING, 0.5f, 32.0f, 3);
     housing.pattern[0] = 3.0f;
     end_part(s, m, mark, XF_HOUSING, P_HOUSING, housing);
@@ -627,10 +634,9 @@ static material rock_material(int k) {
  * of the two cut faces.  None depends on the state. */
 static void build_rock_block(ds_scene *s, mesh *m, int *mark) {
     const double a = s->setup.bit_radius, w0 = s->wedge0, w1 = s->wedge1;
-    const double up[3] = {0, 1, 0};
     const int segs = s->segs;
     const int outer = (int)ceil(segs * (DS_TWO_PI - (w1 - w0)) / DS_TWO_PI);
-    for (int i = 0; i < outer; i++) {
+    for (int i = 0; i < outer; i++) { /* the side in flat facets, as a block is cut */
         double b0 = w1 + (w0 + DS_TWO_PI - w1) * i / outer,
                b1 = w1 + (w0 + DS_TWO_PI - w1) * (i + 1) / outer, p[4][3];
         double bm = 0.5 * (b0 + b1), out[3] = {cos(bm), 0, sin(bm)};
@@ -639,30 +645,12 @@ static void build_rock_block(ds_scene *s, mesh *m, int *mark) {
         polar(ROCK_R, b1, ROCK_TOP, p[2]);
         polar(ROCK_R, b0, ROCK_TOP, p[3]);
         mesh_flat_quad(m, p[0], p[1], p[2], p[3], out);
-        polar(a, b0, ROCK_TOP, p[0]);
-        polar(a, b1, ROCK_TOP, p[1]);
-        mesh_flat_quad(m, p[0], p[3], p[2], p[1], up);
     }
-    const int notch = (int)ceil(segs * (w1 - w0) / DS_TWO_PI);
-    for (int i = 0; i < notch; i++) {
-        double b0 = w0 + (w1 - w0) * i / notch, b1 = w0 + (w1 - w0) * (i + 1) / notch, p[4][3];
-        polar(a, b0, ROCK_BOT, p[0]);
-        polar(ROCK_R, b0, ROCK_BOT, p[1]);
-        polar(ROCK_R, b1, ROCK_BOT, p[2]);
-        polar(a, b1, ROCK_BOT, p[3]);
-        mesh_flat_quad(m, p[0], p[1], p[2], p[3], up);
-    }
+    add_annulus(m, a, ROCK_R, ROCK_TOP, w1, w0 + DS_TWO_PI, outer, 1);
+    add_annulus(m, a, ROCK_R, ROCK_BOT, w0, w1, (int)ceil(segs * (w1 - w0) / DS_TWO_PI), 1);
     end_part(s, m, mark, XF_WORLD, P_PLAIN, rock_material(1));
-    const double edges[2] = {w0, w1};
-    for (int e = 0; e < 2; e++) {
-        const double b = edges[e];
-        double into[3] = {-sin(b) * (e ? -1 : 1), 0, cos(b) * (e ? -1 : 1)}, p[4][3];
-        polar(a, b, ROCK_BOT, p[0]);
-        polar(ROCK_R, b, ROCK_BOT, p[1]);
-        polar(ROCK_R, b, ROCK_TOP, p[2]);
-        polar(a, b, ROCK_TOP, p[3]);
-        mesh_flat_quad(m, p[0], p[1], p[2], p[3], into);
-    }
+    add_radial_face(m, a, ROCK_R, w0, ROCK_BOT, ROCK_TOP, 1);
+    add_radial_face(m, a, ROCK_R, w1, ROCK_BOT, ROCK_TOP, -1);
     end_part(s, m, mark, XF_WORLD, P_PLAIN, rock_material(2));
 }
 
@@ -792,13 +780,7 @@ static int build_rock(ds_scene *s, const ds_scene_state *st, double base) {
     double edges[2] = {w0, w1};
     for (int e = 0; e < 2; e++) {
         double b = edges[e], ys = surface_y(s, st, base, b, e ? -1 : 1);
-        double into[3] = {-sin(b) * (e ? -1 : 1), 0, cos(b) * (e ? -1 : 1)};
-        double p[4][3];
-        polar(0, b, ROCK_BOT, p[0]);
-        polar(a, b, ROCK_BOT, p[1]);
-        polar(a, b, ys, p[2]);
-        polar(0, b, ys, p[3]);
-        mesh_flat_quad(m, p[0], p[1], p[2], p[3], into);
+        add_radial_face(m, 0, a, b, ROCK_BOT, ys, e ? -1 : 1);
     }
     s->rock_count[2] = m->n - s->rock_first[2];
     return !m->failed;
