@@ -1228,19 +1228,17 @@ static int anchor_point(const ds_scene *s, double x, double z, double y, double 
     return ds_scene_project(s, x, lo, z, px, py);
 }
 
-/* The light box behind a label of font size fs at (x, y), its text left of
- * x when `right`: readable over the parts and the rock. */
-static void backing_box(const char *text, float x, float y, float fs, int right, float *box) {
-    const float w = ds_font_measure(text, fs).width;
+/* The light box (x, y, width, height) behind a label w px wide of font
+ * size fs at (x, y), its text left of x when `right`: readable over the
+ * parts and the rock. */
+static void backing_box(float x, float y, float w, float fs, int right, float *box) {
     box[0] = right ? x - w - 3 : x - 3;
     box[1] = y - 0.62f * fs;
     box[2] = w + 6;
     box[3] = 1.24f * fs;
 }
 
-static void label_backing(ds_canvas *c, const char *text, float x, float y, float fs, int right) {
-    float box[4];
-    backing_box(text, x, y, fs, right, box);
+static void fill_backing(ds_canvas *c, const float *box) {
     ds_canvas_fill_rect(c, box[0], box[1], box[2], box[3], ds_rgb_hex(0xf4f7fa, 0.8f));
 }
 
@@ -1252,7 +1250,9 @@ static void scale_bar(ds_canvas *c, float x, float yb, float len_px, const char 
     ds_canvas_line(c, x - 4, yb, x + 4, yb, &ls);
     ds_canvas_line(c, x - 4, yb - len_px, x + 4, yb - len_px, &ls);
     ds_text_style ts = {fs, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
-    label_backing(c, text, x + 9, yb - 0.5f * len_px, fs, 0);
+    float box[4];
+    backing_box(x + 9, yb - 0.5f * len_px, ds_font_measure(text, fs).width, fs, 0, box);
+    fill_backing(c, box);
     ds_canvas_text(c, text, x + 9, yb - 0.5f * len_px, &ts, ink);
 }
 
@@ -1268,7 +1268,7 @@ static float badge_height(float fs) { return 1.7f * (fs * 1.15f); }
 /* The scale bars, bottom left: pixels per scene metre at the axis, at the
  * bit's level (0 if that cannot be projected), and the bars' lengths. */
 typedef struct bars {
-    float x, yb;             /* the lower bar's foot */
+    float x, yb, tool_yb;    /* the feet of the lower (axial) and upper (tool) bars */
     float axial_px, tool_px; /* lengths; tool_px 0 without the tool */
     double axial_m, tool_m;  /* the lengths they stand for [m] */
     float fs;                /* their text size */
@@ -1287,15 +1287,14 @@ static int scale_bars(const ds_scene *s, const ds_scene_layout *L, float fs, bar
     b->axial_px = (float)(b->axial_m * Xa * px_per_m);
     b->tool_m = s->setup.model == DS_MODEL_TOOL ? nice_below(0.10 / Xt) : 0.0;
     b->tool_px = (float)(b->tool_m * Xt * px_per_m);
+    b->tool_yb = b->yb - b->axial_px - 1.4f * fs;
     b->fs = 0.9f * fs;
     return 1;
 }
 
 /* The upper bar's top row, less its text's half height. */
-static float bars_top(const bars *b, float fs) {
-    float top = b->yb - b->axial_px - 0.62f * b->fs;
-    if (b->tool_px > 0) top = b->yb - b->axial_px - 1.4f * fs - b->tool_px - 0.62f * b->fs;
-    return top;
+static float bars_top(const bars *b) {
+    return (b->tool_px > 0 ? b->tool_yb - b->tool_px : b->yb - b->axial_px) - 0.62f * b->fs;
 }
 
 /* Rows y[0..n) (in their order down the side) moved apart by at least
@@ -1343,7 +1342,7 @@ int ds_scene_labels(const ds_scene *s, const ds_scene_state *st,
     const label *lab = is_tool ? tool : bench;
     const int n_lab =
         is_tool ? (int)(sizeof tool / sizeof tool[0]) : (int)(sizeof bench / sizeof bench[0]);
-    float lo[DS_SCENE_LABELS];
+    float lo[DS_SCENE_LABELS], width[DS_SCENE_LABELS];
     int n = 0;
     for (int i = 0; i < n_lab && n < DS_SCENE_LABELS; i++) {
         const label *l = &lab[i];
@@ -1360,7 +1359,7 @@ int ds_scene_labels(const ds_scene *s, const ds_scene_state *st,
         if (py < ANCHOR_CLEAR) continue; /* a part out of view all along: no label */
         ds_scene_label *o = &out[n];
         snprintf(o->text, sizeof o->text, "%s", l->text);
-        const float w = ds_font_measure(o->text, fs).width;
+        const float w = width[n] = ds_font_measure(o->text, fs).width;
         o->right = l->right;
         o->x = l->right ? vw - 8 : 8;
         o->y = py;
@@ -1376,7 +1375,7 @@ int ds_scene_labels(const ds_scene *s, const ds_scene_state *st,
     /* each side's rows, top to bottom, apart by a backing's height and a pixel */
     bars b;
     const float right_hi = vh - 4 - 0.62f * fs;
-    const float left_hi = scale_bars(s, &L, fs, &b) ? bars_top(&b, fs) - 4 - 0.62f * fs : right_hi;
+    const float left_hi = scale_bars(s, &L, fs, &b) ? bars_top(&b) - 4 - 0.62f * fs : right_hi;
     for (int side = 0; side < 2; side++) {
         int idx[DS_SCENE_LABELS], m = 0;
         for (int i = 0; i < n; i++)
@@ -1394,7 +1393,7 @@ int ds_scene_labels(const ds_scene *s, const ds_scene_state *st,
         for (int j = 0; j < m; j++) out[idx[j]].y = y[j];
     }
     for (int i = 0; i < n; i++)
-        backing_box(out[i].text, out[i].x, out[i].y, fs, out[i].right, out[i].box);
+        backing_box(out[i].x, out[i].y, width[i], fs, out[i].right, out[i].box);
     return n;
 }
 
@@ -1410,7 +1409,7 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
     const int n = ds_scene_labels(s, st, lab);
     for (int i = 0; i < n; i++) {
         const ds_scene_label *l = &lab[i];
-        label_backing(c, l->text, l->x, l->y, fs, l->right);
+        fill_backing(c, l->box);
         ds_canvas_text(c, l->text, l->x, l->y, l->right ? &ls_right : &ls_left, ink);
         ds_canvas_line(c, l->leader_x, l->y, l->anchor_x, l->anchor_y, &leader);
         ds_canvas_fill_circle(c, l->anchor_x, l->anchor_y, 2.6f, ink);
@@ -1441,6 +1440,6 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         format_length(bb.tool_m, len, sizeof len);
         snprintf(text, sizeof text, "%s: tool contraction (\\times%g; %.0f mm nominal)%s", len, Xt,
                  s->setup.nominal_contraction * 1e3, L.clamped ? ", clamped" : "");
-        scale_bar(c, bb.x, bb.yb - bb.axial_px - 1.4f * fs, bb.tool_px, text, bb.fs, ink);
+        scale_bar(c, bb.x, bb.tool_yb, bb.tool_px, text, bb.fs, ink);
     }
 }
