@@ -331,7 +331,6 @@ static void test_layered(void) {
  * rock's), the tool contracted or extended.  Each stays in the view, its
  * leader at its row, its anchor in the view. */
 static void test_labels(ds_gl *gl) {
-    ds_error err;
     double profile[33];
     ramp(profile, 33, 0.4e-3);
     for (int model = 0; model < 2; model++) {
@@ -369,7 +368,6 @@ static void test_labels(ds_gl *gl) {
         CHECK(tight > 0); /* the sweep made labels meet: the spreading was needed */
         ds_scene_free(s);
     }
-    (void)err;
 }
 
 static void test_bad_setup(void) {
