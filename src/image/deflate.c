@@ -5,8 +5,9 @@
  * frames, large flat areas with edges, and on them zlib spends most of its
  * time hashing every position.  Here the only match candidates are the pixel to the left (distance
  * 3: runs of one colour) and the pixel above (distance = one scanline: rows that repeat, vertical
- * lines), compared eight bytes at a time, so a flat area costs a compare per 258 bytes and nothing
- * is hashed.  Each block of symbols gets its own dynamic Huffman codes, so the literals of
+ * lines), compared sixteen bytes at a time, so a flat area costs a compare per 258 bytes and
+ * nothing is hashed; a stretch with neither candidate is found sixteen bytes at a time too and goes
+ * out as literals.  Each block of symbols gets its own dynamic Huffman codes, so the literals of
  * anti-aliased edges and shading still compress.  Dense figures come out
  * smaller than zlib's, text-only ones larger (zlib finds the repeated
  * glyphs), in a fraction of the time: docs/performance.md has the figures. */
@@ -49,12 +50,16 @@ static const uint8_t DIST_EXTRA[30] = {0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  
 static const uint8_t CL_ORDER[NCL] = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
                                       11, 4,  12, 3, 13, 2, 14, 1, 15};
 
-/* A symbol of the LZ77 pass: a literal (len 0) or a match of len bytes at
- * one of the two candidate distances. */
-typedef struct symbol {
-    uint16_t len;  /* 0: literal */
-    uint8_t value; /* the literal, or the distance candidate (0: left, 1: above) */
-} symbol;
+/* A symbol of the LZ77 pass is one number: a literal byte (0..255), or a
+ * match of length l from candidate k (0: the left pixel, 1: the pixel above)
+ * at match_symbol(l, k).  One number indexes both the block's histogram and
+ * its table of codes. */
+typedef uint16_t symbol;
+enum { MATCH_SYMBOLS = 256, N_SYM = MATCH_SYMBOLS + 2 * (MAX_MATCH - MIN_MATCH + 1) };
+
+static inline symbol match_symbol(int len, int candidate) {
+    return (symbol)(MATCH_SYMBOLS + 2 * (len - MIN_MATCH) + candidate);
+}
 
 typedef struct code {
     uint16_t bits; /* bit-reversed, ready for LSB-first output */
@@ -196,6 +201,15 @@ static void make_codes(const uint8_t *len, int n, code *out) {
  * overlap: a run copies from three bytes back.) */
 static inline int match_length_rows(const unsigned char *a, const unsigned char *b, int max) {
     int l = 0;
+#if defined(__SSE2__)
+    while (l + 16 <= max) {
+        const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(a + l));
+        const __m128i y = _mm_loadu_si128((const __m128i *)(const void *)(b + l));
+        const unsigned diff = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, y)) ^ 0xffffu;
+        if (diff) return l + __builtin_ctz(diff);
+        l += 16;
+    }
+#endif
     while (l + 8 <= max) {
         uint64_t x, y;
         memcpy(&x, a + l, 8);
@@ -219,11 +233,19 @@ static int dist_code(size_t d) {
     return c;
 }
 
-/* One block: Huffman codes from the symbols' frequencies (counted as the
+/* One block: Huffman codes from the symbols' histogram (counted as the
  * symbols were made), header, symbols. */
-static void write_block(writer *w, const symbol *s, int ns, const tables *t, uint32_t *lf,
-                        const uint32_t *df, int final) {
+static void write_block(writer *w, const symbol *s, int ns, const tables *t, const uint32_t *hist,
+                        int final) {
+    uint32_t lf[NLIT] = {0}, df[NDIST] = {0};
+    memcpy(lf, hist, sizeof(uint32_t) * 256);
     lf[256] = 1;
+    for (int l = MIN_MATCH; l <= MAX_MATCH; l++)
+        for (int k = 0; k < 2; k++) {
+            const uint32_t h = hist[match_symbol(l, k)];
+            lf[257 + t->len_sym[l]] += h;
+            df[t->dist_sym[k]] += h;
+        }
     uint8_t ll[NLIT + NDIST];
     code lc[NLIT], dc[NDIST];
     code_lengths(lf, NLIT, MAX_BITS, ll);
@@ -306,7 +328,6 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
      * of symbol, which the rows' mix of literals and matches mispredicts.
      * The room reserved above covers the eight-byte stores'
      * overhang. */
-    enum { N_SYM = 256 + 2 * (MAX_MATCH - MIN_MATCH + 1) };
     uint64_t sym_bits[N_SYM];
     uint8_t sym_n[N_SYM];
     for (int v = 0; v < 256; v++) {
@@ -315,7 +336,7 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
     }
     for (int l = MIN_MATCH; l <= MAX_MATCH; l++)
         for (int k = 0; k < 2; k++) {
-            const int i = 256 + 2 * (l - MIN_MATCH) + k;
+            const int i = match_symbol(l, k);
             sym_bits[i] = len_bits[l] | (uint64_t)dist_bits[k] << len_n[l];
             sym_n[i] = (uint8_t)(len_n[l] + dist_n[k]);
         }
@@ -328,9 +349,8 @@ static void write_block(writer *w, const symbol *s, int ns, const tables *t, uin
     uint64_t acc = w->acc;
     int n = w->n;
     for (int i = 0; i < ns; i++) {
-        const int k = s[i].len ? 256 + 2 * (s[i].len - MIN_MATCH) + s[i].value : s[i].value;
-        acc |= sym_bits[k] << n;
-        n += sym_n[k];
+        acc |= sym_bits[s[i]] << n;
+        n += sym_n[s[i]];
         memcpy(out, &acc, 8); /* little-endian: the low bits first */
         out += n >> 3;
         acc >>= n & ~7;
@@ -394,23 +414,16 @@ typedef struct lz {
     symbol *sym;
     int ns;
     const tables *t;
-    uint32_t lf[NLIT], df[NDIST]; /* this block's symbol frequencies */
+    uint32_t hist[N_SYM]; /* this block's symbol counts */
 } lz;
 
-static void emit(lz *z, uint16_t len, uint8_t value, int final) {
-    z->sym[z->ns].len = len;
-    z->sym[z->ns].value = value;
-    if (len == 0) {
-        z->lf[value]++;
-    } else {
-        z->lf[257 + z->t->len_sym[len]]++;
-        z->df[z->t->dist_sym[value]]++;
-    }
+static void emit(lz *z, symbol s, int final) {
+    z->sym[z->ns] = s;
+    z->hist[s]++;
     if (++z->ns == BLOCK_SYMBOLS || final) {
-        write_block(&z->w, z->sym, z->ns, z->t, z->lf, z->df, final);
+        write_block(&z->w, z->sym, z->ns, z->t, z->hist, final);
         z->ns = 0;
-        memset(z->lf, 0, sizeof z->lf);
-        memset(z->df, 0, sizeof z->df);
+        memset(z->hist, 0, sizeof z->hist);
     }
 }
 
@@ -434,7 +447,7 @@ static void encode_band(band *b) {
     const int bytes = b->width * 3;
     const size_t row = (size_t)bytes + 1;
     const int above_ok = row <= WINDOW;
-    lz z = {{0}, malloc(sizeof(symbol) * BLOCK_SYMBOLS), 0, b->t, {0}, {0}};
+    lz z = {{0}, malloc(sizeof(symbol) * BLOCK_SYMBOLS), 0, b->t, {0}};
     if (!z.sym || !reserve(&z.w, row * (size_t)(b->y1 - b->y0) / 8 + 1024)) {
         free(z.sym);
         free(z.w.buf);
@@ -454,26 +467,55 @@ static void encode_band(band *b) {
             up ? 1 + match_length_rows(r, up, bytes < MAX_MATCH - 1 ? bytes : MAX_MATCH - 1) : 0;
         if (l1 >= MIN_MATCH) {
             i = l1 - 1;
-            emit(&z, (uint16_t)l1, 1, final && i == bytes);
+            emit(&z, match_symbol(l1, 1), final && i == bytes);
         } else {
-            emit(&z, 0, 0, 0);
+            emit(&z, 0, 0); /* filter byte 0 as a literal */
         }
         while (i < bytes) {
+#if defined(__SSE2__)
+            /* literals in bulk: 14 positions at a time are tested for three
+             * bytes equal to the left pixel's or the above pixel's, the only
+             * way a match starts; where none is, they are literals */
+            if (i >= 3 && i + 18 <= bytes) {
+                const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(r + i));
+                unsigned m = (unsigned)_mm_movemask_epi8(
+                    _mm_cmpeq_epi8(x, _mm_loadu_si128((const __m128i *)(const void *)(r + i - 3))));
+                unsigned m3 = m & m >> 1 & m >> 2;
+                if (up) {
+                    m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(
+                        x, _mm_loadu_si128((const __m128i *)(const void *)(up + i))));
+                    m3 |= m & m >> 1 & m >> 2;
+                }
+                const int lits = (m3 & 0x3fffu) ? __builtin_ctz(m3) : 14;
+                if (z.ns + lits < BLOCK_SYMBOLS) { /* the block is not full on the way */
+                    for (int k = 0; k < lits; k++) {
+                        z.sym[z.ns + k] = r[i + k];
+                        z.hist[r[i + k]]++;
+                    }
+                    z.ns += lits;
+                } else {
+                    for (int k = 0; k < lits; k++) emit(&z, r[i + k], 0);
+                }
+                i += lits;
+                if (lits == 14) continue;
+            }
+#endif
             int max = bytes - i < MAX_MATCH ? bytes - i : MAX_MATCH;
             int l0 = i >= 3 ? match_length_rows(r + i, r + i - 3, max) : 0;
-            l1 = up ? match_length_rows(r + i, up + i, max) : 0;
+            /* the left pixel wins a tie: no need to look above after a full match */
+            l1 = up && l0 < max ? match_length_rows(r + i, up + i, max) : 0;
             if (l0 >= MIN_MATCH || l1 >= MIN_MATCH) {
                 int k = l1 > l0; /* the nearer distance on a tie: fewer extra bits */
                 int l = k ? l1 : l0;
                 i += l;
-                emit(&z, (uint16_t)l, (uint8_t)k, final && i == bytes);
+                emit(&z, match_symbol(l, k), final && i == bytes);
             } else {
-                emit(&z, 0, r[i], final && i + 1 == bytes);
+                emit(&z, r[i], final && i + 1 == bytes);
                 i++;
             }
         }
     }
-    if (!b->last && z.ns > 0 && !z.w.failed) write_block(&z.w, z.sym, z.ns, z.t, z.lf, z.df, 0);
+    if (!b->last && z.ns > 0 && !z.w.failed) write_block(&z.w, z.sym, z.ns, z.t, z.hist, 0);
     free(z.sym);
     if (z.w.failed || !reserve(&z.w, 16)) {
         free(z.w.buf);
