@@ -435,7 +435,7 @@ static void emit(lz *z, symbol s, int final) {
 typedef struct band {
     const unsigned char *rgb; /* the whole image */
     const tables *t;
-    int width, y0, y1, last;
+    int width, y0, y1, first, last;
     size_t stride;
     unsigned char *out; /* malloc'd */
     size_t len;
@@ -448,11 +448,17 @@ static void encode_band(band *b) {
     const size_t row = (size_t)bytes + 1;
     const int above_ok = row <= WINDOW;
     lz z = {{0}, malloc(sizeof(symbol) * BLOCK_SYMBOLS), 0, b->t, {0}};
-    if (!z.sym || !reserve(&z.w, row * (size_t)(b->y1 - b->y0) / 8 + 1024)) {
+    /* room for a quarter of the rows' bytes: frames and figures need less,
+     * so the buffer rarely grows (growing copies it into fresh pages) */
+    if (!z.sym || !reserve(&z.w, row * (size_t)(b->y1 - b->y0) / 4 + 1024)) {
         free(z.sym);
         free(z.w.buf);
         b->failed = 1;
         return;
+    }
+    if (b->first) {
+        z.w.buf[z.w.len++] = 0x78; /* deflate, 32 KiB window */
+        z.w.buf[z.w.len++] = 0x01; /* fastest; (0x78 * 256 + 0x01) % 31 == 0 */
     }
     uint32_t adler = 1; /* Adler-32 of nothing */
     static const unsigned char FILTER_NONE = 0;
@@ -517,7 +523,7 @@ static void encode_band(band *b) {
     }
     if (!b->last && z.ns > 0 && !z.w.failed) write_block(&z.w, z.sym, z.ns, z.t, z.hist, 0);
     free(z.sym);
-    if (z.w.failed || !reserve(&z.w, 16)) {
+    if (z.w.failed || !reserve(&z.w, 16 + 4)) { /* the last band gets the Adler-32 too */
         free(z.w.buf);
         b->failed = 1;
         return;
@@ -571,12 +577,11 @@ static int start_elsewhere(pthread_t *t, void *(*fn)(void *), void *arg) {
 }
 
 /* 8 bands for most images (720 rows and up): an even split on 2 or 4 threads */
-enum { MAX_BANDS = 8, BAND_ROWS = 64 };
+enum { MAX_BANDS = DS_DEFLATE_MAX_PIECES, BAND_ROWS = 64 };
 
 int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t stride, int threads,
-                     unsigned char **out, size_t *out_len) {
-    *out = NULL;
-    *out_len = 0;
+                     ds_deflate_pieces *out) {
+    out->n = 0;
     const size_t row = (size_t)width * 3 + 1; /* a scanline in the stream */
     tables t;
     for (int l = MIN_MATCH, c = 0; l <= MAX_MATCH; l++) {
@@ -592,17 +597,14 @@ int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t str
     nb = nb < 1 ? 1 : nb > MAX_BANDS ? MAX_BANDS : nb;
     band bands[MAX_BANDS];
     for (int k = 0; k < nb; k++)
-        bands[k] = (band){rgb,
-                          &t,
-                          width,
-                          (int)((long long)height * k / nb),
-                          (int)((long long)height * (k + 1) / nb),
-                          k == nb - 1,
-                          stride,
-                          NULL,
-                          0,
-                          0,
-                          0};
+        bands[k] = (band){.rgb = rgb,
+                          .t = &t,
+                          .width = width,
+                          .y0 = (int)((long long)height * k / nb),
+                          .y1 = (int)((long long)height * (k + 1) / nb),
+                          .first = k == 0,
+                          .last = k == nb - 1,
+                          .stride = stride};
     /* threads take contiguous runs of bands; this thread takes the first */
     int nt = threads < 1 ? 1 : threads > nb ? nb : threads;
     pthread_t tid[MAX_BANDS];
@@ -620,28 +622,27 @@ int ds_deflate_image(const unsigned char *rgb, int width, int height, size_t str
     for (int k = 1; k < nt; k++)
         if (started[k]) pthread_join(tid[k], NULL);
 
-    size_t total = 2 + 4;
     int failed = 0;
+    for (int k = 0; k < nb; k++) failed |= bands[k].failed;
+    if (failed) {
+        for (int k = 0; k < nb; k++) free(bands[k].out);
+        return -1;
+    }
+    uLong adler = adler32(0L, Z_NULL, 0);
+    for (int k = 0; k < nb; k++)
+        adler = adler32_combine(adler, bands[k].adler,
+                                (z_off_t)(row * (size_t)(bands[k].y1 - bands[k].y0)));
+    band *last = &bands[nb - 1];
+    for (int sh = 24; sh >= 0; sh -= 8) last->out[last->len++] = (unsigned char)(adler >> sh);
+    out->n = nb;
     for (int k = 0; k < nb; k++) {
-        total += bands[k].len;
-        failed |= bands[k].failed;
+        out->data[k] = bands[k].out;
+        out->len[k] = bands[k].len;
     }
-    unsigned char *z = failed ? NULL : malloc(total);
-    if (z) {
-        z[0] = 0x78; /* deflate, 32 KiB window */
-        z[1] = 0x01; /* fastest; (0x78 * 256 + 0x01) % 31 == 0 */
-        size_t at = 2;
-        uLong adler = adler32(0L, Z_NULL, 0);
-        for (int k = 0; k < nb; k++) {
-            memcpy(z + at, bands[k].out, bands[k].len);
-            at += bands[k].len;
-            adler = adler32_combine(adler, bands[k].adler,
-                                    (z_off_t)(row * (size_t)(bands[k].y1 - bands[k].y0)));
-        }
-        for (int sh = 24; sh >= 0; sh -= 8) z[at++] = (unsigned char)(adler >> sh);
-        *out = z;
-        *out_len = at;
-    }
-    for (int k = 0; k < nb; k++) free(bands[k].out);
-    return z ? 0 : -1;
+    return 0;
+}
+
+void ds_deflate_pieces_free(ds_deflate_pieces *p) {
+    for (int k = 0; k < p->n; k++) free(p->data[k]);
+    p->n = 0;
 }

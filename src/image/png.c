@@ -95,10 +95,12 @@ static int encode(FILE *fp, const char *path, const unsigned char *rgb, int widt
         png_destroy_write_struct(&png, NULL);
         return ds_error_set(err, DS_ERR_NOMEM, "%s: PNG: out of memory", path);
     }
-    unsigned char *volatile idat = NULL;
+    /* the pieces live in memory, not registers, so a longjmp finds them */
+    ds_deflate_pieces pieces = {0};
+    ds_deflate_pieces *volatile held = NULL;
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        free(idat);
+        if (held) ds_deflate_pieces_free(held);
         return DS_ERR_IO; /* on_error filled err */
     }
     png_init_io(png, fp);
@@ -115,20 +117,19 @@ static int encode(FILE *fp, const char *path, const unsigned char *rgb, int widt
         for (int y = 0; y < height; y++) png_write_row(png, rgb + (size_t)y * stride);
         png_write_end(png, NULL);
     } else {
-        unsigned char *z = NULL;
-        size_t zlen = 0;
-        if (ds_deflate_image(rgb, width, height, stride, o->threads, &z, &zlen) != 0)
+        if (ds_deflate_image(rgb, width, height, stride, o->threads, &pieces) != 0)
             png_error(png, "out of memory");
-        idat = z;
+        held = &pieces;
         /* libpng computes each chunk's CRC; IEND ends the file (png_write_end
          * would look for image data written through libpng's own rows) */
         const size_t chunk = (size_t)1 << 20;
-        for (size_t at = 0; at < zlen; at += chunk)
-            png_write_chunk(png, (png_const_bytep) "IDAT", z + at,
-                            zlen - at < chunk ? zlen - at : chunk);
+        for (int k = 0; k < pieces.n; k++)
+            for (size_t at = 0; at < pieces.len[k]; at += chunk)
+                png_write_chunk(png, (png_const_bytep) "IDAT", pieces.data[k] + at,
+                                pieces.len[k] - at < chunk ? pieces.len[k] - at : chunk);
         png_write_chunk(png, (png_const_bytep) "IEND", NULL, 0);
-        idat = NULL;
-        free(z);
+        held = NULL;
+        ds_deflate_pieces_free(&pieces);
     }
     png_destroy_write_struct(&png, &info);
     return DS_OK;
