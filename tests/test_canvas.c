@@ -263,7 +263,7 @@ int main(void) {
         return ds_test_finish();
     }
     ds_canvas *c = NULL;
-    CHECK(ds_canvas_create(&c, &err) == DS_OK);
+    CHECK(ds_canvas_create(gl, &c, &err) == DS_OK);
     if (!c) {
         fprintf(stderr, "%s\n", err.message);
         ds_gl_free(gl);

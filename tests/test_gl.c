@@ -132,15 +132,15 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     setenv("DRILLSCOPE_SHADER_DIR", dir, 1);
 
     unsigned int prog = 0;
-    CHECK(ds_shader_program("t.vert", "bad.frag", &prog, &err) == DS_ERR_GL);
+    CHECK(ds_shader_program("t.vert", "bad.frag", NULL, &prog, &err) == DS_ERR_GL);
     CHECK(prog == 0 && strstr(err.message, "bad.frag") != NULL &&
           strstr(err.message, "compile error") != NULL);
     printf("expected shader error: %s\n", err.message);
     /* a shader file that cannot be read is bad input (exit 2), named */
-    CHECK(ds_shader_program("t.vert", "nonexistent.frag", &prog, &err) == DS_ERR_CONFIG);
+    CHECK(ds_shader_program("t.vert", "nonexistent.frag", NULL, &prog, &err) == DS_ERR_CONFIG);
     CHECK(strstr(err.message, "nonexistent.frag") != NULL &&
           strstr(err.message, "DRILLSCOPE_SHADER_DIR") != NULL);
-    CHECK(ds_shader_program("t.vert", "t.frag", &prog, &err) == DS_OK);
+    CHECK(ds_shader_program("t.vert", "t.frag", NULL, &prog, &err) == DS_OK);
     CHECK(prog != 0);
 
     const int w = ds_gl_width(gl), h = ds_gl_height(gl);
@@ -185,6 +185,32 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     glDeleteBuffers(1, &vbo);
     glDeleteVertexArrays(1, &vao);
     ds_shader_delete(prog);
+
+    /* defines go in after #version: a shader that needs one compiles with
+     * it only, and an error is reported at the file's own line */
+    snprintf(path, sizeof path, "%s/def.frag", dir);
+    write_file(path, "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(LEVEL); }\n");
+    snprintf(path, sizeof path, "%s/bad_def.frag", dir);
+    write_file(path, "#version 330 core\nout vec4 c;\n\nvoid main() { c = vec4(LEVEL) + ; }\n");
+    CHECK(ds_shader_program("t.vert", "def.frag", NULL, &prog, &err) == DS_ERR_GL);
+    CHECK(ds_shader_program("t.vert", "def.frag", "#define LEVEL 0.5\n", &prog, &err) == DS_OK);
+    ds_shader_delete(prog);
+    CHECK(ds_shader_program("t.vert", "bad_def.frag", "#define LEVEL 0.5\n", &prog, &err) ==
+          DS_ERR_GL);
+    printf("expected shader error, line 4: %s\n", err.message);
+    CHECK(strstr(err.message, "0:4(") != NULL);
+
+    /* a context's programs: built once per sources and defines, its own */
+    unsigned int p1 = 0, p2 = 0, p3 = 0, p4 = 0;
+    CHECK(ds_gl_program(gl, "t.vert", "t.frag", NULL, &p1, &err) == DS_OK && p1 != 0);
+    CHECK(ds_gl_program(gl, "t.vert", "t.frag", NULL, &p2, &err) == DS_OK && p2 == p1);
+    CHECK(ds_gl_program(gl, "t.vert", "def.frag", "#define LEVEL 1.0\n", &p3, &err) == DS_OK);
+    CHECK(ds_gl_program(gl, "t.vert", "def.frag", "#define LEVEL 0.0\n", &p4, &err) == DS_OK);
+    CHECK(p3 != 0 && p4 != 0 && p3 != p1 && p4 != p3);
+    CHECK(ds_gl_program(gl, "t.vert", "def.frag", "#define LEVEL 1.0\n", &p2, &err) == DS_OK &&
+          p2 == p3);
+    CHECK(ds_gl_program(gl, "t.vert", "bad.frag", NULL, &p2, &err) == DS_ERR_GL && p2 == 0);
+    CHECK(glIsProgram(p1) && glIsProgram(p4));
 
     /* without the override, the embedded table serves shaders/ */
     unsetenv("DRILLSCOPE_SHADER_DIR");

@@ -30,11 +30,11 @@ static ds_scene_setup setup_for(ds_model_kind model) {
 
 /* A scene of the test's setup for `model` (NULL, after a failed check, if
  * it cannot be made). */
-static ds_scene *scene_for(ds_model_kind model) {
+static ds_scene *scene_for(ds_gl *gl, ds_model_kind model) {
     ds_error err;
     ds_scene_setup su = setup_for(model);
     ds_scene *s = NULL;
-    CHECK(ds_scene_create(&su, &s, &err) == DS_OK);
+    CHECK(ds_scene_create(gl, &su, &s, &err) == DS_OK);
     return s;
 }
 
@@ -76,7 +76,7 @@ static int housing_bottom_row(const unsigned char *rgb, int x) {
 }
 
 static void test_tool(ds_gl *gl, ds_canvas *c) {
-    ds_scene *s = scene_for(DS_MODEL_TOOL);
+    ds_scene *s = scene_for(gl, DS_MODEL_TOOL);
     if (!s) return;
     double profile[33];
     ramp(profile, 33, 0.4e-3);
@@ -134,7 +134,7 @@ static void test_tool(ds_gl *gl, ds_canvas *c) {
 }
 
 static void test_benchmark(ds_gl *gl, ds_canvas *c) {
-    ds_scene *s = scene_for(DS_MODEL_BENCHMARK);
+    ds_scene *s = scene_for(gl, DS_MODEL_BENCHMARK);
     if (!s) return;
     double profile[33];
     ramp(profile, 33, 0.3e-3);
@@ -179,7 +179,7 @@ static void test_drawn_rect(ds_gl *gl) {
         {4.0, 4.1, 6e-3, 1.0, 0.4e-3, DS_REGIME_LIFT_OFF, profile, 33}, /* clamped */
     };
     for (int model = 0; model < 2; model++) {
-        ds_scene *s = scene_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
+        ds_scene *s = scene_for(gl, model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
         if (!s || !bg || !img) break;
         ds_gl_bind(gl);
         ds_scene_draw_background(s, W, H);
@@ -216,7 +216,7 @@ static void test_drawn_rect(ds_gl *gl) {
  * out of the view points at what shows of its part instead. */
 static void test_framing(ds_gl *gl, ds_canvas *c) {
     ds_error err;
-    ds_scene *s = scene_for(DS_MODEL_TOOL);
+    ds_scene *s = scene_for(gl, DS_MODEL_TOOL);
     unsigned char *bg = malloc((size_t)W * H * 3), *img = malloc((size_t)W * H * 3);
     if (!s || !bg || !img) {
         free(bg);
@@ -283,7 +283,7 @@ static void test_layered(void) {
         CHECK(ds_gl_layer_create(gl, W, H, 4, &bg, &err) == DS_OK);
         CHECK(ds_gl_layer_create(gl, W, H, 4, &view, &err) == DS_OK);
         ds_gl_bind(gl);
-        s = scene_for(DS_MODEL_TOOL);
+        s = scene_for(gl, DS_MODEL_TOOL);
     }
     double profile[33];
     ramp(profile, 33, 0.4e-3);
@@ -334,7 +334,7 @@ static void test_labels(ds_gl *gl) {
     double profile[33];
     ramp(profile, 33, 0.4e-3);
     for (int model = 0; model < 2; model++) {
-        ds_scene *s = scene_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
+        ds_scene *s = scene_for(gl, model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
         if (!s) break;
         ds_gl_bind(gl);
         ds_scene_draw_background(s, W, H); /* sets the camera for W x H */
@@ -370,22 +370,22 @@ static void test_labels(ds_gl *gl) {
     }
 }
 
-static void test_bad_setup(void) {
+static void test_bad_setup(ds_gl *gl) {
     ds_error err;
     ds_scene_setup su = setup_for(DS_MODEL_TOOL);
     su.blades = 0;
     ds_scene *s = (ds_scene *)&su;
-    CHECK(ds_scene_create(&su, &s, &err) == DS_ERR_RANGE && s == NULL);
+    CHECK(ds_scene_create(gl, &su, &s, &err) == DS_ERR_RANGE && s == NULL);
     su = setup_for(DS_MODEL_TOOL);
     su.axial_exaggeration = 0;
-    CHECK(ds_scene_create(&su, &s, &err) == DS_ERR_RANGE);
+    CHECK(ds_scene_create(gl, &su, &s, &err) == DS_ERR_RANGE);
 }
 
 int main(void) {
     ds_gl *gl = NULL;
     ds_canvas *c = NULL;
     ds_error err;
-    if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK || ds_canvas_create(&c, &err) != DS_OK) {
+    if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK || ds_canvas_create(gl, &c, &err) != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
         return 1;
     }
@@ -396,7 +396,7 @@ int main(void) {
     test_labels(gl);
     test_layered();
     ds_gl_bind(gl);
-    DS_RUN(test_bad_setup);
+    test_bad_setup(gl);
     ds_canvas_free(c);
     ds_gl_free(gl);
     return ds_test_finish();

@@ -155,7 +155,7 @@ static int bench_figure(FILE *out, const panel *panels, int samples, unsigned ch
     ds_gl *gl = NULL;
     ds_canvas *c = NULL;
     int rc = ds_gl_create(FIG_W, FIG_H, samples, &gl, err);
-    if (rc == DS_OK) rc = ds_canvas_create(&c, err);
+    if (rc == DS_OK) rc = ds_canvas_create(gl, &c, err);
     double t_build[FRAMES], t_draw[FRAMES], t_read[FRAMES], t_frame[FRAMES], t_png[FRAMES];
     int labels = 0, verts = 0;
     for (int f = 0; f < WARMUP + FRAMES && rc == DS_OK; f++) {

@@ -10,7 +10,6 @@
 #include <stdlib.h>
 
 #include "ds_gl.h"
-#include "ds_shader.h"
 #include "gl_impl.h"
 #include "polyline.h"
 
@@ -649,15 +648,15 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err) {
 
 /* ---- life cycle -------------------------------------------------------- */
 
-int ds_canvas_create(ds_canvas **out, ds_error *err) {
+int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err) {
     *out = NULL;
     ds_canvas *c = calloc(1, sizeof *c);
     if (!c) return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory");
     ds_strokes_init(&c->strokes);
     c->t = ds_transform_identity();
-    int rc = ds_shader_program("canvas.vert", "canvas.frag", &c->program[0], err);
+    int rc = ds_gl_program(gl, "canvas.vert", "canvas.frag", NULL, &c->program[0], err);
     if (rc == DS_OK)
-        rc = ds_shader_program("canvas_dash.vert", "canvas_dash.frag", &c->program[1], err);
+        rc = ds_gl_program(gl, "canvas_dash.vert", "canvas_dash.frag", NULL, &c->program[1], err);
     if (rc != DS_OK) {
         ds_canvas_free(c);
         return rc;
@@ -697,8 +696,6 @@ void ds_canvas_free(ds_canvas *c) {
     if (c->vao) glDeleteVertexArrays(1, &c->vao);
     if (c->vbo) glDeleteBuffers(1, &c->vbo);
     if (c->ibo) glDeleteBuffers(1, &c->ibo);
-    ds_shader_delete(c->program[0]);
-    ds_shader_delete(c->program[1]);
     ds_strokes_free(&c->strokes);
     free(c->v);
     free(c->idx);

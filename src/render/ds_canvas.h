@@ -29,6 +29,7 @@
 
 #include "drillscope/ds_error.h"
 #include "ds_font.h"
+#include "ds_gl.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -77,9 +78,10 @@ ds_transform ds_transform_data_to_rect(double x0, double x1, double y0, double y
 
 typedef struct ds_canvas ds_canvas;
 
-/* Compiles the canvas shaders (canvas.*, canvas_dash.*) in the current context.
- * *out is owned by the caller (ds_canvas_free).  DS_ERR_GL / DS_ERR_NOMEM. */
-int ds_canvas_create(ds_canvas **out, ds_error *err);
+/* A canvas drawing in gl's context with its programs (canvas.*,
+ * canvas_dash.*, ds_gl_program).  *out is owned by the caller
+ * (ds_canvas_free).  DS_ERR_GL / DS_ERR_NOMEM. */
+int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err);
 /* Frees GL objects (the creating context must be current) and memory; NULL ok. */
 void ds_canvas_free(ds_canvas *c);
 

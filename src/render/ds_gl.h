@@ -100,6 +100,15 @@ int ds_gl_layer_samples(const ds_gl_layer *l); /* samples in use (0 = none) */
 int ds_gl_layer_copy(ds_gl_layer *dst, const ds_gl_layer *src, ds_gl_rect r, ds_error *err);
 void ds_gl_layer_free(ds_gl_layer *l);
 
+/* The program built from shaders vert_name + frag_name with `defines` (as
+ * ds_shader_program) in gl's context: built on the first call, the same one
+ * after.  A frame is made anew for every scenario; on llvmpipe a new
+ * program's first draws JIT-compile it again, a third of a second a frame.
+ * The program is gl's, deleted by ds_gl_free (never by the caller).  Errors
+ * as ds_shader_program's, and DS_ERR_NOMEM. */
+int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const char *defines,
+                  unsigned int *program, ds_error *err);
+
 /* Destroys the framebuffers and the context; NULL is allowed.  The context
  * must not be current on another thread. */
 void ds_gl_free(ds_gl *gl);

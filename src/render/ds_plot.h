@@ -301,10 +301,10 @@ int ds_figure_panel_layout(const ds_figure *f, int i, ds_panel_layout *out);
 
 /* ---- drawing ------------------------------------------------------------- */
 
-/* GPU state for dense series (shader program, column texture, buffers).
- * Create and free with the same GL context current. */
+/* GPU state for dense series and images in gl's context (its programs,
+ * ds_gl_program; textures, buffers).  Free with the same context current. */
 typedef struct ds_plot_gpu ds_plot_gpu;
-int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err);
+int ds_plot_gpu_create(ds_gl *gl, ds_plot_gpu **out, ds_error *err);
 void ds_plot_gpu_free(ds_plot_gpu *g);
 
 /* Lays out and draws the figure into the currently bound framebuffer,

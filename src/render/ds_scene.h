@@ -66,10 +66,10 @@ typedef struct ds_scene_layout {
 
 typedef struct ds_scene ds_scene;
 
-/* Compiles the shaders and builds the static meshes.  *out owned by the
- * caller (ds_scene_free).  DS_ERR_RANGE for a bad setup, DS_ERR_GL,
- * DS_ERR_NOMEM. */
-int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err);
+/* Builds the static meshes in gl's context, drawn with its programs
+ * (scene.*, scene_bg.*, ds_gl_program).  *out owned by the caller
+ * (ds_scene_free).  DS_ERR_RANGE for a bad setup, DS_ERR_GL, DS_ERR_NOMEM. */
+int ds_scene_create(ds_gl *gl, const ds_scene_setup *setup, ds_scene **out, ds_error *err);
 void ds_scene_free(ds_scene *s); /* NULL ok; the creating context must be current */
 
 /* Pure geometry: no GL. */

@@ -29,12 +29,14 @@ extern const ds_embedded_shader ds_embedded_shaders[];
 int ds_shader_source(const char *name, char **source, char **origin, ds_error *err);
 
 /* Compiles and links vert_name + frag_name (files in shaders/) into a new
- * program; the GL context must be current.  *program is owned by the caller
+ * program; the GL context must be current.  defines (NULL for none), lines
+ * such as "#define PATTERN 1\n", go into both sources after their #version
+ * line.  *program is owned by the caller
  * (glDeleteProgram, or ds_shader_delete).  DS_ERR_GL with "file: compile
  * error: <info log>" or "vert+frag: link error: <info log>"; *program is 0
  * on error. */
-int ds_shader_program(const char *vert_name, const char *frag_name, unsigned int *program,
-                      ds_error *err);
+int ds_shader_program(const char *vert_name, const char *frag_name, const char *defines,
+                      unsigned int *program, ds_error *err);
 
 /* Deletes a program made by ds_shader_program; 0 is allowed. */
 void ds_shader_delete(unsigned int program);

@@ -97,7 +97,7 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
     ss.height = (int)f->view.h;
     /* the labels as large as in a view without the captions' band */
     ss.text_scale = band > 0 ? (H - th) / (Hc - th) : 1.0f;
-    int rc = ds_scene_create(&ss, &f->scene, err);
+    int rc = ds_scene_create(setup->gl, &ss, &f->scene, err);
     if (rc == DS_OK)
         rc = ds_gl_layer_create(setup->gl, ss.width, ss.height, 4, &f->view_layer, err);
     if (rc == DS_OK)
@@ -112,8 +112,8 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
         f->dirty = ds_gl_layer_rect(f->view_layer); /* not drawn yet */
         rc = ds_gl_layer_copy(f->flat_background, f->background, f->dirty, err);
     }
-    if (rc == DS_OK) rc = ds_canvas_create(&f->canvas, err);
-    if (rc == DS_OK) rc = ds_plot_gpu_create(&f->gpu, err);
+    if (rc == DS_OK) rc = ds_canvas_create(setup->gl, &f->canvas, err);
+    if (rc == DS_OK) rc = ds_plot_gpu_create(setup->gl, &f->gpu, err);
     if (rc != DS_OK) {
         ds_frame_free(f);
         return rc;

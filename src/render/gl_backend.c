@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ds_shader.h"
 #include "gl_impl.h"
 /* glcorearb.h already declared everything; keep osmesa.h from pulling in the
  * legacy <GL/gl.h> on top of it. */
@@ -24,6 +25,12 @@ struct ds_gl {
     GLuint fbo_ms, rb_ms_color, rb_ms_depth; /* multisampled render target (samples > 0) */
     GLuint fbo, rb_color, rb_depth; /* single-sample resolve (and render if samples == 0) */
     unsigned char *rgba;            /* readback scratch, width*height*4 (owned) */
+    struct built_program {
+        char *key; /* vert, frag and defines, NUL-separated */
+        size_t key_len;
+        GLuint id;
+    } * programs; /* ds_gl_program's, owned */
+    int n_programs, cap_programs;
 };
 
 const char *ds_gl_error_name(unsigned int e) {
@@ -472,15 +479,59 @@ int ds_gl_width(const ds_gl *gl) { return gl->width; }
 int ds_gl_height(const ds_gl *gl) { return gl->height; }
 int ds_gl_samples(const ds_gl *gl) { return gl->samples; }
 
+int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const char *defines,
+                  unsigned int *program, ds_error *err) {
+    *program = 0;
+    const char *parts[3] = {vert_name, frag_name, defines ? defines : ""};
+    size_t len[3], key_len = 0;
+    for (int k = 0; k < 3; k++) key_len += (len[k] = strlen(parts[k])) + 1;
+    for (int i = 0; i < gl->n_programs; i++) {
+        const struct built_program *b = &gl->programs[i];
+        size_t at = 0;
+        int same = b->key_len == key_len;
+        for (int k = 0; k < 3 && same; k++) {
+            same = memcmp(b->key + at, parts[k], len[k] + 1) == 0;
+            at += len[k] + 1;
+        }
+        if (same) {
+            *program = b->id;
+            return DS_OK;
+        }
+    }
+    if (gl->n_programs == gl->cap_programs) {
+        const int cap = gl->cap_programs ? 2 * gl->cap_programs : 16;
+        struct built_program *q = realloc(gl->programs, sizeof *q * (size_t)cap);
+        if (!q) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
+        gl->programs = q;
+        gl->cap_programs = cap;
+    }
+    char *key = malloc(key_len);
+    if (!key) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
+    for (size_t k = 0, at = 0; k < 3; at += len[k] + 1, k++) memcpy(key + at, parts[k], len[k] + 1);
+    make_current(gl);
+    GLuint id = 0;
+    int rc = ds_shader_program(vert_name, frag_name, defines, &id, err);
+    if (rc != DS_OK) {
+        free(key);
+        return rc;
+    }
+    gl->programs[gl->n_programs++] = (struct built_program){key, key_len, id};
+    *program = id;
+    return DS_OK;
+}
+
 void ds_gl_free(ds_gl *gl) {
     if (!gl) return;
     if (gl->ctx) {
         make_current(gl);
+        for (int i = 0; i < gl->n_programs; i++) ds_shader_delete(gl->programs[i].id);
         delete_targets(gl);
         /* leave no dangling current context on this thread */
         OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
         OSMesaDestroyContext(gl->ctx);
     }
+    for (int i = 0; i < gl->n_programs; i++) free(gl->programs[i].key);
+    free(gl->programs);
     free(gl->rgba);
     free(gl);
 }

@@ -10,7 +10,6 @@
 #include <string.h>
 
 #include "ds_gl.h"
-#include "ds_shader.h"
 #include "gl_impl.h"
 #include "ds_colormap.h"
 #include "ds_contour.h"
@@ -1229,8 +1228,8 @@ struct ds_plot_gpu {
 };
 
 /* The image program, its quad's buffers and textures. */
-static int image_gpu_create(ds_plot_gpu *g, ds_error *err) {
-    int rc = ds_shader_program("plot_image.vert", "plot_image.frag", &g->image_program, err);
+static int image_gpu_create(ds_gl *gl, ds_plot_gpu *g, ds_error *err) {
+    int rc = ds_gl_program(gl, "plot_image.vert", "plot_image.frag", NULL, &g->image_program, err);
     if (rc != DS_OK) return rc;
     const GLuint pr = g->image_program;
     g->iu_target = glGetUniformLocation(pr, "u_target");
@@ -1262,11 +1261,11 @@ static int image_gpu_create(ds_plot_gpu *g, ds_error *err) {
     return DS_OK;
 }
 
-int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
+int ds_plot_gpu_create(ds_gl *gl, ds_plot_gpu **out, ds_error *err) {
     *out = NULL;
     ds_plot_gpu *g = calloc(1, sizeof *g);
     if (!g) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
-    int rc = ds_shader_program("plot_series.vert", "plot_series.frag", &g->program, err);
+    int rc = ds_gl_program(gl, "plot_series.vert", "plot_series.frag", NULL, &g->program, err);
     if (rc != DS_OK) {
         free(g);
         return rc;
@@ -1293,7 +1292,7 @@ int ds_plot_gpu_create(ds_plot_gpu **out, ds_error *err) {
         return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the series program: %s",
                             e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
     }
-    rc = image_gpu_create(g, err);
+    rc = image_gpu_create(gl, g, err);
     if (rc != DS_OK) {
         ds_plot_gpu_free(g);
         return rc;
@@ -1307,12 +1306,10 @@ void ds_plot_gpu_free(ds_plot_gpu *g) {
     if (g->vao) glDeleteVertexArrays(1, &g->vao);
     if (g->vbo) glDeleteBuffers(1, &g->vbo);
     if (g->ubo) glDeleteBuffers(1, &g->ubo);
-    ds_shader_delete(g->program);
     if (g->image_vao) glDeleteVertexArrays(1, &g->image_vao);
     if (g->image_vbo) glDeleteBuffers(1, &g->image_vbo);
     if (g->tex[0]) glDeleteTextures(IMAGE_TEXTURES, g->tex);
     if (g->fbo[0]) glDeleteFramebuffers(IMAGE_TEXTURES, g->fbo);
-    ds_shader_delete(g->image_program);
     free(g->scratch);
     free(g);
 }
@@ -2438,8 +2435,8 @@ int ds_plot_renderer_create(int width, int height, int samples, ds_plot_renderer
     r->w = width;
     r->h = height;
     int rc = ds_gl_create(width, height, samples, &r->gl, err);
-    if (rc == DS_OK) rc = ds_canvas_create(&r->canvas, err);
-    if (rc == DS_OK) rc = ds_plot_gpu_create(&r->gpu, err);
+    if (rc == DS_OK) rc = ds_canvas_create(r->gl, &r->canvas, err);
+    if (rc == DS_OK) rc = ds_plot_gpu_create(r->gl, &r->gpu, err);
     if (rc == DS_OK && !(r->rgb = malloc((size_t)width * (size_t)height * 3)))
         rc =
             ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a %dx%d image", width, height);

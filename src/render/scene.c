@@ -15,7 +15,6 @@
 #include <string.h>
 
 #include "ds_gl.h"
-#include "ds_shader.h"
 #include "gl_impl.h"
 #include "ds_constants.h"
 
@@ -64,7 +63,7 @@
 typedef struct material {
     float color[3];
     float specular, shininess;
-    int mode;         /* scene.frag u_mode */
+    int mode;         /* scene.frag PATTERN: the lit program drawing it */
     float pattern[4]; /* scene.frag u_pattern (phase entries set per frame) */
 } material;
 
@@ -97,7 +96,13 @@ typedef struct mesh {
     int failed;
 } mesh;
 
-enum { MAX_PARTS = 32, ROCK_PARTS = 3 };
+enum { MAX_PARTS = 32, ROCK_PARTS = 3, PATTERNS = 4 };
+
+/* scene.frag built for one pattern, with its uniforms */
+typedef struct lit_program {
+    GLuint id;
+    GLint u_model, u_normal, u_view_proj, u_color, u_spec, u_shine, u_pattern, u_eye;
+} lit_program;
 
 typedef struct annot {
     const char *text;
@@ -109,8 +114,8 @@ typedef struct annot {
 struct ds_scene {
     ds_scene_setup setup;
     int segs, rim_per_sector;
-    GLuint prog, bg_prog, vao, vbo, rock_vao, rock_vbo, bg_vao, bg_vbo;
-    GLint u_model, u_normal, u_view_proj, u_color, u_spec, u_shine, u_mode, u_pattern, u_eye;
+    lit_program lit[PATTERNS];
+    GLuint bg_prog, vao, vbo, rock_vao, rock_vbo, bg_vao, bg_vbo;
     GLint u_bg_top, u_bg_bottom;
     part parts[MAX_PARTS];
     int n_parts, static_vertices;
@@ -819,7 +824,7 @@ void ds_scene_layout_of(const ds_scene *s, const ds_scene_state *st, ds_scene_la
     out->spring_length = (WINDOW_Y1 + out->upper_offset) - (MANDREL_TOP + out->bit_offset);
 }
 
-int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) {
+int ds_scene_create(ds_gl *gl, const ds_scene_setup *setup, ds_scene **out, ds_error *err) {
     *out = NULL;
     if (!setup || setup->blades < 1 || setup->blades > 64 || !(setup->bit_radius > 0.05) ||
         !(setup->bit_radius < ROCK_R - 0.05) || !(setup->axial_exaggeration > 0) ||
@@ -841,21 +846,27 @@ int ds_scene_create(const ds_scene_setup *setup, ds_scene **out, ds_error *err) 
     s->wedge0 = cam_psi - 1.2;
     s->wedge1 = cam_psi + 1.2;
 
-    int rc = ds_shader_program("scene.vert", "scene.frag", &s->prog, err);
-    if (rc == DS_OK) rc = ds_shader_program("scene_bg.vert", "scene_bg.frag", &s->bg_prog, err);
+    int rc = DS_OK;
+    for (int k = 0; k < PATTERNS && rc == DS_OK; k++) {
+        char defines[32];
+        snprintf(defines, sizeof defines, "#define PATTERN %d\n", k);
+        lit_program *l = &s->lit[k];
+        rc = ds_gl_program(gl, "scene.vert", "scene.frag", defines, &l->id, err);
+        l->u_model = glGetUniformLocation(l->id, "u_model");
+        l->u_normal = glGetUniformLocation(l->id, "u_normal_matrix");
+        l->u_view_proj = glGetUniformLocation(l->id, "u_view_proj");
+        l->u_color = glGetUniformLocation(l->id, "u_color");
+        l->u_spec = glGetUniformLocation(l->id, "u_specular");
+        l->u_shine = glGetUniformLocation(l->id, "u_shininess");
+        l->u_pattern = glGetUniformLocation(l->id, "u_pattern");
+        l->u_eye = glGetUniformLocation(l->id, "u_eye");
+    }
+    if (rc == DS_OK)
+        rc = ds_gl_program(gl, "scene_bg.vert", "scene_bg.frag", NULL, &s->bg_prog, err);
     if (rc != DS_OK) {
         ds_scene_free(s);
         return rc;
     }
-    s->u_model = glGetUniformLocation(s->prog, "u_model");
-    s->u_normal = glGetUniformLocation(s->prog, "u_normal_matrix");
-    s->u_view_proj = glGetUniformLocation(s->prog, "u_view_proj");
-    s->u_color = glGetUniformLocation(s->prog, "u_color");
-    s->u_spec = glGetUniformLocation(s->prog, "u_specular");
-    s->u_shine = glGetUniformLocation(s->prog, "u_shininess");
-    s->u_mode = glGetUniformLocation(s->prog, "u_mode");
-    s->u_pattern = glGetUniformLocation(s->prog, "u_pattern");
-    s->u_eye = glGetUniformLocation(s->prog, "u_eye");
     s->u_bg_top = glGetUniformLocation(s->bg_prog, "u_top");
     s->u_bg_bottom = glGetUniformLocation(s->bg_prog, "u_bottom");
 
@@ -918,8 +929,6 @@ void ds_scene_free(ds_scene *s) {
     if (s->vao) glDeleteVertexArrays(1, &s->vao);
     if (s->rock_vao) glDeleteVertexArrays(1, &s->rock_vao);
     if (s->bg_vao) glDeleteVertexArrays(1, &s->bg_vao);
-    ds_shader_delete(s->prog);
-    ds_shader_delete(s->bg_prog);
     free(s->rock.v);
     free(s->static_v);
     free(s->rim_psi);
@@ -988,12 +997,19 @@ static void set_camera(ds_scene *s, int w, int h) {
     camera_at(s, far, aspect);
 }
 
-static void set_material(const ds_scene *s, const material *m, const float *pattern) {
-    glUniform3fv(s->u_color, 1, m->color);
-    glUniform1f(s->u_spec, m->specular);
-    glUniform1f(s->u_shine, m->shininess);
-    glUniform1i(s->u_mode, m->mode);
-    glUniform4fv(s->u_pattern, 1, pattern);
+/* Draws vertices [first, first + count) of the bound array in material m
+ * with its pattern's program, placed by a model matrix. */
+static void draw_lit(const ds_scene *s, const material *m, const float *pattern, const float *model,
+                     const float *normal, int first, int count) {
+    const lit_program *l = &s->lit[m->mode];
+    glUseProgram(l->id);
+    glUniformMatrix4fv(l->u_model, 1, GL_FALSE, model);
+    glUniformMatrix3fv(l->u_normal, 1, GL_FALSE, normal);
+    glUniform3fv(l->u_color, 1, m->color);
+    glUniform1f(l->u_spec, m->specular);
+    glUniform1f(l->u_shine, m->shininess);
+    glUniform4fv(l->u_pattern, 1, pattern);
+    glDrawArrays(GL_TRIANGLES, first, count);
 }
 
 /* The camera depends on the target's size alone: set when that changes. */
@@ -1004,7 +1020,7 @@ static void fit_camera(ds_scene *s, int w, int h) {
     set_camera(s, w, h);
 }
 
-/* The lit program with the camera's uniforms, depth test on. */
+/* The lit programs with the camera's uniforms, depth test on. */
 static void begin_lit(const ds_scene *s, int w, int h) {
     glViewport(0, 0, w, h);
     glDisable(GL_SCISSOR_TEST);
@@ -1012,9 +1028,11 @@ static void begin_lit(const ds_scene *s, int w, int h) {
     glDisable(GL_CULL_FACE);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glUseProgram(s->prog);
-    glUniformMatrix4fv(s->u_view_proj, 1, GL_FALSE, s->view_proj);
-    glUniform3fv(s->u_eye, 1, s->eye);
+    for (int k = 0; k < PATTERNS; k++) {
+        glUseProgram(s->lit[k].id);
+        glUniformMatrix4fv(s->lit[k].u_view_proj, 1, GL_FALSE, s->view_proj);
+        glUniform3fv(s->lit[k].u_eye, 1, s->eye);
+    }
 }
 
 /* Draws the parts in the world frame (world = 1: the background's) or the
@@ -1036,11 +1054,8 @@ static void draw_parts(const ds_scene *s, const ds_scene_state *st, int world,
             m.color[1] = rc.g;
             m.color[2] = rc.b;
         }
-        glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[p->xf]);
-        glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[p->xf]);
-        set_material(s, &m, pattern);
         if (p->closed) glEnable(GL_CULL_FACE);
-        glDrawArrays(GL_TRIANGLES, p->first, p->count);
+        draw_lit(s, &m, pattern, model[p->xf], normal[p->xf], p->first, p->count);
         if (p->closed) glDisable(GL_CULL_FACE);
     }
 }
@@ -1154,12 +1169,10 @@ int ds_scene_draw_objects(ds_scene *s, const ds_scene_state *st, int w, int h, d
         glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)s->rock_bytes, NULL, GL_DYNAMIC_DRAW);
     }
     glBufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)bytes, s->rock.v);
-    glUniformMatrix4fv(s->u_model, 1, GL_FALSE, model[XF_WORLD]);
-    glUniformMatrix3fv(s->u_normal, 1, GL_FALSE, normal[XF_WORLD]);
     for (int k = 0; k < ROCK_PARTS; k++) {
         const material m = rock_material(k);
-        set_material(s, &m, m.pattern);
-        glDrawArrays(GL_TRIANGLES, s->rock_first[k], s->rock_count[k]);
+        draw_lit(s, &m, m.pattern, model[XF_WORLD], normal[XF_WORLD], s->rock_first[k],
+                 s->rock_count[k]);
     }
     glBindVertexArray(0);
     glDisable(GL_DEPTH_TEST);

@@ -78,7 +78,8 @@ static int log_error(GLuint obj, int is_program, const char *what, ds_error *err
     return ds_error_set(err, DS_ERR_GL, "%s: %s", what, len > 0 ? log : "(no info log)");
 }
 
-static int compile(GLenum type, const char *name, GLuint *shader, ds_error *err) {
+static int compile(GLenum type, const char *name, const char *defines, GLuint *shader,
+                   ds_error *err) {
     char *src = NULL, *origin = NULL;
     *shader = 0;
     int rc = ds_shader_source(name, &src, &origin, err);
@@ -90,8 +91,14 @@ static int compile(GLenum type, const char *name, GLuint *shader, ds_error *err)
         return ds_error_set(err, DS_ERR_GL, "%s: glCreateShader failed (no current context?)",
                             name);
     }
-    const GLchar *text = src;
-    glShaderSource(s, 1, &text, NULL);
+    /* the defines go after the #version line, which must come first; #line
+     * keeps the driver's line numbers those of the file */
+    const char *nl = strchr(src, '\n');
+    const size_t head =
+        defines && nl && strncmp(src, "#version", 8) == 0 ? (size_t)(nl + 1 - src) : 0;
+    const GLchar *text[4] = {src, defines ? defines : "", "\n#line 2\n", src + head};
+    const GLint len[4] = {(GLint)head, -1, head ? -1 : 0, -1};
+    glShaderSource(s, 4, text, len);
     glCompileShader(s);
     free(src);
     GLint ok = GL_FALSE;
@@ -108,12 +115,12 @@ static int compile(GLenum type, const char *name, GLuint *shader, ds_error *err)
     return rc;
 }
 
-int ds_shader_program(const char *vert_name, const char *frag_name, unsigned int *program,
-                      ds_error *err) {
+int ds_shader_program(const char *vert_name, const char *frag_name, const char *defines,
+                      unsigned int *program, ds_error *err) {
     GLuint vs = 0, fs = 0;
     *program = 0;
-    int rc = compile(GL_VERTEX_SHADER, vert_name, &vs, err);
-    if (rc == DS_OK) rc = compile(GL_FRAGMENT_SHADER, frag_name, &fs, err);
+    int rc = compile(GL_VERTEX_SHADER, vert_name, defines, &vs, err);
+    if (rc == DS_OK) rc = compile(GL_FRAGMENT_SHADER, frag_name, defines, &fs, err);
     if (rc != DS_OK) {
         glDeleteShader(vs);
         return rc;

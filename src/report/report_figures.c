@@ -745,7 +745,7 @@ static int table2(out *o, ds_error *err) {
     rc = ds_gl_create(W, H, 0, &gl, err);
     if (rc == DS_OK) {
         ds_gl_bind(gl);
-        rc = ds_canvas_create(&cv, err);
+        rc = ds_canvas_create(gl, &cv, err);
     }
     unsigned char *rgb = malloc((size_t)W * (size_t)H * 3);
     if (rc == DS_OK && !rgb) rc = ds_error_set(err, DS_ERR_NOMEM, "table2: out of memory");
