@@ -356,8 +356,8 @@ static int same_setup(const ds_frame_setup *a, const ds_frame_setup *b) {
 }
 
 /* The context and frame for setup fs (fs->gl is ignored): the ones of the
- * last run when they fit, since a new context and frame compile their
- * shaders again (a quarter of a second). */
+ * last run when they fit, since a new context compiles its shaders again
+ * and a new frame builds its meshes and layers. */
 static int animator_frame(ds_animator *a, ds_frame_setup fs, ds_error *err) {
     if (a->frame && same_setup(&a->setup, &fs)) {
         ds_gl_bind(a->gl);
