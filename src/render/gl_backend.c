@@ -16,6 +16,14 @@
 #define GLAPIENTRY APIENTRY
 #include <GL/osmesa.h>
 
+/* A program ds_gl_program built, under the names and defines it was built
+ * from (NUL-separated). */
+typedef struct built_program {
+    char *key;
+    size_t key_len;
+    GLuint id;
+} built_program;
+
 struct ds_gl {
     OSMesaContext ctx;
     /* OSMesa insists on a colour buffer to make a context current; all real
@@ -25,11 +33,7 @@ struct ds_gl {
     GLuint fbo_ms, rb_ms_color, rb_ms_depth; /* multisampled render target (samples > 0) */
     GLuint fbo, rb_color, rb_depth; /* single-sample resolve (and render if samples == 0) */
     unsigned char *rgba;            /* readback scratch, width*height*4 (owned) */
-    struct built_program {
-        char *key; /* vert, frag and defines, NUL-separated */
-        size_t key_len;
-        GLuint id;
-    } * programs; /* ds_gl_program's, owned */
+    built_program *programs;        /* ds_gl_program's, owned */
     int n_programs, cap_programs;
 };
 
@@ -485,29 +489,27 @@ int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const
     const char *parts[3] = {vert_name, frag_name, defines ? defines : ""};
     size_t len[3], key_len = 0;
     for (int k = 0; k < 3; k++) key_len += (len[k] = strlen(parts[k])) + 1;
+    char *key = malloc(key_len);
+    if (!key) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
+    for (size_t k = 0, at = 0; k < 3; at += len[k] + 1, k++) memcpy(key + at, parts[k], len[k] + 1);
     for (int i = 0; i < gl->n_programs; i++) {
-        const struct built_program *b = &gl->programs[i];
-        size_t at = 0;
-        int same = b->key_len == key_len;
-        for (int k = 0; k < 3 && same; k++) {
-            same = memcmp(b->key + at, parts[k], len[k] + 1) == 0;
-            at += len[k] + 1;
-        }
-        if (same) {
+        const built_program *b = &gl->programs[i];
+        if (b->key_len == key_len && memcmp(b->key, key, key_len) == 0) {
+            free(key);
             *program = b->id;
             return DS_OK;
         }
     }
     if (gl->n_programs == gl->cap_programs) {
         const int cap = gl->cap_programs ? 2 * gl->cap_programs : 16;
-        struct built_program *q = realloc(gl->programs, sizeof *q * (size_t)cap);
-        if (!q) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
+        built_program *q = realloc(gl->programs, sizeof *q * (size_t)cap);
+        if (!q) {
+            free(key);
+            return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
+        }
         gl->programs = q;
         gl->cap_programs = cap;
     }
-    char *key = malloc(key_len);
-    if (!key) return ds_error_set(err, DS_ERR_NOMEM, "gl: out of memory");
-    for (size_t k = 0, at = 0; k < 3; at += len[k] + 1, k++) memcpy(key + at, parts[k], len[k] + 1);
     make_current(gl);
     GLuint id = 0;
     int rc = ds_shader_program(vert_name, frag_name, defines, &id, err);
@@ -515,7 +517,7 @@ int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const
         free(key);
         return rc;
     }
-    gl->programs[gl->n_programs++] = (struct built_program){key, key_len, id};
+    gl->programs[gl->n_programs++] = (built_program){key, key_len, id};
     *program = id;
     return DS_OK;
 }

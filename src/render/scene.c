@@ -847,11 +847,12 @@ int ds_scene_create(ds_gl *gl, const ds_scene_setup *setup, ds_scene **out, ds_e
     s->wedge1 = cam_psi + 1.2;
 
     int rc = DS_OK;
-    for (int k = 0; k < PATTERNS && rc == DS_OK; k++) {
+    for (int k = 0; k < PATTERNS; k++) {
         char defines[32];
         snprintf(defines, sizeof defines, "#define PATTERN %d\n", k);
         lit_program *l = &s->lit[k];
         rc = ds_gl_program(gl, "scene.vert", "scene.frag", defines, &l->id, err);
+        if (rc != DS_OK) break;
         l->u_model = glGetUniformLocation(l->id, "u_model");
         l->u_normal = glGetUniformLocation(l->id, "u_normal_matrix");
         l->u_view_proj = glGetUniformLocation(l->id, "u_view_proj");
