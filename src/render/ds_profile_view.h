@@ -29,9 +29,11 @@ typedef struct ds_profile_view_data {
     ds_regime regime;
 } ds_profile_view_data;
 
-/* Draws into the pixel rectangle (x, y, w, h) with labels of font_size px.
- * The depth axis is fixed per call from depth_range [m] (the relief shown,
- * e.g. the largest d_n expected; at least the relief in the data). */
+/* Draws into the pixel rectangle (x, y, w, h) with labels of font_size px,
+ * over what is there: the caller gives it a white background (a frame is
+ * cleared white).  The depth axis is fixed per call from depth_range [m]
+ * (the relief shown, e.g. the largest d_n expected; at least the relief in
+ * the data). */
 void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
                           const ds_profile_view_data *d, double depth_range, float font_size);
 

@@ -213,7 +213,6 @@ static void draw_rotation_arrow(const view *v) {
 void ds_profile_view_draw(ds_canvas *c, float x, float y, float w, float h,
                           const ds_profile_view_data *d, double depth_range, float fs) {
     ds_text_style title = {fs * 1.05f, DS_ALIGN_LEFT, DS_VALIGN_TOP, 0.0f};
-    ds_canvas_fill_rect(c, x, y, w, h, ds_rgb_hex(0xffffff, 1));
     /* the longest title that ends before "blades move" (large text, narrow frames) */
     static const char *const titles[] = {
         ("Bottomhole profile unrolled: angle around the hole (rock frame) vs. depth; "
