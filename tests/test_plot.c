@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ds_figures.h"
+#include "ds_gl.h"
 #include "ds_plot.h"
 #include "ds_test.h"
 
@@ -322,6 +323,61 @@ static void test_shades(void) {
     ds_figure_free(f);
 }
 
+/* Draws a one-panel figure (a series, shades, a legend) at (20, 10) of a
+ * target cleared to `under` first, on_white or not; reads the image back
+ * into rgb. */
+static int draw_over(ds_gl *gl, ds_canvas *c, ds_plot_gpu *g, ds_rgba under, int on_white, int w,
+                     int h, unsigned char *rgb) {
+    static const double x[3] = {5, 50, 95}, y[3] = {2, 8, 4};
+    ds_error err;
+    ds_panel *p = NULL;
+    ds_figure *f = one_panel(w - 40, h - 20, 100, &p);
+    if (!f) return 0;
+    ds_panel_series(p, "a series", ds_xy_arrays(x, y, 3), NULL);
+    ds_panel_shade(p, 30, 40, ds_rgb_hex(0x3366cc, 0.4f), "a shade");
+    if (on_white) ds_figure_on_white(f);
+    ds_gl_bind(gl);
+    ds_canvas_begin(c, w, h);
+    ds_canvas_clear(c, under);
+    int ok = ds_figure_draw(f, c, g, 20, 10, &err) == DS_OK && ds_gl_read_rgb(gl, rgb, &err) == 0;
+    ds_figure_free(f);
+    return ok;
+}
+
+/* A figure on white draws the same pixels over a white target as a
+ * figure that clears its rectangle, and leaves what is under its blank
+ * margin alone. */
+static void test_on_white(void) {
+    enum { WW = 400, HH = 260 };
+    ds_error err;
+    ds_gl *gl = NULL;
+    ds_canvas *c = NULL;
+    ds_plot_gpu *g = NULL;
+    CHECK(ds_gl_create(WW, HH, 0, &gl, &err) == DS_OK);
+    if (gl) CHECK(ds_canvas_create(gl, &c, &err) == DS_OK);
+    if (gl) CHECK(ds_plot_gpu_create(gl, &g, &err) == DS_OK);
+    unsigned char *a = malloc((size_t)WW * HH * 3), *b = malloc((size_t)WW * HH * 3);
+    const ds_rgba white = ds_rgb_hex(0xffffff, 1), red = ds_rgb_hex(0xff0000, 1);
+    if (c && g && a && b) {
+        CHECK(draw_over(gl, c, g, white, 0, WW, HH, a));
+        CHECK(draw_over(gl, c, g, white, 1, WW, HH, b));
+        CHECK(memcmp(a, b, (size_t)WW * HH * 3) == 0);
+        CHECK(draw_over(gl, c, g, red, 0, WW, HH, a));
+        CHECK(draw_over(gl, c, g, red, 1, WW, HH, b));
+        /* (22, 12): inside the figure's rectangle, in its blank margin */
+        const size_t in = ((size_t)12 * WW + 22) * 3, out = ((size_t)5 * WW + 5) * 3;
+        CHECK(a[in] == 255 && a[in + 1] == 255 && a[in + 2] == 255); /* cleared */
+        CHECK(b[in] == 255 && b[in + 1] == 0 && b[in + 2] == 0);     /* left alone */
+        CHECK(a[out + 1] == 0 && b[out + 1] == 0);                   /* outside: red both */
+    }
+    free(a);
+    free(b);
+    if (gl) ds_gl_bind(gl);
+    ds_plot_gpu_free(g);
+    ds_canvas_free(c);
+    ds_gl_free(gl);
+}
+
 /* An annotation whose label would sit under the legend box (drawn after
  * it, over a 90 % white fill) is moved clear of it: with and without the
  * annotation, no pixel inside the box differs, and the label is drawn. */
@@ -408,5 +464,6 @@ int main(void) {
     DS_RUN(test_dense_pieces);
     DS_RUN(test_shades);
     DS_RUN(test_annotation_clear_of_legend);
+    DS_RUN(test_on_white);
     return ds_test_finish();
 }

@@ -158,6 +158,10 @@ void ds_figure_scale(ds_figure *f, float scale);
 /* A further multiplier for the fonts alone (default 1; 0.25 to 4, else
  * ignored): larger text, same lines; the layout makes room for it. */
 void ds_figure_text_scale(ds_figure *f, float k);
+/* The figure is drawn where the target is white already (a frame is
+ * cleared white), so ds_figure_draw does not clear its rectangle: on
+ * llvmpipe a clear of part of a target is a quad over every pixel. */
+void ds_figure_on_white(ds_figure *f);
 int ds_figure_panel_count(const ds_figure *f);
 /* Panel i (row-major), NULL if out of range. */
 ds_panel *ds_figure_panel(ds_figure *f, int i);
@@ -311,7 +315,7 @@ void ds_plot_gpu_free(ds_plot_gpu *g);
  * which the canvas was begun on (ds_canvas_begin), with the figure's
  * top-left corner at pixel (ox, oy) of that target (for compositing a plot
  * into a larger frame).  Flushes the canvas.  Clears the figure's
- * rectangle to white first. */
+ * rectangle to white first, unless ds_figure_on_white. */
 int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float oy, ds_error *err);
 
 /* Convenience: an offscreen context of one size with canvas, plot GPU

@@ -262,6 +262,7 @@ static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     if (rc != DS_OK) return rc;
     ds_figure_scale(fig, 0.8f * f->u);
     ds_figure_text_scale(fig, f->ts);
+    ds_figure_on_white(fig); /* ds_frame_draw cleared the frame */
     double t = in->now->t, x0 = t - f->setup.window * 0.92, x1 = t + f->setup.window * 0.08;
     for (int k = 0; k < 4; k++) {
         ds_panel *p = ds_figure_panel(fig, k);
@@ -322,6 +323,7 @@ static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     if (rc == DS_OK) {
         ds_figure_scale(fig, 0.8f * f->u);
         ds_figure_text_scale(fig, f->ts);
+        ds_figure_on_white(fig); /* ds_frame_draw cleared the frame */
         rc = ds_es_plot(es, fig, 0, err);
     }
     if (rc == DS_OK) {

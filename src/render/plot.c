@@ -432,6 +432,7 @@ struct ds_figure {
     int w, h, rows, cols;
     float scale;
     float text_scale; /* fonts only, on top of scale */
+    int on_white;     /* ds_figure_on_white: the target is white already */
     char *title, *note;
     ds_panel *p;
     int np;
@@ -577,6 +578,7 @@ void ds_figure_scale(ds_figure *f, float scale) {
 void ds_figure_text_scale(ds_figure *f, float k) {
     if (k >= 0.25f && k <= 4.0f) f->text_scale = k;
 }
+void ds_figure_on_white(ds_figure *f) { f->on_white = 1; }
 
 /* A font size in pixels: points times the figure's scale and text scale. */
 static float font_px(const ds_figure *f, float points) { return points * f->scale * f->text_scale; }
@@ -2368,7 +2370,9 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
     if (!buf) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
     float *intervals = buf + 2 * SPARSE_BUF, *cov = intervals + 2 * most_shades;
     ds_canvas_set_transform(c, ds_transform_identity());
-    rc = ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
+    if (!f->on_white)
+        rc =
+            ds_canvas_clear_rect(c, ox, oy, (float)f->w, (float)f->h, ds_rgb_hex(0xffffff, 1), err);
     ds_contour ct;
     ds_contour_init(&ct);
     for (int i = 0; i < f->np && rc == DS_OK; i++) {
