@@ -378,6 +378,41 @@ static void test_on_white(void) {
     ds_gl_free(gl);
 }
 
+static int draw_square(ds_canvas *c, void *user, ds_error *err) {
+    (void)err;
+    const int *fail = user;
+    ds_canvas_fill_rect(c, 10, 20, 30, 40, ds_rgb_hex(0x204080, 1));
+    return *fail ? ds_error_set(err, DS_ERR_RANGE, "test: the drawing failed") : DS_OK;
+}
+
+/* An image that is not a figure, in a renderer's context at another size:
+ * white but where it drew; a figure after it is drawn at its own size; a
+ * drawing's error is the call's. */
+static void test_renderer_draw(void) {
+    ds_error err;
+    ds_plot_renderer *r = NULL;
+    CHECK(ds_plot_renderer_create(300, 200, 0, &r, &err) == DS_OK);
+    if (!r) return;
+    const unsigned char *rgb = NULL;
+    int fail = 0;
+    CHECK(ds_plot_renderer_draw(r, 120, 90, draw_square, &fail, &rgb, &err) == DS_OK && rgb);
+    if (rgb) {
+        const unsigned char *in = rgb + ((size_t)40 * 120 + 25) * 3, *out = rgb + (5 * 120 + 5) * 3;
+        CHECK(in[0] == 0x20 && in[1] == 0x40 && in[2] == 0x80);
+        CHECK(out[0] == 255 && out[1] == 255 && out[2] == 255);
+        CHECK(rgb[((size_t)89 * 120 + 119) * 3] == 255); /* the last pixel: white */
+    }
+    ds_panel *p = NULL;
+    ds_figure *f = one_panel(300, 200, 10, &p);
+    if (f) CHECK(ds_plot_renderer_render(r, f, &rgb, &err) == DS_OK && rgb);
+    ds_figure_free(f);
+    fail = 1;
+    CHECK(ds_plot_renderer_draw(r, 120, 90, draw_square, &fail, &rgb, &err) == DS_ERR_RANGE);
+    CHECK(rgb == NULL && strstr(err.message, "the drawing failed") != NULL);
+    CHECK(ds_plot_renderer_draw(r, 0, 90, draw_square, &fail, &rgb, &err) == DS_ERR_RANGE);
+    ds_plot_renderer_free(r);
+}
+
 /* An annotation whose label would sit under the legend box (drawn after
  * it, over a 90 % white fill) is moved clear of it: with and without the
  * annotation, no pixel inside the box differs, and the label is drawn. */
@@ -465,5 +500,6 @@ int main(void) {
     DS_RUN(test_shades);
     DS_RUN(test_annotation_clear_of_legend);
     DS_RUN(test_on_white);
+    DS_RUN(test_renderer_draw);
     return ds_test_finish();
 }

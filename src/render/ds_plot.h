@@ -332,6 +332,13 @@ void ds_plot_renderer_free(ds_plot_renderer *r);
  * the figure) is owned by the renderer and valid until the next render. */
 int ds_plot_renderer_render(ds_plot_renderer *r, ds_figure *f, const unsigned char **rgb,
                             ds_error *err);
+/* Draws draw(c, user) on a white width x height image in r's context and
+ * reads it back as ds_plot_renderer_render does: for an image that is not
+ * a figure (a table), which a context of its own would have to compile its
+ * shaders for.  draw queues on c; an error it returns stops the image. */
+int ds_plot_renderer_draw(ds_plot_renderer *r, int width, int height,
+                          int (*draw)(ds_canvas *c, void *user, ds_error *err), void *user,
+                          const unsigned char **rgb, ds_error *err);
 /* The figure's image size [px]. */
 void ds_figure_size(const ds_figure *f, int *width, int *height);
 

@@ -2462,24 +2462,51 @@ void ds_plot_renderer_free(ds_plot_renderer *r) {
     free(r);
 }
 
-int ds_plot_renderer_render(ds_plot_renderer *r, ds_figure *f, const unsigned char **rgb,
-                            ds_error *err) {
-    if (rgb) *rgb = NULL;
+/* Binds r's context at width x height (resized when it differs) and begins
+ * its canvas. */
+static int renderer_begin(ds_plot_renderer *r, int width, int height, ds_error *err) {
     ds_gl_bind(r->gl);
-    if (f->w != r->w || f->h != r->h) {
-        unsigned char *q = realloc(r->rgb, (size_t)f->w * (size_t)f->h * 3);
+    if (width != r->w || height != r->h) {
+        unsigned char *q = realloc(r->rgb, (size_t)width * (size_t)height * 3);
         if (!q) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for an image");
         r->rgb = q;
-        int rc = ds_gl_resize(r->gl, f->w, f->h, err);
+        int rc = ds_gl_resize(r->gl, width, height, err);
         if (rc != DS_OK) return rc;
-        r->w = f->w;
-        r->h = f->h;
+        r->w = width;
+        r->h = height;
     }
     ds_canvas_begin(r->canvas, r->w, r->h);
-    int rc = ds_figure_draw(f, r->canvas, r->gpu, 0, 0, err);
+    return DS_OK;
+}
+
+/* Reads what was drawn (rc: the drawing's status) into r's image. */
+static int renderer_finish(ds_plot_renderer *r, int rc, const unsigned char **rgb, ds_error *err) {
     if (rc == DS_OK) rc = ds_gl_read_rgb(r->gl, r->rgb, err);
     if (rgb && rc == DS_OK) *rgb = r->rgb;
     return rc;
+}
+
+int ds_plot_renderer_render(ds_plot_renderer *r, ds_figure *f, const unsigned char **rgb,
+                            ds_error *err) {
+    if (rgb) *rgb = NULL;
+    int rc = renderer_begin(r, f->w, f->h, err);
+    if (rc == DS_OK) rc = ds_figure_draw(f, r->canvas, r->gpu, 0, 0, err);
+    return renderer_finish(r, rc, rgb, err);
+}
+
+int ds_plot_renderer_draw(ds_plot_renderer *r, int width, int height,
+                          int (*draw)(ds_canvas *c, void *user, ds_error *err), void *user,
+                          const unsigned char **rgb, ds_error *err) {
+    if (rgb) *rgb = NULL;
+    if (width < 1 || height < 1)
+        return ds_error_set(err, DS_ERR_RANGE, "plot: bad image size %dx%d", width, height);
+    int rc = renderer_begin(r, width, height, err);
+    if (rc == DS_OK) {
+        ds_canvas_clear(r->canvas, ds_rgb_hex(0xffffff, 1));
+        rc = draw(r->canvas, user, err);
+    }
+    if (rc == DS_OK) rc = ds_canvas_flush(r->canvas, err);
+    return renderer_finish(r, rc, rgb, err);
 }
 
 void ds_figure_size(const ds_figure *f, int *width, int *height) {

@@ -12,7 +12,6 @@
 #include "ds_esdiagram.h"
 #include "ds_figures.h"
 #include "ds_file.h"
-#include "ds_gl.h"
 #include "ds_map_output.h"
 #include "ds_plot.h"
 #include "ds_png.h"
@@ -734,28 +733,28 @@ static void table2_draw(ds_canvas *cv, const ds_report_data *d, int W) {
                    40.0f, 408.0f, &note, grey);
 }
 
+typedef struct table2_image {
+    const ds_report_data *d;
+    int width;
+} table2_image;
+
+static int draw_table2(ds_canvas *c, void *user, ds_error *err) {
+    (void)err;
+    const table2_image *t = user;
+    table2_draw(c, t->d, t->width);
+    return DS_OK;
+}
+
 static int table2(out *o, ds_error *err) {
     ds_report_data *d = o->d;
     int rc = table2_csv(d, o->dir, err);
     if (rc != DS_OK) return rc;
     const int W = 1200, H = 430;
     double t0 = ds_clock_seconds();
-    ds_gl *gl = NULL;
-    ds_canvas *cv = NULL;
-    rc = ds_gl_create(W, H, 0, &gl, err);
-    if (rc == DS_OK) {
-        ds_gl_bind(gl);
-        rc = ds_canvas_create(gl, &cv, err);
-    }
-    unsigned char *rgb = malloc((size_t)W * (size_t)H * 3);
-    if (rc == DS_OK && !rgb) rc = ds_error_set(err, DS_ERR_NOMEM, "table2: out of memory");
-    if (rc == DS_OK) {
-        ds_canvas_begin(cv, W, H);
-        ds_canvas_clear(cv, ds_rgb_hex(0xffffff, 1.0f));
-        table2_draw(cv, d, W);
-        rc = ds_canvas_flush(cv, err);
-    }
-    if (rc == DS_OK) rc = ds_gl_read_rgb(gl, rgb, err);
+    /* drawn in the figures' context, whose shaders are built already */
+    table2_image t = {d, W};
+    const unsigned char *rgb = NULL;
+    rc = ds_plot_renderer_draw(o->renderer, W, H, draw_table2, &t, &rgb, err);
     double t1 = ds_clock_seconds();
     d->timings.render += t1 - t0;
     if (rc == DS_OK) {
@@ -768,9 +767,6 @@ static int table2(out *o, ds_error *err) {
         if (rc == DS_OK) rc = write_thumbnail(o->dir, "table2", rgb, W, H, THUMB_WIDTH, err);
     }
     d->timings.encode += ds_clock_seconds() - t1;
-    free(rgb);
-    if (cv) ds_canvas_free(cv);
-    ds_gl_free(gl);
     return rc;
 }
 
