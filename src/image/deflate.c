@@ -427,6 +427,30 @@ static void emit(lz *z, symbol s, int final) {
     }
 }
 
+/* The n bytes at p as literals: in one loop while the block has room. */
+static void emit_literals(lz *z, const unsigned char *p, int n) {
+    if (z->ns + n >= BLOCK_SYMBOLS) {
+        for (int k = 0; k < n; k++) emit(z, p[k], 0);
+        return;
+    }
+    for (int k = 0; k < n; k++) {
+        z->sym[z->ns + k] = p[k];
+        z->hist[p[k]]++;
+    }
+    z->ns += n;
+}
+
+#if defined(__SSE2__)
+/* Bit k (k < 14) set where the three bytes at a + k equal those at b + k:
+ * where a match with b's distance can start. */
+static inline unsigned match_starts(const unsigned char *a, const unsigned char *b) {
+    const unsigned m = (unsigned)_mm_movemask_epi8(
+        _mm_cmpeq_epi8(_mm_loadu_si128((const __m128i *)(const void *)a),
+                       _mm_loadu_si128((const __m128i *)(const void *)b)));
+    return m & m >> 1 & m >> 2 & 0x3fffu;
+}
+#endif
+
 /* A band of rows, compressed on its own: bands are cut at fixed rows (so
  * the bytes do not depend on the number of threads) and joined as one
  * stream.  A band may match the row above it, which the decoder already
@@ -483,25 +507,10 @@ static void encode_band(band *b) {
              * bytes equal to the left pixel's or the above pixel's, the only
              * way a match starts; where none is, they are literals */
             if (i >= 3 && i + 18 <= bytes) {
-                const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(r + i));
-                unsigned m = (unsigned)_mm_movemask_epi8(
-                    _mm_cmpeq_epi8(x, _mm_loadu_si128((const __m128i *)(const void *)(r + i - 3))));
-                unsigned m3 = m & m >> 1 & m >> 2;
-                if (up) {
-                    m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(
-                        x, _mm_loadu_si128((const __m128i *)(const void *)(up + i))));
-                    m3 |= m & m >> 1 & m >> 2;
-                }
-                const int lits = (m3 & 0x3fffu) ? __builtin_ctz(m3) : 14;
-                if (z.ns + lits < BLOCK_SYMBOLS) { /* the block is not full on the way */
-                    for (int k = 0; k < lits; k++) {
-                        z.sym[z.ns + k] = r[i + k];
-                        z.hist[r[i + k]]++;
-                    }
-                    z.ns += lits;
-                } else {
-                    for (int k = 0; k < lits; k++) emit(&z, r[i + k], 0);
-                }
+                const unsigned starts =
+                    match_starts(r + i, r + i - 3) | (up ? match_starts(r + i, up + i) : 0);
+                const int lits = starts ? __builtin_ctz(starts) : 14;
+                emit_literals(&z, r + i, lits);
                 i += lits;
                 if (lits == 14) continue;
             }
