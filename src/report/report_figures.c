@@ -672,9 +672,15 @@ static int table2_csv(const ds_report_data *d, const char *dir, ds_error *err) {
     return ds_csv_close(&csv, err);
 }
 
-/* The table drawn on the canvas: the paper's value, both readings with their
- * intervals, the deviation from the reading that matches the paper's. */
-static void table2_draw(ds_canvas *cv, const ds_report_data *d, int W) {
+enum { TABLE2_W = 1200, TABLE2_H = 430 }; /* the image [px] */
+
+/* The table drawn on the canvas (a ds_plot_renderer_draw drawing of the
+ * report's data): the paper's value, both readings with their intervals,
+ * the deviation from the reading that matches the paper's. */
+static int table2_draw(ds_canvas *cv, void *data, ds_error *err) {
+    (void)err;
+    const ds_report_data *d = data;
+    const int W = TABLE2_W;
     const ds_rgba ink = ds_rgb_hex(0x222222, 1.0f), grey = ds_rgb_hex(0x777777, 1.0f);
     const ds_rgba warn = ds_rgb_hex(0xb03a2e, 1.0f);
     ds_text_style title = {.size = 26.0f, .halign = DS_ALIGN_LEFT, .valign = DS_VALIGN_BASELINE};
@@ -731,17 +737,6 @@ static void table2_draw(ds_canvas *cv, const ds_report_data *d, int W) {
                    "the deviation is from that reading (red: beyond the run's interval). "
                    "d = 2\\pi V_0/\\Omega_0 gives the energy per rock volume. * not settled.",
                    40.0f, 408.0f, &note, grey);
-}
-
-typedef struct table2_image {
-    const ds_report_data *d;
-    int width;
-} table2_image;
-
-static int draw_table2(ds_canvas *c, void *user, ds_error *err) {
-    (void)err;
-    const table2_image *t = user;
-    table2_draw(c, t->d, t->width);
     return DS_OK;
 }
 
@@ -749,12 +744,11 @@ static int table2(out *o, ds_error *err) {
     ds_report_data *d = o->d;
     int rc = table2_csv(d, o->dir, err);
     if (rc != DS_OK) return rc;
-    const int W = 1200, H = 430;
+    const int W = TABLE2_W, H = TABLE2_H;
     double t0 = ds_clock_seconds();
     /* drawn in the figures' context, whose shaders are built already */
-    table2_image t = {d, W};
     const unsigned char *rgb = NULL;
-    rc = ds_plot_renderer_draw(o->renderer, W, H, draw_table2, &t, &rgb, err);
+    rc = ds_plot_renderer_draw(o->renderer, W, H, table2_draw, d, &rgb, err);
     double t1 = ds_clock_seconds();
     d->timings.render += t1 - t0;
     if (rc == DS_OK) {
