@@ -1,7 +1,8 @@
 /* ds_scene through a real context: both models render, the drawn parts sit
  * where ds_scene_layout_of says, the tool's two bodies separate by the
- * scaled contraction (in the geometry and in the image), and the picture
- * depends on the state only. */
+ * scaled contraction (in the geometry and in the image), the picture
+ * depends on the state only, and the parts whose back faces are culled
+ * show none. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -370,6 +371,58 @@ static void test_labels(ds_gl *gl) {
     }
 }
 
+/* The closed parts (culled back faces) are closed: drawn with their back
+ * faces too, over the motions the frames show, the picture is the same but
+ * for edge pixels where one of the 4 samples shows a back face tied with
+ * the front face on a silhouette (a quarter of 255 at most).  A gap or an
+ * open end in view would show back faces over whole pixels: specks.
+ * (Culling every part, open ones included, makes specks: checked.) */
+static void test_closed_parts(ds_gl *gl, ds_canvas *c) {
+    unsigned char *culled = malloc((size_t)W * H * 3), *all = malloc((size_t)W * H * 3);
+    double profile[33];
+    ramp(profile, 33, 0.4e-3);
+    for (int model = 0; model < 2 && culled && all; model++) {
+        ds_error err;
+        ds_scene_setup su = setup_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
+        ds_scene *cull = NULL, *both = NULL;
+        CHECK(ds_scene_create(gl, &su, &cull, &err) == DS_OK);
+        su.back_faces = 1;
+        CHECK(ds_scene_create(gl, &su, &both, &err) == DS_OK);
+        if (!cull || !both) {
+            ds_scene_free(cull);
+            ds_scene_free(both);
+            break;
+        }
+        int states = 0, faint = 0, specks = 0, worst = 0;
+        for (double angle = 0.0; angle < 6.3; angle += 0.7)
+            for (double contraction = -0.02; contraction <= 0.04; contraction += 0.03) {
+                ds_scene_state st = {angle,  1.3 * angle,        4e-3 * sin(angle), contraction,
+                                     0.4e-3, DS_REGIME_DRILLING, profile,           33};
+                render(gl, c, cull, &st, culled, 0);
+                render(gl, c, both, &st, all, 0);
+                states++;
+                for (size_t i = 0; i < (size_t)W * H; i++) {
+                    int d = 0;
+                    for (int k = 0; k < 3; k++) {
+                        const int e =
+                            abs((int)culled[3 * i + (size_t)k] - (int)all[3 * i + (size_t)k]);
+                        d = e > d ? e : d;
+                    }
+                    faint += d > 0 && d <= 64;
+                    specks += d > 64;
+                    worst = d > worst ? d : worst;
+                }
+            }
+        printf("%s closed parts: %d states, %d faint edge pixels, %d specks, largest change %d\n",
+               model ? "tool" : "benchmark", states, faint, specks, worst);
+        CHECK(specks == 0);
+        ds_scene_free(cull);
+        ds_scene_free(both);
+    }
+    free(culled);
+    free(all);
+}
+
 static void test_bad_setup(ds_gl *gl) {
     ds_error err;
     ds_scene_setup su = setup_for(DS_MODEL_TOOL);
@@ -394,6 +447,7 @@ int main(void) {
     test_drawn_rect(gl);
     test_framing(gl, c);
     test_labels(gl);
+    test_closed_parts(gl, c);
     test_layered();
     ds_gl_bind(gl);
     test_bad_setup(gl);

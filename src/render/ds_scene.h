@@ -37,6 +37,8 @@ typedef struct ds_scene_setup {
     int width, height;          /* viewport size [px]: chooses the level of detail */
     float text_scale;           /* labels, badge and scale bars this many times the size the
                                    viewport's height gives them (0 counts as 1) */
+    int back_faces; /* 1: the closed parts' back faces are drawn too; they never show, so
+                       the picture is the same (tests check that it is), only slower */
 } ds_scene_setup;
 
 /* What one frame shows (physical units, as ds_sample). */

@@ -1055,9 +1055,10 @@ static void draw_parts(const ds_scene *s, const ds_scene_state *st, int world,
             m.color[1] = rc.g;
             m.color[2] = rc.b;
         }
-        if (p->closed) glEnable(GL_CULL_FACE);
+        const int cull = p->closed && !s->setup.back_faces;
+        if (cull) glEnable(GL_CULL_FACE);
         draw_lit(s, &m, pattern, model[p->xf], normal[p->xf], p->first, p->count);
-        if (p->closed) glDisable(GL_CULL_FACE);
+        if (cull) glDisable(GL_CULL_FACE);
     }
 }
 
