@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ds_canvas.h"
+#include "ds_compare.h"
 #include "ds_gl.h"
 #include "ds_png.h"
 #include "ds_scene.h"
@@ -393,29 +394,23 @@ static void test_closed_parts(ds_gl *gl, ds_canvas *c) {
             ds_scene_free(both);
             break;
         }
-        int states = 0, faint = 0, specks = 0, worst = 0;
+        int states = 0, worst = 0;
+        long long changed = 0;
         for (double angle = 0.0; angle < 6.3; angle += 0.7)
             for (double contraction = -0.02; contraction <= 0.04; contraction += 0.03) {
                 ds_scene_state st = {angle,  1.3 * angle,        4e-3 * sin(angle), contraction,
                                      0.4e-3, DS_REGIME_DRILLING, profile,           33};
                 render(gl, c, cull, &st, culled, 0);
                 render(gl, c, both, &st, all, 0);
+                ds_compare_image_stats d;
+                ds_compare_image_stats_of(culled, all, W, H, &d);
                 states++;
-                for (size_t i = 0; i < (size_t)W * H; i++) {
-                    int d = 0;
-                    for (int k = 0; k < 3; k++) {
-                        const int e =
-                            abs((int)culled[3 * i + (size_t)k] - (int)all[3 * i + (size_t)k]);
-                        d = e > d ? e : d;
-                    }
-                    faint += d > 0 && d <= 64;
-                    specks += d > 64;
-                    worst = d > worst ? d : worst;
-                }
+                changed += d.changed;
+                worst = d.max_diff > worst ? d.max_diff : worst;
             }
-        printf("%s closed parts: %d states, %d faint edge pixels, %d specks, largest change %d\n",
-               model ? "tool" : "benchmark", states, faint, specks, worst);
-        CHECK(specks == 0);
+        printf("%s closed parts: %d states, %lld edge pixels changed, by up to %d levels\n",
+               model ? "tool" : "benchmark", states, changed, worst);
+        CHECK(worst <= 64); /* no speck */
         ds_scene_free(cull);
         ds_scene_free(both);
     }
