@@ -94,9 +94,9 @@ int ds_animate_remove_frames_after(const char *dir, int last);
 
 /* A renderer kept from one run to the next: its GL context, and its frame
  * while the next run draws the same scenario at the same settings (a new
- * context compiles its shaders again, a third of a second; a new frame in
- * the same context reuses them, ds_gl_program).  One thread at a time; *out is the caller's
- * (ds_animator_free). Output is the same as ds_animate_run's. */
+ * context compiles its shaders again; a new frame in the same context
+ * reuses them, ds_gl_program).  One thread at a time; *out is the caller's
+ * (ds_animator_free).  Output is the same as ds_animate_run's. */
 typedef struct ds_animator ds_animator;
 int ds_animator_create(ds_animator **out, ds_error *err);
 void ds_animator_free(ds_animator *a); /* NULL ok */
