@@ -12,6 +12,6 @@ add_custom_command(
   DEPENDS ${DS_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
   COMMENT "Embedding shaders")
 ds_layer(render DEPENDS base core
-  SOURCES font.c gl_backend.c shader.c polyline.c canvas.c scene.c profile_view.c frame.c
+  SOURCES font.c gl_backend.c shader.c polyline.c glyph_atlas.c canvas.c scene.c profile_view.c frame.c
           plot.c esdiagram.c colormap.c contour.c ${DS_SHADER_C}
   PRIVATE_LIBS PkgConfig::OSMESA)

@@ -1,24 +1,34 @@
 /* ds_canvas: CPU-batched anti-aliased 2-D drawing.  One vertex format and
- * two programs: canvas.* for solid lines, circles and fills, canvas_dash.*
- * for dashed lines (see the shaders for the coverage model); the solid one
- * has fewer inputs, which is what llvmpipe's per-triangle cost depends on. */
+ * three programs: canvas.* for solid lines, circles and fills, canvas_dash.*
+ * for dashed lines (see the shaders for the coverage model; the solid one
+ * has fewer inputs, which is what llvmpipe's per-triangle cost depends on),
+ * and canvas_glyph.* for text: each glyph is one quad on whole pixels over
+ * its image in a glyph atlas, where its strokes were a dozen capsules. */
 #include "ds_canvas.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "ds_gl.h"
 #include "gl_impl.h"
+#include "glyph_atlas.h"
 #include "polyline.h"
 
 /* A fill's "half width": coverage is 1 everywhere. */
 #define FILL_HW 1.0e6f
 
+/* The atlas's side in pixels: a frame's glyphs (sizes, scripts, the
+ * sixteen positions within a pixel) fill about a tenth of it. */
+#define ATLAS_SIZE 1024
+
+enum { PROGRAM_SOLID, PROGRAM_DASHED, PROGRAM_GLYPH, N_PROGRAMS };
+
 typedef struct vertex {
     float x, y;            /* pixels */
-    float u, v;            /* along / across the segment [px] */
+    float u, v;            /* along / across the segment [px]; a glyph's atlas texel */
     float len, hw, s0;     /* segment length, half width, dash distance at its start */
     float dash[4];         /* on, off, on, off; dash[0] <= 0: solid */
     unsigned char rgba[4]; /* straight alpha */
@@ -26,10 +36,21 @@ typedef struct vertex {
 
 typedef struct batch {
     int first;   /* first index */
-    int dashed;  /* program: 0 solid, 1 dashed */
+    int program; /* PROGRAM_* */
     int clipped; /* scissor on? */
     int clip[4]; /* x, y (top-left origin), w, h in pixels */
 } batch;
+
+/* Batches drawn as one: the same program and clip, their indices in
+ * c->order from `first`, the box of their vertices [px]. */
+typedef struct group {
+    int program, clipped, clip[4];
+    int first, count, filled;
+    float box[4]; /* x0, y0, x1, y1 */
+} group;
+
+/* How many groups a batch may move back past to join one of its state. */
+#define MERGE_LOOKBACK 8
 
 /* What a primitive needs besides its geometry. */
 typedef struct paint {
@@ -38,18 +59,27 @@ typedef struct paint {
 } paint;
 
 struct ds_canvas {
-    GLuint program[2], vao, vbo, ibo; /* program[dashed] */
-    GLint u_target[2];
+    GLuint program[N_PROGRAMS], vao, vbo, ibo;
+    GLint u_target[N_PROGRAMS];
+    GLuint atlas_texture; /* glyph_atlas's pixels, one byte each */
+    glyph_atlas *atlas;
     vertex *v;
     unsigned int *idx;
     batch *b;
     int nv, cap_v, ni, cap_i, nb, cap_b;
+    group *g;            /* the batches merged for drawing */
+    int *group_of;       /* batch -> group */
+    unsigned int *order; /* the indices in drawing order */
+    int ng, cap_g, cap_group_of, cap_order;
     int width, height;
     float clip[DS_CANVAS_CLIP_DEPTH][4]; /* x0, y0, x1, y1; clip[depth-1] is current */
     int clip_depth, clip_changed;
     ds_transform t;
-    ds_strokes strokes; /* text layout buffer, reused */
-    ds_error error;     /* sticky */
+    ds_strokes strokes;     /* one glyph's strokes, reused */
+    ds_glyph_places places; /* text layout buffer, reused */
+    float *seg;             /* a glyph's capsules, reused */
+    int n_seg, cap_seg;
+    ds_error error; /* sticky */
 };
 
 ds_rgba ds_rgb_hex(unsigned int rrggbb, float alpha) {
@@ -98,8 +128,8 @@ static void fail(ds_canvas *c, int code, const char *what) {
 }
 
 /* Opens a batch if the clip or the program changed since the last one. */
-static int sync_batch(ds_canvas *c, int dashed) {
-    if (c->nb > 0 && !c->clip_changed && c->b[c->nb - 1].dashed == dashed) return 1;
+static int sync_batch(ds_canvas *c, int program) {
+    if (c->nb > 0 && !c->clip_changed && c->b[c->nb - 1].program == program) return 1;
     if (c->nb == 0 || c->b[c->nb - 1].first != c->ni) {
         if (c->nb + 1 > c->cap_b) {
             batch *q = grow(c->b, &c->cap_b, c->nb + 1, sizeof *q);
@@ -110,7 +140,7 @@ static int sync_batch(ds_canvas *c, int dashed) {
     }
     batch *b = &c->b[c->nb - 1];
     b->first = c->ni;
-    b->dashed = dashed;
+    b->program = program;
     b->clipped = c->clip_depth > 0;
     if (b->clipped) {
         const float *r = c->clip[c->clip_depth - 1];
@@ -125,11 +155,11 @@ static int sync_batch(ds_canvas *c, int dashed) {
     return 1;
 }
 
-/* Room for nv vertices and ni indices drawn with program[dashed]; returns
+/* Room for nv vertices and ni indices drawn with program[program]; returns
  * the first new vertex, or NULL (sticky error set). */
-static vertex *reserve(ds_canvas *c, int nv, int ni, int dashed) {
+static vertex *reserve(ds_canvas *c, int nv, int ni, int program) {
     if (c->error.code != DS_OK) return NULL;
-    if (!sync_batch(c, dashed)) goto oom;
+    if (!sync_batch(c, program)) goto oom;
     if (c->nv + nv > c->cap_v) {
         vertex *q = grow(c->v, &c->cap_v, c->nv + nv, sizeof *q);
         if (!q) goto oom;
@@ -192,7 +222,7 @@ static void quad_indices(ds_canvas *c) {
  * zero-length segment is a disc. */
 static void capsule(ds_canvas *c, float x0, float y0, float x1, float y1, float hw, float s0,
                     const paint *p) {
-    vertex *v = reserve(c, 4, 6, p->dash[0] > 0.0f);
+    vertex *v = reserve(c, 4, 6, p->dash[0] > 0.0f ? PROGRAM_DASHED : PROGRAM_SOLID);
     if (!v) return;
     float dx = x1 - x0, dy = y1 - y0;
     float len = sqrtf(dx * dx + dy * dy);
@@ -218,7 +248,7 @@ static void map(const ds_canvas *c, double x, double y, float *px, float *py) {
 /* Filled triangle fan over n points, in pixels or transformed. */
 static void fan(ds_canvas *c, const float *xy, int n, int transform, const paint *p) {
     if (n < 3) return;
-    vertex *v = reserve(c, n, 3 * (n - 2), 0);
+    vertex *v = reserve(c, n, 3 * (n - 2), PROGRAM_SOLID);
     if (!v) return;
     for (int i = 0; i < n; i++) {
         float px = xy[2 * i], py = xy[2 * i + 1];
@@ -269,35 +299,21 @@ static int get_point(const ds_canvas *c, const points *pts, int i, float *px, fl
     return isfinite(*px) && isfinite(*py);
 }
 
-static void stroke(ds_canvas *c, const points *pts, int n, const ds_line_style *st) {
-    if (n < 2 || !(st->width > 0.0f)) return;
-    float hw = st->width * 0.5f, alpha = 1.0f;
-    if (st->width < 1.0f) { /* thinner than a pixel: fade instead */
-        hw = 0.5f;
-        alpha = st->width;
-    }
-    paint p = make_paint(st->color, alpha);
-    if (p.rgba[3] == 0) return;
-    if (st->n_dash > 0 && st->dash[0] > 0.0f) {
-        float a = st->dash[0];
-        float b = st->n_dash >= 2 ? st->dash[1] : a;
-        float cc = st->n_dash >= 4 ? st->dash[2] : a;
-        float d = st->n_dash >= 4 ? st->dash[3] : b;
-        p.dash[0] = a;
-        p.dash[1] = b > 0.0f ? b : 0.0f;
-        p.dash[2] = cc > 0.0f ? cc : 0.0f;
-        p.dash[3] = d > 0.0f ? d : 0.0f;
-    }
-    /* Collinear runs become one capsule: where two capsules meet, their
-     * antialiased edges blend twice and a straight line turns beaded. */
+/* Where a stroke's capsules go: drawn, or into a glyph's image. */
+typedef void (*capsule_fn)(void *ctx, float x0, float y0, float x1, float y1, float s0);
+
+/* The capsules of a polyline, s0 its dash distance at the start.
+ * Collinear runs become one capsule: where two capsules meet, their
+ * antialiased edges blend twice and a straight line turns beaded. */
+static void stroke_runs(const ds_canvas *c, const points *pts, int n, float s, capsule_fn emit,
+                        void *ctx) {
     const float tol = 0.05f; /* px off the run's line */
-    float s = st->dash_offset;
     float x0 = 0, y0 = 0, xe = 0, ye = 0, ux = 0, uy = 0, run = 0;
     int have = 0, open = 0;
     for (int i = 0; i < n; i++) {
         float x1, y1;
         if (!get_point(c, pts, i, &x1, &y1)) {
-            if (open) capsule(c, x0, y0, xe, ye, hw, s, &p);
+            if (open) emit(ctx, x0, y0, xe, ye, s);
             s += run;
             have = open = 0;
             run = 0;
@@ -320,7 +336,7 @@ static void stroke(ds_canvas *c, const points *pts, int n, const ds_line_style *
                 run = along;
                 continue;
             }
-            capsule(c, x0, y0, xe, ye, hw, s, &p);
+            emit(ctx, x0, y0, xe, ye, s);
             s += run;
             x0 = xe;
             y0 = ye;
@@ -332,7 +348,45 @@ static void stroke(ds_canvas *c, const points *pts, int n, const ds_line_style *
         run = len;
         open = 1;
     }
-    if (open) capsule(c, x0, y0, xe, ye, hw, s, &p);
+    if (open) emit(ctx, x0, y0, xe, ye, s);
+}
+
+/* A line's half width and the alpha its paint is scaled by: a line
+ * thinner than a pixel is drawn one pixel wide and faded instead. */
+static float line_half_width(float width, float *alpha) {
+    *alpha = width < 1.0f ? width : 1.0f;
+    return width < 1.0f ? 0.5f : 0.5f * width;
+}
+
+typedef struct draw_ctx {
+    ds_canvas *c;
+    float hw;
+    const paint *p;
+} draw_ctx;
+
+static void draw_capsule(void *ctx, float x0, float y0, float x1, float y1, float s0) {
+    const draw_ctx *d = ctx;
+    capsule(d->c, x0, y0, x1, y1, d->hw, s0, d->p);
+}
+
+static void stroke(ds_canvas *c, const points *pts, int n, const ds_line_style *st) {
+    if (n < 2 || !(st->width > 0.0f)) return;
+    float alpha;
+    draw_ctx d = {c, line_half_width(st->width, &alpha), NULL};
+    paint p = make_paint(st->color, alpha);
+    if (p.rgba[3] == 0) return;
+    if (st->n_dash > 0 && st->dash[0] > 0.0f) {
+        float a = st->dash[0];
+        float b = st->n_dash >= 2 ? st->dash[1] : a;
+        float cc = st->n_dash >= 4 ? st->dash[2] : a;
+        float dd = st->n_dash >= 4 ? st->dash[3] : b;
+        p.dash[0] = a;
+        p.dash[1] = b > 0.0f ? b : 0.0f;
+        p.dash[2] = cc > 0.0f ? cc : 0.0f;
+        p.dash[3] = dd > 0.0f ? dd : 0.0f;
+    }
+    d.p = &p;
+    stroke_runs(c, pts, n, st->dash_offset, draw_capsule, &d);
 }
 
 void ds_canvas_polyline(ds_canvas *c, const float *xy, int n, const ds_line_style *style) {
@@ -380,7 +434,7 @@ void ds_canvas_fill_band(ds_canvas *c, float x0, float x1, float y0, float y1, d
     }
     if (!(scale > 0.0f) || !(y1 > y0)) return;
     paint p = make_paint(color, scale);
-    vertex *v = reserve(c, 4, 6, 0);
+    vertex *v = reserve(c, 4, 6, PROGRAM_SOLID);
     if (!v) return;
     const float mx = 0.5f * (x0 + x1), len = y1 - y0, e = hw + 1.0f;
     /* the segment runs down the band's middle: along = y - y0, across = mx - x */
@@ -480,33 +534,110 @@ void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size
 /* ---- text -------------------------------------------------------------- */
 
 /* Glyph curves are finer than plot sizes need; see polyline.h.  The
- * dropped points save a quad (two triangles) each: text is most of a
- * figure's triangles, and llvmpipe pays per triangle. */
+ * dropped points shorten the capsule list a glyph's image is made from. */
 static const float TEXT_TOLERANCE = 0.15f; /* [px] */
 
-/* Text stroked `extra` px wider than the font's own stroke width. */
+static void keep_capsule(void *ctx, float x0, float y0, float x1, float y1, float s0) {
+    (void)s0;
+    ds_canvas *c = ctx;
+    if (c->n_seg + 1 > c->cap_seg) {
+        float *q = grow(c->seg, &c->cap_seg, c->n_seg + 1, 4 * sizeof *q);
+        if (!q) {
+            fail(c, DS_ERR_NOMEM, "out of memory for a glyph's strokes");
+            return;
+        }
+        c->seg = q;
+    }
+    float *g = c->seg + 4 * c->n_seg++;
+    g[0] = x0;
+    g[1] = y0;
+    g[2] = x1;
+    g[3] = y1;
+}
+
+/* key's image in the atlas, made from its strokes the first time; when the
+ * atlas is full, what is queued is drawn and the atlas starts again (the
+ * images do not depend on which were kept, so no pixel changes). */
+static const glyph_cell *glyph_image(ds_canvas *c, const glyph_key *key) {
+    const glyph_cell *cell = glyph_atlas_find(c->atlas, key);
+    if (cell) return cell;
+    ds_strokes_clear(&c->strokes);
+    float sub = 1.0f / GLYPH_SUBPIXEL;
+    if (ds_font_glyph_strokes(key->cp, key->em, key->angle, (float)key->fx * sub,
+                              (float)key->fy * sub, &c->strokes) != 0) {
+        fail(c, DS_ERR_NOMEM, "out of memory laying out text");
+        return NULL;
+    }
+    float alpha, hw = line_half_width(key->width, &alpha);
+    c->n_seg = 0;
+    points pts = {NULL, NULL, NULL, 0};
+    const ds_strokes *s = &c->strokes;
+    for (int k = 0; k < s->n_lines; k++) {
+        int a = s->start[k], b = s->start[k + 1];
+        pts.xy = s->xy + 2 * a;
+        stroke_runs(c, &pts, ds_polyline_simplify(s->xy + 2 * a, b - a, TEXT_TOLERANCE), 0.0f,
+                    keep_capsule, c);
+    }
+    if (c->error.code != DS_OK) return NULL;
+    int full;
+    cell = glyph_atlas_keep(c->atlas, key, c->seg, c->n_seg, hw, alpha, &full);
+    if (!cell && full) {
+        ds_error e = {0};
+        if (ds_canvas_flush(c, &e) != DS_OK) {
+            c->error = e;
+            return NULL;
+        }
+        glyph_atlas_reset(c->atlas);
+        cell = glyph_atlas_keep(c->atlas, key, c->seg, c->n_seg, hw, alpha, &full);
+    }
+    if (!cell) fail(c, DS_ERR_NOMEM, "a glyph larger than the text atlas, or out of memory");
+    return cell;
+}
+
+/* One glyph: a quad on whole pixels whose texels are the cell's. */
+static void glyph_quad(ds_canvas *c, int x, int y, const glyph_cell *g, const paint *p) {
+    vertex *v = reserve(c, 4, 6, PROGRAM_GLYPH);
+    if (!v) return;
+    float x0 = (float)x, y0 = (float)y, x1 = (float)(x + g->w), y1 = (float)(y + g->h);
+    float u0 = (float)g->ax, v0 = (float)g->ay, u1 = (float)(g->ax + g->w),
+          v1 = (float)(g->ay + g->h);
+    put(v + 0, x0, y0, u0, v0, 0, 0, 0, p);
+    put(v + 1, x0, y1, u0, v1, 0, 0, 0, p);
+    put(v + 2, x1, y0, u1, v0, 0, 0, 0, p);
+    put(v + 3, x1, y1, u1, v1, 0, 0, 0, p);
+    quad_indices(c);
+}
+
+/* Text stroked `extra` px wider than the font's own stroke width: each
+ * glyph's origin is put on the nearest 1/GLYPH_SUBPIXEL pixel. */
 static void text_strokes(ds_canvas *c, const char *markup, float x, float y,
                          const ds_text_style *style, ds_rgba color, float extra) {
     if (c->error.code != DS_OK || !markup || !*markup) return;
     float px, py;
     map(c, (double)x, (double)y, &px, &py);
-    ds_strokes_clear(&c->strokes);
-    if (ds_font_layout(markup, px, py, style, &c->strokes) != 0) {
+    if (ds_font_layout_glyphs(markup, px, py, style, &c->places) != 0) {
         fail(c, DS_ERR_NOMEM, "out of memory laying out text");
         return;
     }
-    ds_line_style st = ds_line_solid(ds_font_stroke_width(style->size) + extra, color);
-    points pts = {NULL, NULL, NULL, 0};
-    ds_strokes *s = &c->strokes;
-    for (int k = 0; k < s->n_lines; k++) {
-        int a = s->start[k], b = k + 1 < s->n_lines ? s->start[k + 1] : s->n_points;
-        pts.xy = s->xy + 2 * a;
-        if (b - a == 1) { /* a dot (i, j, full stop) */
-            paint p = make_paint(color, 1.0f);
-            capsule(c, pts.xy[0], pts.xy[1], pts.xy[0], pts.xy[1], 0.5f * st.width, 0, &p);
-        } else {
-            stroke(c, &pts, ds_polyline_simplify(s->xy + 2 * a, b - a, TEXT_TOLERANCE), &st);
-        }
+    paint p = make_paint(color, 1.0f);
+    if (p.rgba[3] == 0) return;
+    glyph_key key;
+    memset(&key, 0, sizeof key);
+    key.angle = isfinite(style->angle) ? style->angle : 0.0f;
+    key.width = ds_font_stroke_width(style->size) + extra;
+    const float far = 1.0e6f; /* beyond any target: not drawn */
+    for (int i = 0; i < c->places.n && c->error.code == DS_OK; i++) {
+        const ds_glyph_place *g = &c->places.g[i];
+        if (!(fabsf(g->x) < far && fabsf(g->y) < far)) continue;
+        long qx = lroundf(g->x * GLYPH_SUBPIXEL), qy = lroundf(g->y * GLYPH_SUBPIXEL);
+        long ix = qx >= 0 ? qx / GLYPH_SUBPIXEL : -((-qx + GLYPH_SUBPIXEL - 1) / GLYPH_SUBPIXEL);
+        long iy = qy >= 0 ? qy / GLYPH_SUBPIXEL : -((-qy + GLYPH_SUBPIXEL - 1) / GLYPH_SUBPIXEL);
+        key.cp = g->cp;
+        key.em = g->em;
+        key.fx = (int)(qx - ix * GLYPH_SUBPIXEL);
+        key.fy = (int)(qy - iy * GLYPH_SUBPIXEL);
+        const glyph_cell *cell = glyph_image(c, &key);
+        if (cell && cell->w > 0) glyph_quad(c, (int)ix + cell->dx, (int)iy + cell->dy, cell, &p);
     }
 }
 
@@ -596,6 +727,95 @@ static void upload(GLenum target, const void *data, size_t bytes) {
     glBufferData(target, (GLsizeiptr)bytes, data, GL_STREAM_DRAW);
 }
 
+/* Puts a newly kept image into the bound atlas texture. */
+static void upload_glyph(void *atlas, const glyph_cell *g) {
+    const glyph_atlas *a = atlas;
+    const unsigned char *px = glyph_atlas_pixels(a);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, g->ax, g->ay, g->w, g->h, GL_RED, GL_UNSIGNED_BYTE,
+                    px + (size_t)g->ay * (size_t)glyph_atlas_size(a) + (size_t)g->ax);
+}
+
+static int same_state(const group *g, const batch *b) {
+    if (g->program != b->program || g->clipped != b->clipped) return 0;
+    return !b->clipped || (g->clip[0] == b->clip[0] && g->clip[1] == b->clip[1] &&
+                           g->clip[2] == b->clip[2] && g->clip[3] == b->clip[3]);
+}
+
+static int boxes_meet(const float *a, const float *b) {
+    return a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3];
+}
+
+/* Groups the batches so that fewer draws (and program changes, which
+ * llvmpipe pays for with a copy of its state) draw the same pixels: a
+ * batch moves back past groups its vertices' box does not meet, to join
+ * one of its own program and clip.  Only primitives that cover no common
+ * pixel change order, and blending depends on order only within a pixel.
+ * Returns 0, or -1 if memory ran out. */
+static int merge_batches(ds_canvas *c) {
+    group *g = grow(c->g, &c->cap_g, c->nb, sizeof *g);
+    if (!g) return -1;
+    c->g = g;
+    int *of = grow(c->group_of, &c->cap_group_of, c->nb, sizeof *of);
+    if (!of) return -1;
+    c->group_of = of;
+    unsigned int *order = grow(c->order, &c->cap_order, c->ni, sizeof *order);
+    if (!order) return -1;
+    c->order = order;
+    c->ng = 0;
+    for (int i = 0; i < c->nb; i++) {
+        const batch *b = &c->b[i];
+        int end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
+        of[i] = -1;
+        if (end <= b->first) continue;
+        float box[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+        for (int k = b->first; k < end; k++) {
+            const vertex *v = &c->v[c->idx[k]];
+            box[0] = fminf(box[0], v->x);
+            box[1] = fminf(box[1], v->y);
+            box[2] = fmaxf(box[2], v->x);
+            box[3] = fmaxf(box[3], v->y);
+        }
+        int target = -1;
+        for (int j = c->ng - 1; j >= 0 && j >= c->ng - MERGE_LOOKBACK; j--) {
+            if (same_state(&g[j], b)) {
+                target = j;
+                break;
+            }
+            if (boxes_meet(g[j].box, box)) break;
+        }
+        if (target < 0) {
+            target = c->ng++;
+            group *n = &g[target];
+            n->program = b->program;
+            n->clipped = b->clipped;
+            for (int k = 0; k < 4; k++) {
+                n->clip[k] = b->clip[k];
+                n->box[k] = box[k];
+            }
+            n->count = n->filled = 0;
+        }
+        group *t = &g[target];
+        t->box[0] = fminf(t->box[0], box[0]);
+        t->box[1] = fminf(t->box[1], box[1]);
+        t->box[2] = fmaxf(t->box[2], box[2]);
+        t->box[3] = fmaxf(t->box[3], box[3]);
+        t->count += end - b->first;
+        of[i] = target;
+    }
+    for (int j = 0, first = 0; j < c->ng; j++) {
+        g[j].first = first;
+        first += g[j].count;
+    }
+    for (int i = 0; i < c->nb; i++) {
+        if (of[i] < 0) continue;
+        group *t = &g[of[i]];
+        int first = c->b[i].first, end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
+        memcpy(order + t->first + t->filled, c->idx + first, (size_t)(end - first) * sizeof *order);
+        t->filled += end - first;
+    }
+    return 0;
+}
+
 int ds_canvas_flush(ds_canvas *c, ds_error *err) {
     if (c->error.code != DS_OK) {
         int code = ds_error_set(err, c->error.code, "%s", c->error.message);
@@ -607,25 +827,34 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err) {
         drop_pending(c);
         return DS_OK;
     }
-    for (int k = 0; k < 2; k++) {
+    if (merge_batches(c) != 0) {
+        drop_pending(c);
+        return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory ordering the batches");
+    }
+    for (int k = 0; k < N_PROGRAMS; k++) {
         glUseProgram(c->program[k]);
         glUniform2f(c->u_target[k], (float)c->width, (float)c->height);
     }
-    int current = 1;
+    int current = N_PROGRAMS - 1;
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, c->atlas_texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, glyph_atlas_size(c->atlas));
+    glyph_atlas_take_new(c->atlas, upload_glyph, c->atlas);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4); /* GL's default, which other uploads expect */
     glBindVertexArray(c->vao);
     glBindBuffer(GL_ARRAY_BUFFER, c->vbo);
     upload(GL_ARRAY_BUFFER, c->v, (size_t)c->nv * sizeof *c->v);
-    upload(GL_ELEMENT_ARRAY_BUFFER, c->idx, (size_t)c->ni * sizeof *c->idx);
+    upload(GL_ELEMENT_ARRAY_BUFFER, c->order, (size_t)c->ni * sizeof *c->order);
     glEnable(GL_BLEND);
     glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
-    for (int i = 0; i < c->nb; i++) {
-        const batch *b = &c->b[i];
-        int end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
-        if (end <= b->first) continue;
-        if (b->dashed != current) {
-            current = b->dashed;
+    for (int i = 0; i < c->ng; i++) {
+        const group *b = &c->g[i];
+        if (b->program != current) {
+            current = b->program;
             glUseProgram(c->program[current]);
         }
         if (b->clipped) {
@@ -634,11 +863,12 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err) {
         } else {
             glDisable(GL_SCISSOR_TEST);
         }
-        glDrawElements(GL_TRIANGLES, end - b->first, GL_UNSIGNED_INT,
+        glDrawElements(GL_TRIANGLES, b->count, GL_UNSIGNED_INT,
                        (const void *)((uintptr_t)b->first * sizeof(unsigned int)));
     }
     glDisable(GL_SCISSOR_TEST);
     glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, 0);
     drop_pending(c);
     GLenum e = glGetError();
     if (e != GL_NO_ERROR)
@@ -653,15 +883,40 @@ int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err) {
     ds_canvas *c = calloc(1, sizeof *c);
     if (!c) return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory");
     ds_strokes_init(&c->strokes);
+    ds_glyph_places_init(&c->places);
     c->t = ds_transform_identity();
-    int rc = ds_gl_program(gl, "canvas.vert", "canvas.frag", NULL, &c->program[0], err);
-    if (rc == DS_OK)
-        rc = ds_gl_program(gl, "canvas_dash.vert", "canvas_dash.frag", NULL, &c->program[1], err);
+    c->atlas = glyph_atlas_create(ATLAS_SIZE);
+    if (!c->atlas) {
+        ds_canvas_free(c);
+        return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory for the text atlas");
+    }
+    static const char *const shaders[N_PROGRAMS][2] = {{"canvas.vert", "canvas.frag"},
+                                                       {"canvas_dash.vert", "canvas_dash.frag"},
+                                                       {"canvas_glyph.vert", "canvas_glyph.frag"}};
+    int rc = DS_OK;
+    for (int k = 0; k < N_PROGRAMS && rc == DS_OK; k++)
+        rc = ds_gl_program(gl, shaders[k][0], shaders[k][1], NULL, &c->program[k], err);
     if (rc != DS_OK) {
         ds_canvas_free(c);
         return rc;
     }
-    for (int k = 0; k < 2; k++) c->u_target[k] = glGetUniformLocation(c->program[k], "u_target");
+    int found = 1;
+    for (int k = 0; k < N_PROGRAMS; k++) {
+        c->u_target[k] = glGetUniformLocation(c->program[k], "u_target");
+        found &= c->u_target[k] >= 0;
+    }
+    GLint u_atlas = glGetUniformLocation(c->program[PROGRAM_GLYPH], "u_atlas");
+    found &= u_atlas >= 0;
+    glUseProgram(c->program[PROGRAM_GLYPH]);
+    glUniform1i(u_atlas, 0);
+    glGenTextures(1, &c->atlas_texture);
+    glBindTexture(GL_TEXTURE_2D, c->atlas_texture);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, ATLAS_SIZE, ATLAS_SIZE, 0, GL_RED, GL_UNSIGNED_BYTE,
+                 NULL);
+    /* no mipmaps: a texture whose filter wants them is incomplete and reads as 0 */
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
     glGenVertexArrays(1, &c->vao);
     glGenBuffers(1, &c->vbo);
     glGenBuffers(1, &c->ibo);
@@ -682,10 +937,10 @@ int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err) {
                           (const void *)offsetof(vertex, rgba));
     glBindVertexArray(0);
     GLenum e = glGetError();
-    if (e != GL_NO_ERROR || c->u_target[0] < 0 || c->u_target[1] < 0) {
+    if (e != GL_NO_ERROR || !found) {
         ds_canvas_free(c);
         return ds_error_set(err, DS_ERR_GL, "canvas: cannot set up vertex arrays: %s",
-                            e != GL_NO_ERROR ? ds_gl_error_name(e) : "u_target not found");
+                            e != GL_NO_ERROR ? ds_gl_error_name(e) : "a uniform not found");
     }
     *out = c;
     return DS_OK;
@@ -696,9 +951,16 @@ void ds_canvas_free(ds_canvas *c) {
     if (c->vao) glDeleteVertexArrays(1, &c->vao);
     if (c->vbo) glDeleteBuffers(1, &c->vbo);
     if (c->ibo) glDeleteBuffers(1, &c->ibo);
+    if (c->atlas_texture) glDeleteTextures(1, &c->atlas_texture);
+    glyph_atlas_free(c->atlas);
     ds_strokes_free(&c->strokes);
+    ds_glyph_places_free(&c->places);
+    free(c->seg);
     free(c->v);
     free(c->idx);
     free(c->b);
+    free(c->g);
+    free(c->group_of);
+    free(c->order);
     free(c);
 }

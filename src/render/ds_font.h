@@ -94,6 +94,39 @@ ds_text_metrics ds_font_measure(const char *markup, float size);
 int ds_font_layout(const char *markup, float x, float y, const ds_text_style *style,
                    ds_strokes *out);
 
+/* A glyph as ds_font_layout_glyphs places it: its code point, its em size
+ * (scripts are smaller) and its origin on screen, the pen on the baseline
+ * (rotated with the text).  ds_font_glyph_strokes at that origin gives the
+ * strokes ds_font_layout draws for it, so text can be drawn (and its
+ * glyphs kept as images) one glyph at a time. */
+typedef struct ds_glyph_place {
+    unsigned int cp;
+    float em;
+    float x, y;
+} ds_glyph_place;
+
+/* Owned by the caller like ds_strokes: zero it (or ds_glyph_places_init)
+ * before first use, ds_glyph_places_free when done. */
+typedef struct ds_glyph_places {
+    ds_glyph_place *g;
+    int n, cap;
+} ds_glyph_places;
+
+void ds_glyph_places_init(ds_glyph_places *p);
+void ds_glyph_places_free(ds_glyph_places *p);
+
+/* Lays out markup as ds_font_layout does and puts the glyphs that have ink
+ * into out (replacing what it held), in drawing order.  Returns 0, or -1 if
+ * memory ran out (out is then empty). */
+int ds_font_layout_glyphs(const char *markup, float x, float y, const ds_text_style *style,
+                          ds_glyph_places *out);
+
+/* Appends the strokes of one glyph of em size `em`, turned by `angle` (as
+ * in ds_text_style), with its origin at (x, y).  Returns 0, or -1 if memory
+ * ran out (out keeps what it had). */
+int ds_font_glyph_strokes(unsigned int cp, float em, float angle, float x, float y,
+                          ds_strokes *out);
+
 /* Recommended stroke width in pixels for text of this size: a regular
  * weight, about 0.075 size at display sizes, a little heavier below 16 px so
  * that small labels do not fade to grey. */

@@ -281,12 +281,14 @@ static int reserve(void **p, int *cap, int need, size_t elem) {
 typedef enum mode {
     MODE_ADVANCE, /* widths only: no paths are read */
     MODE_MEASURE, /* ink extent, nothing stored */
-    MODE_EMIT     /* strokes appended to out */
+    MODE_EMIT,    /* strokes appended to out */
+    MODE_PLACE    /* glyph origins appended to places */
 } mode;
 
 typedef struct sink {
     mode mode;
     ds_strokes *out;
+    ds_glyph_places *places;
     float ox, oy;     /* anchor on screen */
     float dx, dy;     /* alignment offset of the pen origin, unrotated */
     float c, s;       /* cos and sin of the angle */
@@ -407,12 +409,31 @@ static void draw_path(sink *k, const char *p) {
     end_line(k);
 }
 
+/* Records the glyph whose pen is at x, baseline shifted by `shift`: its
+ * origin is where point() puts design point (-BEAR, 0). */
+static void place(sink *k, unsigned int cp, float x, float shift, float em) {
+    if (k->failed) return;
+    ds_glyph_places *o = k->places;
+    if (reserve((void **)&o->g, &o->cap, o->n + 1, sizeof *o->g) != 0) {
+        k->failed = 1;
+        return;
+    }
+    float lx = x + k->dx, ly = k->dy - shift;
+    ds_glyph_place *g = &o->g[o->n++];
+    g->cp = cp;
+    g->em = em;
+    g->x = k->ox + lx * k->c + ly * k->s;
+    g->y = k->oy - lx * k->s + ly * k->c;
+}
+
 /* Draws code point cp with its pen at x; returns the advance. */
 static float draw_glyph(sink *k, unsigned int cp, float x, float shift, float em) {
     const glyph *g = find_glyph(cp);
     if (!g) g = &MISSING;
     float gs = em / EM;
-    if (k->mode != MODE_ADVANCE) {
+    if (k->mode == MODE_PLACE) {
+        if (*g->path) place(k, cp, x, shift, em);
+    } else if (k->mode != MODE_ADVANCE) {
         k->gx0 = x;
         k->gshift = shift;
         k->gs = gs;
@@ -690,32 +711,84 @@ ds_text_metrics ds_font_measure(const char *markup, float size) {
     return tm;
 }
 
+/* A sink for `md` with the anchor at (x, y) and the style's alignment
+ * and angle. */
+static void sink_anchor(sink *k, mode md, const char *markup, float x, float y,
+                        const ds_text_style *style) {
+    float size = style->size;
+    sink_init(k, MODE_ADVANCE);
+    float width = run(markup, size, k);
+
+    sink_init(k, md);
+    k->ox = x;
+    k->oy = y;
+    k->dx = style->halign == DS_ALIGN_CENTER  ? -0.5f * width
+            : style->halign == DS_ALIGN_RIGHT ? -width
+                                              : 0.0f;
+    /* font-wide lines, not ink, so labels do not jump with their content */
+    k->dy = style->valign == DS_VALIGN_TOP      ? CAP / EM * size
+            : style->valign == DS_VALIGN_MIDDLE ? 0.5f * CAP / EM * size
+            : style->valign == DS_VALIGN_BOTTOM ? -DESC / EM * size
+                                                : 0.0f;
+    float a = isfinite(style->angle) ? style->angle : 0.0f;
+    k->c = cosf(a);
+    k->s = sinf(a);
+}
+
 int ds_font_layout(const char *markup, float x, float y, const ds_text_style *style,
                    ds_strokes *out) {
     if (!markup || !style || !out || !valid_size(style->size)) return 0;
-    float size = style->size;
     sink k;
-    sink_init(&k, MODE_ADVANCE);
-    float width = run(markup, size, &k);
+    sink_anchor(&k, MODE_EMIT, markup, x, y, style);
+    k.out = out;
+    int n_points = out->n_points, n_lines = out->n_lines;
+    run(markup, style->size, &k);
+    end_line(&k);
+    if (k.failed) {
+        out->n_points = n_points;
+        out->n_lines = n_lines;
+        if (out->start) out->start[n_lines] = n_points;
+        return -1;
+    }
+    return 0;
+}
 
+void ds_glyph_places_init(ds_glyph_places *p) { memset(p, 0, sizeof *p); }
+
+void ds_glyph_places_free(ds_glyph_places *p) {
+    free(p->g);
+    ds_glyph_places_init(p);
+}
+
+int ds_font_layout_glyphs(const char *markup, float x, float y, const ds_text_style *style,
+                          ds_glyph_places *out) {
+    if (!out) return 0;
+    out->n = 0;
+    if (!markup || !style || !valid_size(style->size)) return 0;
+    sink k;
+    sink_anchor(&k, MODE_PLACE, markup, x, y, style);
+    k.places = out;
+    run(markup, style->size, &k);
+    if (k.failed) {
+        out->n = 0;
+        return -1;
+    }
+    return 0;
+}
+
+int ds_font_glyph_strokes(unsigned int cp, float em, float angle, float x, float y,
+                          ds_strokes *out) {
+    if (!out || !valid_size(em)) return 0;
+    sink k;
     sink_init(&k, MODE_EMIT);
     k.out = out;
     k.ox = x;
     k.oy = y;
-    k.dx = style->halign == DS_ALIGN_CENTER  ? -0.5f * width
-           : style->halign == DS_ALIGN_RIGHT ? -width
-                                             : 0.0f;
-    /* font-wide lines, not ink, so labels do not jump with their content */
-    k.dy = style->valign == DS_VALIGN_TOP      ? CAP / EM * size
-           : style->valign == DS_VALIGN_MIDDLE ? 0.5f * CAP / EM * size
-           : style->valign == DS_VALIGN_BOTTOM ? -DESC / EM * size
-                                               : 0.0f;
-    float a = isfinite(style->angle) ? style->angle : 0.0f;
+    float a = isfinite(angle) ? angle : 0.0f;
     k.c = cosf(a);
     k.s = sinf(a);
-
     int n_points = out->n_points, n_lines = out->n_lines;
-    run(markup, size, &k);
+    draw_glyph(&k, cp, 0.0f, 0.0f, em);
     end_line(&k);
     if (k.failed) {
         out->n_points = n_points;
