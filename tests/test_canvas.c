@@ -2,6 +2,7 @@
  * alpha, clipping, draw order, markers and text land where they should.
  * Checks are tolerant of anti-aliasing so they survive Mesa updates. */
 #define _POSIX_C_SOURCE 200809L
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -9,6 +10,7 @@
 #include "ds_gl.h"
 #include "ds_png.h"
 #include "ds_test.h"
+#include "glyph_atlas.h"
 #include "polyline.h"
 
 enum { W = 240, H = 160 };
@@ -202,6 +204,242 @@ static void test_errors_and_reuse(ds_gl *gl, ds_canvas *c) {
     CHECK(near_rgb(130, 52, 255, 0, 0, 2) && white(130, 47) && white(142, 50));
 }
 
+/* The pixel (x, y) of a kept image, in its glyph's whole-pixel frame. */
+static int cell_px(const glyph_atlas *a, const glyph_cell *g, int x, int y) {
+    int i = x - g->dx, j = y - g->dy;
+    if (i < 0 || j < 0 || i >= g->w || j >= g->h) return 0;
+    size_t row = (size_t)(g->ay + j), col = (size_t)(g->ax + i);
+    return glyph_atlas_pixels(a)[row * (size_t)glyph_atlas_size(a) + col];
+}
+
+static int expected_byte(float c) {
+    c = c < 0 ? 0 : c > 1 ? 1 : c;
+    return (int)(c * 255.0f + 0.5f);
+}
+
+/* The glyph atlas alone (no GL): a kept image is the capsules' coverage as
+ * canvas.frag computes it, trimmed to its ink, the same bytes whatever was
+ * kept before it, and an atlas that is full says so. */
+static void test_glyph_atlas(void) {
+    glyph_atlas *a = glyph_atlas_create(256), *b = glyph_atlas_create(256);
+    CHECK(a && b);
+    if (!a || !b) return;
+    /* a horizontal capsule, half width 1, along y = 5.25 from x = 2 to 12 */
+    const float bar[4] = {2.0f, 5.25f, 12.0f, 5.25f};
+    glyph_key key = {'-', 12.0f, 0.0f, 2.0f, 1, 2};
+    int full = 1;
+    const glyph_cell *g = glyph_atlas_keep(a, &key, bar, 1, 1.0f, 1.0f, &full);
+    CHECK(g != NULL && full == 0);
+    if (!g) return;
+    int exact = 0;
+    for (int y = 0; y < 12; y++) { /* across the middle: clamp(1.5 - |y + 0.5 - 5.25|) */
+        int want = expected_byte(1.5f - fabsf((float)y + 0.5f - 5.25f));
+        exact += cell_px(a, g, 7, y) == want;
+    }
+    CHECK(exact == 12);
+    /* the round cap: the pixel centred (12.5, 5.5) is 0.56 px from (12, 5.25) */
+    CHECK(abs(cell_px(a, g, 12, 5) - expected_byte(1.5f - hypotf(0.5f, 0.25f))) <= 1);
+    /* trimmed: its outer rows and columns have ink, the ones beyond are outside it */
+    int top = 0, bottom = 0, left = 0, right = 0;
+    for (int i = 0; i < g->w; i++) {
+        top += cell_px(a, g, g->dx + i, g->dy) > 0;
+        bottom += cell_px(a, g, g->dx + i, g->dy + g->h - 1) > 0;
+    }
+    for (int j = 0; j < g->h; j++) {
+        left += cell_px(a, g, g->dx, g->dy + j) > 0;
+        right += cell_px(a, g, g->dx + g->w - 1, g->dy + j) > 0;
+    }
+    CHECK(top > 0 && bottom > 0 && left > 0 && right > 0);
+    CHECK(g->dx == 1 && g->w == 12 && g->dy == 4 && g->h == 3); /* centres within 1.5 px */
+    CHECK(glyph_atlas_find(a, &key) == g);
+    glyph_key other = key;
+    other.fx = 2;
+    CHECK(glyph_atlas_find(a, &other) == NULL);
+
+    /* the same key kept after 40 others: another place, the same bytes */
+    for (int k = 0; k < 40; k++) {
+        glyph_key o = {'a' + (unsigned int)k, 10.0f, 0.0f, 1.5f, k % 4, k / 10};
+        const float seg[8] = {0.0f, 0.0f, (float)(k % 7) + 1.0f, 3.0f, 3.0f, 3.0f, 0.0f, 8.0f};
+        CHECK(glyph_atlas_keep(b, &o, seg, 2, 0.8f, 0.9f, &full) != NULL);
+    }
+    const glyph_cell *h = glyph_atlas_keep(b, &key, bar, 1, 1.0f, 1.0f, &full);
+    CHECK(h != NULL);
+    if (h) {
+        CHECK(h->ax != g->ax || h->ay != g->ay);
+        CHECK(h->w == g->w && h->h == g->h && h->dx == g->dx && h->dy == g->dy);
+        int differ = 0;
+        for (int y = g->dy; y < g->dy + g->h; y++)
+            for (int x = g->dx; x < g->dx + g->w; x++)
+                differ += cell_px(a, g, x, y) != cell_px(b, h, x, y);
+        CHECK(differ == 0);
+    }
+
+    /* an atlas with no room left says so; after a reset it keeps again */
+    int kept = 0;
+    for (unsigned int k = 0; k < 10000; k++) {
+        glyph_key o = {k, 30.0f, 0.0f, 3.0f, 0, 0};
+        const float box[4] = {0.0f, 0.0f, 20.0f, 20.0f};
+        if (!glyph_atlas_keep(a, &o, box, 1, 1.5f, 1.0f, &full)) break;
+        kept++;
+    }
+    CHECK(full == 1 && kept > 10 && kept < 10000);
+    glyph_atlas_reset(a);
+    CHECK(glyph_atlas_find(a, &key) == NULL);
+    CHECK(glyph_atlas_keep(a, &key, bar, 1, 1.0f, 1.0f, &full) != NULL);
+    /* larger than the atlas: no cell, and not a full atlas */
+    const float huge[4] = {0.0f, 0.0f, 300.0f, 0.0f};
+    other.cp = 'X';
+    CHECK(glyph_atlas_keep(a, &other, huge, 1, 1.0f, 1.0f, &full) == NULL && full == 0);
+    glyph_atlas_free(a);
+    glyph_atlas_free(b);
+}
+
+static void read_into(ds_gl *gl, ds_canvas *c, unsigned char *out) {
+    ds_error err;
+    CHECK(ds_canvas_flush(c, &err) == DS_OK);
+    CHECK(ds_gl_read_rgb(gl, out, &err) == DS_OK);
+}
+
+/* Largest difference of a channel between two images, and how many
+ * channels differ. */
+static int image_diff(const unsigned char *a, const unsigned char *b, int *n_differ) {
+    int worst = 0;
+    *n_differ = 0;
+    for (size_t i = 0; i < (size_t)W * H * 3; i++) {
+        int d = abs(a[i] - b[i]);
+        *n_differ += d > 0;
+        if (d > worst) worst = d;
+    }
+    return worst;
+}
+
+static const char *const TEXTS[] = {"Hello, T_{bit} \\Omega", "x_i^2 = 10^{-3} kN",
+                                    "\\langle W_f \\rangle @ 9px"};
+
+static void draw_texts(ds_canvas *c, float x, float y, float angle) {
+    for (int i = 0; i < 3; i++) {
+        ds_text_style st = {9.0f + 6.0f * (float)i, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, angle};
+        ds_canvas_text(c, TEXTS[i], x, y + 30.0f * (float)i, &st, ds_rgb_hex(0x203040, 1));
+    }
+}
+
+/* Text drawn from kept glyph images is its strokes: the same pixels, to
+ * the rounding of blending capsule by capsule, as drawing each glyph's
+ * strokes at its origin put on the nearest quarter pixel; moving it by
+ * whole pixels moves its pixels exactly; and its pixels do not depend on
+ * what the canvas drew before, even across an atlas that filled up. */
+static void test_text_images(ds_gl *gl, ds_canvas *c) {
+    static unsigned char a[W * H * 3], b[W * H * 3];
+    const float x = 12.37f, y = 40.61f;
+    start(gl, c);
+    draw_texts(c, x, y, 0.0f);
+    read_into(gl, c, a);
+
+    start(gl, c);
+    ds_glyph_places places;
+    ds_strokes strokes;
+    ds_glyph_places_init(&places);
+    ds_strokes_init(&strokes);
+    for (int i = 0; i < 3; i++) {
+        ds_text_style st = {9.0f + 6.0f * (float)i, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0.0f};
+        CHECK(ds_font_layout_glyphs(TEXTS[i], x, y + 30.0f * (float)i, &st, &places) == 0);
+        ds_line_style ls = ds_line_solid(ds_font_stroke_width(st.size), ds_rgb_hex(0x203040, 1));
+        for (int k = 0; k < places.n; k++) {
+            const ds_glyph_place *g = &places.g[k];
+            float gx = (float)lroundf(g->x * GLYPH_SUBPIXEL) / GLYPH_SUBPIXEL;
+            float gy = (float)lroundf(g->y * GLYPH_SUBPIXEL) / GLYPH_SUBPIXEL;
+            ds_strokes_clear(&strokes);
+            CHECK(ds_font_glyph_strokes(g->cp, g->em, 0.0f, gx, gy, &strokes) == 0);
+            for (int l = 0; l < strokes.n_lines; l++) {
+                float *xy = strokes.xy + 2 * strokes.start[l];
+                int n = strokes.start[l + 1] - strokes.start[l];
+                ds_canvas_polyline(c, xy, ds_polyline_simplify(xy, n, 0.15f), &ls);
+            }
+        }
+    }
+    ds_glyph_places_free(&places);
+    ds_strokes_free(&strokes);
+    read_into(gl, c, b);
+    int n_differ, worst = image_diff(a, b, &n_differ), inked = 0;
+    for (size_t i = 0; i < (size_t)W * H * 3; i++) inked += a[i] < 250;
+    printf("text from glyph images vs its strokes: %d of %d inked channels differ, by at most "
+           "%d levels\n",
+           n_differ, inked, worst);
+    CHECK(inked > 1000);
+    CHECK(worst <= 6);
+
+    /* moved by whole pixels: the same pixels, moved */
+    start(gl, c);
+    draw_texts(c, x + 31.0f, y + 17.0f, 0.0f);
+    read_into(gl, c, b);
+    int moved = 0, region = 0;
+    for (int yy = 0; yy + 17 < H; yy++)
+        for (int xx = 0; xx + 31 < W; xx++, region++)
+            moved += memcmp(a + ((size_t)yy * W + (size_t)xx) * 3,
+                            b + ((size_t)(yy + 17) * W + (size_t)(xx + 31)) * 3, 3) == 0;
+    CHECK(moved == region);
+
+    /* after the atlas filled (large glyphs at every quarter-pixel offset),
+     * the same text as from a fresh canvas, rotated text too */
+    ds_canvas *fresh = NULL;
+    ds_error err;
+    CHECK(ds_canvas_create(gl, &fresh, &err) == DS_OK);
+    if (!fresh) return;
+    start(gl, fresh);
+    draw_texts(fresh, x, y, 0.0f);
+    draw_texts(fresh, 200.3f, 150.2f, 0.5f * 3.14159265f);
+    read_into(gl, fresh, a);
+    ds_canvas_free(fresh);
+    start(gl, c);
+    for (int k = 0; k < 48; k++) { /* about 3 M pixels of images, against the atlas's 1 M */
+        ds_text_style big = {70.0f + 10.0f * (float)(k / 16), DS_ALIGN_LEFT, DS_VALIGN_BASELINE,
+                             0.0f};
+        ds_canvas_text(c, "ABCDEFGHIJKLMNOPQRSTUVWXYZ", 0.25f * (float)(k % 4),
+                       0.25f * (float)(k / 4 % 4) + 60.0f, &big, BLACK);
+    }
+    start(gl, c);
+    draw_texts(c, x, y, 0.0f);
+    draw_texts(c, 200.3f, 150.2f, 0.5f * 3.14159265f);
+    read_into(gl, c, b);
+    worst = image_diff(a, b, &n_differ);
+    CHECK(n_differ == 0);
+}
+
+/* Batches that share no pixel are drawn together (fewer draws): the
+ * pixels are those of drawing every primitive in order, one flush each. */
+static void test_batch_merging(ds_gl *gl, ds_canvas *c) {
+    static unsigned char a[W * H * 3], b[W * H * 3];
+    for (int pass = 0; pass < 2; pass++) {
+        start(gl, c);
+        ds_error err;
+        for (int i = 0; i < 12; i++) {
+            float x = 10.0f + 18.0f * (float)i, y = 20.0f + 9.0f * (float)(i % 5);
+            ds_line_style s = ds_line_solid(2.5f, ds_rgb_hex(0x3060a0, 0.7f));
+            if (i % 3 == 1) {
+                s.dash[0] = 4;
+                s.dash[1] = 3;
+                s.n_dash = 2;
+            }
+            ds_canvas_line(c, x, y, x + 40.0f, y + 60.0f, &s); /* crosses its neighbours */
+            if (pass) CHECK(ds_canvas_flush(c, &err) == DS_OK);
+            ds_text_style st = {11.0f, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
+            ds_canvas_text(c, "10^3", x + 3.0f, y + 20.0f, &st, ds_rgb_hex(0xa02020, 0.8f));
+            if (pass) CHECK(ds_canvas_flush(c, &err) == DS_OK);
+            if (i % 4 == 0) {
+                ds_canvas_push_clip(c, x, y, 30, 30);
+                ds_canvas_fill_circle(c, x + 10.0f, y + 25.0f, 9.0f, ds_rgb_hex(0x20a040, 0.5f));
+                ds_canvas_pop_clip(c);
+                if (pass) CHECK(ds_canvas_flush(c, &err) == DS_OK);
+            }
+        }
+        read_into(gl, c, pass ? b : a);
+    }
+    int n_differ, worst = image_diff(a, b, &n_differ), inked = 0;
+    for (size_t i = 0; i < (size_t)W * H * 3; i++) inked += a[i] < 250;
+    CHECK(inked > 2000);
+    CHECK(n_differ == 0 && worst == 0);
+}
+
 /* Distance from (px, py) to the polyline xy[0 .. n). */
 static float polyline_distance(const float *xy, int n, float px, float py) {
     float best = 1e30f;
@@ -255,6 +493,7 @@ static void test_polyline_simplify(void) {
 
 int main(void) {
     DS_RUN(test_polyline_simplify);
+    DS_RUN(test_glyph_atlas);
     ds_error err;
     ds_gl *gl = NULL;
     if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK) {
@@ -273,6 +512,8 @@ int main(void) {
     test_fills(gl, c);
     test_markers_and_text(gl, c);
     test_errors_and_reuse(gl, c);
+    test_text_images(gl, c);
+    test_batch_merging(gl, c);
     ds_canvas_free(c);
     ds_gl_free(gl);
     return ds_test_finish();

@@ -487,6 +487,52 @@ static void test_robustness(ds_strokes *s, ds_strokes *t) {
     free(long_text);
 }
 
+/* Text drawn a glyph at a time (as the canvas draws it, from kept glyph
+ * images) is the text ds_font_layout lays out: the glyphs placed by
+ * ds_font_layout_glyphs, each stroked at its origin, give the same
+ * polylines in the same order, for scripts, alignments and angles. */
+static void test_glyph_places(ds_strokes *s, ds_strokes *t) {
+    static const char *const labels[] = {"Hello, T_{bit} \\Omega",
+                                         "x_i^2 + 10^{-3}",
+                                         "\\langle W_f \\rangle [kN]",
+                                         "a b  c",
+                                         "\xff\\Sigma",
+                                         "\\alpha^{\\beta^{\\gamma}}"};
+    const ds_halign ha[3] = {DS_ALIGN_LEFT, DS_ALIGN_CENTER, DS_ALIGN_RIGHT};
+    const ds_valign va[4] = {DS_VALIGN_BASELINE, DS_VALIGN_TOP, DS_VALIGN_MIDDLE, DS_VALIGN_BOTTOM};
+    const float angles[3] = {0.0f, 0.5f * PI_F, -0.3f};
+    ds_glyph_places g;
+    ds_glyph_places_init(&g);
+    int cases = 0, same = 0, glyphs = 0;
+    for (int li = 0; li < COUNT(labels); li++)
+        for (int k = 0; k < 12; k++) {
+            ds_text_style st = {9.0f + 7.0f * (float)(k % 3), ha[k % 3], va[k % 4],
+                                angles[(k / 4) % 3]};
+            const float x = 103.37f, y = 57.81f;
+            ds_strokes_clear(s);
+            ds_strokes_clear(t);
+            CHECK(ds_font_layout(labels[li], x, y, &st, s) == 0);
+            CHECK(ds_font_layout_glyphs(labels[li], x, y, &st, &g) == 0);
+            for (int i = 0; i < g.n; i++)
+                CHECK(ds_font_glyph_strokes(g.g[i].cp, g.g[i].em, st.angle, g.g[i].x, g.g[i].y,
+                                            t) == 0);
+            cases++;
+            glyphs += g.n;
+            same += s->n_lines == t->n_lines && same_lines(s, 0, t, 0, s->n_lines, 2e-3f);
+        }
+    printf("glyph places: %d of %d layouts stroke alike glyph by glyph (%d glyphs)\n", same, cases,
+           glyphs);
+    CHECK(same == cases);
+    /* spaces have no ink, so no place; a NULL or empty label places nothing */
+    ds_text_style st = {12.0f, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0.0f};
+    CHECK(ds_font_layout_glyphs("a  b", 0, 0, &st, &g) == 0 && g.n == 2);
+    CHECK(g.g[1].x > g.g[0].x && g.g[0].y == 0.0f && g.g[0].em == 12.0f);
+    CHECK(ds_font_layout_glyphs(NULL, 0, 0, &st, &g) == 0 && g.n == 0);
+    CHECK(ds_font_layout_glyphs("x^2", 0, 0, &st, &g) == 0 && g.n == 2 && g.g[1].em < 12.0f &&
+          g.g[1].y < 0.0f); /* the script is smaller and raised (y down) */
+    ds_glyph_places_free(&g);
+}
+
 /* A figure lays out ~200 labels a frame at 30 frames/s; report the cost. */
 static void test_speed(ds_strokes *s) {
     static const char *const labels[] = {
@@ -513,6 +559,7 @@ int main(void) {
     test_scripts(&s);
     test_markup(&s, &t);
     test_robustness(&s, &t);
+    test_glyph_places(&s, &t);
     test_speed(&s);
     ds_strokes_free(&s);
     ds_strokes_free(&t);
