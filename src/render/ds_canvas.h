@@ -4,7 +4,8 @@
  * Used by the plot engine, the frame compositor and overlays.  Draw calls
  * only append vertices to CPU arrays (grown geometrically and reused, so a
  * warm canvas does no allocation per frame); ds_canvas_flush sends them to
- * the GPU in one buffer upload and one draw call per clip rectangle.  Later
+ * the GPU in one buffer upload and one draw call per program and clip
+ * rectangle, merging the batches whose vertices share no pixel.  Later
  * calls paint over earlier ones (painter's algorithm), also across clip
  * changes.
  *
@@ -19,6 +20,13 @@
  * its vertices; opaque lines are exact.  Lines thinner than 1 px are drawn
  * 1 px wide with their alpha scaled by the width.  Filled shapes get their
  * anti-aliased edges from the framebuffer's multisampling (ds_gl).
+ *
+ * Text is drawn a glyph at a time: each glyph's strokes are rasterised once
+ * on the CPU, with the capsules' coverage, into an image the canvas keeps
+ * (an atlas of 1024x1024 bytes), and drawn as one quad on whole pixels, its
+ * origin put on the nearest quarter pixel.  An image depends on its glyph,
+ * size, angle, stroke width and quarter-pixel offset alone, so the pixels
+ * of text never depend on what the canvas drew before.
  *
  * Errors (out of memory) are sticky: drawing calls return nothing and
  * ds_canvas_flush reports the first error.
@@ -79,7 +87,7 @@ ds_transform ds_transform_data_to_rect(double x0, double x1, double y0, double y
 typedef struct ds_canvas ds_canvas;
 
 /* A canvas drawing in gl's context with its programs (canvas.*,
- * canvas_dash.*, ds_gl_program).  *out is owned by the caller
+ * canvas_dash.*, canvas_glyph.*, ds_gl_program).  *out is owned by the caller
  * (ds_canvas_free).  DS_ERR_GL / DS_ERR_NOMEM. */
 int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err);
 /* Frees GL objects (the creating context must be current) and memory; NULL ok. */
@@ -148,7 +156,7 @@ void ds_canvas_fill_circle(ds_canvas *c, float x, float y, float radius, ds_rgba
 /* Marker of overall size `size` px centred on (x, y) (transformed). */
 void ds_canvas_marker(ds_canvas *c, ds_marker kind, float x, float y, float size, ds_rgba color);
 
-/* Text with the project's stroke font (ds_font_layout), stroked with
+/* Text with the project's stroke font (ds_font_layout_glyphs), stroked with
  * ds_font_stroke_width(style->size).  The anchor (x, y) is transformed;
  * the glyphs are in pixels. */
 void ds_canvas_text(ds_canvas *c, const char *markup, float x, float y, const ds_text_style *style,

@@ -1,9 +1,10 @@
 /* ds_font: drillscope's own stroke (vector) font and a small TeX-like markup.
  *
- * Text is laid out into polylines (strokes) in pixel units; the canvas draws
- * them as anti-aliased lines with round caps and joins, ds_font_stroke_width
- * wide.  No GL here: layout is pure geometry, so it is testable without a
- * context.  No state: every function is safe to call from any thread.
+ * Text is laid out into polylines (strokes) in pixel units, as a whole
+ * (ds_font_layout) or a glyph at a time (ds_font_layout_glyphs and
+ * ds_font_glyph_strokes, which the canvas draws from: anti-aliased lines
+ * with round caps and joins, ds_font_stroke_width wide).  No GL here: layout is pure geometry, so
+ * it is testable without a context.  No state: every function is safe to call from any thread.
  *
  * Glyphs: printable ASCII, the Greek letters below, the symbols below, and
  * U+00B5 (micro), U+2126 (ohm), U+03D5, U+03F5, U+2329/U+232A as aliases.
