@@ -227,9 +227,9 @@ static void test_glyph_atlas(void) {
     /* a horizontal capsule, half width 1, along y = 5.25 from x = 2 to 12 */
     const float bar[4] = {2.0f, 5.25f, 12.0f, 5.25f};
     glyph_key key = {'-', 12.0f, 0.0f, 2.0f, 1, 2};
-    int full = 1;
-    const glyph_cell *g = glyph_atlas_keep(a, &key, bar, 1, 1.0f, 1.0f, &full);
-    CHECK(g != NULL && full == 0);
+    glyph_status st = GLYPH_FULL;
+    const glyph_cell *g = glyph_atlas_keep(a, &key, bar, 1, 1.0f, 1.0f, &st);
+    CHECK(g != NULL && st == GLYPH_KEPT);
     if (!g) return;
     int exact = 0;
     for (int y = 0; y < 12; y++) { /* across the middle: clamp(1.5 - |y + 0.5 - 5.25|) */
@@ -260,9 +260,9 @@ static void test_glyph_atlas(void) {
     for (int k = 0; k < 40; k++) {
         glyph_key o = {'a' + (unsigned int)k, 10.0f, 0.0f, 1.5f, k % 4, k / 10};
         const float seg[8] = {0.0f, 0.0f, (float)(k % 7) + 1.0f, 3.0f, 3.0f, 3.0f, 0.0f, 8.0f};
-        CHECK(glyph_atlas_keep(b, &o, seg, 2, 0.8f, 0.9f, &full) != NULL);
+        CHECK(glyph_atlas_keep(b, &o, seg, 2, 0.8f, 0.9f, &st) != NULL);
     }
-    const glyph_cell *h = glyph_atlas_keep(b, &key, bar, 1, 1.0f, 1.0f, &full);
+    const glyph_cell *h = glyph_atlas_keep(b, &key, bar, 1, 1.0f, 1.0f, &st);
     CHECK(h != NULL);
     if (h) {
         CHECK(h->ax != g->ax || h->ay != g->ay);
@@ -279,17 +279,17 @@ static void test_glyph_atlas(void) {
     for (unsigned int k = 0; k < 10000; k++) {
         glyph_key o = {k, 30.0f, 0.0f, 3.0f, 0, 0};
         const float box[4] = {0.0f, 0.0f, 20.0f, 20.0f};
-        if (!glyph_atlas_keep(a, &o, box, 1, 1.5f, 1.0f, &full)) break;
+        if (!glyph_atlas_keep(a, &o, box, 1, 1.5f, 1.0f, &st)) break;
         kept++;
     }
-    CHECK(full == 1 && kept > 10 && kept < 10000);
+    CHECK(st == GLYPH_FULL && kept > 10 && kept < 10000);
     glyph_atlas_reset(a);
     CHECK(glyph_atlas_find(a, &key) == NULL);
-    CHECK(glyph_atlas_keep(a, &key, bar, 1, 1.0f, 1.0f, &full) != NULL);
-    /* larger than the atlas: no cell, and not a full atlas */
+    CHECK(glyph_atlas_keep(a, &key, bar, 1, 1.0f, 1.0f, &st) != NULL);
+    /* larger than the atlas: no cell, and the atlas is not full */
     const float huge[4] = {0.0f, 0.0f, 300.0f, 0.0f};
     other.cp = 'X';
-    CHECK(glyph_atlas_keep(a, &other, huge, 1, 1.0f, 1.0f, &full) == NULL && full == 0);
+    CHECK(glyph_atlas_keep(a, &other, huge, 1, 1.0f, 1.0f, &st) == NULL && st == GLYPH_TOO_LARGE);
     glyph_atlas_free(a);
     glyph_atlas_free(b);
 }
@@ -403,6 +403,15 @@ static void test_text_images(ds_gl *gl, ds_canvas *c) {
     read_into(gl, c, b);
     worst = image_diff(a, b, &n_differ);
     CHECK(n_differ == 0);
+
+    /* a glyph larger than the atlas is drawn from its strokes: an 'I' of
+     * 1500 px, its stem (98 px wide) down the middle of the target */
+    start(gl, c);
+    ds_text_style huge = {1500.0f, DS_ALIGN_CENTER, DS_VALIGN_MIDDLE, 0.0f};
+    ds_canvas_text(c, "I", 120.0f, 80.0f, &huge, BLACK);
+    read_into(gl, c, b);
+    memcpy(img, b, sizeof img);
+    CHECK(dark(120, 80) && dark(90, 10) && dark(150, 150) && white(40, 80) && white(200, 80));
 }
 
 /* Batches that share no pixel are drawn together (fewer draws): the

@@ -555,20 +555,15 @@ static void keep_capsule(void *ctx, float x0, float y0, float x1, float y1, floa
     g[3] = y1;
 }
 
-/* key's image in the atlas, made from its strokes the first time; when the
- * atlas is full, what is queued is drawn and the atlas starts again (the
- * images do not depend on which were kept, so no pixel changes). */
-static const glyph_cell *glyph_image(ds_canvas *c, const glyph_key *key) {
-    const glyph_cell *cell = glyph_atlas_find(c->atlas, key);
-    if (cell) return cell;
+/* The capsules of key's glyph into c->seg, at its offset in its pixel. */
+static void glyph_capsules(ds_canvas *c, const glyph_key *key) {
     ds_strokes_clear(&c->strokes);
     float sub = 1.0f / GLYPH_SUBPIXEL;
     if (ds_font_glyph_strokes(key->cp, key->em, key->angle, (float)key->fx * sub,
                               (float)key->fy * sub, &c->strokes) != 0) {
         fail(c, DS_ERR_NOMEM, "out of memory laying out text");
-        return NULL;
+        return;
     }
-    float alpha, hw = line_half_width(key->width, &alpha);
     c->n_seg = 0;
     points pts = {NULL, NULL, NULL, 0};
     const ds_strokes *s = &c->strokes;
@@ -578,20 +573,46 @@ static const glyph_cell *glyph_image(ds_canvas *c, const glyph_key *key) {
         stroke_runs(c, &pts, ds_polyline_simplify(s->xy + 2 * a, b - a, TEXT_TOLERANCE), 0.0f,
                     keep_capsule, c);
     }
+}
+
+/* key's image in the atlas, made from its strokes the first time; when the
+ * atlas is full, what is queued is drawn and the atlas starts again (the
+ * images do not depend on which were kept, so no pixel changes).  NULL
+ * with *too_large set for a glyph larger than the atlas, which is then
+ * drawn from its capsules in c->seg. */
+static const glyph_cell *glyph_image(ds_canvas *c, const glyph_key *key, int *too_large) {
+    *too_large = 0;
+    const glyph_cell *cell = glyph_atlas_find(c->atlas, key);
+    if (cell) return cell;
+    glyph_capsules(c, key);
     if (c->error.code != DS_OK) return NULL;
-    int full;
-    cell = glyph_atlas_keep(c->atlas, key, c->seg, c->n_seg, hw, alpha, &full);
-    if (!cell && full) {
+    float alpha, hw = line_half_width(key->width, &alpha);
+    glyph_status status;
+    cell = glyph_atlas_keep(c->atlas, key, c->seg, c->n_seg, hw, alpha, &status);
+    if (status == GLYPH_FULL) {
         ds_error e = {0};
         if (ds_canvas_flush(c, &e) != DS_OK) {
             c->error = e;
             return NULL;
         }
         glyph_atlas_reset(c->atlas);
-        cell = glyph_atlas_keep(c->atlas, key, c->seg, c->n_seg, hw, alpha, &full);
+        cell = glyph_atlas_keep(c->atlas, key, c->seg, c->n_seg, hw, alpha, &status);
     }
-    if (!cell) fail(c, DS_ERR_NOMEM, "a glyph larger than the text atlas, or out of memory");
+    *too_large = status == GLYPH_TOO_LARGE;
+    if (!cell && !*too_large) fail(c, DS_ERR_NOMEM, "out of memory for a glyph's image");
     return cell;
+}
+
+/* A glyph too large for the atlas: its capsules, moved to its pixel. */
+static void glyph_strokes(ds_canvas *c, const glyph_key *key, long ix, long iy, const paint *p) {
+    float alpha, hw = line_half_width(key->width, &alpha);
+    paint faded = *p;
+    faded.rgba[3] = unit_byte((float)p->rgba[3] / 255.0f * alpha);
+    for (int k = 0; k < c->n_seg; k++) {
+        const float *g = c->seg + 4 * k;
+        capsule(c, g[0] + (float)ix, g[1] + (float)iy, g[2] + (float)ix, g[3] + (float)iy, hw, 0,
+                &faded);
+    }
 }
 
 /* One glyph: a quad on whole pixels whose texels are the cell's. */
@@ -636,8 +657,10 @@ static void text_strokes(ds_canvas *c, const char *markup, float x, float y,
         key.em = g->em;
         key.fx = (int)(qx - ix * GLYPH_SUBPIXEL);
         key.fy = (int)(qy - iy * GLYPH_SUBPIXEL);
-        const glyph_cell *cell = glyph_image(c, &key);
+        int too_large;
+        const glyph_cell *cell = glyph_image(c, &key, &too_large);
         if (cell && cell->w > 0) glyph_quad(c, (int)ix + cell->dx, (int)iy + cell->dy, cell, &p);
+        if (too_large) glyph_strokes(c, &key, ix, iy, &p);
     }
 }
 

@@ -193,8 +193,8 @@ static int add_entry(glyph_atlas *a, const glyph_key *key, const glyph_cell *cel
 }
 
 const glyph_cell *glyph_atlas_keep(glyph_atlas *a, const glyph_key *key, const float *seg, int n,
-                                   float hw, float alpha, int *full) {
-    *full = 0;
+                                   float hw, float alpha, glyph_status *status) {
+    *status = GLYPH_KEPT;
     glyph_cell cell = {0, 0, 0, 0, 0, 0};
     if (n > 0) {
         float x0 = seg[0], x1 = seg[0], y0 = seg[1], y1 = seg[1];
@@ -205,22 +205,27 @@ const glyph_cell *glyph_atlas_keep(glyph_atlas *a, const glyph_key *key, const f
             y1 = fmaxf(y1, seg[2 * k + 1]);
         }
         float r = hw + 1.0f; /* coverage ends hw + 0.5 from a stroke's centre */
-        if (!(x1 - x0 + 2.0f * r < (float)a->size && y1 - y0 + 2.0f * r < (float)a->size))
+        if (!(x1 - x0 + 2.0f * r < (float)a->size && y1 - y0 + 2.0f * r < (float)a->size)) {
+            *status = GLYPH_TOO_LARGE;
             return NULL;
+        }
         cell.dx = (int)floorf(x0 - r);
         cell.dy = (int)floorf(y0 - r);
         cell.w = (int)ceilf(x1 + r) - cell.dx;
         cell.h = (int)ceilf(y1 + r) - cell.dy;
     }
     if (a->n_entries == MAX_ENTRIES) {
-        *full = 1;
+        *status = GLYPH_FULL;
         return NULL;
     }
     if (cell.w > 0) {
         int need = cell.w * cell.h;
         if (need > a->cap_scratch) {
             float *q = realloc(a->scratch, (size_t)need * sizeof *q);
-            if (!q) return NULL;
+            if (!q) {
+                *status = GLYPH_NO_MEMORY;
+                return NULL;
+            }
             a->scratch = q;
             a->cap_scratch = need;
         }
@@ -236,7 +241,7 @@ const glyph_cell *glyph_atlas_keep(glyph_atlas *a, const glyph_key *key, const f
         cell.w = i1 - i0;
         cell.h = j1 - j0;
         if (cell.w > 0 && !place(a, cell.w, cell.h, &cell.ax, &cell.ay)) {
-            *full = 1;
+            *status = GLYPH_FULL;
             return NULL;
         }
         for (int j = 0; j < cell.h; j++) {

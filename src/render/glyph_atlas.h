@@ -28,6 +28,14 @@ typedef struct glyph_cell {
 
 typedef struct glyph_atlas glyph_atlas;
 
+/* Why glyph_atlas_keep kept no image. */
+typedef enum glyph_status {
+    GLYPH_KEPT = 0,
+    GLYPH_FULL,      /* no room left: glyph_atlas_reset, then keep it again */
+    GLYPH_TOO_LARGE, /* larger than the atlas: draw its strokes instead */
+    GLYPH_NO_MEMORY
+} glyph_status;
+
 /* An atlas of size x size one-byte pixels; NULL if memory ran out. */
 glyph_atlas *glyph_atlas_create(int size);
 void glyph_atlas_free(glyph_atlas *a);
@@ -37,11 +45,10 @@ const glyph_cell *glyph_atlas_find(const glyph_atlas *a, const glyph_key *key);
 
 /* Keeps key's image: the union of n capsules seg[4i .. 4i+3] = (x0, y0,
  * x1, y1), in pixels from the glyph's whole-pixel origin, of half width hw,
- * their coverage scaled by alpha.  Returns its cell, or NULL: with *full
- * set when the atlas has no room left (glyph_atlas_reset, then keep it
- * again), else when memory ran out or the image is larger than the atlas. */
+ * their coverage scaled by alpha.  Returns its cell, or NULL with *status
+ * saying why. */
 const glyph_cell *glyph_atlas_keep(glyph_atlas *a, const glyph_key *key, const float *seg, int n,
-                                   float hw, float alpha, int *full);
+                                   float hw, float alpha, glyph_status *status);
 
 /* Forgets every image. */
 void glyph_atlas_reset(glyph_atlas *a);
