@@ -476,6 +476,31 @@ static void check_chosen_cache_used(const char *dir, const char *err) {
     CHECK(!dir_is_empty_but(at(dir, "cache"), ""));
 }
 
+/* The report keeps the cache in its own parts directory: the home stays
+ * empty, the cache has the compiled shaders. */
+static void check_report_cache_in_parts(const char *dir, const char *err) {
+    (void)err;
+    CHECK(dir_is_empty_but(at(dir, "home"), ""));
+    CHECK(!dir_is_empty_but(at(dir, "r/parts/shader-cache"), ""));
+    CHECK(kind(at(dir, "r/index.html")) == 'f');
+}
+
+/* ... unless the user turned the cache off: then there is none. */
+static void check_report_cache_off(const char *dir, const char *err) {
+    (void)err;
+    CHECK(dir_is_empty_but(at(dir, "home"), ""));
+    CHECK(kind(at(dir, "r/parts/shader-cache")) == 0);
+    CHECK(kind(at(dir, "r/index.html")) == 'f');
+}
+
+/* A link planted at the cache's place fails the run; nothing is written
+ * through it. */
+static void check_cache_link_refused(const char *dir, const char *err) {
+    CHECK(has(err, "shader-cache"));
+    CHECK(dir_is_empty_but(at(dir, "elsewhere"), ""));
+    CHECK(dir_is_empty_but(at(dir, "home"), ""));
+}
+
 static void check_blank_config(const char *dir, const char *err) {
     (void)dir;
     CHECK(has(err, "is empty"));
@@ -827,7 +852,16 @@ static const attack ATTACKS[] = {
      "HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" MESA_SHADER_CACHE_DIR=\"$PWD/cache\" "
      "\"$B\" animate \"$C\" --scenario bm_50 -o out --from 10 --to 10.1 --quiet",
      NULL, 0, check_chosen_cache_used, 0},
-
+    {"non-regular output", "gl-shader-cache-in-report-parts", "also", "mkdir home", NULL,
+     "env -u MESA_SHADER_CACHE_DIR -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR "
+     "-u MESA_GLSL_CACHE_DISABLE HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
+     "\"$B\" report \"$C\" -o r --quiet",
+     NULL, 0, check_report_cache_in_parts, 0},
+    {"non-regular output", "gl-shader-cache-off-by-user-in-report", "also", "mkdir home", NULL,
+     "env -u MESA_SHADER_CACHE_DIR -u MESA_GLSL_CACHE_DIR -u MESA_GLSL_CACHE_DISABLE "
+     "MESA_SHADER_CACHE_DISABLE=true HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
+     "\"$B\" report \"$C\" -o r --quiet",
+     NULL, 0, check_report_cache_off, 0},
     /* temporaries */
     {"temporaries", "planted-links-at-predictable-names", "2",
      "cp -a \"$W/shardA\" r && echo precious > victim", NULL,
@@ -977,6 +1011,12 @@ static const attack ATTACKS[] = {
      "mkdir outside r && "
      "ln -s ../outside r/parts",
      NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3, check_no_escape, 0},
+    {"link inside -o", "shader-cache-dir-is-link-outside", "also",
+     "mkdir home elsewhere r r/parts && ln -s ../../elsewhere r/parts/shader-cache", NULL,
+     "env -u MESA_SHADER_CACHE_DIR -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR "
+     "-u MESA_GLSL_CACHE_DISABLE HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
+     "\"$B\" report \"$C\" -o r --quiet",
+     NULL, 3, check_cache_link_refused, 0},
 };
 enum { N_ATTACKS = sizeof ATTACKS / sizeof ATTACKS[0] };
 

@@ -76,6 +76,11 @@ typedef struct ds_report_options {
                                      else runs (no GL context or thread may exist in the
                                      caller yet): 0 none, the frames render here after the
                                      simulations; -1 as many as threads; N > 0 */
+    int shader_cache;             /* 1: Mesa's shader disk cache in out_dir/parts/shader-cache
+                                     (set in the environment, so only before any thread or GL
+                                     context exists), shared by the frames' workers and the
+                                     figures and reused by a later run; 0: as the environment
+                                     says */
     ds_report_progress_fn progress;
     void *progress_user;
     ds_report_warning_fn warning; /* may be NULL */

@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "progress.h"
 #include "ds_file.h"
+#include "ds_gl.h"
 #include "drillscope/ds_report.h"
 
 /* Exit status of report and merge: 1 when a scenario failed; with
@@ -147,6 +148,8 @@ int ds_cmd_report(int argc, char **argv) {
     opt.warning = ds_progress_warning;
     opt.warning_user = &prog;
     opt.cancel = ds_cli_interrupt_flag();
+    /* the user's choice of shader cache stands; without one, the report's own */
+    opt.shader_cache = !ds_gl_disk_cache_chosen();
     ds_report_outcome outcome;
     ds_report_timings t;
     opt.timings = &t;

@@ -71,13 +71,14 @@ int main(int argc, char **argv) {
      * again on every image.  Keeping such blocks in the heap reuses them. */
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    /* nothing is written outside the output directory, the GL driver's
-     * shader cache included */
-    ds_gl_disk_cache_off();
     if (argc < 2) {
         usage(stderr);
         return DS_EXIT_USAGE;
     }
+    /* nothing is written outside the output directory, the GL driver's
+     * shader cache included: the report keeps it in its own parts
+     * directory (ds_report_options.shader_cache), every other command off */
+    if (strcmp(argv[1], "report") != 0) ds_gl_disk_cache_off();
     if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
         printf("drillscope %s\n", DRILLSCOPE_VERSION);
         return close_stdout(DS_EXIT_OK);

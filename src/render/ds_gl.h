@@ -28,6 +28,16 @@ typedef struct ds_gl ds_gl;
  * process, before any thread or context (it sets the environment). */
 void ds_gl_disk_cache_off(void);
 
+/* Whether the environment chooses a shader cache (one of the variables
+ * above is set). */
+int ds_gl_disk_cache_chosen(void);
+
+/* Points Mesa's shader disk cache at dir, a directory of the caller's own
+ * output: processes that start GL after this share their compiled
+ * shaders, and a later run reuses them.  Call before any thread or context
+ * (it sets the environment). */
+void ds_gl_disk_cache_at(const char *dir);
+
 /* Creates a context and framebuffers of width x height pixels with `samples`
  * multisamples (4 is the usual choice; 0 disables multisampling; more than
  * the driver supports is clamped).  If multisampling is unavailable, renders

@@ -183,12 +183,21 @@ static int check_size(int width, int height, ds_error *err) {
     return DS_OK;
 }
 
-void ds_gl_disk_cache_off(void) {
+int ds_gl_disk_cache_chosen(void) {
     static const char *const chosen[] = {"MESA_SHADER_CACHE_DIR", "MESA_SHADER_CACHE_DISABLE",
                                          "MESA_GLSL_CACHE_DIR", "MESA_GLSL_CACHE_DISABLE"};
     for (size_t i = 0; i < sizeof chosen / sizeof chosen[0]; i++)
-        if (getenv(chosen[i])) return;
-    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+        if (getenv(chosen[i])) return 1;
+    return 0;
+}
+
+void ds_gl_disk_cache_off(void) {
+    if (!ds_gl_disk_cache_chosen()) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+}
+
+void ds_gl_disk_cache_at(const char *dir) {
+    setenv("MESA_SHADER_CACHE_DIR", dir, 1);
+    setenv("MESA_SHADER_CACHE_DISABLE", "false", 1);
 }
 
 int ds_gl_create(int width, int height, int samples, ds_gl **out, ds_error *err) {

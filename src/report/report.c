@@ -17,6 +17,7 @@
 #include "ds_clock.h"
 #include "ds_constants.h"
 #include "ds_file.h"
+#include "ds_gl.h"
 #include "ds_ini.h"
 #include "ds_png.h"
 #include "report_impl.h"
@@ -917,6 +918,18 @@ static int check_dir(const char *dir, ds_error *err) {
     return DS_OK;
 }
 
+/* Mesa's shader cache in DIR/parts/shader-cache, a directory of the
+ * report's own (a link planted there fails the run): the workers that
+ * render the frames and the figures' renderer compile each shader once
+ * between them, and a later run into DIR none. */
+static int shader_cache_here(const char *dir, ds_error *err) {
+    int rc = ds_mkdir_below(dir, "parts/shader-cache", err);
+    char path[4096];
+    if (rc == DS_OK) rc = ds_path_printf(path, sizeof path, err, "%s/parts/shader-cache", dir);
+    if (rc == DS_OK) ds_gl_disk_cache_at(path);
+    return rc;
+}
+
 /* DIR/parts/{config.ini, sets.txt, config_name.txt, animations.txt}: what
  * merge needs to plan the same tasks.  The configuration travels with the
  * parts. */
@@ -974,6 +987,7 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     if (rc == DS_OK)
         rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, display, opt->animations,
                         err);
+    if (rc == DS_OK && opt->shader_cache) rc = shader_cache_here(opt->out_dir, err);
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
     if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
