@@ -35,10 +35,11 @@ typedef struct vertex {
 } vertex;
 
 typedef struct batch {
-    int first;   /* first index */
-    int program; /* PROGRAM_* */
-    int clipped; /* scissor on? */
-    int clip[4]; /* x, y (top-left origin), w, h in pixels */
+    int first;    /* first index */
+    int program;  /* PROGRAM_* */
+    int clipped;  /* scissor on? */
+    int clip[4];  /* x, y (top-left origin), w, h in pixels */
+    float box[4]; /* x0, y0, x1, y1 of its vertices [px] */
 } batch;
 
 /* Batches drawn as one: the same program and clip, their indices in
@@ -141,6 +142,8 @@ static int sync_batch(ds_canvas *c, int program) {
     batch *b = &c->b[c->nb - 1];
     b->first = c->ni;
     b->program = program;
+    b->box[0] = b->box[1] = INFINITY;
+    b->box[2] = b->box[3] = -INFINITY;
     b->clipped = c->clip_depth > 0;
     if (b->clipped) {
         const float *r = c->clip[c->clip_depth - 1];
@@ -205,7 +208,19 @@ static void put(vertex *v, float x, float y, float u, float w, float len, float 
 }
 
 /* Appends triangles (i0,i1,i2),(i2,i1,i3) over the last 4 vertices. */
+/* Widens the open batch's box over the n vertices from c->nv on. */
+static void cover(ds_canvas *c, int n) {
+    float *box = c->b[c->nb - 1].box;
+    for (const vertex *v = c->v + c->nv, *end = v + n; v < end; v++) {
+        box[0] = fminf(box[0], v->x);
+        box[1] = fminf(box[1], v->y);
+        box[2] = fmaxf(box[2], v->x);
+        box[3] = fmaxf(box[3], v->y);
+    }
+}
+
 static void quad_indices(ds_canvas *c) {
+    cover(c, 4);
     unsigned int b = (unsigned int)c->nv;
     unsigned int *ix = c->idx + c->ni;
     ix[0] = b;
@@ -255,6 +270,7 @@ static void fan(ds_canvas *c, const float *xy, int n, int transform, const paint
         if (transform) map(c, (double)px, (double)py, &px, &py);
         put(v + i, px, py, 0, 0, 0, FILL_HW, 0, p);
     }
+    cover(c, n);
     unsigned int b = (unsigned int)c->nv;
     unsigned int *ix = c->idx + c->ni;
     for (int i = 1; i + 1 < n; i++, ix += 3) {
@@ -790,14 +806,7 @@ static int merge_batches(ds_canvas *c) {
         int end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
         of[i] = -1;
         if (end <= b->first) continue;
-        float box[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
-        for (int k = b->first; k < end; k++) {
-            const vertex *v = &c->v[c->idx[k]];
-            box[0] = fminf(box[0], v->x);
-            box[1] = fminf(box[1], v->y);
-            box[2] = fmaxf(box[2], v->x);
-            box[3] = fmaxf(box[3], v->y);
-        }
+        const float *box = b->box;
         int target = -1;
         for (int j = c->ng - 1; j >= 0 && j >= c->ng - MERGE_LOOKBACK; j--) {
             if (same_state(&g[j], b)) {
