@@ -425,7 +425,12 @@ static int run_sighup(const char *dir, char *err, size_t size) {
     snprintf(out, sizeof out, "%s/r", dir);
     char *argv[] = {(char *)bin, "report", cfg, "-o", out, "--quiet", "--no-animations", NULL};
     pid_t pid = spawn(argv);
-    sleep_ms(500);
+    /* the signal lands mid-run: once the report has written its first part
+     * (not after a fixed delay, which a loaded machine can outlast before
+     * the program has even started) */
+    for (int waited = 0; waited < 30000 && kind(at(dir, "r/parts/config.ini")) != 'f'; waited += 10)
+        sleep_ms(10);
+    sleep_ms(100);
     kill(pid, SIGHUP);
     return wait_status(pid);
 }
