@@ -817,6 +817,10 @@ static void check_no_escape(const char *dir, const char *err) {
  * shard 1 frame 3).  A shard rerun does what a report rerun does, without
  * the figures. */
 #define SIM "\"$B\" simulate \"$C\" --scenario bm_50 --quiet"
+/* an environment that chooses no shader cache, with a home of the case's own */
+#define NO_CACHE_CHOSEN                                                                            \
+    "env -u MESA_SHADER_CACHE_DIR -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR "            \
+    "-u MESA_GLSL_CACHE_DISABLE HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
 #define COPY_SHARDS "cp -a \"$W/shardA\" a && cp -a \"$W/shardB\" b"
 #define RERUN_A "\"$B\" report \"$C\" -o a --shard 0/2 --quiet"
 
@@ -847,10 +851,8 @@ static const attack ATTACKS[] = {
      "echo keep > outside.json && mkdir out && ln -s ../outside.json out/link.json", NULL,
      SIM " --json out/link.json", NULL, 0, check_outside_untouched, 0},
     {"non-regular output", "gl-shader-cache-not-in-home", "also", "mkdir home", NULL,
-     "env -u MESA_SHADER_CACHE_DIR -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR "
-     "-u MESA_GLSL_CACHE_DISABLE HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
-     "\"$B\" animate \"$C\" "
-     "--scenario bm_50 -o out --from 10 --to 10.1 --quiet",
+     NO_CACHE_CHOSEN "\"$B\" animate \"$C\" "
+                     "--scenario bm_50 -o out --from 10 --to 10.1 --quiet",
      NULL, 0, check_home_untouched, 0},
     {"non-regular output", "gl-shader-cache-where-chosen", "also", "mkdir home cache", NULL,
      "env -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR -u MESA_GLSL_CACHE_DISABLE "
@@ -858,10 +860,7 @@ static const attack ATTACKS[] = {
      "\"$B\" animate \"$C\" --scenario bm_50 -o out --from 10 --to 10.1 --quiet",
      NULL, 0, check_chosen_cache_used, 0},
     {"non-regular output", "gl-shader-cache-in-report-parts", "also", "mkdir home", NULL,
-     "env -u MESA_SHADER_CACHE_DIR -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR "
-     "-u MESA_GLSL_CACHE_DISABLE HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
-     "\"$B\" report \"$C\" -o r --quiet",
-     NULL, 0, check_report_cache_in_parts, 0},
+     NO_CACHE_CHOSEN "\"$B\" report \"$C\" -o r --quiet", NULL, 0, check_report_cache_in_parts, 0},
     {"non-regular output", "gl-shader-cache-off-by-user-in-report", "also", "mkdir home", NULL,
      "env -u MESA_SHADER_CACHE_DIR -u MESA_GLSL_CACHE_DIR -u MESA_GLSL_CACHE_DISABLE "
      "MESA_SHADER_CACHE_DISABLE=true HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
@@ -1018,10 +1017,7 @@ static const attack ATTACKS[] = {
      NULL, "\"$B\" report \"$C\" -o r --quiet", NULL, 3, check_no_escape, 0},
     {"link inside -o", "shader-cache-dir-is-link-outside", "also",
      "mkdir home elsewhere r r/parts && ln -s ../../elsewhere r/parts/shader-cache", NULL,
-     "env -u MESA_SHADER_CACHE_DIR -u MESA_SHADER_CACHE_DISABLE -u MESA_GLSL_CACHE_DIR "
-     "-u MESA_GLSL_CACHE_DISABLE HOME=\"$PWD/home\" XDG_CACHE_HOME=\"$PWD/home/.cache\" "
-     "\"$B\" report \"$C\" -o r --quiet",
-     NULL, 3, check_cache_link_refused, 0},
+     NO_CACHE_CHOSEN "\"$B\" report \"$C\" -o r --quiet", NULL, 3, check_cache_link_refused, 0},
 };
 enum { N_ATTACKS = sizeof ATTACKS / sizeof ATTACKS[0] };
 

@@ -711,6 +711,12 @@ ds_text_metrics ds_font_measure(const char *markup, float size) {
     return tm;
 }
 
+static void sink_angle(sink *k, float angle) {
+    float a = isfinite(angle) ? angle : 0.0f;
+    k->c = cosf(a);
+    k->s = sinf(a);
+}
+
 /* A sink for `md` with the anchor at (x, y) and the style's alignment
  * and angle. */
 static void sink_anchor(sink *k, mode md, const char *markup, float x, float y,
@@ -730,9 +736,18 @@ static void sink_anchor(sink *k, mode md, const char *markup, float x, float y,
             : style->valign == DS_VALIGN_MIDDLE ? 0.5f * CAP / EM * size
             : style->valign == DS_VALIGN_BOTTOM ? -DESC / EM * size
                                                 : 0.0f;
-    float a = isfinite(style->angle) ? style->angle : 0.0f;
-    k->c = cosf(a);
-    k->s = sinf(a);
+    sink_angle(k, style->angle);
+}
+
+/* The sink's strokes end; after a failure, out is as it was (n_points,
+ * n_lines).  Returns 0, or -1 if memory ran out. */
+static int end_strokes(sink *k, ds_strokes *out, int n_points, int n_lines) {
+    end_line(k);
+    if (!k->failed) return 0;
+    out->n_points = n_points;
+    out->n_lines = n_lines;
+    if (out->start) out->start[n_lines] = n_points;
+    return -1;
 }
 
 int ds_font_layout(const char *markup, float x, float y, const ds_text_style *style,
@@ -743,14 +758,7 @@ int ds_font_layout(const char *markup, float x, float y, const ds_text_style *st
     k.out = out;
     int n_points = out->n_points, n_lines = out->n_lines;
     run(markup, style->size, &k);
-    end_line(&k);
-    if (k.failed) {
-        out->n_points = n_points;
-        out->n_lines = n_lines;
-        if (out->start) out->start[n_lines] = n_points;
-        return -1;
-    }
-    return 0;
+    return end_strokes(&k, out, n_points, n_lines);
 }
 
 void ds_glyph_places_init(ds_glyph_places *p) { memset(p, 0, sizeof *p); }
@@ -784,19 +792,10 @@ int ds_font_glyph_strokes(unsigned int cp, float em, float angle, float x, float
     k.out = out;
     k.ox = x;
     k.oy = y;
-    float a = isfinite(angle) ? angle : 0.0f;
-    k.c = cosf(a);
-    k.s = sinf(a);
+    sink_angle(&k, angle);
     int n_points = out->n_points, n_lines = out->n_lines;
     draw_glyph(&k, cp, 0.0f, 0.0f, em);
-    end_line(&k);
-    if (k.failed) {
-        out->n_points = n_points;
-        out->n_lines = n_lines;
-        if (out->start) out->start[n_lines] = n_points;
-        return -1;
-    }
-    return 0;
+    return end_strokes(&k, out, n_points, n_lines);
 }
 
 float ds_font_stroke_width(float size) {
