@@ -20,8 +20,9 @@
 /* A fill's "half width": coverage is 1 everywhere. */
 #define FILL_HW 1.0e6f
 
-/* The atlas's side in pixels: a frame's glyphs (sizes, scripts, the
- * sixteen positions within a pixel) fill about a tenth of it. */
+/* The atlas's side in pixels: the paper report's frames of one scenario
+ * keep about 1,200 glyph images (sizes, scripts, the sixteen positions
+ * within a pixel), a tenth of it. */
 #define ATLAS_SIZE 1024
 
 enum { PROGRAM_SOLID, PROGRAM_DASHED, PROGRAM_GLYPH, N_PROGRAMS };
@@ -207,7 +208,6 @@ static void put(vertex *v, float x, float y, float u, float w, float len, float 
     }
 }
 
-/* Appends triangles (i0,i1,i2),(i2,i1,i3) over the last 4 vertices. */
 /* Widens the open batch's box over the n vertices from c->nv on. */
 static void cover(ds_canvas *c, int n) {
     float *box = c->b[c->nb - 1].box;
@@ -218,6 +218,8 @@ static void cover(ds_canvas *c, int n) {
         box[3] = fmaxf(box[3], v->y);
     }
 }
+
+/* Appends triangles (i0,i1,i2),(i2,i1,i3) over the last 4 vertices. */
 
 static void quad_indices(ds_canvas *c) {
     cover(c, 4);
