@@ -647,6 +647,14 @@ static void glyph_quad(ds_canvas *c, int x, int y, const glyph_cell *g, const pa
     quad_indices(c);
 }
 
+/* The pixel of v put on the nearest 1/GLYPH_SUBPIXEL pixel, and in
+ * *part how many of those it lies past the pixel's edge. */
+static long snap(float v, int *part) {
+    const float q = roundf(v * GLYPH_SUBPIXEL), whole = floorf(q / GLYPH_SUBPIXEL);
+    *part = (int)(q - whole * GLYPH_SUBPIXEL);
+    return (long)whole;
+}
+
 /* Text stroked `extra` px wider than the font's own stroke width: each
  * glyph's origin is put on the nearest 1/GLYPH_SUBPIXEL pixel. */
 static void text_strokes(ds_canvas *c, const char *markup, float x, float y,
@@ -668,13 +676,9 @@ static void text_strokes(ds_canvas *c, const char *markup, float x, float y,
     for (int i = 0; i < c->places.n && c->error.code == DS_OK; i++) {
         const ds_glyph_place *g = &c->places.g[i];
         if (!(fabsf(g->x) < far && fabsf(g->y) < far)) continue;
-        long qx = lroundf(g->x * GLYPH_SUBPIXEL), qy = lroundf(g->y * GLYPH_SUBPIXEL);
-        long ix = qx >= 0 ? qx / GLYPH_SUBPIXEL : -((-qx + GLYPH_SUBPIXEL - 1) / GLYPH_SUBPIXEL);
-        long iy = qy >= 0 ? qy / GLYPH_SUBPIXEL : -((-qy + GLYPH_SUBPIXEL - 1) / GLYPH_SUBPIXEL);
+        long ix = snap(g->x, &key.fx), iy = snap(g->y, &key.fy);
         key.cp = g->cp;
         key.em = g->em;
-        key.fx = (int)(qx - ix * GLYPH_SUBPIXEL);
-        key.fy = (int)(qy - iy * GLYPH_SUBPIXEL);
         int too_large;
         const glyph_cell *cell = glyph_image(c, &key, &too_large);
         if (cell && cell->w > 0) glyph_quad(c, (int)ix + cell->dx, (int)iy + cell->dy, cell, &p);
@@ -827,13 +831,14 @@ static int merge_batches(ds_canvas *c) {
                 n->box[k] = box[k];
             }
             n->count = n->filled = 0;
+        } else {
+            group *t = &g[target];
+            t->box[0] = fminf(t->box[0], box[0]);
+            t->box[1] = fminf(t->box[1], box[1]);
+            t->box[2] = fmaxf(t->box[2], box[2]);
+            t->box[3] = fmaxf(t->box[3], box[3]);
         }
-        group *t = &g[target];
-        t->box[0] = fminf(t->box[0], box[0]);
-        t->box[1] = fminf(t->box[1], box[1]);
-        t->box[2] = fmaxf(t->box[2], box[2]);
-        t->box[3] = fmaxf(t->box[3], box[3]);
-        t->count += end - b->first;
+        g[target].count += end - b->first;
         of[i] = target;
     }
     for (int j = 0, first = 0; j < c->ng; j++) {

@@ -181,15 +181,14 @@ static void ink_box(const float *img, int w, int h, int *i0, int *i1, int *j0, i
     if (*i1 <= *i0) *i0 = *i1 = *j0 = *j1 = 0;
 }
 
-static int add_entry(glyph_atlas *a, const glyph_key *key, const glyph_cell *cell) {
-    if (a->n_entries == MAX_ENTRIES) return 0;
+/* The caller has checked that there is room for one more. */
+static void add_entry(glyph_atlas *a, const glyph_key *key, const glyph_cell *cell) {
     uint32_t i = hash(key) & (SLOTS - 1);
     while (a->slot[i] != 0) i = (i + 1) & (SLOTS - 1);
     entry *e = &a->entries[a->n_entries++];
     e->key = *key;
     e->cell = *cell;
     a->slot[i] = a->n_entries;
-    return 1;
 }
 
 const glyph_cell *glyph_atlas_keep(glyph_atlas *a, const glyph_key *key, const float *seg, int n,

@@ -5,7 +5,8 @@
  * quarters), rasterised here on the CPU with the canvas's own coverage
  * model: where it sits in the atlas and what was kept before never change
  * a pixel of it, so frames stay independent of what a process drew before.
- * No GL: the canvas uploads the rows that changed. */
+ * No GL: the canvas uploads each image once, when it is new
+ * (glyph_atlas_take_new). */
 #ifndef DS_RENDER_GLYPH_ATLAS_H
 #define DS_RENDER_GLYPH_ATLAS_H
 

@@ -925,7 +925,7 @@ static int check_dir(const char *dir, ds_error *err) {
 static int shader_cache_here(const char *dir, ds_error *err) {
     int rc = ds_mkdir_below(dir, "parts/shader-cache", err);
     char path[4096];
-    if (rc == DS_OK) rc = ds_path_printf(path, sizeof path, err, "%s/parts/shader-cache", dir);
+    path_join(path, sizeof path, dir, "parts/shader-cache");
     if (rc == DS_OK) ds_gl_disk_cache_at(path);
     return rc;
 }
