@@ -17,6 +17,7 @@
 #include "drillscope/ds_config.h"
 #include "drillscope/ds_sim.h"
 #include "ds_animate.h"
+#include "ds_clock.h"
 #include "ds_file.h"
 #include "ds_frame.h"
 #include "ds_gl.h"
@@ -171,6 +172,7 @@ static void test_parallel_animate(void) {
     o.progress = count_progress;
     ds_animate_result r1, r2;
     ds_error err;
+    const double before = ds_clock_seconds();
     int rc = ds_animate_run(&s, &o, &r1, &err);
     if (rc != DS_OK) fprintf(stderr, "%s\n", err.message);
     CHECK(rc == DS_OK && r1.frames == 16 && r1.total == 16 && r1.status == DS_OK);
@@ -178,8 +180,13 @@ static void test_parallel_animate(void) {
     /* this process's first GL context: no fork after it */
     o.out_dir = b;
     o.processes = 1;
+    const double between = ds_clock_seconds();
     rc = ds_animate_run(&s, &o, &r2, &err);
+    const double after = ds_clock_seconds();
     CHECK(rc == DS_OK && r2.frames == 16);
+    /* each run's end on the shared clock: within its call, seconds after its start */
+    CHECK(r1.ended - r1.seconds >= before && r1.ended <= between);
+    CHECK(r2.ended - r2.seconds >= between && r2.ended <= after);
     int same = 1;
     for (int k = 1; k <= 16; k++) {
         char pa[1100], pb[1100];

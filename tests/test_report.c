@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
 #include <dirent.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -145,6 +146,30 @@ static char *summary_without_timings(const char *dir) {
     return s;
 }
 
+/* One of summary.json's timings_s members, in seconds (NAN if missing). */
+static double timing_of(const char *dir, const char *key) {
+    char path[4096], pattern[64];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    snprintf(pattern, sizeof pattern, "\"%s\": ", key);
+    char *s = ds_test_slurp(path, NULL);
+    const char *t = s ? strstr(s, "\"timings_s\"") : NULL;
+    const char *v = t ? strstr(t, pattern) : NULL;
+    const double x = v ? strtod(v + strlen(pattern), NULL) : (double)NAN;
+    free(s);
+    return x;
+}
+
+/* The render stage counts the frames and the figures once each: added up
+ * when they ran one after the other (`sequential`), else at least the
+ * frames' time and at most the sum.  Timings have 3 decimals. */
+static int render_counted_once(const char *dir, int sequential) {
+    const double render = timing_of(dir, "render"), frames = timing_of(dir, "frames"),
+                 figures = timing_of(dir, "figures");
+    if (!(frames > 0 && figures > 0 && render > 0)) return 0;
+    if (sequential) return fabs(render - (frames + figures)) <= 0.0025;
+    return render >= frames - 0.0025 && render <= frames + figures + 0.0025;
+}
+
 static const struct {
     const char *stem;
     int w, h;
@@ -250,12 +275,19 @@ int main(int argc, char **argv) {
     CHECK(a && b && strcmp(a, b) == 0);
     free(a);
     free(b);
+    /* the single run drew its figures while its workers rendered, the
+     * merge after the shards: the same bytes */
     for (int i = 0; i < N_FIGURES; i++) {
-        char pa[8192], pb[8192];
-        snprintf(pa, sizeof pa, "%s/%s.csv", single, FIGURES[i].stem);
-        snprintf(pb, sizeof pb, "%s/%s.csv", merged, FIGURES[i].stem);
-        CHECK(ds_test_same_file(pa, pb));
+        static const char *const kinds[2] = {"csv", "png"};
+        for (int k = 0; k < 2; k++) {
+            char pa[8192], pb[8192];
+            snprintf(pa, sizeof pa, "%s/%s.%s", single, FIGURES[i].stem, kinds[k]);
+            snprintf(pb, sizeof pb, "%s/%s.%s", merged, FIGURES[i].stem, kinds[k]);
+            CHECK(ds_test_same_file(pa, pb));
+        }
     }
+    CHECK(render_counted_once(single, 0));
+    CHECK(render_counted_once(merged, 1));
 
     /* the frame sequences: 6 frames per scenario in chunks of 4, so each
      * shard rendered part of every sequence; they match the single run */

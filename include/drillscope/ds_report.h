@@ -34,9 +34,13 @@ typedef struct ds_report_timings {
     double simulate; /* the scenario runs and the recorded series for the figures */
     double sweep;    /* the V_0 sweeps and start-up checks */
     double maps;     /* the maps' runs (report.maps) and their roots */
-    double render;   /* figures and animation frames (frame PNGs encode alongside) */
+    double render;   /* the frames and the figures, once where they overlap (frame PNGs
+                        encode alongside) */
     double frames;   /* of render, the animation frames: in worker processes they
                         overlap the simulations, so the stages add up to more than total */
+    double figures;  /* of render, drawing the figures, their thumbnails and the players'
+                        posters; an unsharded report draws them while its workers render
+                        the frames, and render then counts only the frames' time */
     double encode;   /* figure PNG encoding */
     double total;
     double cpu; /* CPU seconds of every process (workers too): cpu / total is how

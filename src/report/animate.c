@@ -610,7 +610,8 @@ int ds_animator_run(ds_animator *a, const ds_scenario *sc, const ds_animate_opti
     for (int k = 1; rc == DS_OK && !stopped && k <= last_frame; k++)
         rc = run_frame(&r, a, o, k, first_frame, total, &stopped, res, err);
     rc = run_close(&r, o, rc, res, err);
-    res->seconds = ds_clock_seconds() - t_start;
+    res->ended = ds_clock_seconds();
+    res->seconds = res->ended - t_start;
     return rc;
 }
 
@@ -811,6 +812,7 @@ static int animate_in_workers(const ds_scenario *sc, const ds_animate_options *o
     free(jobs);
     free(parts);
     free(results);
-    res->seconds = ds_clock_seconds() - t_start;
+    res->ended = ds_clock_seconds();
+    res->seconds = res->ended - t_start;
     return rc;
 }

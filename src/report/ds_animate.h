@@ -70,6 +70,8 @@ typedef struct ds_animate_result {
     int frames;        /* frames written */
     int total;         /* frames requested */
     double seconds;    /* wall time */
+    double ended;      /* ds_clock_seconds() at the end: a monotonic clock, the same in
+                          every process */
     int status;        /* DS_OK or the DS_STOP_* code that ended the simulation */
     char message[512]; /* why it stopped early, if status != DS_OK */
 } ds_animate_result;

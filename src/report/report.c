@@ -865,8 +865,15 @@ static int frames_finish(const ds_report_options *opt, frame_stage *f, int go, d
     int rc = DS_OK;
     if (f->workers) {
         if (!go) ds_animate_jobs_cancel(f->workers);
-        rc = ds_animate_jobs_wait(f->workers, opt->cancel, on_frames, &prog, NULL, err);
-        f->seconds += ds_clock_seconds();
+        /* the frames' time ends with the last job, not when this process,
+         * busy with the maps or the figures, came to wait for it */
+        ds_animate_result *res = calloc((size_t)f->n, sizeof *res);
+        rc = ds_animate_jobs_wait(f->workers, opt->cancel, on_frames, &prog, res, err);
+        double ended = 0.0;
+        for (int i = 0; res && i < f->n; i++) ended = fmax(ended, res[i].ended);
+        if (ended <= -f->seconds) ended = ds_clock_seconds(); /* no job told its end */
+        f->seconds += ended;
+        free(res);
     } else if (f->n > 0 && go) {
         f->seconds = -ds_clock_seconds();
         ds_animator *a = NULL;
@@ -963,69 +970,6 @@ static int write_meta(const char *dir, const char *text, size_t len, const char 
     /* whether the shards render frames: merge must expect them */
     path_join(path, sizeof path, dir, "parts/animations.txt");
     if (rc == DS_OK) rc = write_text(path, animations ? "1\n" : "0\n", 2, err);
-    return rc;
-}
-
-int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
-    const double wall0 = ds_clock_seconds(), cpu0 = ds_clock_cpu_seconds_with_children();
-    if (outcome) memset(outcome, 0, sizeof *outcome);
-    int rc = check_dir(opt->out_dir, err);
-    if (rc != DS_OK) return rc;
-    char *text = NULL;
-    size_t len = 0;
-    /* one byte past the limit: the INI reader words "larger than" itself */
-    rc = ds_file_read(opt->config_path, (size_t)DS_INI_MAX_BYTES + 1, &text, &len, err);
-    if (rc != DS_OK) return err->code = DS_ERR_CONFIG; /* a missing config is bad input */
-    ds_report_data d;
-    const char *display = opt->config_name ? opt->config_name : opt->config_path;
-    rc = load_common(opt, display, opt->config_path, text, len, &d, err);
-    char parts[4096];
-    path_join(parts, sizeof parts, opt->out_dir, "parts");
-    /* everything is checked: now the first byte; first the leftovers of
-     * runs that were killed */
-    if (rc == DS_OK) ds_remove_temporaries(opt->out_dir, DS_TEMP_TREE);
-    if (rc == DS_OK)
-        rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, display, opt->animations,
-                        err);
-    if (rc == DS_OK && opt->shader_cache) rc = shader_cache_here(opt->out_dir, err);
-    task *tasks = NULL;
-    int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
-    if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
-    /* the frames first: in worker processes they render while this one
-     * simulates (forked before any thread or GL context exists here) */
-    frame_stage frames = {0};
-    if (rc == DS_OK) rc = frames_start(&d, opt, tasks, n_tasks, &frames, err);
-    double t0 = ds_clock_seconds();
-    if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_RUN, parts, "scenarios", err);
-    d.timings.simulate += ds_clock_seconds() - t0;
-    t0 = ds_clock_seconds();
-    if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_SWEEP, parts, "sweeps", err);
-    if (rc == DS_OK)
-        rc = run_stage(&d, opt, tasks, n_tasks, TASK_TRANSIENT, parts, "start-up checks", err);
-    d.timings.sweep += ds_clock_seconds() - t0;
-    t0 = ds_clock_seconds();
-    if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_MAP, parts, "maps", err);
-    d.timings.maps += ds_clock_seconds() - t0;
-    {
-        ds_error ferr;
-        const int frc = frames_finish(opt, &frames, rc == DS_OK, &ferr);
-        if (rc == DS_OK && frc != DS_OK) {
-            rc = frc;
-            if (err) *err = ferr;
-        }
-    }
-    d.timings.frames += frames.seconds;
-    d.timings.render += frames.seconds;
-    d.timings.total = ds_clock_seconds() - wall0;
-    d.timings.cpu = ds_clock_cpu_seconds_with_children() - cpu0;
-    if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
-    free(tasks);
-    free(text);
-    free_data(&d);
-    if (rc == DS_OK && (opt->shard_count <= 1)) {
-        const char *dirs[1] = {opt->out_dir};
-        rc = ds_report_merge(dirs, 1, opt->out_dir, opt, outcome, err);
-    }
     return rc;
 }
 
@@ -1369,16 +1313,23 @@ static int load_shards(const char *const *dirs, int n_dirs, const ds_report_opti
     return rc;
 }
 
-/* Finds every task's part among the shards (the first that holds a sound
- * one), reads it into d, and for frame chunks records which shard holds the
- * frames (frame_home) and how many (frame_count).  A part in doubt is
- * warned about and not used; a task that no shard holds fails the merge. */
+/* Which parts gather_parts reads: the results (runs, sweeps, checks, maps),
+ * the frame chunks, or both. */
+enum { PARTS_RESULTS = 1, PARTS_FRAMES = 2, PARTS_ALL = PARTS_RESULTS | PARTS_FRAMES };
+
+/* Finds every task's part (of the kinds `which` names) among the shards (the
+ * first that holds a sound one), reads it into d, and for frame chunks
+ * records which shard holds the frames (frame_home) and how many
+ * (frame_count).  A part in doubt is warned about and not used; a task that
+ * no shard holds fails the merge. */
 static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks, const char *const *dirs,
-                        int n_dirs, const ds_report_options *opt, int *frame_home, int *frame_count,
-                        ds_error *err) {
-    int missing = 0;
+                        int n_dirs, const ds_report_options *opt, int which, int *frame_home,
+                        int *frame_count, ds_error *err) {
+    int missing = 0, wanted = 0;
     char first_missing[128] = "";
     for (int i = 0; i < n_tasks; i++) {
+        if (!(which & (tasks[i].kind == TASK_FRAMES ? PARTS_FRAMES : PARTS_RESULTS))) continue;
+        wanted++;
         char name[128];
         part_name(d, &tasks[i], name, sizeof name);
         int found = 0;
@@ -1407,19 +1358,86 @@ static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks, const
         return ds_error_set(err, DS_ERR_CONFIG,
                             "merge: %d of %d results are missing (first: %s); run the missing "
                             "shards, with the same configuration, first",
-                            missing, n_tasks, first_missing);
+                            missing, wanted, first_missing);
     return DS_OK;
 }
 
-/* From the gathered results to the report: the maps' read-offs and roots,
- * the scenarios' roots, the sweeps' read-offs, the recorded series, the
- * frames, the figures, summary.json and index.html. */
-static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const char *const *dirs,
-                    int n_dirs, const int *frame_home, const int *frame_count, const char *out_dir,
-                    const ds_report_options *opt, double t_start, double cpu_start, ds_error *err) {
-    int rc = DS_OK;
-    for (int m = 0; rc == DS_OK && m < d->n_maps; m++)
-        rc = ds_map_finish(d->maps[m], threads_for(opt, d), NULL, err);
+/* A merge in two halves: merge_begin gathers the results and writes what
+ * they make (the recorded series, the figures), merge_end gathers the
+ * frames and writes the rest (the frame sequences, posters, summary.json,
+ * index.html).  ds_report_merge runs one after the other; an unsharded
+ * report runs merge_begin while its workers still render the frames. */
+typedef struct merging {
+    const char *const *dirs;
+    int n_dirs;
+    const char *out_dir;
+    const ds_report_options *opt;
+    parts_meta *meta;
+    ds_report_data d;
+    task *tasks;
+    int n_tasks;
+    int *frame_home, *frame_count;
+    double t_start, cpu_start; /* what this process spent merging is counted from here */
+    double figures_beside;     /* of d.timings.figures, drawn while the frames rendered */
+} merging;
+
+static void merging_clock(merging *m) {
+    m->t_start = ds_clock_seconds();
+    m->cpu_start = ds_clock_cpu_seconds_with_children();
+}
+
+/* Loads and checks every shard's metadata and the results' parts (the frame
+ * chunks' too unless frames_pending: this process's workers are still
+ * rendering them into out_dir); then, from the results: the maps' read-offs
+ * and roots, the scenarios' roots, the sweeps' read-offs, the recorded
+ * series and the figures. */
+static int merge_begin(merging *m, const char *const *dirs, int n_dirs, const char *out_dir,
+                       const ds_report_options *opt, int frames_pending, ds_error *err) {
+    memset(m, 0, sizeof *m);
+    merging_clock(m);
+    m->dirs = dirs;
+    m->n_dirs = n_dirs;
+    m->out_dir = out_dir;
+    m->opt = opt;
+    if (n_dirs < 1) return ds_error_set(err, DS_ERR_USAGE, "merge: no directories given");
+    for (int k = 0; k < n_dirs; k++)
+        if (check_dir(dirs[k], err) != DS_OK) return err->code;
+    if (check_dir(out_dir, err) != DS_OK) return err->code;
+    m->meta = calloc((size_t)n_dirs, sizeof *m->meta);
+    if (!m->meta) return ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+    int animations = 0, name_at = 0;
+    int rc = load_shards(dirs, n_dirs, opt, m->meta, &animations, &name_at, err);
+    ds_report_options o = *opt;
+    o.animations = animations;
+    ds_report_data *d = &m->d;
+    if (rc == DS_OK) {
+        o.sets = (const char *const *)m->meta[0].sets;
+        o.n_sets = m->meta[0].n_sets;
+        rc = load_common(&o, m->meta[name_at].name, m->meta[0].source, m->meta[0].text,
+                         m->meta[0].len, d, err);
+    }
+    m->n_tasks = rc == DS_OK ? plan_tasks(d, &m->tasks) : 0;
+    if (rc == DS_OK && m->n_tasks < 0) {
+        m->n_tasks = 0;
+        rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+    }
+    m->frame_home = calloc((size_t)(m->n_tasks > 0 ? m->n_tasks : 1), sizeof *m->frame_home);
+    m->frame_count = calloc((size_t)(m->n_tasks > 0 ? m->n_tasks : 1), sizeof *m->frame_count);
+    if (rc == DS_OK && (!m->frame_home || !m->frame_count))
+        rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+    if (rc == DS_OK)
+        rc = gather_parts(d, m->tasks, m->n_tasks, dirs, n_dirs, opt,
+                          frames_pending ? PARTS_RESULTS : PARTS_ALL, m->frame_home, m->frame_count,
+                          err);
+    /* everything is checked: the first byte (pending frames are the
+     * caller's own run, which cleared the leftovers and wrote this meta) */
+    if (rc == DS_OK && !frames_pending) {
+        ds_remove_temporaries(out_dir, DS_TEMP_TREE);
+        rc = write_meta(out_dir, m->meta[0].text, m->meta[0].len, o.sets, o.n_sets,
+                        m->meta[name_at].name, animations, err);
+    }
+    for (int k = 0; rc == DS_OK && k < d->n_maps; k++)
+        rc = ds_map_finish(d->maps[k], threads_for(opt, d), NULL, err);
     if (rc == DS_OK) ds_report_stability(d);
     if (rc == DS_OK) {
         rc = read_offs(d, err);
@@ -1429,66 +1447,124 @@ static int assemble(ds_report_data *d, const task *tasks, int n_tasks, const cha
         d->timings.simulate += ds_clock_seconds() - t0;
         d->transient_bm_50 = transient_time(&d->rec[DS_BM_50], d->scen[DS_BM_50].run.average_from);
     }
-    double shard_seconds = 0.0;
-    for (int k = 0; rc == DS_OK && k < n_dirs; k++)
-        shard_seconds += add_shard_timings(dirs[k], opt, &d->timings);
-    if (rc == DS_OK)
-        rc = assemble_frames(d, tasks, n_tasks, dirs, frame_home, frame_count, out_dir, err);
     if (rc == DS_OK) rc = ds_report_figures(d, out_dir, err);
-    d->timings.total = ds_clock_seconds() - t_start + shard_seconds;
-    d->timings.cpu += ds_clock_cpu_seconds_with_children() - cpu_start;
-    if (opt->timings) *opt->timings = d->timings;
-    if (rc == DS_OK) rc = ds_report_summary(d, out_dir, err);
-    if (rc == DS_OK) rc = ds_report_html(d, out_dir, err);
     return rc;
+}
+
+/* The frame chunks' parts (if merge_begin left them), the frame sequences,
+ * the posters, summary.json and index.html; fills *outcome (may be NULL). */
+static int merge_end(merging *m, int frames_pending, ds_report_outcome *outcome, ds_error *err) {
+    ds_report_data *d = &m->d;
+    int rc = DS_OK;
+    if (frames_pending)
+        rc = gather_parts(d, m->tasks, m->n_tasks, m->dirs, m->n_dirs, m->opt, PARTS_FRAMES,
+                          m->frame_home, m->frame_count, err);
+    double shard_seconds = 0.0;
+    for (int k = 0; rc == DS_OK && k < m->n_dirs; k++)
+        shard_seconds += add_shard_timings(m->dirs[k], m->opt, &d->timings);
+    if (rc == DS_OK)
+        rc = assemble_frames(d, m->tasks, m->n_tasks, m->dirs, m->frame_home, m->frame_count,
+                             m->out_dir, err);
+    if (rc == DS_OK) rc = ds_report_posters(d, m->out_dir, err);
+    d->timings.render += d->timings.figures - m->figures_beside;
+    d->timings.total = ds_clock_seconds() - m->t_start + shard_seconds;
+    d->timings.cpu += ds_clock_cpu_seconds_with_children() - m->cpu_start;
+    if (m->opt->timings) *m->opt->timings = d->timings;
+    if (rc == DS_OK) rc = ds_report_summary(d, m->out_dir, err);
+    if (rc == DS_OK) rc = ds_report_html(d, m->out_dir, err);
+    if (rc == DS_OK && outcome) count_outcome(d, outcome);
+    return rc;
+}
+
+static void merging_free(merging *m) {
+    free(m->frame_home);
+    free(m->frame_count);
+    free(m->tasks);
+    for (int k = 0; m->meta && k < m->n_dirs; k++) free_meta(&m->meta[k]);
+    free(m->meta);
+    free_data(&m->d);
 }
 
 int ds_report_merge(const char *const *dirs, int n_dirs, const char *out_dir,
                     const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
-    const double t_start = ds_clock_seconds(), cpu_start = ds_clock_cpu_seconds_with_children();
     if (outcome) memset(outcome, 0, sizeof *outcome);
-    if (n_dirs < 1) return ds_error_set(err, DS_ERR_USAGE, "merge: no directories given");
-    for (int k = 0; k < n_dirs; k++)
-        if (check_dir(dirs[k], err) != DS_OK) return err->code;
-    if (check_dir(out_dir, err) != DS_OK) return err->code;
-    parts_meta *meta = calloc((size_t)n_dirs, sizeof *meta);
-    if (!meta) return ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
-    int animations = 0, name_at = 0;
-    int rc = load_shards(dirs, n_dirs, opt, meta, &animations, &name_at, err);
-    ds_report_options o = *opt;
-    o.animations = animations;
+    merging m;
+    int rc = merge_begin(&m, dirs, n_dirs, out_dir, opt, 0, err);
+    if (rc == DS_OK) rc = merge_end(&m, 0, outcome, err);
+    merging_free(&m);
+    return rc;
+}
+
+int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_error *err) {
+    const double wall0 = ds_clock_seconds(), cpu0 = ds_clock_cpu_seconds_with_children();
+    if (outcome) memset(outcome, 0, sizeof *outcome);
+    int rc = check_dir(opt->out_dir, err);
+    if (rc != DS_OK) return rc;
+    char *text = NULL;
+    size_t len = 0;
+    /* one byte past the limit: the INI reader words "larger than" itself */
+    rc = ds_file_read(opt->config_path, (size_t)DS_INI_MAX_BYTES + 1, &text, &len, err);
+    if (rc != DS_OK) return err->code = DS_ERR_CONFIG; /* a missing config is bad input */
     ds_report_data d;
-    memset(&d, 0, sizeof d);
-    if (rc == DS_OK) {
-        o.sets = (const char *const *)meta[0].sets;
-        o.n_sets = meta[0].n_sets;
-        rc =
-            load_common(&o, meta[name_at].name, meta[0].source, meta[0].text, meta[0].len, &d, err);
-    }
+    const char *display = opt->config_name ? opt->config_name : opt->config_path;
+    rc = load_common(opt, display, opt->config_path, text, len, &d, err);
+    char parts[4096];
+    path_join(parts, sizeof parts, opt->out_dir, "parts");
+    /* everything is checked: now the first byte; first the leftovers of
+     * runs that were killed */
+    if (rc == DS_OK) ds_remove_temporaries(opt->out_dir, DS_TEMP_TREE);
+    if (rc == DS_OK)
+        rc = write_meta(opt->out_dir, text, len, opt->sets, opt->n_sets, display, opt->animations,
+                        err);
+    if (rc == DS_OK && opt->shader_cache) rc = shader_cache_here(opt->out_dir, err);
     task *tasks = NULL;
     int n_tasks = rc == DS_OK ? plan_tasks(&d, &tasks) : 0;
-    if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
-    int *frame_home = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_home);
-    int *frame_count = calloc((size_t)(n_tasks > 0 ? n_tasks : 1), sizeof *frame_count);
-    if (rc == DS_OK && (!frame_home || !frame_count))
-        rc = ds_error_set(err, DS_ERR_NOMEM, "merge: out of memory");
+    if (rc == DS_OK && n_tasks < 0) rc = ds_error_set(err, DS_ERR_NOMEM, "report: out of memory");
+    /* the frames first: in worker processes they render while this one
+     * simulates (forked before any thread or GL context exists here) */
+    frame_stage frames = {0};
+    if (rc == DS_OK) rc = frames_start(&d, opt, tasks, n_tasks, &frames, err);
+    double t0 = ds_clock_seconds();
+    if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_RUN, parts, "scenarios", err);
+    d.timings.simulate += ds_clock_seconds() - t0;
+    t0 = ds_clock_seconds();
+    if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_SWEEP, parts, "sweeps", err);
     if (rc == DS_OK)
-        rc = gather_parts(&d, tasks, n_tasks, dirs, n_dirs, opt, frame_home, frame_count, err);
-    /* everything is checked: the first byte */
-    if (rc == DS_OK) {
-        ds_remove_temporaries(out_dir, DS_TEMP_TREE);
-        rc = write_meta(out_dir, meta[0].text, meta[0].len, o.sets, o.n_sets, meta[name_at].name,
-                        animations, err);
+        rc = run_stage(&d, opt, tasks, n_tasks, TASK_TRANSIENT, parts, "start-up checks", err);
+    d.timings.sweep += ds_clock_seconds() - t0;
+    t0 = ds_clock_seconds();
+    if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_MAP, parts, "maps", err);
+    d.timings.maps += ds_clock_seconds() - t0;
+    /* unsharded, the merge's first half (the recorded series, the figures)
+     * runs here while the workers render, so no core waits while the other
+     * ends its last chunk */
+    const int merge = opt->shard_count <= 1;
+    const char *dirs[1] = {opt->out_dir};
+    merging m;
+    memset(&m, 0, sizeof m);
+    if (rc == DS_OK && merge) rc = merge_begin(&m, dirs, 1, opt->out_dir, opt, 1, err);
+    if (rc == DS_OK && frames.workers && ds_animate_jobs_frames(frames.workers) < frames.total)
+        m.figures_beside = m.d.timings.figures; /* within the frames' wall time */
+    {
+        ds_error ferr;
+        const int frc = frames_finish(opt, &frames, rc == DS_OK, &ferr);
+        if (rc == DS_OK && frc != DS_OK) {
+            rc = frc;
+            if (err) *err = ferr;
+        }
     }
-    if (rc == DS_OK)
-        rc = assemble(&d, tasks, n_tasks, dirs, n_dirs, frame_home, frame_count, out_dir, opt,
-                      t_start, cpu_start, err);
-    if (rc == DS_OK && outcome) count_outcome(&d, outcome);
-    free(frame_home);
-    free(frame_count);
+    d.timings.frames += frames.seconds;
+    d.timings.render += frames.seconds;
+    d.timings.total = ds_clock_seconds() - wall0;
+    d.timings.cpu = ds_clock_cpu_seconds_with_children() - cpu0;
+    if (rc == DS_OK) rc = write_timings(parts, opt, &d.timings, err);
     free(tasks);
-    for (int k = 0; k < n_dirs; k++) free_meta(&meta[k]);
-    free(meta);
+    free(text);
     free_data(&d);
+    if (rc == DS_OK && merge) {
+        merging_clock(&m); /* the first half's time is in this run's timings */
+        rc = merge_end(&m, 1, outcome, err);
+    }
+    merging_free(&m);
     return rc;
 }

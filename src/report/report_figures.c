@@ -79,7 +79,7 @@ static int emit(out *o, ds_figure *fig, int w, int h, const char *stem, const ch
     const unsigned char *rgb = NULL;
     int rc = ds_plot_renderer_render(o->renderer, fig, &rgb, err);
     double t1 = ds_clock_seconds();
-    o->d->timings.render += t1 - t0;
+    o->d->timings.figures += t1 - t0;
     if (rc != DS_OK) return rc;
     char path[4096];
     ds_path_printf(path, sizeof path, NULL, "%s/%s.png", o->dir, stem);
@@ -750,7 +750,7 @@ static int table2(out *o, ds_error *err) {
     const unsigned char *rgb = NULL;
     rc = ds_plot_renderer_draw(o->renderer, W, H, table2_draw, d, &rgb, err);
     double t1 = ds_clock_seconds();
-    d->timings.render += t1 - t0;
+    d->timings.figures += t1 - t0;
     if (rc == DS_OK) {
         char path[4096];
         ds_path_printf(path, sizeof path, NULL, "%s/table2.png", o->dir);
@@ -865,8 +865,8 @@ static int beyond_the_paper(out *o, ds_error *err) {
     return rc;
 }
 
-/* thumbs/anim_NAME.png: the first frame of each animation, for its player. */
-static int write_posters(const ds_report_data *d, const char *out_dir, ds_error *err) {
+int ds_report_posters(ds_report_data *d, const char *out_dir, ds_error *err) {
+    const double t0 = ds_clock_seconds();
     int rc = DS_OK;
     for (int s = 0; s < DS_REPORT_SCENARIOS && rc == DS_OK; s++) {
         if (d->frames[s] <= 0) continue;
@@ -880,6 +880,7 @@ static int write_posters(const ds_report_data *d, const char *out_dir, ds_error 
         if (rc == DS_OK) rc = write_thumbnail(out_dir, stem, rgb, w, h, POSTER_WIDTH, err);
         free(rgb);
     }
+    d->timings.figures += ds_clock_seconds() - t0;
     return rc;
 }
 
@@ -961,11 +962,6 @@ int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
         add_figure(d, "table2", "Table 2: drilling efficiency",
                    "The efficiency eta = eps/E of the four runs beside the paper's Table 2.");
     if (rc == DS_OK) rc = beyond_the_paper(&o, err);
-    if (rc == DS_OK) {
-        const double t0 = ds_clock_seconds();
-        rc = write_posters(d, out_dir, err);
-        d->timings.render += ds_clock_seconds() - t0;
-    }
     sweep_arrays_free(&a);
     ds_plot_renderer_free(o.renderer);
     return rc;

@@ -475,13 +475,15 @@ static void html_timings(FILE *fp, const ds_report_data *d) {
         "<td class=\"num\">%.2f</td></tr>"
         "<tr><td>rendering: animation frames (alongside the simulations)</td>"
         "<td class=\"num\">%.2f</td></tr>"
-        "<tr><td>rendering: figures</td><td class=\"num\">%.2f</td></tr>"
+        "<tr><td>rendering: figures%s</td><td class=\"num\">%.2f</td></tr>"
         "<tr><td>PNG encoding (figures)</td><td class=\"num\">%.2f</td></tr>"
         "<tr><td>total</td><td class=\"num\">%.2f</td></tr>"
         "<tr><td>CPU, all processes</td><td class=\"num\">%.2f</td></tr></table>\n",
         d->timings.simulate, DS_REPORT_SCENARIOS * d->points + checks, d->timings.sweep,
-        d->timings.frames, d->timings.render - d->timings.frames, d->timings.encode,
-        d->timings.total, d->timings.cpu);
+        d->timings.frames,
+        d->timings.render < d->timings.frames + d->timings.figures ? " (while the frames render)"
+                                                                   : "",
+        d->timings.figures, d->timings.encode, d->timings.total, d->timings.cpu);
     fprintf(fp, "<p>drillscope %s. Sums over all shards when the report was split.</p>\n",
             DRILLSCOPE_VERSION);
 }

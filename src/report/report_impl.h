@@ -86,8 +86,13 @@ void ds_report_failures_text(const double *rop, int n, const ds_batch_result *r,
 int ds_report_failed_points(const ds_report_data *d, int s);
 
 /* Figures fig05..fig11 and table2 (PNG + CSV each) and their thumbnails;
- * fills d->figures.  Adds render/encode time to d->timings. */
+ * fills d->figures.  Adds figures/encode time to d->timings.  Reads no
+ * frame, so it may run while the frames render. */
 int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err);
+
+/* thumbs/anim_NAME.png: the first frame of each animation (d->frames), for
+ * its player.  Adds its time to d->timings.figures. */
+int ds_report_posters(ds_report_data *d, const char *out_dir, ds_error *err);
 
 /* ---- beyond the paper (report_beyond.c) ---- */
 

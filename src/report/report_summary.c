@@ -645,13 +645,13 @@ int ds_report_summary(const ds_report_data *d, const char *out_dir, ds_error *er
     ds_json_end_array(&j);
     /* measurements: the only member that differs between identical runs;
      * kept last and on one line so comparisons can drop it */
-    const char *const timing_names[8] = {"simulate", "sweep",  "maps",  "render",
-                                         "frames",   "encode", "total", "cpu"};
-    const double timing[8] = {d->timings.simulate, d->timings.sweep,  d->timings.maps,
-                              d->timings.render,   d->timings.frames, d->timings.encode,
-                              d->timings.total,    d->timings.cpu};
+    const char *const timing_names[9] = {"simulate", "sweep",  "maps",  "render", "frames",
+                                         "figures",  "encode", "total", "cpu"};
+    const double timing[9] = {d->timings.simulate, d->timings.sweep,  d->timings.maps,
+                              d->timings.render,   d->timings.frames, d->timings.figures,
+                              d->timings.encode,   d->timings.total,  d->timings.cpu};
     fputs(",\n  \"timings_s\": {", f.fp);
-    for (int k = 0; k < 8; k++) {
+    for (int k = 0; k < 9; k++) {
         fprintf(f.fp, "%s\"%s\": ", k ? ", " : "", timing_names[k]);
         ds_json_write_fixed(f.fp, timing[k], 3);
     }
