@@ -93,7 +93,10 @@ typedef struct ds_report_options {
     ds_report_timings *timings; /* if not NULL, filled when the report is assembled */
 } ds_report_options;
 
-/* Runs this shard's tasks (all of them unsharded) and, unsharded, merges.
+/* Runs this shard's tasks (all of them unsharded) and, unsharded, merges:
+ * the figures are then drawn while the frames' workers render, and written
+ * before the frames are checked (if the frames then fail, the figures are
+ * new and index.html is not).
  * Returns DS_OK, DS_STOP_INTERRUPTED, or an error (config, I/O, GL).  A run
  * that leaves the model's domain does not fail the report: it is marked
  * failed in the figures, summary.json and index.html, announced through
