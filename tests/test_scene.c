@@ -328,11 +328,34 @@ static void test_layered(void) {
     free(got);
 }
 
+/* Does label i's anchor lie in another label's backing? */
+static int anchor_covered(const ds_scene_label *lab, int n, int i) {
+    for (int j = 0; j < n; j++) {
+        const float *c = lab[j].box;
+        if (j != i && lab[i].anchor_x >= c[0] && lab[i].anchor_x <= c[0] + c[2] &&
+            lab[i].anchor_y >= c[1] && lab[i].anchor_y <= c[1] + c[3])
+            return 1;
+    }
+    return 0;
+}
+
+/* The pixel under a label's anchor shows the anchor's dot in the labels'
+ * ink (0x1d2733), whatever backing lies there. */
+static int dot_shows(const unsigned char *rgb, const ds_scene_label *l) {
+    const int x = (int)floorf(l->anchor_x), y = (int)floorf(l->anchor_y);
+    if (x < 0 || x >= W || y < 0 || y >= H) return 0;
+    const unsigned char *p = rgb + 3 * ((size_t)y * W + (size_t)x);
+    return abs(p[0] - 0x1d) <= 8 && abs(p[1] - 0x27) <= 8 && abs(p[2] - 0x33) <= 8;
+}
+
 /* Labels on one side never overlap, however the exaggerated motions move
  * their parts: the bit lifted or sunk (its bottomhole label meets the
  * rock's), the tool contracted or extended.  Each stays in the view, its
- * leader at its row, its anchor in the view. */
-static void test_labels(ds_gl *gl) {
+ * leader at its row, its anchor in the view; where an anchor falls in
+ * another label's backing, its dot still shows there. */
+static void test_labels(ds_gl *gl, ds_canvas *c) {
+    unsigned char *img = malloc((size_t)W * H * 3);
+    CHECK(img != NULL);
     double profile[33];
     ramp(profile, 33, 0.4e-3);
     for (int model = 0; model < 2; model++) {
@@ -340,7 +363,7 @@ static void test_labels(ds_gl *gl) {
         if (!s) break;
         ds_gl_bind(gl);
         ds_scene_draw_background(s, W, H); /* sets the camera for W x H */
-        int states = 0, overlaps = 0, outside = 0, tight = 0;
+        int states = 0, overlaps = 0, outside = 0, tight = 0, covered = 0, hidden = 0;
         for (double depth = -8e-3; depth <= 8e-3; depth += 0.25e-3)
             for (double contraction = -0.02; contraction <= 0.04; contraction += 0.02) {
                 ds_scene_state st = {1.0,     0.7, depth, contraction, 0.4e-3, DS_REGIME_DRILLING,
@@ -353,23 +376,31 @@ static void test_labels(ds_gl *gl) {
                     outside += b[1] < 0 || b[1] + b[3] > H || lab[i].anchor_y < 0 ||
                                lab[i].anchor_y > H || lab[i].leader_x < b[0] - 4 ||
                                lab[i].leader_x > b[0] + b[2] + 4;
+                    if (anchor_covered(lab, n, i) && img) {
+                        covered++;
+                        render(gl, c, s, &st, img, 1);
+                        hidden += !dot_shows(img, &lab[i]);
+                    }
                     for (int j = 0; j < n; j++) {
                         if (j == i || lab[j].right != lab[i].right) continue;
-                        const float *c = lab[j].box;
-                        const float gap = c[1] - (b[1] + b[3]); /* j below i: >= 0 */
-                        if (c[1] >= b[1]) {
+                        const float *d = lab[j].box;
+                        const float gap = d[1] - (b[1] + b[3]); /* j below i: >= 0 */
+                        if (d[1] >= b[1]) {
                             overlaps += gap < -1e-3f;
                             tight += gap < 1.5f;
                         }
                     }
                 }
             }
-        printf("%s labels: %d states, %d overlaps, %d outside, %d pairs spread to touch\n",
-               model ? "tool" : "benchmark", states, overlaps, outside, tight);
+        printf("%s labels: %d states, %d overlaps, %d outside, %d pairs spread to touch, %d "
+               "anchors in another's backing (%d of their dots hidden)\n",
+               model ? "tool" : "benchmark", states, overlaps, outside, tight, covered, hidden);
         CHECK(overlaps == 0 && outside == 0);
+        CHECK(covered > 0 && hidden == 0); /* the sweep put anchors under backings */
         CHECK(tight > 0); /* the sweep made labels meet: the spreading was needed */
         ds_scene_free(s);
     }
+    free(img);
 }
 
 /* The closed parts (culled back faces) are closed: drawn with their back
@@ -441,7 +472,7 @@ int main(void) {
     test_benchmark(gl, c);
     test_drawn_rect(gl);
     test_framing(gl, c);
-    test_labels(gl);
+    test_labels(gl, c);
     test_closed_parts(gl, c);
     test_layered();
     ds_gl_bind(gl);

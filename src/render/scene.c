@@ -1427,8 +1427,10 @@ void ds_scene_annotate(const ds_scene *s, const ds_scene_state *st, ds_canvas *c
         fill_backing(c, l->box);
         ds_canvas_text(c, l->text, l->x, l->y, l->right ? &ls_right : &ls_left, ink);
         ds_canvas_line(c, l->leader_x, l->y, l->anchor_x, l->anchor_y, &leader);
-        ds_canvas_fill_circle(c, l->anchor_x, l->anchor_y, 2.6f, ink);
     }
+    /* the dots last: an anchor can fall in a later label's backing */
+    for (int i = 0; i < n; i++)
+        ds_canvas_fill_circle(c, lab[i].anchor_x, lab[i].anchor_y, 2.6f, ink);
 
     /* regime badge */
     const char *name = ds_regime_name(st->regime);
