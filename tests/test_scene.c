@@ -352,14 +352,21 @@ static int dot_shows(const unsigned char *rgb, const ds_scene_label *l) {
  * their parts: the bit lifted or sunk (its bottomhole label meets the
  * rock's), the tool contracted or extended.  Each stays in the view, its
  * leader at its row, its anchor in the view; where an anchor falls in
- * another label's backing, its dot still shows there. */
+ * another label's backing, its dot still shows there.  At the text scale
+ * of the lecture (1.3) the wider backings cover more anchors: drawn with
+ * their labels, 40 of the tool's dots were hidden. */
 static void test_labels(ds_gl *gl, ds_canvas *c) {
     unsigned char *img = malloc((size_t)W * H * 3);
     CHECK(img != NULL);
     double profile[33];
     ramp(profile, 33, 0.4e-3);
-    for (int model = 0; model < 2; model++) {
-        ds_scene *s = scene_for(gl, model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
+    for (int run = 0; run < 4; run++) {
+        const int model = run % 2;
+        ds_scene_setup su = setup_for(model ? DS_MODEL_TOOL : DS_MODEL_BENCHMARK);
+        su.text_scale = run < 2 ? 1.0f : 1.3f;
+        ds_scene *s = NULL;
+        ds_error err;
+        CHECK(ds_scene_create(gl, &su, &s, &err) == DS_OK);
         if (!s) break;
         ds_gl_bind(gl);
         ds_scene_draw_background(s, W, H); /* sets the camera for W x H */
@@ -392,9 +399,10 @@ static void test_labels(ds_gl *gl, ds_canvas *c) {
                     }
                 }
             }
-        printf("%s labels: %d states, %d overlaps, %d outside, %d pairs spread to touch, %d "
-               "anchors in another's backing (%d of their dots hidden)\n",
-               model ? "tool" : "benchmark", states, overlaps, outside, tight, covered, hidden);
+        printf("%s labels, text scale %.1f: %d states, %d overlaps, %d outside, %d pairs spread "
+               "to touch, %d anchors in another's backing (%d of their dots hidden)\n",
+               model ? "tool" : "benchmark", (double)su.text_scale, states, overlaps, outside,
+               tight, covered, hidden);
         CHECK(overlaps == 0 && outside == 0);
         CHECK(covered > 0 && hidden == 0); /* the sweep put anchors under backings */
         CHECK(tight > 0); /* the sweep made labels meet: the spreading was needed */
