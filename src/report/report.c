@@ -1536,8 +1536,7 @@ int ds_report_run(const ds_report_options *opt, ds_report_outcome *outcome, ds_e
     if (rc == DS_OK) rc = run_stage(&d, opt, tasks, n_tasks, TASK_MAP, parts, "maps", err);
     d.timings.maps += ds_clock_seconds() - t0;
     /* unsharded, the merge's first half (the recorded series, the figures)
-     * runs here while the workers render, so no core waits while the other
-     * ends its last chunk */
+     * runs here while the workers render, not after them on one core */
     const int merge = opt->shard_count <= 1;
     const char *dirs[1] = {opt->out_dir};
     merging m;
