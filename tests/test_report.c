@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "drillscope/ds_report.h"
 #include "ds_png.h"
 #include "ds_json_check.h"
 #include "ds_test.h"
@@ -222,6 +223,10 @@ int main(int argc, char **argv) {
         CHECK(strstr(summary, keys[k]) != NULL);
     free(summary);
     CHECK(html_links_ok(single));
+    /* figures drawn inside the frames' time are told from figures after them */
+    const ds_report_timings after = {.render = 7.5, .frames = 7.0, .figures = 0.5},
+                            beside = {.render = 7.0, .frames = 7.0, .figures = 0.5};
+    CHECK(!ds_report_figures_beside_frames(&after) && ds_report_figures_beside_frames(&beside));
     /* a bad JSON text would be caught: the checker is not vacuous */
     CHECK(!json_valid("{\"a\": 1,}") && !json_valid("[1 2]") &&
           json_valid("{\"a\": [1, -2.5e3, null]}"));

@@ -47,6 +47,10 @@ typedef struct ds_report_timings {
                    busy the cores were */
 } ds_report_timings;
 
+/* 1 when the figures were drawn while the frames rendered (render then
+ * counts them inside the frames' time). */
+int ds_report_figures_beside_frames(const ds_report_timings *t);
+
 /* Progress of a stage: done of total units ("sweep", 12, 76). */
 typedef void (*ds_report_progress_fn)(const char *stage, int done, int total, void *user);
 /* One line that a reader must not miss (a run of a sweep that failed). */

@@ -52,7 +52,7 @@ static void print_timings(const ds_report_timings *t, const char *dir) {
             "time: simulate %.2f s, sweeps %.2f s, maps %.2f s, render %.2f s (frames %.2f s, "
             "figures %.2f s%s), encode %.2f s, total %.2f s (CPU %.2f s, %.0f %%)\n",
             dir, t->simulate, t->sweep, t->maps, t->render, t->frames, t->figures,
-            t->render < t->frames + t->figures ? " beside them" : "", t->encode, t->total, t->cpu,
+            ds_report_figures_beside_frames(t) ? " beside them" : "", t->encode, t->total, t->cpu,
             t->total > 0 ? 100.0 * t->cpu / t->total : 0.0);
 }
 

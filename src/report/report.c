@@ -1362,6 +1362,10 @@ static int gather_parts(ds_report_data *d, const task *tasks, int n_tasks, const
     return DS_OK;
 }
 
+int ds_report_figures_beside_frames(const ds_report_timings *t) {
+    return t->render + 1e-3 < t->frames + t->figures;
+}
+
 /* A merge in two halves: merge_begin gathers the results and writes what
  * they make (the recorded series, the figures), merge_end gathers the
  * frames and writes the rest (the frame sequences, posters, summary.json,

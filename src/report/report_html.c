@@ -481,8 +481,7 @@ static void html_timings(FILE *fp, const ds_report_data *d) {
         "<tr><td>CPU, all processes</td><td class=\"num\">%.2f</td></tr></table>\n",
         d->timings.simulate, DS_REPORT_SCENARIOS * d->points + checks, d->timings.sweep,
         d->timings.frames,
-        d->timings.render < d->timings.frames + d->timings.figures ? " (while the frames render)"
-                                                                   : "",
+        ds_report_figures_beside_frames(&d->timings) ? " (while the frames rendered)" : "",
         d->timings.figures, d->timings.encode, d->timings.total, d->timings.cpu);
     fprintf(fp, "<p>drillscope %s. Sums over all shards when the report was split.</p>\n",
             DRILLSCOPE_VERSION);
