@@ -212,6 +212,59 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     CHECK(ds_gl_program(gl, "t.vert", "bad.frag", NULL, &p2, &err) == DS_ERR_GL && p2 == 0);
     CHECK(glIsProgram(p1) && glIsProgram(p4));
 
+    /* one stage's separable programs: cached alike, apart from the pairs'
+     * and per stage; a pipeline of them draws as the linked pair does */
+    unsigned int v1 = 0, v2 = 0, f1 = 0, f0 = 0;
+    CHECK(ds_gl_stage_program(gl, DS_SHADER_VERTEX, "t.vert", NULL, &v1, &err) == DS_OK && v1);
+    CHECK(ds_gl_stage_program(gl, DS_SHADER_VERTEX, "t.vert", NULL, &v2, &err) == DS_OK &&
+          v2 == v1 && v1 != p1);
+    CHECK(ds_gl_stage_program(gl, DS_SHADER_FRAGMENT, "def.frag", "#define LEVEL 1.0\n", &f1,
+                              &err) == DS_OK &&
+          f1 != 0 && f1 != p3);
+    CHECK(ds_gl_stage_program(gl, DS_SHADER_FRAGMENT, "def.frag", "#define LEVEL 0.0\n", &f0,
+                              &err) == DS_OK &&
+          f0 != f1);
+    GLint separable = GL_FALSE;
+    glGetProgramiv(f1, GL_PROGRAM_SEPARABLE, &separable);
+    CHECK(separable == GL_TRUE);
+    CHECK(ds_gl_stage_program(gl, DS_SHADER_FRAGMENT, "bad.frag", NULL, &v2, &err) == DS_ERR_GL &&
+          v2 == 0 && strstr(err.message, "bad.frag") != NULL);
+    CHECK(ds_gl_stage_program(gl, DS_SHADER_VERTEX, "nonexistent.vert", NULL, &v2, &err) ==
+          DS_ERR_CONFIG);
+    if (v1 && f1 && p3) {
+        const float half[6] = {-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f};
+        GLuint va = 0, vb = 0, pipe = 0;
+        glGenVertexArrays(1, &va);
+        glBindVertexArray(va);
+        glGenBuffers(1, &vb);
+        glBindBuffer(GL_ARRAY_BUFFER, vb);
+        glBufferData(GL_ARRAY_BUFFER, sizeof half, half, GL_STATIC_DRAW);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, NULL);
+        glGenProgramPipelines(1, &pipe);
+        glUseProgramStages(pipe, GL_VERTEX_SHADER_BIT, v1);
+        glUseProgramStages(pipe, GL_FRAGMENT_SHADER_BIT, f1);
+        const size_t n = (size_t)w * (size_t)h * 3;
+        unsigned char *by_pair = malloc(n), *by_pipe = malloc(n);
+        for (int k = 0; k < 2 && by_pair && by_pipe; k++) {
+            glClearColor(0, 0, 0, 1);
+            glClear(GL_COLOR_BUFFER_BIT);
+            glUseProgram(k == 0 ? p3 : 0);
+            glBindProgramPipeline(k == 0 ? 0 : pipe);
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+            CHECK(ds_gl_read_rgb(gl, k == 0 ? by_pair : by_pipe, &err) == DS_OK);
+        }
+        CHECK(by_pair && by_pipe && memcmp(by_pair, by_pipe, n) == 0);
+        CHECK(by_pipe && by_pipe[((size_t)w - 1) * 3] == 0 &&
+              by_pipe[((size_t)h - 1) * (size_t)w * 3] == 255); /* top right, bottom left */
+        free(by_pair);
+        free(by_pipe);
+        glBindProgramPipeline(0);
+        glDeleteProgramPipelines(1, &pipe);
+        glDeleteBuffers(1, &vb);
+        glDeleteVertexArrays(1, &va);
+    }
+
     /* without the override, the embedded table serves shaders/ */
     unsetenv("DRILLSCOPE_SHADER_DIR");
     char *src = NULL, *origin = NULL;

@@ -14,6 +14,7 @@
 #define DS_GL_H
 
 #include "drillscope/ds_error.h"
+#include "ds_shader.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -118,6 +119,12 @@ void ds_gl_layer_free(ds_gl_layer *l);
  * as ds_shader_program's, and DS_ERR_NOMEM. */
 int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const char *defines,
                   unsigned int *program, ds_error *err);
+
+/* The same for one stage's separable program (ds_shader_stage_program), for
+ * program pipelines: programs that differ in one stage share the other
+ * stage's program, and llvmpipe compiles that stage once. */
+int ds_gl_stage_program(ds_gl *gl, ds_shader_stage stage, const char *name, const char *defines,
+                        unsigned int *program, ds_error *err);
 
 /* Destroys the framebuffers and the context; NULL is allowed.  The context
  * must not be current on another thread. */

@@ -38,7 +38,16 @@ int ds_shader_source(const char *name, char **source, char **origin, ds_error *e
 int ds_shader_program(const char *vert_name, const char *frag_name, const char *defines,
                       unsigned int *program, ds_error *err);
 
-/* Deletes a program made by ds_shader_program; 0 is allowed. */
+typedef enum ds_shader_stage { DS_SHADER_VERTEX, DS_SHADER_FRAGMENT } ds_shader_stage;
+
+/* Compiles shader file `name` for one stage into a new separable program,
+ * for a program pipeline (glUseProgramStages) to combine with another
+ * stage's; defines, ownership and errors as ds_shader_program's. */
+int ds_shader_stage_program(ds_shader_stage stage, const char *name, const char *defines,
+                            unsigned int *program, ds_error *err);
+
+/* Deletes a program made by ds_shader_program or ds_shader_stage_program;
+ * 0 is allowed. */
 void ds_shader_delete(unsigned int program);
 
 #ifdef __cplusplus

@@ -16,8 +16,9 @@
 #define GLAPIENTRY APIENTRY
 #include <GL/osmesa.h>
 
-/* A program ds_gl_program built, under the names and defines it was built
- * from (NUL-separated). */
+/* A program ds_gl_program or ds_gl_stage_program built, under what it was
+ * built from (NUL-separated: two file names and the defines, or a stage,
+ * a file name and the defines). */
 typedef struct built_program {
     char *key;
     size_t key_len;
@@ -33,7 +34,7 @@ struct ds_gl {
     GLuint fbo_ms, rb_ms_color, rb_ms_depth; /* multisampled render target (samples > 0) */
     GLuint fbo, rb_color, rb_depth; /* single-sample resolve (and render if samples == 0) */
     unsigned char *rgba;            /* readback scratch, width*height*4 (owned) */
-    built_program *programs;        /* ds_gl_program's, owned */
+    built_program *programs;        /* ds_gl_program's and ds_gl_stage_program's, owned */
     int n_programs, cap_programs;
 };
 
@@ -492,10 +493,25 @@ int ds_gl_width(const ds_gl *gl) { return gl->width; }
 int ds_gl_height(const ds_gl *gl) { return gl->height; }
 int ds_gl_samples(const ds_gl *gl) { return gl->samples; }
 
-int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const char *defines,
-                  unsigned int *program, ds_error *err) {
+/* Builds a program from parts[0..2] (the key's parts). */
+typedef int (*program_builder)(const char *const parts[3], unsigned int *program, ds_error *err);
+
+static int build_pair(const char *const parts[3], unsigned int *program, ds_error *err) {
+    return ds_shader_program(parts[0], parts[1], parts[2], program, err);
+}
+
+static const char *const STAGE_KEYS[2] = {"vertex stage", "fragment stage"};
+
+static int build_stage(const char *const parts[3], unsigned int *program, ds_error *err) {
+    const ds_shader_stage stage =
+        strcmp(parts[0], STAGE_KEYS[DS_SHADER_VERTEX]) == 0 ? DS_SHADER_VERTEX : DS_SHADER_FRAGMENT;
+    return ds_shader_stage_program(stage, parts[1], parts[2], program, err);
+}
+
+/* gl's program of key parts[0..2], built by `build` on the first call. */
+static int cached_program(ds_gl *gl, const char *const parts[3], program_builder build,
+                          unsigned int *program, ds_error *err) {
     *program = 0;
-    const char *parts[3] = {vert_name, frag_name, defines ? defines : ""};
     size_t len[3], key_len = 0;
     for (int k = 0; k < 3; k++) key_len += (len[k] = strlen(parts[k])) + 1;
     char *key = malloc(key_len);
@@ -521,7 +537,7 @@ int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const
     }
     make_current(gl);
     GLuint id = 0;
-    int rc = ds_shader_program(vert_name, frag_name, defines, &id, err);
+    int rc = build(parts, &id, err);
     if (rc != DS_OK) {
         free(key);
         return rc;
@@ -529,6 +545,18 @@ int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const
     gl->programs[gl->n_programs++] = (built_program){key, key_len, id};
     *program = id;
     return DS_OK;
+}
+
+int ds_gl_program(ds_gl *gl, const char *vert_name, const char *frag_name, const char *defines,
+                  unsigned int *program, ds_error *err) {
+    const char *const parts[3] = {vert_name, frag_name, defines ? defines : ""};
+    return cached_program(gl, parts, build_pair, program, err);
+}
+
+int ds_gl_stage_program(ds_gl *gl, ds_shader_stage stage, const char *name, const char *defines,
+                        unsigned int *program, ds_error *err) {
+    const char *const parts[3] = {STAGE_KEYS[stage], name, defines ? defines : ""};
+    return cached_program(gl, parts, build_stage, program, err);
 }
 
 void ds_gl_free(ds_gl *gl) {

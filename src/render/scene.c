@@ -98,10 +98,13 @@ typedef struct mesh {
 
 enum { MAX_PARTS = 32, ROCK_PARTS = 3, PATTERNS = 4 };
 
-/* scene.frag built for one pattern, with its uniforms */
+/* scene.frag built for one pattern in a pipeline with scene.vert, with
+ * their uniforms.  The patterns share the one vertex program, so llvmpipe
+ * compiles it once for all of them instead of once a pattern. */
 typedef struct lit_program {
-    GLuint id;
-    GLint u_model, u_normal, u_view_proj, u_color, u_spec, u_shine, u_pattern, u_eye;
+    GLuint pipeline, vs, fs;              /* the pipeline is the scene's, the programs gl's */
+    GLint u_model, u_normal, u_view_proj; /* of vs */
+    GLint u_color, u_spec, u_shine, u_pattern, u_eye; /* of fs */
 } lit_program;
 
 typedef struct annot {
@@ -851,16 +854,21 @@ int ds_scene_create(ds_gl *gl, const ds_scene_setup *setup, ds_scene **out, ds_e
         char defines[32];
         snprintf(defines, sizeof defines, "#define PATTERN %d\n", k);
         lit_program *l = &s->lit[k];
-        rc = ds_gl_program(gl, "scene.vert", "scene.frag", defines, &l->id, err);
+        rc = ds_gl_stage_program(gl, DS_SHADER_VERTEX, "scene.vert", NULL, &l->vs, err);
+        if (rc == DS_OK)
+            rc = ds_gl_stage_program(gl, DS_SHADER_FRAGMENT, "scene.frag", defines, &l->fs, err);
         if (rc != DS_OK) break;
-        l->u_model = glGetUniformLocation(l->id, "u_model");
-        l->u_normal = glGetUniformLocation(l->id, "u_normal_matrix");
-        l->u_view_proj = glGetUniformLocation(l->id, "u_view_proj");
-        l->u_color = glGetUniformLocation(l->id, "u_color");
-        l->u_spec = glGetUniformLocation(l->id, "u_specular");
-        l->u_shine = glGetUniformLocation(l->id, "u_shininess");
-        l->u_pattern = glGetUniformLocation(l->id, "u_pattern");
-        l->u_eye = glGetUniformLocation(l->id, "u_eye");
+        glGenProgramPipelines(1, &l->pipeline);
+        glUseProgramStages(l->pipeline, GL_VERTEX_SHADER_BIT, l->vs);
+        glUseProgramStages(l->pipeline, GL_FRAGMENT_SHADER_BIT, l->fs);
+        l->u_model = glGetUniformLocation(l->vs, "u_model");
+        l->u_normal = glGetUniformLocation(l->vs, "u_normal_matrix");
+        l->u_view_proj = glGetUniformLocation(l->vs, "u_view_proj");
+        l->u_color = glGetUniformLocation(l->fs, "u_color");
+        l->u_spec = glGetUniformLocation(l->fs, "u_specular");
+        l->u_shine = glGetUniformLocation(l->fs, "u_shininess");
+        l->u_pattern = glGetUniformLocation(l->fs, "u_pattern");
+        l->u_eye = glGetUniformLocation(l->fs, "u_eye");
     }
     if (rc == DS_OK)
         rc = ds_gl_program(gl, "scene_bg.vert", "scene_bg.frag", NULL, &s->bg_prog, err);
@@ -924,6 +932,11 @@ int ds_scene_create(ds_gl *gl, const ds_scene_setup *setup, ds_scene **out, ds_e
 
 void ds_scene_free(ds_scene *s) {
     if (!s) return;
+    /* unbound first: a deleted pipeline left current would be bound again
+     * by name, an error, at the next glUseProgram(0) */
+    glBindProgramPipeline(0);
+    for (int k = 0; k < PATTERNS; k++)
+        if (s->lit[k].pipeline) glDeleteProgramPipelines(1, &s->lit[k].pipeline);
     if (s->vbo) glDeleteBuffers(1, &s->vbo);
     if (s->rock_vbo) glDeleteBuffers(1, &s->rock_vbo);
     if (s->bg_vbo) glDeleteBuffers(1, &s->bg_vbo);
@@ -1003,13 +1016,16 @@ static void set_camera(ds_scene *s, int w, int h) {
 static void draw_lit(const ds_scene *s, const material *m, const float *pattern, const float *model,
                      const float *normal, int first, int count) {
     const lit_program *l = &s->lit[m->mode];
-    glUseProgram(l->id);
-    glUniformMatrix4fv(l->u_model, 1, GL_FALSE, model);
-    glUniformMatrix3fv(l->u_normal, 1, GL_FALSE, normal);
-    glUniform3fv(l->u_color, 1, m->color);
-    glUniform1f(l->u_spec, m->specular);
-    glUniform1f(l->u_shine, m->shininess);
-    glUniform4fv(l->u_pattern, 1, pattern);
+    /* the pipeline first: no program in use (one would override it), and
+     * Mesa's glUseProgram(0) binds the current pipeline again by name */
+    glBindProgramPipeline(l->pipeline);
+    glUseProgram(0);
+    glProgramUniformMatrix4fv(l->vs, l->u_model, 1, GL_FALSE, model);
+    glProgramUniformMatrix3fv(l->vs, l->u_normal, 1, GL_FALSE, normal);
+    glProgramUniform3fv(l->fs, l->u_color, 1, m->color);
+    glProgramUniform1f(l->fs, l->u_spec, m->specular);
+    glProgramUniform1f(l->fs, l->u_shine, m->shininess);
+    glProgramUniform4fv(l->fs, l->u_pattern, 1, pattern);
     glDrawArrays(GL_TRIANGLES, first, count);
 }
 
@@ -1030,9 +1046,9 @@ static void begin_lit(const ds_scene *s, int w, int h) {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     for (int k = 0; k < PATTERNS; k++) {
-        glUseProgram(s->lit[k].id);
-        glUniformMatrix4fv(s->lit[k].u_view_proj, 1, GL_FALSE, s->view_proj);
-        glUniform3fv(s->lit[k].u_eye, 1, s->eye);
+        const lit_program *l = &s->lit[k];
+        glProgramUniformMatrix4fv(l->vs, l->u_view_proj, 1, GL_FALSE, s->view_proj);
+        glProgramUniform3fv(l->fs, l->u_eye, 1, s->eye);
     }
 }
 

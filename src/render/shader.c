@@ -115,34 +115,52 @@ static int compile(GLenum type, const char *name, const char *defines, GLuint *s
     return rc;
 }
 
-int ds_shader_program(const char *vert_name, const char *frag_name, const char *defines,
-                      unsigned int *program, ds_error *err) {
-    GLuint vs = 0, fs = 0;
-    *program = 0;
-    int rc = compile(GL_VERTEX_SHADER, vert_name, defines, &vs, err);
-    if (rc == DS_OK) rc = compile(GL_FRAGMENT_SHADER, frag_name, defines, &fs, err);
-    if (rc != DS_OK) {
-        glDeleteShader(vs);
-        return rc;
-    }
+/* Links the n compiled shaders into a new program (separable: one that a
+ * pipeline combines with other stages' programs), `name` naming it in a
+ * link error.  The shaders are flagged for deletion either way. */
+static int link(const GLuint *shaders, int n, int separable, const char *name,
+                unsigned int *program, ds_error *err) {
     GLuint p = glCreateProgram();
-    glAttachShader(p, vs);
-    glAttachShader(p, fs);
+    if (separable) glProgramParameteri(p, GL_PROGRAM_SEPARABLE, GL_TRUE);
+    for (int k = 0; k < n; k++) glAttachShader(p, shaders[k]);
     glLinkProgram(p);
     /* the program keeps what it needs; flag the shaders for deletion now */
-    glDeleteShader(vs);
-    glDeleteShader(fs);
+    for (int k = 0; k < n; k++) glDeleteShader(shaders[k]);
     GLint ok = GL_FALSE;
     glGetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
-        char what[512];
-        snprintf(what, sizeof what, "%s + %s: link error", vert_name, frag_name);
-        rc = log_error(p, 1, what, err);
+        char what[640];
+        snprintf(what, sizeof what, "%s: link error", name);
+        const int rc = log_error(p, 1, what, err);
         glDeleteProgram(p);
         return rc;
     }
     *program = p;
     return DS_OK;
+}
+
+int ds_shader_program(const char *vert_name, const char *frag_name, const char *defines,
+                      unsigned int *program, ds_error *err) {
+    GLuint sh[2] = {0, 0};
+    *program = 0;
+    int rc = compile(GL_VERTEX_SHADER, vert_name, defines, &sh[0], err);
+    if (rc == DS_OK) rc = compile(GL_FRAGMENT_SHADER, frag_name, defines, &sh[1], err);
+    if (rc != DS_OK) {
+        glDeleteShader(sh[0]);
+        return rc;
+    }
+    char name[512];
+    snprintf(name, sizeof name, "%s + %s", vert_name, frag_name);
+    return link(sh, 2, 0, name, program, err);
+}
+
+int ds_shader_stage_program(ds_shader_stage stage, const char *name, const char *defines,
+                            unsigned int *program, ds_error *err) {
+    GLuint sh = 0;
+    *program = 0;
+    const int rc = compile(stage == DS_SHADER_VERTEX ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER, name,
+                           defines, &sh, err);
+    return rc == DS_OK ? link(&sh, 1, 1, name, program, err) : rc;
 }
 
 void ds_shader_delete(unsigned int program) {
