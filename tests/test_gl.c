@@ -119,6 +119,18 @@ static void write_file(const char *path, const char *text) {
 
 /* A half-plane triangle through a shader from DRILLSCOPE_SHADER_DIR: its
  * diagonal edge must show intermediate values when multisampled. */
+/* A vertex array of one triangle (x, y pairs in clip space) at attribute 0,
+ * left bound. */
+static void triangle_array(const float tri[6], GLuint *vao, GLuint *vbo) {
+    glGenVertexArrays(1, vao);
+    glBindVertexArray(*vao);
+    glGenBuffers(1, vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, *vbo);
+    glBufferData(GL_ARRAY_BUFFER, 6 * sizeof(float), tri, GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, NULL);
+}
+
 static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     ds_error err;
     char path[512];
@@ -150,13 +162,7 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     /* the lower-left half below a shallow diagonal */
     const float tri[6] = {-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 0.7f};
     GLuint vao = 0, vbo = 0;
-    glGenVertexArrays(1, &vao);
-    glBindVertexArray(vao);
-    glGenBuffers(1, &vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, sizeof tri, tri, GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, NULL);
+    triangle_array(tri, &vao, &vbo);
     glUseProgram(prog);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     unsigned char *rgb = malloc((size_t)w * (size_t)h * 3);
@@ -234,13 +240,7 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     if (v1 && f1 && p3) {
         const float half[6] = {-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f};
         GLuint va = 0, vb = 0, pipe = 0;
-        glGenVertexArrays(1, &va);
-        glBindVertexArray(va);
-        glGenBuffers(1, &vb);
-        glBindBuffer(GL_ARRAY_BUFFER, vb);
-        glBufferData(GL_ARRAY_BUFFER, sizeof half, half, GL_STATIC_DRAW);
-        glEnableVertexAttribArray(0);
-        glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, NULL);
+        triangle_array(half, &va, &vb);
         glGenProgramPipelines(1, &pipe);
         glUseProgramStages(pipe, GL_VERTEX_SHADER_BIT, v1);
         glUseProgramStages(pipe, GL_FRAGMENT_SHADER_BIT, f1);
