@@ -208,19 +208,22 @@ static void put(vertex *v, float x, float y, float u, float w, float len, float 
     }
 }
 
+/* Widens box (x0, y0, x1, y1) over the rectangle x0..x1, y0..y1. */
+static void widen(float *box, float x0, float y0, float x1, float y1) {
+    box[0] = fminf(box[0], x0);
+    box[1] = fminf(box[1], y0);
+    box[2] = fmaxf(box[2], x1);
+    box[3] = fmaxf(box[3], y1);
+}
+
 /* Widens the open batch's box over the n vertices from c->nv on. */
 static void cover(ds_canvas *c, int n) {
     float *box = c->b[c->nb - 1].box;
-    for (const vertex *v = c->v + c->nv, *end = v + n; v < end; v++) {
-        box[0] = fminf(box[0], v->x);
-        box[1] = fminf(box[1], v->y);
-        box[2] = fmaxf(box[2], v->x);
-        box[3] = fmaxf(box[3], v->y);
-    }
+    for (const vertex *v = c->v + c->nv, *end = v + n; v < end; v++)
+        widen(box, v->x, v->y, v->x, v->y);
 }
 
 /* Appends triangles (i0,i1,i2),(i2,i1,i3) over the last 4 vertices. */
-
 static void quad_indices(ds_canvas *c) {
     cover(c, 4);
     unsigned int b = (unsigned int)c->nv;
@@ -832,11 +835,7 @@ static int merge_batches(ds_canvas *c) {
             }
             n->count = n->filled = 0;
         } else {
-            group *t = &g[target];
-            t->box[0] = fminf(t->box[0], box[0]);
-            t->box[1] = fminf(t->box[1], box[1]);
-            t->box[2] = fmaxf(t->box[2], box[2]);
-            t->box[3] = fmaxf(t->box[3], box[3]);
+            widen(g[target].box, box[0], box[1], box[2], box[3]);
         }
         g[target].count += end - b->first;
         of[i] = target;

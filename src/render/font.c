@@ -322,6 +322,15 @@ static void begin_line(sink *k) {
 }
 
 /* Adds design point (gx, gy) of the current glyph to the open stroke. */
+/* Where the pen-relative point (lx, ly), y up, lands on the screen:
+ * aligned, rotated by the sink's angle, at its anchor. */
+static void to_screen(const sink *k, float lx, float ly, float *x, float *y) {
+    lx += k->dx;
+    ly = k->dy - ly;
+    *x = k->ox + lx * k->c + ly * k->s;
+    *y = k->oy - lx * k->s + ly * k->c;
+}
+
 static void point(sink *k, float gx, float gy) {
     k->pen_gx = gx;
     k->pen_gy = gy;
@@ -336,10 +345,7 @@ static void point(sink *k, float gx, float gy) {
         k->failed = 1;
         return;
     }
-    lx += k->dx;
-    float ly = k->dy - up;
-    o->xy[2 * o->n_points] = k->ox + lx * k->c + ly * k->s;
-    o->xy[2 * o->n_points + 1] = k->oy - lx * k->s + ly * k->c;
+    to_screen(k, lx, up, &o->xy[2 * o->n_points], &o->xy[2 * o->n_points + 1]);
     o->n_points++;
 }
 
@@ -418,12 +424,10 @@ static void place(sink *k, unsigned int cp, float x, float shift, float em) {
         k->failed = 1;
         return;
     }
-    float lx = x + k->dx, ly = k->dy - shift;
     ds_glyph_place *g = &o->g[o->n++];
     g->cp = cp;
     g->em = em;
-    g->x = k->ox + lx * k->c + ly * k->s;
-    g->y = k->oy - lx * k->s + ly * k->c;
+    to_screen(k, x, shift, &g->x, &g->y);
 }
 
 /* Draws code point cp with its pen at x; returns the advance. */
