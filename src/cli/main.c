@@ -14,22 +14,27 @@ typedef struct command {
     const char *name;
     int (*run)(int argc, char **argv);
     const char *summary;
+    /* 1: the command places the GL driver's shader cache in its output
+     * directory itself; every other command turns the cache off, since
+     * nothing is written outside the output directory */
+    int own_shader_cache;
 } command;
 
 static const command COMMANDS[] = {
-    {"params", ds_cmd_params, "print physical parameters, scales and Table 1 groups"},
-    {"simulate", ds_cmd_simulate, "run one scenario; write its samples (CSV) and averages (JSON)"},
-    {"keys", ds_cmd_keys, "list every configuration key with unit, default and range"},
-    {"report", ds_cmd_report, "reproduce the paper: figures, table, animations, index.html"},
-    {"merge", ds_cmd_merge, "assemble a report from the parts of sharded runs"},
-    {"animate", ds_cmd_animate, "render composite frames of the BHA, profile and plots as PNGs"},
-    {"bench", ds_cmd_bench, "measure simulation and rendering speed"},
-    {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram"},
-    {"compare", ds_cmd_compare,
-     "compare a report with a baseline (or hash file); diff page, JUnit"},
-    {"map", ds_cmd_map, "map metrics over two configuration keys: heatmaps, CSV, JSON"},
+    {"params", ds_cmd_params, "print physical parameters, scales and Table 1 groups", 0},
+    {"simulate", ds_cmd_simulate, "run one scenario; write its samples (CSV) and averages (JSON)",
+     0},
+    {"keys", ds_cmd_keys, "list every configuration key with unit, default and range", 0},
+    {"report", ds_cmd_report, "reproduce the paper: figures, table, animations, index.html", 1},
+    {"merge", ds_cmd_merge, "assemble a report from the parts of sharded runs", 0},
+    {"animate", ds_cmd_animate, "render composite frames of the BHA, profile and plots as PNGs", 0},
+    {"bench", ds_cmd_bench, "measure simulation and rendering speed", 0},
+    {"plot", ds_cmd_plot, "run one scenario; write its time-series figure and E-S diagram", 0},
+    {"compare", ds_cmd_compare, "compare a report with a baseline (or hash file); diff page, JUnit",
+     0},
+    {"map", ds_cmd_map, "map metrics over two configuration keys: heatmaps, CSV, JSON", 0},
     {"stability", ds_cmd_stability,
-     "characteristic roots of nominal drilling: growth, frequency, mode"},
+     "characteristic roots of nominal drilling: growth, frequency, mode", 0},
 };
 static const int N_COMMANDS = (int)(sizeof COMMANDS / sizeof COMMANDS[0]);
 
@@ -75,10 +80,6 @@ int main(int argc, char **argv) {
         usage(stderr);
         return DS_EXIT_USAGE;
     }
-    /* nothing is written outside the output directory, the GL driver's
-     * shader cache included: the report keeps it in its own parts
-     * directory (ds_report_options.shader_cache), every other command off */
-    if (strcmp(argv[1], "report") != 0) ds_gl_disk_cache_off();
     if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
         printf("drillscope %s\n", DRILLSCOPE_VERSION);
         return close_stdout(DS_EXIT_OK);
@@ -89,8 +90,10 @@ int main(int argc, char **argv) {
         return close_stdout(DS_EXIT_OK);
     }
     for (int i = 0; i < N_COMMANDS; i++)
-        if (strcmp(argv[1], COMMANDS[i].name) == 0)
+        if (strcmp(argv[1], COMMANDS[i].name) == 0) {
+            if (!COMMANDS[i].own_shader_cache) ds_gl_disk_cache_off();
             return close_stdout(COMMANDS[i].run(argc - 1, argv + 1));
+        }
     fprintf(stderr, "drillscope: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return DS_EXIT_USAGE;
