@@ -952,8 +952,9 @@ static const attack ATTACKS[] = {
      COPY_SHARDS " && mv a/parts/run_bm_50.part b/parts/ && mkfifo a/parts/run_bm_50.part", NULL,
      "timeout 20 \"$B\" merge a b -o m --quiet", NULL, 0, check_fifo_part, NEED_SHARDS},
     {"non-regular input", "missing-shader-dir", "also", NULL, NULL,
-     "DRILLSCOPE_SHADER_DIR=/nonexistent \"$B\" plot \"$C\" --scenario bm_50 -o r --quiet", NULL, 2,
-     check_shader, 0},
+     "DRILLSCOPE_SHADER_DIR=/nonexistent \"$B\" animate \"$C\" --scenario bm_50 -o r --from 10 "
+     "--to 10.1 --quiet",
+     NULL, 2, check_shader, 0},
 
     /* reruns verify what they rely on */
     {"rerun", "deleted-frame-redone", "7", COPY_SHARDS " && rm a/frames/bm_50/frame_00001.png",

@@ -1,13 +1,12 @@
-/* ds_canvas through a real OSMesa context: lines, joins, dashes, fills,
- * alpha, clipping, draw order, markers and text land where they should.
- * Checks are tolerant of anti-aliasing so they survive Mesa updates. */
+/* ds_canvas: lines, joins, dashes, fills, alpha, clipping, draw order,
+ * markers and text land where they should, read back from the canvas's
+ * image; the bytes are the same whatever the flushes and the threads. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ds_canvas.h"
-#include "ds_gl.h"
 #include "ds_png.h"
 #include "ds_test.h"
 #include "glyph_atlas.h"
@@ -27,24 +26,23 @@ static int near_rgb(int x, int y, int r, int g, int b, int tol) {
 }
 
 /* Flushes the canvas, reads the image back and saves it for inspection. */
-static void finish(ds_gl *gl, ds_canvas *c, const char *name) {
+static void finish(ds_canvas *c, const char *name) {
     ds_error err;
     CHECK(ds_canvas_flush(c, &err) == DS_OK);
-    CHECK(ds_gl_read_rgb(gl, img, &err) == DS_OK);
+    ds_canvas_read_rgb(c, img);
     const char *bin = getenv("DS_BINARY_DIR");
     char path[512];
     snprintf(path, sizeof path, "%s/test_canvas_%s.png", bin ? bin : ".", name);
     CHECK(ds_png_write_rgb(path, img, W, H, 0, NULL, &err) == DS_OK);
 }
 
-static void start(ds_gl *gl, ds_canvas *c) {
-    ds_gl_bind(gl);
+static void start(ds_canvas *c) {
     ds_canvas_begin(c, W, H);
     ds_canvas_clear(c, WHITE);
 }
 
-static void test_lines(ds_gl *gl, ds_canvas *c) {
-    start(gl, c);
+static void test_lines(ds_canvas *c) {
+    start(c);
     ds_line_style s = ds_line_solid(3.0f, BLACK);
     ds_canvas_line(c, 20, 30, 200, 30, &s); /* covers y 28.5 .. 31.5 */
     /* a sharp V: with butt-ended segments the apex would have a notch */
@@ -63,7 +61,7 @@ static void test_lines(ds_gl *gl, ds_canvas *c) {
     /* the pattern continues across a polyline's vertices */
     float bent[6] = {120, 120, 135, 120, 220, 120};
     ds_canvas_polyline(c, bent, 3, &d);
-    finish(gl, c, "lines");
+    finish(c, "lines");
 
     int covered = 1, clear_above = 1;
     for (int x = 25; x <= 195; x++) {
@@ -96,8 +94,8 @@ static void test_lines(ds_gl *gl, ds_canvas *c) {
     CHECK(dark(125, 120) && white(135, 120) && dark(145, 120) && white(155, 120));
 }
 
-static void test_fills(ds_gl *gl, ds_canvas *c) {
-    start(gl, c);
+static void test_fills(ds_canvas *c) {
+    start(c);
     ds_canvas_fill_rect(c, 50, 20, 40, 20, ds_rgb_hex(0xff0000, 1));
     ds_canvas_fill_rect(c, 110, 20, 40, 20, ds_rgb_hex(0x000000, 0.5f)); /* half black */
     /* draw order: red, then (clipped) blue, then green on top of both */
@@ -116,7 +114,7 @@ static void test_fills(ds_gl *gl, ds_canvas *c) {
     ds_canvas_pop_clip(c);
     ds_canvas_pop_clip(c);
     ds_canvas_fill_rect(c, 5, 150, 10, 5, BLACK); /* after the pops: not clipped */
-    finish(gl, c, "fills");
+    finish(c, "fills");
 
     CHECK(near_rgb(51, 21, 255, 0, 0, 2) && near_rgb(89, 39, 255, 0, 0, 2) &&
           near_rgb(70, 30, 255, 0, 0, 2));
@@ -138,8 +136,8 @@ static void test_fills(ds_gl *gl, ds_canvas *c) {
     CHECK(dark(10, 152));
 }
 
-static void test_markers_and_text(ds_gl *gl, ds_canvas *c) {
-    start(gl, c);
+static void test_markers_and_text(ds_canvas *c) {
+    start(c);
     const ds_marker kinds[6] = {DS_MARKER_CIRCLE,  DS_MARKER_SQUARE, DS_MARKER_TRIANGLE,
                                 DS_MARKER_DIAMOND, DS_MARKER_PLUS,   DS_MARKER_CROSS};
     for (int i = 0; i < 6; i++)
@@ -149,7 +147,7 @@ static void test_markers_and_text(ds_gl *gl, ds_canvas *c) {
     ds_text_style st = {20.0f, DS_ALIGN_LEFT, DS_VALIGN_BASELINE, 0.0f};
     const float tx = 20, ty = 100;
     ds_canvas_text(c, label, tx, ty, &st, BLACK);
-    finish(gl, c, "markers_text");
+    finish(c, "markers_text");
 
     for (int i = 0; i < 6; i++) {
         int x = 20 + 30 * i;
@@ -182,14 +180,82 @@ static void test_markers_and_text(ds_gl *gl, ds_canvas *c) {
     CHECK(outside == 0);
 }
 
-static void test_errors_and_reuse(ds_gl *gl, ds_canvas *c) {
+/* Blending as an 8-bit target does it: black at alpha k/255 over white
+ * leaves 255 - k in every channel, exactly; white at k/255 over black, k. */
+static void test_blend_levels(ds_canvas *c) {
+    start(c);
+    ds_canvas_fill_rect(c, 0, 0, W, H / 2, BLACK);
+    for (int k = 0; k <= 255; k += 15) {
+        const float x = 2.0f + 13.0f * (float)(k / 15);
+        ds_canvas_fill_rect(c, x, 90, 10, 10, ds_rgb_hex(0x000000, (float)k / 255.0f));
+        ds_canvas_fill_rect(c, x, 40, 10, 10, ds_rgb_hex(0xffffff, (float)k / 255.0f));
+    }
+    finish(c, "blend_levels");
+    for (int k = 0; k <= 255; k += 15) {
+        const int x = 7 + 13 * (k / 15);
+        CHECK(near_rgb(x, 95, 255 - k, 255 - k, 255 - k, 0));
+        CHECK(near_rgb(x, 45, k, k, k, 0));
+    }
+}
+
+/* Triangles that share an edge cover each pixel once: a square split
+ * along its diagonal, tilted so the edges pass between pixel centres at
+ * every angle, drawn at half alpha shows one level inside, no seam of
+ * double coverage and no gap. */
+static void test_shared_edges(ds_canvas *c) {
+    start(c);
+    const float cx = 120.3f, cy = 80.7f, r = 60.0f, t = 0.37f;
+    float p[8];
+    for (int k = 0; k < 4; k++) {
+        p[2 * k] = cx + r * cosf(t + 1.5707963f * (float)k);
+        p[2 * k + 1] = cy + r * sinf(t + 1.5707963f * (float)k);
+    }
+    const ds_rgba half = ds_rgb_hex(0x000000, 0.5f);
+    ds_canvas_fill_triangle(c, p[0], p[1], p[2], p[3], p[4], p[5], half);
+    ds_canvas_fill_triangle(c, p[0], p[1], p[4], p[5], p[6], p[7], half);
+    /* and a fan of eight around a pixel centre, its edges through rows,
+     * columns and diagonals of centres: each taken by one triangle */
+    for (int k = 0; k < 8; k++) {
+        const float a0 = 0.785398163f * (float)k, a1 = a0 + 0.785398163f;
+        ds_canvas_fill_triangle(c, 40.5f, 40.5f, 40.5f + 25.0f * cosf(a0), 40.5f + 25.0f * sinf(a0),
+                                40.5f + 25.0f * cosf(a1), 40.5f + 25.0f * sinf(a1), half);
+    }
+    finish(c, "shared_edges");
+    int inside = 0, odd = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            const int l = lum(x, y);
+            if (l == 255) continue;
+            inside++;
+            odd += l != 127; /* alpha 0.5 is 128/255 (127.5 to even), leaving 127 */
+        }
+    printf("shared edges: %d pixels covered, %d not at one layer's level\n", inside, odd);
+    CHECK(inside > 8000);
+    CHECK(odd == 0);
+}
+
+/* Vertices far outside the image (a line of data off the axes' range):
+ * what falls inside is drawn as for near ones. */
+static void test_far_vertices(ds_canvas *c) {
+    start(c);
+    ds_line_style s = ds_line_solid(3.0f, BLACK);
+    ds_canvas_line(c, -1e7f, 50.0f, 1e7f, 50.0f, &s);
+    ds_canvas_line(c, 20.0f, -3e9f, 20.0f, 3e9f, &s);
+    ds_canvas_fill_triangle(c, 150.0f, 100.0f, 2e9f, 100.0f, 150.0f, 2e9f, BLACK);
+    finish(c, "far_vertices");
+    CHECK(dark(0, 50) && dark(120, 50) && dark(239, 50) && white(120, 46) && white(120, 54));
+    CHECK(dark(20, 0) && dark(20, 80) && dark(20, 159) && white(16, 80) && white(24, 80));
+    CHECK(dark(151, 101) && dark(239, 159) && white(148, 120) && white(200, 98));
+}
+
+static void test_errors_and_reuse(ds_canvas *c) {
     ds_error err;
-    start(gl, c);
+    start(c);
     for (int i = 0; i <= DS_CANVAS_CLIP_DEPTH; i++) ds_canvas_push_clip(c, 0, 0, 10, 10);
     CHECK(ds_canvas_flush(c, &err) == DS_ERR_RANGE);
     CHECK(strstr(err.message, "clip") != NULL);
     /* begin resets everything, including the error */
-    start(gl, c);
+    start(c);
     CHECK(ds_canvas_flush(c, &err) == DS_OK);
     /* transform: data [0, 10] x [0, 1] onto the rect (20, 20, 200, 100), y up */
     ds_canvas_set_transform(c, ds_transform_data_to_rect(0, 10, 0, 1, 20, 20, 200, 100));
@@ -198,7 +264,7 @@ static void test_errors_and_reuse(ds_gl *gl, ds_canvas *c) {
     ds_canvas_polyline_xy(c, x, y, 2, &s); /* from (20, 120) to (220, 20) */
     ds_canvas_fill_rect(c, 5, 0.5f, 1, 0.2f, ds_rgb_hex(0xff0000, 1)); /* (120..140, 50..70) */
     CHECK(ds_canvas_pending_vertices(c) == 8);
-    finish(gl, c, "transform");
+    finish(c, "transform");
     CHECK(ds_canvas_pending_vertices(c) == 0);
     CHECK(dark(21, 119) && dark(120, 70) && dark(219, 21) && white(120, 100));
     CHECK(near_rgb(130, 52, 255, 0, 0, 2) && white(130, 47) && white(142, 50));
@@ -294,10 +360,10 @@ static void test_glyph_atlas(void) {
     glyph_atlas_free(b);
 }
 
-static void read_into(ds_gl *gl, ds_canvas *c, unsigned char *out) {
+static void read_into(ds_canvas *c, unsigned char *out) {
     ds_error err;
     CHECK(ds_canvas_flush(c, &err) == DS_OK);
-    CHECK(ds_gl_read_rgb(gl, out, &err) == DS_OK);
+    ds_canvas_read_rgb(c, out);
 }
 
 /* Largest difference of a channel between two images, and how many
@@ -328,14 +394,14 @@ static void draw_texts(ds_canvas *c, float x, float y, float angle) {
  * strokes at its origin put on the nearest quarter pixel; moving it by
  * whole pixels moves its pixels exactly; and its pixels do not depend on
  * what the canvas drew before, even across an atlas that filled up. */
-static void test_text_images(ds_gl *gl, ds_canvas *c) {
+static void test_text_images(ds_canvas *c) {
     static unsigned char a[W * H * 3], b[W * H * 3];
     const float x = 12.37f, y = 40.61f;
-    start(gl, c);
+    start(c);
     draw_texts(c, x, y, 0.0f);
-    read_into(gl, c, a);
+    read_into(c, a);
 
-    start(gl, c);
+    start(c);
     ds_glyph_places places;
     ds_strokes strokes;
     ds_glyph_places_init(&places);
@@ -359,7 +425,7 @@ static void test_text_images(ds_gl *gl, ds_canvas *c) {
     }
     ds_glyph_places_free(&places);
     ds_strokes_free(&strokes);
-    read_into(gl, c, b);
+    read_into(c, b);
     int n_differ, worst = image_diff(a, b, &n_differ), inked = 0;
     for (size_t i = 0; i < (size_t)W * H * 3; i++) inked += a[i] < 250;
     printf("text from glyph images vs its strokes: %d of %d inked channels differ, by at most "
@@ -369,9 +435,9 @@ static void test_text_images(ds_gl *gl, ds_canvas *c) {
     CHECK(worst <= 6);
 
     /* moved by whole pixels: the same pixels, moved */
-    start(gl, c);
+    start(c);
     draw_texts(c, x + 31.0f, y + 17.0f, 0.0f);
-    read_into(gl, c, b);
+    read_into(c, b);
     int moved = 0, region = 0;
     for (int yy = 0; yy + 17 < H; yy++)
         for (int xx = 0; xx + 31 < W; xx++, region++)
@@ -383,43 +449,49 @@ static void test_text_images(ds_gl *gl, ds_canvas *c) {
      * the same text as from a fresh canvas, rotated text too */
     ds_canvas *fresh = NULL;
     ds_error err;
-    CHECK(ds_canvas_create(gl, &fresh, &err) == DS_OK);
+    CHECK(ds_canvas_create(1, &fresh, &err) == DS_OK);
     if (!fresh) return;
-    start(gl, fresh);
+    start(fresh);
     draw_texts(fresh, x, y, 0.0f);
     draw_texts(fresh, 200.3f, 150.2f, 0.5f * 3.14159265f);
-    read_into(gl, fresh, a);
+    read_into(fresh, a);
     ds_canvas_free(fresh);
-    start(gl, c);
+    start(c);
     for (int k = 0; k < 48; k++) { /* about 3 M pixels of images, against the atlas's 1 M */
         ds_text_style big = {70.0f + 10.0f * (float)(k / 16), DS_ALIGN_LEFT, DS_VALIGN_BASELINE,
                              0.0f};
         ds_canvas_text(c, "ABCDEFGHIJKLMNOPQRSTUVWXYZ", 0.25f * (float)(k % 4),
                        0.25f * (float)(k / 4 % 4) + 60.0f, &big, BLACK);
     }
-    start(gl, c);
+    start(c);
     draw_texts(c, x, y, 0.0f);
     draw_texts(c, 200.3f, 150.2f, 0.5f * 3.14159265f);
-    read_into(gl, c, b);
+    read_into(c, b);
     worst = image_diff(a, b, &n_differ);
     CHECK(n_differ == 0);
 
     /* a glyph larger than the atlas is drawn from its strokes: an 'I' of
      * 1500 px, its stem (98 px wide) down the middle of the target */
-    start(gl, c);
+    start(c);
     ds_text_style huge = {1500.0f, DS_ALIGN_CENTER, DS_VALIGN_MIDDLE, 0.0f};
     ds_canvas_text(c, "I", 120.0f, 80.0f, &huge, BLACK);
-    read_into(gl, c, b);
+    read_into(c, b);
     memcpy(img, b, sizeof img);
     CHECK(dark(120, 80) && dark(90, 10) && dark(150, 150) && white(40, 80) && white(200, 80));
 }
 
-/* Batches that share no pixel are drawn together (fewer draws): the
- * pixels are those of drawing every primitive in order, one flush each. */
-static void test_batch_merging(ds_gl *gl, ds_canvas *c) {
+/* Primitives drawn in one flush or one flush each, on one thread or two:
+ * the same pixels. */
+static void test_flushes_and_threads(ds_canvas *one) {
     static unsigned char a[W * H * 3], b[W * H * 3];
-    for (int pass = 0; pass < 2; pass++) {
-        start(gl, c);
+    ds_canvas *two = NULL;
+    ds_error e2;
+    CHECK(ds_canvas_create(2, &two, &e2) == DS_OK);
+    if (!two) return;
+    for (int pass = 0; pass < 3; pass++) {
+        /* 0: one flush; 1: a flush a primitive; 2: one flush on two threads */
+        ds_canvas *c = pass == 2 ? two : one;
+        start(c);
         ds_error err;
         for (int i = 0; i < 12; i++) {
             float x = 10.0f + 18.0f * (float)i, y = 20.0f + 9.0f * (float)(i % 5);
@@ -430,23 +502,28 @@ static void test_batch_merging(ds_gl *gl, ds_canvas *c) {
                 s.n_dash = 2;
             }
             ds_canvas_line(c, x, y, x + 40.0f, y + 60.0f, &s); /* crosses its neighbours */
-            if (pass) CHECK(ds_canvas_flush(c, &err) == DS_OK);
+            if (pass == 1) CHECK(ds_canvas_flush(c, &err) == DS_OK);
             ds_text_style st = {11.0f, DS_ALIGN_LEFT, DS_VALIGN_MIDDLE, 0.0f};
             ds_canvas_text(c, "10^3", x + 3.0f, y + 20.0f, &st, ds_rgb_hex(0xa02020, 0.8f));
-            if (pass) CHECK(ds_canvas_flush(c, &err) == DS_OK);
+            if (pass == 1) CHECK(ds_canvas_flush(c, &err) == DS_OK);
             if (i % 4 == 0) {
                 ds_canvas_push_clip(c, x, y, 30, 30);
                 ds_canvas_fill_circle(c, x + 10.0f, y + 25.0f, 9.0f, ds_rgb_hex(0x20a040, 0.5f));
                 ds_canvas_pop_clip(c);
-                if (pass) CHECK(ds_canvas_flush(c, &err) == DS_OK);
+                if (pass == 1) CHECK(ds_canvas_flush(c, &err) == DS_OK);
             }
+            ds_canvas_fill_triangle(c, x, y + 70.0f, x + 12.3f, y + 75.5f, x + 3.7f, y + 88.0f,
+                                    ds_rgb_hex(0x404040, 0.6f));
         }
-        read_into(gl, c, pass ? b : a);
+        read_into(c, pass == 0 ? a : b);
+        if (pass == 0) continue;
+        int n_differ, worst = image_diff(a, b, &n_differ);
+        CHECK(n_differ == 0 && worst == 0);
     }
-    int n_differ, worst = image_diff(a, b, &n_differ), inked = 0;
+    ds_canvas_free(two);
+    int inked = 0;
     for (size_t i = 0; i < (size_t)W * H * 3; i++) inked += a[i] < 250;
     CHECK(inked > 2000);
-    CHECK(n_differ == 0 && worst == 0);
 }
 
 /* Distance from (px, py) to the polyline xy[0 .. n). */
@@ -504,26 +581,21 @@ int main(void) {
     DS_RUN(test_polyline_simplify);
     DS_RUN(test_glyph_atlas);
     ds_error err;
-    ds_gl *gl = NULL;
-    if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK) {
-        fprintf(stderr, "cannot create a GL context: %s\n", err.message);
-        CHECK(0); /* CI has OSMesa: fail, never skip */
-        return ds_test_finish();
-    }
     ds_canvas *c = NULL;
-    CHECK(ds_canvas_create(gl, &c, &err) == DS_OK);
+    CHECK(ds_canvas_create(1, &c, &err) == DS_OK);
     if (!c) {
         fprintf(stderr, "%s\n", err.message);
-        ds_gl_free(gl);
         return ds_test_finish();
     }
-    test_lines(gl, c);
-    test_fills(gl, c);
-    test_markers_and_text(gl, c);
-    test_errors_and_reuse(gl, c);
-    test_text_images(gl, c);
-    test_batch_merging(gl, c);
+    test_lines(c);
+    test_fills(c);
+    test_markers_and_text(c);
+    test_errors_and_reuse(c);
+    test_text_images(c);
+    test_blend_levels(c);
+    test_far_vertices(c);
+    test_shared_edges(c);
+    test_flushes_and_threads(c);
     ds_canvas_free(c);
-    ds_gl_free(gl);
     return ds_test_finish();
 }

@@ -272,7 +272,8 @@ static void test_layout(void) {
                 ds_gl_bind(gl);
                 CHECK(ds_frame_draw(f, &in, &err) == DS_OK);
                 unsigned char *rgb = malloc((size_t)W * (size_t)H * 3);
-                CHECK(rgb && ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
+                CHECK(rgb != NULL);
+                if (rgb) ds_frame_read_rgb(f, rgb);
                 if (rgb) {
                     int dark = 0, white = 0, n = 0;
                     for (int y = (int)L.caption.y + 1; y < H - 1; y++)

@@ -268,7 +268,7 @@ static void test_shaders_and_msaa(ds_gl *gl, const char *dir) {
     /* without the override, the embedded table serves shaders/ */
     unsetenv("DRILLSCOPE_SHADER_DIR");
     char *src = NULL, *origin = NULL;
-    CHECK(ds_shader_source("canvas.frag", &src, &origin, &err) == DS_OK);
+    CHECK(ds_shader_source("scene_bg.frag", &src, &origin, &err) == DS_OK);
     CHECK(src && strstr(src, "#version 330") != NULL);
     free(src);
     free(origin);

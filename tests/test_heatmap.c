@@ -222,19 +222,18 @@ static void check_translucent_nodata(void) {
 }
 
 static void test_cells(void) {
-    check_cells(0); /* opaque cells on a single-sampled target: copied by a blit */
+    check_cells(0); /* opaque cells: copied */
     check_cells(1);
-    check_translucent_nodata(); /* blended by a textured quad */
-    ds_plot_renderer *single = R, *msaa = NULL;
+    check_translucent_nodata(); /* blended */
+    ds_plot_renderer *one = R, *two = NULL;
     ds_error err;
-    if (ds_plot_renderer_create(640, 400, 4, &msaa, &err) == DS_OK) {
-        R = msaa; /* a multisampled target takes the quad too */
+    CHECK(ds_plot_renderer_create(640, 400, 2, &two, &err) == DS_OK);
+    if (two) {
+        R = two; /* drawn on two threads: the same cells */
         check_cells(0);
         check_cells(1);
-        ds_plot_renderer_free(msaa);
-        R = single;
-    } else {
-        fprintf(stderr, "no multisampled renderer (%s): quad path on MSAA untested\n", err.message);
+        ds_plot_renderer_free(two);
+        R = one;
     }
 }
 
@@ -737,7 +736,7 @@ static void test_demo(void) {
     CHECK(f != NULL);
     ds_plot_renderer *r = NULL;
     ds_error err;
-    CHECK(ds_plot_renderer_create(1280, 720, 0, &r, &err) == DS_OK);
+    CHECK(ds_plot_renderer_create(1280, 720, 1, &r, &err) == DS_OK);
     const char *bin = getenv("DS_BINARY_DIR");
     char path[512];
     snprintf(path, sizeof path, "%s/heatmap_demo.png", bin ? bin : ".");
@@ -752,7 +751,7 @@ static void test_demo(void) {
 int main(void) {
     test_log_ticks();
     ds_error err;
-    CHECK(ds_plot_renderer_create(640, 400, 0, &R, &err) == DS_OK);
+    CHECK(ds_plot_renderer_create(640, 400, 1, &R, &err) == DS_OK);
     test_cells();
     test_flags();
     test_colorbar();

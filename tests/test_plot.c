@@ -8,7 +8,6 @@
 #include <string.h>
 
 #include "ds_figures.h"
-#include "ds_gl.h"
 #include "ds_plot.h"
 #include "ds_test.h"
 
@@ -149,7 +148,7 @@ static void test_render(void) {
     ds_panel_series(p, "marker", ds_xy_arrays(mx, my, 1), &ms);
     ds_panel_legend(p, DS_LEGEND_UPPER_LEFT);
     ds_plot_renderer *r = NULL;
-    CHECK(ds_plot_renderer_create(W, H, 0, &r, &err) == DS_OK);
+    CHECK(ds_plot_renderer_create(W, H, 1, &r, &err) == DS_OK);
     const char *bin = getenv("DS_BINARY_DIR");
     char path[512];
     snprintf(path, sizeof path, "%s/test_plot_layout.png", bin ? bin : ".");
@@ -234,7 +233,7 @@ static void test_dense_pieces(void) {
     for (int k = 0; k < 3; k++) y[(int)(spikes[k] * (NP - 1))] = 9;
     ds_panel_series(p, "dense", ds_xy_arrays(x, y, NP), NULL);
     ds_plot_renderer *r = NULL;
-    CHECK(ds_plot_renderer_create(WW, HH, 0, &r, &err) == DS_OK);
+    CHECK(ds_plot_renderer_create(WW, HH, 1, &r, &err) == DS_OK);
     const unsigned char *rgb = NULL;
     if (r) CHECK(ds_plot_renderer_render(r, f, &rgb, &err) == DS_OK);
     ds_panel_layout L;
@@ -295,7 +294,7 @@ static void test_shades(void) {
         ds_panel_shade(p, (X - tx) / sx, (X + 0.1 - tx) / sx, col, NULL);
     }
     ds_plot_renderer *r = NULL;
-    CHECK(ds_plot_renderer_create(WW, HH, 0, &r, &err) == DS_OK);
+    CHECK(ds_plot_renderer_create(WW, HH, 1, &r, &err) == DS_OK);
     const unsigned char *rgb = NULL;
     if (r) CHECK(ds_plot_renderer_render(r, f, &rgb, &err) == DS_OK);
     if (rgb) {
@@ -326,8 +325,8 @@ static void test_shades(void) {
 /* Draws a one-panel figure (a series, shades, a legend) at (20, 10) of a
  * target cleared to `under` first, on_white or not; reads the image back
  * into rgb. */
-static int draw_over(ds_gl *gl, ds_canvas *c, ds_plot_gpu *g, ds_rgba under, int on_white, int w,
-                     int h, unsigned char *rgb) {
+static int draw_over(ds_canvas *c, ds_plot_buffers *g, ds_rgba under, int on_white, int w, int h,
+                     unsigned char *rgb) {
     static const double x[3] = {5, 50, 95}, y[3] = {2, 8, 4};
     ds_error err;
     ds_panel *p = NULL;
@@ -336,10 +335,10 @@ static int draw_over(ds_gl *gl, ds_canvas *c, ds_plot_gpu *g, ds_rgba under, int
     ds_panel_series(p, "a series", ds_xy_arrays(x, y, 3), NULL);
     ds_panel_shade(p, 30, 40, ds_rgb_hex(0x3366cc, 0.4f), "a shade");
     if (on_white) ds_figure_on_white(f);
-    ds_gl_bind(gl);
     ds_canvas_begin(c, w, h);
     ds_canvas_clear(c, under);
-    int ok = ds_figure_draw(f, c, g, 20, 10, &err) == DS_OK && ds_gl_read_rgb(gl, rgb, &err) == 0;
+    int ok = ds_figure_draw(f, c, g, 20, 10, &err) == DS_OK;
+    if (ok) ds_canvas_read_rgb(c, rgb);
     ds_figure_free(f);
     return ok;
 }
@@ -350,20 +349,18 @@ static int draw_over(ds_gl *gl, ds_canvas *c, ds_plot_gpu *g, ds_rgba under, int
 static void test_on_white(void) {
     enum { WW = 400, HH = 260 };
     ds_error err;
-    ds_gl *gl = NULL;
     ds_canvas *c = NULL;
-    ds_plot_gpu *g = NULL;
-    CHECK(ds_gl_create(WW, HH, 0, &gl, &err) == DS_OK);
-    if (gl) CHECK(ds_canvas_create(gl, &c, &err) == DS_OK);
-    if (gl) CHECK(ds_plot_gpu_create(gl, &g, &err) == DS_OK);
+    ds_plot_buffers *g = NULL;
+    CHECK(ds_canvas_create(1, &c, &err) == DS_OK);
+    CHECK(ds_plot_buffers_create(&g, &err) == DS_OK);
     unsigned char *a = malloc((size_t)WW * HH * 3), *b = malloc((size_t)WW * HH * 3);
     const ds_rgba white = ds_rgb_hex(0xffffff, 1), red = ds_rgb_hex(0xff0000, 1);
     if (c && g && a && b) {
-        CHECK(draw_over(gl, c, g, white, 0, WW, HH, a));
-        CHECK(draw_over(gl, c, g, white, 1, WW, HH, b));
+        CHECK(draw_over(c, g, white, 0, WW, HH, a));
+        CHECK(draw_over(c, g, white, 1, WW, HH, b));
         CHECK(memcmp(a, b, (size_t)WW * HH * 3) == 0);
-        CHECK(draw_over(gl, c, g, red, 0, WW, HH, a));
-        CHECK(draw_over(gl, c, g, red, 1, WW, HH, b));
+        CHECK(draw_over(c, g, red, 0, WW, HH, a));
+        CHECK(draw_over(c, g, red, 1, WW, HH, b));
         /* (22, 12): inside the figure's rectangle, in its blank margin */
         const size_t in = ((size_t)12 * WW + 22) * 3, out = ((size_t)5 * WW + 5) * 3;
         CHECK(a[in] == 255 && a[in + 1] == 255 && a[in + 2] == 255); /* cleared */
@@ -372,10 +369,8 @@ static void test_on_white(void) {
     }
     free(a);
     free(b);
-    if (gl) ds_gl_bind(gl);
-    ds_plot_gpu_free(g);
+    ds_plot_buffers_free(g);
     ds_canvas_free(c);
-    ds_gl_free(gl);
 }
 
 static int draw_square(ds_canvas *c, void *user, ds_error *err) {
@@ -391,7 +386,7 @@ static int draw_square(ds_canvas *c, void *user, ds_error *err) {
 static void test_renderer_draw(void) {
     ds_error err;
     ds_plot_renderer *r = NULL;
-    CHECK(ds_plot_renderer_create(300, 200, 0, &r, &err) == DS_OK);
+    CHECK(ds_plot_renderer_create(300, 200, 1, &r, &err) == DS_OK);
     if (!r) return;
     const unsigned char *rgb = NULL;
     int fail = 0;
@@ -430,7 +425,7 @@ static ds_figure *legend_figure(int annotate, double px, double py, double ty) {
 static void test_annotation_clear_of_legend(void) {
     ds_error err;
     ds_plot_renderer *r = NULL;
-    CHECK(ds_plot_renderer_create(600, 400, 0, &r, &err) == DS_OK);
+    CHECK(ds_plot_renderer_create(600, 400, 1, &r, &err) == DS_OK);
     if (!r) return;
     unsigned char *plain = malloc(600 * 400 * 3);
     /* point (x, y) and the label's height, in the box: the point's other

@@ -51,11 +51,12 @@ static void render(ds_gl *gl, ds_canvas *c, ds_scene *s, const ds_scene_state *s
     ds_error err;
     ds_gl_bind(gl);
     ds_canvas_begin(c, W, H);
-    ds_canvas_clear(c, ds_rgb_hex(0xffffff, 1));
     CHECK(ds_scene_draw(s, st, W, H, &err) == DS_OK);
+    /* the scene, drawn by GL, under the canvas's annotations, as a frame has it */
+    CHECK(ds_gl_read_rgba(gl, 0, 0, W, H, ds_canvas_pixels(c), (size_t)W * 4, &err) == DS_OK);
     if (annotate) ds_scene_annotate(s, st, c);
     CHECK(ds_canvas_flush(c, &err) == DS_OK);
-    CHECK(ds_gl_read_rgb(gl, rgb, &err) == DS_OK);
+    ds_canvas_read_rgb(c, rgb);
 }
 
 static void save(const char *name, const unsigned char *rgb) {
@@ -472,7 +473,7 @@ int main(void) {
     ds_gl *gl = NULL;
     ds_canvas *c = NULL;
     ds_error err;
-    if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK || ds_canvas_create(gl, &c, &err) != DS_OK) {
+    if (ds_gl_create(W, H, 4, &gl, &err) != DS_OK || ds_canvas_create(1, &c, &err) != DS_OK) {
         fprintf(stderr, "%s\n", err.message);
         return 1;
     }

@@ -58,7 +58,7 @@ static int profile_frames(const ds_scenario *s, const char *dir, FILE *out, ds_e
         cpu += p.frame.cpu[k];
     }
     fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", "drawing", 1e3 * wall / n, 1e3 * cpu / n);
-    fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", "readback", 1e3 * p.readback_wall / n,
+    fprintf(out, "animate:   %-14s %6.2f / %6.2f\n", "RGB copy", 1e3 * p.readback_wall / n,
             1e3 * p.readback_cpu / n);
     fprintf(out, "animate:   %-14s %6.2f / %6.2f (encoder thread)\n", "PNG", 1e3 * p.png_wall / n,
             1e3 * p.png_cpu / n);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "bench_util.h"
+#include "drillscope/ds_batch.h"
 #include "ds_bench.h"
 #include "ds_constants.h"
 #include "ds_plot.h"
@@ -55,7 +56,7 @@ int ds_bench_plot(FILE *out, ds_error *err) {
     double *t = malloc(sizeof(double) * N), *y = malloc(sizeof(double) * N * PANELS);
     ds_plot_renderer *r = NULL;
     int rc = t && y ? DS_OK : ds_error_set(err, DS_ERR_NOMEM, "bench: out of memory");
-    if (rc == DS_OK) rc = ds_plot_renderer_create(W, H, 0, &r, err);
+    if (rc == DS_OK) rc = ds_plot_renderer_create(W, H, ds_batch_default_threads(), &r, err);
     const char *tmp = getenv("TMPDIR");
     char path[512];
     snprintf(path, sizeof path, "%s/drillscope-bench-plot.png", tmp && *tmp ? tmp : "/tmp");
@@ -83,10 +84,11 @@ int ds_bench_plot(FILE *out, ds_error *err) {
         double mb = ds_bench_median(tb, FRAMES), mr = ds_bench_median(tr, FRAMES),
                mp = ds_bench_median(tp, FRAMES);
         double mt = ds_bench_median(tt, FRAMES);
-        fprintf(out, "plot: figure %dx%d, %d panels of %d-point series, no MSAA (medians of %d)\n",
-                W, H, PANELS, N, FRAMES);
         fprintf(out,
-                "plot:   build %.2f ms, layout + render + readback %.2f ms, PNG write %.2f ms\n",
+                "plot: figure %dx%d, %d panels of %d-point series, drawn on %d threads (medians "
+                "of %d)\n",
+                W, H, PANELS, N, ds_batch_default_threads(), FRAMES);
+        fprintf(out, "plot:   build %.2f ms, layout + drawing + RGB %.2f ms, PNG write %.2f ms\n",
                 mb, mr, mp);
         /* tt is sorted by the median: its spread says how noisy the host was */
         fprintf(out,
@@ -164,7 +166,7 @@ int ds_bench_heatmap(FILE *out, ds_error *err) {
     ds_colormap maps[HPANELS];
     if (rc == DS_OK) rc = ds_colormap_sequential(0, 1.2, 0, &maps[0], err);
     if (rc == DS_OK) rc = ds_colormap_diverging(0.6, 1, 1.6, 1, &maps[1], err);
-    if (rc == DS_OK) rc = ds_plot_renderer_create(W, H, 0, &r, err);
+    if (rc == DS_OK) rc = ds_plot_renderer_create(W, H, ds_batch_default_threads(), &r, err);
     if (rc == DS_OK) heat_fill(d);
     double med[3] = {0, 0, 0};
     for (int level = 0; level < 3 && rc == DS_OK; level++) {
@@ -182,10 +184,10 @@ int ds_bench_heatmap(FILE *out, ds_error *err) {
         if (rc == DS_OK) med[level] = ds_bench_median(tr, FRAMES);
     }
     if (rc == DS_OK) {
-        fprintf(out, "heatmap: figure %dx%d, %d panels of %dx%d cells, no MSAA (medians of %d)\n",
-                W, H, HPANELS, HX, HY, FRAMES);
+        fprintf(out, "heatmap: figure %dx%d, %d panels of %dx%d cells (medians of %d)\n", W, H,
+                HPANELS, HX, HY, FRAMES);
         fprintf(out,
-                "heatmap:   layout + render + readback: axes only %.2f ms, with heatmaps %.2f ms, "
+                "heatmap:   layout + drawing + RGB: axes only %.2f ms, with heatmaps %.2f ms, "
                 "with heatmaps and labelled contours %.2f ms\n",
                 med[0], med[1], med[2]);
         fprintf(out, "heatmap:   per panel: cells and colour bar %.2f ms, contours %.2f ms\n",

@@ -1,4 +1,5 @@
-/* bench_render: a realistic plot figure timed through the render base. */
+/* bench_render: a realistic plot figure timed through the canvas alone, and
+ * the PNG encoders on its image. */
 #define _POSIX_C_SOURCE 200809L
 #include "ds_bench.h"
 
@@ -6,11 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "drillscope/ds_batch.h"
 #include "bench_util.h"
 #include "ds_canvas.h"
-#include "ds_gl.h"
 #include "ds_png.h"
-#include "gl_impl.h"
 
 enum { FIG_W = 1280, FIG_H = 720, N_PANELS = 4, N_RAW = 22000, WARMUP = 3, FRAMES = 20 };
 
@@ -149,26 +149,23 @@ static long file_size(const char *path) {
     return n;
 }
 
-/* Times the figure at one sample count; leaves the last image in rgb. */
-static int bench_figure(FILE *out, const panel *panels, int samples, unsigned char *rgb,
-                        const char *path, ds_error *err) {
-    ds_gl *gl = NULL;
+/* Times the figure; leaves the last image in rgb. */
+static int bench_figure(FILE *out, const panel *panels, unsigned char *rgb, const char *path,
+                        ds_error *err) {
     ds_canvas *c = NULL;
-    int rc = ds_gl_create(FIG_W, FIG_H, samples, &gl, err);
-    if (rc == DS_OK) rc = ds_canvas_create(gl, &c, err);
+    int rc = ds_canvas_create(ds_batch_default_threads(), &c, err);
     double t_build[FRAMES], t_draw[FRAMES], t_read[FRAMES], t_frame[FRAMES], t_png[FRAMES];
     int labels = 0, verts = 0;
     for (int f = 0; f < WARMUP + FRAMES && rc == DS_OK; f++) {
         double t0 = ds_bench_now_ms();
-        ds_gl_bind(gl);
         ds_canvas_begin(c, FIG_W, FIG_H);
+        ds_canvas_clear(c, ds_rgb_hex(0xffffff, 1));
         labels = draw_figure(c, panels);
         verts = ds_canvas_pending_vertices(c);
         double t1 = ds_bench_now_ms();
         rc = ds_canvas_flush(c, err);
-        glFinish();
         double t2 = ds_bench_now_ms();
-        if (rc == DS_OK) rc = ds_gl_read_rgb(gl, rgb, err);
+        if (rc == DS_OK) ds_canvas_read_rgb(c, rgb);
         double t3 = ds_bench_now_ms();
         if (rc == DS_OK) rc = ds_png_write_rgb(path, rgb, FIG_W, FIG_H, 0, NULL, err);
         double t4 = ds_bench_now_ms();
@@ -185,21 +182,18 @@ static int bench_figure(FILE *out, const panel *panels, int samples, unsigned ch
         int pts = 0;
         for (int k = 0; k < N_PANELS; k++) pts += panels[k].n;
         fprintf(out,
-                "render: figure %dx%d, %d samples: %d panels, %d points (min/max of %d each), "
-                "%d labels, %d vertices\n",
-                FIG_W, FIG_H, ds_gl_samples(gl), N_PANELS, pts, N_RAW, labels, verts);
-        fprintf(out, "render:   geometry %.2f + draw %.2f + resolve/readback %.2f ms (medians)\n",
+                "render: figure %dx%d: %d panels, %d points (min/max of %d each), %d labels, %d "
+                "vertices\n",
+                FIG_W, FIG_H, N_PANELS, pts, N_RAW, labels, verts);
+        fprintf(out, "render:   geometry %.2f + draw %.2f + to RGB %.2f ms (medians)\n",
                 ds_bench_median(t_build, FRAMES), ds_bench_median(t_draw, FRAMES),
                 ds_bench_median(t_read, FRAMES));
-        fprintf(out,
-                "render:   canvas figure, %d samples, render + readback       %7.2f ms/frame\n",
-                ds_gl_samples(gl), ds_bench_median(t_frame, FRAMES));
-        fprintf(out,
-                "render:   canvas figure, %d samples, render + readback + PNG %7.2f ms/frame\n",
-                ds_gl_samples(gl), ds_bench_median(t_png, FRAMES));
+        fprintf(out, "render:   canvas figure         %7.2f ms/frame\n",
+                ds_bench_median(t_frame, FRAMES));
+        fprintf(out, "render:   canvas figure and PNG %7.2f ms/frame\n",
+                ds_bench_median(t_png, FRAMES));
     }
     ds_canvas_free(c);
-    ds_gl_free(gl);
     return rc;
 }
 
@@ -219,12 +213,7 @@ int ds_bench_render_base(FILE *out, ds_error *err) {
         p->h = 120;
         if (!decimate(p, k)) rc = ds_error_set(err, DS_ERR_NOMEM, "bench: out of memory");
     }
-    const char *lp = getenv("LP_NUM_THREADS");
-    if (rc == DS_OK)
-        fprintf(out, "render: llvmpipe rasterizer threads: LP_NUM_THREADS=%s\n",
-                lp ? lp : "(unset: one per CPU)");
-    if (rc == DS_OK) rc = bench_figure(out, panels, 0, rgb, path, err);
-    if (rc == DS_OK) rc = bench_figure(out, panels, 4, rgb, path, err);
+    if (rc == DS_OK) rc = bench_figure(out, panels, rgb, path, err);
 
     static const struct {
         const char *name;

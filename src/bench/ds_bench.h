@@ -37,11 +37,11 @@ int ds_bench_stability(const ds_physical_params *base, ds_model_kind kind, FILE 
 
 /* Renders a 1280x720 four-panel plot figure (22,000-point series min/max
  * decimated to 2 points per pixel column, axes, dashed grids, ~100 labels)
- * through ds_gl + ds_canvas, and prints one line per figure to out:
- * milliseconds per frame for building the geometry, for render + readback,
- * with PNG writing, and per PNG encode for several encoder settings.  The
- * last figure is kept as $TMPDIR/drillscope-bench-figure.png (or /tmp) for a
- * look.  Returns DS_OK or the first error (DS_ERR_GL without a context). */
+ * through ds_canvas, and prints to out: milliseconds per figure for
+ * building the geometry, for drawing it and copying it to RGB, with PNG
+ * writing, and per PNG encode for several encoder settings.  The last
+ * figure is kept as $TMPDIR/drillscope-bench-figure.png (or /tmp) for a
+ * look.  Returns DS_OK or the first error. */
 int ds_bench_render_base(FILE *out, ds_error *err);
 
 /* A 1280x720 four-panel figure of 22,000-point series (two series per

@@ -71,7 +71,8 @@ int main(int argc, char **argv) {
     /* a file size limit must fail the write (EFBIG, reported), not kill us */
     signal(SIGXFSZ, SIG_IGN);
     /* Every frame and figure frees and reallocates the same multi-megabyte
-     * buffers (llvmpipe's vertex storage, PNG data).  Above glibc's mmap
+     * buffers (llvmpipe's vertex storage, PNG data, the scratch of
+     * figures).  Above glibc's mmap
      * threshold each one would come back as fresh pages, page-faulted in
      * again on every image.  Keeping such blocks in the heap reuses them. */
     mallopt(M_MMAP_THRESHOLD, 32 << 20);

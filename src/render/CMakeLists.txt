@@ -1,4 +1,5 @@
-# render: drawing only (GL backend, shaders, canvas, font, plots, scenes,
+# render: drawing only (GL backend and shaders for the 3-D view; the 2-D
+# canvas on the CPU; font, plots, scenes,
 # frames): no files written, no configuration read.
 # Shaders are embedded at build time so the program works from any directory;
 # DRILLSCOPE_SHADER_DIR overrides them at run time for development.
@@ -12,6 +13,7 @@ add_custom_command(
   DEPENDS ${DS_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
   COMMENT "Embedding shaders")
 ds_layer(render DEPENDS base core
-  SOURCES font.c gl_backend.c shader.c polyline.c glyph_atlas.c canvas.c scene.c profile_view.c frame.c
+  SOURCES font.c gl_backend.c shader.c polyline.c glyph_atlas.c raster.c canvas.c scene.c
+          profile_view.c frame.c
           plot.c esdiagram.c colormap.c contour.c ${DS_SHADER_C}
   PRIVATE_LIBS PkgConfig::OSMESA)

@@ -1,9 +1,8 @@
-/* ds_canvas: CPU-batched anti-aliased 2-D drawing.  One vertex format and
- * three programs: canvas.* for solid lines, circles and fills, canvas_dash.*
- * for dashed lines (see the shaders for the coverage model; the solid one
- * has fewer inputs, which is what llvmpipe's per-triangle cost depends on),
- * and canvas_glyph.* for text: each glyph is one quad on whole pixels over
- * its image in a glyph atlas, where its strokes were a dozen capsules. */
+/* ds_canvas: batched anti-aliased 2-D drawing into an image in memory.
+ * Primitives become triangles of one vertex format with one of three
+ * coverage programs (raster.h): solid lines, circles and fills; dashed
+ * lines; and text, each glyph one quad on whole pixels over its image in a
+ * glyph atlas, where its strokes were a dozen capsules. */
 #include "ds_canvas.h"
 
 #include <math.h>
@@ -12,47 +11,29 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ds_gl.h"
-#include "gl_impl.h"
 #include "glyph_atlas.h"
 #include "polyline.h"
+#include "raster.h"
 
 /* A fill's "half width": coverage is 1 everywhere. */
-#define FILL_HW 1.0e6f
+#define FILL_HW RASTER_FILL_HW
 
 /* The atlas's side in pixels: the paper report's frames of one scenario
  * keep about 1,200 glyph images (sizes, scripts, the sixteen positions
  * within a pixel), a tenth of it. */
 #define ATLAS_SIZE 1024
 
-enum { PROGRAM_SOLID, PROGRAM_DASHED, PROGRAM_GLYPH, N_PROGRAMS };
+enum { PROGRAM_SOLID = RASTER_SOLID, PROGRAM_DASHED = RASTER_DASHED, PROGRAM_GLYPH = RASTER_GLYPH };
 
-typedef struct vertex {
-    float x, y;            /* pixels */
-    float u, v;            /* along / across the segment [px]; a glyph's atlas texel */
-    float len, hw, s0;     /* segment length, half width, dash distance at its start */
-    float dash[4];         /* on, off, on, off; dash[0] <= 0: solid */
-    unsigned char rgba[4]; /* straight alpha */
-} vertex;
+typedef raster_vertex vertex;
 
+/* Triangles of one program and clip, from index `first` to the next
+ * batch's. */
 typedef struct batch {
-    int first;    /* first index */
-    int program;  /* PROGRAM_* */
-    int clipped;  /* scissor on? */
-    int clip[4];  /* x, y (top-left origin), w, h in pixels */
-    float box[4]; /* x0, y0, x1, y1 of its vertices [px] */
+    int first;        /* first index */
+    int program;      /* PROGRAM_* */
+    raster_clip clip; /* the whole image when nothing is clipped */
 } batch;
-
-/* Batches drawn as one: the same program and clip, their indices in
- * c->order from `first`, the box of their vertices [px]. */
-typedef struct group {
-    int program, clipped, clip[4];
-    int first, count, filled;
-    float box[4]; /* x0, y0, x1, y1 */
-} group;
-
-/* How many groups a batch may move back past to join one of its state. */
-#define MERGE_LOOKBACK 8
 
 /* What a primitive needs besides its geometry. */
 typedef struct paint {
@@ -61,18 +42,14 @@ typedef struct paint {
 } paint;
 
 struct ds_canvas {
-    GLuint program[N_PROGRAMS], vao, vbo, ibo;
-    GLint u_target[N_PROGRAMS];
-    GLuint atlas_texture; /* glyph_atlas's pixels, one byte each */
+    raster_image img;  /* what is drawn */
+    size_t cap_px;     /* bytes img.px holds */
+    raster_pool *pool; /* NULL: the caller's thread alone */
     glyph_atlas *atlas;
     vertex *v;
     unsigned int *idx;
     batch *b;
     int nv, cap_v, ni, cap_i, nb, cap_b;
-    group *g;            /* the batches merged for drawing */
-    int *group_of;       /* batch -> group */
-    unsigned int *order; /* the indices in drawing order */
-    int ng, cap_g, cap_group_of, cap_order;
     int width, height;
     float clip[DS_CANVAS_CLIP_DEPTH][4]; /* x0, y0, x1, y1; clip[depth-1] is current */
     int clip_depth, clip_changed;
@@ -143,17 +120,11 @@ static int sync_batch(ds_canvas *c, int program) {
     batch *b = &c->b[c->nb - 1];
     b->first = c->ni;
     b->program = program;
-    b->box[0] = b->box[1] = INFINITY;
-    b->box[2] = b->box[3] = -INFINITY;
-    b->clipped = c->clip_depth > 0;
-    if (b->clipped) {
+    b->clip = (raster_clip){0, 0, c->width, c->height, 0, 1};
+    if (c->clip_depth > 0) {
         const float *r = c->clip[c->clip_depth - 1];
-        int x0 = (int)lroundf(r[0]), y0 = (int)lroundf(r[1]);
-        int x1 = (int)lroundf(r[2]), y1 = (int)lroundf(r[3]);
-        b->clip[0] = x0;
-        b->clip[1] = y0;
-        b->clip[2] = x1 > x0 ? x1 - x0 : 0;
-        b->clip[3] = y1 > y0 ? y1 - y0 : 0;
+        b->clip = (raster_clip){
+            (int)lroundf(r[0]), (int)lroundf(r[1]), (int)lroundf(r[2]), (int)lroundf(r[3]), 0, 1};
     }
     c->clip_changed = 0;
     return 1;
@@ -208,24 +179,8 @@ static void put(vertex *v, float x, float y, float u, float w, float len, float 
     }
 }
 
-/* Widens box (x0, y0, x1, y1) over the rectangle x0..x1, y0..y1. */
-static void widen(float *box, float x0, float y0, float x1, float y1) {
-    box[0] = fminf(box[0], x0);
-    box[1] = fminf(box[1], y0);
-    box[2] = fmaxf(box[2], x1);
-    box[3] = fmaxf(box[3], y1);
-}
-
-/* Widens the open batch's box over the n vertices from c->nv on. */
-static void cover(ds_canvas *c, int n) {
-    float *box = c->b[c->nb - 1].box;
-    for (const vertex *v = c->v + c->nv, *end = v + n; v < end; v++)
-        widen(box, v->x, v->y, v->x, v->y);
-}
-
 /* Appends triangles (i0,i1,i2),(i2,i1,i3) over the last 4 vertices. */
 static void quad_indices(ds_canvas *c) {
-    cover(c, 4);
     unsigned int b = (unsigned int)c->nv;
     unsigned int *ix = c->idx + c->ni;
     ix[0] = b;
@@ -275,7 +230,6 @@ static void fan(ds_canvas *c, const float *xy, int n, int transform, const paint
         if (transform) map(c, (double)px, (double)py, &px, &py);
         put(v + i, px, py, 0, 0, 0, FILL_HW, 0, p);
     }
-    cover(c, n);
     unsigned int b = (unsigned int)c->nv;
     unsigned int *ix = c->idx + c->ni;
     for (int i = 1; i + 1 < n; i++, ix += 3) {
@@ -437,7 +391,7 @@ void ds_canvas_fill_rect(ds_canvas *c, float x, float y, float w, float h, ds_rg
     fill_px_rect(c, x0, y0, x1, y1, &p);
 }
 
-/* The stroke shader's coverage, clamp(hw + 0.5 - |across|), is the exact
+/* The stroke coverage, clamp(hw + 0.5 - |across|), is the exact
  * overlap of a pixel column with a band at least one pixel wide; the quad
  * ends where the segment does, so no caps are drawn.  A narrower band is
  * drawn one pixel wide with its alpha scaled by its width (its coverage
@@ -743,116 +697,117 @@ void ds_canvas_begin(ds_canvas *c, int width, int height) {
     c->clip_depth = 0;
     c->t = ds_transform_identity();
     ds_error_clear(&c->error);
+    const size_t bytes = (size_t)(width > 0 ? width : 0) * (size_t)(height > 0 ? height : 0) * 4;
+    if (bytes > c->cap_px) {
+        unsigned char *q = realloc(c->img.px, bytes);
+        if (!q) {
+            c->width = c->height = 0;
+            fail(c, DS_ERR_NOMEM, "out of memory for the image");
+        } else {
+            c->img.px = q;
+            c->cap_px = bytes;
+        }
+    }
+    c->img.w = c->width;
+    c->img.h = c->height;
+}
+
+unsigned char *ds_canvas_pixels(ds_canvas *c) { return c->img.px; }
+
+typedef struct rgb_job {
+    const raster_image *im;
+    unsigned char *rgb;
+} rgb_job;
+
+static void rgb_rows(void *arg, int share, int shares) {
+    const rgb_job *j = arg;
+    raster_to_rgb(j->im, j->rgb, share, shares);
+}
+
+void ds_canvas_read_rgb(const ds_canvas *c, unsigned char *rgb) {
+    rgb_job job = {&c->img, rgb};
+    raster_pool_run(c->pool, rgb_rows, &job);
+    raster_pool_rest(c->pool); /* the image is done: its threads need not wait spinning */
+}
+
+void ds_canvas_size(const ds_canvas *c, int *width, int *height) {
+    *width = c->width;
+    *height = c->height;
+}
+
+/* A colour's premultiplied bytes. */
+static void premultiplied(ds_rgba color, unsigned char *px) {
+    const float a = color.a < 0 ? 0 : color.a > 1 ? 1 : color.a;
+    px[0] = unit_byte(color.r * a);
+    px[1] = unit_byte(color.g * a);
+    px[2] = unit_byte(color.b * a);
+    px[3] = unit_byte(a);
+}
+
+typedef struct fill_job {
+    raster_image *im;
+    raster_clip rect;
+    unsigned char px[4];
+} fill_job;
+
+static void fill_rows(void *arg, int share, int shares) {
+    fill_job *j = arg;
+    j->rect.share = share;
+    j->rect.shares = shares;
+    raster_fill(j->im, j->rect, j->px);
+}
+
+/* Sets the pixels [x0, x1) x [y0, y1) to the premultiplied colour. */
+static void fill(ds_canvas *c, int x0, int y0, int x1, int y1, ds_rgba color) {
+    fill_job job = {&c->img, {x0, y0, x1, y1, 0, 1}, {0}};
+    premultiplied(color, job.px);
+    raster_pool_run(c->pool, fill_rows, &job);
 }
 
 void ds_canvas_clear(ds_canvas *c, ds_rgba color) {
     drop_pending(c);
-    float a = color.a;
-    glDisable(GL_SCISSOR_TEST);
-    glClearColor(color.r * a, color.g * a, color.b * a, a);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    fill(c, 0, 0, c->width, c->height, color);
 }
 
 int ds_canvas_clear_rect(ds_canvas *c, float x, float y, float w, float h, ds_rgba color,
                          ds_error *err) {
     int rc = ds_canvas_flush(c, err);
     if (rc != DS_OK) return rc;
-    int x0 = (int)lroundf(x), y0 = (int)lroundf(y);
-    int x1 = (int)lroundf(x + w), y1 = (int)lroundf(y + h);
-    if (x1 <= x0 || y1 <= y0) return DS_OK;
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(x0, c->height - y1, x1 - x0, y1 - y0); /* GL's origin is bottom-left */
-    glClearColor(color.r, color.g, color.b, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    glDisable(GL_SCISSOR_TEST);
+    color.a = 1.0f;
+    fill(c, (int)lroundf(x), (int)lroundf(y), (int)lroundf(x + w), (int)lroundf(y + h), color);
     return DS_OK;
 }
 
-/* Fresh storage of exactly `bytes`, filled: the driver never waits for a
- * draw still queued on the old storage, and llvmpipe allocates (and
- * clears) no more than is drawn, which counts when a frame flushes often. */
-static void upload(GLenum target, const void *data, size_t bytes) {
-    glBufferData(target, (GLsizeiptr)bytes, data, GL_STREAM_DRAW);
-}
-
-/* Puts a newly kept image into the bound atlas texture. */
-static void upload_glyph(void *atlas, const glyph_cell *g) {
-    const glyph_atlas *a = atlas;
-    const unsigned char *px = glyph_atlas_pixels(a);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, g->ax, g->ay, g->w, g->h, GL_RED, GL_UNSIGNED_BYTE,
-                    px + (size_t)g->ay * (size_t)glyph_atlas_size(a) + (size_t)g->ax);
-}
-
-static int same_state(const group *g, const batch *b) {
-    if (g->program != b->program || g->clipped != b->clipped) return 0;
-    return !b->clipped || (g->clip[0] == b->clip[0] && g->clip[1] == b->clip[1] &&
-                           g->clip[2] == b->clip[2] && g->clip[3] == b->clip[3]);
-}
-
-static int boxes_meet(const float *a, const float *b) {
-    return a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3];
-}
-
-/* Groups the batches so that fewer draws (and program changes, which
- * llvmpipe pays for with a copy of its state) draw the same pixels: a
- * batch moves back past groups its vertices' box does not meet, to join
- * one of its own program and clip.  Only primitives that cover no common
- * pixel change order, and blending depends on order only within a pixel.
- * Returns 0, or -1 if memory ran out. */
-static int merge_batches(ds_canvas *c) {
-    group *g = grow(c->g, &c->cap_g, c->nb, sizeof *g);
-    if (!g) return -1;
-    c->g = g;
-    int *of = grow(c->group_of, &c->cap_group_of, c->nb, sizeof *of);
-    if (!of) return -1;
-    c->group_of = of;
-    unsigned int *order = grow(c->order, &c->cap_order, c->ni, sizeof *order);
-    if (!order) return -1;
-    c->order = order;
-    c->ng = 0;
+/* The pending batches' pixels in one share of the rows. */
+static void draw_rows(void *arg, int share, int shares) {
+    ds_canvas *c = arg;
+    const raster_atlas atlas = {glyph_atlas_pixels(c->atlas), glyph_atlas_size(c->atlas)};
     for (int i = 0; i < c->nb; i++) {
         const batch *b = &c->b[i];
-        int end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
-        of[i] = -1;
-        if (end <= b->first) continue;
-        const float *box = b->box;
-        int target = -1;
-        for (int j = c->ng - 1; j >= 0 && j >= c->ng - MERGE_LOOKBACK; j--) {
-            if (same_state(&g[j], b)) {
-                target = j;
-                break;
+        const int end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
+        const raster_program program = (raster_program)b->program;
+        raster_clip clip = b->clip;
+        clip.share = share;
+        clip.shares = shares;
+        for (int t = b->first; t + 2 < end;) {
+            const unsigned int *k = c->idx + t;
+            const vertex *v = c->v;
+            /* two triangles of a quad (quad_indices) or of a fan, drawn as one */
+            if (t + 5 < end && k[3] == k[2] && k[4] == k[1]) {
+                raster_quad(&c->img, &v[k[0]], &v[k[1]], &v[k[5]], &v[k[2]], program, clip, &atlas);
+                t += 6;
+            } else if (t + 5 < end && k[3] == k[0] && k[4] == k[2]) {
+                raster_quad(&c->img, &v[k[0]], &v[k[1]], &v[k[2]], &v[k[5]], program, clip, &atlas);
+                t += 6;
+            } else {
+                raster_triangle(&c->img, &v[k[0]], &v[k[1]], &v[k[2]], program, clip, &atlas);
+                t += 3;
             }
-            if (boxes_meet(g[j].box, box)) break;
         }
-        if (target < 0) {
-            target = c->ng++;
-            group *n = &g[target];
-            n->program = b->program;
-            n->clipped = b->clipped;
-            for (int k = 0; k < 4; k++) {
-                n->clip[k] = b->clip[k];
-                n->box[k] = box[k];
-            }
-            n->count = n->filled = 0;
-        } else {
-            widen(g[target].box, box[0], box[1], box[2], box[3]);
-        }
-        g[target].count += end - b->first;
-        of[i] = target;
     }
-    for (int j = 0, first = 0; j < c->ng; j++) {
-        g[j].first = first;
-        first += g[j].count;
-    }
-    for (int i = 0; i < c->nb; i++) {
-        if (of[i] < 0) continue;
-        group *t = &g[of[i]];
-        int first = c->b[i].first, end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
-        memcpy(order + t->first + t->filled, c->idx + first, (size_t)(end - first) * sizeof *order);
-        t->filled += end - first;
-    }
-    return 0;
 }
+
+raster_pool *ds_canvas_raster_pool(ds_canvas *c) { return c->pool; }
 
 int ds_canvas_flush(ds_canvas *c, ds_error *err) {
     if (c->error.code != DS_OK) {
@@ -861,65 +816,21 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err) {
         ds_error_clear(&c->error);
         return code;
     }
-    if (c->ni == 0) {
-        drop_pending(c);
-        return DS_OK;
-    }
-    if (merge_batches(c) != 0) {
-        drop_pending(c);
-        return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory ordering the batches");
-    }
-    for (int k = 0; k < N_PROGRAMS; k++) {
-        glUseProgram(c->program[k]);
-        glUniform2f(c->u_target[k], (float)c->width, (float)c->height);
-    }
-    int current = N_PROGRAMS - 1;
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, c->atlas_texture);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glPixelStorei(GL_UNPACK_ROW_LENGTH, glyph_atlas_size(c->atlas));
-    glyph_atlas_take_new(c->atlas, upload_glyph, c->atlas);
-    glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4); /* GL's default, which other uploads expect */
-    glBindVertexArray(c->vao);
-    glBindBuffer(GL_ARRAY_BUFFER, c->vbo);
-    upload(GL_ARRAY_BUFFER, c->v, (size_t)c->nv * sizeof *c->v);
-    upload(GL_ELEMENT_ARRAY_BUFFER, c->order, (size_t)c->ni * sizeof *c->order);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    for (int i = 0; i < c->ng; i++) {
-        const group *b = &c->g[i];
-        if (b->program != current) {
-            current = b->program;
-            glUseProgram(c->program[current]);
-        }
-        if (b->clipped) {
-            glEnable(GL_SCISSOR_TEST);
-            glScissor(b->clip[0], c->height - b->clip[1] - b->clip[3], b->clip[2], b->clip[3]);
-        } else {
-            glDisable(GL_SCISSOR_TEST);
-        }
-        glDrawElements(GL_TRIANGLES, b->count, GL_UNSIGNED_INT,
-                       (const void *)((uintptr_t)b->first * sizeof(unsigned int)));
-    }
-    glDisable(GL_SCISSOR_TEST);
-    glBindVertexArray(0);
-    glBindTexture(GL_TEXTURE_2D, 0);
+    if (c->ni > 0) raster_pool_run(c->pool, draw_rows, c);
     drop_pending(c);
-    GLenum e = glGetError();
-    if (e != GL_NO_ERROR)
-        return ds_error_set(err, DS_ERR_GL, "canvas: drawing failed: %s", ds_gl_error_name(e));
     return DS_OK;
 }
 
 /* ---- life cycle -------------------------------------------------------- */
 
-int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err) {
+int ds_canvas_create(int threads, ds_canvas **out, ds_error *err) {
     *out = NULL;
     ds_canvas *c = calloc(1, sizeof *c);
     if (!c) return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory");
+    if (threads > 1 && !(c->pool = raster_pool_create(threads))) {
+        ds_canvas_free(c);
+        return ds_error_set(err, DS_ERR_NOMEM, "canvas: cannot start %d drawing threads", threads);
+    }
     ds_strokes_init(&c->strokes);
     ds_glyph_places_init(&c->places);
     c->t = ds_transform_identity();
@@ -928,77 +839,20 @@ int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err) {
         ds_canvas_free(c);
         return ds_error_set(err, DS_ERR_NOMEM, "canvas: out of memory for the text atlas");
     }
-    static const char *const shaders[N_PROGRAMS][2] = {{"canvas.vert", "canvas.frag"},
-                                                       {"canvas_dash.vert", "canvas_dash.frag"},
-                                                       {"canvas_glyph.vert", "canvas_glyph.frag"}};
-    int rc = DS_OK;
-    for (int k = 0; k < N_PROGRAMS && rc == DS_OK; k++)
-        rc = ds_gl_program(gl, shaders[k][0], shaders[k][1], NULL, &c->program[k], err);
-    if (rc != DS_OK) {
-        ds_canvas_free(c);
-        return rc;
-    }
-    int found = 1;
-    for (int k = 0; k < N_PROGRAMS; k++) {
-        c->u_target[k] = glGetUniformLocation(c->program[k], "u_target");
-        found &= c->u_target[k] >= 0;
-    }
-    GLint u_atlas = glGetUniformLocation(c->program[PROGRAM_GLYPH], "u_atlas");
-    found &= u_atlas >= 0;
-    glUseProgram(c->program[PROGRAM_GLYPH]);
-    glUniform1i(u_atlas, 0);
-    glGenTextures(1, &c->atlas_texture);
-    glBindTexture(GL_TEXTURE_2D, c->atlas_texture);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, ATLAS_SIZE, ATLAS_SIZE, 0, GL_RED, GL_UNSIGNED_BYTE,
-                 NULL);
-    /* no mipmaps: a texture whose filter wants them is incomplete and reads as 0 */
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glBindTexture(GL_TEXTURE_2D, 0);
-    glGenVertexArrays(1, &c->vao);
-    glGenBuffers(1, &c->vbo);
-    glGenBuffers(1, &c->ibo);
-    glBindVertexArray(c->vao);
-    glBindBuffer(GL_ARRAY_BUFFER, c->vbo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, c->ibo); /* recorded in the VAO */
-    const GLsizei stride = (GLsizei)sizeof(vertex);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, (const void *)offsetof(vertex, x));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, (const void *)offsetof(vertex, u));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, (const void *)offsetof(vertex, len));
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, stride, (const void *)offsetof(vertex, dash));
-    glEnableVertexAttribArray(4);
-    glVertexAttribPointer(4, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride,
-                          (const void *)offsetof(vertex, rgba));
-    glBindVertexArray(0);
-    GLenum e = glGetError();
-    if (e != GL_NO_ERROR || !found) {
-        ds_canvas_free(c);
-        return ds_error_set(err, DS_ERR_GL, "canvas: cannot set up vertex arrays: %s",
-                            e != GL_NO_ERROR ? ds_gl_error_name(e) : "a uniform not found");
-    }
     *out = c;
     return DS_OK;
 }
 
 void ds_canvas_free(ds_canvas *c) {
     if (!c) return;
-    if (c->vao) glDeleteVertexArrays(1, &c->vao);
-    if (c->vbo) glDeleteBuffers(1, &c->vbo);
-    if (c->ibo) glDeleteBuffers(1, &c->ibo);
-    if (c->atlas_texture) glDeleteTextures(1, &c->atlas_texture);
+    raster_pool_free(c->pool);
     glyph_atlas_free(c->atlas);
     ds_strokes_free(&c->strokes);
     ds_glyph_places_free(&c->places);
+    free(c->img.px);
     free(c->seg);
     free(c->v);
     free(c->idx);
     free(c->b);
-    free(c->g);
-    free(c->group_of);
-    free(c->order);
     free(c);
 }

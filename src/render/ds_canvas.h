@@ -1,25 +1,25 @@
-/* ds_canvas: batched, anti-aliased 2-D vector drawing over the current
- * framebuffer, in PIXEL coordinates (origin top-left, x right, y down).
+/* ds_canvas: batched, anti-aliased 2-D vector drawing into an image the
+ * canvas keeps in memory, in PIXEL coordinates (origin top-left, x right,
+ * y down).
  *
  * Used by the plot engine, the frame compositor and overlays.  Draw calls
  * only append vertices to CPU arrays (grown geometrically and reused, so a
- * warm canvas does no allocation per frame); ds_canvas_flush sends them to
- * the GPU in one buffer upload and one draw call per program and clip
- * rectangle, merging the batches whose vertices share no pixel.  Later
- * calls paint over earlier ones (painter's algorithm), also across clip
- * changes.
+ * warm canvas does no allocation per frame); ds_canvas_flush rasterises
+ * them on the CPU, in order (painter's algorithm), also across clip
+ * changes.  The image is premultiplied RGBA8, rows top-down
+ * (ds_canvas_pixels).
  *
  * Colours are given with STRAIGHT (non-premultiplied) alpha in 0..1; the
- * canvas blends premultiplied internally (glBlendFunc(GL_ONE,
- * GL_ONE_MINUS_SRC_ALPHA)), which is exact for coverage and for drawing onto
- * transparent targets.
+ * canvas blends premultiplied internally (source plus destination times
+ * one minus the source's alpha), which is exact for coverage and for
+ * drawing onto transparent targets.
  *
  * Lines are capsules: coverage comes from the distance to each segment, so
  * caps and joins are round and sharp turns show no gaps.  Consecutive
  * segments overlap at joins, so a TRANSLUCENT polyline is slightly darker at
  * its vertices; opaque lines are exact.  Lines thinner than 1 px are drawn
- * 1 px wide with their alpha scaled by the width.  Filled shapes get their
- * anti-aliased edges from the framebuffer's multisampling (ds_gl).
+ * 1 px wide with their alpha scaled by the width.  Filled shapes cover the
+ * pixels whose centres they contain: their edges are not anti-aliased.
  *
  * Text is drawn a glyph at a time: each glyph's strokes are rasterised once
  * on the CPU, with the capsules' coverage, into an image the canvas keeps
@@ -29,15 +29,12 @@
  * of text never depend on what the canvas drew before.
  *
  * Errors (out of memory) are sticky: drawing calls return nothing and
- * ds_canvas_flush reports the first error.
- *
- * Needs a current GL 3.3 context (ds_gl_bind) for create, flush and free. */
+ * ds_canvas_flush reports the first error. */
 #ifndef DS_CANVAS_H
 #define DS_CANVAS_H
 
 #include "drillscope/ds_error.h"
 #include "ds_font.h"
-#include "ds_gl.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -86,21 +83,30 @@ ds_transform ds_transform_data_to_rect(double x0, double x1, double y0, double y
 
 typedef struct ds_canvas ds_canvas;
 
-/* A canvas drawing in gl's context with its programs (canvas.*,
- * canvas_dash.*, canvas_glyph.*, ds_gl_program).  *out is owned by the caller
- * (ds_canvas_free).  DS_ERR_GL / DS_ERR_NOMEM. */
-int ds_canvas_create(ds_gl *gl, ds_canvas **out, ds_error *err);
-/* Frees GL objects (the creating context must be current) and memory; NULL ok. */
+/* A canvas that draws on `threads` threads (1: the caller's alone; the
+ * bytes do not depend on it).  *out is owned by the caller
+ * (ds_canvas_free).  DS_ERR_NOMEM. */
+int ds_canvas_create(int threads, ds_canvas **out, ds_error *err);
+/* NULL ok. */
 void ds_canvas_free(ds_canvas *c);
 
-/* Starts a frame on a target of width x height pixels (normally the ds_gl
- * size): drops pending geometry, resets clip, transform and sticky error. */
+/* Starts an image of width x height pixels: drops pending geometry, resets
+ * clip, transform and sticky error.  The pixels are what the last image
+ * left (ds_canvas_clear for a fresh one); out of memory is sticky. */
 void ds_canvas_begin(ds_canvas *c, int width, int height);
 
-/* Draws everything pending, in order, into the currently bound framebuffer,
- * and empties the batch (the frame may go on).  Sets blend, scissor, depth
- * test and culling as it needs them and leaves scissor disabled.  Returns the
- * sticky error if a draw call ran out of memory, DS_ERR_GL on a GL error. */
+/* The image: width x height premultiplied RGBA8, rows top-down, as drawn
+ * by the last flush.  Callers may write it between flushes (a picture
+ * drawn elsewhere pasted in).  Valid until the next ds_canvas_begin. */
+unsigned char *ds_canvas_pixels(ds_canvas *c);
+/* The image's colour, its alpha dropped, as RGB8 rows top-down
+ * (width * height * 3 bytes): what an opaque image shows. */
+void ds_canvas_read_rgb(const ds_canvas *c, unsigned char *rgb);
+/* The image's size, as begun. */
+void ds_canvas_size(const ds_canvas *c, int *width, int *height);
+
+/* Draws everything pending, in order, and empties the batch (the image may
+ * go on).  Returns the sticky error if a draw call ran out of memory. */
 int ds_canvas_flush(ds_canvas *c, ds_error *err);
 
 /* Clears the whole target to a colour (immediately) and drops pending
@@ -108,9 +114,9 @@ int ds_canvas_flush(ds_canvas *c, ds_error *err);
 void ds_canvas_clear(ds_canvas *c, ds_rgba color);
 
 /* Fills a rectangle in PIXELS (edges round to whole pixels; the transform
- * and the clip are not applied) with an opaque colour by a scissored clear:
- * far cheaper than drawing it.  Draws what is pending first, so the order
- * of drawing is kept; returns what that ds_canvas_flush returns. */
+ * and the clip are not applied) with an opaque colour, set rather than
+ * blended.  Draws what is pending first, so the order of drawing is kept;
+ * returns what that ds_canvas_flush returns. */
 int ds_canvas_clear_rect(ds_canvas *c, float x, float y, float w, float h, ds_rgba color,
                          ds_error *err);
 

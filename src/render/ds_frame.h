@@ -8,9 +8,10 @@
  * for the benchmark), shaded by regime, and the E-S diagram with the
  * current state point and its trail (ds_esdiagram).
  *
- * What a frame shows depends only on the state, the profile and the
- * samples it is given: the same input draws the same pixels.  Needs a
- * current GL context for create, draw and free. */
+ * The 3-D view is drawn by GL (in setup.gl), everything else on the CPU
+ * into an image the frame keeps.  What a frame shows depends only on the
+ * state, the profile and the samples it is given: the same input draws the
+ * same pixels.  Needs a current GL context for create, draw and free. */
 #ifndef DS_FRAME_H
 #define DS_FRAME_H
 
@@ -25,7 +26,7 @@ extern "C" {
 #endif
 
 typedef struct ds_frame_setup {
-    ds_gl *gl;         /* the single-sampled image drawn into, width x height */
+    ds_gl *gl;         /* single-sampled, width x height: the 3-D view is drawn there */
     int width, height; /* [px] */
     const char *name;  /* shown in the title bar (the scenario's name); copied */
     ds_model_kind model;
@@ -67,14 +68,15 @@ typedef struct ds_frame_layout {
 } ds_frame_layout;
 void ds_frame_get_layout(const ds_frame *f, ds_frame_layout *out);
 
-/* Draws the whole frame into the bound framebuffer (width x height). */
+/* Draws the whole frame (width x height). */
 int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err);
 
+/* The last frame drawn, as RGB8 rows top-down (width * height * 3 bytes). */
+void ds_frame_read_rgb(ds_frame *f, unsigned char *rgb);
+
 /* Where a frame's time goes, for benchmarks.  With a profile set, every
- * stage of ds_frame_draw ends with ds_gl_finish, so the work llvmpipe's
- * rasteriser threads do for a stage is counted in it, and adds its wall
- * seconds and the process's CPU seconds (all threads).  The waits slow
- * drawing down: nothing but a benchmark should set one. */
+ * stage of ds_frame_draw ends by drawing what it queued on the canvas, and
+ * adds its wall seconds and the process's CPU seconds (all threads). */
 typedef enum ds_frame_stage {
     DS_FRAME_STAGE_SCENE = 0, /* the 3-D view: drawn, resolved, annotated */
     DS_FRAME_STAGE_TEXT,      /* title bar and captions */

@@ -13,6 +13,8 @@
 #ifndef DS_GL_H
 #define DS_GL_H
 
+#include <stddef.h>
+
 #include "drillscope/ds_error.h"
 #include "ds_shader.h"
 
@@ -63,9 +65,12 @@ void ds_gl_bind(ds_gl *gl);
  * since the last call (the message names the GL error). */
 int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb_top_down, ds_error *err);
 
-/* Waits until everything queued in gl's context is drawn (glFinish): for
- * timing a stage of drawing; nothing else needs it. */
-void ds_gl_finish(ds_gl *gl);
+/* The w x h pixels from (x, y) (top-left origin) of the render framebuffer
+ * (resolved first, if multisampled), RGBA8 as drawn, into dst: rows
+ * top-down, dst_stride bytes apart.  Waits for the rendering.  DS_ERR_RANGE
+ * for a rectangle outside the image, DS_ERR_GL as ds_gl_read_rgb. */
+int ds_gl_read_rgba(ds_gl *gl, int x, int y, int w, int h, unsigned char *dst, size_t dst_stride,
+                    ds_error *err);
 
 int ds_gl_width(const ds_gl *gl);
 int ds_gl_height(const ds_gl *gl);

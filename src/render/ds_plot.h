@@ -1,5 +1,5 @@
 /* ds_plot: publication-style figures of one or more panels, rendered with
- * ds_canvas and a column-coverage shader for dense series.
+ * ds_canvas and, for dense series, from a table of column spans.
  *
  * A figure is a grid of panels (row-major).  Each panel has x and y axes
  * (automatic or fixed ranges, 1-2-5 ticks, tick labels, axis labels with
@@ -19,9 +19,9 @@
  *
  * Dense series (x non-decreasing, solid, more points than the panel has
  * pixel columns / 2) are reduced to the min/max of the line over every
- * pixel column and drawn by a fragment shader from that table, a few
- * triangles per panel whatever the number of samples: peaks of single
- * samples survive, and a 400-s run at full resolution looks like the data.
+ * pixel column and drawn from that table, at a cost set by the panel's
+ * pixels whatever the number of samples: peaks of single samples survive,
+ * and a 400-s run at full resolution looks like the data.
  * Everything else goes through ds_canvas.
  *
  * Data is NOT copied: the arrays given to ds_panel_series must stay valid
@@ -29,7 +29,7 @@
  * visibly: running out of memory is a sticky error reported by
  * ds_figure_layout / ds_figure_draw / ds_plot_renderer_render.
  *
- * Layout is pure CPU (no GL), so tests can ask where things are. */
+ * Layout needs no drawing, so tests can ask where things are. */
 #ifndef DS_PLOT_H
 #define DS_PLOT_H
 
@@ -305,37 +305,34 @@ int ds_figure_panel_layout(const ds_figure *f, int i, ds_panel_layout *out);
 
 /* ---- drawing ------------------------------------------------------------- */
 
-/* GPU state for dense series and images in gl's context (its programs,
- * ds_gl_program; textures, buffers).  Free with the same context current. */
-typedef struct ds_plot_gpu ds_plot_gpu;
-int ds_plot_gpu_create(ds_gl *gl, ds_plot_gpu **out, ds_error *err);
-void ds_plot_gpu_free(ds_plot_gpu *g);
+/* Memory the drawing of figures reuses (images, column spans), so a warm
+ * frame allocates nothing. */
+typedef struct ds_plot_buffers ds_plot_buffers;
+int ds_plot_buffers_create(ds_plot_buffers **out, ds_error *err);
+void ds_plot_buffers_free(ds_plot_buffers *g);
 
-/* Lays out and draws the figure into the currently bound framebuffer,
- * which the canvas was begun on (ds_canvas_begin), with the figure's
- * top-left corner at pixel (ox, oy) of that target (for compositing a plot
- * into a larger frame).  Flushes the canvas.  Clears the figure's
- * rectangle to white first, unless ds_figure_on_white. */
-int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float oy, ds_error *err);
+/* Lays out and draws the figure into the canvas's image (ds_canvas_begin),
+ * with the figure's top-left corner at pixel (ox, oy) of it (for
+ * compositing a plot into a larger frame).  Flushes the canvas.  Clears
+ * the figure's rectangle to white first, unless ds_figure_on_white. */
+int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_buffers *g, float ox, float oy,
+                   ds_error *err);
 
-/* Convenience: an offscreen context of one size with canvas, plot GPU
- * state and an RGB buffer, for rendering figures to images. */
+/* Convenience: a canvas (drawing on `threads` threads), its buffers and an
+ * RGB image, for rendering figures to images.  *out owned by the caller
+ * (ds_plot_renderer_free). */
 typedef struct ds_plot_renderer ds_plot_renderer;
-/* samples: MSAA samples (0: none; the canvas's distance anti-aliasing
- * covers lines, text and circles, and plot fills are pixel-aligned).
- * *out owned by the caller (ds_plot_renderer_free). */
-int ds_plot_renderer_create(int width, int height, int samples, ds_plot_renderer **out,
+int ds_plot_renderer_create(int width, int height, int threads, ds_plot_renderer **out,
                             ds_error *err);
 void ds_plot_renderer_free(ds_plot_renderer *r);
-/* Renders a figure and reads it back (the context is resized to the
- * figure's size when they differ); *rgb (top-down RGB8, width*height*3 of
- * the figure) is owned by the renderer and valid until the next render. */
+/* Renders a figure (at the figure's size); *rgb (top-down RGB8,
+ * width*height*3 of the figure) is owned by the renderer and valid until
+ * the next render. */
 int ds_plot_renderer_render(ds_plot_renderer *r, ds_figure *f, const unsigned char **rgb,
                             ds_error *err);
-/* Draws draw(c, user) on a white width x height image in r's context and
- * reads it back as ds_plot_renderer_render does: for an image that is not
- * a figure (a table), which a context of its own would have to compile its
- * shaders for.  draw queues on c; an error it returns stops the image. */
+/* Draws draw(c, user) on a white width x height image and returns it as
+ * ds_plot_renderer_render does: for an image that is not a figure (a
+ * table).  draw queues on c; an error it returns stops the image. */
 int ds_plot_renderer_draw(ds_plot_renderer *r, int width, int height,
                           int (*draw)(ds_canvas *c, void *user, ds_error *err), void *user,
                           const unsigned char **rgb, ds_error *err);

@@ -16,7 +16,7 @@ extern "C" {
 
 /* One embedded shader file; the generated table ends with {NULL, NULL}. */
 typedef struct ds_embedded_shader {
-    const char *name;   /* file name in shaders/, e.g. "canvas.vert" */
+    const char *name;   /* file name in shaders/, e.g. "scene.vert" */
     const char *source; /* NUL-terminated GLSL */
 } ds_embedded_shader;
 

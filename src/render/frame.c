@@ -31,7 +31,7 @@ struct ds_frame {
     ds_gl_layer *flat_background; /* the same resolved, copied into every frame */
     ds_gl_rect dirty;             /* where view_layer differs from the background */
     ds_canvas *canvas;
-    ds_plot_gpu *gpu;
+    ds_plot_buffers *buffers;
     ds_frame_profile *prof;     /* NULL: not profiled */
     double mark_wall, mark_cpu; /* when the current stage began */
     float u;                    /* size unit: 1 at 720 px high */
@@ -112,8 +112,9 @@ int ds_frame_create(const ds_frame_setup *setup, ds_frame **out, ds_error *err) 
         f->dirty = ds_gl_layer_rect(f->view_layer); /* not drawn yet */
         rc = ds_gl_layer_copy(f->flat_background, f->background, f->dirty, err);
     }
-    if (rc == DS_OK) rc = ds_canvas_create(setup->gl, &f->canvas, err);
-    if (rc == DS_OK) rc = ds_plot_gpu_create(setup->gl, &f->gpu, err);
+    /* one thread: a frame's parallelism is its PNG encoders and the workers */
+    if (rc == DS_OK) rc = ds_canvas_create(1, &f->canvas, err);
+    if (rc == DS_OK) rc = ds_plot_buffers_create(&f->buffers, err);
     if (rc != DS_OK) {
         ds_frame_free(f);
         return rc;
@@ -129,7 +130,7 @@ void ds_frame_free(ds_frame *f) {
     ds_gl_layer_free(f->background);
     ds_gl_layer_free(f->flat_background);
     ds_canvas_free(f->canvas);
-    ds_plot_gpu_free(f->gpu);
+    ds_plot_buffers_free(f->buffers);
     free(f);
 }
 
@@ -164,7 +165,6 @@ static int stage_end(ds_frame *f, ds_frame_stage s, int rc, ds_error *err) {
     /* what the stage queued on the canvas is drawn in the stage */
     rc = ds_canvas_flush(f->canvas, err);
     if (rc != DS_OK) return rc;
-    ds_gl_finish(f->setup.gl);
     const double w = ds_clock_seconds(), c = ds_clock_cpu_seconds();
     f->prof->wall[s] += w - f->mark_wall;
     f->prof->cpu[s] += c - f->mark_cpu;
@@ -302,7 +302,7 @@ static int draw_strips(ds_frame *f, const ds_frame_input *in, ds_error *err) {
         ds_panel_legend(p, k == 0 || k == 1 ? DS_LEGEND_ABOVE : DS_LEGEND_NONE);
         ds_panel_cursor(p, t, NULL);
     }
-    rc = ds_figure_draw(fig, f->canvas, f->gpu, f->strips.x, f->strips.y, err);
+    rc = ds_figure_draw(fig, f->canvas, f->buffers, f->strips.x, f->strips.y, err);
     ds_figure_free(fig);
     return rc;
 }
@@ -345,7 +345,7 @@ static int draw_es(ds_frame *f, const ds_frame_input *in, ds_error *err) {
         ds_panel_xrange(p, 0, hi);
         nice_range(0, emax * 1.1e-6, 10, &lo, &hi);
         ds_panel_yrange(p, 0, hi);
-        rc = ds_figure_draw(fig, f->canvas, f->gpu, f->es.x, f->es.y, err);
+        rc = ds_figure_draw(fig, f->canvas, f->buffers, f->es.x, f->es.y, err);
     }
     ds_figure_free(fig);
     ds_es_free(es);
@@ -518,6 +518,12 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
         rc = ds_gl_layer_resolve(f->view_layer, drawn, (int)f->view.x, (int)f->view.y, err);
     if (rc != DS_OK) return rc;
     f->dirty = drawn;
+    /* the view, drawn by GL, into the canvas's image; the rest is 2-D */
+    rc = ds_gl_read_rgba(f->setup.gl, (int)f->view.x, (int)f->view.y, vw, vh,
+                         ds_canvas_pixels(c) +
+                             ((size_t)f->view.y * (size_t)W + (size_t)f->view.x) * 4,
+                         (size_t)W * 4, err);
+    if (rc != DS_OK) return rc;
     /* the scene was drawn at the layer's origin: its annotations move with
      * the view to where the layer was resolved */
     ds_transform at_view = {1, 1, (double)f->view.x, (double)f->view.y};
@@ -561,6 +567,9 @@ int ds_frame_draw(ds_frame *f, const ds_frame_input *in, ds_error *err) {
     rc = stage_end(f, DS_FRAME_STAGE_STRIPS, rc, err);
     if (rc == DS_OK) rc = draw_es(f, in, err);
     rc = stage_end(f, DS_FRAME_STAGE_ES, rc, err);
+    if (rc == DS_OK) rc = ds_canvas_flush(c, err);
     if (rc == DS_OK && f->prof) f->prof->frames++;
     return rc;
 }
+
+void ds_frame_read_rgb(ds_frame *f, unsigned char *rgb) { ds_canvas_read_rgb(f->canvas, rgb); }

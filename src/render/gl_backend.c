@@ -304,49 +304,6 @@ static void rgba_rows_to_rgb_scalar(const unsigned char *rgba, int w, int h, uns
     }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <tmmintrin.h>
-/* The same with SSSE3: 16 pixels per iteration, each 4 shuffled to 12
- * bytes and joined into three 16-byte stores: several times fewer
- * instructions than the scalar loop, until memory bandwidth bounds it. */
-__attribute__((target("ssse3"))) static void
-rgba_rows_to_rgb_ssse3(const unsigned char *rgba, int w, int h, unsigned char *rgb) {
-    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-    for (int y = 0; y < h; y++) {
-        const unsigned char *s = rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
-        unsigned char *d = rgb + (size_t)y * (size_t)w * 3;
-        int x = 0;
-        for (; x + 16 <= w; x += 16, s += 64, d += 48) {
-            __m128i a = _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)s), pack);
-            __m128i b =
-                _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 16)), pack);
-            __m128i c =
-                _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 32)), pack);
-            __m128i e =
-                _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(s + 48)), pack);
-            /* 12 + 4 | 8 + 8 | 4 + 12 bytes */
-            __m128i o0 = _mm_or_si128(a, _mm_slli_si128(b, 12));
-            __m128i o1 = _mm_or_si128(_mm_srli_si128(b, 4), _mm_slli_si128(c, 8));
-            __m128i o2 = _mm_or_si128(_mm_srli_si128(c, 8), _mm_slli_si128(e, 4));
-            _mm_storeu_si128((__m128i *)(void *)d, o0);
-            _mm_storeu_si128((__m128i *)(void *)(d + 16), o1);
-            _mm_storeu_si128((__m128i *)(void *)(d + 32), o2);
-        }
-        rgb_tail(s, d, w - x);
-    }
-}
-#endif
-
-static void rgba_rows_to_rgb(const unsigned char *rgba, int w, int h, unsigned char *rgb) {
-#if defined(__x86_64__) && defined(__GNUC__)
-    if (__builtin_cpu_supports("ssse3")) {
-        rgba_rows_to_rgb_ssse3(rgba, w, h, rgb);
-        return;
-    }
-#endif
-    rgba_rows_to_rgb_scalar(rgba, w, h, rgb);
-}
-
 int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
     make_current(gl);
     if (gl->width < 1)
@@ -367,7 +324,35 @@ int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
         return ds_error_set(err, DS_ERR_GL, "gl: rendering or readback failed: %s",
                             ds_gl_error_name(e));
     /* GL rows are bottom-up; PNG wants top-down, and RGB without alpha */
-    rgba_rows_to_rgb(gl->rgba, w, h, rgb);
+    rgba_rows_to_rgb_scalar(gl->rgba, w, h, rgb);
+    return DS_OK;
+}
+
+int ds_gl_read_rgba(ds_gl *gl, int x, int y, int w, int h, unsigned char *dst, size_t dst_stride,
+                    ds_error *err) {
+    make_current(gl);
+    if (gl->width < 1)
+        return ds_error_set(err, DS_ERR_GL, "gl: no framebuffer (an earlier resize failed)");
+    if (x < 0 || y < 0 || w < 1 || h < 1 || x + w > gl->width || y + h > gl->height)
+        return ds_error_set(err, DS_ERR_RANGE, "gl: rectangle %dx%d at (%d, %d) outside %dx%d", w,
+                            h, x, y, gl->width, gl->height);
+    if (gl->samples > 0) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, gl->fbo_ms);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl->fbo);
+        glBlitFramebuffer(x, gl->height - y - h, x + w, gl->height - y, x, gl->height - y - h,
+                          x + w, gl->height - y, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl->fbo);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(x, gl->height - y - h, w, h, GL_RGBA, GL_UNSIGNED_BYTE, gl->rgba);
+    GLenum e = take_gl_error();
+    ds_gl_bind(gl);
+    if (e != GL_NO_ERROR)
+        return ds_error_set(err, DS_ERR_GL, "gl: rendering or readback failed: %s",
+                            ds_gl_error_name(e));
+    for (int r = 0; r < h; r++) /* GL's rows are bottom-up */
+        memcpy(dst + (size_t)r * dst_stride, gl->rgba + (size_t)(h - 1 - r) * (size_t)w * 4,
+               (size_t)w * 4);
     return DS_OK;
 }
 
@@ -482,11 +467,6 @@ void ds_gl_layer_free(ds_gl_layer *l) {
     delete_target(&l->fbo, &l->color, &l->depth);
     ds_gl_bind(l->gl);
     free(l);
-}
-
-void ds_gl_finish(ds_gl *gl) {
-    make_current(gl);
-    glFinish();
 }
 
 int ds_gl_width(const ds_gl *gl) { return gl->width; }

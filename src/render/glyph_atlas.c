@@ -34,7 +34,6 @@ struct glyph_atlas {
     int n_shelves, next_y; /* the first row no shelf has */
     float *scratch;        /* coverage of the image being made */
     int cap_scratch;
-    int first_new; /* entries from here on are not taken yet */
 };
 
 static uint32_t mix(uint32_t h, uint32_t v) {
@@ -97,7 +96,6 @@ const glyph_cell *glyph_atlas_find(const glyph_atlas *a, const glyph_key *key) {
 void glyph_atlas_reset(glyph_atlas *a) {
     memset(a->slot, 0, sizeof a->slot);
     a->n_entries = 0;
-    a->first_new = 0;
     a->n_shelves = 0;
     a->next_y = 0;
 }
@@ -256,10 +254,3 @@ const glyph_cell *glyph_atlas_keep(glyph_atlas *a, const glyph_key *key, const f
 
 const unsigned char *glyph_atlas_pixels(const glyph_atlas *a) { return a->pixels; }
 int glyph_atlas_size(const glyph_atlas *a) { return a->size; }
-
-void glyph_atlas_take_new(glyph_atlas *a, void (*take)(void *ctx, const glyph_cell *cell),
-                          void *ctx) {
-    for (int e = a->first_new; e < a->n_entries; e++)
-        if (a->entries[e].cell.w > 0) take(ctx, &a->entries[e].cell);
-    a->first_new = a->n_entries;
-}

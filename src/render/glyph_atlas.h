@@ -4,9 +4,7 @@
  * angle, stroke width and where its origin falls within a pixel, in
  * quarters), rasterised here on the CPU with the canvas's own coverage
  * model: where it sits in the atlas and what was kept before never change
- * a pixel of it, so frames stay independent of what a process drew before.
- * No GL: the canvas uploads each image once, when it is new
- * (glyph_atlas_take_new). */
+ * a pixel of it, so frames stay independent of what a process drew before. */
 #ifndef DS_RENDER_GLYPH_ATLAS_H
 #define DS_RENDER_GLYPH_ATLAS_H
 
@@ -57,9 +55,5 @@ void glyph_atlas_reset(glyph_atlas *a);
 /* The pixels, size x size, row 0 on top. */
 const unsigned char *glyph_atlas_pixels(const glyph_atlas *a);
 int glyph_atlas_size(const glyph_atlas *a);
-
-/* Calls take for each image kept since the last call (or the last reset). */
-void glyph_atlas_take_new(glyph_atlas *a, void (*take)(void *ctx, const glyph_cell *cell),
-                          void *ctx);
 
 #endif

@@ -1,6 +1,6 @@
 /* ds_plot: figures, panels, layout from font metrics, drawing.  Dense series
- * go through plot_series.* (a few quads per panel); the rest through
- * ds_canvas. */
+ * are drawn from their column spans straight into the canvas's image; the
+ * rest through ds_canvas. */
 #include "ds_plot.h"
 
 #include <float.h>
@@ -9,10 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ds_gl.h"
-#include "gl_impl.h"
 #include "ds_colormap.h"
 #include "ds_contour.h"
+#include "raster.h"
 
 /* ---- style (pixels at scale 1) ------------------------------------------- */
 
@@ -26,7 +25,7 @@ static const float TICK_FONT = 12.0f, LABEL_FONT = 13.0f, TITLE_FONT = 14.0f;
 static const float FIG_TITLE_FONT = 16.5f, LEGEND_FONT = 12.0f, NOTE_FONT = 11.5f;
 static const float TICK_LEN = 5.0f, GAP = 4.0f, PAD = 10.0f;
 static const float LEGEND_SAMPLE = 26.0f; /* length of a legend's line sample */
-/* widest line [px] the dense-series shader draws (it reads one column either side) */
+/* widest line [px] drawn from column spans (a pixel sees one column either side) */
 static const float DENSE_MAX_WIDTH = 3.0f;
 
 /* ---- ticks --------------------------------------------------------------- */
@@ -353,7 +352,7 @@ typedef struct series {
     ds_series_style st;
     const double *yerr; /* error bar half-widths at d's stride and y scale; NULL: none */
     /* layout results */
-    int dense;      /* drawn from columns by the shader */
+    int dense;      /* drawn from its column spans */
     float *lo, *hi; /* pixel spans per plot column (top-down y) */
     int cols;
 } series;
@@ -1064,7 +1063,7 @@ static int panel_columns(ds_panel *p) {
         double ua = ((double)a->x - t->tx) / t->sx;
         int monotonic =
             column_ranges(&s->d, p->xlog, p->ylog, ua, t->sx, t->sy, t->ty, cols, s->lo, s->hi);
-        /* the column shader reaches one column either side: lines up to
+        /* a pixel sees one column either side: lines up to
          * DENSE_MAX_WIDTH px; wider ones are drawn as strokes */
         s->dense = monotonic && s->st.line == DS_PLOT_SOLID && s->d.n >= (size_t)cols / 2 &&
                    s->st.marker < 0 && s->st.width * p->fig->scale <= DENSE_MAX_WIDTH;
@@ -1195,129 +1194,26 @@ int ds_figure_panel_layout(const ds_figure *f, int i, ds_panel_layout *out) {
     return 0;
 }
 
-/* ---- GPU state for dense series ----------------------------------------- */
+/* ---- memory the drawing reuses ------------------------------------------- */
 
-/* Columns per quad: few triangles, few idle fragments.  Quads start on
- * multiples of CHUNK pixels and their tops and bottoms on multiples of
- * BLOCK, so llvmpipe's 4x4 blocks inside them are whole: a partly covered
- * block is rasterised by the slow path and shaded for all 16 pixels. */
-enum { CHUNK = 16, BLOCK = 4 };
-
-static float snap_down(float y) { return floorf(y / BLOCK) * BLOCK; }
-static float snap_up(float y) { return ceilf(y / BLOCK) * BLOCK; }
-
-/* The column spans reach the shader through a uniform buffer of PIECE
- * columns (16 KiB: the least GL 3.3 allows, so every driver has it); a
- * wider series is drawn in pieces.  A uniform read is cheaper than the
- * texture fetch per pixel it replaced. */
-enum { PIECE = 1024 };
-
-/* Images (heatmap cells, colour bars) go through a few textures in turn,
- * so uploading one never waits for a draw still reading another. */
-enum { IMAGE_TEXTURES = 4 };
-
-struct ds_plot_gpu {
-    GLuint program, vao, vbo, ubo;
-    GLint u_target, u_x0, u_height, u_hw, u_color;
-    float quads[12 * (PIECE / CHUNK)]; /* one piece's: 12 floats (two triangles) per chunk */
-    float spans[4 * PIECE];            /* one piece's columns, as the buffer holds them */
-    GLuint image_program, image_vao, image_vbo, tex[IMAGE_TEXTURES], fbo[IMAGE_TEXTURES];
-    int tex_w[IMAGE_TEXTURES], tex_h[IMAGE_TEXTURES]; /* their storage, kept while the size fits */
-    GLint iu_target, iu_image;
-    int next_tex;
-    unsigned char *scratch; /* CPU images and their tables, grown and reused */
+struct ds_plot_buffers {
+    unsigned char *scratch; /* images, their tables, the dense series' columns */
     size_t cap_scratch;
 };
 
-/* The image program, its quad's buffers and textures. */
-static int image_gpu_create(ds_gl *gl, ds_plot_gpu *g, ds_error *err) {
-    int rc = ds_gl_program(gl, "plot_image.vert", "plot_image.frag", NULL, &g->image_program, err);
-    if (rc != DS_OK) return rc;
-    const GLuint pr = g->image_program;
-    g->iu_target = glGetUniformLocation(pr, "u_target");
-    g->iu_image = glGetUniformLocation(pr, "u_image");
-    glGenVertexArrays(1, &g->image_vao);
-    glGenBuffers(1, &g->image_vbo);
-    glBindVertexArray(g->image_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), (const void *)0);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
-                          (const void *)(2 * sizeof(float)));
-    glBindVertexArray(0);
-    glGenTextures(IMAGE_TEXTURES, g->tex);
-    for (int k = 0; k < IMAGE_TEXTURES; k++) {
-        glBindTexture(GL_TEXTURE_2D, g->tex[k]);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    }
-    glBindTexture(GL_TEXTURE_2D, 0);
-    glGenFramebuffers(IMAGE_TEXTURES, g->fbo);
-    GLenum e = glGetError();
-    if (e != GL_NO_ERROR || g->iu_target < 0 || g->iu_image < 0)
-        return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the image program: %s",
-                            e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
-    return DS_OK;
+int ds_plot_buffers_create(ds_plot_buffers **out, ds_error *err) {
+    *out = calloc(1, sizeof **out);
+    return *out ? DS_OK : ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
 }
 
-int ds_plot_gpu_create(ds_gl *gl, ds_plot_gpu **out, ds_error *err) {
-    *out = NULL;
-    ds_plot_gpu *g = calloc(1, sizeof *g);
-    if (!g) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
-    int rc = ds_gl_program(gl, "plot_series.vert", "plot_series.frag", NULL, &g->program, err);
-    if (rc != DS_OK) {
-        free(g);
-        return rc;
-    }
-    GLuint pr = g->program;
-    g->u_target = glGetUniformLocation(pr, "u_target");
-    g->u_x0 = glGetUniformLocation(pr, "u_x0");
-    g->u_height = glGetUniformLocation(pr, "u_height");
-    g->u_hw = glGetUniformLocation(pr, "u_hw");
-    g->u_color = glGetUniformLocation(pr, "u_color");
-    const GLuint block = glGetUniformBlockIndex(pr, "Columns");
-    if (block != GL_INVALID_INDEX) glUniformBlockBinding(pr, block, 0);
-    glGenVertexArrays(1, &g->vao);
-    glGenBuffers(1, &g->vbo);
-    glGenBuffers(1, &g->ubo);
-    glBindVertexArray(g->vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), (const void *)0);
-    glBindVertexArray(0);
-    GLenum e = glGetError();
-    if (e != GL_NO_ERROR || g->u_color < 0 || block == GL_INVALID_INDEX) {
-        ds_plot_gpu_free(g);
-        return ds_error_set(err, DS_ERR_GL, "plot: cannot set up the series program: %s",
-                            e != GL_NO_ERROR ? ds_gl_error_name(e) : "uniform not found");
-    }
-    rc = image_gpu_create(gl, g, err);
-    if (rc != DS_OK) {
-        ds_plot_gpu_free(g);
-        return rc;
-    }
-    *out = g;
-    return DS_OK;
-}
-
-void ds_plot_gpu_free(ds_plot_gpu *g) {
+void ds_plot_buffers_free(ds_plot_buffers *g) {
     if (!g) return;
-    if (g->vao) glDeleteVertexArrays(1, &g->vao);
-    if (g->vbo) glDeleteBuffers(1, &g->vbo);
-    if (g->ubo) glDeleteBuffers(1, &g->ubo);
-    if (g->image_vao) glDeleteVertexArrays(1, &g->image_vao);
-    if (g->image_vbo) glDeleteBuffers(1, &g->image_vbo);
-    if (g->tex[0]) glDeleteTextures(IMAGE_TEXTURES, g->tex);
-    if (g->fbo[0]) glDeleteFramebuffers(IMAGE_TEXTURES, g->fbo);
     free(g->scratch);
     free(g);
 }
 
 /* At least `bytes` of scratch memory (its contents are not kept). */
-static void *scratch(ds_plot_gpu *g, size_t bytes) {
+static void *scratch(ds_plot_buffers *g, size_t bytes) {
     if (bytes <= g->cap_scratch) return g->scratch;
     free(g->scratch);
     g->scratch = malloc(bytes);
@@ -1325,153 +1221,74 @@ static void *scratch(ds_plot_gpu *g, size_t bytes) {
     return g->scratch;
 }
 
-/* Draws a premultiplied RGBA image (rows BOTTOM-UP, as GL keeps them) with
- * its top-left corner on pixel (x, y) of the bound target, one texel per
- * pixel.  An opaque image on a single-sampled target is copied by a blit,
- * which llvmpipe does as a memory copy; otherwise a textured quad blends it
- * in. */
-static void draw_image(ds_plot_gpu *g, const unsigned char *rgba, int w, int h, int x, int y,
-                       int opaque, int target_w, int target_h) {
-    const int k = g->next_tex;
-    g->next_tex = (k + 1) % IMAGE_TEXTURES;
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, g->tex[k]);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    if (g->tex_w[k] == w && g->tex_h[k] == h) { /* fresh storage would be fresh pages */
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-    } else {
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-        g->tex_w[k] = w;
-        g->tex_h[k] = h;
-    }
-    GLint samples = 0, read_fbo = 0;
-    glGetIntegerv(GL_SAMPLE_BUFFERS, &samples);
-    if (opaque && samples == 0) {
-        glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo[k]);
-        glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g->tex[k],
-                               0);
-        if (glCheckFramebufferStatus(GL_READ_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) {
-            glDisable(GL_SCISSOR_TEST);
-            glBlitFramebuffer(0, 0, w, h, x, target_h - y - h, x + w, target_h - y,
-                              GL_COLOR_BUFFER_BIT, GL_NEAREST);
-            glBindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)read_fbo);
-            glBindTexture(GL_TEXTURE_2D, 0);
-            return;
-        }
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)read_fbo);
-    }
-    glUseProgram(g->image_program);
-    glUniform2f(g->iu_target, (float)target_w, (float)target_h);
-    glUniform1i(g->iu_image, 0);
-    const float x0 = (float)x, y0 = (float)y, x1 = (float)(x + w), y1 = (float)(y + h);
-    const float v[24] = {x0, y0, 0, 1, x1, y0, 1, 1, x0, y1, 0, 0,
-                         x0, y1, 0, 0, x1, y0, 1, 1, x1, y1, 1, 0};
-    glBindVertexArray(g->image_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g->image_vbo);
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)sizeof v, v, GL_STREAM_DRAW);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_SCISSOR_TEST);
-    glDrawArrays(GL_TRIANGLES, 0, 6);
-    glBindVertexArray(0);
-    glBindTexture(GL_TEXTURE_2D, 0);
+/* The canvas's image, to draw into between its flushes. */
+static raster_image canvas_image(ds_canvas *c) {
+    raster_image im = {ds_canvas_pixels(c), 0, 0};
+    ds_canvas_size(c, &im.w, &im.h);
+    return im;
 }
 
-/* An empty span: its distance to any pixel is huge, with no test in the
- * shader. */
+/* An empty span: its distance to any pixel is huge, with no test. */
 static const float EMPTY_LO = 1e15f, EMPTY_HI = -1e15f;
 
-/* Columns c0 .. c0+n of s into g->spans: each column's span (offset by the
- * drawing origin oy) and the union of its two neighbours' spans. */
-static void piece_spans(ds_plot_gpu *g, const series *s, int c0, int n, float oy) {
-    for (int i = 0; i < n; i++) {
-        const int c = c0 + i;
-        float lo = EMPTY_LO, hi = EMPTY_HI, nlo = EMPTY_LO, nhi = EMPTY_HI;
-        if (s->lo[c] <= s->hi[c]) {
-            lo = s->lo[c] + oy;
-            hi = s->hi[c] + oy;
-        }
-        for (int j = c - 1; j <= c + 1; j += 2)
-            if (j >= 0 && j < s->cols && s->lo[j] <= s->hi[j]) {
-                nlo = fminf(nlo, s->lo[j] + oy);
-                nhi = fmaxf(nhi, s->hi[j] + oy);
-            }
-        float *t = g->spans + 4 * i;
-        t[0] = lo;
-        t[1] = hi;
-        t[2] = nlo;
-        t[3] = nhi;
-    }
+typedef struct columns_job {
+    raster_image *im;
+    int x0, n, r0, r1;
+    const float *lo, *hi, *nlo, *nhi;
+    float hw, rgb[3], alpha;
+} columns_job;
+
+/* One share of a job's rows. */
+static void columns_rows(void *arg, int share, int shares) {
+    const columns_job *j = arg;
+    raster_columns(j->im, j->x0, j->n, j->r0, j->r1, j->lo, j->hi, j->nlo, j->nhi, j->hw, j->rgb,
+                   j->alpha, share, shares);
 }
 
-/* Draws one dense series as quads over strips of CHUNK columns, each only
- * as tall as the spans that can reach it, piece by piece. */
-static void draw_dense(ds_plot_gpu *g, const ds_panel *p, const series *s, float ox, float oy,
-                       int target_w, int target_h) {
+/* Draws one dense series from its column spans (s->lo, s->hi): each
+ * column's own span and the union of its two neighbours', offset by the
+ * drawing origin, over the rows of the plot. */
+static void draw_dense(ds_plot_buffers *g, raster_image *im, raster_pool *pool, const ds_panel *p,
+                       const series *s, float ox, float oy) {
     const ds_plot_rect *a = &p->lay.plot;
     float hw = 0.5f * s->st.width * p->fig->scale, alpha = 1.0f;
     if (hw < 0.5f) {
         alpha = 2.0f * hw;
         hw = 0.5f;
     }
-    /* chunks start at multiples of CHUNK framebuffer pixels, pieces at
-     * multiples of PIECE columns of chunks */
-    const float x_first = a->x + ox;
-    const int shift = ((int)x_first % CHUNK + CHUNK) % CHUNK;
-    const int nchunks = (s->cols + shift + CHUNK - 1) / CHUNK, per_piece = PIECE / CHUNK;
-    glUseProgram(g->program);
-    glUniform2f(g->u_target, (float)target_w, (float)target_h);
-    glUniform1f(g->u_height, (float)target_h);
-    glUniform1f(g->u_hw, hw);
-    glUniform4f(g->u_color, s->st.color.r, s->st.color.g, s->st.color.b, s->st.color.a * alpha);
-    glBindVertexArray(g->vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
-    glBindBufferBase(GL_UNIFORM_BUFFER, 0, g->ubo);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_SCISSOR_TEST);
-    const float top = a->y + oy, bot = a->y + a->h + oy;
-    for (int ch0 = 0; ch0 < nchunks; ch0 += per_piece) {
-        const int ch1 = ch0 + per_piece < nchunks ? ch0 + per_piece : nchunks;
-        int nq = 0;
-        for (int ch = ch0; ch < ch1; ch++) {
-            int c0 = ch * CHUNK - shift, c1 = c0 + CHUNK < s->cols ? c0 + CHUNK : s->cols;
-            if (c0 < 0) c0 = 0;
-            float lo = INFINITY, hi = -INFINITY;
-            for (int c = c0 - 1; c < c1 + 1; c++) { /* a neighbour reaches 1 column */
-                if (c < 0 || c >= s->cols || !(s->lo[c] <= s->hi[c])) continue;
-                lo = fminf(lo, s->lo[c]);
-                hi = fmaxf(hi, s->hi[c]);
-            }
-            if (!(lo <= hi)) continue;
-            float y0 = fmaxf(snap_down(lo - hw - 1.0f + oy), top);
-            float y1 = fminf(snap_up(hi + hw + 1.0f + oy), bot);
-            if (!(y1 > y0)) continue;
-            float x0 = x_first + (float)c0, x1 = x_first + (float)c1;
-            float *q = g->quads + (size_t)nq * 12;
-            if (nq > 0 && q[-12 + 2] == x0 && q[-12 + 1] == y0 && q[-12 + 11] == y1) {
-                q[-12 + 2] = q[-12 + 8] = q[-12 + 10] = x1; /* widen the previous quad */
-                continue;
-            }
-            float v[12] = {x0, y0, x1, y0, x0, y1, x0, y1, x1, y0, x1, y1};
-            memcpy(q, v, sizeof v);
-            nq++;
+    const int n = s->cols, stride = n + 3; /* 3 floats of slack: four at a time */
+    float *t = scratch(g, sizeof(float) * 4 * (size_t)stride);
+    if (!t) return; /* out of memory: the series is left out, as a failed draw was */
+    float *lo = t, *hi = t + stride, *nlo = hi + stride, *nhi = nlo + stride;
+    for (int c = 0; c < stride; c++) {
+        lo[c] = nlo[c] = EMPTY_LO;
+        hi[c] = nhi[c] = EMPTY_HI;
+        if (c >= n) continue;
+        if (s->lo[c] <= s->hi[c]) {
+            lo[c] = s->lo[c] + oy;
+            hi[c] = s->hi[c] + oy;
         }
-        if (nq == 0) continue;
-        int first = ch0 * CHUNK - shift, last = ch1 * CHUNK - shift;
-        if (first < 0) first = 0;
-        if (last > s->cols) last = s->cols;
-        piece_spans(g, s, first, last - first, oy);
-        glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)sizeof g->spans, g->spans, GL_STREAM_DRAW);
-        glUniform1f(g->u_x0, x_first + (float)first);
-        glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)nq * 12 * sizeof(float)), g->quads,
-                     GL_STREAM_DRAW);
-        glDrawArrays(GL_TRIANGLES, 0, nq * 6);
+        for (int j = c - 1; j <= c + 1; j += 2)
+            if (j >= 0 && j < n && s->lo[j] <= s->hi[j]) {
+                nlo[c] = fminf(nlo[c], s->lo[j] + oy);
+                nhi[c] = fmaxf(nhi[c], s->hi[j] + oy);
+            }
     }
-    glBindVertexArray(0);
+    /* the rows whose centres lie in the plot; column c is pixel a->x + ox + c */
+    const float top = a->y + oy, bottom = a->y + a->h + oy;
+    columns_job job = {im,
+                       (int)lroundf(a->x + ox),
+                       n,
+                       (int)ceilf(top - 0.5f),
+                       (int)floorf(bottom - 0.5f),
+                       lo,
+                       hi,
+                       nlo,
+                       nhi,
+                       hw,
+                       {s->st.color.r, s->st.color.g, s->st.color.b},
+                       s->st.color.a * alpha};
+    raster_pool_run(pool, columns_rows, &job);
 }
 
 /* ---- drawing with the canvas ------------------------------------------- */
@@ -1682,9 +1499,9 @@ static int covered(const int *idx, int n, int *first, int *last) {
 
 /* The cells as an image of the block of plot pixels they cover (a pixel
  * belongs to the cell its centre lies in), failed ones hatched, and the
- * colour bar's gradient; both drawn as images, one texel a pixel. */
-static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float ox, float oy, int tw,
-                        int th, ds_error *err) {
+ * colour bar's gradient; both put into the canvas's image, one pixel each. */
+static int draw_heatmap(ds_plot_buffers *g, ds_canvas *c, const ds_panel *p, float ox, float oy,
+                        ds_error *err) {
     const heatmap *h = p->heat;
     const ds_field *f = &h->f;
     const ds_plot_rect *a = &p->lay.plot, *bar = &p->lay.colorbar;
@@ -1748,12 +1565,13 @@ static int draw_heatmap(ds_plot_gpu *g, ds_canvas *c, const ds_panel *p, float o
     }
     int rc = ds_canvas_flush(c, err);
     if (rc != DS_OK) return rc;
+    raster_image im = canvas_image(c);
     if (any)
-        draw_image(g, img, w, hh, (int)lroundf(a->x + ox) + c0, (int)lroundf(a->y + oy) + r0,
-                   opaque, tw, th);
+        raster_image_over(&im, img, w, hh, (int)lroundf(a->x + ox) + c0,
+                          (int)lroundf(a->y + oy) + r0, opaque);
     if (bw > 0 && bh > 0)
-        draw_image(g, bar_img, bw, bh, (int)lroundf(bar->x + ox), (int)lroundf(bar->y + oy), 1, tw,
-                   th);
+        raster_image_over(&im, bar_img, bw, bh, (int)lroundf(bar->x + ox),
+                          (int)lroundf(bar->y + oy), 1);
     return DS_OK;
 }
 
@@ -2357,12 +2175,10 @@ static void draw_overlays(ds_canvas *c, const ds_panel *p, float ox, float oy, f
 
 enum { SPARSE_BUF = 4096 };
 
-int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float oy, ds_error *err) {
+int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_buffers *g, float ox, float oy,
+                   ds_error *err) {
     int rc = ds_figure_layout(f, err);
     if (rc != DS_OK) return rc;
-    GLint vp[4];
-    glGetIntegerv(GL_VIEWPORT, vp);
-    int tw = vp[2], th = vp[3];
     size_t most_shades = 0;
     for (int i = 0; i < f->np; i++)
         if ((size_t)f->p[i].nsh > most_shades) most_shades = (size_t)f->p[i].nsh;
@@ -2380,7 +2196,7 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
         draw_shades(c, p, ox, oy, intervals, cov);
         draw_axes(c, p, ox, oy, 1);
         if (has_field(p)) { /* under the series: operating points stay on top */
-            rc = draw_heatmap(g, c, p, ox, oy, tw, th, err);
+            rc = draw_heatmap(g, c, p, ox, oy, err);
             if (rc == DS_OK) rc = draw_heat_overlays(c, p, ox, oy, &ct, buf, SPARSE_BUF, err);
         }
         const ds_plot_rect *a = &p->lay.plot;
@@ -2388,10 +2204,8 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
             const series *s = &p->s[k];
             if (s->dense) {
                 rc = ds_canvas_flush(c, err);
-                if (rc == DS_OK) draw_dense(g, p, s, ox, oy, tw, th);
-                /* hands what is queued to llvmpipe's rasteriser threads, which
-                 * then work while this thread builds the next panel */
-                glFlush();
+                raster_image im = canvas_image(c);
+                if (rc == DS_OK) draw_dense(g, &im, ds_canvas_raster_pool(c), p, s, ox, oy);
             } else {
                 ds_canvas_push_clip(c, a->x + ox, a->y + oy, a->w, a->h);
                 draw_sparse(c, p, s, ox, oy, buf, SPARSE_BUF);
@@ -2424,23 +2238,23 @@ int ds_figure_draw(ds_figure *f, ds_canvas *c, ds_plot_gpu *g, float ox, float o
 /* ---- renderer ------------------------------------------------------------- */
 
 struct ds_plot_renderer {
-    ds_gl *gl;
     ds_canvas *canvas;
-    ds_plot_gpu *gpu;
+    ds_plot_buffers *buffers;
     unsigned char *rgb;
     int w, h;
 };
 
-int ds_plot_renderer_create(int width, int height, int samples, ds_plot_renderer **out,
+int ds_plot_renderer_create(int width, int height, int threads, ds_plot_renderer **out,
                             ds_error *err) {
     *out = NULL;
+    if (width < 1 || height < 1)
+        return ds_error_set(err, DS_ERR_RANGE, "plot: bad image size %dx%d", width, height);
     ds_plot_renderer *r = calloc(1, sizeof *r);
     if (!r) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory");
     r->w = width;
     r->h = height;
-    int rc = ds_gl_create(width, height, samples, &r->gl, err);
-    if (rc == DS_OK) rc = ds_canvas_create(r->gl, &r->canvas, err);
-    if (rc == DS_OK) rc = ds_plot_gpu_create(r->gl, &r->gpu, err);
+    int rc = ds_canvas_create(threads, &r->canvas, err);
+    if (rc == DS_OK) rc = ds_plot_buffers_create(&r->buffers, err);
     if (rc == DS_OK && !(r->rgb = malloc((size_t)width * (size_t)height * 3)))
         rc =
             ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for a %dx%d image", width, height);
@@ -2454,24 +2268,19 @@ int ds_plot_renderer_create(int width, int height, int samples, ds_plot_renderer
 
 void ds_plot_renderer_free(ds_plot_renderer *r) {
     if (!r) return;
-    if (r->gl) ds_gl_bind(r->gl);
-    ds_plot_gpu_free(r->gpu);
+    ds_plot_buffers_free(r->buffers);
     ds_canvas_free(r->canvas);
-    ds_gl_free(r->gl);
     free(r->rgb);
     free(r);
 }
 
-/* Binds r's context at width x height (resized when it differs) and begins
- * its canvas. */
+/* Begins r's canvas at width x height (its RGB image resized when the size
+ * differs). */
 static int renderer_begin(ds_plot_renderer *r, int width, int height, ds_error *err) {
-    ds_gl_bind(r->gl);
     if (width != r->w || height != r->h) {
         unsigned char *q = realloc(r->rgb, (size_t)width * (size_t)height * 3);
         if (!q) return ds_error_set(err, DS_ERR_NOMEM, "plot: out of memory for an image");
         r->rgb = q;
-        int rc = ds_gl_resize(r->gl, width, height, err);
-        if (rc != DS_OK) return rc;
         r->w = width;
         r->h = height;
     }
@@ -2479,10 +2288,11 @@ static int renderer_begin(ds_plot_renderer *r, int width, int height, ds_error *
     return DS_OK;
 }
 
-/* Reads what was drawn (rc: the drawing's status) into r's image. */
-static int renderer_finish(ds_plot_renderer *r, int rc, const unsigned char **rgb, ds_error *err) {
-    if (rc == DS_OK) rc = ds_gl_read_rgb(r->gl, r->rgb, err);
-    if (rgb && rc == DS_OK) *rgb = r->rgb;
+/* What was drawn (rc: the drawing's status) into r's RGB image. */
+static int renderer_finish(ds_plot_renderer *r, int rc, const unsigned char **rgb) {
+    if (rc != DS_OK) return rc;
+    ds_canvas_read_rgb(r->canvas, r->rgb);
+    if (rgb) *rgb = r->rgb;
     return rc;
 }
 
@@ -2490,8 +2300,8 @@ int ds_plot_renderer_render(ds_plot_renderer *r, ds_figure *f, const unsigned ch
                             ds_error *err) {
     if (rgb) *rgb = NULL;
     int rc = renderer_begin(r, f->w, f->h, err);
-    if (rc == DS_OK) rc = ds_figure_draw(f, r->canvas, r->gpu, 0, 0, err);
-    return renderer_finish(r, rc, rgb, err);
+    if (rc == DS_OK) rc = ds_figure_draw(f, r->canvas, r->buffers, 0, 0, err);
+    return renderer_finish(r, rc, rgb);
 }
 
 int ds_plot_renderer_draw(ds_plot_renderer *r, int width, int height,
@@ -2506,7 +2316,7 @@ int ds_plot_renderer_draw(ds_plot_renderer *r, int width, int height,
         rc = draw(r->canvas, user, err);
     }
     if (rc == DS_OK) rc = ds_canvas_flush(r->canvas, err);
-    return renderer_finish(r, rc, rgb, err);
+    return renderer_finish(r, rc, rgb);
 }
 
 void ds_figure_size(const ds_figure *f, int *width, int *height) {

@@ -188,13 +188,6 @@ static void queue_drain(queue *q) {
     pthread_mutex_unlock(&q->mu);
 }
 
-static void queue_release(queue *q, int i) {
-    pthread_mutex_lock(&q->mu);
-    q->slots[i].frame = 0;
-    pthread_cond_broadcast(&q->changed);
-    pthread_mutex_unlock(&q->mu);
-}
-
 /* ---- frames.csv ------------------------------------------------------- */
 
 static const char *const CSV_HEADER[] = {"frame",
@@ -519,15 +512,11 @@ static int run_frame(animation_run *r, ds_animator *a, const ds_animate_options 
         return DS_OK;
     }
     const double w1 = ds_clock_seconds(), c1 = ds_clock_cpu_seconds();
-    rc = ds_gl_read_rgb(a->gl, r->q.slots[i].rgb, err);
+    ds_frame_read_rgb(r->frame, r->q.slots[i].rgb);
     if (prof) {
         prof->queue_wait_wall += w1 - w0;
         prof->readback_wall += ds_clock_seconds() - w1;
         prof->readback_cpu += ds_clock_cpu_seconds() - c1;
-    }
-    if (rc != DS_OK) {
-        queue_release(&r->q, i);
-        return rc;
     }
     queue_push(&r->q, i, k);
     if (prof) queue_drain(&r->q);

@@ -29,7 +29,7 @@ extern "C" {
 typedef struct ds_animate_profile {
     ds_frame_profile frame;             /* the drawing, stage by stage */
     double simulate_wall;               /* advancing the simulation and sampling profiles */
-    double readback_wall, readback_cpu; /* the image read back from GL */
+    double readback_wall, readback_cpu; /* the frame's image copied out as RGB */
     double queue_wait_wall;             /* the renderer waiting for a free image slot */
     double png_wall, png_cpu;           /* encoding and writing, on the encoder threads */
 } ds_animate_profile;

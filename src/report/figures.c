@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "drillscope/ds_batch.h"
 #include "ds_csv.h"
 #include "ds_esdiagram.h"
 #include "ds_file.h"
@@ -200,7 +201,7 @@ int ds_figures_write_run(ds_plot_renderer *r, const ds_record *rec, const ds_sce
     int rc = ds_mkdir_p(dir, err);
     ds_plot_renderer *own = NULL;
     if (rc == DS_OK && !r) {
-        rc = ds_plot_renderer_create(width, height, 0, &own, err);
+        rc = ds_plot_renderer_create(width, height, ds_batch_default_threads(), &own, err);
         r = own;
     }
     const char *name = sc->name[0] ? sc->name : "run";

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "drillscope/ds_batch.h"
 #include "ds_colormap.h"
 #include "ds_constants.h"
 #include "ds_contour.h"
@@ -472,7 +473,9 @@ int ds_map_write_png(const ds_map_result *r, const char *path, ds_plot_renderer 
         /* empty panels of the last row: nothing in them */
         for (int k = ds_map_panel_count(r); k < rows * cols; k++)
             ds_panel_letter(ds_figure_panel(fig, k), NULL);
-        if (!renderer) rc = ds_plot_renderer_create(s->width, s->height, 0, &own, err);
+        if (!renderer)
+            rc =
+                ds_plot_renderer_create(s->width, s->height, ds_batch_default_threads(), &own, err);
         if (rc == DS_OK) {
             ds_png_options po = ds_png_options_default();
             po.title = s->name;

@@ -926,9 +926,8 @@ static int check_dir(const char *dir, ds_error *err) {
 }
 
 /* Mesa's shader cache in DIR/parts/shader-cache, a directory of the
- * report's own (a link planted there fails the run): the workers that
- * render the frames and the figures' renderer compile each shader once
- * between them, and a later run into DIR none. */
+ * report's own (a link planted there fails the run): a later run into DIR
+ * compiles none of the 3-D view's shaders. */
 static int shader_cache_here(const char *dir, ds_error *err) {
     int rc = ds_mkdir_below(dir, "parts/shader-cache", err);
     char path[4096];

@@ -746,7 +746,7 @@ static int table2(out *o, ds_error *err) {
     if (rc != DS_OK) return rc;
     const int W = TABLE2_W, H = TABLE2_H;
     double t0 = ds_clock_seconds();
-    /* drawn in the figures' context, whose shaders are built already */
+    /* drawn by the figures' renderer, whose buffers are warm */
     const unsigned char *rgb = NULL;
     rc = ds_plot_renderer_draw(o->renderer, W, H, table2_draw, d, &rgb, err);
     double t1 = ds_clock_seconds();
@@ -886,7 +886,8 @@ int ds_report_posters(ds_report_data *d, const char *out_dir, ds_error *err) {
 
 int ds_report_figures(ds_report_data *d, const char *out_dir, ds_error *err) {
     out o = {.d = d, .dir = out_dir};
-    int rc = ds_plot_renderer_create(1280, 960, 0, &o.renderer, err);
+    /* one thread: the report draws its figures beside the frames' workers */
+    int rc = ds_plot_renderer_create(1280, 960, 1, &o.renderer, err);
     if (rc != DS_OK) return rc;
     sweep_arrays a;
     if (sweep_arrays_fill(d, &a) != 0)
