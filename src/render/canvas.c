@@ -735,8 +735,7 @@ void ds_canvas_size(const ds_canvas *c, int *width, int *height) {
     *height = c->height;
 }
 
-/* A colour's premultiplied bytes. */
-static void premultiplied(ds_rgba color, unsigned char *px) {
+void ds_rgba_premultiplied(ds_rgba color, unsigned char px[4]) {
     const float a = color.a < 0 ? 0 : color.a > 1 ? 1 : color.a;
     px[0] = unit_byte(color.r * a);
     px[1] = unit_byte(color.g * a);
@@ -760,7 +759,7 @@ static void fill_rows(void *arg, int share, int shares) {
 /* Sets the pixels [x0, x1) x [y0, y1) to the premultiplied colour. */
 static void fill(ds_canvas *c, int x0, int y0, int x1, int y1, ds_rgba color) {
     fill_job job = {&c->img, {x0, y0, x1, y1, 0, 1}, {0}};
-    premultiplied(color, job.px);
+    ds_rgba_premultiplied(color, job.px);
     raster_pool_run(c->pool, fill_rows, &job);
 }
 

@@ -46,6 +46,9 @@ typedef struct ds_rgba {
 
 /* Convenience: ds_rgba from 0xRRGGBB and an alpha. */
 ds_rgba ds_rgb_hex(unsigned int rrggbb, float alpha);
+/* The colour as the canvas's image holds it: premultiplied RGBA8 bytes
+ * (alpha clamped to 0..1). */
+void ds_rgba_premultiplied(ds_rgba color, unsigned char px[4]);
 
 typedef struct ds_line_style {
     float width; /* [px] */

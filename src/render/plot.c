@@ -1448,21 +1448,6 @@ static const float HATCH = 6.0f, HATCH_W = 1.0f;
 #define UNSETTLED_INK 0x1a1a1au
 static const float CONTOUR_FONT = 11.0f;
 
-static unsigned char byte_of(float x) {
-    if (!(x > 0.0f)) return 0;
-    if (x >= 1.0f) return 255;
-    return (unsigned char)(x * 255.0f + 0.5f);
-}
-
-/* A colour as premultiplied RGBA8 bytes. */
-static void pack_rgba(ds_rgba c, unsigned char *out) {
-    const float a = c.a < 0 ? 0 : c.a > 1 ? 1 : c.a;
-    out[0] = byte_of(c.r * a);
-    out[1] = byte_of(c.g * a);
-    out[2] = byte_of(c.b * a);
-    out[3] = byte_of(a);
-}
-
 /* The cell holding axis coordinate u between monotone edges e[0..n], or -1. */
 static int cell_of(const double *e, int n, double u) {
     const int up = e[n] > e[0];
@@ -1526,11 +1511,11 @@ static int draw_heatmap(ds_plot_buffers *g, ds_canvas *c, const ds_panel *p, flo
     const int w = any ? c1 - c0 + 1 : 0, hh = any ? r1 - r0 + 1 : 0;
     int opaque = 1;
     for (size_t k = 0; k < n_cells && any; k++) {
-        pack_rgba(ds_colormap_color(&h->map, f->z[k]), cell + 4 * k);
+        ds_rgba_premultiplied(ds_colormap_color(&h->map, f->z[k]), cell + 4 * k);
         opaque &= cell[4 * k + 3] == 255;
     }
     unsigned char ink[4];
-    pack_rgba(ds_rgb_hex(HATCH_INK, 1), ink);
+    ds_rgba_premultiplied(ds_rgb_hex(HATCH_INK, 1), ink);
     const float spacing = HATCH * s, half_width = 0.5f * HATCH_W * s;
     const size_t stride = 4 * (size_t)w;
     for (int r = 0; r < hh; r++) {
@@ -1559,7 +1544,7 @@ static int draw_heatmap(ds_plot_buffers *g, ds_canvas *c, const ds_panel *p, flo
     for (int r = 0; r < bh; r++) {
         const double q = ((double)r + 0.5) / bh;
         unsigned char rgba[4];
-        pack_rgba(ds_colormap_color(&h->map, ds_colormap_bar_value(&h->map, q)), rgba);
+        ds_rgba_premultiplied(ds_colormap_color(&h->map, ds_colormap_bar_value(&h->map, q)), rgba);
         for (int k = 0; k < bw; k++)
             memcpy(bar_img + 4 * ((size_t)r * (size_t)bw + (size_t)k), rgba, 4);
     }
