@@ -4,6 +4,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -77,10 +78,13 @@ static inline void over_4px(unsigned char *d, __m128 rgb1, __m128 a) {
 void raster_fill(raster_image *im, raster_clip rect, const unsigned char rgba[4]) {
     const int x0 = MAXF(rect.x0, 0), y0 = MAXF(rect.y0, 0);
     const int x1 = MINF(rect.x1, im->w), y1 = MINF(rect.y1, im->h);
+    uint32_t v;
+    memcpy(&v, rgba, 4);
     for (int r = y0; r < y1; r++) {
         if ((r / RASTER_ROW_GROUP) % rect.shares != rect.share) continue;
-        unsigned char *row = im->px + ((size_t)r * (size_t)im->w + (size_t)x0) * 4;
-        for (int i = 0; i < x1 - x0; i++) memcpy(row + 4 * i, rgba, 4);
+        /* the image is malloc'd, its rows whole pixels: 32-bit stores */
+        uint32_t *row = (uint32_t *)(void *)(im->px + ((size_t)r * (size_t)im->w + (size_t)x0) * 4);
+        for (int i = 0; i < x1 - x0; i++) row[i] = v;
     }
 }
 
