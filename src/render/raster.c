@@ -156,6 +156,30 @@ static int inside(const edges *e, int i, int r) {
     return 1;
 }
 
+/* The pixels [*i0, *i1] of row r (within [bx0, bx1)) whose centres are
+ * inside; 0 if none.  The span from the edges is near enough: its ends are
+ * then found by the exact test. */
+static int row_span(const edges *e, int r, int bx0, int bx1, int *i0, int *i1) {
+    double lo = bx0, hi = bx1;
+    for (int k = 0; k < e->n; k++) {
+        if (e->a[k] == 0) {
+            const long long v = e->b[k] * ((long long)r * SUBPIXEL + SUBPIXEL / 2) + e->c[k];
+            if (v < 0 || (v == 0 && !e->tie_in[k])) return 0;
+        } else if (e->a[k] > 0) {
+            lo = MAXF(lo, e->x0[k] + e->dx[k] * ((double)r + 0.5));
+        } else {
+            hi = MINF(hi, e->x0[k] + e->dx[k] * ((double)r + 0.5));
+        }
+    }
+    if (!(lo <= hi)) return 0;
+    int a = MAXF((int)ceil(lo - 0.5) - 1, bx0), b = MINF((int)floor(hi - 0.5) + 1, bx1 - 1);
+    while (a <= b && !inside(e, a, r)) a++;
+    while (b >= a && !inside(e, b, r)) b--;
+    *i0 = a;
+    *i1 = b;
+    return a <= b;
+}
+
 /* The dash pattern's coverage at distance s along the polyline: inside an
  * "on" interval, +0.5 so a dash end is anti-aliased over one pixel. */
 static float dash_coverage(const float *dash, float s) {
@@ -251,73 +275,56 @@ static void polygon(raster_image *im, const raster_vertex *const *p, int n, rast
     const __m128 lane = _mm_set_ps(3.5f, 2.5f, 1.5f, 0.5f);
     const int fill = q->hw >= RASTER_FILL_HW;
 #endif
-    /* an axis-aligned polygon covers the same columns in every row it covers */
+    /* an axis-aligned polygon covers the same columns in every row it
+     * covers, and the rows it covers run without a gap */
     int upright = 1;
     for (int k = 0; k < e.n; k++) upright &= e.a[k] == 0 || e.b[k] == 0;
-    int span0 = 0, span1 = -1, have_span = 0;
-    for (int r = by0; r < by1; r++) {
-        if ((r / RASTER_ROW_GROUP) % clip.shares != clip.share) continue;
-        const float py = (float)r + 0.5f;
-        int i0 = span0, i1 = span1;
-        if (!have_span) {
-            /* the row's span from the edges (near enough: its ends are then
-             * found by the exact test) */
-            double lo = bx0, hi = bx1;
-            int empty = 0;
-            for (int k = 0; k < e.n; k++) {
-                if (e.a[k] == 0) {
-                    const long long v = e.b[k] * ((long long)r * SUBPIXEL + SUBPIXEL / 2) + e.c[k];
-                    empty |= v < 0 || (v == 0 && !e.tie_in[k]);
-                } else if (e.a[k] > 0) {
-                    lo = MAXF(lo, e.x0[k] + e.dx[k] * ((double)r + 0.5));
-                } else {
-                    hi = MINF(hi, e.x0[k] + e.dx[k] * ((double)r + 0.5));
-                }
-            }
-            if (empty || !(lo <= hi)) continue;
-            i0 = MAXF((int)ceil(lo - 0.5) - 1, bx0);
-            i1 = MINF((int)floor(hi - 0.5) + 1, bx1 - 1);
-            while (i0 <= i1 && !inside(&e, i0, r)) i0++;
-            while (i1 >= i0 && !inside(&e, i1, r)) i1--;
-            if (upright) {
-                span0 = i0;
-                span1 = i1;
-                have_span = 1;
-            }
-        } else if (!inside(&e, i0, r)) {
-            continue; /* upright, and this row is outside it */
-        }
-        unsigned char *row = im->px + (size_t)r * (size_t)im->w * 4;
-        int i = i0;
+    int ra = by0, rb = by1 - 1, span0 = 0, span1 = -1;
+    if (upright) {
+        while (ra <= rb && !row_span(&e, ra, bx0, bx1, &span0, &span1)) ra++;
+        while (rb >= ra && !inside(&e, span0, rb)) rb--;
+    }
+    for (int g = ra / RASTER_ROW_GROUP; g * RASTER_ROW_GROUP <= rb; g++) {
+        if (g % clip.shares != clip.share) continue;
+        const int g0 = MAXF(ra, g * RASTER_ROW_GROUP);
+        const int g1 = MINF(rb, g * RASTER_ROW_GROUP + RASTER_ROW_GROUP - 1);
+        for (int r = g0; r <= g1; r++) {
+            int i0 = span0, i1 = span1;
+            if (!upright && !row_span(&e, r, bx0, bx1, &i0, &i1)) continue;
+            const float py = (float)r + 0.5f;
+            unsigned char *row = im->px + (size_t)r * (size_t)im->w * 4;
+            int i = i0;
 #if defined(__SSE2__)
-        if (program == RASTER_SOLID) {
-            const __m128 uyr = _mm_set1_ps(uy * (py - y0)), vyr = _mm_set1_ps(vy * (py - y0));
-            /* four at a time; a last group reaching past i1 has those lanes at alpha 0
-             * (which leaves a pixel as it is), while it stays inside the row */
-            for (; i <= i1 && i + 3 < im->w; i += 4) {
-                const __m128 dx = _mm_sub_ps(_mm_add_ps(_mm_set1_ps((float)i), lane), vx0);
-                const __m128 u = _mm_add_ps(_mm_add_ps(au, _mm_mul_ps(sux, dx)), uyr);
-                const __m128 v = _mm_add_ps(_mm_add_ps(av, _mm_mul_ps(svx, dx)), vyr);
-                __m128 cov = one;
-                if (!fill) {
-                    const __m128 along =
-                        _mm_max_ps(_mm_max_ps(_mm_sub_ps(zero, u), _mm_sub_ps(u, len)), zero);
-                    const __m128 d =
-                        _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(along, along), _mm_mul_ps(v, v)));
-                    cov = _mm_min_ps(_mm_max_ps(_mm_sub_ps(edge, d), zero), one);
+            if (program == RASTER_SOLID) {
+                const __m128 uyr = _mm_set1_ps(uy * (py - y0)), vyr = _mm_set1_ps(vy * (py - y0));
+                /* four at a time; a last group reaching past i1 has those lanes at alpha 0
+                 * (which leaves a pixel as it is), while it stays inside the row */
+                for (; i <= i1 && i + 3 < im->w; i += 4) {
+                    const __m128 dx = _mm_sub_ps(_mm_add_ps(_mm_set1_ps((float)i), lane), vx0);
+                    const __m128 u = _mm_add_ps(_mm_add_ps(au, _mm_mul_ps(sux, dx)), uyr);
+                    const __m128 v = _mm_add_ps(_mm_add_ps(av, _mm_mul_ps(svx, dx)), vyr);
+                    __m128 cov = one;
+                    if (!fill) {
+                        const __m128 along =
+                            _mm_max_ps(_mm_max_ps(_mm_sub_ps(zero, u), _mm_sub_ps(u, len)), zero);
+                        const __m128 d =
+                            _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(along, along), _mm_mul_ps(v, v)));
+                        cov = _mm_min_ps(_mm_max_ps(_mm_sub_ps(edge, d), zero), one);
+                    }
+                    const int left = i1 - i + 1;
+                    const __m128 in =
+                        _mm_cmplt_ps(_mm_set_ps(3, 2, 1, 0), _mm_set1_ps((float)left));
+                    const __m128 al = _mm_and_ps(in, _mm_mul_ps(va, cov));
+                    if (_mm_movemask_ps(_mm_cmpgt_ps(al, zero))) over_4px(row + 4 * i, rgb1, al);
                 }
-                const int left = i1 - i + 1;
-                const __m128 in = _mm_cmplt_ps(_mm_set_ps(3, 2, 1, 0), _mm_set1_ps((float)left));
-                const __m128 al = _mm_and_ps(in, _mm_mul_ps(va, cov));
-                if (_mm_movemask_ps(_mm_cmpgt_ps(al, zero))) over_4px(row + 4 * i, rgb1, al);
             }
-        }
 #endif
-        for (; i <= i1; i++) {
-            const float px = (float)i + 0.5f;
-            const float u = a->u + ux * (px - x0) + uy * (py - y0);
-            const float v = a->v + vx * (px - x0) + vy * (py - y0);
-            over_px(row + 4 * i, rgb, alpha * coverage(program, q, atlas, u, v));
+            for (; i <= i1; i++) {
+                const float px = (float)i + 0.5f;
+                const float u = a->u + ux * (px - x0) + uy * (py - y0);
+                const float v = a->v + vx * (px - x0) + vy * (py - y0);
+                over_px(row + 4 * i, rgb, alpha * coverage(program, q, atlas, u, v));
+            }
         }
     }
 }
