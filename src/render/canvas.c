@@ -15,23 +15,16 @@
 #include "polyline.h"
 #include "raster.h"
 
-/* A fill's "half width": coverage is 1 everywhere. */
-#define FILL_HW RASTER_FILL_HW
-
 /* The atlas's side in pixels: the paper report's frames of one scenario
  * keep about 1,200 glyph images (sizes, scripts, the sixteen positions
  * within a pixel), a tenth of it. */
 #define ATLAS_SIZE 1024
 
-enum { PROGRAM_SOLID = RASTER_SOLID, PROGRAM_DASHED = RASTER_DASHED, PROGRAM_GLYPH = RASTER_GLYPH };
-
-typedef raster_vertex vertex;
-
 /* Triangles of one program and clip, from index `first` to the next
  * batch's. */
 typedef struct batch {
-    int first;        /* first index */
-    int program;      /* PROGRAM_* */
+    int first; /* first index */
+    raster_program program;
     raster_clip clip; /* the whole image when nothing is clipped */
 } batch;
 
@@ -46,7 +39,7 @@ struct ds_canvas {
     size_t cap_px;     /* bytes img.px holds */
     raster_pool *pool; /* NULL: the caller's thread alone */
     glyph_atlas *atlas;
-    vertex *v;
+    raster_vertex *v;
     unsigned int *idx;
     batch *b;
     int nv, cap_v, ni, cap_i, nb, cap_b;
@@ -107,7 +100,7 @@ static void fail(ds_canvas *c, int code, const char *what) {
 }
 
 /* Opens a batch if the clip or the program changed since the last one. */
-static int sync_batch(ds_canvas *c, int program) {
+static int sync_batch(ds_canvas *c, raster_program program) {
     if (c->nb > 0 && !c->clip_changed && c->b[c->nb - 1].program == program) return 1;
     if (c->nb == 0 || c->b[c->nb - 1].first != c->ni) {
         if (c->nb + 1 > c->cap_b) {
@@ -132,11 +125,11 @@ static int sync_batch(ds_canvas *c, int program) {
 
 /* Room for nv vertices and ni indices drawn with program[program]; returns
  * the first new vertex, or NULL (sticky error set). */
-static vertex *reserve(ds_canvas *c, int nv, int ni, int program) {
+static raster_vertex *reserve(ds_canvas *c, int nv, int ni, raster_program program) {
     if (c->error.code != DS_OK) return NULL;
     if (!sync_batch(c, program)) goto oom;
     if (c->nv + nv > c->cap_v) {
-        vertex *q = grow(c->v, &c->cap_v, c->nv + nv, sizeof *q);
+        raster_vertex *q = grow(c->v, &c->cap_v, c->nv + nv, sizeof *q);
         if (!q) goto oom;
         c->v = q;
     }
@@ -164,7 +157,7 @@ static paint make_paint(ds_rgba col, float alpha_scale) {
     return p;
 }
 
-static void put(vertex *v, float x, float y, float u, float w, float len, float hw, float s0,
+static void put(raster_vertex *v, float x, float y, float u, float w, float len, float hw, float s0,
                 const paint *p) {
     v->x = x;
     v->y = y;
@@ -197,7 +190,7 @@ static void quad_indices(ds_canvas *c) {
  * zero-length segment is a disc. */
 static void capsule(ds_canvas *c, float x0, float y0, float x1, float y1, float hw, float s0,
                     const paint *p) {
-    vertex *v = reserve(c, 4, 6, p->dash[0] > 0.0f ? PROGRAM_DASHED : PROGRAM_SOLID);
+    raster_vertex *v = reserve(c, 4, 6, p->dash[0] > 0.0f ? RASTER_DASHED : RASTER_SOLID);
     if (!v) return;
     float dx = x1 - x0, dy = y1 - y0;
     float len = sqrtf(dx * dx + dy * dy);
@@ -223,12 +216,12 @@ static void map(const ds_canvas *c, double x, double y, float *px, float *py) {
 /* Filled triangle fan over n points, in pixels or transformed. */
 static void fan(ds_canvas *c, const float *xy, int n, int transform, const paint *p) {
     if (n < 3) return;
-    vertex *v = reserve(c, n, 3 * (n - 2), PROGRAM_SOLID);
+    raster_vertex *v = reserve(c, n, 3 * (n - 2), RASTER_SOLID);
     if (!v) return;
     for (int i = 0; i < n; i++) {
         float px = xy[2 * i], py = xy[2 * i + 1];
         if (transform) map(c, (double)px, (double)py, &px, &py);
-        put(v + i, px, py, 0, 0, 0, FILL_HW, 0, p);
+        put(v + i, px, py, 0, 0, 0, RASTER_FILL_HW, 0, p);
     }
     unsigned int b = (unsigned int)c->nv;
     unsigned int *ix = c->idx + c->ni;
@@ -409,7 +402,7 @@ void ds_canvas_fill_band(ds_canvas *c, float x0, float x1, float y0, float y1, d
     }
     if (!(scale > 0.0f) || !(y1 > y0)) return;
     paint p = make_paint(color, scale);
-    vertex *v = reserve(c, 4, 6, PROGRAM_SOLID);
+    raster_vertex *v = reserve(c, 4, 6, RASTER_SOLID);
     if (!v) return;
     const float mx = 0.5f * (x0 + x1), len = y1 - y0, e = hw + 1.0f;
     /* the segment runs down the band's middle: along = y - y0, across = mx - x */
@@ -592,7 +585,7 @@ static void glyph_strokes(ds_canvas *c, const glyph_key *key, long ix, long iy, 
 
 /* One glyph: a quad on whole pixels whose texels are the cell's. */
 static void glyph_quad(ds_canvas *c, int x, int y, const glyph_cell *g, const paint *p) {
-    vertex *v = reserve(c, 4, 6, PROGRAM_GLYPH);
+    raster_vertex *v = reserve(c, 4, 6, RASTER_GLYPH);
     if (!v) return;
     float x0 = (float)x, y0 = (float)y, x1 = (float)(x + g->w), y1 = (float)(y + g->h);
     float u0 = (float)g->ax, v0 = (float)g->ay, u1 = (float)(g->ax + g->w),
@@ -784,13 +777,13 @@ static void draw_rows(void *arg, int share, int shares) {
     for (int i = 0; i < c->nb; i++) {
         const batch *b = &c->b[i];
         const int end = i + 1 < c->nb ? c->b[i + 1].first : c->ni;
-        const raster_program program = (raster_program)b->program;
+        const raster_program program = b->program;
         raster_clip clip = b->clip;
         clip.share = share;
         clip.shares = shares;
         for (int t = b->first; t + 2 < end;) {
             const unsigned int *k = c->idx + t;
-            const vertex *v = c->v;
+            const raster_vertex *v = c->v;
             /* two triangles of a quad (quad_indices) or of a fan, drawn as one */
             if (t + 5 < end && k[3] == k[2] && k[4] == k[1]) {
                 raster_quad(&c->img, &v[k[0]], &v[k[1]], &v[k[5]], &v[k[2]], program, clip, &atlas);
