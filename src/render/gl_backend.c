@@ -3,13 +3,13 @@
 #define _POSIX_C_SOURCE 200809L /* setenv */
 #include "ds_gl.h"
 
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ds_shader.h"
 #include "gl_impl.h"
+#include "raster.h"
 /* glcorearb.h already declared everything; keep osmesa.h from pulling in the
  * legacy <GL/gl.h> on top of it. */
 #define __gl_h_
@@ -275,35 +275,6 @@ void ds_gl_bind(ds_gl *gl) {
     glViewport(0, 0, gl->width, gl->height);
 }
 
-/* The last n pixels of a row, byte by byte: no room to spare after them. */
-static void rgb_tail(const unsigned char *s, unsigned char *d, int n) {
-    for (int i = 0; i < n; i++, s += 4, d += 3) {
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-    }
-}
-
-/* Bottom-up RGBA rows to top-down RGB: two pixels per 8-byte load, packed
- * to 6 bytes and stored as 8 (the next store overwrites the 2 extra
- * bytes); the row's last pixels go byte-wise. */
-static void rgba_rows_to_rgb_scalar(const unsigned char *rgba, int w, int h, unsigned char *rgb) {
-    for (int y = 0; y < h; y++) {
-        const unsigned char *s = rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
-        unsigned char *d = rgb + (size_t)y * (size_t)w * 3;
-        int x = 0;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-        for (; x + 3 < w; x += 2, s += 8, d += 6) {
-            uint64_t two;
-            memcpy(&two, s, 8);
-            two = (two & 0xffffffu) | ((two >> 8) & 0xffffff000000u); /* little-endian */
-            memcpy(d, &two, 8);
-        }
-#endif
-        rgb_tail(s, d, w - x);
-    }
-}
-
 int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
     make_current(gl);
     if (gl->width < 1)
@@ -324,7 +295,9 @@ int ds_gl_read_rgb(ds_gl *gl, unsigned char *rgb, ds_error *err) {
         return ds_error_set(err, DS_ERR_GL, "gl: rendering or readback failed: %s",
                             ds_gl_error_name(e));
     /* GL rows are bottom-up; PNG wants top-down, and RGB without alpha */
-    rgba_rows_to_rgb_scalar(gl->rgba, w, h, rgb);
+    for (int y = 0; y < h; y++)
+        raster_row_to_rgb(gl->rgba + (size_t)(h - 1 - y) * (size_t)w * 4,
+                          rgb + (size_t)y * (size_t)w * 3, w);
     return DS_OK;
 }
 

@@ -26,6 +26,11 @@ static inline unsigned round_byte(float x) {
 #endif
 }
 
+/* Is row r among those of share modulo shares (raster_clip)? */
+static inline int in_share(int r, int share, int shares) {
+    return (r / RASTER_ROW_GROUP) % shares == share;
+}
+
 /* a * b / 255, rounded to nearest */
 static inline unsigned mul255(unsigned a, unsigned b) {
     unsigned t = a * b + 0x80u;
@@ -81,7 +86,7 @@ void raster_fill(raster_image *im, raster_clip rect, const unsigned char rgba[4]
     uint32_t v;
     memcpy(&v, rgba, 4);
     for (int r = y0; r < y1; r++) {
-        if ((r / RASTER_ROW_GROUP) % rect.shares != rect.share) continue;
+        if (!in_share(r, rect.share, rect.shares)) continue;
         /* the image is malloc'd, its rows whole pixels: 32-bit stores */
         uint32_t *row = (uint32_t *)(void *)(im->px + ((size_t)r * (size_t)im->w + (size_t)x0) * 4);
         for (int i = 0; i < x1 - x0; i++) row[i] = v;
@@ -361,7 +366,7 @@ void raster_columns(raster_image *im, int x0, int n, int r0, int r1, const float
     r1 = r1 > im->h - 1 ? im->h - 1 : r1;
     const float edge = hw + 0.5f;
     for (int r = r0; r <= r1; r++) {
-        if ((r / RASTER_ROW_GROUP) % shares != share) continue;
+        if (!in_share(r, share, shares)) continue;
         const float y = (float)r + 0.5f;
         unsigned char *row = im->px + ((size_t)r * (size_t)im->w + (size_t)x0) * 4;
         int k = k0;
@@ -448,22 +453,21 @@ __attribute__((target("ssse3"))) static void row_to_rgb_ssse3(const unsigned cha
 }
 #endif
 
-void raster_to_rgb(const raster_image *im, unsigned char *rgb, int share, int shares) {
+void raster_row_to_rgb(const unsigned char *rgba, unsigned char *rgb, int n) {
 #if defined(__x86_64__) && defined(__GNUC__)
-    const int ssse3 = __builtin_cpu_supports("ssse3");
-#endif
-    for (int r = 0; r < im->h; r++) {
-        if ((r / RASTER_ROW_GROUP) % shares != share) continue;
-        const unsigned char *src = im->px + (size_t)r * (size_t)im->w * 4;
-        unsigned char *dst = rgb + (size_t)r * (size_t)im->w * 3;
-#if defined(__x86_64__) && defined(__GNUC__)
-        if (ssse3) {
-            row_to_rgb_ssse3(src, dst, im->w);
-            continue;
-        }
-#endif
-        row_to_rgb(src, dst, im->w);
+    if (__builtin_cpu_supports("ssse3")) {
+        row_to_rgb_ssse3(rgba, rgb, n);
+        return;
     }
+#endif
+    row_to_rgb(rgba, rgb, n);
+}
+
+void raster_to_rgb(const raster_image *im, unsigned char *rgb, int share, int shares) {
+    for (int r = 0; r < im->h; r++)
+        if (in_share(r, share, shares))
+            raster_row_to_rgb(im->px + (size_t)r * (size_t)im->w * 4,
+                              rgb + (size_t)r * (size_t)im->w * 3, im->w);
 }
 
 /* ---- threads ---------------------------------------------------------------- */

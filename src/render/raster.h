@@ -92,6 +92,9 @@ void raster_columns(raster_image *im, int x0, int n, int r0, int r1, const float
 void raster_image_over(raster_image *im, const unsigned char *rgba, int w, int h, int x, int y,
                        int opaque);
 
+/* n RGBA pixels as n RGB ones (the alpha dropped). */
+void raster_row_to_rgb(const unsigned char *rgba, unsigned char *rgb, int n);
+
 /* The image's colour without its alpha, rows top-down, into rgb (w * h *
  * 3): the rows of share modulo shares, as in raster_clip. */
 void raster_to_rgb(const raster_image *im, unsigned char *rgb, int share, int shares);
