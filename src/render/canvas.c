@@ -743,10 +743,11 @@ typedef struct fill_job {
 } fill_job;
 
 static void fill_rows(void *arg, int share, int shares) {
-    fill_job *j = arg;
-    j->rect.share = share;
-    j->rect.shares = shares;
-    raster_fill(j->im, j->rect, j->px);
+    const fill_job *j = arg;
+    raster_clip rect = j->rect; /* the job is shared: each thread its own share */
+    rect.share = share;
+    rect.shares = shares;
+    raster_fill(j->im, rect, j->px);
 }
 
 /* Sets the pixels [x0, x1) x [y0, y1) to the premultiplied colour. */
